@@ -1,0 +1,6 @@
+# GUI-free core library: one target per submodule, dependencies point downward only.
+# Nothing here may link Qt (checked by the core-only CI step).
+add_subdirectory(util)
+add_subdirectory(scene)
+add_subdirectory(terrain)
+#add_subdirectory(planning)

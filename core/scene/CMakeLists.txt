@@ -1,0 +1,9 @@
+add_library(ink_scene
+  scene.cpp
+  scene_io.cpp
+  geometry2d.cpp
+
+)
+add_library(ink::scene ALIAS ink_scene)
+target_include_directories(ink_scene PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ink_scene PUBLIC ink_util PRIVATE nlohmann_json::nlohmann_json)

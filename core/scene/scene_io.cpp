@@ -1,0 +1,784 @@
+#include "core/scene/scene_io.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "core/scene/geometry2d.h"
+#include "core/util/atomic_file.h"
+
+namespace ink {
+
+using json = nlohmann::ordered_json;
+
+namespace {
+
+std::string join_issues(const std::string& file, const std::vector<SceneIssue>& issues) {
+  std::string s;
+  for (const auto& i : issues) {
+    if (i.severity != SceneIssue::Severity::Error) continue;
+    if (!s.empty()) s += "\n" + (file.empty() ? std::string("<memory>") : file) + ":" + i.field + ": ";
+    s += i.reason;
+  }
+  return s;
+}
+
+std::string first_field(const std::vector<SceneIssue>& issues) {
+  for (const auto& i : issues)
+    if (i.severity == SceneIssue::Severity::Error) return i.field;
+  return "";
+}
+
+/// Reads typed fields out of JSON while remembering the JSON path for messages.
+/// Structural problems (wrong type, missing required field) are collected, not thrown, so
+/// one pass reports everything.
+class Reader {
+ public:
+  std::vector<SceneIssue> issues;
+
+  void error(const std::string& path, const std::string& reason) {
+    issues.push_back({SceneIssue::Severity::Error, path, reason});
+  }
+
+  bool is_object(const json& j, const std::string& path) {
+    if (j.is_object()) return true;
+    error(path, std::string("expected an object, got ") + j.type_name());
+    return false;
+  }
+
+  /// Unknown keys of `j` as compact JSON text (empty when none).
+  static std::string extras(const json& j, std::initializer_list<const char*> known) {
+    json e = json::object();
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      bool k = false;
+      for (const char* n : known) k = k || it.key() == n;
+      if (!k) e[it.key()] = it.value();
+    }
+    return e.empty() ? std::string() : e.dump();
+  }
+
+  double number(const json& obj, const char* key, const std::string& path, double def,
+                bool required = false) {
+    auto it = obj.find(key);
+    const std::string p = path.empty() ? key : path + "." + key;
+    if (it == obj.end()) {
+      if (required) error(p, "required field is missing");
+      return def;
+    }
+    return as_number(*it, p, def);
+  }
+
+  double as_number(const json& v, const std::string& p, double def) {
+    if (!v.is_number()) {
+      error(p, std::string("expected a number, got ") + v.type_name());
+      return def;
+    }
+    double d = v.get<double>();
+    if (!std::isfinite(d)) {
+      error(p, "must be a finite number");
+      return def;
+    }
+    return d;
+  }
+
+  bool boolean(const json& obj, const char* key, const std::string& path, bool def) {
+    auto it = obj.find(key);
+    if (it == obj.end()) return def;
+    if (!it->is_boolean()) {
+      error(path + "." + key, std::string("expected true or false, got ") + it->type_name());
+      return def;
+    }
+    return it->get<bool>();
+  }
+
+  std::string string(const json& obj, const char* key, const std::string& path,
+                     const std::string& def, bool required = false) {
+    auto it = obj.find(key);
+    const std::string p = path.empty() ? key : path + "." + key;
+    if (it == obj.end()) {
+      if (required) error(p, "required field is missing");
+      return def;
+    }
+    if (!it->is_string()) {
+      error(p, std::string("expected a string, got ") + it->type_name());
+      return def;
+    }
+    return it->get<std::string>();
+  }
+
+  /// Fixed-length array of numbers, e.g. [x, y] or [x, y, z] (z optional when allow_short).
+  std::vector<double> numbers(const json& v, const std::string& p, std::size_t n,
+                              std::size_t min_n) {
+    std::vector<double> out;
+    if (!v.is_array() || v.size() < min_n || v.size() > n) {
+      error(p, "expected an array of " +
+                   (min_n == n ? std::to_string(n) : std::to_string(min_n) + " to " + std::to_string(n)) +
+                   " numbers");
+      return out;
+    }
+    for (std::size_t i = 0; i < v.size(); ++i)
+      out.push_back(as_number(v[i], p + "[" + std::to_string(i) + "]", 0));
+    return out;
+  }
+
+  Vec2 vec2(const json& obj, const char* key, const std::string& path, Vec2 def, bool required) {
+    auto it = obj.find(key);
+    const std::string p = path + "." + key;
+    if (it == obj.end()) {
+      if (required) error(p, "required field is missing");
+      return def;
+    }
+    auto v = numbers(*it, p, 2, 2);
+    return v.size() == 2 ? Vec2{v[0], v[1]} : def;
+  }
+
+  Color color(const json& obj, const std::string& path, Color def) {
+    auto it = obj.find("color");
+    if (it == obj.end()) return def;
+    const std::string p = path + ".color";
+    if (!it->is_array() || it->size() != 3) {
+      error(p, "expected [r, g, b] with integers 0..255");
+      return def;
+    }
+    Color c;
+    std::uint8_t* ch[3] = {&c.r, &c.g, &c.b};
+    for (int i = 0; i < 3; ++i) {
+      const json& x = (*it)[i];
+      if (!x.is_number_integer() || x.get<long long>() < 0 || x.get<long long>() > 255) {
+        error(p + "[" + std::to_string(i) + "]", "expected an integer 0..255");
+        return def;
+      }
+      *ch[i] = static_cast<std::uint8_t>(x.get<int>());
+    }
+    return c;
+  }
+
+  Pose2 pose(const json& obj, const char* key, const std::string& path) {
+    Pose2 out;
+    auto it = obj.find(key);
+    const std::string p = path + "." + key;
+    if (it == obj.end()) {
+      error(p, "required field is missing");
+      return out;
+    }
+    if (!is_object(*it, p)) return out;
+    out.x = number(*it, "x", p, 0, true);
+    out.y = number(*it, "y", p, 0, true);
+    out.yaw = number(*it, "yaw", p, 0);
+    return out;
+  }
+};
+
+// Minimal scan for nesting depth so a pathological file is rejected before parsing.
+int max_depth(const std::string& text) {
+  int depth = 0, best = 0;
+  bool in_str = false, esc = false;
+  for (char c : text) {
+    if (in_str) {
+      if (esc) esc = false;
+      else if (c == '\\') esc = true;
+      else if (c == '"') in_str = false;
+      continue;
+    }
+    if (c == '"') in_str = true;
+    else if (c == '{' || c == '[') best = std::max(best, ++depth);
+    else if (c == '}' || c == ']') --depth;
+  }
+  return best;
+}
+
+Side parse_side(Reader& r, const std::string& s, const std::string& p) {
+  if (s == "robot") return Side::Robot;
+  if (s == "power") return Side::Power;
+  r.error(p, "unknown side \"" + s + "\" (expected robot or power)");
+  return Side::Robot;
+}
+
+Polarity parse_polarity(Reader& r, const std::string& s, const std::string& p) {
+  if (s == "+" || s == "positive") return Polarity::Positive;
+  if (s == "-" || s == "negative") return Polarity::Negative;
+  r.error(p, "unknown polarity \"" + s + "\" (expected + or -)");
+  return Polarity::Positive;
+}
+
+Electrode parse_electrode(Reader& r, const json& j, const std::string& p) {
+  Electrode e;
+  if (!r.is_object(j, p)) return e;
+  e.side = parse_side(r, r.string(j, "side", p, "robot", true), p + ".side");
+  e.polarity = parse_polarity(r, r.string(j, "polarity", p, "+", true), p + ".polarity");
+  e.center = r.vec2(j, "center", p, {}, true);
+  e.yaw = r.number(j, "yaw", p, 0);
+  e.length = r.number(j, "length", p, e.length);
+  e.width = r.number(j, "width", p, e.width);
+  e.thickness = r.number(j, "thickness", p, e.thickness);
+  e.color = r.color(j, p, e.color);
+  e.extra = Reader::extras(j, {"side", "polarity", "center", "yaw", "length", "width", "thickness", "color"});
+  return e;
+}
+
+Object parse_object(Reader& r, const json& j, const std::string& p) {
+  Object o;
+  if (!r.is_object(j, p)) return o;
+  o.id = r.string(j, "id", p, "", true);
+  const std::string kind = r.string(j, "kind", p, "cuboid", true);
+  if (kind == "cuboid") o.kind = ObjectKind::Cuboid;
+  else if (kind == "prism") o.kind = ObjectKind::Prism;
+  else if (kind == "ramp") o.kind = ObjectKind::Ramp;
+  else r.error(p + ".kind", "unknown kind \"" + kind + "\" (expected cuboid, prism or ramp)");
+  o.pose = r.pose(j, "pose", p);
+  o.z = r.number(j, "z", p, 0);
+  o.movable = r.boolean(j, "movable", p, true);
+  o.color = r.color(j, p, o.kind == ObjectKind::Ramp ? Color{230, 200, 60} : Color{200, 60, 60});
+  if (o.kind == ObjectKind::Ramp) {
+    o.size.y = r.number(j, "width", p, 0, true);
+    o.size.z = r.number(j, "height", p, 0, true);
+    o.deck_length = r.number(j, "deck_length", p, 0, true);
+    o.slope_length = r.number(j, "slope_length", p, 0, true);
+    o.size.x = o.deck_length + 2 * o.slope_length;
+    o.extra = Reader::extras(j, {"id", "kind", "pose", "z", "movable", "color", "width", "height",
+                                 "deck_length", "slope_length"});
+  } else {
+    auto it = j.find("size");
+    if (it == j.end()) r.error(p + ".size", "required field is missing");
+    else {
+      auto v = r.numbers(*it, p + ".size", 3, 3);
+      if (v.size() == 3) o.size = {v[0], v[1], v[2]};
+    }
+    o.extra = Reader::extras(j, {"id", "kind", "pose", "z", "movable", "color", "size"});
+  }
+  return o;
+}
+
+ForbiddenZone parse_zone(Reader& r, const json& j, const std::string& p) {
+  ForbiddenZone z;
+  if (!r.is_object(j, p)) return z;
+  z.id = r.string(j, "id", p, "");
+  const std::string shape = r.string(j, "shape", p, "rect");
+  z.color = r.color(j, p, z.color);
+  if (shape == "rect") {
+    z.shape = ZoneShape::Rect;
+    Vec2 c = r.vec2(j, "center", p, {}, true);
+    z.center = {c.x, c.y, r.number(j, "yaw", p, 0)};
+    z.size = r.vec2(j, "size", p, {}, true);
+    z.extra = Reader::extras(j, {"id", "shape", "color", "center", "yaw", "size"});
+  } else if (shape == "polygon") {
+    z.shape = ZoneShape::Polygon;
+    auto it = j.find("points");
+    if (it == j.end() || !it->is_array()) {
+      r.error(p + ".points", "expected an array of [x, y] points");
+    } else {
+      for (std::size_t i = 0; i < it->size(); ++i) {
+        auto v = r.numbers((*it)[i], p + ".points[" + std::to_string(i) + "]", 2, 2);
+        if (v.size() == 2) z.points.push_back({v[0], v[1]});
+      }
+    }
+    z.extra = Reader::extras(j, {"id", "shape", "color", "points"});
+  } else {
+    r.error(p + ".shape", "unknown shape \"" + shape + "\" (expected rect or polygon)");
+  }
+  return z;
+}
+
+InkStroke parse_stroke(Reader& r, const json& j, const std::string& p) {
+  InkStroke s;
+  if (!r.is_object(j, p)) return s;
+  const std::string c = r.string(j, "circuit", p, "A", true);
+  if (c == "A") s.circuit = CircuitId::A;
+  else if (c == "B") s.circuit = CircuitId::B;
+  else r.error(p + ".circuit", "unknown circuit \"" + c + "\" (expected A or B)");
+  s.width = r.number(j, "width", p, s.width);
+  auto it = j.find("points");
+  if (it == j.end() || !it->is_array()) {
+    r.error(p + ".points", "expected an array of [x, y, z] points");
+  } else {
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      auto v = r.numbers((*it)[i], p + ".points[" + std::to_string(i) + "]", 3, 2);
+      if (v.size() >= 2) s.points.push_back({v[0], v[1], v.size() == 3 ? v[2] : 0.0});
+    }
+  }
+  s.extra = Reader::extras(j, {"circuit", "width", "points"});
+  return s;
+}
+
+template <class T, class F>
+void parse_array(Reader& r, const json& root, const char* key, std::vector<T>& out, F f) {
+  auto it = root.find(key);
+  if (it == root.end()) return;
+  if (!it->is_array()) {
+    r.error(key, std::string("expected an array, got ") + it->type_name());
+    return;
+  }
+  for (std::size_t i = 0; i < it->size(); ++i)
+    out.push_back(f(r, (*it)[i], std::string(key) + "[" + std::to_string(i) + "]"));
+}
+
+const json* section(Reader& r, const json& root, const char* key) {
+  auto it = root.find(key);
+  if (it == root.end()) return nullptr;
+  if (!r.is_object(*it, key)) return nullptr;
+  return &*it;
+}
+
+}  // namespace
+
+SceneError::SceneError(const std::string& file, std::vector<SceneIssue> issues)
+    : Error(file, first_field(issues), join_issues(file, issues)), issues_(std::move(issues)) {}
+
+const std::vector<std::string>& paper_task_names() {
+  static const std::vector<std::string> names = {
+      "remove-obstacle",    "remove-obstacles",  "bridge-forbidden-zone",
+      "bridge-forbidden-zones", "draw-above-circuit", "remove-obstacle+bridge-forbidden-zone",
+      "all-in-one"};
+  return names;
+}
+
+Scene parse_scene(const std::string& text, const std::string& file,
+                  std::vector<SceneIssue>* warnings) {
+  if (text.size() > kMaxSceneBytes)
+    throw SceneError(file, {{SceneIssue::Severity::Error, "",
+                             "file larger than " + std::to_string(kMaxSceneBytes) + " bytes"}});
+  if (max_depth(text) > kMaxJsonDepth)
+    throw SceneError(file, {{SceneIssue::Severity::Error, "",
+                             "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels"}});
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    auto pos = what.find("parse error");
+    throw SceneError(file, {{SceneIssue::Severity::Error, "json",
+                             pos == std::string::npos ? what : what.substr(pos)}});
+  }
+  Reader r;
+  Scene s;
+  if (!r.is_object(root, "json")) throw SceneError(file, r.issues);
+
+  const std::string format = r.string(root, "format", "", "", true);
+  if (!format.empty() && format != Scene::kFormat)
+    r.error("format", "expected \"" + std::string(Scene::kFormat) + "\", got \"" + format + "\"");
+  auto vit = root.find("version");
+  if (vit == root.end()) r.error("version", "required field is missing");
+  else if (!vit->is_number_integer()) r.error("version", "expected an integer");
+  else if (vit->get<long long>() != Scene::kVersion)
+    r.error("version", "unsupported version " + std::to_string(vit->get<long long>()) +
+                           " (this build reads version " + std::to_string(Scene::kVersion) + ")");
+  if (!r.issues.empty()) throw SceneError(file, r.issues);
+
+  s.name = r.string(root, "name", "", "");
+  s.description = r.string(root, "description", "", "");
+  if (const json* w = section(r, root, "workspace")) {
+    Vec2 sz = r.vec2(*w, "size", "workspace", {s.workspace.size_x, s.workspace.size_y}, false);
+    s.workspace.size_x = sz.x;
+    s.workspace.size_y = sz.y;
+    s.workspace.resolution = r.number(*w, "resolution", "workspace", s.workspace.resolution);
+    s.workspace.extra = Reader::extras(*w, {"size", "resolution"});
+  }
+  if (const json* e = section(r, root, "electrodes")) {
+    s.electrodes.inverted = r.boolean(*e, "inverted", "electrodes", false);
+    auto it = e->find("bars");
+    if (it != e->end()) {
+      if (!it->is_array()) r.error("electrodes.bars", "expected an array of four bars");
+      else
+        for (std::size_t i = 0; i < it->size(); ++i)
+          s.electrodes.bars.push_back(
+              parse_electrode(r, (*it)[i], "electrodes.bars[" + std::to_string(i) + "]"));
+    } else {
+      s.electrodes.bars = default_electrodes(s.workspace, s.electrodes.inverted);
+    }
+    s.electrodes.extra = Reader::extras(*e, {"inverted", "bars"});
+  } else {
+    s.electrodes.bars = default_electrodes(s.workspace, false);
+  }
+  parse_array(r, root, "objects", s.objects, parse_object);
+  parse_array(r, root, "forbidden_zones", s.zones, parse_zone);
+  parse_array(r, root, "ink_strokes", s.strokes, parse_stroke);
+  if (const json* w = section(r, root, "waste_zone")) {
+    WasteZone wz;
+    wz.min = r.vec2(*w, "min", "waste_zone", {}, true);
+    wz.max = r.vec2(*w, "max", "waste_zone", {}, true);
+    wz.color = r.color(*w, "waste_zone", wz.color);
+    wz.extra = Reader::extras(*w, {"min", "max", "color"});
+    s.waste = wz;
+  }
+  if (const json* t = section(r, root, "task")) {
+    s.task.name = r.string(*t, "name", "task", "");
+    double seed = r.number(*t, "seed", "task", 0);
+    if (seed < 0 || seed != std::floor(seed)) r.error("task.seed", "expected a non-negative integer");
+    s.task.seed = static_cast<std::uint64_t>(seed);
+    double steps = r.number(*t, "steps", "task", -1);
+    if (steps != std::floor(steps)) r.error("task.steps", "expected an integer");
+    s.task.steps = static_cast<int>(steps);
+    auto it = t->find("oracle");
+    if (it != t->end()) {
+      if (!it->is_array()) r.error("task.oracle", "expected an array of actions");
+      else
+        for (std::size_t i = 0; i < it->size(); ++i) {
+          const std::string p = "task.oracle[" + std::to_string(i) + "]";
+          if (!r.is_object((*it)[i], p)) continue;
+          OracleAction a;
+          a.object = r.string((*it)[i], "object", p, "", true);
+          a.place = r.pose((*it)[i], "place", p);
+          s.task.oracle.push_back(a);
+        }
+    }
+    s.task.extra = Reader::extras(*t, {"name", "seed", "steps", "oracle"});
+  }
+  if (const json* j = section(r, root, "reward")) {
+    s.reward.mu = r.number(*j, "mu", "reward", s.reward.mu);
+    s.reward.weight_a = r.number(*j, "weight_a", "reward", s.reward.weight_a);
+    s.reward.weight_b = r.number(*j, "weight_b", "reward", s.reward.weight_b);
+    s.reward.extra = Reader::extras(*j, {"mu", "weight_a", "weight_b"});
+  }
+  if (const json* j = section(r, root, "ink")) {
+    s.ink.width = r.number(*j, "width", "ink", s.ink.width);
+    s.ink.sheet_resistance = r.number(*j, "sheet_resistance", "ink", s.ink.sheet_resistance);
+    s.ink.wet_thickness = r.number(*j, "wet_thickness", "ink", s.ink.wet_thickness);
+    s.ink.extra = Reader::extras(*j, {"width", "sheet_resistance", "wet_thickness"});
+  }
+  if (const json* j = section(r, root, "planner")) {
+    PlannerParams& pp = s.planner;
+    pp.min_slope = r.number(*j, "min_slope", "planner", pp.min_slope);
+    pp.max_slope = r.number(*j, "max_slope", "planner", pp.max_slope);
+    pp.clearance_margin = r.number(*j, "clearance_margin", "planner", pp.clearance_margin);
+    pp.insulation_height = r.number(*j, "insulation_height", "planner", pp.insulation_height);
+    pp.groove_spacing = r.number(*j, "groove_spacing", "planner", pp.groove_spacing);
+    pp.extra = Reader::extras(*j, {"min_slope", "max_slope", "clearance_margin",
+                                   "insulation_height", "groove_spacing"});
+  }
+  s.extra = Reader::extras(root, {"format", "version", "name", "description", "workspace",
+                                  "electrodes", "objects", "forbidden_zones", "waste_zone",
+                                  "ink_strokes", "task", "reward", "ink", "planner"});
+  if (!r.issues.empty()) throw SceneError(file, r.issues);
+
+  auto issues = validate_scene(s);
+  std::vector<SceneIssue> errors;
+  for (auto& i : issues) {
+    if (i.severity == SceneIssue::Severity::Error) errors.push_back(i);
+    else if (warnings) warnings->push_back(i);
+  }
+  if (!errors.empty()) throw SceneError(file, errors);
+  return s;
+}
+
+Scene load_scene(const std::string& path, std::vector<SceneIssue>* warnings) {
+  std::string text;
+  try {
+    text = read_file(path, kMaxSceneBytes);
+  } catch (const Error& e) {
+    throw SceneError(path, {{SceneIssue::Severity::Error, "", e.reason()}});
+  }
+  return parse_scene(text, path, warnings);
+}
+
+// ---------------------------------------------------------------------------------------
+// Validation
+
+namespace {
+
+struct Checker {
+  std::vector<SceneIssue> out;
+  void error(const std::string& f, const std::string& r) {
+    out.push_back({SceneIssue::Severity::Error, f, r});
+  }
+  void warn(const std::string& f, const std::string& r) {
+    out.push_back({SceneIssue::Severity::Warning, f, r});
+  }
+  void positive(double v, const std::string& f) {
+    if (!(v > 0)) error(f, "must be > 0 (got " + fmt(v) + ")");
+  }
+  void non_negative(double v, const std::string& f) {
+    if (!(v >= 0)) error(f, "must be >= 0 (got " + fmt(v) + ")");
+  }
+  static std::string fmt(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return b;
+  }
+};
+
+bool inside(const Workspace& ws, Vec2 p, double tol = 1e-9) {
+  return p.x >= -tol && p.y >= -tol && p.x <= ws.size_x + tol && p.y <= ws.size_y + tol;
+}
+
+}  // namespace
+
+std::vector<SceneIssue> validate_scene(const Scene& s) {
+  Checker c;
+  const Workspace& ws = s.workspace;
+  c.positive(ws.size_x, "workspace.size[0]");
+  c.positive(ws.size_y, "workspace.size[1]");
+  c.positive(ws.resolution, "workspace.resolution");
+  if (ws.resolution > 0 && (ws.size_x / ws.resolution > 4096 || ws.size_y / ws.resolution > 4096))
+    c.error("workspace.resolution", "raster would exceed 4096 pixels per side");
+
+  // Electrodes: one bar per (side, polarity), positive sizes, inside, not overlapping.
+  const auto& bars = s.electrodes.bars;
+  if (bars.size() != 4) c.error("electrodes.bars", "expected exactly 4 bars, got " + std::to_string(bars.size()));
+  int seen[2][2] = {{-1, -1}, {-1, -1}};
+  for (std::size_t i = 0; i < bars.size(); ++i) {
+    const std::string p = "electrodes.bars[" + std::to_string(i) + "]";
+    const Electrode& e = bars[i];
+    c.positive(e.length, p + ".length");
+    c.positive(e.width, p + ".width");
+    c.non_negative(e.thickness, p + ".thickness");
+    int& slot = seen[e.side == Side::Robot ? 0 : 1][e.polarity == Polarity::Positive ? 0 : 1];
+    if (slot >= 0)
+      c.error(p, std::string("second ") + (e.side == Side::Robot ? "robot" : "power") +
+                     (e.polarity == Polarity::Positive ? "+" : "-") + " bar (first is bars[" +
+                     std::to_string(slot) + "])");
+    else slot = static_cast<int>(i);
+    for (Vec2 q : electrode_corners(e))
+      if (!inside(ws, q)) {
+        c.error(p + ".center", "bar extends outside the workspace");
+        break;
+      }
+    for (std::size_t k = 0; k < i; ++k)
+      if (convex_overlap(electrode_corners(e), electrode_corners(bars[k])))
+        c.error(p, "overlaps electrodes.bars[" + std::to_string(k) + "]");
+  }
+  bool all_roles = bars.size() == 4 && seen[0][0] >= 0 && seen[0][1] >= 0 && seen[1][0] >= 0 && seen[1][1] >= 0;
+  if (all_roles && c.out.empty()) {
+    Vec2 a0 = electrode_tip(bars[seen[0][0]], ws), a1 = electrode_tip(bars[seen[1][0]], ws);
+    Vec2 b0 = electrode_tip(bars[seen[0][1]], ws), b1 = electrode_tip(bars[seen[1][1]], ws);
+    bool cross = segments_intersect(a0, a1, b0, b1);
+    if (cross != s.electrodes.inverted)
+      c.error("electrodes.inverted",
+              cross ? "false, but the straight A (robot+ to power+) and B (robot- to power-) "
+                      "connections cross: set true"
+                    : "true, but the straight A and B connections do not cross: set false");
+  }
+
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < s.objects.size(); ++i) {
+    const Object& o = s.objects[i];
+    const std::string p = "objects[" + std::to_string(i) + "]";
+    if (o.id.empty()) c.error(p + ".id", "must not be empty");
+    else if (!ids.insert(o.id).second) c.error(p + ".id", "duplicate id \"" + o.id + "\"");
+    if (o.kind == ObjectKind::Ramp) {
+      c.positive(o.size.y, p + ".width");
+      c.positive(o.size.z, p + ".height");
+      c.positive(o.deck_length, p + ".deck_length");
+      c.positive(o.slope_length, p + ".slope_length");
+      if (o.size.z > 0 && o.slope_length > 0) {
+        double g = o.size.z / o.slope_length;
+        if (g > s.planner.max_slope)
+          c.warn(p + ".slope_length", "slope " + Checker::fmt(g) + " is steeper than planner.max_slope " +
+                                          Checker::fmt(s.planner.max_slope) + ": ink cannot be drawn up it");
+        if (o.size.z < s.planner.insulation_height)
+          c.warn(p + ".height", "deck lower than planner.insulation_height " +
+                                    Checker::fmt(s.planner.insulation_height) +
+                                    ": it cannot bridge ink or a forbidden zone");
+      }
+    } else {
+      for (int k = 0; k < 3; ++k) c.positive((&o.size.x)[k], p + ".size[" + std::to_string(k) + "]");
+    }
+    c.non_negative(o.z, p + ".z");
+    bool ok_size = o.size.x > 0 && o.size.y > 0;
+    if (ok_size)
+      for (Vec2 q : object_corners(o))
+        if (!inside(ws, q)) {
+          c.error(p + ".pose", "object footprint extends outside the workspace");
+          break;
+        }
+  }
+
+  for (std::size_t i = 0; i < s.zones.size(); ++i) {
+    const ForbiddenZone& z = s.zones[i];
+    const std::string p = "forbidden_zones[" + std::to_string(i) + "]";
+    if (z.shape == ZoneShape::Rect) {
+      c.positive(z.size.x, p + ".size[0]");
+      c.positive(z.size.y, p + ".size[1]");
+    } else if (z.points.size() < 3) {
+      c.error(p + ".points", "a polygon needs at least 3 points");
+      continue;
+    }
+    for (Vec2 q : z.polygon())
+      if (!inside(ws, q)) {
+        c.error(p, "zone extends outside the workspace");
+        break;
+      }
+  }
+  if (s.waste) {
+    if (!(s.waste->min.x < s.waste->max.x && s.waste->min.y < s.waste->max.y))
+      c.error("waste_zone", "min must be below max in x and y");
+    if (!inside(ws, s.waste->min) || !inside(ws, s.waste->max))
+      c.error("waste_zone", "zone extends outside the workspace");
+  }
+  for (std::size_t i = 0; i < s.strokes.size(); ++i) {
+    const InkStroke& k = s.strokes[i];
+    const std::string p = "ink_strokes[" + std::to_string(i) + "]";
+    c.positive(k.width, p + ".width");
+    if (k.points.size() < 2) c.error(p + ".points", "a stroke needs at least 2 points");
+    for (std::size_t j = 0; j < k.points.size(); ++j)
+      if (!inside(ws, {k.points[j].x, k.points[j].y}) || k.points[j].z < -1e-6) {
+        c.error(p + ".points[" + std::to_string(j) + "]", "point outside the workspace");
+        break;
+      }
+  }
+  if (!s.task.name.empty()) {
+    const auto& names = paper_task_names();
+    if (std::find(names.begin(), names.end(), s.task.name) == names.end())
+      c.error("task.name", "unknown task \"" + s.task.name + "\"");
+  }
+  if (s.task.steps < -1) c.error("task.steps", "must be >= 0 (or -1 for the number of movable objects)");
+  for (std::size_t i = 0; i < s.task.oracle.size(); ++i) {
+    const auto& a = s.task.oracle[i];
+    const std::string p = "task.oracle[" + std::to_string(i) + "]";
+    int idx = s.find_object(a.object);
+    if (idx < 0) c.error(p + ".object", "no object with id \"" + a.object + "\"");
+    else if (!s.objects[idx].movable) c.error(p + ".object", "object \"" + a.object + "\" is not movable");
+    if (!inside(ws, {a.place.x, a.place.y})) c.error(p + ".place", "place pose outside the workspace");
+  }
+  c.positive(s.reward.mu, "reward.mu");
+  c.non_negative(s.reward.weight_a, "reward.weight_a");
+  c.non_negative(s.reward.weight_b, "reward.weight_b");
+  if (s.reward.weight_a + s.reward.weight_b <= 0) c.error("reward", "weights must not both be 0");
+  c.positive(s.ink.width, "ink.width");
+  c.positive(s.ink.sheet_resistance, "ink.sheet_resistance");
+  c.positive(s.ink.wet_thickness, "ink.wet_thickness");
+  const PlannerParams& pp = s.planner;
+  c.non_negative(pp.min_slope, "planner.min_slope");
+  if (!(pp.max_slope > pp.min_slope)) c.error("planner.max_slope", "must be greater than planner.min_slope");
+  c.non_negative(pp.clearance_margin, "planner.clearance_margin");
+  c.non_negative(pp.insulation_height, "planner.insulation_height");
+  c.positive(pp.groove_spacing, "planner.groove_spacing");
+  return c.out;
+}
+
+// ---------------------------------------------------------------------------------------
+// Writing
+
+namespace {
+
+void merge_extra(json& j, const std::string& extra) {
+  if (extra.empty()) return;
+  json e = json::parse(extra, nullptr, false);
+  if (!e.is_object()) return;
+  for (auto it = e.begin(); it != e.end(); ++it)
+    if (!j.contains(it.key())) j[it.key()] = it.value();
+}
+
+json color_json(Color c) { return json::array({c.r, c.g, c.b}); }
+json pose_json(const Pose2& p) { return json{{"x", p.x}, {"y", p.y}, {"yaw", p.yaw}}; }
+json vec2_json(Vec2 v) { return json::array({v.x, v.y}); }
+
+}  // namespace
+
+std::string serialize_scene(const Scene& s) {
+  json root;
+  root["format"] = Scene::kFormat;
+  root["version"] = Scene::kVersion;
+  if (!s.name.empty()) root["name"] = s.name;
+  if (!s.description.empty()) root["description"] = s.description;
+  json w{{"size", json::array({s.workspace.size_x, s.workspace.size_y})},
+         {"resolution", s.workspace.resolution}};
+  merge_extra(w, s.workspace.extra);
+  root["workspace"] = w;
+
+  json bars = json::array();
+  for (const auto& e : s.electrodes.bars) {
+    json b{{"side", e.side == Side::Robot ? "robot" : "power"},
+           {"polarity", e.polarity == Polarity::Positive ? "+" : "-"},
+           {"center", vec2_json(e.center)},
+           {"yaw", e.yaw},
+           {"length", e.length},
+           {"width", e.width},
+           {"thickness", e.thickness},
+           {"color", color_json(e.color)}};
+    merge_extra(b, e.extra);
+    bars.push_back(b);
+  }
+  json el{{"inverted", s.electrodes.inverted}, {"bars", bars}};
+  merge_extra(el, s.electrodes.extra);
+  root["electrodes"] = el;
+
+  json objs = json::array();
+  for (const auto& o : s.objects) {
+    json j{{"id", o.id}, {"kind", to_string(o.kind)}, {"pose", pose_json(o.pose)}};
+    if (o.z != 0) j["z"] = o.z;
+    if (o.kind == ObjectKind::Ramp) {
+      j["width"] = o.size.y;
+      j["height"] = o.size.z;
+      j["deck_length"] = o.deck_length;
+      j["slope_length"] = o.slope_length;
+    } else {
+      j["size"] = json::array({o.size.x, o.size.y, o.size.z});
+    }
+    j["movable"] = o.movable;
+    j["color"] = color_json(o.color);
+    merge_extra(j, o.extra);
+    objs.push_back(j);
+  }
+  root["objects"] = objs;
+
+  json zones = json::array();
+  for (const auto& z : s.zones) {
+    json j;
+    if (!z.id.empty()) j["id"] = z.id;
+    if (z.shape == ZoneShape::Rect) {
+      j["shape"] = "rect";
+      j["center"] = json::array({z.center.x, z.center.y});
+      j["yaw"] = z.center.yaw;
+      j["size"] = vec2_json(z.size);
+    } else {
+      j["shape"] = "polygon";
+      json pts = json::array();
+      for (Vec2 p : z.points) pts.push_back(vec2_json(p));
+      j["points"] = pts;
+    }
+    j["color"] = color_json(z.color);
+    merge_extra(j, z.extra);
+    zones.push_back(j);
+  }
+  root["forbidden_zones"] = zones;
+  if (s.waste) {
+    json j{{"min", vec2_json(s.waste->min)}, {"max", vec2_json(s.waste->max)},
+           {"color", color_json(s.waste->color)}};
+    merge_extra(j, s.waste->extra);
+    root["waste_zone"] = j;
+  }
+  json strokes = json::array();
+  for (const auto& k : s.strokes) {
+    json pts = json::array();
+    for (const Vec3& p : k.points) pts.push_back(json::array({p.x, p.y, p.z}));
+    json j{{"circuit", to_string(k.circuit)}, {"width", k.width}, {"points", pts}};
+    merge_extra(j, k.extra);
+    strokes.push_back(j);
+  }
+  root["ink_strokes"] = strokes;
+
+  json t;
+  if (!s.task.name.empty()) t["name"] = s.task.name;
+  t["seed"] = s.task.seed;
+  t["steps"] = s.task.steps;
+  if (!s.task.oracle.empty()) {
+    json o = json::array();
+    for (const auto& a : s.task.oracle) o.push_back(json{{"object", a.object}, {"place", pose_json(a.place)}});
+    t["oracle"] = o;
+  }
+  merge_extra(t, s.task.extra);
+  root["task"] = t;
+  json rw{{"mu", s.reward.mu}, {"weight_a", s.reward.weight_a}, {"weight_b", s.reward.weight_b}};
+  merge_extra(rw, s.reward.extra);
+  root["reward"] = rw;
+  json ink{{"width", s.ink.width}, {"sheet_resistance", s.ink.sheet_resistance},
+           {"wet_thickness", s.ink.wet_thickness}};
+  merge_extra(ink, s.ink.extra);
+  root["ink"] = ink;
+  const PlannerParams& pp = s.planner;
+  json pl{{"min_slope", pp.min_slope},
+          {"max_slope", pp.max_slope},
+          {"clearance_margin", pp.clearance_margin},
+          {"insulation_height", pp.insulation_height},
+          {"groove_spacing", pp.groove_spacing}};
+  merge_extra(pl, pp.extra);
+  root["planner"] = pl;
+  merge_extra(root, s.extra);
+  return root.dump(2) + "\n";
+}
+
+void save_scene(const Scene& scene, const std::string& path) {
+  write_file_atomic(path, serialize_scene(scene));
+}
+
+}  // namespace ink
