@@ -139,6 +139,15 @@ struct InkParams {
   std::string extra;
 };
 
+/// Where the arm stands: base frame origin (world frame) and its rotation about z.
+/// Default: centred on the long side y = 0, 0.10 m off the table edge, facing +y.
+struct RobotPlacement {
+  Vec3 base{0.40, -0.10, 0.0};
+  double yaw = 1.5707963267948966;
+  double reach = 0.9;  ///< meters from the base axis the gripper can reach (Jaco2: about 0.9)
+  std::string extra;
+};
+
 /// Planner parameters (slopes are rise over run, dimensionless).
 struct PlannerParams {
   double min_slope = 0.15;  ///< gradient below this is level
@@ -165,6 +174,7 @@ struct Scene {
   RewardParams reward;
   InkParams ink;
   PlannerParams planner;
+  RobotPlacement robot;
   std::string extra;  ///< unknown top-level fields
 
   /// The electrode bar for (side, polarity); throws std::out_of_range if missing.

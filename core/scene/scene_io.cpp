@@ -445,9 +445,19 @@ Scene parse_scene(const std::string& text, const std::string& file,
     pp.extra = Reader::extras(*j, {"min_slope", "max_slope", "clearance_margin",
                                    "insulation_height", "groove_spacing"});
   }
+  if (const json* j = section(r, root, "robot")) {
+    auto it = j->find("base");
+    if (it != j->end()) {
+      auto v = r.numbers(*it, "robot.base", 3, 3);
+      if (v.size() == 3) s.robot.base = {v[0], v[1], v[2]};
+    }
+    s.robot.yaw = r.number(*j, "yaw", "robot", s.robot.yaw);
+    s.robot.reach = r.number(*j, "reach", "robot", s.robot.reach);
+    s.robot.extra = Reader::extras(*j, {"base", "yaw", "reach"});
+  }
   s.extra = Reader::extras(root, {"format", "version", "name", "description", "workspace",
                                   "electrodes", "objects", "forbidden_zones", "waste_zone",
-                                  "ink_strokes", "task", "reward", "ink", "planner"});
+                                  "ink_strokes", "task", "reward", "ink", "planner", "robot"});
   if (!r.issues.empty()) throw SceneError(file, r.issues);
 
   auto issues = validate_scene(s);
@@ -642,6 +652,7 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
   c.non_negative(pp.clearance_margin, "planner.clearance_margin");
   c.non_negative(pp.insulation_height, "planner.insulation_height");
   c.positive(pp.groove_spacing, "planner.groove_spacing");
+  c.positive(s.robot.reach, "robot.reach");
   return c.out;
 }
 
@@ -773,6 +784,11 @@ std::string serialize_scene(const Scene& s) {
           {"groove_spacing", pp.groove_spacing}};
   merge_extra(pl, pp.extra);
   root["planner"] = pl;
+  json rb{{"base", json::array({s.robot.base.x, s.robot.base.y, s.robot.base.z})},
+          {"yaw", s.robot.yaw},
+          {"reach", s.robot.reach}};
+  merge_extra(rb, s.robot.extra);
+  root["robot"] = rb;
   merge_extra(root, s.extra);
   return root.dump(2) + "\n";
 }
