@@ -1,1 +1,49 @@
-int main(){return 0;}
+// inkctl: the headless InkStudio command line. Wiring only; the work is in core/ and hw/.
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+
+#include "app/inkctl/commands.h"
+#include "core/util/log.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(int, char**);
+};
+
+// One line per sub-command.
+const Command kCommands[] = {
+    {"validate", "check scene files, print every error as file:field: reason", inkctl::cmd_validate},
+    {"generate", "generate seeded scenes of a paper task", inkctl::cmd_generate},
+    {"plan", "plan both ink circuits of a scene and score them", inkctl::cmd_plan},
+};
+
+void usage(std::FILE* out) {
+  std::fprintf(out,
+               "usage: inkctl <command> [options]   (inkctl <command> --help for details)\n\n"
+               "commands:\n");
+  for (const auto& c : kCommands) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
+  std::fprintf(out,
+               "\nexit codes: 0 ok, 1 negative result (invalid, infeasible), 2 usage error,\n"
+               "            3 input file error, 4 device error\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ink::set_log_sink([](ink::LogLevel level, const std::string& msg) {
+    if (level >= ink::LogLevel::Warning) std::cerr << ink::to_string(level) << ": " << msg << "\n";
+  });
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+    usage(argc < 2 ? stderr : stdout);
+    return argc < 2 ? inkctl::kUsage : inkctl::kOk;
+  }
+  for (const auto& c : kCommands)
+    if (!std::strcmp(argv[1], c.name)) return c.run(argc - 1, argv + 1);
+  std::fprintf(stderr, "inkctl: unknown command \"%s\"\n", argv[1]);
+  usage(stderr);
+  return inkctl::kUsage;
+}
