@@ -3,4 +3,4 @@
 add_subdirectory(util)
 add_subdirectory(scene)
 add_subdirectory(terrain)
-#add_subdirectory(planning)
+add_subdirectory(planning)

@@ -6,10 +6,10 @@ namespace inkctl {
 /// Exit codes shared by all sub-commands.
 enum Exit : int {
   kOk = 0,
-  kFailed = 1,    ///< the command ran but the result is negative (invalid scene, no path...)
-  kUsage = 2,     ///< bad command line
-  kInputError = 3,  ///< an input file could not be read or parsed
-  kDeviceError = 4, ///< a device refused, faulted or timed out
+  kFailed = 1,       ///< the command ran but the result is negative (invalid scene, no path...)
+  kUsage = 2,        ///< bad command line
+  kInputError = 3,   ///< an input file could not be read or parsed
+  kDeviceError = 4,  ///< a device refused, faulted or timed out
 };
 
 int cmd_validate(int argc, char** argv);

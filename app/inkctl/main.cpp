@@ -16,7 +16,8 @@ struct Command {
 
 // One line per sub-command.
 const Command kCommands[] = {
-    {"validate", "check scene files, print every error as file:field: reason", inkctl::cmd_validate},
+    {"validate", "check scene files, print every error as file:field: reason",
+     inkctl::cmd_validate},
     {"generate", "generate seeded scenes of a paper task", inkctl::cmd_generate},
     {"plan", "plan both ink circuits of a scene and score them", inkctl::cmd_plan},
 };

@@ -2,6 +2,7 @@ add_library(ink_scene
   scene.cpp
   scene_io.cpp
   geometry2d.cpp
+  task_generator.cpp
 
 )
 add_library(ink::scene ALIAS ink_scene)

@@ -6,7 +6,9 @@
 
 namespace ink {
 namespace {
-double cross(Vec2 o, Vec2 a, Vec2 b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
+double cross(Vec2 o, Vec2 a, Vec2 b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
 }  // namespace
 
 bool convex_overlap(const std::array<Vec2, 4>& a, const std::array<Vec2, 4>& b) {
@@ -42,8 +44,8 @@ bool segments_intersect(Vec2 p0, Vec2 p1, Vec2 q0, Vec2 q1) {
     return std::min(a.x, b.x) <= c.x && c.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= c.y &&
            c.y <= std::max(a.y, b.y);
   };
-  return (d1 == 0 && on(q0, q1, p0)) || (d2 == 0 && on(q0, q1, p1)) || (d3 == 0 && on(p0, p1, q0)) ||
-         (d4 == 0 && on(p0, p1, q1));
+  return (d1 == 0 && on(q0, q1, p0)) || (d2 == 0 && on(q0, q1, p1)) ||
+         (d3 == 0 && on(p0, p1, q0)) || (d4 == 0 && on(p0, p1, q1));
 }
 
 bool point_in_polygon(const std::vector<Vec2>& poly, Vec2 p) {

@@ -36,14 +36,19 @@ int Scene::find_object(const std::string& id) const {
 
 const char* to_string(ObjectKind k) {
   switch (k) {
-    case ObjectKind::Cuboid: return "cuboid";
-    case ObjectKind::Prism: return "prism";
-    case ObjectKind::Ramp: return "ramp";
+    case ObjectKind::Cuboid:
+      return "cuboid";
+    case ObjectKind::Prism:
+      return "prism";
+    case ObjectKind::Ramp:
+      return "ramp";
   }
   return "?";
 }
 
-const char* to_string(CircuitId c) { return c == CircuitId::A ? "A" : "B"; }
+const char* to_string(CircuitId c) {
+  return c == CircuitId::A ? "A" : "B";
+}
 
 Vec2 electrode_tip(const Electrode& e, const Workspace& ws) {
   const double hx = e.length / 2;
@@ -59,7 +64,8 @@ std::array<Vec2, 4> rect_corners(Vec2 c, double yaw, double sx, double sy) {
   const double cs = std::cos(yaw), sn = std::sin(yaw), hx = sx / 2, hy = sy / 2;
   std::array<Vec2, 4> out;
   const double us[4] = {-hx, hx, hx, -hx}, vs[4] = {-hy, -hy, hy, hy};
-  for (int i = 0; i < 4; ++i) out[i] = {c.x + cs * us[i] - sn * vs[i], c.y + sn * us[i] + cs * vs[i]};
+  for (int i = 0; i < 4; ++i)
+    out[i] = {c.x + cs * us[i] - sn * vs[i], c.y + sn * us[i] + cs * vs[i]};
   return out;
 }
 }  // namespace
@@ -83,8 +89,10 @@ double object_height_at(const Object& o, Vec2 p) {
   const double hl = object_length(o) / 2, hw = o.size.y / 2;
   if (u > hl || v > hw) return -1;
   switch (o.kind) {
-    case ObjectKind::Cuboid: return o.size.z;
-    case ObjectKind::Prism: return o.size.z * (1.0 - v / hw);
+    case ObjectKind::Cuboid:
+      return o.size.z;
+    case ObjectKind::Prism:
+      return o.size.z * (1.0 - v / hw);
     case ObjectKind::Ramp: {
       const double hd = o.deck_length / 2;
       if (u <= hd) return o.size.z;

@@ -54,7 +54,7 @@ struct Electrode {
 enum class CircuitId { A = 0, B = 1 };
 
 struct Electrodes {
-  bool inverted = false;  ///< power pair swapped so circuits A and B must cross
+  bool inverted = false;        ///< power pair swapped so circuits A and B must cross
   std::vector<Electrode> bars;  ///< exactly four: one per (side, polarity)
   std::string extra;
 };
@@ -84,8 +84,8 @@ enum class ZoneShape { Rect, Polygon };
 struct ForbiddenZone {
   std::string id;
   ZoneShape shape = ZoneShape::Rect;
-  Pose2 center;  ///< rect: centre and rotation
-  Vec2 size;     ///< rect: full extents along local x, y
+  Pose2 center;              ///< rect: centre and rotation
+  Vec2 size;                 ///< rect: full extents along local x, y
   std::vector<Vec2> points;  ///< polygon: vertices in order (>= 3)
   Color color{140, 90, 50};
   std::string extra;
@@ -150,9 +150,9 @@ struct RobotPlacement {
 
 /// Planner parameters (slopes are rise over run, dimensionless).
 struct PlannerParams {
-  double min_slope = 0.15;  ///< gradient below this is level
-  double max_slope = 0.5;   ///< steeper than this is a wall
-  double clearance_margin = 0.003;  ///< added to the ink half-width
+  double min_slope = 0.15;           ///< gradient below this is level
+  double max_slope = 0.5;            ///< steeper than this is a wall
+  double clearance_margin = 0.003;   ///< added to the ink half-width
   double insulation_height = 0.008;  ///< surface must be this far above ink/zone to cross it
   double groove_spacing = 0.025;     ///< paper planner: spacing of layer-1 nodes on a groove
   std::string extra;

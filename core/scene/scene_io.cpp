@@ -17,7 +17,8 @@ std::string join_issues(const std::string& file, const std::vector<SceneIssue>& 
   std::string s;
   for (const auto& i : issues) {
     if (i.severity != SceneIssue::Severity::Error) continue;
-    if (!s.empty()) s += "\n" + (file.empty() ? std::string("<memory>") : file) + ":" + i.field + ": ";
+    if (!s.empty())
+      s += "\n" + (file.empty() ? std::string("<memory>") : file) + ":" + i.field + ": ";
     s += i.reason;
   }
   return s;
@@ -112,7 +113,8 @@ class Reader {
     std::vector<double> out;
     if (!v.is_array() || v.size() < min_n || v.size() > n) {
       error(p, "expected an array of " +
-                   (min_n == n ? std::to_string(n) : std::to_string(min_n) + " to " + std::to_string(n)) +
+                   (min_n == n ? std::to_string(n)
+                               : std::to_string(min_n) + " to " + std::to_string(n)) +
                    " numbers");
       return out;
     }
@@ -175,14 +177,20 @@ int max_depth(const std::string& text) {
   bool in_str = false, esc = false;
   for (char c : text) {
     if (in_str) {
-      if (esc) esc = false;
-      else if (c == '\\') esc = true;
-      else if (c == '"') in_str = false;
+      if (esc)
+        esc = false;
+      else if (c == '\\')
+        esc = true;
+      else if (c == '"')
+        in_str = false;
       continue;
     }
-    if (c == '"') in_str = true;
-    else if (c == '{' || c == '[') best = std::max(best, ++depth);
-    else if (c == '}' || c == ']') --depth;
+    if (c == '"')
+      in_str = true;
+    else if (c == '{' || c == '[')
+      best = std::max(best, ++depth);
+    else if (c == '}' || c == ']')
+      --depth;
   }
   return best;
 }
@@ -212,7 +220,8 @@ Electrode parse_electrode(Reader& r, const json& j, const std::string& p) {
   e.width = r.number(j, "width", p, e.width);
   e.thickness = r.number(j, "thickness", p, e.thickness);
   e.color = r.color(j, p, e.color);
-  e.extra = Reader::extras(j, {"side", "polarity", "center", "yaw", "length", "width", "thickness", "color"});
+  e.extra = Reader::extras(
+      j, {"side", "polarity", "center", "yaw", "length", "width", "thickness", "color"});
   return e;
 }
 
@@ -221,10 +230,14 @@ Object parse_object(Reader& r, const json& j, const std::string& p) {
   if (!r.is_object(j, p)) return o;
   o.id = r.string(j, "id", p, "", true);
   const std::string kind = r.string(j, "kind", p, "cuboid", true);
-  if (kind == "cuboid") o.kind = ObjectKind::Cuboid;
-  else if (kind == "prism") o.kind = ObjectKind::Prism;
-  else if (kind == "ramp") o.kind = ObjectKind::Ramp;
-  else r.error(p + ".kind", "unknown kind \"" + kind + "\" (expected cuboid, prism or ramp)");
+  if (kind == "cuboid")
+    o.kind = ObjectKind::Cuboid;
+  else if (kind == "prism")
+    o.kind = ObjectKind::Prism;
+  else if (kind == "ramp")
+    o.kind = ObjectKind::Ramp;
+  else
+    r.error(p + ".kind", "unknown kind \"" + kind + "\" (expected cuboid, prism or ramp)");
   o.pose = r.pose(j, "pose", p);
   o.z = r.number(j, "z", p, 0);
   o.movable = r.boolean(j, "movable", p, true);
@@ -239,7 +252,8 @@ Object parse_object(Reader& r, const json& j, const std::string& p) {
                                  "deck_length", "slope_length"});
   } else {
     auto it = j.find("size");
-    if (it == j.end()) r.error(p + ".size", "required field is missing");
+    if (it == j.end())
+      r.error(p + ".size", "required field is missing");
     else {
       auto v = r.numbers(*it, p + ".size", 3, 3);
       if (v.size() == 3) o.size = {v[0], v[1], v[2]};
@@ -283,9 +297,12 @@ InkStroke parse_stroke(Reader& r, const json& j, const std::string& p) {
   InkStroke s;
   if (!r.is_object(j, p)) return s;
   const std::string c = r.string(j, "circuit", p, "A", true);
-  if (c == "A") s.circuit = CircuitId::A;
-  else if (c == "B") s.circuit = CircuitId::B;
-  else r.error(p + ".circuit", "unknown circuit \"" + c + "\" (expected A or B)");
+  if (c == "A")
+    s.circuit = CircuitId::A;
+  else if (c == "B")
+    s.circuit = CircuitId::B;
+  else
+    r.error(p + ".circuit", "unknown circuit \"" + c + "\" (expected A or B)");
   s.width = r.number(j, "width", p, s.width);
   auto it = j.find("points");
   if (it == j.end() || !it->is_array()) {
@@ -325,10 +342,13 @@ SceneError::SceneError(const std::string& file, std::vector<SceneIssue> issues)
     : Error(file, first_field(issues), join_issues(file, issues)), issues_(std::move(issues)) {}
 
 const std::vector<std::string>& paper_task_names() {
-  static const std::vector<std::string> names = {
-      "remove-obstacle",    "remove-obstacles",  "bridge-forbidden-zone",
-      "bridge-forbidden-zones", "draw-above-circuit", "remove-obstacle+bridge-forbidden-zone",
-      "all-in-one"};
+  static const std::vector<std::string> names = {"remove-obstacle",
+                                                 "remove-obstacles",
+                                                 "bridge-forbidden-zone",
+                                                 "bridge-forbidden-zones",
+                                                 "draw-above-circuit",
+                                                 "remove-obstacle+bridge-forbidden-zone",
+                                                 "all-in-one"};
   return names;
 }
 
@@ -338,8 +358,9 @@ Scene parse_scene(const std::string& text, const std::string& file,
     throw SceneError(file, {{SceneIssue::Severity::Error, "",
                              "file larger than " + std::to_string(kMaxSceneBytes) + " bytes"}});
   if (max_depth(text) > kMaxJsonDepth)
-    throw SceneError(file, {{SceneIssue::Severity::Error, "",
-                             "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels"}});
+    throw SceneError(file,
+                     {{SceneIssue::Severity::Error, "",
+                       "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels"}});
   json root;
   try {
     root = json::parse(text);
@@ -357,8 +378,10 @@ Scene parse_scene(const std::string& text, const std::string& file,
   if (!format.empty() && format != Scene::kFormat)
     r.error("format", "expected \"" + std::string(Scene::kFormat) + "\", got \"" + format + "\"");
   auto vit = root.find("version");
-  if (vit == root.end()) r.error("version", "required field is missing");
-  else if (!vit->is_number_integer()) r.error("version", "expected an integer");
+  if (vit == root.end())
+    r.error("version", "required field is missing");
+  else if (!vit->is_number_integer())
+    r.error("version", "expected an integer");
   else if (vit->get<long long>() != Scene::kVersion)
     r.error("version", "unsupported version " + std::to_string(vit->get<long long>()) +
                            " (this build reads version " + std::to_string(Scene::kVersion) + ")");
@@ -377,7 +400,8 @@ Scene parse_scene(const std::string& text, const std::string& file,
     s.electrodes.inverted = r.boolean(*e, "inverted", "electrodes", false);
     auto it = e->find("bars");
     if (it != e->end()) {
-      if (!it->is_array()) r.error("electrodes.bars", "expected an array of four bars");
+      if (!it->is_array())
+        r.error("electrodes.bars", "expected an array of four bars");
       else
         for (std::size_t i = 0; i < it->size(); ++i)
           s.electrodes.bars.push_back(
@@ -403,14 +427,16 @@ Scene parse_scene(const std::string& text, const std::string& file,
   if (const json* t = section(r, root, "task")) {
     s.task.name = r.string(*t, "name", "task", "");
     double seed = r.number(*t, "seed", "task", 0);
-    if (seed < 0 || seed != std::floor(seed)) r.error("task.seed", "expected a non-negative integer");
+    if (seed < 0 || seed != std::floor(seed))
+      r.error("task.seed", "expected a non-negative integer");
     s.task.seed = static_cast<std::uint64_t>(seed);
     double steps = r.number(*t, "steps", "task", -1);
     if (steps != std::floor(steps)) r.error("task.steps", "expected an integer");
     s.task.steps = static_cast<int>(steps);
     auto it = t->find("oracle");
     if (it != t->end()) {
-      if (!it->is_array()) r.error("task.oracle", "expected an array of actions");
+      if (!it->is_array())
+        r.error("task.oracle", "expected an array of actions");
       else
         for (std::size_t i = 0; i < it->size(); ++i) {
           const std::string p = "task.oracle[" + std::to_string(i) + "]";
@@ -442,8 +468,8 @@ Scene parse_scene(const std::string& text, const std::string& file,
     pp.clearance_margin = r.number(*j, "clearance_margin", "planner", pp.clearance_margin);
     pp.insulation_height = r.number(*j, "insulation_height", "planner", pp.insulation_height);
     pp.groove_spacing = r.number(*j, "groove_spacing", "planner", pp.groove_spacing);
-    pp.extra = Reader::extras(*j, {"min_slope", "max_slope", "clearance_margin",
-                                   "insulation_height", "groove_spacing"});
+    pp.extra = Reader::extras(
+        *j, {"min_slope", "max_slope", "clearance_margin", "insulation_height", "groove_spacing"});
   }
   if (const json* j = section(r, root, "robot")) {
     auto it = j->find("base");
@@ -463,8 +489,10 @@ Scene parse_scene(const std::string& text, const std::string& file,
   auto issues = validate_scene(s);
   std::vector<SceneIssue> errors;
   for (auto& i : issues) {
-    if (i.severity == SceneIssue::Severity::Error) errors.push_back(i);
-    else if (warnings) warnings->push_back(i);
+    if (i.severity == SceneIssue::Severity::Error)
+      errors.push_back(i);
+    else if (warnings)
+      warnings->push_back(i);
   }
   if (!errors.empty()) throw SceneError(file, errors);
   return s;
@@ -523,7 +551,8 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
 
   // Electrodes: one bar per (side, polarity), positive sizes, inside, not overlapping.
   const auto& bars = s.electrodes.bars;
-  if (bars.size() != 4) c.error("electrodes.bars", "expected exactly 4 bars, got " + std::to_string(bars.size()));
+  if (bars.size() != 4)
+    c.error("electrodes.bars", "expected exactly 4 bars, got " + std::to_string(bars.size()));
   int seen[2][2] = {{-1, -1}, {-1, -1}};
   for (std::size_t i = 0; i < bars.size(); ++i) {
     const std::string p = "electrodes.bars[" + std::to_string(i) + "]";
@@ -536,7 +565,8 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
       c.error(p, std::string("second ") + (e.side == Side::Robot ? "robot" : "power") +
                      (e.polarity == Polarity::Positive ? "+" : "-") + " bar (first is bars[" +
                      std::to_string(slot) + "])");
-    else slot = static_cast<int>(i);
+    else
+      slot = static_cast<int>(i);
     for (Vec2 q : electrode_corners(e))
       if (!inside(ws, q)) {
         c.error(p + ".center", "bar extends outside the workspace");
@@ -546,7 +576,8 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
       if (convex_overlap(electrode_corners(e), electrode_corners(bars[k])))
         c.error(p, "overlaps electrodes.bars[" + std::to_string(k) + "]");
   }
-  bool all_roles = bars.size() == 4 && seen[0][0] >= 0 && seen[0][1] >= 0 && seen[1][0] >= 0 && seen[1][1] >= 0;
+  bool all_roles =
+      bars.size() == 4 && seen[0][0] >= 0 && seen[0][1] >= 0 && seen[1][0] >= 0 && seen[1][1] >= 0;
   if (all_roles && c.out.empty()) {
     Vec2 a0 = electrode_tip(bars[seen[0][0]], ws), a1 = electrode_tip(bars[seen[1][0]], ws);
     Vec2 b0 = electrode_tip(bars[seen[0][1]], ws), b1 = electrode_tip(bars[seen[1][1]], ws);
@@ -562,8 +593,10 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
   for (std::size_t i = 0; i < s.objects.size(); ++i) {
     const Object& o = s.objects[i];
     const std::string p = "objects[" + std::to_string(i) + "]";
-    if (o.id.empty()) c.error(p + ".id", "must not be empty");
-    else if (!ids.insert(o.id).second) c.error(p + ".id", "duplicate id \"" + o.id + "\"");
+    if (o.id.empty())
+      c.error(p + ".id", "must not be empty");
+    else if (!ids.insert(o.id).second)
+      c.error(p + ".id", "duplicate id \"" + o.id + "\"");
     if (o.kind == ObjectKind::Ramp) {
       c.positive(o.size.y, p + ".width");
       c.positive(o.size.z, p + ".height");
@@ -572,15 +605,17 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
       if (o.size.z > 0 && o.slope_length > 0) {
         double g = o.size.z / o.slope_length;
         if (g > s.planner.max_slope)
-          c.warn(p + ".slope_length", "slope " + Checker::fmt(g) + " is steeper than planner.max_slope " +
-                                          Checker::fmt(s.planner.max_slope) + ": ink cannot be drawn up it");
+          c.warn(p + ".slope_length",
+                 "slope " + Checker::fmt(g) + " is steeper than planner.max_slope " +
+                     Checker::fmt(s.planner.max_slope) + ": ink cannot be drawn up it");
         if (o.size.z < s.planner.insulation_height)
           c.warn(p + ".height", "deck lower than planner.insulation_height " +
                                     Checker::fmt(s.planner.insulation_height) +
                                     ": it cannot bridge ink or a forbidden zone");
       }
     } else {
-      for (int k = 0; k < 3; ++k) c.positive((&o.size.x)[k], p + ".size[" + std::to_string(k) + "]");
+      for (int k = 0; k < 3; ++k)
+        c.positive((&o.size.x)[k], p + ".size[" + std::to_string(k) + "]");
     }
     c.non_negative(o.z, p + ".z");
     bool ok_size = o.size.x > 0 && o.size.y > 0;
@@ -630,14 +665,18 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
     if (std::find(names.begin(), names.end(), s.task.name) == names.end())
       c.error("task.name", "unknown task \"" + s.task.name + "\"");
   }
-  if (s.task.steps < -1) c.error("task.steps", "must be >= 0 (or -1 for the number of movable objects)");
+  if (s.task.steps < -1)
+    c.error("task.steps", "must be >= 0 (or -1 for the number of movable objects)");
   for (std::size_t i = 0; i < s.task.oracle.size(); ++i) {
     const auto& a = s.task.oracle[i];
     const std::string p = "task.oracle[" + std::to_string(i) + "]";
     int idx = s.find_object(a.object);
-    if (idx < 0) c.error(p + ".object", "no object with id \"" + a.object + "\"");
-    else if (!s.objects[idx].movable) c.error(p + ".object", "object \"" + a.object + "\" is not movable");
-    if (!inside(ws, {a.place.x, a.place.y})) c.error(p + ".place", "place pose outside the workspace");
+    if (idx < 0)
+      c.error(p + ".object", "no object with id \"" + a.object + "\"");
+    else if (!s.objects[idx].movable)
+      c.error(p + ".object", "object \"" + a.object + "\" is not movable");
+    if (!inside(ws, {a.place.x, a.place.y}))
+      c.error(p + ".place", "place pose outside the workspace");
   }
   c.positive(s.reward.mu, "reward.mu");
   c.non_negative(s.reward.weight_a, "reward.weight_a");
@@ -648,7 +687,8 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
   c.positive(s.ink.wet_thickness, "ink.wet_thickness");
   const PlannerParams& pp = s.planner;
   c.non_negative(pp.min_slope, "planner.min_slope");
-  if (!(pp.max_slope > pp.min_slope)) c.error("planner.max_slope", "must be greater than planner.min_slope");
+  if (!(pp.max_slope > pp.min_slope))
+    c.error("planner.max_slope", "must be greater than planner.min_slope");
   c.non_negative(pp.clearance_margin, "planner.clearance_margin");
   c.non_negative(pp.insulation_height, "planner.insulation_height");
   c.positive(pp.groove_spacing, "planner.groove_spacing");
@@ -669,9 +709,15 @@ void merge_extra(json& j, const std::string& extra) {
     if (!j.contains(it.key())) j[it.key()] = it.value();
 }
 
-json color_json(Color c) { return json::array({c.r, c.g, c.b}); }
-json pose_json(const Pose2& p) { return json{{"x", p.x}, {"y", p.y}, {"yaw", p.yaw}}; }
-json vec2_json(Vec2 v) { return json::array({v.x, v.y}); }
+json color_json(Color c) {
+  return json::array({c.r, c.g, c.b});
+}
+json pose_json(const Pose2& p) {
+  return json{{"x", p.x}, {"y", p.y}, {"yaw", p.yaw}};
+}
+json vec2_json(Vec2 v) {
+  return json::array({v.x, v.y});
+}
 
 }  // namespace
 
@@ -743,7 +789,8 @@ std::string serialize_scene(const Scene& s) {
   }
   root["forbidden_zones"] = zones;
   if (s.waste) {
-    json j{{"min", vec2_json(s.waste->min)}, {"max", vec2_json(s.waste->max)},
+    json j{{"min", vec2_json(s.waste->min)},
+           {"max", vec2_json(s.waste->max)},
            {"color", color_json(s.waste->color)}};
     merge_extra(j, s.waste->extra);
     root["waste_zone"] = j;
@@ -764,7 +811,8 @@ std::string serialize_scene(const Scene& s) {
   t["steps"] = s.task.steps;
   if (!s.task.oracle.empty()) {
     json o = json::array();
-    for (const auto& a : s.task.oracle) o.push_back(json{{"object", a.object}, {"place", pose_json(a.place)}});
+    for (const auto& a : s.task.oracle)
+      o.push_back(json{{"object", a.object}, {"place", pose_json(a.place)}});
     t["oracle"] = o;
   }
   merge_extra(t, s.task.extra);
@@ -772,7 +820,8 @@ std::string serialize_scene(const Scene& s) {
   json rw{{"mu", s.reward.mu}, {"weight_a", s.reward.weight_a}, {"weight_b", s.reward.weight_b}};
   merge_extra(rw, s.reward.extra);
   root["reward"] = rw;
-  json ink{{"width", s.ink.width}, {"sheet_resistance", s.ink.sheet_resistance},
+  json ink{{"width", s.ink.width},
+           {"sheet_resistance", s.ink.sheet_resistance},
            {"wet_thickness", s.ink.wet_thickness}};
   merge_extra(ink, s.ink.extra);
   root["ink"] = ink;

@@ -10,13 +10,20 @@ namespace ink {
 
 const char* to_string(Label l) {
   switch (l) {
-    case Label::Table: return "table";
-    case Label::Obstacle: return "obstacle";
-    case Label::Ramp: return "ramp";
-    case Label::Forbidden: return "forbidden";
-    case Label::Ink: return "ink";
-    case Label::Electrode: return "electrode";
-    case Label::Waste: return "waste";
+    case Label::Table:
+      return "table";
+    case Label::Obstacle:
+      return "obstacle";
+    case Label::Ramp:
+      return "ramp";
+    case Label::Forbidden:
+      return "forbidden";
+    case Label::Ink:
+      return "ink";
+    case Label::Electrode:
+      return "electrode";
+    case Label::Waste:
+      return "waste";
   }
   return "?";
 }
@@ -30,7 +37,8 @@ Terrain::Terrain(int cols, int rows, double resolution)
       cols_(cols),
       rows_(rows),
       res_(resolution) {
-  for (auto& z : ink_z) z.assign(static_cast<std::size_t>(cols) * rows, std::numeric_limits<float>::quiet_NaN());
+  for (auto& z : ink_z)
+    z.assign(static_cast<std::size_t>(cols) * rows, std::numeric_limits<float>::quiet_NaN());
 }
 
 bool Terrain::to_pixel(Vec2 p, int* col, int* row) const {
@@ -71,8 +79,9 @@ PixelBox pixel_box(const Terrain& t, const Pts& pts, double pad) {
     y1 = std::max(y1, p.y);
   }
   const double r = t.resolution();
-  PixelBox b{static_cast<int>(std::floor((x0 - pad) / r)), static_cast<int>(std::ceil((x1 + pad) / r)),
-             static_cast<int>(std::floor((y0 - pad) / r)), static_cast<int>(std::ceil((y1 + pad) / r))};
+  PixelBox b{
+      static_cast<int>(std::floor((x0 - pad) / r)), static_cast<int>(std::ceil((x1 + pad) / r)),
+      static_cast<int>(std::floor((y0 - pad) / r)), static_cast<int>(std::ceil((y1 + pad) / r))};
   b.c0 = std::max(b.c0, 0);
   b.r0 = std::max(b.r0, 0);
   b.c1 = std::min(b.c1, t.cols() - 1);

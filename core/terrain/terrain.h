@@ -13,12 +13,12 @@ namespace ink {
 /// Topmost thing at a pixel.
 enum class Label : std::uint8_t {
   Table = 0,
-  Obstacle = 1,   ///< a cuboid or prism
+  Obstacle = 1,  ///< a cuboid or prism
   Ramp = 2,
   Forbidden = 3,  ///< uncovered forbidden zone
   Ink = 4,        ///< ink lying on top of the surface
   Electrode = 5,
-  Waste = 6,      ///< uncovered waste zone
+  Waste = 6,  ///< uncovered waste zone
 };
 constexpr int kLabelCount = 7;
 const char* to_string(Label l);
@@ -34,7 +34,9 @@ class Terrain {
   double resolution() const { return res_; }
   int size() const { return cols_ * rows_; }
   int index(int col, int row) const { return row * cols_ + col; }
-  bool contains(int col, int row) const { return col >= 0 && row >= 0 && col < cols_ && row < rows_; }
+  bool contains(int col, int row) const {
+    return col >= 0 && row >= 0 && col < cols_ && row < rows_;
+  }
   /// World coordinates of a pixel centre.
   Vec2 center(int col, int row) const { return {(col + 0.5) * res_, (row + 0.5) * res_}; }
   /// Pixel containing a world point (DESIGN.md: col = floor(x / res)); false when outside.
@@ -42,12 +44,12 @@ class Terrain {
   /// Bilinear interpolation of pixel-centre heights (clamped at the borders).
   double height_at(Vec2 p) const;
 
-  std::vector<float> height;           ///< surface height above the table, meters
-  std::vector<Label> label;            ///< topmost thing
-  std::vector<std::uint8_t> forbidden; ///< 1 where a forbidden zone lies beneath (covered or not)
-  std::vector<float> ink_z[2];         ///< per circuit A/B: z of its ink here, NaN when none
-  std::vector<std::int8_t> electrode;  ///< index into scene.electrodes.bars, -1 when none
-  std::vector<std::int16_t> object;    ///< index of the topmost object, -1 when none
+  std::vector<float> height;            ///< surface height above the table, meters
+  std::vector<Label> label;             ///< topmost thing
+  std::vector<std::uint8_t> forbidden;  ///< 1 where a forbidden zone lies beneath (covered or not)
+  std::vector<float> ink_z[2];          ///< per circuit A/B: z of its ink here, NaN when none
+  std::vector<std::int8_t> electrode;   ///< index into scene.electrodes.bars, -1 when none
+  std::vector<std::int16_t> object;     ///< index of the topmost object, -1 when none
 
  private:
   int cols_ = 0, rows_ = 0;

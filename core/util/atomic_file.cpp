@@ -1,11 +1,11 @@
 #include "core/util/atomic_file.h"
 
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 
 #include "core/util/error.h"
 
@@ -14,7 +14,8 @@ namespace ink {
 void write_file_atomic(const std::string& path, const std::string& data) {
   std::string tmpl = path + ".tmp-XXXXXX";
   int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) throw Error(path, "", std::string("cannot create temporary file: ") + std::strerror(errno));
+  if (fd < 0)
+    throw Error(path, "", std::string("cannot create temporary file: ") + std::strerror(errno));
   const char* p = data.data();
   std::size_t left = data.size();
   while (left > 0) {
@@ -56,7 +57,8 @@ std::string read_file(const std::string& path, std::size_t max_bytes) {
   while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
     if (out.size() + n > max_bytes) {
       std::fclose(f);
-      throw Error(path, "", "file larger than the limit of " + std::to_string(max_bytes) + " bytes");
+      throw Error(path, "",
+                  "file larger than the limit of " + std::to_string(max_bytes) + " bytes");
     }
     out.append(buf, n);
   }

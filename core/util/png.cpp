@@ -1,7 +1,7 @@
 #include "core/util/png.h"
 
-#include <stdexcept>
 #include <zlib.h>
+#include <stdexcept>
 
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"

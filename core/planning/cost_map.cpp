@@ -1,0 +1,128 @@
+#include "core/planning/cost_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ink {
+
+namespace {
+constexpr int kDc[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+constexpr int kDr[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+}  // namespace
+
+Vec3 CostMap::point(int i) const {
+  const int c = i % cols_, r = i / cols_;
+  const Vec2 p = terrain_->center(c, r);
+  return {p.x, p.y, terrain_->height[i]};
+}
+
+double CostMap::direct_length() const {
+  if (start_ < 0 || goal_ < 0) return 0;
+  const Vec3 a = start_point(), b = goal_point();
+  return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) +
+                   (a.z - b.z) * (a.z - b.z));
+}
+
+CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
+    : terrain_(&t),
+      circuit_(circuit),
+      params_(scene.planner),
+      cols_(t.cols()),
+      rows_(t.rows()),
+      res_(t.resolution()),
+      clearance_(scene.ink.width / 2 + scene.planner.clearance_margin) {
+  const int n = cols_ * rows_;
+  const Polarity own = circuit_polarity(circuit);
+  const int other = circuit == CircuitId::A ? 1 : 0;
+  const float insul = static_cast<float>(params_.insulation_height);
+  std::vector<std::uint8_t> blocked(n, 0);
+  flat_.assign(n, 1);
+
+  // Wall edges: check each undirected 8-neighbour edge once (E, N, NE, NW).
+  const double max_axial = params_.max_slope * res_,
+               max_diag = params_.max_slope * res_ * std::sqrt(2.0);
+  const int dc[4] = {1, 0, 1, -1}, dr[4] = {0, 1, 1, 1};
+  for (int r = 0; r < rows_; ++r)
+    for (int c = 0; c < cols_; ++c) {
+      const int i = r * cols_ + c;
+      const float h = t.height[i];
+      for (int k = 0; k < 4; ++k) {
+        const int c2 = c + dc[k], r2 = r + dr[k];
+        if (c2 < 0 || c2 >= cols_ || r2 >= rows_) continue;
+        const int j = r2 * cols_ + c2;
+        const float dh = std::abs(t.height[j] - h);
+        if (dh != 0.0f) flat_[i] = flat_[j] = 0;
+        if (dh > (k < 2 ? max_axial : max_diag)) blocked[i] = blocked[j] = 1;
+      }
+    }
+  for (int i = 0; i < n; ++i) {
+    const int e = t.electrode[i];
+    if (e >= 0) {
+      const Electrode& bar = scene.electrodes.bars[e];
+      if (bar.polarity != own) blocked[i] = 1;
+    }
+    if (t.forbidden[i] && !(t.object[i] >= 0 && t.height[i] >= insul)) blocked[i] = 1;
+    const float iz = t.ink_z[other][i];
+    if (!std::isnan(iz) && t.height[i] - iz < insul) blocked[i] = 1;
+  }
+  // Clearance: a pixel is free when no blocked pixel centre (and no point outside the map) lies
+  // closer than the clearance radius. The nearest blocked pixel of any unblocked pixel is a
+  // boundary pixel (it has an unblocked 8-neighbour), so stamping a disc around each boundary
+  // pixel is exact.
+  const double rad_px = clearance_ / res_;
+  const double need = rad_px * rad_px - 1e-6;
+  const int R = static_cast<int>(std::ceil(rad_px));
+  std::vector<std::pair<int, int>> disc;  // offsets (dc, dr) with dc^2 + dr^2 < need
+  for (int dr = -R; dr <= R; ++dr)
+    for (int dc = -R; dc <= R; ++dc)
+      if (dc * dc + dr * dr < need) disc.emplace_back(dc, dr);
+  free_.assign(n, 1);
+  for (int i = 0; i < n; ++i)
+    if (blocked[i]) free_[i] = 0;
+  auto stamp = [&](int c, int r) {
+    for (const auto& [dc, dr] : disc) {
+      const int c2 = c + dc, r2 = r + dr;
+      if (c2 >= 0 && r2 >= 0 && c2 < cols_ && r2 < rows_) free_[r2 * cols_ + c2] = 0;
+    }
+  };
+  for (int r = 0; r < rows_; ++r)
+    for (int c = 0; c < cols_; ++c) {
+      const int i = r * cols_ + c;
+      if (!blocked[i]) continue;
+      bool boundary = false;
+      for (int k = 0; k < 8 && !boundary; ++k) {
+        const int c2 = c + kDc[k], r2 = r + kDr[k];
+        boundary = c2 >= 0 && r2 >= 0 && c2 < cols_ && r2 < rows_ && !blocked[r2 * cols_ + c2];
+      }
+      if (boundary) stamp(c, r);
+    }
+  // The workspace edge: pixels closer than the radius to the outside ring of centres.
+  for (int r = 0; r < rows_; ++r)
+    for (int c = 0; c < cols_; ++c) {
+      const int d = std::min(std::min(c + 1, cols_ - c), std::min(r + 1, rows_ - r));
+      if (double(d) * d < need) free_[r * cols_ + c] = 0;
+    }
+
+  // Contacts: one pixel inside each bar's inner tip.
+  auto contact = [&](Side side) {
+    const Electrode& e = scene.electrode(side, own);
+    const Vec2 tip = electrode_tip(e, scene.workspace);
+    const double dx = e.center.x - tip.x, dy = e.center.y - tip.y, l = std::hypot(dx, dy);
+    const double back = std::min(res_, e.length / 2);
+    Vec2 p{tip.x + dx / l * back, tip.y + dy / l * back};
+    int c, r;
+    return t.to_pixel(p, &c, &r) ? r * cols_ + c : -1;
+  };
+  start_ = contact(Side::Robot);
+  goal_ = contact(Side::Power);
+  const char* name = circuit == CircuitId::A ? "A" : "B";
+  if (start_ < 0 || goal_ < 0)
+    problem_ = std::string("circuit ") + name + ": electrode tip off the map";
+  else if (!free_[start_])
+    problem_ = std::string("circuit ") + name + ": robot electrode is covered or hemmed in";
+  else if (!free_[goal_])
+    problem_ = std::string("circuit ") + name + ": power electrode is covered or hemmed in";
+}
+
+}  // namespace ink

@@ -1,0 +1,70 @@
+#pragma once
+// Per-circuit traversability of a terrain: which pixel centres ink of one circuit may cover.
+//
+// A pixel is blocked for circuit C when it is (1) an electrode of the other circuit, (2) an
+// uncovered forbidden zone (covered = an object's surface at least planner.insulation_height
+// above the table), (3) over ink of the other circuit with less than insulation_height between
+// that ink and the surface, or (4) next to a wall: an 8-neighbour whose height differs by more
+// than max_slope * distance. Pixels outside the workspace count as blocked. A pixel is free when
+// it is not blocked and its centre is at least ink.width / 2 + planner.clearance_margin from the
+// centre of every blocked pixel (and from the ring of centres just outside the map).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/scene/scene.h"
+#include "core/terrain/terrain.h"
+
+namespace ink {
+
+class CostMap {
+ public:
+  /// Builds the map of `circuit` on `terrain` (built from `scene`).
+  CostMap(const Scene& scene, const Terrain& terrain, CircuitId circuit);
+
+  const Terrain& terrain() const { return *terrain_; }
+  int cols() const { return cols_; }
+  int rows() const { return rows_; }
+  double resolution() const { return res_; }
+  CircuitId circuit() const { return circuit_; }
+  bool free(int i) const { return free_[i] != 0; }
+  bool free(int col, int row) const {
+    return col >= 0 && row >= 0 && col < cols_ && row < rows_ && free_[row * cols_ + col] != 0;
+  }
+  /// Height at a pixel centre.
+  double height(int i) const { return terrain_->height[i]; }
+  /// True when the pixel and its 8 neighbours have exactly the same height.
+  bool flat(int i) const { return flat_[i] != 0; }
+  /// 3D point of a pixel centre on the surface.
+  Vec3 point(int i) const;
+
+  /// Start (robot electrode) and goal (power electrode) pixels; -1 when off the map.
+  int start() const { return start_; }
+  int goal() const { return goal_; }
+  /// Electrode contact points (3D), the ends of the direct connection used for mincost.
+  Vec3 start_point() const { return point(start_); }
+  Vec3 goal_point() const { return point(goal_); }
+  /// Direct 3D length between the two contact points ("mincost" of the reward); 0 if off map.
+  double direct_length() const;
+  /// Empty when start and goal are free; otherwise why the circuit cannot be planned.
+  const std::string& problem() const { return problem_; }
+
+  /// Clearance radius in meters (ink half-width + margin).
+  double clearance() const { return clearance_; }
+  const PlannerParams& params() const { return params_; }
+
+ private:
+  const Terrain* terrain_;
+  CircuitId circuit_;
+  PlannerParams params_;
+  int cols_, rows_;
+  double res_;
+  double clearance_;
+  std::vector<std::uint8_t> free_;
+  std::vector<std::uint8_t> flat_;
+  int start_ = -1, goal_ = -1;
+  std::string problem_;
+};
+
+}  // namespace ink

@@ -1,0 +1,28 @@
+#pragma once
+// The paper's episode rule on the scene spec (no physics): pick-and-place actions move objects,
+// circuits are drawn after all actions, or, with inverted electrodes, circuit A one step before
+// the last action and B after it. Used by the task generators and the oracle; the simulation
+// applies the same rule to its own world.
+
+#include <vector>
+
+#include "core/planning/circuit_planner.h"
+
+namespace ink {
+
+/// Moves `action.object` to `action.place`, resting on the highest surface under its new
+/// footprint (other objects, or the table). Throws std::invalid_argument for an unknown id.
+Scene apply_action(const Scene& scene, const OracleAction& action);
+
+/// Result of an episode.
+struct EpisodeOutcome {
+  CircuitPlan circuits[2];  ///< each circuit as planned when it was drawn
+  double total_reward = 0;
+  Scene final_scene;  ///< after all actions, with both circuits as ink strokes
+};
+
+/// Runs `actions` from `scene` by the paper's drawing rule and scores the circuits.
+EpisodeOutcome run_episode(const Scene& scene, const std::vector<OracleAction>& actions,
+                           PlannerKind planner, const CancelToken* cancel = nullptr);
+
+}  // namespace ink

@@ -1,0 +1,75 @@
+#pragma once
+// Binary-heap open list with lazy deletion, shared by the grid searches.
+
+#include <queue>
+#include <utility>
+#include <vector>
+
+namespace ink {
+
+/// Min-heap of (priority, node); stale entries are skipped by the caller (closed check).
+class GridQueue {
+ public:
+  void push(double f, int node) { heap_.emplace(f, node); }
+  bool empty() const { return heap_.empty(); }
+  /// Removes and returns the node of smallest priority.
+  int pop() {
+    const int n = heap_.top().second;
+    heap_.pop();
+    return n;
+  }
+  void clear() { heap_ = decltype(heap_)(); }
+
+ private:
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap_;
+};
+
+/// Monotone bucket queue for A* with a consistent heuristic: priorities are quantized to
+/// `width` and popped bucket by bucket (last in, first out inside a bucket, which breaks ties
+/// towards deeper nodes). The found path is optimal to within `width` per popped bucket
+/// boundary, i.e. within `width` overall for a monotone f.
+class BucketQueue {
+ public:
+  BucketQueue(double base, double width) : base_(base), inv_(1.0 / width) {}
+  void push(double f, int node) {
+    long k = static_cast<long>((f - base_) * inv_);
+    if (k < cursor_) k = cursor_;
+    if (static_cast<std::size_t>(k) >= buckets_.size())
+      buckets_.resize(static_cast<std::size_t>(k) + 64);
+    buckets_[k].push_back(node);
+    ++size_;
+  }
+  bool empty() const { return size_ == 0; }
+  int pop() {
+    while (buckets_[cursor_].empty()) ++cursor_;
+    const int n = buckets_[cursor_].back();
+    buckets_[cursor_].pop_back();
+    --size_;
+    return n;
+  }
+
+ private:
+  double base_, inv_;
+  long cursor_ = 0;
+  std::size_t size_ = 0;
+  std::vector<std::vector<int>> buckets_;
+};
+
+/// The 8 neighbour offsets (dc, dr) and their planar lengths in pixels.
+constexpr int kNbrDc[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+constexpr int kNbrDr[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+constexpr double kNbrLen[8] = {
+    1, 1, 1, 1, 1.4142135623730951, 1.4142135623730951, 1.4142135623730951, 1.4142135623730951};
+
+/// Octile distance between pixels a and b of a grid with `cols` columns, in pixels: the exact
+/// length of the shortest 8-connected path on open flat ground, hence an admissible and
+/// consistent heuristic for 8-connected 3D step costs (each is at least its planar length).
+inline double octile(int a, int b, int cols) {
+  const int dc = a % cols - b % cols, dr = a / cols - b / cols;
+  const int ac = dc < 0 ? -dc : dc, ar = dr < 0 ? -dr : dr;
+  const int lo = ac < ar ? ac : ar, hi = ac < ar ? ar : ac;
+  return (hi - lo) + 1.4142135623730951 * lo;
+}
+
+}  // namespace ink

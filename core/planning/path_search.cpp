@@ -1,0 +1,47 @@
+#include "core/planning/path_search.h"
+
+namespace ink {
+
+bool parse_planner(const std::string& name, PlannerKind* kind) {
+  if (name == "paper")
+    *kind = PlannerKind::Paper;
+  else if (name == "anyangle")
+    *kind = PlannerKind::AnyAngle;
+  else if (name == "reference")
+    *kind = PlannerKind::Reference;
+  else
+    return false;
+  return true;
+}
+
+const char* to_string(PlannerKind kind) {
+  switch (kind) {
+    case PlannerKind::Paper:
+      return "paper";
+    case PlannerKind::AnyAngle:
+      return "anyangle";
+    case PlannerKind::Reference:
+      return "reference";
+  }
+  return "?";
+}
+
+PathSearch find_path(const CostMap& map, PlannerKind kind, const CancelToken* cancel) {
+  if (!map.problem().empty()) {
+    PathSearch r;
+    r.status = PathSearch::Status::Blocked;
+    r.reason = map.problem();
+    return r;
+  }
+  switch (kind) {
+    case PlannerKind::Paper:
+      return find_path_paper(map, cancel);
+    case PlannerKind::AnyAngle:
+      return find_path_anyangle(map, cancel);
+    case PlannerKind::Reference:
+      return find_path_reference(map, cancel);
+  }
+  return {};
+}
+
+}  // namespace ink

@@ -1,0 +1,45 @@
+#pragma once
+// Path search on a CostMap: the paper's double-layer A*, an any-angle planner (A* pulled taut on
+// the surface) and a slow dense-lattice reference used to verify both.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "core/planning/cost_map.h"
+#include "core/util/progress.h"
+
+namespace ink {
+
+enum class PlannerKind {
+  Paper,      ///< double-layer A* (paper, Sec. III-B): grooves, then grid A* between them
+  AnyAngle,   ///< grid A* route pulled taut: straight free segments, 3D surface costs
+  Reference,  ///< A* over all lattice moves up to 8 pixels long: near-optimal, slow
+};
+
+/// "paper", "anyangle" or "reference"; false for anything else.
+bool parse_planner(const std::string& name, PlannerKind* kind);
+const char* to_string(PlannerKind kind);
+
+/// Outcome of one search.
+struct PathSearch {
+  enum class Status { Found, NoPath, Cancelled, Blocked };
+  Status status = Status::NoPath;
+  std::vector<int> vertices;  ///< pixel indices from start to goal (segment endpoints)
+  double cost = 0;            ///< 3D surface length the search computed, meters
+  std::size_t expanded = 0;   ///< nodes expanded (for benchmarks)
+  std::string reason;         ///< why there is no path
+};
+
+/// Searches from map.start() to map.goal(). `cancel` may be null.
+PathSearch find_path(const CostMap& map, PlannerKind kind, const CancelToken* cancel = nullptr);
+
+PathSearch find_path_anyangle(const CostMap& map, const CancelToken* cancel);
+PathSearch find_path_paper(const CostMap& map, const CancelToken* cancel);
+PathSearch find_path_reference(const CostMap& map, const CancelToken* cancel);
+
+/// Largest relative excess of the reference lattice over a straight line, over all directions
+/// (the reference length is at most (1 + this) times the true optimum in free space).
+double reference_lattice_error();
+
+}  // namespace ink

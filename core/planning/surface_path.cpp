@@ -1,0 +1,180 @@
+#include "core/planning/surface_path.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <utility>
+
+namespace ink {
+
+namespace {
+
+/// Supercover walk from pixel (c0, r0) to (c1, r1); visit(c, r) returns false to stop.
+template <class F>
+bool walk(int c0, int r0, int c1, int r1, F&& visit) {
+  const int sc = c1 > c0 ? 1 : -1, sr = r1 > r0 ? 1 : -1;
+  const long adc = std::labs(c1 - c0), adr = std::labs(r1 - r0);
+  int c = c0, r = r0;
+  if (!visit(c, r)) return false;
+  long ix = 0, iy = 0;
+  while (ix < adc || iy < adr) {
+    const long lhs = (1 + 2 * ix) * adr, rhs = (1 + 2 * iy) * adc;
+    if (lhs == rhs) {
+      if (!visit(c + sc, r) || !visit(c, r + sr)) return false;
+      c += sc;
+      r += sr;
+      ++ix;
+      ++iy;
+    } else if (lhs < rhs) {
+      c += sc;
+      ++ix;
+    } else {
+      r += sr;
+      ++iy;
+    }
+    if (!visit(c, r)) return false;
+  }
+  return true;
+}
+
+/// Surface length along a -> b over bilinear heights, sampled every quarter pixel, but only
+/// over the parameter intervals `spans` (elsewhere the surface is flat: 2D length).
+double integrate(const Terrain& t, Vec3 a, Vec3 b, std::vector<std::pair<double, double>>& spans) {
+  const double dx = b.x - a.x, dy = b.y - a.y, len2d = std::hypot(dx, dy);
+  if (len2d <= 0) return std::abs(b.z - a.z);
+  std::sort(spans.begin(), spans.end());
+  double covered = 0, sum = 0;
+  std::size_t k = 0;
+  while (k < spans.size()) {
+    double t0 = std::max(0.0, spans[k].first), t1 = std::min(1.0, spans[k].second);
+    for (++k; k < spans.size() && spans[k].first <= t1; ++k)
+      t1 = std::max(t1, std::min(1.0, spans[k].second));
+    if (t1 <= t0) continue;
+    const double seg = (t1 - t0) * len2d;
+    const int n = std::max(1, static_cast<int>(std::ceil(seg / (t.resolution() * 0.25))));
+    auto z_at = [&](double u) {
+      if (u <= 0) return a.z;
+      if (u >= 1) return b.z;
+      return t.height_at({a.x + u * dx, a.y + u * dy});
+    };
+    double zprev = z_at(t0);
+    for (int s = 1; s <= n; ++s) {
+      const double z = z_at(t0 + (t1 - t0) * s / n), ds = seg / n, dz = z - zprev;
+      sum += std::sqrt(ds * ds + dz * dz);
+      zprev = z;
+    }
+    covered += seg;
+  }
+  return sum + (len2d - covered);
+}
+
+}  // namespace
+
+double euclid3(const CostMap& m, int a, int b) {
+  const int ca = a % m.cols(), ra = a / m.cols(), cb = b % m.cols(), rb = b / m.cols();
+  const double dx = (cb - ca) * m.resolution(), dy = (rb - ra) * m.resolution();
+  const double dz = m.height(b) - m.height(a);
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+bool segment_free(const CostMap& m, int a, int b, double* length) {
+  const int cols = m.cols();
+  const int ca = a % cols, ra = a / cols, cb = b % cols, rb = b / cols;
+  // Parameter intervals around non-flat pixels on the way (0.75 px either side of the
+  // projection of the pixel centre covers the pixel and the bilinear support).
+  thread_local std::vector<std::pair<double, double>> spans;
+  spans.clear();
+  const double ddc = cb - ca, ddr = rb - ra, l2 = ddc * ddc + ddr * ddr;
+  const double half = l2 > 0 ? 0.75 / std::sqrt(l2) : 1;
+  const bool ok = walk(ca, ra, cb, rb, [&](int c, int r) {
+    if (!m.free(c, r)) return false;
+    if (length && !m.flat(r * cols + c)) {
+      const double u = l2 > 0 ? ((c - ca) * ddc + (r - ra) * ddr) / l2 : 0;
+      spans.emplace_back(u - half, u + half);
+    }
+    return true;
+  });
+  if (!ok) return false;
+  if (length) {
+    if (spans.empty())
+      *length = std::hypot(ddc * m.resolution(), ddr * m.resolution());
+    else
+      *length = integrate(m.terrain(), m.point(a), m.point(b), spans);
+  }
+  return true;
+}
+
+double polyline_length(const std::vector<Vec3>& p) {
+  double s = 0;
+  for (std::size_t i = 1; i < p.size(); ++i)
+    s += std::sqrt((p[i].x - p[i - 1].x) * (p[i].x - p[i - 1].x) +
+                   (p[i].y - p[i - 1].y) * (p[i].y - p[i - 1].y) +
+                   (p[i].z - p[i - 1].z) * (p[i].z - p[i - 1].z));
+  return s;
+}
+
+namespace {
+
+double dist_to_seg3(Vec3 p, Vec3 a, Vec3 b) {
+  const double dx = b.x - a.x, dy = b.y - a.y, dz = b.z - a.z;
+  const double l2 = dx * dx + dy * dy + dz * dz;
+  double t = l2 > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy + (p.z - a.z) * dz) / l2 : 0;
+  t = t < 0 ? 0 : (t > 1 ? 1 : t);
+  const double ex = a.x + t * dx - p.x, ey = a.y + t * dy - p.y, ez = a.z + t * dz - p.z;
+  return std::sqrt(ex * ex + ey * ey + ez * ez);
+}
+
+void simplify(const std::vector<Vec3>& in, std::size_t i0, std::size_t i1, double tol,
+              std::vector<char>& keep) {
+  if (i1 <= i0 + 1) return;
+  double best = -1;
+  std::size_t bi = i0;
+  for (std::size_t k = i0 + 1; k < i1; ++k) {
+    const double d = dist_to_seg3(in[k], in[i0], in[i1]);
+    if (d > best) {
+      best = d;
+      bi = k;
+    }
+  }
+  if (best > tol) {
+    keep[bi] = 1;
+    simplify(in, i0, bi, tol, keep);
+    simplify(in, bi, i1, tol, keep);
+  }
+}
+
+}  // namespace
+
+std::vector<Vec3> surface_polyline(const CostMap& m, const std::vector<int>& v) {
+  std::vector<Vec3> dense;
+  if (v.empty()) return dense;
+  const Terrain& t = m.terrain();
+  dense.push_back(m.point(v[0]));
+  std::vector<char> corner{1};
+  for (std::size_t k = 1; k < v.size(); ++k) {
+    const Vec3 a = m.point(v[k - 1]), b = m.point(v[k]);
+    const double len = std::hypot(b.x - a.x, b.y - a.y);
+    const int n = std::max(1, static_cast<int>(std::ceil(len / (m.resolution() * 0.5))));
+    for (int s = 1; s <= n; ++s) {
+      const double u = double(s) / n;
+      Vec3 p{a.x + u * (b.x - a.x), a.y + u * (b.y - a.y), 0};
+      p.z = s == n ? b.z : t.height_at({p.x, p.y});
+      dense.push_back(p);
+      corner.push_back(s == n ? 1 : 0);
+    }
+  }
+  // Keep path vertices (corners) and what the surface needs beyond them.
+  std::vector<char> keep(corner.begin(), corner.end());
+  std::size_t prev = 0;
+  for (std::size_t k = 1; k < dense.size(); ++k)
+    if (corner[k]) {
+      simplify(dense, prev, k, 0.0002, keep);
+      prev = k;
+    }
+  std::vector<Vec3> out;
+  for (std::size_t k = 0; k < dense.size(); ++k)
+    if (keep[k]) out.push_back(dense[k]);
+  return out;
+}
+
+}  // namespace ink

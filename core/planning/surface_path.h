@@ -1,0 +1,28 @@
+#pragma once
+// Straight segments on the terrain surface: visibility over free pixels and 3D length.
+
+#include <vector>
+
+#include "core/planning/cost_map.h"
+
+namespace ink {
+
+/// Visits every pixel the straight segment between the centres of pixels a and b passes
+/// through (both pixels at a corner crossing); true when all of them are free. When `length`
+/// is given and the segment is free, it receives the 3D surface length along the segment
+/// (exact 2D length when every pixel on the way is flat at one height; otherwise integrated
+/// over bilinear heights in steps of a quarter pixel).
+bool segment_free(const CostMap& map, int a, int b, double* length = nullptr);
+
+/// 3D straight-line distance between two pixel centres on the surface (a lower bound of the
+/// surface length between them).
+double euclid3(const CostMap& map, int a, int b);
+
+/// Turns pixel vertices into a 3D polyline that follows the surface (segments sampled every
+/// half pixel, then simplified with a 0.2 mm tolerance).
+std::vector<Vec3> surface_polyline(const CostMap& map, const std::vector<int>& vertices);
+
+/// Sum of 3D segment lengths of a polyline.
+double polyline_length(const std::vector<Vec3>& pts);
+
+}  // namespace ink
