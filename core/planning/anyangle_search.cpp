@@ -142,13 +142,21 @@ inline double lattice16(int a, int b, int cols) {
   return (dx - dy) * 2.23606797749979 + (2 * dy - dx) * 1.4142135623730951;
 }
 
-}  // namespace
+/// One grid route: 16-move A* from start to goal over free pixels not in `veto` (may be
+/// empty). Returns the pixel chain (empty when none) and its cumulative costs.
+struct Route {
+  std::vector<int> chain;
+  std::vector<double> g;
+  bool cancelled = false;
+};
 
-PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
-  PathSearch res;
+Route route16(const CostMap& m, const std::vector<char>& veto, const CancelToken* cancel,
+              std::size_t* expanded) {
+  Route out;
   const int n = m.cols() * m.rows(), cols = m.cols(), rows = m.rows();
   const int start = m.start(), goal = m.goal();
   const Move16* mv = moves16();
+  auto ok = [&](int q) { return m.free(q) && (veto.empty() || !veto[q]); };
   std::vector<double> g(n, kInf);
   std::vector<int> parent(n, -1);
   std::vector<char> closed(n, 0);
@@ -160,11 +168,11 @@ PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
     const int s = open.pop();
     if (closed[s]) continue;
     closed[s] = 1;
-    ++res.expanded;
+    ++*expanded;
     if (s == goal) break;
-    if (cancel && (res.expanded & 1023) == 0 && cancel->cancelled()) {
-      res.status = PathSearch::Status::Cancelled;
-      return res;
+    if (cancel && (*expanded & 1023) == 0 && cancel->cancelled()) {
+      out.cancelled = true;
+      return out;
     }
     const int sc = s % cols, sr = s / cols;
     const double hs = m.height(s);
@@ -172,10 +180,10 @@ PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
       const int c = sc + mv[k].dc, r = sr + mv[k].dr;
       if (c < 0 || r < 0 || c >= cols || r >= rows) continue;
       const int q = r * cols + c;
-      if (closed[q] || !m.free(q)) continue;
+      if (closed[q] || !ok(q)) continue;
       bool through = true;
       for (int v = 0; v < mv[k].nvia && through; ++v)
-        through = m.free((sr + mv[k].via[v][1]) * cols + sc + mv[k].via[v][0]);
+        through = ok((sr + mv[k].via[v][1]) * cols + sc + mv[k].via[v][0]);
       if (!through) continue;
       const double dz = m.height(q) - hs;
       const double step =
@@ -188,23 +196,80 @@ PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
       }
     }
   }
-  if (!closed[goal]) {
+  if (!closed[goal]) return out;
+  for (int v = goal; v != -1; v = parent[v]) out.chain.push_back(v);
+  std::reverse(out.chain.begin(), out.chain.end());
+  for (int v : out.chain) out.g.push_back(g[v]);
+  return out;
+}
+
+/// Pulls a route taut and returns its vertices and surface length.
+std::vector<int> taut(const CostMap& m, const Route& r, double* length) {
+  std::vector<int> v = string_pull(m, r.chain, r.g);
+  relax(m, v);
+  *length = 0;
+  for (std::size_t k = 1; k < v.size(); ++k) *length += seg(m, v[k - 1], v[k]);
+  return v;
+}
+
+}  // namespace
+
+PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
+  PathSearch res;
+  const Route first = route16(m, {}, cancel, &res.expanded);
+  if (first.cancelled) {
+    res.status = PathSearch::Status::Cancelled;
+    return res;
+  }
+  if (first.chain.empty()) {
     res.status = PathSearch::Status::NoPath;
     res.reason = std::string("circuit ") + to_string(m.circuit()) +
                  ": no path between the electrodes (walls, forbidden zones or the other "
                  "circuit's ink cut them off)";
     return res;
   }
-  std::vector<int> chain;
-  for (int v = goal; v != -1; v = parent[v]) chain.push_back(v);
-  std::reverse(chain.begin(), chain.end());
-  std::vector<double> gc(chain.size());
-  for (std::size_t k = 0; k < chain.size(); ++k) gc[k] = g[chain[k]];
-  res.vertices = string_pull(m, chain, gc);
-  relax(m, res.vertices);
-  res.cost = 0;
-  for (std::size_t k = 1; k < res.vertices.size(); ++k)
-    res.cost += seg(m, res.vertices[k - 1], res.vertices[k]);
+  res.vertices = taut(m, first, &res.cost);
+  // The 16-move lattice overrates some directions by up to 2.7 %, which can pick the wrong
+  // side of an obstacle when both sides are close. When the taut path bends, search once more
+  // with that path walled off (except near the contacts) and keep the shorter taut result.
+  if (res.vertices.size() > 2) {
+    const int cols = m.cols();
+    std::vector<char> veto(static_cast<std::size_t>(cols) * m.rows(), 0);
+    for (std::size_t k = 1; k < res.vertices.size(); ++k) {
+      const int a = res.vertices[k - 1], b = res.vertices[k];
+      const int ca = a % cols, ra = a / cols, cb = b % cols, rb = b / cols;
+      const int steps = std::max(std::abs(cb - ca), std::abs(rb - ra));
+      for (int s = 0; s <= steps; ++s) {
+        const int c = ca + (cb - ca) * s / std::max(steps, 1),
+                  r = ra + (rb - ra) * s / std::max(steps, 1);
+        for (int dr = -1; dr <= 1; ++dr)
+          for (int dc = -1; dc <= 1; ++dc) {
+            const int cc = c + dc, rr = r + dr;
+            if (cc >= 0 && rr >= 0 && cc < cols && rr < m.rows()) veto[rr * cols + cc] = 1;
+          }
+      }
+    }
+    const int keep = 4;  // pixels around the contacts stay open
+    for (int p : {m.start(), m.goal()})
+      for (int dr = -keep; dr <= keep; ++dr)
+        for (int dc = -keep; dc <= keep; ++dc) {
+          const int cc = p % cols + dc, rr = p / cols + dr;
+          if (cc >= 0 && rr >= 0 && cc < cols && rr < m.rows()) veto[rr * cols + cc] = 0;
+        }
+    const Route second = route16(m, veto, cancel, &res.expanded);
+    if (second.cancelled) {
+      res.status = PathSearch::Status::Cancelled;
+      return res;
+    }
+    if (!second.chain.empty()) {
+      double len2 = 0;
+      std::vector<int> v2 = taut(m, second, &len2);
+      if (len2 < res.cost) {
+        res.vertices = std::move(v2);
+        res.cost = len2;
+      }
+    }
+  }
   res.status = PathSearch::Status::Found;
   return res;
 }

@@ -117,12 +117,18 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   start_ = contact(Side::Robot);
   goal_ = contact(Side::Power);
   const char* name = circuit == CircuitId::A ? "A" : "B";
+  auto covered = [&](int i) { return t.object[i] >= 0 || t.electrode[i] < 0; };
+  const std::string c = std::string("circuit ") + name + ": ";
   if (start_ < 0 || goal_ < 0)
-    problem_ = std::string("circuit ") + name + ": electrode tip off the map";
+    problem_ = c + "electrode tip off the map";
+  else if (covered(start_))
+    problem_ = c + "robot electrode is covered by an object";
+  else if (covered(goal_))
+    problem_ = c + "power electrode is covered by an object";
   else if (!free_[start_])
-    problem_ = std::string("circuit ") + name + ": robot electrode is covered or hemmed in";
+    problem_ = c + "robot electrode is hemmed in (no clearance)";
   else if (!free_[goal_])
-    problem_ = std::string("circuit ") + name + ": power electrode is covered or hemmed in";
+    problem_ = c + "power electrode is hemmed in (no clearance)";
 }
 
 }  // namespace ink

@@ -364,7 +364,7 @@ Scene parse_scene(const std::string& text, const std::string& file,
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     std::string what = e.what();
     auto pos = what.find("parse error");
     throw SceneError(file, {{SceneIssue::Severity::Error, "json",

@@ -1,2 +1,240 @@
+// Scene JSON: round trips, unknown fields, every validation message, hostile files, atomic saves.
 #include <gtest/gtest.h>
-TEST(X,Y){EXPECT_TRUE(true);}
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "core/scene/scene_io.h"
+#include "core/util/atomic_file.h"
+
+namespace ink {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string minimal() {
+  return R"({"format": "inkstudio-scene", "version": 1, "objects": [
+    {"id": "box", "kind": "cuboid", "pose": {"x": 0.4, "y": 0.3, "yaw": 0.5}, "size": [0.05, 0.06, 0.04]},
+    {"id": "r", "kind": "ramp", "pose": {"x": 0.2, "y": 0.1}, "width": 0.06, "height": 0.012,
+     "deck_length": 0.05, "slope_length": 0.045}]})";
+}
+
+/// Parses text that must fail and returns the errors.
+std::vector<SceneIssue> errors_of(const std::string& text) {
+  try {
+    parse_scene(text, "t.json");
+  } catch (const SceneError& e) {
+    return e.issues();
+  }
+  ADD_FAILURE() << "expected an error for: " << text.substr(0, 200);
+  return {};
+}
+
+/// Replaces the first occurrence of `from` in the minimal scene and expects an error on `field`
+/// whose reason contains `reason`.
+void expect_error(const std::string& text, const std::string& field, const std::string& reason) {
+  const auto errs = errors_of(text);
+  bool found = false;
+  for (const auto& e : errs)
+    found = found || (e.field == field && e.reason.find(reason) != std::string::npos);
+  std::string all;
+  for (const auto& e : errs) all += e.field + ": " + e.reason + "\n";
+  EXPECT_TRUE(found) << "wanted " << field << ": ..." << reason << "...\ngot:\n" << all;
+}
+
+std::string with(std::string s, const std::string& from, const std::string& to) {
+  const auto p = s.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  if (p != std::string::npos) s.replace(p, from.size(), to);
+  return s;
+}
+
+TEST(SceneIo, MinimalSceneGetsDefaults) {
+  const Scene s = parse_scene(minimal(), "t.json");
+  EXPECT_DOUBLE_EQ(s.workspace.size_x, 0.80);
+  EXPECT_DOUBLE_EQ(s.workspace.size_y, 0.60);
+  ASSERT_EQ(s.electrodes.bars.size(), 4u);
+  EXPECT_FALSE(s.electrodes.inverted);
+  EXPECT_DOUBLE_EQ(s.reward.mu, 1.0);
+  EXPECT_DOUBLE_EQ(s.reward.weight_a, 0.5);
+  EXPECT_DOUBLE_EQ(s.ink.sheet_resistance, 2.0);
+  ASSERT_EQ(s.objects.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.objects[1].size.x, 0.05 + 2 * 0.045);
+  EXPECT_EQ(s.episode_steps(), 2);
+}
+
+TEST(SceneIo, RoundTripIsStableAndKeepsUnknownFields) {
+  std::string text =
+      with(minimal(), R"("format": "inkstudio-scene",)",
+           R"("format": "inkstudio-scene", "lab_notes": {"who": "ana", "n": [1, 2]},)");
+  text = with(text, R"("id": "box",)", R"("id": "box", "rfid": "04:A2",)");
+  const Scene s = parse_scene(text, "t.json");
+  const std::string once = serialize_scene(s);
+  EXPECT_NE(once.find("\"lab_notes\""), std::string::npos);
+  EXPECT_NE(once.find("\"rfid\": \"04:A2\""), std::string::npos);
+  const Scene again = parse_scene(once, "t2.json");
+  EXPECT_EQ(serialize_scene(again), once);
+  EXPECT_DOUBLE_EQ(again.objects[0].pose.yaw, 0.5);
+}
+
+TEST(SceneIo, ShippedScenesLoadAndRoundTrip) {
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(INK_SOURCE_DIR) / "scenes")) {
+    if (entry.path().extension() != ".json") continue;
+    const Scene s = load_scene(entry.path().string());
+    EXPECT_EQ(serialize_scene(parse_scene(serialize_scene(s), "x")), serialize_scene(s))
+        << entry.path();
+    ++n;
+  }
+  EXPECT_EQ(n, 8);  // seven tasks + the real-world layout
+}
+
+TEST(SceneIo, StructuralErrorsNameFileFieldAndReason) {
+  expect_error(with(minimal(), R"("version": 1)", R"("version": 2)"), "version",
+               "unsupported version 2");
+  expect_error(with(minimal(), R"("inkstudio-scene")", R"("other")"), "format",
+               "expected \"inkstudio-scene\"");
+  expect_error(with(minimal(), R"("kind": "cuboid")", R"("kind": "sphere")"), "objects[0].kind",
+               "unknown kind \"sphere\"");
+  expect_error(with(minimal(), R"("size": [0.05, 0.06, 0.04])", R"("size": [0.05, "big", 0.04])"),
+               "objects[0].size[1]", "expected a number");
+  expect_error(with(minimal(), R"("size": [0.05, 0.06, 0.04])", R"("size": [0.05, 0.06])"),
+               "objects[0].size", "expected an array of 3 numbers");
+  expect_error(with(minimal(), R"("width": 0.06,)", ""), "objects[1].width",
+               "required field is missing");
+  expect_error(R"({"format": "inkstudio-scene"})", "version", "required field is missing");
+  expect_error("[1, 2]", "json", "expected an object");
+}
+
+TEST(SceneIo, SemanticErrors) {
+  expect_error(with(minimal(), R"("size": [0.05, 0.06, 0.04])", R"("size": [0.05, 0, 0.04])"),
+               "objects[0].size[1]", "must be > 0");
+  expect_error(with(minimal(), R"("size": [0.05, 0.06, 0.04])", R"("size": [0.05, -0.06, 0.04])"),
+               "objects[0].size[1]", "must be > 0");
+  expect_error(with(minimal(), R"("x": 0.4, "y": 0.3)", R"("x": 0.79, "y": 0.3)"),
+               "objects[0].pose", "outside the workspace");
+  expect_error(with(minimal(), R"("id": "r")", R"("id": "box")"), "objects[1].id", "duplicate id");
+  expect_error(with(minimal(), R"("objects")", R"("reward": {"mu": 0}, "objects")"), "reward.mu",
+               "must be > 0");
+  expect_error(with(minimal(), R"("objects")", R"("planner": {"min_slope": 0.6}, "objects")"),
+               "planner.max_slope", "greater than planner.min_slope");
+  expect_error(with(minimal(), R"("objects")", R"("task": {"name": "juggle"}, "objects")"),
+               "task.name", "unknown task");
+  expect_error(
+      with(
+          minimal(), R"("objects")",
+          R"("task": {"oracle": [{"object": "ghost", "place": {"x": 0.1, "y": 0.1}}]}, "objects")"),
+      "task.oracle[0].object", "no object with id \"ghost\"");
+  expect_error(
+      with(
+          minimal(), R"("objects")",
+          R"("forbidden_zones": [{"shape": "polygon", "points": [[0.1, 0.1], [0.2, 0.1]]}], "objects")"),
+      "forbidden_zones[0].points", "at least 3 points");
+  expect_error(with(minimal(), R"("objects")",
+                    R"("waste_zone": {"min": [0.3, 0.3], "max": [0.2, 0.5]}, "objects")"),
+               "waste_zone", "min must be below max");
+  expect_error(
+      with(minimal(), R"("objects")",
+           R"("ink_strokes": [{"circuit": "C", "points": [[0.1, 0.1], [0.2, 0.1]]}], "objects")"),
+      "ink_strokes[0].circuit", "unknown circuit");
+}
+
+TEST(SceneIo, ElectrodeErrors) {
+  Scene s = make_empty_scene(false);
+  s.electrodes.bars[1].center = s.electrodes.bars[0].center;  // robot- on top of robot+
+  bool overlap = false;
+  for (const auto& i : validate_scene(s))
+    overlap = overlap ||
+              (i.field == "electrodes.bars[1]" && i.reason.find("overlaps") != std::string::npos);
+  EXPECT_TRUE(overlap);
+
+  Scene inv = make_empty_scene(true);
+  inv.electrodes.inverted = false;  // geometry crosses, flag says it does not
+  bool flag = false;
+  for (const auto& i : validate_scene(inv)) flag = flag || i.field == "electrodes.inverted";
+  EXPECT_TRUE(flag);
+  EXPECT_TRUE(validate_scene(make_empty_scene(true)).empty());
+
+  Scene dup = make_empty_scene(false);
+  dup.electrodes.bars[3].polarity = Polarity::Positive;
+  dup.electrodes.bars[3].center.y = 0.5;
+  bool second = false;
+  for (const auto& i : validate_scene(dup))
+    second = second || i.reason.find("second power+") != std::string::npos;
+  EXPECT_TRUE(second);
+}
+
+TEST(SceneIo, WarningsDoNotFailTheLoad) {
+  std::vector<SceneIssue> warnings;
+  const Scene s =
+      parse_scene(with(minimal(), R"("height": 0.012)", R"("height": 0.004)"), "t.json", &warnings);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0].field, "objects[1].height");
+  EXPECT_NE(warnings[0].reason.find("insulation"), std::string::npos);
+  EXPECT_EQ(s.objects.size(), 2u);
+}
+
+TEST(SceneIo, HostileFilesGiveErrorsNotCrashes) {
+  const std::string full = minimal();
+  for (std::size_t cut : {std::size_t(0), std::size_t(1), full.size() / 3, full.size() - 1}) {
+    const auto errs = errors_of(full.substr(0, cut));
+    ASSERT_FALSE(errs.empty());
+    EXPECT_EQ(errs[0].field, "json");
+  }
+  EXPECT_NE(errors_of(std::string(100000, '[') + std::string(100000, ']'))[0].reason.find(
+                "nested deeper"),
+            std::string::npos);
+  EXPECT_EQ(errors_of("{\"a\": NaN}")[0].field, "json");
+  expect_error(with(minimal(), "0.4, \"y\"", "1e999, \"y\""), "json", "number overflow");
+
+  // A 100 MB file is refused by size before it is read into memory.
+  const fs::path big = fs::temp_directory_path() / "inkstudio_huge_scene.json";
+  {
+    std::ofstream f(big, std::ios::binary);
+    f.seekp(100u << 20);
+    f.put(' ');
+  }
+  try {
+    load_scene(big.string());
+    ADD_FAILURE() << "huge file accepted";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("larger than"), std::string::npos);
+    EXPECT_EQ(std::string(e.what()).rfind(big.string(), 0), 0u);
+  }
+  fs::remove(big);
+  try {
+    load_scene("/nonexistent/dir/scene.json");
+    ADD_FAILURE();
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/scene.json: cannot open"),
+              std::string::npos);
+  }
+}
+
+TEST(SceneIo, SaveIsAtomicAndLeavesNoTemporaries) {
+  const fs::path dir = fs::temp_directory_path() / "inkstudio_save_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path p = dir / "s.json";
+  Scene s = parse_scene(minimal(), "t.json");
+  save_scene(s, p.string());
+  s.objects[0].pose.x = 0.5;
+  save_scene(s, p.string());
+  EXPECT_DOUBLE_EQ(load_scene(p.string()).objects[0].pose.x, 0.5);
+  int files = 0;
+  for (auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
+  EXPECT_EQ(files, 1);
+  // Writing into a folder that does not exist fails cleanly and names the path.
+  try {
+    save_scene(s, (dir / "missing" / "s.json").string());
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("missing/s.json"), std::string::npos);
+  }
+  EXPECT_DOUBLE_EQ(load_scene(p.string()).objects[0].pose.x, 0.5);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace ink

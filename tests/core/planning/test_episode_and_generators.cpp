@@ -1,0 +1,146 @@
+// The paper's episode rule on the spec, and the seven task generators (determinism, counts,
+// solvable by their oracle, and needing it).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/planning/episode.h"
+#include "core/scene/scene_io.h"
+#include "core/scene/task_generator.h"
+
+namespace ink {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+EpisodeScorer scorer() {
+  return [](const Scene& s, const std::vector<OracleAction>& a) {
+    return run_episode(s, a, PlannerKind::AnyAngle).total_reward;
+  };
+}
+
+TEST(Episode, InvertedElectrodesDrawAOneStepBeforeTheLastAction) {
+  Scene s = make_empty_scene(true);
+  Object r;
+  r.id = "ramp";
+  r.kind = ObjectKind::Ramp;
+  r.pose = {0.60, 0.08, 0};
+  r.size = {0.14, 0.06, 0.012};
+  r.deck_length = 0.05;
+  r.slope_length = 0.045;
+  s.objects = {r};
+  const std::vector<OracleAction> put{{"ramp", {0.40, 0.30, kPi / 2}}};
+  const EpisodeOutcome e = run_episode(s, put, PlannerKind::AnyAngle);
+  // A was drawn before the ramp arrived: straight on the table, under the deck now.
+  ASSERT_TRUE(e.circuits[0].feasible);
+  EXPECT_NEAR(e.circuits[0].length, e.circuits[0].mincost, 2e-4);  // 0.5 mm bars: < 0.2 mm more
+  ASSERT_TRUE(e.circuits[1].feasible) << e.circuits[1].reason;
+  EXPECT_GT(e.total_reward, 0.9);
+  EXPECT_EQ(e.final_scene.strokes.size(), 2u);
+  EXPECT_DOUBLE_EQ(e.final_scene.objects[0].pose.x, 0.40);
+  EXPECT_TRUE(s.strokes.empty());  // the input spec is never edited
+  // Without the action B cannot cross A.
+  EXPECT_FALSE(run_episode(s, {}, PlannerKind::AnyAngle).circuits[1].feasible);
+}
+
+TEST(Episode, PlacedObjectRestsOnWhatIsBelow) {
+  Scene s = make_empty_scene(false);
+  Object a;
+  a.id = "a";
+  a.pose = {0.3, 0.1, 0};
+  a.size = {0.06, 0.06, 0.03};
+  Object b = a;
+  b.id = "b";
+  b.pose = {0.5, 0.1, 0};
+  s.objects = {a, b};
+  const Scene out = apply_action(s, {"b", {0.3, 0.1, 0}});
+  EXPECT_NEAR(out.objects[1].z, 0.03, 1e-6);
+  EXPECT_THROW(apply_action(s, {"zz", {0.3, 0.1, 0}}), std::invalid_argument);
+}
+
+struct Expect {
+  const char* task;
+  int obstacles, ramps, zones;
+  bool inverted;
+};
+
+const Expect kTasks[] = {{"remove-obstacle", 1, 0, 0, false},
+                         {"remove-obstacles", 3, 0, 0, false},
+                         {"bridge-forbidden-zone", 0, 1, 1, false},
+                         {"bridge-forbidden-zones", 0, 2, 2, false},
+                         {"draw-above-circuit", 0, 1, 0, true},
+                         {"remove-obstacle+bridge-forbidden-zone", 1, 1, 1, false},
+                         {"all-in-one", 2, 1, 1, true}};
+
+TEST(Generators, SameSeedSameSceneOtherSeedOtherScene) {
+  for (const auto& t : kTasks) {
+    const std::string a = serialize_scene(generate_task(t.task, 7, scorer()).scene);
+    const std::string b = serialize_scene(generate_task(t.task, 7, scorer()).scene);
+    const std::string c = serialize_scene(generate_task(t.task, 8, scorer()).scene);
+    EXPECT_EQ(a, b) << t.task;
+    EXPECT_NE(a, c) << t.task;
+  }
+}
+
+TEST(Generators, CountsSolvabilityAndNeedOverManySeeds) {
+  for (const auto& t : kTasks) {
+    for (std::uint64_t seed = 1; seed <= 15; ++seed) {
+      const GeneratedTask g = generate_task(t.task, seed, scorer());
+      const Scene& s = g.scene;
+      EXPECT_TRUE(validate_scene(s).empty()) << t.task << " " << seed;
+      int obstacles = 0, ramps = 0;
+      for (const auto& o : s.objects) (o.kind == ObjectKind::Ramp ? ramps : obstacles)++;
+      EXPECT_EQ(obstacles, t.obstacles) << t.task;
+      EXPECT_EQ(ramps, t.ramps) << t.task;
+      EXPECT_EQ(static_cast<int>(s.zones.size()), t.zones) << t.task;
+      EXPECT_EQ(s.electrodes.inverted, t.inverted) << t.task;
+      EXPECT_EQ(s.episode_steps(), t.obstacles + t.ramps) << t.task;
+      ASSERT_EQ(static_cast<int>(s.task.oracle.size()), s.episode_steps()) << t.task;
+      // Re-score independently of the generator: solvable by the oracle, and needing it.
+      const double after = run_episode(s, s.task.oracle, PlannerKind::AnyAngle).total_reward;
+      const double before = run_episode(s, {}, PlannerKind::AnyAngle).total_reward;
+      EXPECT_GE(after, 0.9) << t.task << " seed " << seed;
+      EXPECT_LE(before, after - 0.05) << t.task << " seed " << seed;
+      // Obstacles end in the waste zone.
+      const Scene done = run_episode(s, s.task.oracle, PlannerKind::AnyAngle).final_scene;
+      for (const auto& o : done.objects)
+        if (o.kind != ObjectKind::Ramp) {
+          EXPECT_GE(o.pose.x, s.waste->min.x);
+          EXPECT_LE(o.pose.x, s.waste->max.x);
+          EXPECT_GE(o.pose.y, s.waste->min.y);
+          EXPECT_LE(o.pose.y, s.waste->max.y);
+        }
+    }
+  }
+}
+
+TEST(Generators, ShippedRealWorldLayoutIsSolvedByItsOracle) {
+  const Scene s = load_scene(std::string(INK_SOURCE_DIR) + "/scenes/real-world-all-in-one.json");
+  EXPECT_TRUE(s.electrodes.inverted);
+  ASSERT_EQ(s.zones.size(), 1u);
+  ASSERT_EQ(s.objects.size(), 3u);
+  EXPECT_EQ(s.objects[0].kind, ObjectKind::Prism);
+  EXPECT_EQ(s.objects[1].kind, ObjectKind::Cuboid);
+  EXPECT_EQ(s.objects[2].kind, ObjectKind::Ramp);
+  const double after = run_episode(s, s.task.oracle, PlannerKind::AnyAngle).total_reward;
+  const double before = run_episode(s, {}, PlannerKind::AnyAngle).total_reward;
+  EXPECT_GE(after, 0.9);
+  EXPECT_LE(before, 0.5);
+}
+
+TEST(Generators, UnknownTaskAndCancellation) {
+  EXPECT_THROW(generate_task("fly", 1, scorer()), std::invalid_argument);
+  CancelToken c;
+  c.cancel();
+  EXPECT_THROW(generate_task("remove-obstacle", 1, scorer(), {}, &c), Error);
+  SeededRng r1(5), r2(5);
+  for (int i = 0; i < 100; ++i) {
+    const double u = r1.uniform(0.2, 0.3);
+    EXPECT_EQ(u, r2.uniform(0.2, 0.3));
+    EXPECT_GE(u, 0.2);
+    EXPECT_LT(u, 0.3);
+  }
+}
+
+}  // namespace
+}  // namespace ink

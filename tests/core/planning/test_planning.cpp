@@ -1,0 +1,277 @@
+// Planners on scenes with known answers, the reward formula and the electrical estimate.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "core/planning/circuit_planner.h"
+#include "core/planning/cost_map.h"
+#include "core/planning/surface_path.h"
+#include "core/scene/scene_io.h"
+
+namespace ink {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+const PlannerKind kFast[] = {PlannerKind::AnyAngle, PlannerKind::Paper};
+
+Object cuboid(const std::string& id, double x, double y, double sx, double sy, double sz,
+              double yaw = 0) {
+  Object o;
+  o.id = id;
+  o.kind = ObjectKind::Cuboid;
+  o.pose = {x, y, yaw};
+  o.size = {sx, sy, sz};
+  return o;
+}
+
+Object ramp(const std::string& id, double x, double y, double yaw, double width, double height,
+            double deck, double slope) {
+  Object o;
+  o.id = id;
+  o.kind = ObjectKind::Ramp;
+  o.pose = {x, y, yaw};
+  o.size = {deck + 2 * slope, width, height};
+  o.deck_length = deck;
+  o.slope_length = slope;
+  return o;
+}
+
+ForbiddenZone band(double x, double y0, double y1, double thickness) {
+  ForbiddenZone z;
+  z.center = {x, (y0 + y1) / 2, 0};
+  z.size = {thickness, y1 - y0};
+  return z;
+}
+
+TEST(Reward, PaperFormula) {
+  EXPECT_DOUBLE_EQ(circuit_reward(1.0, 1.0, 1.0), 1.0);
+  EXPECT_NEAR(circuit_reward(0.5, 1.0, 1.0), std::exp(-0.5), 1e-15);
+  EXPECT_NEAR(circuit_reward(1.0, 2.0, 2.0), std::exp(-1.0), 1e-15);
+  EXPECT_NEAR(circuit_reward(0.6725, 0.7440, 1.0), std::exp((0.6725 - 0.7440) / 0.7440), 1e-15);
+  EXPECT_DOUBLE_EQ(circuit_reward(1.0, 0.0, 1.0), 0.0);  // no path
+}
+
+/// Default electrodes made flush with the table, so the straight line is exactly direct.
+Scene flush_scene(bool inverted) {
+  Scene s = make_empty_scene(inverted);
+  for (auto& e : s.electrodes.bars) e.thickness = 0;
+  return s;
+}
+
+TEST(Planning, StraightLineEqualsDirectLength) {
+  for (PlannerKind k : kFast) {
+    const ScenePlan p = plan_scene(flush_scene(false), k);
+    for (const auto& c : p.circuits) {
+      ASSERT_TRUE(c.feasible) << to_string(k);
+      EXPECT_NEAR(c.length, c.mincost, 1e-9) << to_string(k);
+      EXPECT_NEAR(c.mincost, 0.6725, 1e-9);  // contact pixel centres 0.06375 .. 0.73625
+      EXPECT_DOUBLE_EQ(c.reward, 1.0);
+    }
+    EXPECT_DOUBLE_EQ(p.total_reward, 1.0);
+  }
+  // With the default 0.5 mm bars the ink steps down onto the table and up again: < 0.2 mm more.
+  const ScenePlan bars = plan_scene(make_empty_scene(false), PlannerKind::AnyAngle);
+  EXPECT_GT(bars.circuits[0].length, bars.circuits[0].mincost);
+  EXPECT_LT(bars.circuits[0].length, bars.circuits[0].mincost + 0.0002);
+  // A diagonal: any-angle is straight; the paper's 8-connected grid A* is not.
+  Scene inv = flush_scene(true);
+  const ScenePlan any = plan_scene(inv, PlannerKind::AnyAngle);
+  EXPECT_NEAR(any.circuits[0].length, any.circuits[0].mincost, 1e-9);
+  const ScenePlan paper = plan_scene(inv, PlannerKind::Paper);
+  EXPECT_GT(paper.circuits[0].length, paper.circuits[0].mincost * 1.02);
+  EXPECT_LT(paper.circuits[0].reward, any.circuits[0].reward);
+}
+
+TEST(Planning, ElectricalEstimate) {
+  Scene s = flush_scene(false);
+  s.ink.width = 0.004;
+  s.ink.sheet_resistance = 2.0;
+  s.ink.wet_thickness = 1e-4;
+  const ScenePlan p = plan_scene(s, PlannerKind::AnyAngle);
+  const auto& a = p.circuits[0];
+  EXPECT_NEAR(a.resistance, 2.0 * a.length / 0.004, 1e-9);  // R_sq * L / w: 336 ohm for 672 mm
+  EXPECT_NEAR(a.resistance, 336.25, 1e-6);
+  EXPECT_NEAR(a.ink_volume, a.length * 0.004 * 1e-4, 1e-15);
+}
+
+TEST(Planning, DetourAroundBoxMatchesAnalyticLength) {
+  // A 50 x 300 mm wall-high box centred on circuit A. With a negligible ink width the free
+  // pixel centres nearest the box lie 1..2 pixels from its faces (the box pixels plus the ring
+  // of wall-adjacent table pixels are blocked): analytic length around a box grown by 1.5 px.
+  Scene s = make_empty_scene(false);
+  s.ink.width = 0.0002;
+  s.planner.clearance_margin = 0;
+  s.objects = {cuboid("box", 0.40, 0.40125, 0.05, 0.30, 0.05)};
+  const double d = 1.5 * 0.0025;
+  const Vec2 a{0.06375, 0.40125}, b{0.73625, 0.40125};
+  const Vec2 c1{0.375 - d, 0.40125 + 0.15 + d}, c2{0.425 + d, c1.y};
+  const double analytic =
+      std::hypot(c1.x - a.x, c1.y - a.y) + (c2.x - c1.x) + std::hypot(b.x - c2.x, b.y - c2.y);
+  const ScenePlan p = plan_scene(s, PlannerKind::AnyAngle);
+  ASSERT_TRUE(p.circuits[0].feasible);
+  EXPECT_NEAR(p.circuits[0].length / analytic, 1.0, 0.01);
+  EXPECT_GT(p.circuits[0].length, 0.6725 * 1.08);  // really detoured (analytic is +10.6 %)
+  const ScenePlan paper = plan_scene(s, PlannerKind::Paper);
+  ASSERT_TRUE(paper.circuits[0].feasible);
+  EXPECT_GE(paper.circuits[0].length, p.circuits[0].length);
+}
+
+TEST(Planning, WallBlocks) {
+  Scene s = make_empty_scene(false);
+  s.objects = {cuboid("wall", 0.40, 0.30, 0.02, 0.599, 0.03)};
+  for (PlannerKind k : kFast) {
+    const ScenePlan p = plan_scene(s, k);
+    EXPECT_FALSE(p.circuits[0].feasible) << to_string(k);
+    EXPECT_FALSE(p.circuits[1].feasible);
+    EXPECT_NE(p.circuits[0].reason.find("no path"), std::string::npos) << p.circuits[0].reason;
+    EXPECT_DOUBLE_EQ(p.total_reward, 0.0);
+  }
+}
+
+TEST(Planning, DrawableSlopeIsClimbedAndTooSteepBlocks) {
+  // A ramp spanning the whole table: ink must go over it. Gradient 12/45 = 0.27 < 0.5.
+  Scene s = make_empty_scene(false);
+  s.objects = {ramp("hill", 0.40, 0.30, 0, 0.598, 0.012, 0.10, 0.045)};
+  const double extra = 2 * (std::hypot(0.045, 0.012) - 0.045);
+  for (auto& e : s.electrodes.bars) e.thickness = 0;
+  for (PlannerKind k : kFast) {
+    const ScenePlan p = plan_scene(s, k);
+    ASSERT_TRUE(p.circuits[0].feasible) << to_string(k) << p.circuits[0].reason;
+    // Any-angle: straight over the hill (exact up to bilinear sampling at the slope creases).
+    // Paper: its grid path passes through sampled groove nodes, so within 1 %.
+    const double tol = k == PlannerKind::AnyAngle ? 0.0002 : 0.01 * 0.6725;
+    EXPECT_NEAR(p.circuits[0].length, 0.6725 + extra, tol) << to_string(k);
+    double top = 0;
+    for (const Vec3& q : p.circuits[0].path) top = std::max(top, q.z);
+    EXPECT_NEAR(top, 0.012, 1e-6);
+  }
+  // Same height over 10 mm: gradient 1.2 > max_slope.
+  s.objects = {ramp("cliff", 0.40, 0.30, 0, 0.598, 0.012, 0.10, 0.010)};
+  for (PlannerKind k : kFast) EXPECT_FALSE(plan_scene(s, k).circuits[0].feasible) << to_string(k);
+  // A looser max_slope makes the same cliff drawable.
+  s.planner.max_slope = 1.5;
+  EXPECT_TRUE(plan_scene(s, PlannerKind::AnyAngle).circuits[0].feasible);
+}
+
+TEST(Planning, ForbiddenZoneBlocksUnlessBridged) {
+  Scene s = make_empty_scene(false);
+  s.zones = {band(0.40, 0.0, 0.60, 0.02)};
+  for (PlannerKind k : kFast) {
+    const ScenePlan p = plan_scene(s, k);
+    EXPECT_FALSE(p.circuits[0].feasible) << to_string(k);
+    EXPECT_FALSE(p.circuits[1].feasible) << to_string(k);
+  }
+  // A ramp deck over the zone on circuit A's line bridges A only (20 mm wide: room for one
+  // trace; a wider deck could carry B beside A).
+  const double ya = electrode_tip(s.electrode(Side::Robot, Polarity::Positive), s.workspace).y;
+  s.objects = {ramp("bridge", 0.40, ya, 0, 0.02, 0.012, 0.05, 0.045)};
+  for (PlannerKind k : kFast) {
+    const ScenePlan p = plan_scene(s, k);
+    EXPECT_TRUE(p.circuits[0].feasible) << to_string(k) << p.circuits[0].reason;
+    EXPECT_FALSE(p.circuits[1].feasible) << to_string(k);
+    EXPECT_NEAR(p.total_reward, 0.5 * p.circuits[0].reward, 1e-12);
+  }
+  // A deck lower than the insulation height does not count as covering.
+  s.objects[0].size.z = 0.005;
+  EXPECT_FALSE(plan_scene(s, PlannerKind::AnyAngle).circuits[0].feasible);
+}
+
+TEST(Planning, OtherCircuitIsCrossedOnlyOverADeck) {
+  Scene s = make_empty_scene(true);
+  const ScenePlan flat = plan_scene(s, PlannerKind::AnyAngle);
+  ASSERT_TRUE(flat.circuits[0].feasible);
+  EXPECT_FALSE(flat.circuits[1].feasible);  // B would have to cross A's ink on the table
+  // A ramp at the crossing, deck across A's straight line: A drawn first runs under it.
+  InkStroke a = plan_stroke(flat.circuits[0], s);
+  s.strokes = {a};
+  s.objects = {ramp("bridge", 0.40, 0.30, kPi / 2, 0.06, 0.012, 0.05, 0.045)};
+  for (PlannerKind k : kFast) {
+    const ScenePlan p = plan_scene(s, k);
+    ASSERT_TRUE(p.circuits[0].drawn);
+    ASSERT_TRUE(p.circuits[1].feasible) << to_string(k) << p.circuits[1].reason;
+    // Where B passes over A's ink it is at least the insulation height above it.
+    const Terrain t = build_terrain(s);
+    for (const Vec3& q : p.circuits[1].path) {
+      int c, r;
+      ASSERT_TRUE(t.to_pixel({q.x, q.y}, &c, &r));
+      const float iz = t.ink_z[0][t.index(c, r)];
+      if (!std::isnan(iz)) {
+        EXPECT_GE(q.z - iz, s.planner.insulation_height - 1e-9);
+      }
+    }
+  }
+  s.objects[0].size.z = 0.006;  // too thin to insulate
+  EXPECT_FALSE(plan_scene(s, PlannerKind::AnyAngle).circuits[1].feasible);
+}
+
+TEST(Planning, CoveredElectrodeIsReported) {
+  Scene s = make_empty_scene(false);
+  const Vec2 tip = electrode_tip(s.electrode(Side::Robot, Polarity::Negative), s.workspace);
+  s.objects = {cuboid("lid", tip.x + 0.01, tip.y, 0.05, 0.05, 0.03)};
+  const ScenePlan p = plan_scene(s, PlannerKind::AnyAngle);
+  EXPECT_TRUE(p.circuits[0].feasible);
+  EXPECT_FALSE(p.circuits[1].feasible);
+  EXPECT_NE(p.circuits[1].reason.find("robot electrode is covered by an object"), std::string::npos)
+      << p.circuits[1].reason;
+}
+
+TEST(Planning, AnyAngleIsWithinOnePercentOfTheReferenceOnShippedScenes) {
+  // The reference searches every lattice move up to 8 px; its excess over the continuous
+  // optimum in free space is bounded by the lattice error (about 0.2 %), so the true optimum
+  // lies in [ref / (1 + err), ref]. Any-angle <= 1.01 * optimum is then guaranteed by
+  // any <= 1.01 * ref / (1 + err).
+  const double err = reference_lattice_error();
+  EXPECT_LT(err, 0.003);
+  int compared = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(INK_SOURCE_DIR) / "scenes")) {
+    if (entry.path().extension() != ".json") continue;
+    const Scene s = load_scene(entry.path().string());
+    Terrain t = build_terrain(s);
+    for (CircuitId c : {CircuitId::A, CircuitId::B}) {
+      const CostMap m(s, t, c);
+      const PathSearch any = find_path(m, PlannerKind::AnyAngle);
+      const PathSearch ref = find_path(m, PlannerKind::Reference);
+      const PathSearch paper = find_path(m, PlannerKind::Paper);
+      ASSERT_EQ(any.status == PathSearch::Status::Found, ref.status == PathSearch::Status::Found)
+          << entry.path();
+      ASSERT_EQ(paper.status == PathSearch::Status::Found, ref.status == PathSearch::Status::Found)
+          << entry.path();
+      if (ref.status != PathSearch::Status::Found) continue;
+      const double la = polyline_length(surface_polyline(m, any.vertices));
+      const double lr = polyline_length(surface_polyline(m, ref.vertices));
+      const double lp = polyline_length(surface_polyline(m, paper.vertices));
+      EXPECT_LE(la, 1.01 * lr / (1 + err)) << entry.path() << " circuit " << to_string(c);
+      EXPECT_GE(lp, la * 0.999) << entry.path();
+      ++compared;
+      InkStroke st{c, s.ink.width, surface_polyline(m, any.vertices), ""};
+      paint_ink(t, st);
+    }
+  }
+  EXPECT_GE(compared, 8);
+}
+
+TEST(Planning, CancelledSearchReportsCancelled) {
+  Scene s = make_empty_scene(false);
+  s.objects = {cuboid("box", 0.40, 0.40125, 0.05, 0.30, 0.05)};
+  const Terrain t = build_terrain(s);
+  const CostMap m(s, t, CircuitId::A);
+  CancelToken cancel;
+  cancel.cancel();
+  EXPECT_EQ(find_path(m, PlannerKind::Reference, &cancel).status, PathSearch::Status::Cancelled);
+  EXPECT_EQ(find_path(m, PlannerKind::AnyAngle, &cancel).status, PathSearch::Status::Cancelled);
+  EXPECT_EQ(find_path(m, PlannerKind::Paper, &cancel).status, PathSearch::Status::Cancelled);
+}
+
+TEST(Planning, PlannerNames) {
+  PlannerKind k;
+  EXPECT_TRUE(parse_planner("paper", &k));
+  EXPECT_EQ(k, PlannerKind::Paper);
+  EXPECT_TRUE(parse_planner("anyangle", &k));
+  EXPECT_EQ(k, PlannerKind::AnyAngle);
+  EXPECT_FALSE(parse_planner("dijkstra", &k));
+}
+
+}  // namespace
+}  // namespace ink
