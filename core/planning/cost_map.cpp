@@ -101,6 +101,10 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   for (int r = 0; r < rows_; ++r)
     for (int c = 0; c < cols_; ++c) {
       const int d = std::min(std::min(c + 1, cols_ - c), std::min(r + 1, rows_ - r));
+      if (d > R) {
+        c = std::max(c, cols_ - R - 2);  // skip the interior of this row
+        continue;
+      }
       if (double(d) * d < need) free_[r * cols_ + c] = 0;
     }
 
@@ -117,6 +121,27 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   start_ = contact(Side::Robot);
   goal_ = contact(Side::Power);
   const char* name = circuit == CircuitId::A ? "A" : "B";
+  if (start_ >= 0 && goal_ >= 0 && free_[start_] && free_[goal_]) {
+    // Flood fill from the start, stopping as soon as the goal is reached.
+    std::vector<std::uint8_t> seen(n, 0);
+    std::vector<int> stack{start_};
+    seen[start_] = 1;
+    while (!stack.empty() && !connected_) {
+      const int s = stack.back();
+      stack.pop_back();
+      const int sc = s % cols_, sr = s / cols_;
+      for (int k = 0; k < 8; ++k) {
+        const int c2 = sc + kDc[k], r2 = sr + kDr[k];
+        if (c2 < 0 || r2 < 0 || c2 >= cols_ || r2 >= rows_) continue;
+        const int q = r2 * cols_ + c2;
+        if (seen[q] || !free_[q]) continue;
+        if (k >= 4 && (!free_[sr * cols_ + c2] || !free_[r2 * cols_ + sc])) continue;
+        seen[q] = 1;
+        if (q == goal_) connected_ = true;
+        stack.push_back(q);
+      }
+    }
+  }
   auto covered = [&](int i) { return t.object[i] >= 0 || t.electrode[i] < 0; };
   const std::string c = std::string("circuit ") + name + ": ";
   if (start_ < 0 || goal_ < 0)

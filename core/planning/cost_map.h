@@ -50,6 +50,10 @@ class CostMap {
   /// Empty when start and goal are free; otherwise why the circuit cannot be planned.
   const std::string& problem() const { return problem_; }
 
+  /// True when start and goal lie in one 8-connected region of free pixels (diagonal steps
+  /// only where both side pixels are free, as the searches move): otherwise no path exists.
+  bool connected() const { return connected_; }
+
   /// Clearance radius in meters (ink half-width + margin).
   double clearance() const { return clearance_; }
   const PlannerParams& params() const { return params_; }
@@ -64,6 +68,7 @@ class CostMap {
   std::vector<std::uint8_t> free_;
   std::vector<std::uint8_t> flat_;
   int start_ = -1, goal_ = -1;
+  bool connected_ = false;
   std::string problem_;
 };
 

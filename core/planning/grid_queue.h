@@ -31,29 +31,36 @@ class GridQueue {
 /// boundary, i.e. within `width` overall for a monotone f.
 class BucketQueue {
  public:
-  BucketQueue(double base, double width) : base_(base), inv_(1.0 / width) {}
+  BucketQueue(double base, double width) : base_(base), inv_(1.0 / width) {
+    entries_.reserve(1 << 14);
+  }
   void push(double f, int node) {
     long k = static_cast<long>((f - base_) * inv_);
     if (k < cursor_) k = cursor_;
-    if (static_cast<std::size_t>(k) >= buckets_.size())
-      buckets_.resize(static_cast<std::size_t>(k) + 64);
-    buckets_[k].push_back(node);
+    if (static_cast<std::size_t>(k) >= head_.size())
+      head_.resize(static_cast<std::size_t>(k) * 2 + 64, -1);
+    entries_.push_back({node, head_[k]});
+    head_[k] = static_cast<int>(entries_.size()) - 1;
     ++size_;
   }
   bool empty() const { return size_ == 0; }
   int pop() {
-    while (buckets_[cursor_].empty()) ++cursor_;
-    const int n = buckets_[cursor_].back();
-    buckets_[cursor_].pop_back();
+    while (head_[cursor_] < 0) ++cursor_;
+    const Entry e = entries_[head_[cursor_]];
+    head_[cursor_] = e.next;
     --size_;
-    return n;
+    return e.node;
   }
 
  private:
+  struct Entry {
+    int node, next;  ///< next: previous entry of the same bucket (a singly linked stack)
+  };
   double base_, inv_;
   long cursor_ = 0;
   std::size_t size_ = 0;
-  std::vector<std::vector<int>> buckets_;
+  std::vector<int> head_;       ///< per bucket: index of its newest entry, -1 when empty
+  std::vector<Entry> entries_;  ///< all pushes, never freed during one search
 };
 
 /// The 8 neighbour offsets (dc, dr) and their planar lengths in pixels.

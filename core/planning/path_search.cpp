@@ -33,6 +33,13 @@ PathSearch find_path(const CostMap& map, PlannerKind kind, const CancelToken* ca
     r.reason = map.problem();
     return r;
   }
+  if (!map.connected()) {
+    PathSearch r;
+    r.reason = std::string("circuit ") + to_string(map.circuit()) +
+               ": no path between the electrodes (walls, forbidden zones or the other circuit's "
+               "ink cut them off)";
+    return r;
+  }
   switch (kind) {
     case PlannerKind::Paper:
       return find_path_paper(map, cancel);

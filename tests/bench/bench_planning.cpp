@@ -1,0 +1,53 @@
+// Planning both circuits of every shipped scene with each planner.
+// Counters: total length of the two circuits and its ratio to the reference planner's (the
+// dense-lattice A*, within reference_lattice_error() of the optimum), reward.
+//   build/tests/bench/bench_planning --benchmark_repetitions=5
+//   --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <map>
+
+#include "core/planning/circuit_planner.h"
+#include "core/scene/scene_io.h"
+
+namespace {
+
+double total_length(const ink::ScenePlan& p) {
+  return p.circuits[0].length + p.circuits[1].length;
+}
+
+void plan(benchmark::State& state, const ink::Scene& scene, ink::PlannerKind kind, double ref_len) {
+  ink::ScenePlan p;
+  for (auto _ : state) {
+    p = ink::plan_scene(scene, kind);
+    benchmark::DoNotOptimize(p.total_reward);
+  }
+  state.counters["length_mm"] = total_length(p) * 1e3;
+  state.counters["ratio_vs_ref"] = ref_len > 0 ? total_length(p) / ref_len : 0;
+  state.counters["total_reward"] = benchmark::Counter(p.total_reward);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace fs = std::filesystem;
+  std::map<std::string, ink::Scene> scenes;
+  for (const auto& e : fs::directory_iterator(fs::path(INK_SOURCE_DIR) / "scenes"))
+    if (e.path().extension() == ".json")
+      scenes[e.path().stem().string()] = ink::load_scene(e.path().string());
+  for (const auto& [name, scene] : scenes) {
+    // Same circuits as the planners under test: the reference also plans A first.
+    const double ref = total_length(ink::plan_scene(scene, ink::PlannerKind::Reference));
+    for (ink::PlannerKind k : {ink::PlannerKind::AnyAngle, ink::PlannerKind::Paper}) {
+      const ink::Scene* s = &scene;
+      benchmark::RegisterBenchmark((std::string(ink::to_string(k)) + "/" + name).c_str(),
+                                   [s, k, ref](benchmark::State& st) { plan(st, *s, k, ref); })
+          ->Unit(benchmark::kMillisecond);
+    }
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
