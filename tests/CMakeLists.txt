@@ -1,4 +1,7 @@
 add_subdirectory(core)
+if(NOT INK_CORE_ONLY)
+  add_subdirectory(app)
+endif()
 if(INK_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -44,10 +44,11 @@ bool parse_u64(const char* s, std::uint64_t* out) {
 }
 
 void print_issues(const std::string& file, const std::vector<ink::SceneIssue>& issues) {
-  for (const auto& i : issues)
-    std::fprintf(stderr, "%s:%s: %s%s\n", file.c_str(), i.field.c_str(),
-                 i.severity == ink::SceneIssue::Severity::Warning ? "warning: " : "",
-                 i.reason.c_str());
+  for (const auto& i : issues) {
+    const char* warn = i.severity == ink::SceneIssue::Severity::Warning ? "warning: " : "";
+    if (i.field.empty()) std::fprintf(stderr, "%s: %s%s\n", file.c_str(), warn, i.reason.c_str());
+    else std::fprintf(stderr, "%s:%s: %s%s\n", file.c_str(), i.field.c_str(), warn, i.reason.c_str());
+  }
 }
 
 }  // namespace

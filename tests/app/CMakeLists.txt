@@ -1,0 +1,2 @@
+add_test(NAME inkctl_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/inkctl_cli_test.sh $<TARGET_FILE:inkctl> ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# End-to-end checks of inkctl validate / generate / plan: outputs, files and exit codes.
+set -u
+INKCTL="$1"
+SRC="$2"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+check() {  # check NAME EXPECTED_RC ACTUAL_RC
+  if [ "$2" != "$3" ]; then echo "FAIL: $1: exit $3, expected $2"; fail=1; else echo "ok: $1"; fi
+}
+contains() {  # contains NAME FILE TEXT
+  if grep -qF -- "$3" "$2"; then echo "ok: $1"; else echo "FAIL: $1: '$3' not in $2:"; cat "$2"; fail=1; fi
+}
+
+"$INKCTL" validate "$SRC"/scenes/*.json >"$tmp/out" 2>"$tmp/err"; check "validate shipped scenes" 0 $?
+contains "validate prints ok" "$tmp/out" "real-world-all-in-one.json: ok (3 objects"
+
+printf '{"format": "inkstudio-scene", "version": 1, "objects": [{"id": "b", "kind": "cuboid", "pose": {"x": 0.9, "y": 0.3}, "size": [0.05, -1, 0.05]}]}' >"$tmp/bad.json"
+"$INKCTL" validate "$tmp/bad.json" >"$tmp/out" 2>"$tmp/err"; check "validate invalid scene" 1 $?
+contains "error names file, field, reason" "$tmp/err" "$tmp/bad.json:objects[0].size[1]: must be > 0 (got -1)"
+"$INKCTL" validate "$tmp/missing.json" >"$tmp/out" 2>"$tmp/err"; check "validate unreadable file" 3 $?
+contains "unreadable file message" "$tmp/err" "missing.json: cannot open"
+head -c 40 "$SRC/scenes/remove-obstacle.json" >"$tmp/trunc.json"
+"$INKCTL" plan "$tmp/trunc.json" >"$tmp/out" 2>"$tmp/err"; check "plan truncated scene" 3 $?
+contains "truncated scene message" "$tmp/err" "trunc.json:json: parse error"
+
+"$INKCTL" generate --task draw-above-circuit --seed 3 --count 2 --out "$tmp/gen" >"$tmp/out" 2>"$tmp/err"; check "generate" 0 $?
+[ -f "$tmp/gen/draw-above-circuit-3.json" ] && [ -f "$tmp/gen/draw-above-circuit-4.json" ]; check "generated files exist" 0 $?
+"$INKCTL" generate --task draw-above-circuit --seed 3 --out "$tmp/gen2" >/dev/null 2>&1
+cmp -s "$tmp/gen/draw-above-circuit-3.json" "$tmp/gen2/draw-above-circuit-3.json"; check "same seed same file" 0 $?
+"$INKCTL" generate --task fly --seed 1 --out "$tmp/x" >"$tmp/out" 2>"$tmp/err"; check "generate unknown task" 2 $?
+contains "unknown task message" "$tmp/err" "unknown task \"fly\""
+
+"$INKCTL" plan "$tmp/gen/draw-above-circuit-3.json" >"$tmp/out" 2>"$tmp/err"; check "plan blocked circuit" 1 $?
+contains "blocked circuit reported" "$tmp/out" "circuit B: infeasible"
+"$INKCTL" plan "$tmp/gen/draw-above-circuit-3.json" --oracle --json --png "$tmp/p.png" >"$tmp/out.json" 2>"$tmp/err"; check "plan after oracle" 0 $?
+python3 - "$tmp/out.json" <<'PY' || fail=1
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["planner"] == "anyangle" and d["oracle"] is True
+a, b = d["circuits"]
+assert a["feasible"] and b["feasible"], d
+assert d["total_reward"] >= 0.9, d["total_reward"]
+assert abs(a["resistance_ohm"] - 2.0 * a["length_m"] / 0.004) < 1e-6
+assert len(b["path"]) >= 2 and max(p[2] for p in b["path"]) > 0.011  # B climbs the ramp deck
+print("ok: json output")
+PY
+[ "$(head -c 8 "$tmp/p.png" | od -An -tx1 | tr -d ' ')" = "89504e470d0a1a0a" ]; check "png written" 0 $?
+"$INKCTL" plan "$SRC/scenes/remove-obstacle.json" --planner dijkstra >/dev/null 2>&1; check "bad planner name" 2 $?
+"$INKCTL" plan "$SRC/scenes/real-world-all-in-one.json" --planner paper >"$tmp/out" 2>&1; check "paper planner runs" 1 $?
+contains "paper planner named" "$tmp/out" "planner paper"
+"$INKCTL" frobnicate >/dev/null 2>&1; check "unknown command" 2 $?
+"$INKCTL" --help >"$tmp/out"; check "help" 0 $?
+contains "help lists plan" "$tmp/out" "plan       plan both ink circuits"
+
+if [ $fail -ne 0 ]; then echo "inkctl CLI test FAILED"; exit 1; fi
+echo "inkctl CLI test passed"
