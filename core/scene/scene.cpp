@@ -102,6 +102,19 @@ double object_height_at(const Object& o, Vec2 p) {
   return -1;
 }
 
+Object make_ramp(const std::string& id, Pose2 pose, double width, double height, double deck_length,
+                 double slope_length) {
+  Object o;
+  o.id = id;
+  o.kind = ObjectKind::Ramp;
+  o.pose = pose;
+  o.size = {deck_length + 2 * slope_length, width, height};
+  o.deck_length = deck_length;
+  o.slope_length = slope_length;
+  o.color = {235, 200, 60};
+  return o;
+}
+
 std::vector<Electrode> default_electrodes(const Workspace& ws, bool inverted) {
   const double len = 0.06, margin = 0.005;
   const double y_hi = ws.size_y * 2.0 / 3.0, y_lo = ws.size_y / 3.0;

@@ -204,6 +204,10 @@ double object_length(const Object& o);
 /// when p is outside its footprint.
 double object_height_at(const Object& o, Vec2 p);
 
+/// A ramp object (its footprint length is deck_length + 2 slope_length).
+Object make_ramp(const std::string& id, Pose2 pose, double width, double height, double deck_length,
+                 double slope_length);
+
 /// The default four bars (normal or inverted layout) for a workspace.
 std::vector<Electrode> default_electrodes(const Workspace& ws, bool inverted);
 /// A scene with the default workspace, electrodes and parameters and no objects.

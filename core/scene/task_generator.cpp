@@ -58,16 +58,8 @@ Line circuit_line(const Scene& s, CircuitId c) {
 }
 
 /// Ramp dimensions shared by all tasks: 12 mm deck (>= 8 mm insulation), slope 0.27 (< 0.5).
-Object make_ramp(const std::string& id) {
-  Object o;
-  o.id = id;
-  o.kind = ObjectKind::Ramp;
-  o.size = {0, 0.06, 0.012};
-  o.deck_length = 0.05;
-  o.slope_length = 0.045;
-  o.size.x = o.deck_length + 2 * o.slope_length;
-  o.color = {235, 200, 60};
-  return o;
+Object task_ramp(const std::string& id) {
+  return make_ramp(id, {}, 0.06, 0.012, 0.05, 0.045);
 }
 
 const Color kObstacleColors[] = {
@@ -231,7 +223,7 @@ bool sample_layout(const std::string& task, SeededRng& rng, Layout* out) {
 
   // Ramps: parked, with the placements the oracle may choose from.
   for (int k = 0; k < n.ramps; ++k) {
-    Object ramp = make_ramp("ramp" + std::to_string(k + 1));
+    Object ramp = task_ramp("ramp" + std::to_string(k + 1));
     if (!park_ramp(rng, s, ramp)) return false;
     std::vector<OracleAction> options;
     if (!n.inverted) {

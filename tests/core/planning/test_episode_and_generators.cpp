@@ -21,14 +21,7 @@ EpisodeScorer scorer() {
 
 TEST(Episode, InvertedElectrodesDrawAOneStepBeforeTheLastAction) {
   Scene s = make_empty_scene(true);
-  Object r;
-  r.id = "ramp";
-  r.kind = ObjectKind::Ramp;
-  r.pose = {0.60, 0.08, 0};
-  r.size = {0.14, 0.06, 0.012};
-  r.deck_length = 0.05;
-  r.slope_length = 0.045;
-  s.objects = {r};
+  s.objects = {make_ramp("ramp", {0.60, 0.08, 0}, 0.06, 0.012, 0.05, 0.045)};
   const std::vector<OracleAction> put{{"ramp", {0.40, 0.30, kPi / 2}}};
   const EpisodeOutcome e = run_episode(s, put, PlannerKind::AnyAngle);
   // A was drawn before the ramp arrived: straight on the table, under the deck now.

@@ -27,14 +27,7 @@ Object cuboid(const std::string& id, double x, double y, double sx, double sy, d
 
 Object ramp(const std::string& id, double x, double y, double yaw, double width, double height,
             double deck, double slope) {
-  Object o;
-  o.id = id;
-  o.kind = ObjectKind::Ramp;
-  o.pose = {x, y, yaw};
-  o.size = {deck + 2 * slope, width, height};
-  o.deck_length = deck;
-  o.slope_length = slope;
-  return o;
+  return make_ramp(id, {x, y, yaw}, width, height, deck, slope);
 }
 
 ForbiddenZone band(double x, double y0, double y1, double thickness) {

@@ -46,13 +46,7 @@ TEST(Terrain, ObjectsHaveExactHeights) {
   prism.kind = ObjectKind::Prism;
   prism.pose = {0.55, 0.15, 0};
   prism.size = {0.10, 0.05, 0.04};  // ridge along x at y = 0.15
-  Object ramp;
-  ramp.id = "ramp";
-  ramp.kind = ObjectKind::Ramp;
-  ramp.pose = {0.55, 0.45, 0};
-  ramp.size = {0.14, 0.06, 0.012};
-  ramp.deck_length = 0.05;
-  ramp.slope_length = 0.045;
+  const Object ramp = make_ramp("ramp", {0.55, 0.45, 0}, 0.06, 0.012, 0.05, 0.045);
   s.objects = {box, prism, ramp};
   const Terrain t = build_terrain(s);
   EXPECT_FLOAT_EQ(h_at(t, 0.30, 0.30), 0.05f);
@@ -81,13 +75,7 @@ TEST(Terrain, ZonesElectrodesInkAndCovering) {
   poly.points = {{0.10, 0.05}, {0.20, 0.05}, {0.15, 0.12}};
   s.zones = {z, poly};
   s.waste = WasteZone{{0.08, 0.48}, {0.30, 0.59}, {}, ""};
-  Object ramp;
-  ramp.id = "ramp";
-  ramp.kind = ObjectKind::Ramp;
-  ramp.pose = {0.40, 0.35, 0};
-  ramp.size = {0.14, 0.06, 0.012};
-  ramp.deck_length = 0.05;
-  ramp.slope_length = 0.045;
+  const Object ramp = make_ramp("ramp", {0.40, 0.35, 0}, 0.06, 0.012, 0.05, 0.045);
   s.objects = {ramp};
   InkStroke ink;
   ink.circuit = CircuitId::B;
