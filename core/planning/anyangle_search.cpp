@@ -150,8 +150,28 @@ struct Route {
   bool cancelled = false;
 };
 
-Route route16(const CostMap& m, const std::vector<char>& veto, const CancelToken* cancel,
-              std::size_t* expanded) {
+/// Largest relative excess of the 16-move lattice length over the straight distance, over all
+/// directions (the worst lies between moves (1, 0) and (2, 1)); about 2.7 %.
+double lattice16_excess() {
+  static const double e = [] {
+    double worst = 0;
+    for (int s = 0; s <= 1000; ++s) {  // directions a (1, 0) + b (2, 1), a + b = 1
+      const double b = s / 1000.0, a = 1 - b;
+      worst = std::max(worst, (a + b * std::sqrt(5.0)) / std::hypot(a + 2 * b, b) - 1);
+    }
+    for (int s = 0; s <= 1000; ++s) {  // between (2, 1) and (1, 1)
+      const double b = s / 1000.0, a = 1 - b;
+      worst = std::max(
+          worst, (a * std::sqrt(5.0) + b * std::sqrt(2.0)) / std::hypot(2 * a + b, a + b) - 1);
+    }
+    return worst;
+  }();
+  return e;
+}
+
+/// `f_limit`: nodes whose lattice f exceeds it are not queued (the route is not wanted then).
+Route route16(const CostMap& m, const std::vector<char>& veto, double f_limit,
+              const CancelToken* cancel, std::size_t* expanded) {
   Route out;
   const int n = m.cols() * m.rows(), cols = m.cols(), rows = m.rows();
   const int start = m.start(), goal = m.goal();
@@ -190,9 +210,11 @@ Route route16(const CostMap& m, const std::vector<char>& veto, const CancelToken
           dz == 0 ? mv[k].len * px : std::sqrt(mv[k].len * mv[k].len * px2 + dz * dz);
       const double cand = g[s] + step;
       if (cand < g[q]) {
+        const double f = cand + lattice16(q, goal, cols) * px;
+        if (f > f_limit) continue;
         g[q] = cand;
         parent[q] = s;
-        open.push(cand + lattice16(q, goal, cols) * px, q);
+        open.push(f, q);
       }
     }
   }
@@ -216,7 +238,7 @@ std::vector<int> taut(const CostMap& m, const Route& r, double* length) {
 
 PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
   PathSearch res;
-  const Route first = route16(m, {}, cancel, &res.expanded);
+  const Route first = route16(m, {}, kInf, cancel, &res.expanded);
   if (first.cancelled) {
     res.status = PathSearch::Status::Cancelled;
     return res;
@@ -256,7 +278,10 @@ PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
           const int cc = p % cols + dc, rr = p / cols + dr;
           if (cc >= 0 && rr >= 0 && cc < cols && rr < m.rows()) veto[rr * cols + cc] = 0;
         }
-    const Route second = route16(m, veto, cancel, &res.expanded);
+    // A route on the other side is only wanted if its taut length beats ours; its lattice
+    // length is then below (1 + excess) times ours, so nothing beyond that bound is searched.
+    const double limit = res.cost * (1 + lattice16_excess()) + 1e-9;
+    const Route second = route16(m, veto, limit, cancel, &res.expanded);
     if (second.cancelled) {
       res.status = PathSearch::Status::Cancelled;
       return res;
