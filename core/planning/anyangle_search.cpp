@@ -6,6 +6,7 @@
 // really cover.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "core/planning/grid_queue.h"
@@ -169,21 +170,87 @@ double lattice16_excess() {
   return e;
 }
 
+/// The free mask and heights of a CostMap, optionally coarsened by `factor` (a coarse cell is
+/// free when all its pixels are free and not vetoed), with a 2-cell border of blocked cells so
+/// the 16 moves need no bounds checks.
+struct PaddedGrid {
+  int cols = 0, rows = 0, stride = 0, factor = 1, fine_cols = 0;
+  double res = 0;
+  int start = 0, goal = 0;  ///< padded indices
+  int fine_start = 0, fine_goal = 0;
+  std::vector<std::uint8_t> ok;
+  std::vector<float> h;
+
+  PaddedGrid(const CostMap& m, int f, const std::vector<char>* veto)
+      : cols(m.cols() / f),
+        rows(m.rows() / f),
+        stride(m.cols() / f + 4),
+        factor(f),
+        fine_cols(m.cols()),
+        res(m.resolution() * f),
+        fine_start(m.start()),
+        fine_goal(m.goal()),
+        ok(static_cast<std::size_t>(stride) * (rows + 4), 0),
+        h(static_cast<std::size_t>(stride) * (rows + 4), 0.0f) {
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < cols; ++c) {
+        bool all = true;
+        float sum = 0;
+        for (int dr = 0; dr < f; ++dr)
+          for (int dc = 0; dc < f; ++dc) {
+            const int i = (r * f + dr) * fine_cols + c * f + dc;
+            all = all && m.free(i) && (!veto || !(*veto)[i]);
+            sum += static_cast<float>(m.height(i));
+          }
+        ok[pad(c, r)] = all ? 1 : 0;
+        h[pad(c, r)] = sum / static_cast<float>(f * f);
+      }
+    start = pad(fine_start % fine_cols / f, fine_start / fine_cols / f);
+    goal = pad(fine_goal % fine_cols / f, fine_goal / fine_cols / f);
+    ok[start] = ok[goal] = 1;
+  }
+  int pad(int c, int r) const { return (r + 2) * stride + c + 2; }
+  /// The fine pixel standing for a padded cell (the contacts map to themselves).
+  int fine(int p) const {
+    if (p == start) return fine_start;
+    if (p == goal) return fine_goal;
+    return (p / stride - 2) * factor * fine_cols + (p % stride - 2) * factor;
+  }
+};
+
 /// `f_limit`: nodes whose lattice f exceeds it are not queued (the route is not wanted then).
-Route route16(const CostMap& m, const std::vector<char>& veto, double f_limit,
-              const CancelToken* cancel, std::size_t* expanded) {
+Route route16(const PaddedGrid& pg, const CostMap& m, double f_limit, const CancelToken* cancel,
+              std::size_t* expanded) {
   Route out;
-  const int n = m.cols() * m.rows(), cols = m.cols(), rows = m.rows();
-  const int start = m.start(), goal = m.goal();
+  const int stride = pg.stride, n = static_cast<int>(pg.ok.size());
+  const int start = pg.start, goal = pg.goal;
+  const int gc = goal % stride, gr = goal / stride;
   const Move16* mv = moves16();
-  auto ok = [&](int q) { return m.free(q) && (veto.empty() || !veto[q]); };
-  std::vector<double> g(n, kInf);
+  int delta[16], via0[16], via1[16];
+  float len[16], len2[16];
+  const double px = pg.res;
+  for (int k = 0; k < 16; ++k) {
+    delta[k] = mv[k].dr * stride + mv[k].dc;
+    via0[k] = mv[k].nvia ? mv[k].via[0][1] * stride + mv[k].via[0][0] : 0;
+    via1[k] = mv[k].nvia ? mv[k].via[1][1] * stride + mv[k].via[1][0] : 0;
+    len[k] = static_cast<float>(mv[k].len * px);
+    len2[k] = len[k] * len[k];
+  }
+  auto h16 = [&](int c, int r) {
+    int dx = c > gc ? c - gc : gc - c, dy = r > gr ? r - gr : gr - r;
+    if (dx < dy) std::swap(dx, dy);
+    const double l = 2 * dy <= dx
+                         ? dy * 2.23606797749979 + (dx - 2 * dy)
+                         : (dx - dy) * 2.23606797749979 + (2 * dy - dx) * 1.4142135623730951;
+    return l * px;
+  };
+  std::vector<float> g(n, std::numeric_limits<float>::infinity());
   std::vector<int> parent(n, -1);
-  std::vector<char> closed(n, 0);
-  const double px = m.resolution(), px2 = px * px;
-  BucketQueue open(lattice16(start, goal, cols) * px, 1e-4);
+  std::vector<std::uint8_t> closed(n, 0);
+  const double h0 = h16(start % stride, start / stride);
+  BucketQueue open(h0, 1e-4);
   g[start] = 0;
-  open.push(lattice16(start, goal, cols) * px, start);
+  open.push(h0, start);
   while (!open.empty()) {
     const int s = open.pop();
     if (closed[s]) continue;
@@ -194,23 +261,15 @@ Route route16(const CostMap& m, const std::vector<char>& veto, double f_limit,
       out.cancelled = true;
       return out;
     }
-    const int sc = s % cols, sr = s / cols;
-    const double hs = m.height(s);
+    const int sc = s % stride, sr = s / stride;
+    const float hs = pg.h[s], gs = g[s];
     for (int k = 0; k < 16; ++k) {
-      const int c = sc + mv[k].dc, r = sr + mv[k].dr;
-      if (c < 0 || r < 0 || c >= cols || r >= rows) continue;
-      const int q = r * cols + c;
-      if (closed[q] || !ok(q)) continue;
-      bool through = true;
-      for (int v = 0; v < mv[k].nvia && through; ++v)
-        through = ok((sr + mv[k].via[v][1]) * cols + sc + mv[k].via[v][0]);
-      if (!through) continue;
-      const double dz = m.height(q) - hs;
-      const double step =
-          dz == 0 ? mv[k].len * px : std::sqrt(mv[k].len * mv[k].len * px2 + dz * dz);
-      const double cand = g[s] + step;
+      const int q = s + delta[k];
+      if (closed[q] || !pg.ok[q] || !pg.ok[s + via0[k]] || !pg.ok[s + via1[k]]) continue;
+      const float dz = pg.h[q] - hs;
+      const float cand = gs + (dz == 0 ? len[k] : std::sqrt(len2[k] + dz * dz));
       if (cand < g[q]) {
-        const double f = cand + lattice16(q, goal, cols) * px;
+        const double f = cand + h16(sc + mv[k].dc, sr + mv[k].dr);
         if (f > f_limit) continue;
         g[q] = cand;
         parent[q] = s;
@@ -219,9 +278,20 @@ Route route16(const CostMap& m, const std::vector<char>& veto, double f_limit,
     }
   }
   if (!closed[goal]) return out;
-  for (int v = goal; v != -1; v = parent[v]) out.chain.push_back(v);
+  for (int v = goal; v != -1; v = parent[v]) out.chain.push_back(pg.fine(v));
   std::reverse(out.chain.begin(), out.chain.end());
-  for (int v : out.chain) out.g.push_back(g[v]);
+  // Cumulative surface costs along the chain, on the fine map (the floats above only order the
+  // search). A coarse chain whose hop leaves the free pixels is dropped.
+  out.g.assign(out.chain.size(), 0.0);
+  for (std::size_t k = 1; k < out.chain.size(); ++k) {
+    const double d = seg(m, out.chain[k - 1], out.chain[k]);
+    if (d == kInf) {
+      out.chain.clear();
+      out.g.clear();
+      return out;
+    }
+    out.g[k] = out.g[k - 1] + d;
+  }
   return out;
 }
 
@@ -238,7 +308,7 @@ std::vector<int> taut(const CostMap& m, const Route& r, double* length) {
 
 PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
   PathSearch res;
-  const Route first = route16(m, {}, kInf, cancel, &res.expanded);
+  const Route first = route16(PaddedGrid(m, 1, nullptr), m, kInf, cancel, &res.expanded);
   if (first.cancelled) {
     res.status = PathSearch::Status::Cancelled;
     return res;
@@ -254,6 +324,7 @@ PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
   // The 16-move lattice overrates some directions by up to 2.7 %, which can pick the wrong
   // side of an obstacle when both sides are close. When the taut path bends, search once more
   // with that path walled off (except near the contacts) and keep the shorter taut result.
+  // The veto is 3 px wide so that it also walls off the 2x coarser grid.
   if (res.vertices.size() > 2) {
     const int cols = m.cols();
     std::vector<char> veto(static_cast<std::size_t>(cols) * m.rows(), 0);
@@ -281,7 +352,9 @@ PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
     // A route on the other side is only wanted if its taut length beats ours; its lattice
     // length is then below (1 + excess) times ours, so nothing beyond that bound is searched.
     const double limit = res.cost * (1 + lattice16_excess()) + 1e-9;
-    const Route second = route16(m, veto, limit, cancel, &res.expanded);
+    // The check runs on a 2x coarser grid: a quarter of the nodes, and only a hint (the result
+    // is pulled taut on the full map and kept only when shorter).
+    const Route second = route16(PaddedGrid(m, 2, &veto), m, limit, cancel, &res.expanded);
     if (second.cancelled) {
       res.status = PathSearch::Status::Cancelled;
       return res;

@@ -122,23 +122,28 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   goal_ = contact(Side::Power);
   const char* name = circuit == CircuitId::A ? "A" : "B";
   if (start_ >= 0 && goal_ >= 0 && free_[start_] && free_[goal_]) {
-    // Flood fill from the start, stopping as soon as the goal is reached.
+    // Scanline flood fill from the start with 4-connectivity, which reaches exactly what the
+    // searches reach: they step diagonally (or by a knight move) only when the side pixels are
+    // free, so every such step has a 4-connected detour. Stops once the goal is reached.
     std::vector<std::uint8_t> seen(n, 0);
-    std::vector<int> stack{start_};
-    seen[start_] = 1;
-    while (!stack.empty() && !connected_) {
-      const int s = stack.back();
-      stack.pop_back();
-      const int sc = s % cols_, sr = s / cols_;
-      for (int k = 0; k < 8; ++k) {
-        const int c2 = sc + kDc[k], r2 = sr + kDr[k];
-        if (c2 < 0 || r2 < 0 || c2 >= cols_ || r2 >= rows_) continue;
-        const int q = r2 * cols_ + c2;
-        if (seen[q] || !free_[q]) continue;
-        if (k >= 4 && (!free_[sr * cols_ + c2] || !free_[r2 * cols_ + sc])) continue;
-        seen[q] = 1;
-        if (q == goal_) connected_ = true;
-        stack.push_back(q);
+    std::vector<int> seeds{start_};
+    while (!seeds.empty() && !connected_) {
+      const int s0 = seeds.back();
+      seeds.pop_back();
+      if (seen[s0]) continue;
+      const int r = s0 / cols_, row = r * cols_;
+      int lo = s0 % cols_, hi = lo;
+      while (lo > 0 && free_[row + lo - 1] && !seen[row + lo - 1]) --lo;
+      while (hi + 1 < cols_ && free_[row + hi + 1] && !seen[row + hi + 1]) ++hi;
+      for (int c = lo; c <= hi; ++c) seen[row + c] = 1;
+      if (goal_ >= row + lo && goal_ <= row + hi) connected_ = true;
+      for (int r2 : {r - 1, r + 1}) {
+        if (r2 < 0 || r2 >= rows_) continue;
+        const int row2 = r2 * cols_;
+        for (int c = lo; c <= hi; ++c)
+          if (free_[row2 + c] && !seen[row2 + c] &&
+              (c == lo || !free_[row2 + c - 1] || seen[row2 + c - 1]))
+            seeds.push_back(row2 + c);
       }
     }
   }
