@@ -16,7 +16,9 @@ option(INK_CORE_ONLY "Build only core/ (no Qt anywhere) and its tests" OFF)
 option(INK_BUILD_TESTS "Build unit tests" ON)
 option(INK_BUILD_BENCHMARKS "Build Google Benchmark programs" ON)
 
-add_compile_options(-Wall -Wextra -Wpedantic)
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+# Same floating-point results wherever the seeded generators run: no fused multiply-add.
+add_compile_options(-ffp-contract=off)
 
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(ZLIB REQUIRED)

@@ -46,8 +46,10 @@ bool parse_u64(const char* s, std::uint64_t* out) {
 void print_issues(const std::string& file, const std::vector<ink::SceneIssue>& issues) {
   for (const auto& i : issues) {
     const char* warn = i.severity == ink::SceneIssue::Severity::Warning ? "warning: " : "";
-    if (i.field.empty()) std::fprintf(stderr, "%s: %s%s\n", file.c_str(), warn, i.reason.c_str());
-    else std::fprintf(stderr, "%s:%s: %s%s\n", file.c_str(), i.field.c_str(), warn, i.reason.c_str());
+    if (i.field.empty())
+      std::fprintf(stderr, "%s: %s%s\n", file.c_str(), warn, i.reason.c_str());
+    else
+      std::fprintf(stderr, "%s:%s: %s%s\n", file.c_str(), i.field.c_str(), warn, i.reason.c_str());
   }
 }
 
@@ -200,8 +202,9 @@ int cmd_plan(int argc, char** argv) {
         "                   [--png OUT.png]\n"
         "Plans circuit A (robot+ to power+), paints it as ink, then plans B, and prints per\n"
         "circuit: feasibility, length, direct length, paper reward, resistance, ink volume.\n"
-        "  --planner  anyangle (default, Lazy Theta* + shortcutting), paper (double-layer\n"
-        "             A*), reference (dense-lattice A*, slow, for checking)\n"
+        "  --planner  anyangle (default: grid route pulled taut, 3D surface costs), paper\n"
+        "             (the paper's double-layer A*), reference (dense-lattice A*, slow, for "
+        "checking)\n"
         "  --oracle   first run the scene's task.oracle actions by the paper's episode rule\n"
         "  --json     machine-readable output on stdout\n"
         "  --png      picture: heightmap colour-mapped, labels, A red, B blue\n"

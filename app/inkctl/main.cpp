@@ -1,6 +1,7 @@
 // inkctl: the headless InkStudio command line. Wiring only; the work is in core/ and hw/.
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <iostream>
 
 #include "app/inkctl/commands.h"
@@ -43,7 +44,14 @@ int main(int argc, char** argv) {
     return argc < 2 ? inkctl::kUsage : inkctl::kOk;
   }
   for (const auto& c : kCommands)
-    if (!std::strcmp(argv[1], c.name)) return c.run(argc - 1, argv + 1);
+    if (!std::strcmp(argv[1], c.name)) {
+      try {
+        return c.run(argc - 1, argv + 1);
+      } catch (const std::exception& e) {  // a bug or an unexpected condition: say it, exit 1
+        std::fprintf(stderr, "inkctl %s: %s\n", c.name, e.what());
+        return inkctl::kFailed;
+      }
+    }
   std::fprintf(stderr, "inkctl: unknown command \"%s\"\n", argv[1]);
   usage(stderr);
   return inkctl::kUsage;

@@ -198,6 +198,10 @@ struct PaddedGrid {
         float sum = 0;
         for (int dr = 0; dr < f; ++dr)
           for (int dc = 0; dc < f; ++dc) {
+            if (r * f + dr >= m.rows() || c * f + dc >= fine_cols) {  // partial cell: blocked
+              all = false;
+              continue;
+            }
             const int i = (r * f + dr) * fine_cols + c * f + dc;
             all = all && m.free(i) && (!veto || !(*veto)[i]);
             sum += static_cast<float>(m.height(i));

@@ -1,6 +1,8 @@
 #include "core/planning/circuit_planner.h"
 
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 
 #include "core/planning/cost_map.h"
 #include "core/planning/surface_path.h"
@@ -47,6 +49,42 @@ InkStroke plan_stroke(const CircuitPlan& plan, const Scene& scene) {
   return s;
 }
 
+bool circuit_drawn(const Scene& scene, const Terrain& t, CircuitId circuit) {
+  const CostMap map(scene, t, circuit);
+  if (map.start() < 0 || map.goal() < 0) return false;
+  const auto& ink = t.ink_z[static_cast<int>(circuit)];
+  const int cols = t.cols(), rows = t.rows();
+  auto near = [&](int a, int b) {
+    return std::abs(a % cols - b % cols) <= 1 && std::abs(a / cols - b / cols) <= 1;
+  };
+  std::vector<std::uint8_t> seen(static_cast<std::size_t>(t.size()), 0);
+  std::vector<int> stack;
+  for (int dr = -1; dr <= 1; ++dr)
+    for (int dc = -1; dc <= 1; ++dc) {
+      const int c = map.start() % cols + dc, r = map.start() / cols + dr;
+      if (c >= 0 && r >= 0 && c < cols && r < rows && !std::isnan(ink[r * cols + c])) {
+        seen[r * cols + c] = 1;
+        stack.push_back(r * cols + c);
+      }
+    }
+  while (!stack.empty()) {
+    const int s = stack.back();
+    stack.pop_back();
+    if (near(s, map.goal())) return true;
+    for (int dr = -1; dr <= 1; ++dr)
+      for (int dc = -1; dc <= 1; ++dc) {
+        const int c = s % cols + dc, r = s / cols + dr;
+        if (c < 0 || r < 0 || c >= cols || r >= rows) continue;
+        const int q = r * cols + c;
+        if (!seen[q] && !std::isnan(ink[q])) {
+          seen[q] = 1;
+          stack.push_back(q);
+        }
+      }
+  }
+  return false;
+}
+
 ScenePlan plan_scene(const Scene& scene, PlannerKind planner, const CancelToken* cancel) {
   ScenePlan out;
   out.planner = planner;
@@ -54,13 +92,9 @@ ScenePlan plan_scene(const Scene& scene, PlannerKind planner, const CancelToken*
   for (CircuitId c : {CircuitId::A, CircuitId::B}) {
     CircuitPlan& p = out.circuits[static_cast<int>(c)];
     double drawn_len = 0;
-    bool drawn = false;
     for (const auto& st : scene.strokes)
-      if (st.circuit == c) {
-        drawn = true;
-        drawn_len += polyline_length(st.points);
-      }
-    if (drawn) {
+      if (st.circuit == c) drawn_len += polyline_length(st.points);
+    if (drawn_len > 0 && circuit_drawn(scene, terrain, c)) {
       p.circuit = c;
       p.drawn = p.feasible = true;
       p.length = drawn_len;

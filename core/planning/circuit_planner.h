@@ -41,8 +41,13 @@ double circuit_reward(double mincost, double cost, double mu);
 CircuitPlan plan_circuit(const Scene& scene, const Terrain& terrain, CircuitId circuit,
                          PlannerKind planner, const CancelToken* cancel = nullptr);
 
-/// Plans A, paints it as ink, then plans B. A circuit that already has strokes in the scene is
-/// reported as drawn (not re-planned).
+/// True when the circuit's ink on the terrain joins its two electrode contacts (8-connected
+/// ink pixels from within one pixel of one contact to within one pixel of the other).
+bool circuit_drawn(const Scene& scene, const Terrain& terrain, CircuitId circuit);
+
+/// Plans A, paints it as ink, then plans B. A circuit whose strokes in the scene already join
+/// its electrodes is reported as drawn (its length is the strokes' length); one whose strokes
+/// do not is planned (its own ink does not hinder it).
 ScenePlan plan_scene(const Scene& scene, PlannerKind planner, const CancelToken* cancel = nullptr);
 
 /// The ink stroke a feasible plan leaves on the surface.

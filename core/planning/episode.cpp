@@ -33,16 +33,20 @@ EpisodeOutcome run_episode(const Scene& scene, const std::vector<OracleAction>& 
   Scene s = scene;
   const std::size_t n = actions.size();
   const bool early_a = scene.electrodes.inverted && n >= 1;
+  bool a_planned = false;
   for (std::size_t k = 0; k < n; ++k) {
     if (early_a && k + 1 == n) {
       const Terrain t = build_terrain(s);
-      out.circuits[0] = plan_circuit(s, t, CircuitId::A, planner, cancel);
-      if (out.circuits[0].feasible) s.strokes.push_back(plan_stroke(out.circuits[0], s));
+      if (!circuit_drawn(s, t, CircuitId::A)) {  // (already drawn: plan_scene reports it below)
+        a_planned = true;
+        out.circuits[0] = plan_circuit(s, t, CircuitId::A, planner, cancel);
+        if (out.circuits[0].feasible) s.strokes.push_back(plan_stroke(out.circuits[0], s));
+      }
     }
     s = apply_action(s, actions[k]);
   }
   const ScenePlan rest = plan_scene(s, planner, cancel);
-  if (!early_a) {
+  if (!a_planned) {
     out.circuits[0] = rest.circuits[0];
     if (out.circuits[0].feasible && !out.circuits[0].drawn)
       s.strokes.push_back(plan_stroke(out.circuits[0], s));

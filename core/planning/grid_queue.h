@@ -69,14 +69,4 @@ constexpr int kNbrDr[8] = {0, 0, 1, -1, 1, -1, 1, -1};
 constexpr double kNbrLen[8] = {
     1, 1, 1, 1, 1.4142135623730951, 1.4142135623730951, 1.4142135623730951, 1.4142135623730951};
 
-/// Octile distance between pixels a and b of a grid with `cols` columns, in pixels: the exact
-/// length of the shortest 8-connected path on open flat ground, hence an admissible and
-/// consistent heuristic for 8-connected 3D step costs (each is at least its planar length).
-inline double octile(int a, int b, int cols) {
-  const int dc = a % cols - b % cols, dr = a / cols - b / cols;
-  const int ac = dc < 0 ? -dc : dc, ar = dr < 0 ? -dr : dr;
-  const int lo = ac < ar ? ac : ar, hi = ac < ar ? ar : ac;
-  return (hi - lo) + 1.4142135623730951 * lo;
-}
-
 }  // namespace ink

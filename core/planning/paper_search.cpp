@@ -9,8 +9,7 @@
 // Layer 1 runs A* over {start, goal, groove samples}: from a node it expands to the grooves of
 // the regions it touches, "whether uphill or downhill", or straight to the goal when the goal is
 // in the same region. Layer 2 is grid A* (8-connected, 3D step costs, 3D Euclidean heuristic)
-// restricted to that region, and gives the layer-1 edge costs (its heuristic is the octile
-// distance, which bounds 8-connected 3D costs from below more tightly than the 3D Euclidean one).
+// restricted to that region, and gives the layer-1 edge costs.
 // The result is the chain of layer-2 paths.
 #include <algorithm>
 #include <cmath>
@@ -27,6 +26,19 @@ namespace ink {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// A layer-1 edge: its two nodes (smaller first) and the region it runs through.
+struct EdgeKey {
+  int u, v, reg;
+  bool operator==(const EdgeKey& o) const { return u == o.u && v == o.v && reg == o.reg; }
+};
+struct EdgeKeyHash {
+  std::size_t operator()(const EdgeKey& k) const {
+    std::size_t h = std::hash<int>()(k.u);
+    h = h * 1000003u ^ std::hash<int>()(k.v);
+    return h * 1000003u ^ std::hash<int>()(k.reg);
+  }
+};
 
 struct Node {
   int pixel;
@@ -153,7 +165,7 @@ class PaperPlanner {
     seen2_[a] = search_id_;
     g2_[a] = 0;
     parent2_[a] = -1;
-    open.push(octile(a, b, cols) * m_.resolution(), a);
+    open.push(euclid3(m_, a, b), a);
     bool found = false;
     while (!open.empty()) {
       const int s = open.pop();
@@ -178,7 +190,7 @@ class PaperPlanner {
           seen2_[q] = search_id_;
           g2_[q] = cand;
           parent2_[q] = s;
-          open.push(cand + octile(q, b, cols) * m_.resolution(), q);
+          open.push(cand + euclid3(m_, q, b), q);
         }
       }
     }
@@ -257,9 +269,7 @@ class PaperPlanner {
   }
 
   double edge(int u, int v, int reg) {
-    const unsigned long long key = (static_cast<unsigned long long>(std::min(u, v)) << 42) |
-                                   (static_cast<unsigned long long>(std::max(u, v)) << 21) |
-                                   static_cast<unsigned long long>(reg);
+    const EdgeKey key{std::min(u, v), std::max(u, v), reg};
     auto it = cache_.find(key);
     if (it != cache_.end()) return it->second;
     const double c = layer2(nodes_[u].pixel, nodes_[v].pixel, reg, nullptr);
@@ -281,7 +291,7 @@ class PaperPlanner {
   std::vector<int> parent2_;
   std::vector<unsigned> seen2_, closed2_;
   unsigned search_id_ = 0;
-  std::unordered_map<unsigned long long, double> cache_;
+  std::unordered_map<EdgeKey, double, EdgeKeyHash> cache_;
   std::size_t expanded_ = 0;
 };
 

@@ -69,7 +69,8 @@ struct Object {
   std::string id;
   ObjectKind kind = ObjectKind::Cuboid;
   Pose2 pose;
-  double z = 0;  ///< base height above the table (0 = on the table)
+  std::string pose_extra;  ///< unknown JSON fields of the pose
+  double z = 0;            ///< base height above the table (0 = on the table)
   Vec3 size{0.05, 0.05, 0.05};
   double deck_length = 0;   ///< ramp only
   double slope_length = 0;  ///< ramp only
@@ -113,6 +114,8 @@ struct InkStroke {
 struct OracleAction {
   std::string object;
   Pose2 place;
+  std::string extra;        ///< unknown JSON fields of the action
+  std::string place_extra;  ///< unknown JSON fields of its place pose
 };
 
 struct TaskInfo {

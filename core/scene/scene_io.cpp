@@ -155,7 +155,8 @@ class Reader {
     return c;
   }
 
-  Pose2 pose(const json& obj, const char* key, const std::string& path) {
+  Pose2 pose(const json& obj, const char* key, const std::string& path,
+             std::string* extra = nullptr) {
     Pose2 out;
     auto it = obj.find(key);
     const std::string p = path + "." + key;
@@ -167,13 +168,45 @@ class Reader {
     out.x = number(*it, "x", p, 0, true);
     out.y = number(*it, "y", p, 0, true);
     out.yaw = number(*it, "yaw", p, 0);
+    if (extra) *extra = extras(*it, {"x", "y", "yaw"});
     return out;
+  }
+
+  /// A whole number in [lo, hi] (rejects fractions and values a double cannot hold exactly).
+  long long integer(const json& obj, const char* key, const std::string& path, long long def,
+                    long long lo, long long hi) {
+    auto it = obj.find(key);
+    const std::string p = path + "." + key;
+    if (it == obj.end()) return def;
+    if (!it->is_number_integer()) {
+      error(p, "expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi));
+      return def;
+    }
+    if (it->is_number_unsigned() &&
+        it->get<unsigned long long>() > static_cast<unsigned long long>(hi)) {
+      error(p, "must be at most " + std::to_string(hi));
+      return def;
+    }
+    const long long v = it->get<long long>();
+    if (v < lo || v > hi) {
+      error(p, "must be from " + std::to_string(lo) + " to " + std::to_string(hi));
+      return def;
+    }
+    return v;
   }
 };
 
-// Minimal scan for nesting depth so a pathological file is rejected before parsing.
-int max_depth(const std::string& text) {
-  int depth = 0, best = 0;
+// Minimal scan of the raw text, so a pathological file is refused before parsing: nesting
+// depth, and the most keys in one object (ordered JSON objects insert in linear time, so many
+// keys would make parsing quadratic). A key is a ':' outside strings.
+struct JsonShape {
+  int depth = 0;
+  std::size_t keys = 0;
+};
+JsonShape scan_json(const std::string& text) {
+  JsonShape out;
+  std::vector<std::size_t> keys;  // per open container; arrays never count keys
+  std::vector<char> kind;
   bool in_str = false, esc = false;
   for (char c : text) {
     if (in_str) {
@@ -185,14 +218,22 @@ int max_depth(const std::string& text) {
         in_str = false;
       continue;
     }
-    if (c == '"')
+    if (c == '"') {
       in_str = true;
-    else if (c == '{' || c == '[')
-      best = std::max(best, ++depth);
-    else if (c == '}' || c == ']')
-      --depth;
+    } else if (c == '{' || c == '[') {
+      kind.push_back(c);
+      keys.push_back(0);
+      out.depth = std::max(out.depth, static_cast<int>(kind.size()));
+    } else if (c == '}' || c == ']') {
+      if (!kind.empty()) {
+        kind.pop_back();
+        keys.pop_back();
+      }
+    } else if (c == ':' && !kind.empty() && kind.back() == '{') {
+      out.keys = std::max(out.keys, ++keys.back());
+    }
   }
-  return best;
+  return out;
 }
 
 Side parse_side(Reader& r, const std::string& s, const std::string& p) {
@@ -238,7 +279,7 @@ Object parse_object(Reader& r, const json& j, const std::string& p) {
     o.kind = ObjectKind::Ramp;
   else
     r.error(p + ".kind", "unknown kind \"" + kind + "\" (expected cuboid, prism or ramp)");
-  o.pose = r.pose(j, "pose", p);
+  o.pose = r.pose(j, "pose", p, &o.pose_extra);
   o.z = r.number(j, "z", p, 0);
   o.movable = r.boolean(j, "movable", p, true);
   o.color = r.color(j, p, o.kind == ObjectKind::Ramp ? Color{230, 200, 60} : Color{200, 60, 60});
@@ -280,6 +321,9 @@ ForbiddenZone parse_zone(Reader& r, const json& j, const std::string& p) {
     auto it = j.find("points");
     if (it == j.end() || !it->is_array()) {
       r.error(p + ".points", "expected an array of [x, y] points");
+    } else if (it->size() > kMaxPolygonPoints) {
+      r.error(p + ".points", "more than " + std::to_string(kMaxPolygonPoints) + " entries (" +
+                                 std::to_string(it->size()) + ")");
     } else {
       for (std::size_t i = 0; i < it->size(); ++i) {
         auto v = r.numbers((*it)[i], p + ".points[" + std::to_string(i) + "]", 2, 2);
@@ -307,6 +351,9 @@ InkStroke parse_stroke(Reader& r, const json& j, const std::string& p) {
   auto it = j.find("points");
   if (it == j.end() || !it->is_array()) {
     r.error(p + ".points", "expected an array of [x, y, z] points");
+  } else if (it->size() > kMaxStrokePoints) {
+    r.error(p + ".points", "more than " + std::to_string(kMaxStrokePoints) + " entries (" +
+                               std::to_string(it->size()) + ")");
   } else {
     for (std::size_t i = 0; i < it->size(); ++i) {
       auto v = r.numbers((*it)[i], p + ".points[" + std::to_string(i) + "]", 3, 2);
@@ -323,6 +370,11 @@ void parse_array(Reader& r, const json& root, const char* key, std::vector<T>& o
   if (it == root.end()) return;
   if (!it->is_array()) {
     r.error(key, std::string("expected an array, got ") + it->type_name());
+    return;
+  }
+  if (it->size() > kMaxItems) {
+    r.error(key, "more than " + std::to_string(kMaxItems) + " entries (" +
+                     std::to_string(it->size()) + ")");
     return;
   }
   for (std::size_t i = 0; i < it->size(); ++i)
@@ -357,10 +409,15 @@ Scene parse_scene(const std::string& text, const std::string& file,
   if (text.size() > kMaxSceneBytes)
     throw SceneError(file, {{SceneIssue::Severity::Error, "",
                              "file larger than " + std::to_string(kMaxSceneBytes) + " bytes"}});
-  if (max_depth(text) > kMaxJsonDepth)
+  const JsonShape shape = scan_json(text);
+  if (shape.depth > kMaxJsonDepth)
     throw SceneError(file,
                      {{SceneIssue::Severity::Error, "",
                        "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels"}});
+  if (shape.keys > kMaxJsonKeys)
+    throw SceneError(file,
+                     {{SceneIssue::Severity::Error, "json",
+                       "a JSON object has more than " + std::to_string(kMaxJsonKeys) + " keys"}});
   json root;
   try {
     root = json::parse(text);
@@ -402,6 +459,8 @@ Scene parse_scene(const std::string& text, const std::string& file,
     if (it != e->end()) {
       if (!it->is_array())
         r.error("electrodes.bars", "expected an array of four bars");
+      else if (it->size() != 4)
+        r.error("electrodes.bars", "expected exactly 4 bars, got " + std::to_string(it->size()));
       else
         for (std::size_t i = 0; i < it->size(); ++i)
           s.electrodes.bars.push_back(
@@ -426,24 +485,30 @@ Scene parse_scene(const std::string& text, const std::string& file,
   }
   if (const json* t = section(r, root, "task")) {
     s.task.name = r.string(*t, "name", "task", "");
-    double seed = r.number(*t, "seed", "task", 0);
-    if (seed < 0 || seed != std::floor(seed))
-      r.error("task.seed", "expected a non-negative integer");
-    s.task.seed = static_cast<std::uint64_t>(seed);
-    double steps = r.number(*t, "steps", "task", -1);
-    if (steps != std::floor(steps)) r.error("task.steps", "expected an integer");
-    s.task.steps = static_cast<int>(steps);
+    auto sit = t->find("seed");
+    if (sit != t->end()) {
+      if (sit->is_number_unsigned())
+        s.task.seed = sit->get<std::uint64_t>();
+      else if (sit->is_number_integer() && sit->get<long long>() >= 0)
+        s.task.seed = static_cast<std::uint64_t>(sit->get<long long>());
+      else
+        r.error("task.seed", "expected a non-negative integer below 2^64");
+    }
+    s.task.steps = static_cast<int>(r.integer(*t, "steps", "task", -1, -1, 10000));
     auto it = t->find("oracle");
     if (it != t->end()) {
       if (!it->is_array())
         r.error("task.oracle", "expected an array of actions");
+      else if (it->size() > kMaxItems)
+        r.error("task.oracle", "more than " + std::to_string(kMaxItems) + " entries");
       else
         for (std::size_t i = 0; i < it->size(); ++i) {
           const std::string p = "task.oracle[" + std::to_string(i) + "]";
           if (!r.is_object((*it)[i], p)) continue;
           OracleAction a;
           a.object = r.string((*it)[i], "object", p, "", true);
-          a.place = r.pose((*it)[i], "place", p);
+          a.place = r.pose((*it)[i], "place", p, &a.place_extra);
+          a.extra = Reader::extras((*it)[i], {"object", "place"});
           s.task.oracle.push_back(a);
         }
     }
@@ -527,6 +592,14 @@ struct Checker {
   void non_negative(double v, const std::string& f) {
     if (!(v >= 0)) error(f, "must be >= 0 (got " + fmt(v) + ")");
   }
+  /// lo < v <= hi (or lo <= v <= hi when zero_ok).
+  void range(double v, double lo, double hi, const std::string& f, bool zero_ok = false) {
+    if (zero_ok ? !(v >= lo) : !(v > lo))
+      error(f,
+            std::string("must be ") + (zero_ok ? ">= " : "> ") + fmt(lo) + " (got " + fmt(v) + ")");
+    else if (!(v <= hi))
+      error(f, "must be at most " + fmt(hi) + " (got " + fmt(v) + ")");
+  }
   static std::string fmt(double v) {
     char b[32];
     std::snprintf(b, sizeof b, "%g", v);
@@ -542,12 +615,33 @@ bool inside(const Workspace& ws, Vec2 p, double tol = 1e-9) {
 
 std::vector<SceneIssue> validate_scene(const Scene& s) {
   Checker c;
+  // Counts first: a scene with absurdly many items is refused before any per-item work.
+  auto count = [&](std::size_t n, std::size_t max, const char* field) {
+    if (n > max)
+      c.error(field, "more than " + std::to_string(max) + " entries (" + std::to_string(n) + ")");
+  };
+  count(s.electrodes.bars.size(), 4, "electrodes.bars");
+  count(s.objects.size(), kMaxItems, "objects");
+  count(s.zones.size(), kMaxItems, "forbidden_zones");
+  count(s.strokes.size(), kMaxItems, "ink_strokes");
+  count(s.task.oracle.size(), kMaxItems, "task.oracle");
+  std::size_t stroke_points = 0;
+  for (const auto& k : s.strokes) stroke_points += k.points.size();
+  count(stroke_points, kMaxStrokePoints, "ink_strokes");
+  for (std::size_t i = 0; i < s.zones.size() && i < kMaxItems; ++i)
+    count(s.zones[i].points.size(), kMaxPolygonPoints,
+          ("forbidden_zones[" + std::to_string(i) + "].points").c_str());
+  if (!c.out.empty()) return c.out;
+
   const Workspace& ws = s.workspace;
-  c.positive(ws.size_x, "workspace.size[0]");
-  c.positive(ws.size_y, "workspace.size[1]");
+  c.range(ws.size_x, 0, 10, "workspace.size[0]");
+  c.range(ws.size_y, 0, 10, "workspace.size[1]");
   c.positive(ws.resolution, "workspace.resolution");
   if (ws.resolution > 0 && (ws.size_x / ws.resolution > 4096 || ws.size_y / ws.resolution > 4096))
     c.error("workspace.resolution", "raster would exceed 4096 pixels per side");
+  if (ws.resolution > 0 && (ws.size_x / ws.resolution < 16 || ws.size_y / ws.resolution < 16))
+    c.error("workspace.resolution", "raster would have fewer than 16 pixels per side");
+  if (!c.out.empty()) return c.out;
 
   // Electrodes: one bar per (side, polarity), positive sizes, inside, not overlapping.
   const auto& bars = s.electrodes.bars;
@@ -559,7 +653,10 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
     const Electrode& e = bars[i];
     c.positive(e.length, p + ".length");
     c.positive(e.width, p + ".width");
-    c.non_negative(e.thickness, p + ".thickness");
+    if (e.length > 0 && e.width > 0 &&
+        (e.length < 2 * ws.resolution || e.width < 2 * ws.resolution))
+      c.error(p, "bar smaller than 2 pixels of workspace.resolution");
+    c.range(e.thickness, 0, 0.05, p + ".thickness", true);
     int& slot = seen[e.side == Side::Robot ? 0 : 1][e.polarity == Polarity::Positive ? 0 : 1];
     if (slot >= 0)
       c.error(p, std::string("second ") + (e.side == Side::Robot ? "robot" : "power") +
@@ -599,7 +696,7 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
       c.error(p + ".id", "duplicate id \"" + o.id + "\"");
     if (o.kind == ObjectKind::Ramp) {
       c.positive(o.size.y, p + ".width");
-      c.positive(o.size.z, p + ".height");
+      c.range(o.size.z, 0, 1, p + ".height");
       c.positive(o.deck_length, p + ".deck_length");
       c.positive(o.slope_length, p + ".slope_length");
       if (o.size.z > 0 && o.slope_length > 0) {
@@ -615,9 +712,10 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
       }
     } else {
       for (int k = 0; k < 3; ++k)
-        c.positive((&o.size.x)[k], p + ".size[" + std::to_string(k) + "]");
+        c.range((&o.size.x)[k], 0, 10, p + ".size[" + std::to_string(k) + "]");
+      c.range(o.size.z, 0, 1, p + ".size[2]");
     }
-    c.non_negative(o.z, p + ".z");
+    c.range(o.z, 0, 1, p + ".z", true);
     bool ok_size = o.size.x > 0 && o.size.y > 0;
     if (ok_size)
       for (Vec2 q : object_corners(o))
@@ -652,7 +750,7 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
   for (std::size_t i = 0; i < s.strokes.size(); ++i) {
     const InkStroke& k = s.strokes[i];
     const std::string p = "ink_strokes[" + std::to_string(i) + "]";
-    c.positive(k.width, p + ".width");
+    c.range(k.width, 0, 0.05, p + ".width");
     if (k.points.size() < 2) c.error(p + ".points", "a stroke needs at least 2 points");
     for (std::size_t j = 0; j < k.points.size(); ++j)
       if (!inside(ws, {k.points[j].x, k.points[j].y}) || k.points[j].z < -1e-6) {
@@ -678,21 +776,22 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
     if (!inside(ws, {a.place.x, a.place.y}))
       c.error(p + ".place", "place pose outside the workspace");
   }
-  c.positive(s.reward.mu, "reward.mu");
-  c.non_negative(s.reward.weight_a, "reward.weight_a");
-  c.non_negative(s.reward.weight_b, "reward.weight_b");
+  c.range(s.reward.mu, 0, 100, "reward.mu");
+  c.range(s.reward.weight_a, 0, 100, "reward.weight_a", true);
+  c.range(s.reward.weight_b, 0, 100, "reward.weight_b", true);
   if (s.reward.weight_a + s.reward.weight_b <= 0) c.error("reward", "weights must not both be 0");
-  c.positive(s.ink.width, "ink.width");
-  c.positive(s.ink.sheet_resistance, "ink.sheet_resistance");
-  c.positive(s.ink.wet_thickness, "ink.wet_thickness");
+  c.range(s.ink.width, 0, 0.05, "ink.width");
+  c.range(s.ink.sheet_resistance, 0, 1e6, "ink.sheet_resistance");
+  c.range(s.ink.wet_thickness, 0, 0.01, "ink.wet_thickness");
   const PlannerParams& pp = s.planner;
   c.non_negative(pp.min_slope, "planner.min_slope");
   if (!(pp.max_slope > pp.min_slope))
     c.error("planner.max_slope", "must be greater than planner.min_slope");
-  c.non_negative(pp.clearance_margin, "planner.clearance_margin");
-  c.non_negative(pp.insulation_height, "planner.insulation_height");
-  c.positive(pp.groove_spacing, "planner.groove_spacing");
-  c.positive(s.robot.reach, "robot.reach");
+  c.range(pp.max_slope, 0, 100, "planner.max_slope");
+  c.range(pp.clearance_margin, 0, 0.05, "planner.clearance_margin", true);
+  c.range(pp.insulation_height, 0, 0.1, "planner.insulation_height", true);
+  c.range(pp.groove_spacing, 0, 1, "planner.groove_spacing");
+  c.range(s.robot.reach, 0, 10, "robot.reach");
   return c.out;
 }
 
@@ -751,7 +850,9 @@ std::string serialize_scene(const Scene& s) {
 
   json objs = json::array();
   for (const auto& o : s.objects) {
-    json j{{"id", o.id}, {"kind", to_string(o.kind)}, {"pose", pose_json(o.pose)}};
+    json pose = pose_json(o.pose);
+    merge_extra(pose, o.pose_extra);
+    json j{{"id", o.id}, {"kind", to_string(o.kind)}, {"pose", pose}};
     if (o.z != 0) j["z"] = o.z;
     if (o.kind == ObjectKind::Ramp) {
       j["width"] = o.size.y;
@@ -811,8 +912,13 @@ std::string serialize_scene(const Scene& s) {
   t["steps"] = s.task.steps;
   if (!s.task.oracle.empty()) {
     json o = json::array();
-    for (const auto& a : s.task.oracle)
-      o.push_back(json{{"object", a.object}, {"place", pose_json(a.place)}});
+    for (const auto& a : s.task.oracle) {
+      json place = pose_json(a.place);
+      merge_extra(place, a.place_extra);
+      json act{{"object", a.object}, {"place", place}};
+      merge_extra(act, a.extra);
+      o.push_back(act);
+    }
     t["oracle"] = o;
   }
   merge_extra(t, s.task.extra);

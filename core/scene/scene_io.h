@@ -30,9 +30,14 @@ class SceneError : public Error {
   std::vector<SceneIssue> issues_;
 };
 
-/// Largest scene file accepted, and deepest JSON nesting.
+/// Largest scene file accepted, deepest JSON nesting, most keys in one JSON object, and the
+/// most items of each kind (so no file, however built, makes loading or planning crawl).
 constexpr std::size_t kMaxSceneBytes = 16u << 20;
 constexpr int kMaxJsonDepth = 32;
+constexpr std::size_t kMaxJsonKeys = 1000;
+constexpr std::size_t kMaxItems = 1000;  ///< objects, zones, strokes, oracle actions
+constexpr std::size_t kMaxPolygonPoints = 1000;
+constexpr std::size_t kMaxStrokePoints = 100000;  ///< all strokes together
 
 /// Parses scene JSON text (`file` names it in messages). Throws SceneError on any error;
 /// warnings are returned through `warnings` when given.

@@ -149,7 +149,7 @@ Terrain build_terrain(const Scene& s, double resolution) {
         if (top < t.height[i]) continue;
         t.height[i] = static_cast<float>(top);
         t.label[i] = o.kind == ObjectKind::Ramp ? Label::Ramp : Label::Obstacle;
-        t.object[i] = static_cast<std::int16_t>(k);
+        t.object[i] = static_cast<std::int32_t>(k);
       }
   }
   for (const auto& st : s.strokes) paint_ink(t, st);

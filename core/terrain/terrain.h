@@ -49,7 +49,7 @@ class Terrain {
   std::vector<std::uint8_t> forbidden;  ///< 1 where a forbidden zone lies beneath (covered or not)
   std::vector<float> ink_z[2];          ///< per circuit A/B: z of its ink here, NaN when none
   std::vector<std::int8_t> electrode;   ///< index into scene.electrodes.bars, -1 when none
-  std::vector<std::int16_t> object;     ///< index of the topmost object, -1 when none
+  std::vector<std::int32_t> object;     ///< index of the topmost object, -1 when none
 
  private:
   int cols_ = 0, rows_ = 0;

@@ -30,8 +30,17 @@ void write_file_atomic(const std::string& path, const std::string& data) {
     p += n;
     left -= static_cast<std::size_t>(n);
   }
-  ::fchmod(fd, 0644);
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+  // Keep the mode of the file being replaced; a new file gets 0666 less the umask.
+  struct stat old {};
+  mode_t mode;
+  if (::stat(path.c_str(), &old) == 0) {
+    mode = old.st_mode & 07777;
+  } else {
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    mode = 0666 & ~mask;
+  }
+  if (::fchmod(fd, mode) != 0 || ::fsync(fd) != 0 || ::close(fd) != 0) {
     int e = errno;
     ::unlink(tmpl.c_str());
     throw Error(path, "", std::string("flush failed: ") + std::strerror(e));
@@ -40,6 +49,15 @@ void write_file_atomic(const std::string& path, const std::string& data) {
     int e = errno;
     ::unlink(tmpl.c_str());
     throw Error(path, "", std::string("rename failed: ") + std::strerror(e));
+  }
+  // Make the rename itself durable.
+  const std::string::size_type slash = path.rfind('/');
+  const std::string dir =
+      slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
   }
 }
 

@@ -20,8 +20,12 @@ void set_log_sink(LogSink s) {
 }
 
 void log(LogLevel level, const std::string& message) {
-  std::lock_guard<std::mutex> lock(sink_mutex());
-  if (sink()) sink()(level, message);
+  LogSink s;
+  {
+    std::lock_guard<std::mutex> lock(sink_mutex());
+    s = sink();
+  }
+  if (s) s(level, message);  // outside the lock: a sink may log itself
 }
 
 const char* to_string(LogLevel level) {

@@ -137,3 +137,17 @@ TEST(Generators, UnknownTaskAndCancellation) {
 
 }  // namespace
 }  // namespace ink
+
+namespace ink {
+namespace {
+
+TEST(Generators, ShippedTaskScenesAreWhatTheGeneratorMakesFromSeed1) {
+  for (const auto& t : kTasks) {
+    const Scene shipped = load_scene(std::string(INK_SOURCE_DIR) + "/scenes/" + t.task + ".json");
+    EXPECT_EQ(serialize_scene(generate_task(t.task, 1, scorer()).scene), serialize_scene(shipped))
+        << t.task;
+  }
+}
+
+}  // namespace
+}  // namespace ink

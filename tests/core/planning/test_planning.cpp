@@ -268,3 +268,77 @@ TEST(Planning, PlannerNames) {
 
 }  // namespace
 }  // namespace ink
+
+namespace ink {
+namespace {
+
+TEST(Planning, StrokesThatDoNotJoinTheElectrodesAreNotADrawnCircuit) {
+  Scene s = make_empty_scene(false);
+  InkStroke scrap;
+  scrap.circuit = CircuitId::A;
+  scrap.points = {{0.30, 0.40125, 0}, {0.31, 0.40125, 0}};  // 10 mm in the middle of A's line
+  s.strokes = {scrap};
+  const ScenePlan p = plan_scene(s, PlannerKind::AnyAngle);
+  EXPECT_FALSE(p.circuits[0].drawn);
+  ASSERT_TRUE(p.circuits[0].feasible);  // planned, over its own ink
+  EXPECT_GE(p.circuits[0].length, p.circuits[0].mincost);
+  // A complete stroke from contact to contact is taken as drawn.
+  s.strokes = {plan_stroke(p.circuits[0], s)};
+  const ScenePlan q = plan_scene(s, PlannerKind::AnyAngle);
+  EXPECT_TRUE(q.circuits[0].drawn);
+  EXPECT_NEAR(q.circuits[0].length, p.circuits[0].length, 1e-12);
+}
+
+TEST(Planning, CrossingKeepsClearanceAlongTheWholePath) {
+  // Sample B every half pixel (not only at its vertices): wherever it is over A's ink, it is on
+  // a surface at least the insulation height above it.
+  Scene s = make_empty_scene(true);
+  const ScenePlan flat = plan_scene(s, PlannerKind::AnyAngle);
+  s.strokes = {plan_stroke(flat.circuits[0], s)};
+  s.objects = {ramp("bridge", 0.40, 0.30, kPi / 2, 0.06, 0.012, 0.05, 0.045)};
+  const ScenePlan p = plan_scene(s, PlannerKind::AnyAngle);
+  ASSERT_TRUE(p.circuits[1].feasible);
+  const Terrain t = build_terrain(s);
+  int over = 0;
+  const auto& path = p.circuits[1].path;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const double len = std::hypot(path[k].x - path[k - 1].x, path[k].y - path[k - 1].y);
+    const int n = std::max(1, static_cast<int>(len / 0.00125));
+    for (int j = 0; j <= n; ++j) {
+      const double u = double(j) / n;
+      int c, r;
+      ASSERT_TRUE(t.to_pixel({path[k - 1].x + u * (path[k].x - path[k - 1].x),
+                              path[k - 1].y + u * (path[k].y - path[k - 1].y)},
+                             &c, &r));
+      const float iz = t.ink_z[0][t.index(c, r)];
+      if (std::isnan(iz)) continue;
+      ++over;
+      EXPECT_GE(t.height[t.index(c, r)] - iz, s.planner.insulation_height - 1e-6);
+    }
+  }
+  EXPECT_GT(over, 0);  // B really passes over A
+}
+
+TEST(Planning, OddRasterWithContactInTheLastRow) {
+  // 321 x 241 pixels, the + bars in the top row, a box that makes A bend (exercises the coarse
+  // second-side check at the raster's edge).
+  Scene s = make_empty_scene(false);
+  s.workspace.size_x = 0.8025;
+  s.workspace.size_y = 0.6025;
+  s.ink.width = 0.002;
+  s.planner.clearance_margin = 0;
+  for (auto& e : s.electrodes.bars)
+    if (e.polarity == Polarity::Positive) {
+      e.center.y = 0.6;
+      e.width = 0.005;
+    }
+  s.objects = {cuboid("box", 0.40, 0.55, 0.05, 0.10, 0.05)};
+  ASSERT_TRUE(validate_scene(s).empty())
+      << validate_scene(s)[0].field << " " << validate_scene(s)[0].reason;
+  const ScenePlan p = plan_scene(s, PlannerKind::AnyAngle);
+  ASSERT_TRUE(p.circuits[0].feasible) << p.circuits[0].reason;
+  EXPECT_GT(p.circuits[0].length, p.circuits[0].mincost * 1.01);
+}
+
+}  // namespace
+}  // namespace ink

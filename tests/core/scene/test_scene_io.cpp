@@ -238,3 +238,82 @@ TEST(SceneIo, SaveIsAtomicAndLeavesNoTemporaries) {
 
 }  // namespace
 }  // namespace ink
+
+namespace ink {
+namespace {
+
+TEST(SceneIoLimits, AbsurdSizesAndCountsAreErrorsNotHangs) {
+  // Many keys in one object: refused while parsing (ordered objects would take quadratic time).
+  std::string keys = R"({"format": "inkstudio-scene", "version": 1, "junk": {)";
+  for (int i = 0; i < 200000; ++i) keys += (i ? ",\"k" : "\"k") + std::to_string(i) + "\": 0";
+  keys += "}}";
+  expect_error(keys, "json", "more than 1000 keys");
+  // Five bars, a 2000-point polygon, 2000 objects: counted before any per-item work.
+  Scene s = make_empty_scene(false);
+  s.electrodes.bars.push_back(s.electrodes.bars[0]);
+  EXPECT_EQ(validate_scene(s).at(0).field, "electrodes.bars");
+  Scene z = make_empty_scene(false);
+  ForbiddenZone poly;
+  poly.shape = ZoneShape::Polygon;
+  for (int i = 0; i < 2000; ++i)
+    poly.points.push_back({0.4 + 0.1 * std::cos(i * 0.00314), 0.3 + 0.1 * std::sin(i * 0.00314)});
+  z.zones = {poly};
+  EXPECT_EQ(validate_scene(z).at(0).field, "forbidden_zones[0].points");
+  Scene many = make_empty_scene(false);
+  Object o;
+  o.pose = {0.4, 0.3, 0};
+  for (int i = 0; i < 2000; ++i) {
+    o.id = "o" + std::to_string(i);
+    many.objects.push_back(o);
+  }
+  EXPECT_EQ(validate_scene(many).at(0).field, "objects");
+
+  auto field_error = [](Scene sc, const std::string& field) {
+    bool found = false;
+    for (const auto& i : validate_scene(sc)) found = found || i.field == field;
+    return found;
+  };
+  Scene w = make_empty_scene(false);
+  w.ink.width = 1e300;
+  EXPECT_TRUE(field_error(w, "ink.width"));
+  w = make_empty_scene(false);
+  w.planner.clearance_margin = 5;
+  EXPECT_TRUE(field_error(w, "planner.clearance_margin"));
+  w = make_empty_scene(false);
+  w.workspace.size_x = 1e7;
+  EXPECT_TRUE(field_error(w, "workspace.size[0]"));
+  w = make_empty_scene(false);
+  w.workspace.resolution = 0.3;
+  EXPECT_TRUE(field_error(w, "workspace.resolution"));  // fewer than 16 pixels
+  w = make_empty_scene(false);
+  w.electrodes.bars[0].width = 0.003;  // under 2 pixels
+  EXPECT_TRUE(field_error(w, "electrodes.bars[0]"));
+  expect_error(with(minimal(), R"("objects")", R"("task": {"steps": 1e12}, "objects")"),
+               "task.steps", "expected an integer");
+  expect_error(with(minimal(), R"("objects")", R"("task": {"steps": 100000}, "objects")"),
+               "task.steps", "must be at most 10000");
+}
+
+TEST(SceneIoLimits, SeedsRoundTripExactlyAndUnknownFieldsSurviveInActionsAndPoses) {
+  const std::string text = with(
+      minimal(), R"("objects")",
+      R"("task": {"seed": 18446744073709551615, "oracle": [{"object": "box", "why": "in the way",
+                                   "place": {"x": 0.1, "y": 0.5, "yaw": 0, "frame": "table"}}]}, "objects")");
+  std::string t2 = with(text, R"("pose": {"x": 0.4, "y": 0.3, "yaw": 0.5})",
+                        R"("pose": {"x": 0.4, "y": 0.3, "yaw": 0.5, "tol": 0.01})");
+  const Scene s = parse_scene(t2, "t.json");
+  EXPECT_EQ(s.task.seed, 18446744073709551615ull);
+  const std::string out = serialize_scene(s);
+  const Scene back = parse_scene(out, "t2.json");
+  EXPECT_EQ(back.task.seed, 18446744073709551615ull);
+  EXPECT_NE(out.find("\"why\": \"in the way\""), std::string::npos);
+  EXPECT_NE(out.find("\"frame\": \"table\""), std::string::npos);
+  EXPECT_NE(out.find("\"tol\": 0.01"), std::string::npos);
+  expect_error(with(minimal(), R"("objects")", R"("task": {"seed": -3}, "objects")"), "task.seed",
+               "non-negative");
+  expect_error(with(minimal(), R"("objects")", R"("task": {"seed": 1.5}, "objects")"), "task.seed",
+               "non-negative");
+}
+
+}  // namespace
+}  // namespace ink
