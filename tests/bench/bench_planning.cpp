@@ -21,11 +21,12 @@ void plan(benchmark::State& state, const ink::Scene& scene, ink::PlannerKind kin
   ink::ScenePlan p;
   for (auto _ : state) {
     p = ink::plan_scene(scene, kind);
-    benchmark::DoNotOptimize(p.total_reward);
+    benchmark::DoNotOptimize(&p);  // (a double through DoNotOptimize is corrupted by GCC 12)
+    benchmark::ClobberMemory();
   }
   state.counters["length_mm"] = total_length(p) * 1e3;
   state.counters["ratio_vs_ref"] = ref_len > 0 ? total_length(p) / ref_len : 0;
-  state.counters["total_reward"] = benchmark::Counter(p.total_reward);
+  state.counters["total_reward"] = p.total_reward;
 }
 
 }  // namespace
