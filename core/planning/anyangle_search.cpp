@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <unordered_map>
 
 #include "core/planning/grid_queue.h"
 #include "core/planning/path_search.h"
@@ -67,11 +68,22 @@ std::vector<int> string_pull(const CostMap& m, const std::vector<int>& chain,
 /// needed. Stops when a full pass improves nothing (or after a bounded number of passes).
 void relax(const CostMap& m, std::vector<int>& v) {
   const int cols = m.cols(), rows = m.rows();
+  // Passes re-test the same segments: remember them.
+  std::unordered_map<std::uint64_t, double> memo;
+  auto cached = [&](int a, int b) {
+    const std::uint64_t key = static_cast<std::uint64_t>(std::min(a, b)) << 32 |
+                              static_cast<std::uint32_t>(std::max(a, b));
+    auto it = memo.find(key);
+    if (it != memo.end()) return it->second;
+    const double len = seg(m, a, b);
+    memo.emplace(key, len);
+    return len;
+  };
   for (int pass = 0; pass < 200; ++pass) {
     bool improved = false;
     for (std::size_t i = 1; i + 1 < v.size(); ++i) {
-      const double cur = seg(m, v[i - 1], v[i]) + seg(m, v[i], v[i + 1]);
-      const double skip = seg(m, v[i - 1], v[i + 1]);
+      const double cur = cached(v[i - 1], v[i]) + cached(v[i], v[i + 1]);
+      const double skip = cached(v[i - 1], v[i + 1]);
       if (skip < kInf && skip <= cur + 1e-12) {
         v.erase(v.begin() + static_cast<long>(i));
         --i;
@@ -86,9 +98,9 @@ void relax(const CostMap& m, std::vector<int>& v) {
         if (c2 < 0 || r2 < 0 || c2 >= cols || r2 >= rows) continue;
         const int q = r2 * cols + c2;
         if (!m.free(q)) continue;
-        const double a = seg(m, v[i - 1], q);
+        const double a = cached(v[i - 1], q);
         if (a >= best) continue;
-        const double len = a + seg(m, q, v[i + 1]);
+        const double len = a + cached(q, v[i + 1]);
         if (len < best - 1e-12) {
           best = len;
           best_px = q;
@@ -192,23 +204,25 @@ struct PaddedGrid {
         fine_goal(m.goal()),
         ok(static_cast<std::size_t>(stride) * (rows + 4), 0),
         h(static_cast<std::size_t>(stride) * (rows + 4), 0.0f) {
-    for (int r = 0; r < rows; ++r)
+    const std::vector<float>& H = m.terrain().height;
+    const int fine_rows = m.rows();
+    for (int r = 0; r < rows; ++r) {
+      std::uint8_t* okrow = &ok[pad(0, r)];
+      float* hrow = &h[pad(0, r)];
       for (int c = 0; c < cols; ++c) {
-        bool all = true;
+        bool all = (r + 1) * f <= fine_rows && (c + 1) * f <= fine_cols;  // partial cell: blocked
         float sum = 0;
-        for (int dr = 0; dr < f; ++dr)
+        for (int dr = 0; dr < f && all; ++dr) {
+          const int base = (r * f + dr) * fine_cols + c * f;
           for (int dc = 0; dc < f; ++dc) {
-            if (r * f + dr >= m.rows() || c * f + dc >= fine_cols) {  // partial cell: blocked
-              all = false;
-              continue;
-            }
-            const int i = (r * f + dr) * fine_cols + c * f + dc;
-            all = all && m.free(i) && (!veto || !(*veto)[i]);
-            sum += static_cast<float>(m.height(i));
+            all = all && m.free(base + dc) && (!veto || !(*veto)[base + dc]);
+            sum += H[base + dc];
           }
-        ok[pad(c, r)] = all ? 1 : 0;
-        h[pad(c, r)] = sum / static_cast<float>(f * f);
+        }
+        okrow[c] = all ? 1 : 0;
+        hrow[c] = all ? sum / static_cast<float>(f * f) : 0.0f;
       }
+    }
     start = pad(fine_start % fine_cols / f, fine_start / fine_cols / f);
     goal = pad(fine_goal % fine_cols / f, fine_goal / fine_cols / f);
     ok[start] = ok[goal] = 1;
@@ -251,6 +265,10 @@ Route route16(const PaddedGrid& pg, const CostMap& m, double f_limit, const Canc
   std::vector<float> g(n, std::numeric_limits<float>::infinity());
   std::vector<int> parent(n, -1);
   std::vector<std::uint8_t> closed(n, 0);
+  // open_ok: free and not yet expanded (a move's end must be, its via cells only free).
+  std::vector<std::uint8_t> open_ok(pg.ok);
+  const std::uint8_t* ok = pg.ok.data();
+  std::uint8_t* can = open_ok.data();
   const double h0 = h16(start % stride, start / stride);
   BucketQueue open(h0, 1e-4);
   g[start] = 0;
@@ -259,6 +277,7 @@ Route route16(const PaddedGrid& pg, const CostMap& m, double f_limit, const Canc
     const int s = open.pop();
     if (closed[s]) continue;
     closed[s] = 1;
+    can[s] = 0;
     ++*expanded;
     if (s == goal) break;
     if (cancel && (*expanded & 1023) == 0 && cancel->cancelled()) {
@@ -269,7 +288,7 @@ Route route16(const PaddedGrid& pg, const CostMap& m, double f_limit, const Canc
     const float hs = pg.h[s], gs = g[s];
     for (int k = 0; k < 16; ++k) {
       const int q = s + delta[k];
-      if (closed[q] || !pg.ok[q] || !pg.ok[s + via0[k]] || !pg.ok[s + via1[k]]) continue;
+      if (!can[q] || !ok[s + via0[k]] || !ok[s + via1[k]]) continue;
       const float dz = pg.h[q] - hs;
       const float cand = gs + (dz == 0 ? len[k] : std::sqrt(len2[k] + dz * dz));
       if (cand < g[q]) {

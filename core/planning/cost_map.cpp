@@ -39,23 +39,29 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   std::vector<std::uint8_t> blocked(n, 0);
   flat_.assign(n, 1);
 
-  // Wall edges: check each undirected 8-neighbour edge once (E, N, NE, NW).
-  const double max_axial = params_.max_slope * res_,
-               max_diag = params_.max_slope * res_ * std::sqrt(2.0);
-  const int dc[4] = {1, 0, 1, -1}, dr[4] = {0, 1, 1, 1};
-  for (int r = 0; r < rows_; ++r)
+  // Wall edges: check each undirected 8-neighbour edge once (E, N, NE, NW). Most edges are
+  // flat (dh == 0), so that case costs one compare.
+  const float max_axial = static_cast<float>(params_.max_slope * res_);
+  const float max_diag = static_cast<float>(params_.max_slope * res_ * std::sqrt(2.0));
+  const float* H = t.height.data();
+  auto edge = [&](int i, int j, float limit) {
+    const float dh = std::abs(H[j] - H[i]);
+    if (dh == 0.0f) return;
+    flat_[i] = flat_[j] = 0;
+    if (dh > limit) blocked[i] = blocked[j] = 1;
+  };
+  for (int r = 0; r < rows_; ++r) {
+    const int row = r * cols_;
+    const bool up = r + 1 < rows_;
     for (int c = 0; c < cols_; ++c) {
-      const int i = r * cols_ + c;
-      const float h = t.height[i];
-      for (int k = 0; k < 4; ++k) {
-        const int c2 = c + dc[k], r2 = r + dr[k];
-        if (c2 < 0 || c2 >= cols_ || r2 >= rows_) continue;
-        const int j = r2 * cols_ + c2;
-        const float dh = std::abs(t.height[j] - h);
-        if (dh != 0.0f) flat_[i] = flat_[j] = 0;
-        if (dh > (k < 2 ? max_axial : max_diag)) blocked[i] = blocked[j] = 1;
-      }
+      const int i = row + c;
+      if (c + 1 < cols_) edge(i, i + 1, max_axial);
+      if (!up) continue;
+      edge(i, i + cols_, max_axial);
+      if (c + 1 < cols_) edge(i, i + cols_ + 1, max_diag);
+      if (c > 0) edge(i, i + cols_ - 1, max_diag);
     }
+  }
   for (int i = 0; i < n; ++i) {
     const int e = t.electrode[i];
     if (e >= 0) {
