@@ -194,9 +194,9 @@ struct PaddedGrid {
   std::vector<float> h;
 
   PaddedGrid(const CostMap& m, int f, const std::vector<char>* veto)
-      : cols(m.cols() / f),
-        rows(m.rows() / f),
-        stride(m.cols() / f + 4),
+      : cols((m.cols() + f - 1) / f),
+        rows((m.rows() + f - 1) / f),
+        stride((m.cols() + f - 1) / f + 4),
         factor(f),
         fine_cols(m.cols()),
         res(m.resolution() * f),
@@ -210,7 +210,8 @@ struct PaddedGrid {
       std::uint8_t* okrow = &ok[pad(0, r)];
       float* hrow = &h[pad(0, r)];
       for (int c = 0; c < cols; ++c) {
-        bool all = (r + 1) * f <= fine_rows && (c + 1) * f <= fine_cols;  // partial cell: blocked
+        // A cell past an odd edge (partial) stays blocked; the contacts are opened below.
+        bool all = (r + 1) * f <= fine_rows && (c + 1) * f <= fine_cols;
         float sum = 0;
         for (int dr = 0; dr < f && all; ++dr) {
           const int base = (r * f + dr) * fine_cols + c * f;
