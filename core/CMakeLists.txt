@@ -3,4 +3,5 @@
 add_subdirectory(util)
 add_subdirectory(scene)
 add_subdirectory(terrain)
+add_subdirectory(perception)
 #add_subdirectory(planning)

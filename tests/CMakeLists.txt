@@ -1,1 +1,4 @@
 add_subdirectory(core)
+if(INK_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,1 @@
+ink_add_test(test_perception SOURCES test_perception.cpp LIBS ink_perception ink_terrain)
