@@ -8,6 +8,10 @@ find_package(Bullet REQUIRED)
 add_library(ink_sim
   robot_model.cpp
   arm_kinematics.cpp
+  sim_world.cpp
+  arm_controller.cpp
+  pick_place.cpp
+  observer.cpp
 )
 add_library(ink::sim ALIAS ink_sim)
 target_include_directories(ink_sim PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,168 @@
+#include "core/sim/pick_place.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ink {
+
+const char* to_string(PrimitiveStatus s) {
+  switch (s) {
+    case PrimitiveStatus::Ok: return "ok";
+    case PrimitiveStatus::NothingGrasped: return "nothing grasped";
+    case PrimitiveStatus::Unreachable: return "unreachable";
+    case PrimitiveStatus::Collision: return "collision";
+    case PrimitiveStatus::Dropped: return "dropped";
+  }
+  return "?";
+}
+
+PickPlace::PickPlace(SimWorld& world, ArmController& arm, PickPlaceParams params)
+    : world_(world), arm_(arm), p_(params) {}
+
+double PickPlace::max_height(const FusedHeightmap& hm, double x, double y, double r) const {
+  const double res = hm.resolution;
+  const int c0 = std::max(0, static_cast<int>(std::floor((x - r) / res)));
+  const int c1 = std::min(hm.cols - 1, static_cast<int>(std::floor((x + r) / res)));
+  const int r0 = std::max(0, static_cast<int>(std::floor((y - r) / res)));
+  const int r1 = std::min(hm.rows - 1, static_cast<int>(std::floor((y + r) / res)));
+  double h = 0;
+  for (int rr = r0; rr <= r1; ++rr)
+    for (int cc = c0; cc <= c1; ++cc) {
+      const double dx = (cc + 0.5) * res - x, dy = (rr + 0.5) * res - y;
+      if (dx * dx + dy * dy <= r * r + 0.5 * res * res) h = std::max(h, static_cast<double>(hm.at(cc, rr)));
+    }
+  return h;
+}
+
+PrimitiveStatus PickPlace::from_motion(MotionStatus s) const {
+  switch (s) {
+    case MotionStatus::Ok: return PrimitiveStatus::Ok;
+    case MotionStatus::Unreachable: return PrimitiveStatus::Unreachable;
+    case MotionStatus::Collision: return PrimitiveStatus::Collision;
+    case MotionStatus::Dropped: return PrimitiveStatus::Dropped;
+  }
+  return PrimitiveStatus::Collision;
+}
+
+PrimitiveStatus PickPlace::pick(const FusedHeightmap& hm, double x, double y, double yaw) {
+  if (world_.held() >= 0) return PrimitiveStatus::Ok;
+  // Heights the robot believes: object top under the gripper, surface where the fingertips land.
+  const double top = max_height(hm, x, y, p_.footprint_radius);
+  const Eigen::Vector2d across(-std::sin(yaw), std::cos(yaw));
+  const double beside = std::max(max_height(hm, x + p_.finger_reach * across.x(), y + p_.finger_reach * across.y(), 0.004),
+                                 max_height(hm, x - p_.finger_reach * across.x(), y - p_.finger_reach * across.y(), 0.004));
+  double z = p_.fixed_pick_z;
+  if (z < 0) {
+    // Deep enough to hold, but for low objects the middle of the window between "pads engage"
+    // (top - min_engagement) and "tips clear the surface" (beside + finger_clearance).
+    const double window_mid = 0.5 * ((top - p_.min_engagement) + (beside + p_.finger_clearance));
+    z = std::max(top - p_.grasp_depth, window_mid);
+  }
+  last_pick_z_ = z;
+  const Eigen::Vector3d e = p_.calibration_error;
+  const Eigen::Vector3d above(x + e.x(), y + e.y(), std::max(top, beside) + p_.safe_height);
+  const Eigen::Vector3d grasp(x + e.x(), y + e.y(), z + e.z());
+  // Plan before moving: both poses must be reachable.
+  const std::vector<double> seed = arm_.joints();
+  double used_yaw = yaw;
+  const IkResult ra = arm_.solve(above, yaw, seed, &used_yaw);
+  if (ra.status != IkStatus::Ok) return PrimitiveStatus::Unreachable;
+  if (arm_.solve(grasp, used_yaw, ra.q).status != IkStatus::Ok) return PrimitiveStatus::Unreachable;
+  arm_.set_fingers(0.0, 0.05);
+  MotionStatus ms = arm_.move_joints(ra.q);
+  if (ms != MotionStatus::Ok) return from_motion(ms);
+  ms = arm_.move_line(grasp, used_yaw);
+  if (ms != MotionStatus::Ok) return from_motion(ms);
+  // Fingertips (open) jammed into what is really below them?
+  const Eigen::Isometry3d tool = world_.tool_pose();
+  for (double s : {-1.0, 1.0}) {
+    const Eigen::Vector3d tip = tool * Eigen::Vector3d(0, s * p_.finger_reach, 0);
+    if (tip.z() < 0.0 || world_.object_near(tip, 0.0) >= 0) {
+      arm_.move_line(above, used_yaw);
+      return PrimitiveStatus::Collision;
+    }
+  }
+  // Close: the paper's simulated grasp, a fixed constraint to an object within the threshold,
+  // provided the finger pads overlap it by min_engagement.
+  const Eigen::Vector3d centre = tool.translation();
+  const int obj = world_.object_near(centre, p_.grasp_threshold);
+  bool engaged = false;
+  if (obj >= 0) {
+    double obj_top = -1;
+    for (const auto& hp : world_.object_hull(obj)) obj_top = std::max(obj_top, (world_.object_pose(obj) * hp).z());
+    engaged = obj_top - centre.z() >= p_.min_engagement;
+  }
+  arm_.set_fingers(p_.closed_angle);
+  if (!engaged) {
+    arm_.set_fingers(0.0, 0.1);
+    arm_.move_line(above, used_yaw);
+    return PrimitiveStatus::NothingGrasped;
+  }
+  world_.attach(obj);
+  ms = arm_.move_line(above, used_yaw);
+  if (ms != MotionStatus::Ok) {
+    world_.detach();
+    return from_motion(ms);
+  }
+  return PrimitiveStatus::Ok;
+}
+
+PrimitiveStatus PickPlace::place(const FusedHeightmap& hm, double x, double y, double yaw) {
+  const int obj = world_.held();
+  if (obj < 0) return PrimitiveStatus::NothingGrasped;
+  const Eigen::Vector3d e = p_.calibration_error;
+  // Where the object will be with the tool at (x, y, 0) and this yaw: its footprint gives the
+  // surface below it, its hull the extent below the fingertips.
+  const std::vector<double> seed = arm_.joints();
+  double used_yaw = yaw;
+  const Eigen::Vector3d probe(x + e.x(), y + e.y(), 0.2);
+  const IkResult rp = arm_.solve(probe, yaw, seed, &used_yaw);
+  if (rp.status != IkStatus::Ok) return PrimitiveStatus::Unreachable;
+  const Eigen::Isometry3d tool0 = world_.world_from_base() * arm_.kinematics().forward(rp.q);
+  const Eigen::Isometry3d obj_at = tool0 * world_.held_offset();
+  double lowest = 1e9, surface = 0;
+  std::vector<Eigen::Vector2d> foot;
+  for (const auto& hp : world_.object_hull(obj)) {
+    const Eigen::Vector3d w = obj_at * hp;
+    lowest = std::min(lowest, w.z() - tool0.translation().z());
+    foot.emplace_back(w.x() - e.x(), w.y() - e.y());  // where the robot believes it goes
+  }
+  double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+  for (const auto& f : foot) {
+    x0 = std::min(x0, f.x()); x1 = std::max(x1, f.x());
+    y0 = std::min(y0, f.y()); y1 = std::max(y1, f.y());
+  }
+  // Highest heightmap value over the footprint's box (conservative for rotated footprints).
+  Object o = world_.spec().objects[obj];
+  o.pose = {obj_at.translation().x() - e.x(), obj_at.translation().y() - e.y(),
+            std::atan2(obj_at.linear()(1, 0), obj_at.linear()(0, 0))};
+  const double res = hm.resolution;
+  for (int r = std::max(0, static_cast<int>(y0 / res)); r <= std::min(hm.rows - 1, static_cast<int>(y1 / res)); ++r)
+    for (int c = std::max(0, static_cast<int>(x0 / res)); c <= std::min(hm.cols - 1, static_cast<int>(x1 / res)); ++c)
+      if (object_height_at(o, {(c + 0.5) * res, (r + 0.5) * res}) >= 0) surface = std::max(surface, static_cast<double>(hm.at(c, r)));
+  const double release_z = surface + p_.release_clearance - lowest;
+  const Eigen::Vector3d above(x + e.x(), y + e.y(), release_z + p_.safe_height);
+  const Eigen::Vector3d release(x + e.x(), y + e.y(), release_z + e.z());
+  const IkResult ra = arm_.solve(above, used_yaw, seed, &used_yaw);
+  if (ra.status != IkStatus::Ok) return PrimitiveStatus::Unreachable;
+  if (arm_.solve(release, used_yaw, ra.q).status != IkStatus::Ok) return PrimitiveStatus::Unreachable;
+  MotionStatus ms = arm_.move_joints(ra.q);
+  if (ms != MotionStatus::Ok) {
+    world_.detach();
+    return from_motion(ms);
+  }
+  ms = arm_.move_line(release, used_yaw);
+  if (ms != MotionStatus::Ok) {
+    world_.detach();
+    return from_motion(ms);
+  }
+  world_.detach();
+  arm_.set_fingers(0.0, 0.2);
+  ms = arm_.move_line(above, used_yaw);
+  arm_.wait(0.3);  // let the object settle
+  return from_motion(ms);
+}
+
+PrimitiveStatus PickPlace::go_home() { return from_motion(arm_.move_joints(ArmController::home())); }
+
+}  // namespace ink
