@@ -93,17 +93,19 @@ MotionStatus ArmController::move_joints(const std::vector<double>& target) {
   for (std::size_t i = 0; i < q0.size(); ++i)
     T = std::max(T, std::abs(target[i] - q0[i]) / kin_.max_velocity()[i]);
   const int n = std::max(1, static_cast<int>(std::ceil(T / dt)));
-  std::vector<double> q(q0.size()), qd(q0.size());
+  std::vector<double> qd(q0.size());
   for (std::size_t i = 0; i < q0.size(); ++i) qd[i] = (target[i] - q0[i]) / (n * dt);
+  write(q0, qd);  // constant joint velocities within the limits; n steps land on the target
   for (int k = 1; k <= n; ++k) {
-    const double s = static_cast<double>(k) / n;
-    for (std::size_t i = 0; i < q0.size(); ++i) q[i] = q0[i] + s * (target[i] - q0[i]);
-    write(q, k == n ? std::vector<double>(q.size(), 0.0) : qd);
     world_.step();
     ++steps_;
     const MotionStatus st = check();
-    if (st != MotionStatus::Ok) return st;
+    if (st != MotionStatus::Ok) {
+      write(joints(), std::vector<double>(q0.size(), 0.0));
+      return st;
+    }
   }
+  write(target, std::vector<double>(q0.size(), 0.0));
   return MotionStatus::Ok;
 }
 

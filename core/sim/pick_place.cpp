@@ -56,7 +56,7 @@ PrimitiveStatus PickPlace::pick(const FusedHeightmap& hm, double x, double y, do
     // Deep enough to hold, but for low objects the middle of the window between "pads engage"
     // (top - min_engagement) and "tips clear the surface" (beside + finger_clearance).
     const double window_mid = 0.5 * ((top - p_.min_engagement) + (beside + p_.finger_clearance));
-    z = std::max(top - p_.grasp_depth, window_mid);
+    z = std::max({top - p_.grasp_depth, window_mid, beside + p_.finger_clearance});
   }
   last_pick_z_ = z;
   const Eigen::Vector3d e = p_.calibration_error;

@@ -112,6 +112,7 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
   auto& W = *impl_->world;
   W.setGravity(btVector3(0, 0, btScalar(-options_.gravity)));
   W.getSolverInfo().m_numIterations = options_.solver_iterations;
+  W.getSolverInfo().m_erp = 0.8f;  // non-contact constraints (the grasp) correct errors fast
 
   // Table: a slab whose top is z = 0, larger than the workspace.
   const double sx = spec.workspace.size_x + 2 * kTableMargin, sy = spec.workspace.size_y + 2 * kTableMargin;
@@ -169,9 +170,14 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
   impl_->qdot.assign(m.joints().size(), 0.0);
   impl_->mb_index_of_joint.assign(m.joints().size(), -1);
   const int nlinks = static_cast<int>(m.links().size()) - 1;
-  auto inertia_of = [](const RobotLink& l) {
-    return btVector3(btScalar(std::max(1e-6, l.inertia_diagonal.x())), btScalar(std::max(1e-6, l.inertia_diagonal.y())),
-                     btScalar(std::max(1e-6, l.inertia_diagonal.z())));
+  // The arm is position-controlled exactly (set-points are written every step), so to the
+  // contact and grasp solver it must behave like a very stiff, heavy body: scale link masses
+  // and inertias so that impulses move the objects, not the arm.
+  const double kArmMassScale = 1000.0;
+  auto inertia_of = [&](const RobotLink& l) {
+    return btVector3(btScalar(kArmMassScale * std::max(1e-5, l.inertia_diagonal.x())),
+                     btScalar(kArmMassScale * std::max(1e-5, l.inertia_diagonal.y())),
+                     btScalar(kArmMassScale * std::max(1e-5, l.inertia_diagonal.z())));
   };
   impl_->arm = std::make_unique<btMultiBody>(nlinks, btScalar(std::max(0.01, m.links()[0].mass)), inertia_of(m.links()[0]),
                                              true, false);
@@ -182,7 +188,7 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
     const RobotJoint& j = m.joints()[link.parent_joint];
     const Eigen::Quaterniond qp(j.origin.linear().transpose());
     const btQuaternion rot(btScalar(qp.x()), btScalar(qp.y()), btScalar(qp.z()), btScalar(qp.w()));
-    const btScalar mass = btScalar(std::max(0.01, link.mass));
+    const btScalar mass = btScalar(kArmMassScale * std::max(0.01, link.mass));
     const int parent = j.parent - 1;
     const btVector3 off = bt(Eigen::Vector3d(j.origin.translation()));
     if (j.type == RobotJoint::Type::Revolute || j.type == RobotJoint::Type::Continuous)
@@ -262,7 +268,10 @@ void SimWorld::set_joint_state(const std::vector<double>& q, const std::vector<d
 void SimWorld::step(int n) {
   for (int k = 0; k < n; ++k) {
     impl_->world->stepSimulation(btScalar(options_.time_step), 0, btScalar(options_.time_step));
-    set_joint_state(q_, impl_->qdot);  // the arm follows its set-points exactly
+    // The arm follows its commanded velocity exactly (kinematic drive): contacts and the grasp
+    // saw the same velocity during the step, so held objects keep up.
+    for (std::size_t j = 0; j < q_.size(); ++j) q_[j] += impl_->qdot[j] * options_.time_step;
+    set_joint_state(q_, impl_->qdot);
     time_ += options_.time_step;
   }
 }

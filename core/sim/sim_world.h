@@ -63,8 +63,8 @@ class SimWorld {
   const Eigen::Isometry3d& world_from_base() const { return world_from_base_; }
   /// Current joint positions, indexed like robot().joints().
   const std::vector<double>& joint_positions() const { return q_; }
-  /// Drives the arm: writes joint positions and velocities (kinematic position control;
-  /// the caller keeps speeds within limits). Takes effect at the next step.
+  /// Drives the arm: sets joint positions now and the joint velocities that each following
+  /// step integrates exactly (kinematic drive; the caller keeps speeds within limits).
   void set_joint_state(const std::vector<double>& q, const std::vector<double>& qdot);
   /// World pose of a robot link (model index) at the current joint positions.
   Eigen::Isometry3d link_pose(int link) const;

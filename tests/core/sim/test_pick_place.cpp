@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <map>
 #include <memory>
 #include <random>
 
@@ -133,6 +135,142 @@ TEST(PickPlace, OneCuboid) {
   EXPECT_EQ(r.pick, PrimitiveStatus::Ok);
   EXPECT_EQ(r.place, PrimitiveStatus::Ok);
   EXPECT_LT(r.pos_err, 0.005);
+}
+
+}  // namespace
+}  // namespace ink
+
+namespace ink {
+namespace {
+
+class PickPlaceStats : public ::testing::TestWithParam<ObjectKind> {};
+
+TEST_P(PickPlaceStats, HundredRandomTrials) {
+  // 100 seeded trials: the object at a random pose, picked at its pose, placed at a random
+  // target >= 15 cm away; success = both primitives ok and the object within 5 mm / 5 deg.
+  const Observer obs;
+  int ok = 0;
+  double worst_pos = 0, worst_yaw = 0;
+  std::map<std::string, int> failures;
+  for (int t = 0; t < 100; ++t) {
+    const TrialResult r = pick_place_trial(GetParam(), 1000 + t, obs);
+    const bool good = r.pick == PrimitiveStatus::Ok && r.place == PrimitiveStatus::Ok && r.pos_err <= 0.005 &&
+                      r.yaw_err <= 5 * M_PI / 180;
+    ok += good;
+    if (r.pick == PrimitiveStatus::Ok && r.place == PrimitiveStatus::Ok) {
+      worst_pos = std::max(worst_pos, r.pos_err);
+      worst_yaw = std::max(worst_yaw, r.yaw_err);
+    }
+    if (!good)
+      ++failures[std::string(to_string(r.pick)) + "/" + to_string(r.place) + (r.pos_err > 0.005 ? "/off" : "")];
+  }
+  std::printf("%s: %d/100 ok, worst landing %.2f mm %.2f deg\n", to_string(GetParam()), ok, worst_pos * 1e3,
+              worst_yaw * 180 / M_PI);
+  for (const auto& [k, v] : failures) std::printf("  failure %s: %d\n", k.c_str(), v);
+  EXPECT_GE(ok, 95);
+}
+
+INSTANTIATE_TEST_SUITE_P(Kinds, PickPlaceStats,
+                         ::testing::Values(ObjectKind::Cuboid, ObjectKind::Prism, ObjectKind::Ramp),
+                         [](const auto& info) { return std::string(to_string(info.param)); });
+
+}  // namespace
+}  // namespace ink
+
+namespace ink {
+namespace {
+
+/// Pick success over seeded trials with a calibration error of +/-5 mm in z (random sign) and
+/// up to +/-3 mm in x and y injected into every commanded position.
+int calibrated_picks(ObjectKind kind, bool heightmap_z, int trials, const Observer& obs) {
+  int ok = 0;
+  for (int t = 0; t < trials; ++t) {
+    std::mt19937_64 rng(5000 + t);
+    Scene s = make_empty_scene(false);
+    Object o = make_object(kind);
+    o.pose = {uni(rng, 0.15, 0.65), uni(rng, 0.15, 0.50), uni(rng, -M_PI, M_PI)};
+    s.objects.push_back(o);
+    PickPlaceParams p;
+    p.calibration_error = {uni(rng, -0.003, 0.003), uni(rng, -0.003, 0.003), (rng() & 1) ? 0.005 : -0.005};
+    if (!heightmap_z) p.fixed_pick_z = 0.015;  // one nominal fingertip height for every object
+    SimWorld w(s, jaco());
+    ArmController arm(w);
+    arm.reset_home();
+    PickPlace pp(w, arm, p);
+    const PrimitiveStatus st = pp.pick(obs.observe(w).heightmap, o.pose.x, o.pose.y, o.pose.yaw);
+    ok += st == PrimitiveStatus::Ok && w.held() == 0;
+    if (std::getenv("INK_TEST_VERBOSE"))
+      std::printf("  %s e=(%.4f %.4f %.4f) -> %s\n", heightmap_z ? "hm" : "fixed", p.calibration_error.x(),
+                  p.calibration_error.y(), p.calibration_error.z(), to_string(st));
+  }
+  return ok;
+}
+
+TEST(PickPlace, RobustToCalibrationErrorWithHeightmapZ) {
+  const Observer obs;
+  const int n = 40;
+  int hm_total = 0, fixed_total = 0;
+  for (auto kind : {ObjectKind::Cuboid, ObjectKind::Prism, ObjectKind::Ramp}) {
+    const int hm = calibrated_picks(kind, true, n, obs), fixed = calibrated_picks(kind, false, n, obs);
+    std::printf("calibration error: %s pick success heightmap z %d/%d, fixed z %d/%d\n", to_string(kind), hm, n,
+                fixed, n);
+    hm_total += hm;
+    fixed_total += fixed;
+  }
+  std::printf("calibration error: all kinds heightmap z %.1f%%, fixed z %.1f%%\n", 100.0 * hm_total / (3 * n),
+              100.0 * fixed_total / (3 * n));
+  EXPECT_GE(hm_total, 0.95 * 3 * n);
+  EXPECT_GE(hm_total, fixed_total);
+}
+
+TEST(PickPlace, StatusesOfFailedPrimitives) {
+  const Observer obs;
+  Scene s = make_empty_scene(false);
+  Object o = make_object(ObjectKind::Cuboid);
+  o.pose = {0.4, 0.3, 0.0};
+  s.objects.push_back(o);
+  SimWorld w(s, jaco());
+  ArmController arm(w);
+  arm.reset_home();
+  PickPlace pp(w, arm);
+  const FusedHeightmap hm = obs.observe(w).heightmap;
+  EXPECT_EQ(pp.place(hm, 0.3, 0.3, 0), PrimitiveStatus::NothingGrasped);  // nothing held
+  EXPECT_EQ(pp.pick(hm, 0.2, 0.45, 0), PrimitiveStatus::NothingGrasped);  // empty table
+  EXPECT_EQ(pp.pick(hm, 0.4, 1.4, 0), PrimitiveStatus::Unreachable);      // beyond reach
+  EXPECT_EQ(w.held(), -1);
+  // Commanded 3 cm too low: the open fingertips would go through the table.
+  pp.params().calibration_error = {0, 0, -0.03};
+  EXPECT_EQ(pp.pick(hm, 0.4, 0.3, 0), PrimitiveStatus::Collision);
+  pp.params().calibration_error = {0, 0, 0};
+  ASSERT_EQ(pp.pick(hm, 0.4, 0.3, 0), PrimitiveStatus::Ok);
+  EXPECT_EQ(w.held(), 0);
+}
+
+TEST(PickPlace, ArmHittingAnObjectIsACollision) {
+  // A straight descent of the gripper into the top of a 12 cm immovable block: the hand
+  // (fingers are visual only) meets it and the motion stops with Collision.
+  const Observer obs;
+  Scene s = make_empty_scene(false);
+  Object wall = make_object(ObjectKind::Cuboid);
+  wall.size = {0.20, 0.20, 0.12};
+  wall.pose = {0.4, 0.3, 0};
+  wall.movable = false;
+  s.objects.push_back(wall);
+  SimWorld w(s, jaco());
+  ArmController arm(w);
+  arm.reset_home();
+  const IkResult above = arm.solve({0.4, 0.3, 0.35}, 0, arm.joints());
+  ASSERT_EQ(above.status, IkStatus::Ok);
+  ASSERT_EQ(arm.move_joints(above.q), MotionStatus::Ok);
+  EXPECT_EQ(arm.move_line({0.4, 0.3, 0.05}, 0), MotionStatus::Collision);
+}
+
+TEST(PickPlace, DeterministicForTheSameSeed) {
+  const Observer obs;
+  const TrialResult a = pick_place_trial(ObjectKind::Prism, 77, obs), b = pick_place_trial(ObjectKind::Prism, 77, obs);
+  EXPECT_EQ(a.pos_err, b.pos_err);
+  EXPECT_EQ(a.yaw_err, b.yaw_err);
+  EXPECT_EQ(a.steps, b.steps);
 }
 
 }  // namespace
