@@ -3,6 +3,6 @@
 add_subdirectory(util)
 add_subdirectory(scene)
 add_subdirectory(terrain)
+add_subdirectory(planning)
 add_subdirectory(perception)
-#add_subdirectory(planning)
 add_subdirectory(sim)
