@@ -12,13 +12,14 @@ add_library(ink_sim
   arm_controller.cpp
   pick_place.cpp
   observer.cpp
+  environment.cpp
 )
 add_library(ink::sim ALIAS ink_sim)
 target_include_directories(ink_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(ink_sim SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS}
   ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
 target_link_libraries(ink_sim
-  PUBLIC ink_perception ink_terrain ink_scene ink_util Eigen3::Eigen
+  PUBLIC ink_planning ink_perception ink_terrain ink_scene ink_util Eigen3::Eigen
   PRIVATE ${urdfdom_LIBRARIES} ${orocos_kdl_LIBRARIES} assimp::assimp console_bridge
           ${BULLET_LIBRARIES} nlohmann_json::nlohmann_json)
 target_compile_definitions(ink_sim PRIVATE INK_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")

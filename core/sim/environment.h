@@ -1,0 +1,99 @@
+#pragma once
+// The episode API (gym-like): reset(scene or task, seed) -> Observation,
+// step(Action) -> {Observation, reward, done, info}. Steps per episode = the scene's
+// pick-and-place steps (movable objects). Circuits are planned and drawn by the paper's rule:
+// with inverted electrodes circuit A one step before the last action, otherwise both after
+// all actions; the reward is the planner's total (paper reward) when the episode ends.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/planning/circuit_planner.h"
+#include "core/sim/observer.h"
+#include "core/sim/pick_place.h"
+#include "core/sim/sim_world.h"
+
+namespace ink {
+
+/// One pick-and-place action: pick pose and place pose (x, y, yaw in the world frame).
+struct Action {
+  Pose2 pick;
+  Pose2 place;
+};
+
+/// What a step reports besides observation and reward.
+struct StepInfo {
+  int step = 0;  ///< index of the action just executed (0-based)
+  PrimitiveStatus pick = PrimitiveStatus::Ok;
+  PrimitiveStatus place = PrimitiveStatus::Ok;
+  std::vector<CircuitPlan> drawn;  ///< circuits planned and drawn during this step
+  double total_reward = 0;         ///< weighted reward of the circuits (final step only)
+};
+
+/// Result of step().
+struct StepResult {
+  Observation observation;
+  double reward = 0;
+  bool done = false;
+  StepInfo info;
+};
+
+/// Environment settings.
+struct EnvironmentOptions {
+  std::string urdf;  ///< robot URDF; empty = the bundled j2n6s200
+  PlannerKind planner = PlannerKind::AnyAngle;
+  DepthNoise depth_noise;  ///< camera depth noise (seeded by the episode seed)
+  PickPlaceParams pick_place;
+  SimOptions sim;
+};
+
+/// A simulated episode of the rig.
+class Environment {
+ public:
+  /// Loads the robot (throws ink::Error if the URDF or a mesh is invalid).
+  explicit Environment(EnvironmentOptions options = {});
+  ~Environment();
+
+  /// Starts an episode on a copy of `scene`; `seed` drives the camera noise.
+  Observation reset(const Scene& scene, std::uint64_t seed);
+  /// Starts an episode of a paper task generated from `seed` (core/scene task generators,
+  /// scored by the planner). Throws std::invalid_argument for an unknown task.
+  Observation reset(const std::string& task, std::uint64_t seed);
+  /// Executes one pick-and-place action; the episode is done after episode_steps() actions.
+  /// A failed primitive still counts as a step (the info says why).
+  StepResult step(const Action& action);
+
+  /// The current world (valid after reset()).
+  const SimWorld& world() const { return *world_; }
+  /// The world read back into a scene spec.
+  Scene scene() const { return world_->to_scene(); }
+  /// The spec the episode started from.
+  const Scene& initial_scene() const { return initial_; }
+  /// Actions in this episode, and how many were taken.
+  int episode_steps() const { return steps_total_; }
+  int steps_taken() const { return steps_taken_; }
+  /// The oracle's next action on the current world (pick at the object's current pose,
+  /// fingers across its narrower side), or false when the scene has no oracle step left.
+  bool oracle_action(Action* action) const;
+  /// Observes the current world.
+  Observation observe() const;
+  /// The default bundled robot URDF path.
+  static std::string default_urdf();
+
+ private:
+  CircuitPlan draw_circuit(CircuitId c);
+  EnvironmentOptions options_;
+  std::shared_ptr<const RobotModel> robot_;
+  std::unique_ptr<Observer> observer_;
+  std::unique_ptr<SimWorld> world_;
+  std::unique_ptr<ArmController> arm_;
+  std::unique_ptr<PickPlace> pick_place_;
+  Scene initial_;
+  std::uint64_t seed_ = 0;
+  int steps_total_ = 0, steps_taken_ = 0;
+  mutable std::uint64_t observations_ = 0;
+};
+
+}  // namespace ink

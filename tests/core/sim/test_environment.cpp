@@ -1,0 +1,135 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/planning/episode.h"
+#include "core/scene/scene_io.h"
+#include "core/sim/environment.h"
+
+namespace ink {
+namespace {
+
+Scene shipped(const std::string& name) { return load_scene(std::string(INK_SOURCE_DIR) + "/scenes/" + name + ".json"); }
+
+/// Runs the scene's oracle; returns the last step's result.
+StepResult run_oracle(Environment& env, const Scene& s, std::uint64_t seed, std::vector<StepResult>* all = nullptr) {
+  env.reset(s, seed);
+  StepResult last;
+  Action a;
+  while (env.steps_taken() < env.episode_steps() && env.oracle_action(&a)) {
+    last = env.step(a);
+    if (all) all->push_back(last);
+  }
+  return last;
+}
+
+TEST(Environment, OracleSolvesRemoveObstacleLikeThePlanner) {
+  Environment env;
+  const Scene s = shipped("remove-obstacle");
+  ASSERT_EQ(s.episode_steps(), 1);
+  const StepResult r = run_oracle(env, s, 1);
+  EXPECT_TRUE(r.done);
+  EXPECT_EQ(r.info.pick, PrimitiveStatus::Ok);
+  EXPECT_EQ(r.info.place, PrimitiveStatus::Ok);
+  const EpisodeOutcome expect = run_episode(s, s.task.oracle, PlannerKind::AnyAngle);
+  std::printf("remove-obstacle: sim reward %.4f, spec-only episode %.4f\n", r.reward, expect.total_reward);
+  EXPECT_GT(r.reward, 0.5);
+  EXPECT_NEAR(r.reward, expect.total_reward, 0.05);
+  // The obstacle is where the oracle put it, and the input spec is untouched.
+  const Scene now = env.scene();
+  const OracleAction& oa = s.task.oracle[0];
+  const Object& o = now.objects[now.find_object(oa.object)];
+  EXPECT_LT(std::hypot(o.pose.x - oa.place.x, o.pose.y - oa.place.y), 0.005);
+  EXPECT_EQ(env.initial_scene().objects[0].pose.x, s.objects[0].pose.x);
+  // Both circuits became ink.
+  int a = 0, b = 0;
+  for (const auto& st : now.strokes) (st.circuit == CircuitId::A ? a : b)++;
+  EXPECT_GT(a, 0);
+  EXPECT_GT(b, 0);
+}
+
+TEST(Environment, InvertedElectrodesDrawCircuitABeforeTheLastAction) {
+  Environment env;
+  const Scene s = shipped("draw-above-circuit");
+  ASSERT_TRUE(s.electrodes.inverted);
+  std::vector<StepResult> steps;
+  const StepResult r = run_oracle(env, s, 2, &steps);
+  ASSERT_EQ(static_cast<int>(steps.size()), s.episode_steps());
+  ASSERT_TRUE(r.done);
+  ASSERT_GE(r.info.drawn.size(), 2u);
+  EXPECT_EQ(r.info.drawn[0].circuit, CircuitId::A);  // before the action
+  EXPECT_TRUE(r.info.drawn[0].feasible);
+  EXPECT_EQ(r.info.drawn.back().circuit, CircuitId::B);
+  const EpisodeOutcome expect = run_episode(s, s.task.oracle, PlannerKind::AnyAngle);
+  std::printf("draw-above-circuit: sim reward %.4f, spec-only episode %.4f\n", r.reward, expect.total_reward);
+  EXPECT_NEAR(r.reward, expect.total_reward, 0.05);
+  // Circuit A's ink shows in the final colormap: dark pixels along its path.
+  const auto& path = r.info.drawn[0].path;
+  int dark = 0, n = 0;
+  const FusedHeightmap& hm = r.observation.heightmap;
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    const int c = static_cast<int>(path[k].x / hm.resolution), row = static_cast<int>(path[k].y / hm.resolution);
+    if (c < 0 || row < 0 || c >= hm.cols || row >= hm.rows) continue;
+    const std::uint8_t* px = &hm.rgb[3 * (static_cast<std::size_t>(row) * hm.cols + c)];
+    ++n;
+    dark += px[0] < 60 && px[1] < 60 && px[2] < 60;
+  }
+  ASSERT_GT(n, 0);
+  EXPECT_GT(dark, 0.8 * n);
+}
+
+TEST(Environment, SameSeedSameObservations) {
+  EnvironmentOptions o;
+  o.depth_noise = {0.0002, 0.0008};
+  Environment a(o), b(o);
+  const Scene s = shipped("remove-obstacle");
+  const Observation oa = a.reset(s, 9), ob = b.reset(s, 9);
+  EXPECT_EQ(oa.heightmap.height, ob.heightmap.height);
+  EXPECT_EQ(oa.heightmap.rgb, ob.heightmap.rgb);
+  Action act;
+  ASSERT_TRUE(a.oracle_action(&act));
+  const StepResult ra = a.step(act), rb = b.step(act);
+  EXPECT_EQ(ra.observation.heightmap.height, rb.observation.heightmap.height);
+  EXPECT_EQ(ra.reward, rb.reward);
+  Environment c(o);
+  const Observation oc = c.reset(s, 10);
+  EXPECT_NE(oa.heightmap.height, oc.heightmap.height);
+}
+
+TEST(Environment, FailedPickStillCountsAsAStep) {
+  Environment env;
+  const Scene s = shipped("remove-obstacle");
+  env.reset(s, 3);
+  const StepResult r = env.step({{0.05, 0.05, 0}, {0.3, 0.3, 0}});  // empty corner of the table
+  EXPECT_EQ(r.info.pick, PrimitiveStatus::NothingGrasped);
+  EXPECT_TRUE(r.done);
+  EXPECT_THROW(env.step({}), std::logic_error);
+}
+
+}  // namespace
+}  // namespace ink
+
+namespace ink {
+namespace {
+
+TEST(Environment, EveryShippedTaskSceneMatchesTheSpecEpisode) {
+  // The oracle run in physics reaches the reward of the same actions applied to the spec.
+  Environment env;
+  for (const std::string& name : paper_task_names()) {
+    const Scene s = shipped(name);
+    std::vector<StepResult> steps;
+    const StepResult r = run_oracle(env, s, 4, &steps);
+    for (const auto& st : steps) {
+      EXPECT_EQ(st.info.pick, PrimitiveStatus::Ok) << name << " step " << st.info.step;
+      EXPECT_EQ(st.info.place, PrimitiveStatus::Ok) << name << " step " << st.info.step;
+    }
+    const EpisodeOutcome expect = run_episode(s, s.task.oracle, PlannerKind::AnyAngle);
+    std::printf("%-40s sim reward %.4f, spec-only episode %.4f\n", name.c_str(), r.reward, expect.total_reward);
+    EXPECT_TRUE(r.done) << name;
+    EXPECT_NEAR(r.reward, expect.total_reward, 0.05) << name;
+  }
+}
+
+}  // namespace
+}  // namespace ink
