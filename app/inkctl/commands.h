@@ -15,5 +15,7 @@ enum Exit : int {
 int cmd_validate(int argc, char** argv);
 int cmd_generate(int argc, char** argv);
 int cmd_plan(int argc, char** argv);
+/// inkctl sim: pick-and-place actions in the Bullet simulation, observations as PNG.
+int cmd_sim(int argc, char** argv);
 
 }  // namespace inkctl

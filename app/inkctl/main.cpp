@@ -20,6 +20,7 @@ const Command kCommands[] = {
      inkctl::cmd_validate},
     {"generate", "generate seeded scenes of a paper task", inkctl::cmd_generate},
     {"plan", "plan both ink circuits of a scene and score them", inkctl::cmd_plan},
+    {"sim", "run pick-and-place actions in simulation, write observations", inkctl::cmd_sim},
 };
 
 void usage(std::FILE* out) {

@@ -1,0 +1,198 @@
+// inkctl sim: runs pick-and-place actions (or the scene's oracle) in the Bullet simulation and
+// writes every observation (heightmap, colormap, camera images) and the final scene.
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "app/inkctl/commands.h"
+#include "core/perception/rgbd_capture.h"
+#include "core/planning/path_search.h"
+#include "core/scene/scene_io.h"
+#include "core/sim/environment.h"
+#include "core/util/atomic_file.h"
+#include "core/util/error.h"
+#include "core/util/png.h"
+
+namespace inkctl {
+namespace {
+
+constexpr double kHeightPngMax = 0.10;  ///< heightmap.png: grey 0..255 = 0..0.10 m
+
+/// Writes heightmap.png, colormap.png (both +y up) and the camera capture of an observation.
+void write_observation(const std::string& dir, const ink::Observation& o, const std::vector<ink::Camera>& cams) {
+  std::filesystem::create_directories(dir);
+  const ink::FusedHeightmap& m = o.heightmap;
+  std::vector<std::uint8_t> grey(static_cast<std::size_t>(m.cols) * m.rows * 3), colour(grey.size());
+  for (int r = 0; r < m.rows; ++r)
+    for (int c = 0; c < m.cols; ++c) {
+      const std::size_t src = static_cast<std::size_t>(r) * m.cols + c;
+      const std::size_t dst = static_cast<std::size_t>(m.rows - 1 - r) * m.cols + c;
+      const double h = std::clamp(m.height[src] / kHeightPngMax, 0.0, 1.0);
+      for (int k = 0; k < 3; ++k) {
+        grey[3 * dst + k] = static_cast<std::uint8_t>(std::lround(h * 255));
+        colour[3 * dst + k] = m.rgb[3 * src + k];
+      }
+    }
+  ink::write_png_rgb8(dir + "/heightmap.png", m.cols, m.rows, grey);
+  ink::write_png_rgb8(dir + "/colormap.png", m.cols, m.rows, colour);
+  ink::save_capture(dir + "/cameras", ink::RgbdCapture{cams, o.images});
+}
+
+ink::Pose2 parse_pose(const nlohmann::json& j, const std::string& file, const std::string& field) {
+  if (!j.is_object()) throw ink::Error(file, field, "expected an object {x, y, yaw}");
+  ink::Pose2 p;
+  for (auto [key, dst] : {std::pair<const char*, double*>{"x", &p.x}, {"y", &p.y}, {"yaw", &p.yaw}}) {
+    if (!j.contains(key) || !j[key].is_number()) throw ink::Error(file, field + "." + key, "missing or not a number");
+    *dst = j[key].get<double>();
+  }
+  return p;
+}
+
+/// Actions file: {"actions": [{"pick": {x, y, yaw}, "place": {x, y, yaw}}, ...]} or the array.
+std::vector<ink::Action> load_actions(const std::string& file) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(ink::read_file(file, 1 << 20));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw ink::Error(file, "", std::string("not JSON: ") + e.what());
+  }
+  const nlohmann::json& arr = j.is_object() && j.contains("actions") ? j["actions"] : j;
+  if (!arr.is_array()) throw ink::Error(file, "actions", "expected an array of {pick, place}");
+  std::vector<ink::Action> out;
+  for (std::size_t i = 0; i < arr.size(); ++i) {
+    const std::string f = "actions[" + std::to_string(i) + "]";
+    if (!arr[i].is_object() || !arr[i].contains("pick") || !arr[i].contains("place"))
+      throw ink::Error(file, f, "expected {\"pick\": {...}, \"place\": {...}}");
+    out.push_back({parse_pose(arr[i]["pick"], file, f + ".pick"), parse_pose(arr[i]["place"], file, f + ".place")});
+  }
+  return out;
+}
+
+}  // namespace
+
+int cmd_sim(int argc, char** argv) {
+  bool help = false;
+  for (int i = 1; i < argc; ++i) help |= !std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h");
+  if (help || argc < 2) {
+    std::fprintf(help ? stdout : stderr,
+                 "usage: inkctl sim --scene FILE --out DIR [--actions FILE] [--seed N]\n"
+                 "                  [--planner paper|anyangle|reference] [--noise]\n"
+                 "Runs the actions (default: the scene's task.oracle) in the Bullet simulation of\n"
+                 "the rig and writes DIR/step_NN/ for the initial observation (00) and after each\n"
+                 "action: heightmap.png (grey 0..255 = 0..0.10 m), colormap.png (both +y up),\n"
+                 "cameras/NAME_{color,depth}.png + NAME.json (depth 16-bit, 0.1 mm units); and\n"
+                 "DIR/final_scene.json, DIR/summary.json.\n"
+                 "  --actions  {\"actions\": [{\"pick\": {\"x\":..,\"y\":..,\"yaw\":..}, \"place\": {...}}]}\n"
+                 "  --noise    D415-like depth noise (seeded by --seed, default 0)\n"
+                 "exit: 0 all primitives ok, 1 a primitive failed, 2 usage, 3 bad input file\n");
+    return help ? kOk : kUsage;
+  }
+  std::string scene_file, actions_file, out;
+  std::uint64_t seed = 0;
+  ink::EnvironmentOptions opt;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto need = [&](const char* name) -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "inkctl sim: %s needs a value\n", name);
+        return nullptr;
+      }
+      return argv[++i];
+    };
+    const char* v = nullptr;
+    if (a == "--scene" && (v = need("--scene"))) {
+      scene_file = v;
+    } else if (a == "--actions" && (v = need("--actions"))) {
+      actions_file = v;
+    } else if (a == "--out" && (v = need("--out"))) {
+      out = v;
+    } else if (a == "--seed" && (v = need("--seed"))) {
+      char* end = nullptr;
+      errno = 0;
+      seed = std::strtoull(v, &end, 10);
+      if (errno || !end || *end || *v == '-') return std::fprintf(stderr, "inkctl sim: --seed: not a number: %s\n", v), kUsage;
+    } else if (a == "--planner" && (v = need("--planner"))) {
+      if (!ink::parse_planner(v, &opt.planner))
+        return std::fprintf(stderr, "inkctl sim: --planner: expected paper, anyangle or reference\n"), kUsage;
+    } else if (a == "--noise") {
+      opt.depth_noise = {0.0002, 0.0008};
+    } else {
+      if (!v) std::fprintf(stderr, "inkctl sim: unexpected argument %s (see --help)\n", argv[i]);
+      return kUsage;
+    }
+  }
+  if (scene_file.empty() || out.empty()) return std::fprintf(stderr, "inkctl sim: --scene and --out are required\n"), kUsage;
+  ink::Scene scene;
+  std::vector<ink::Action> actions;
+  try {
+    scene = ink::load_scene(scene_file);
+    if (!actions_file.empty()) actions = load_actions(actions_file);
+  } catch (const ink::SceneError& e) {
+    for (const auto& is : e.issues()) std::fprintf(stderr, "%s:%s: %s\n", scene_file.c_str(), is.field.c_str(), is.reason.c_str());
+    return kInputError;
+  } catch (const ink::Error& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kInputError;
+  }
+  if (actions_file.empty() && scene.task.oracle.empty())
+    return std::fprintf(stderr, "%s:task.oracle: no --actions given and the scene has no oracle\n", scene_file.c_str()),
+           kInputError;
+  try {
+    ink::Environment env(opt);
+    ink::Observation obs = env.reset(scene, seed);
+    const auto cams = ink::default_rig_cameras();
+    char name[32];
+    write_observation(out + "/step_00", obs, cams);
+    nlohmann::json summary = nlohmann::json::object();
+    summary["steps"] = nlohmann::json::array();
+    bool all_ok = true;
+    double reward = 0;
+    for (int k = 0; k < env.episode_steps(); ++k) {
+      ink::Action a;
+      if (actions_file.empty()) {
+        if (!env.oracle_action(&a)) break;
+      } else {
+        if (k >= static_cast<int>(actions.size())) break;
+        a = actions[k];
+      }
+      const ink::StepResult r = env.step(a);
+      std::snprintf(name, sizeof name, "/step_%02d", k + 1);
+      write_observation(out + name, r.observation, cams);
+      all_ok &= r.info.pick == ink::PrimitiveStatus::Ok && r.info.place == ink::PrimitiveStatus::Ok;
+      std::printf("step %d: pick (%.3f, %.3f, %.2f) %s, place (%.3f, %.3f, %.2f) %s\n", k + 1, a.pick.x, a.pick.y,
+                  a.pick.yaw, ink::to_string(r.info.pick), a.place.x, a.place.y, a.place.yaw, ink::to_string(r.info.place));
+      nlohmann::json js;
+      js["pick"] = ink::to_string(r.info.pick);
+      js["place"] = ink::to_string(r.info.place);
+      for (const auto& c : r.info.drawn) {
+        std::printf("  circuit %s drawn: %s, length %.4f m, reward %.4f\n", ink::to_string(c.circuit),
+                    c.feasible ? "feasible" : "infeasible", c.length, c.reward);
+        js["drawn"].push_back({{"circuit", ink::to_string(c.circuit)}, {"feasible", c.feasible}, {"length", c.length},
+                               {"reward", c.reward}});
+      }
+      summary["steps"].push_back(js);
+      if (r.done) reward = r.reward;
+    }
+    summary["reward"] = reward;
+    summary["steps_taken"] = env.steps_taken();
+    summary["episode_steps"] = env.episode_steps();
+    std::printf("reward %.4f after %d of %d steps\n", reward, env.steps_taken(), env.episode_steps());
+    ink::save_scene(env.scene(), out + "/final_scene.json");
+    ink::write_file_atomic(out + "/summary.json", summary.dump(2) + "\n");
+    return all_ok && env.steps_taken() == env.episode_steps() ? kOk : kFailed;
+  } catch (const ink::Error& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kInputError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "inkctl sim: %s\n", e.what());
+    return kFailed;
+  }
+}
+
+}  // namespace inkctl
