@@ -137,7 +137,7 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
     st->shape = std::make_unique<btConvexHullShape>();
     for (const auto& p : st->hull) st->shape->addPoint(bt(Eigen::Vector3d(p - st->com)), false);
     st->shape->recalcLocalAabb();
-    st->shape->setMargin(0.0005f);
+    st->shape->setMargin(0.0002f);  // Bullet adds the margin outside the hull: keep it small
     const double mass = o.movable ? std::max(0.005, options_.object_density * volume(mesh)) : 0.0;
     btVector3 inertia(0, 0, 0);
     if (mass > 0) st->shape->calculateLocalInertia(btScalar(mass), inertia);
@@ -407,14 +407,20 @@ void SimWorld::add_stroke(const InkStroke& stroke) {
     while (end + 1 < stroke.points.size() && support[end] == support[start]) ++end;
     InkStroke part = stroke;
     part.points.assign(stroke.points.begin() + static_cast<long>(start), stroke.points.begin() + static_cast<long>(end) + 1);
-    const int s = support[start] >= 0 ? support[start] : support[end];
+    // Points start..end-1 share a support; `end` is shared with the next part.
+    const int s = support[start];
     if (s < 0) {
       table_ink_.push_back(part);
     } else {
+      // In the object's frame, lying exactly on its top surface (the stroke's z came from a
+      // terrain of the spec; the body may sit a contact margin higher).
       const Eigen::Isometry3d inv = object_pose(s).inverse();
+      Object local = objects_[s]->spec;
+      local.pose = {0, 0, 0};
       for (auto& p : part.points) {
         const Eigen::Vector3d l = inv * Eigen::Vector3d(p.x, p.y, p.z);
-        p = {l.x(), l.y(), l.z()};
+        const double top = object_height_at(local, {l.x(), l.y()});
+        p = {l.x(), l.y(), top >= 0 ? top : l.z()};
       }
       objects_[s]->ink.push_back(part);
     }

@@ -275,3 +275,69 @@ TEST(PickPlace, DeterministicForTheSameSeed) {
 
 }  // namespace
 }  // namespace ink
+
+namespace ink {
+namespace {
+
+TEST(SimWorld, RampDeckAndSlopesAreSurfaces) {
+  // A block dropped onto the ramp's deck rests on the deck; one dropped onto a slope slides
+  // down or rests on the slope, never sinking through it.
+  Scene s = make_empty_scene(false);
+  Object ramp = make_object(ObjectKind::Ramp);
+  ramp.pose = {0.4, 0.3, 0.0};
+  s.objects.push_back(ramp);
+  Object block = make_object(ObjectKind::Cuboid);
+  block.size = {0.03, 0.03, 0.02};
+  block.pose = {0.4, 0.3, 0.0};
+  block.z = ramp.size.z + 0.003;
+  s.objects.push_back(block);
+  SimWorld w(s, jaco());
+  w.step(240);
+  const Scene after = w.to_scene();
+  EXPECT_NEAR(after.objects[1].z, ramp.size.z, 1.5e-3);
+  EXPECT_NEAR(after.objects[1].pose.x, 0.4, 2e-3);
+  // The world's read-back terrain shows the block on the deck.
+  Observer obs;
+  const FusedHeightmap hm = obs.observe(w).heightmap;
+  EXPECT_NEAR(hm.at(static_cast<int>(0.4 / 0.0025), static_cast<int>(0.3 / 0.0025)), ramp.size.z + 0.02, 2e-3);
+}
+
+TEST(SimWorld, InkOnADeckMovesWithTheRamp) {
+  Scene s = make_empty_scene(false);
+  Object ramp = make_object(ObjectKind::Ramp);
+  ramp.pose = {0.35, 0.30, 0.0};
+  s.objects.push_back(ramp);
+  SimWorld w(s, jaco());
+  ArmController arm(w);
+  arm.reset_home();
+  w.step(30);
+  InkStroke st;
+  st.points = {{0.25, 0.30, 0.0}, {0.30, 0.30, 0.0}, {0.32, 0.30, ramp.size.z}, {0.38, 0.30, ramp.size.z}};
+  w.add_stroke(st);
+  Scene before = w.to_scene();
+  ASSERT_EQ(before.strokes.size(), 2u);  // table part and ramp part
+  EXPECT_LT(before.strokes[0].points.front().z, 0.001);
+  EXPECT_GT(before.strokes[1].points.front().z, 0.019);
+  // Move the ramp 10 cm in +y: the ramp's ink moves along, the table's ink stays.
+  PickPlace pp(w, arm);
+  Observer obs;
+  ASSERT_EQ(pp.pick(obs.observe(w).heightmap, 0.35, 0.30, 0.0), PrimitiveStatus::Ok);
+  ASSERT_EQ(pp.place(obs.observe(w).heightmap, 0.35, 0.40, 0.0), PrimitiveStatus::Ok);
+  const Scene after = w.to_scene();
+  ASSERT_EQ(after.strokes.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const bool on_ramp = before.strokes[i].points.front().z > 0.01;
+    for (std::size_t k = 0; k < before.strokes[i].points.size(); ++k) {
+      const Vec3 a = before.strokes[i].points[k], b = after.strokes[i].points[k];
+      EXPECT_NEAR(b.y - a.y, on_ramp ? 0.10 : 0.0, 0.003);
+      EXPECT_NEAR(b.z, a.z, 0.002);
+    }
+  }
+  // ... and the next observation shows it on the deck at the new place.
+  const FusedHeightmap hm = obs.observe(w).heightmap;
+  const std::uint8_t* px = &hm.rgb[3 * (static_cast<std::size_t>(0.40 / 0.0025) * hm.cols + static_cast<int>(0.36 / 0.0025))];
+  EXPECT_LT(px[0], 60);
+}
+
+}  // namespace
+}  // namespace ink
