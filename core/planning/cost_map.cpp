@@ -101,6 +101,10 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   for (int r = 0; r < rows_; ++r)
     for (int c = 0; c < cols_; ++c) {
       const int d = std::min(std::min(c + 1, cols_ - c), std::min(r + 1, rows_ - r));
+      if (d > R) {
+        c = std::max(c, cols_ - R - 2);  // skip the interior of this row
+        continue;
+      }
       if (double(d) * d < need) free_[r * cols_ + c] = 0;
     }
 
@@ -117,6 +121,32 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   start_ = contact(Side::Robot);
   goal_ = contact(Side::Power);
   const char* name = circuit == CircuitId::A ? "A" : "B";
+  if (start_ >= 0 && goal_ >= 0 && free_[start_] && free_[goal_]) {
+    // Scanline flood fill from the start with 4-connectivity, which reaches exactly what the
+    // searches reach: they step diagonally (or by a knight move) only when the side pixels are
+    // free, so every such step has a 4-connected detour. Stops once the goal is reached.
+    std::vector<std::uint8_t> seen(n, 0);
+    std::vector<int> seeds{start_};
+    while (!seeds.empty() && !connected_) {
+      const int s0 = seeds.back();
+      seeds.pop_back();
+      if (seen[s0]) continue;
+      const int r = s0 / cols_, row = r * cols_;
+      int lo = s0 % cols_, hi = lo;
+      while (lo > 0 && free_[row + lo - 1] && !seen[row + lo - 1]) --lo;
+      while (hi + 1 < cols_ && free_[row + hi + 1] && !seen[row + hi + 1]) ++hi;
+      for (int c = lo; c <= hi; ++c) seen[row + c] = 1;
+      if (goal_ >= row + lo && goal_ <= row + hi) connected_ = true;
+      for (int r2 : {r - 1, r + 1}) {
+        if (r2 < 0 || r2 >= rows_) continue;
+        const int row2 = r2 * cols_;
+        for (int c = lo; c <= hi; ++c)
+          if (free_[row2 + c] && !seen[row2 + c] &&
+              (c == lo || !free_[row2 + c - 1] || seen[row2 + c - 1]))
+            seeds.push_back(row2 + c);
+      }
+    }
+  }
   auto covered = [&](int i) { return t.object[i] >= 0 || t.electrode[i] < 0; };
   const std::string c = std::string("circuit ") + name + ": ";
   if (start_ < 0 || goal_ < 0)
