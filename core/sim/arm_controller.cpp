@@ -18,11 +18,18 @@ const char* to_string(MotionStatus s) {
 ArmController::ArmController(SimWorld& world, const ArmLinks& arm)
     : world_(world), kin_(world.robot(), arm.base, arm.tool) {}
 
-std::vector<double> ArmController::home() { return {4.71, 2.84, 0.90, 4.0, 1.5, 1.5}; }
+std::vector<double> ArmController::home() {
+  // Gripper pointing down at (0.15, -0.05, 0.35) in the world for the default base: the whole
+  // arm stays at y < 0.01, outside the workspace the cameras fuse.
+  return {4.600, 3.191, 5.127, 2.733, 1.427, 4.191};
+}
 
 void ArmController::reset_home() {
+  std::vector<double> q = world_.joint_positions();
   const auto h = home();
-  write(h, std::vector<double>(h.size(), 0.0));
+  for (std::size_t i = 0; i < h.size(); ++i) q[kin_.joints()[i]] = h[i];
+  for (int f : world_.finger_joints()) q[f] = 0.0;  // open
+  world_.set_joint_state(q, std::vector<double>(q.size(), 0.0));
 }
 
 Eigen::Isometry3d ArmController::grasp_pose(const Eigen::Vector3d& p, double yaw, double tilt,

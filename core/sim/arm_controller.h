@@ -30,7 +30,7 @@ class ArmController {
   /// Joint positions of the chain at "home": arm folded above its base, out of the cameras'
   /// workspace view.
   static std::vector<double> home();
-  /// Puts the arm at home instantly (episode reset).
+  /// Puts the arm at home with the fingers open, instantly (episode reset).
   void reset_home();
 
   /// Tool pose with the gripper pointing down at `p`, fingers closing across `yaw` (world).

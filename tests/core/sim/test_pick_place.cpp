@@ -67,7 +67,13 @@ TEST(SimWorld, ArmCollidersFollowKinematics) {
     }
   }
   arm.reset_home();
-  // The arm at home does not touch anything.
+  // The arm at home does not touch anything and stays out of the workspace the cameras fuse.
+  const auto poses = w.robot().link_poses(w.joint_positions());
+  double max_y = -1;
+  for (std::size_t l = 0; l < poses.size(); ++l)
+    for (const auto& v : w.robot().links()[l].visual.vertices())
+      max_y = std::max(max_y, (w.world_from_base() * poses[l] * v.cast<double>()).y());
+  EXPECT_LT(max_y, 0.01);
   w.step(2);
   std::string what;
   EXPECT_LT(w.arm_penetration(&what), 1e-3) << what;
