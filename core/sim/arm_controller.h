@@ -16,7 +16,7 @@ namespace ink {
 enum class MotionStatus {
   Ok,
   Unreachable,  ///< IK found no joint solution within the limits
-  Collision,    ///< an arm link (fingers excluded) penetrated something by more than the limit
+  Collision,    ///< an arm link (fingers excluded) or the held object penetrated something
   Dropped,      ///< the held object left the grasp
 };
 const char* to_string(MotionStatus s);

@@ -290,10 +290,7 @@ Eigen::Isometry3d SimWorld::tool_pose() const { return link_pose(tool_link_); }
 
 Eigen::Isometry3d SimWorld::object_pose(int i) const {
   const ObjectState& o = *objects_[i];
-  btTransform t;
-  o.motion->getWorldTransform(t);
-  if (o.body->getInvMass() > 0) t = o.body->getWorldTransform();
-  Eigen::Isometry3d T = eig(t);
+  Eigen::Isometry3d T = eig(o.body->getWorldTransform());
   T.translate(-o.com);
   return T;
 }
@@ -363,14 +360,17 @@ double SimWorld::arm_penetration(std::string* what) const {
     const btCollisionObject* a = mf->getBody0();
     const btCollisionObject* b = mf->getBody1();
     auto ia = impl_->arm_parts.find(a), ib = impl_->arm_parts.find(b);
-    if ((ia == impl_->arm_parts.end()) == (ib == impl_->arm_parts.end())) continue;  // not exactly one arm part
-    const btCollisionObject* other = ia != impl_->arm_parts.end() ? b : a;
-    if (other == held_body) continue;
+    const bool arm_a = ia != impl_->arm_parts.end() || (held_body && a == held_body);
+    const bool arm_b = ib != impl_->arm_parts.end() || (held_body && b == held_body);
+    if (arm_a == arm_b) continue;  // the arm (with what it holds) against something else only
     for (int c = 0; c < mf->getNumContacts(); ++c) {
       const double pen = -mf->getContactPoint(c).getDistance();
       if (pen > worst) {
         worst = pen;
-        if (what) *what = (ia != impl_->arm_parts.end() ? ia->second : ib->second);
+        if (what) {
+          const auto it = arm_a ? ia : ib;
+          *what = it != impl_->arm_parts.end() ? it->second : "held object";
+        }
       }
     }
   }

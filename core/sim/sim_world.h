@@ -98,8 +98,8 @@ class SimWorld {
   /// Pose of the held object in the tool frame when it was attached.
   const Eigen::Isometry3d& held_offset() const { return held_offset_; }
 
-  /// Deepest penetration (meters, >= 0) between an arm link (fingers excluded) and anything
-  /// else except the held object, from the last step's contacts; `what` gets a description.
+  /// Deepest penetration (meters, >= 0) between the arm (its links, fingers excluded, and the
+  /// object it holds) and anything else, from the last step's contacts; `what` names the part.
   double arm_penetration(std::string* what = nullptr) const;
 
   /// Adds ink drawn along a stroke (world frame, z on the surface). Each part lies on the

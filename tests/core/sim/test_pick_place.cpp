@@ -347,3 +347,51 @@ TEST(SimWorld, InkOnADeckMovesWithTheRamp) {
 
 }  // namespace
 }  // namespace ink
+
+namespace ink {
+namespace {
+
+TEST(PickPlace, HeldObjectPushedIntoTheTableIsACollision) {
+  // Holding a block and driving the gripper down into the table: what the arm holds counts as
+  // part of the arm, so the motion stops with Collision.
+  const Observer obs;
+  Scene s = make_empty_scene(false);
+  Object o = make_object(ObjectKind::Cuboid);
+  o.pose = {0.4, 0.3, 0.0};
+  s.objects.push_back(o);
+  SimWorld w(s, jaco());
+  ArmController arm(w);
+  arm.reset_home();
+  PickPlace pp(w, arm);
+  ASSERT_EQ(pp.pick(obs.observe(w).heightmap, 0.4, 0.3, 0.0), PrimitiveStatus::Ok);
+  ASSERT_EQ(w.held(), 0);
+  EXPECT_EQ(arm.move_line({0.4, 0.3, -0.01}, 0.0), MotionStatus::Collision);
+  EXPECT_GT(w.tool_pose().translation().z(), 0.01);  // stopped before going through
+}
+
+}  // namespace
+}  // namespace ink
+
+namespace ink {
+namespace {
+
+TEST(PickPlace, TooHeavyObjectIsDropped) {
+  // A 2.4 t "block": the grasp constraint's impulse limit cannot carry it, it slips out while
+  // lifting and pick reports Dropped.
+  const Observer obs;
+  Scene s = make_empty_scene(false);
+  Object o = make_object(ObjectKind::Cuboid);
+  o.pose = {0.4, 0.3, 0.0};
+  s.objects.push_back(o);
+  SimOptions heavy;
+  heavy.object_density = 3.0e7;
+  SimWorld w(s, jaco(), heavy);
+  ArmController arm(w);
+  arm.reset_home();
+  PickPlace pp(w, arm);
+  EXPECT_EQ(pp.pick(obs.observe(w).heightmap, 0.4, 0.3, 0.0), PrimitiveStatus::Dropped);
+  EXPECT_EQ(w.held(), -1);
+}
+
+}  // namespace
+}  // namespace ink
