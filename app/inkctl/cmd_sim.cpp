@@ -25,10 +25,12 @@ namespace {
 constexpr double kHeightPngMax = 0.10;  ///< heightmap.png: grey 0..255 = 0..0.10 m
 
 /// Writes heightmap.png, colormap.png (both +y up) and the camera capture of an observation.
-void write_observation(const std::string& dir, const ink::Observation& o, const std::vector<ink::Camera>& cams) {
+void write_observation(const std::string& dir, const ink::Observation& o,
+                       const std::vector<ink::Camera>& cams) {
   std::filesystem::create_directories(dir);
   const ink::FusedHeightmap& m = o.heightmap;
-  std::vector<std::uint8_t> grey(static_cast<std::size_t>(m.cols) * m.rows * 3), colour(grey.size());
+  std::vector<std::uint8_t> grey(static_cast<std::size_t>(m.cols) * m.rows * 3),
+      colour(grey.size());
   for (int r = 0; r < m.rows; ++r)
     for (int c = 0; c < m.cols; ++c) {
       const std::size_t src = static_cast<std::size_t>(r) * m.cols + c;
@@ -47,8 +49,10 @@ void write_observation(const std::string& dir, const ink::Observation& o, const 
 ink::Pose2 parse_pose(const nlohmann::json& j, const std::string& file, const std::string& field) {
   if (!j.is_object()) throw ink::Error(file, field, "expected an object {x, y, yaw}");
   ink::Pose2 p;
-  for (auto [key, dst] : {std::pair<const char*, double*>{"x", &p.x}, {"y", &p.y}, {"yaw", &p.yaw}}) {
-    if (!j.contains(key) || !j[key].is_number()) throw ink::Error(file, field + "." + key, "missing or not a number");
+  for (auto [key, dst] :
+       {std::pair<const char*, double*>{"x", &p.x}, {"y", &p.y}, {"yaw", &p.yaw}}) {
+    if (!j.contains(key) || !j[key].is_number())
+      throw ink::Error(file, field + "." + key, "missing or not a number");
     *dst = j[key].get<double>();
   }
   return p;
@@ -69,7 +73,8 @@ std::vector<ink::Action> load_actions(const std::string& file) {
     const std::string f = "actions[" + std::to_string(i) + "]";
     if (!arr[i].is_object() || !arr[i].contains("pick") || !arr[i].contains("place"))
       throw ink::Error(file, f, "expected {\"pick\": {...}, \"place\": {...}}");
-    out.push_back({parse_pose(arr[i]["pick"], file, f + ".pick"), parse_pose(arr[i]["place"], file, f + ".place")});
+    out.push_back({parse_pose(arr[i]["pick"], file, f + ".pick"),
+                   parse_pose(arr[i]["place"], file, f + ".place")});
   }
   return out;
 }
@@ -78,7 +83,8 @@ std::vector<ink::Action> load_actions(const std::string& file) {
 
 int cmd_sim(int argc, char** argv) {
   bool help = false;
-  for (int i = 1; i < argc; ++i) help |= !std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h");
+  for (int i = 1; i < argc; ++i)
+    help |= !std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h");
   if (help || argc < 2) {
     std::fprintf(help ? stdout : stderr,
                  "usage: inkctl sim --scene FILE --out DIR [--actions FILE] [--seed N]\n"
@@ -88,7 +94,8 @@ int cmd_sim(int argc, char** argv) {
                  "action: heightmap.png (grey 0..255 = 0..0.10 m), colormap.png (both +y up),\n"
                  "cameras/NAME_{color,depth}.png + NAME.json (depth 16-bit, 0.1 mm units); and\n"
                  "DIR/final_scene.json, DIR/summary.json.\n"
-                 "  --actions  {\"actions\": [{\"pick\": {\"x\":..,\"y\":..,\"yaw\":..}, \"place\": {...}}]}\n"
+                 "  --actions  {\"actions\": [{\"pick\": {\"x\":..,\"y\":..,\"yaw\":..}, "
+                 "\"place\": {...}}]}\n"
                  "  --noise    D415-like depth noise (seeded by --seed, default 0)\n"
                  "exit: 0 all primitives ok, 1 a primitive failed, 2 usage, 3 bad input file\n");
     return help ? kOk : kUsage;
@@ -116,10 +123,13 @@ int cmd_sim(int argc, char** argv) {
       char* end = nullptr;
       errno = 0;
       seed = std::strtoull(v, &end, 10);
-      if (errno || !end || *end || *v == '-') return std::fprintf(stderr, "inkctl sim: --seed: not a number: %s\n", v), kUsage;
+      if (errno || !end || *end || *v == '-')
+        return std::fprintf(stderr, "inkctl sim: --seed: not a number: %s\n", v), kUsage;
     } else if (a == "--planner" && (v = need("--planner"))) {
       if (!ink::parse_planner(v, &opt.planner))
-        return std::fprintf(stderr, "inkctl sim: --planner: expected paper, anyangle or reference\n"), kUsage;
+        return std::fprintf(stderr,
+                            "inkctl sim: --planner: expected paper, anyangle or reference\n"),
+               kUsage;
     } else if (a == "--noise") {
       opt.depth_noise = {0.0002, 0.0008};
     } else {
@@ -127,21 +137,24 @@ int cmd_sim(int argc, char** argv) {
       return kUsage;
     }
   }
-  if (scene_file.empty() || out.empty()) return std::fprintf(stderr, "inkctl sim: --scene and --out are required\n"), kUsage;
+  if (scene_file.empty() || out.empty())
+    return std::fprintf(stderr, "inkctl sim: --scene and --out are required\n"), kUsage;
   ink::Scene scene;
   std::vector<ink::Action> actions;
   try {
     scene = ink::load_scene(scene_file);
     if (!actions_file.empty()) actions = load_actions(actions_file);
   } catch (const ink::SceneError& e) {
-    for (const auto& is : e.issues()) std::fprintf(stderr, "%s:%s: %s\n", scene_file.c_str(), is.field.c_str(), is.reason.c_str());
+    for (const auto& is : e.issues())
+      std::fprintf(stderr, "%s:%s: %s\n", scene_file.c_str(), is.field.c_str(), is.reason.c_str());
     return kInputError;
   } catch (const ink::Error& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kInputError;
   }
   if (actions_file.empty() && scene.task.oracle.empty())
-    return std::fprintf(stderr, "%s:task.oracle: no --actions given and the scene has no oracle\n", scene_file.c_str()),
+    return std::fprintf(stderr, "%s:task.oracle: no --actions given and the scene has no oracle\n",
+                        scene_file.c_str()),
            kInputError;
   try {
     ink::Environment env(opt);
@@ -165,15 +178,19 @@ int cmd_sim(int argc, char** argv) {
       std::snprintf(name, sizeof name, "/step_%02d", k + 1);
       write_observation(out + name, r.observation, cams);
       all_ok &= r.info.pick == ink::PrimitiveStatus::Ok && r.info.place == ink::PrimitiveStatus::Ok;
-      std::printf("step %d: pick (%.3f, %.3f, %.2f) %s, place (%.3f, %.3f, %.2f) %s\n", k + 1, a.pick.x, a.pick.y,
-                  a.pick.yaw, ink::to_string(r.info.pick), a.place.x, a.place.y, a.place.yaw, ink::to_string(r.info.place));
+      std::printf("step %d: pick (%.3f, %.3f, %.2f) %s, place (%.3f, %.3f, %.2f) %s\n", k + 1,
+                  a.pick.x, a.pick.y, a.pick.yaw, ink::to_string(r.info.pick), a.place.x, a.place.y,
+                  a.place.yaw, ink::to_string(r.info.place));
       nlohmann::json js;
       js["pick"] = ink::to_string(r.info.pick);
       js["place"] = ink::to_string(r.info.place);
       for (const auto& c : r.info.drawn) {
-        std::printf("  circuit %s drawn: %s, length %.4f m, reward %.4f\n", ink::to_string(c.circuit),
-                    c.feasible ? "feasible" : "infeasible", c.length, c.reward);
-        js["drawn"].push_back({{"circuit", ink::to_string(c.circuit)}, {"feasible", c.feasible}, {"length", c.length},
+        std::printf("  circuit %s drawn: %s, length %.4f m, reward %.4f\n",
+                    ink::to_string(c.circuit), c.feasible ? "feasible" : "infeasible", c.length,
+                    c.reward);
+        js["drawn"].push_back({{"circuit", ink::to_string(c.circuit)},
+                               {"feasible", c.feasible},
+                               {"length", c.length},
                                {"reward", c.reward}});
       }
       summary["steps"].push_back(js);
@@ -182,7 +199,8 @@ int cmd_sim(int argc, char** argv) {
     summary["reward"] = reward;
     summary["steps_taken"] = env.steps_taken();
     summary["episode_steps"] = env.episode_steps();
-    std::printf("reward %.4f after %d of %d steps\n", reward, env.steps_taken(), env.episode_steps());
+    std::printf("reward %.4f after %d of %d steps\n", reward, env.steps_taken(),
+                env.episode_steps());
     ink::save_scene(env.scene(), out + "/final_scene.json");
     ink::write_file_atomic(out + "/summary.json", summary.dump(2) + "\n");
     return all_ok && env.steps_taken() == env.episode_steps() ? kOk : kFailed;

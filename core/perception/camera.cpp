@@ -4,7 +4,9 @@
 
 namespace ink {
 
-CameraIntrinsics d415_intrinsics() { return CameraIntrinsics{}; }
+CameraIntrinsics d415_intrinsics() {
+  return CameraIntrinsics{};
+}
 
 Camera::Camera(std::string name, CameraIntrinsics intrinsics,
                const Eigen::Isometry3d& world_from_camera)

@@ -54,7 +54,8 @@ FusedHeightmap HeightmapFusion::fuse(const std::vector<RgbdImage>& images, int f
       if (!(d > 0)) continue;
       const float z = t.z() + d * ray[3 * i + 2];
       if (z < zmin || z > zmax) continue;
-      const float fc = (t.x() + d * ray[3 * i]) * inv_res, fr = (t.y() + d * ray[3 * i + 1]) * inv_res;
+      const float fc = (t.x() + d * ray[3 * i]) * inv_res,
+                  fr = (t.y() + d * ray[3 * i + 1]) * inv_res;
       if (!(fc >= 0 && fr >= 0 && fc < cols_ && fr < rows_)) continue;
       const std::size_t j = static_cast<std::size_t>(fr) * cols_ + static_cast<std::size_t>(fc);
       if (z <= m.height[j]) continue;

@@ -51,7 +51,8 @@ class HeightmapFusion {
   Workspace ws_;
   double z_min_, z_max_;
   int cols_, rows_;
-  std::vector<std::vector<float>> rays_;  ///< per camera: world ray (x, y, z) per pixel, per meter of depth
+  std::vector<std::vector<float>>
+      rays_;  ///< per camera: world ray (x, y, z) per pixel, per meter of depth
 };
 
 }  // namespace ink

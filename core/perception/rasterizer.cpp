@@ -90,9 +90,11 @@ void Rasterizer::render(const TriangleMesh& mesh, const Camera& camera, RgbdImag
       // weights and set up in double relative to the bounding-box corner: in absolute float
       // coordinates C_i loses ~1e-3 px^2, which wrecks the weights of sub-pixel slivers.
       const double du0 = u0, dv0 = v0;
-      const double inv_area = 1.0 / ((static_cast<double>(p1.u) - p0.u) * (static_cast<double>(p2.v) - p0.v) -
-                                     (static_cast<double>(p1.v) - p0.v) * (static_cast<double>(p2.u) - p0.u));
-      auto edge = [&](const ScreenVertex& s, const ScreenVertex& e, double* A, double* B, double* Cc) {
+      const double inv_area =
+          1.0 / ((static_cast<double>(p1.u) - p0.u) * (static_cast<double>(p2.v) - p0.v) -
+                 (static_cast<double>(p1.v) - p0.v) * (static_cast<double>(p2.u) - p0.u));
+      auto edge = [&](const ScreenVertex& s, const ScreenVertex& e, double* A, double* B,
+                      double* Cc) {
         const double su = s.u - du0, sv = s.v - dv0, eu = e.u - du0, ev = e.v - dv0;
         *A = (sv - ev) * inv_area;
         *B = (eu - su) * inv_area;
@@ -103,7 +105,8 @@ void Rasterizer::render(const TriangleMesh& mesh, const Camera& camera, RgbdImag
       edge(p2, p0, &A1, &B1, &C1);  // weight of p1
       edge(p0, p1, &A2, &B2, &C2);  // weight of p2
       const float eps = -1e-6f;
-      const float fA0 = static_cast<float>(A0), fA1 = static_cast<float>(A1), fA2 = static_cast<float>(A2);
+      const float fA0 = static_cast<float>(A0), fA1 = static_cast<float>(A1),
+                  fA2 = static_cast<float>(A2);
       for (int v = v0; v <= v1; ++v) {
         const double dv = v - dv0;
         float w0 = static_cast<float>(B0 * dv + C0), w1 = static_cast<float>(B1 * dv + C1),

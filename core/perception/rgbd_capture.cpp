@@ -69,10 +69,12 @@ Camera camera_from_json(const std::string& text, const std::string& file, double
   if (!(ds > 0)) throw Error(file, "depth_scale", "must be > 0");
   if (depth_scale) *depth_scale = ds;
   const json& m = j.contains("world_from_camera") ? j["world_from_camera"] : json();
-  if (!m.is_array() || m.size() != 16) throw Error(file, "world_from_camera", "expected 16 numbers");
+  if (!m.is_array() || m.size() != 16)
+    throw Error(file, "world_from_camera", "expected 16 numbers");
   Eigen::Matrix4d T;
   for (int i = 0; i < 16; ++i) {
-    if (!m[i].is_number()) throw Error(file, "world_from_camera[" + std::to_string(i) + "]", "not a number");
+    if (!m[i].is_number())
+      throw Error(file, "world_from_camera[" + std::to_string(i) + "]", "not a number");
     T(i / 4, i % 4) = m[i].get<double>();
   }
   const Eigen::Matrix3d R = T.block<3, 3>(0, 0);

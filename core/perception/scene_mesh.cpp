@@ -33,7 +33,9 @@ std::vector<Eigen::Vector2d> object_profile(const Object& o, bool* along_x) {
 }
 
 /// Extrusion length along the profile's normal axis.
-double extrusion(const Object& o) { return o.kind == ObjectKind::Prism ? o.size.x : o.size.y; }
+double extrusion(const Object& o) {
+  return o.kind == ObjectKind::Prism ? o.size.x : o.size.y;
+}
 
 void add_extruded(TriangleMesh& m, const std::vector<Eigen::Vector2d>& prof, double width,
                   bool rotate, Color c) {
@@ -70,7 +72,9 @@ Eigen::Isometry3d planar(double x, double y, double yaw, double z = 0) {
   return T;
 }
 
-double cross2(Vec2 o, Vec2 a, Vec2 b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
+double cross2(Vec2 o, Vec2 a, Vec2 b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
 
 /// Ear-clipping triangulation of a simple polygon, drawn flat at height z.
 void add_polygon_patch(TriangleMesh& m, std::vector<Vec2> poly, float z, Color c) {
@@ -129,19 +133,23 @@ TriangleMesh build_object_mesh(const Object& o) {
   return m;
 }
 
-Eigen::Isometry3d object_pose(const Object& o) { return planar(o.pose.x, o.pose.y, o.pose.yaw, o.z); }
+Eigen::Isometry3d object_pose(const Object& o) {
+  return planar(o.pose.x, o.pose.y, o.pose.yaw, o.z);
+}
 
 TriangleMesh build_static_mesh(const Scene& s) {
   TriangleMesh m;
-  const double sx = s.workspace.size_x + 2 * kTableMargin, sy = s.workspace.size_y + 2 * kTableMargin;
+  const double sx = s.workspace.size_x + 2 * kTableMargin,
+               sy = s.workspace.size_y + 2 * kTableMargin;
   add_box(m, planar(s.workspace.size_x / 2, s.workspace.size_y / 2, 0), sx, sy, -0.03, 0.0,
           kTableColor);
   for (const auto& z : s.zones)
     add_polygon_patch(m, z.polygon(), static_cast<float>(kPatchLift), z.color);
   if (s.waste) {
     const auto& w = *s.waste;
-    add_polygon_patch(m, {{w.min.x, w.min.y}, {w.max.x, w.min.y}, {w.max.x, w.max.y}, {w.min.x, w.max.y}},
-                      static_cast<float>(kPatchLift), w.color);
+    add_polygon_patch(
+        m, {{w.min.x, w.min.y}, {w.max.x, w.min.y}, {w.max.x, w.max.y}, {w.min.x, w.max.y}},
+        static_cast<float>(kPatchLift), w.color);
   }
   for (const auto& e : s.electrodes.bars)
     add_box(m, planar(e.center.x, e.center.y, e.yaw), e.length, e.width, 0.0, e.thickness, e.color);
@@ -158,7 +166,9 @@ TriangleMesh build_stroke_mesh(const InkStroke& st) {
     // Extend each segment by half a width at both ends so consecutive segments overlap.
     const double ux = dx / l, uy = dy / l, nx = -uy * hw, ny = ux * hw, ex = ux * hw, ey = uy * hw;
     const float za = static_cast<float>(a.z + kInkLift), zb = static_cast<float>(b.z + kInkLift);
-    auto V = [](double x, double y, float z) { return V3(static_cast<float>(x), static_cast<float>(y), z); };
+    auto V = [](double x, double y, float z) {
+      return V3(static_cast<float>(x), static_cast<float>(y), z);
+    };
     m.add_quad(V(a.x - ex - nx, a.y - ey - ny, za), V(b.x + ex - nx, b.y + ey - ny, zb),
                V(b.x + ex + nx, b.y + ey + ny, zb), V(a.x - ex + nx, a.y - ey + ny, za), kInkColor);
   }

@@ -7,10 +7,14 @@ namespace ink {
 
 const char* to_string(MotionStatus s) {
   switch (s) {
-    case MotionStatus::Ok: return "ok";
-    case MotionStatus::Unreachable: return "unreachable";
-    case MotionStatus::Collision: return "collision";
-    case MotionStatus::Dropped: return "dropped";
+    case MotionStatus::Ok:
+      return "ok";
+    case MotionStatus::Unreachable:
+      return "unreachable";
+    case MotionStatus::Collision:
+      return "collision";
+    case MotionStatus::Dropped:
+      return "dropped";
   }
   return "?";
 }
@@ -37,7 +41,8 @@ Eigen::Isometry3d ArmController::grasp_pose(const Eigen::Vector3d& p, double yaw
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translation() = p;
   T.linear() = Eigen::AngleAxisd(tilt, tilt_axis).toRotationMatrix() *
-               (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()))
+               (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()))
                    .toRotationMatrix();
   return T;
 }
@@ -56,7 +61,8 @@ IkResult ArmController::solve(const Eigen::Vector3d& p, double yaw, const std::v
       IkResult r = kin_.inverse(B * grasp_pose(p, y, tilt, axis), seed);
       if (r.status != IkStatus::Ok) continue;
       double move = 0;
-      for (std::size_t i = 0; i < r.q.size(); ++i) move = std::max(move, std::abs(r.q[i] - seed[i]) / kin_.max_velocity()[i]);
+      for (std::size_t i = 0; i < r.q.size(); ++i)
+        move = std::max(move, std::abs(r.q[i] - seed[i]) / kin_.max_velocity()[i]);
       if (move < best_move) {
         best_move = move;
         best = r;
@@ -145,7 +151,8 @@ void ArmController::set_fingers(double angle, double seconds) {
   for (int j : world_.finger_joints()) start.push_back(q[j]);
   for (int k = 1; k <= n; ++k) {
     const double s = static_cast<double>(k) / n;
-    for (std::size_t f = 0; f < start.size(); ++f) q[world_.finger_joints()[f]] = start[f] + s * (angle - start[f]);
+    for (std::size_t f = 0; f < start.size(); ++f)
+      q[world_.finger_joints()[f]] = start[f] + s * (angle - start[f]);
     world_.set_joint_state(q, std::vector<double>(q.size(), 0.0));
     world_.step();
     ++steps_;

@@ -14,7 +14,8 @@ namespace {
 
 KDL::Frame to_kdl(const Eigen::Isometry3d& T) {
   const Eigen::Matrix3d& R = T.linear();
-  return KDL::Frame(KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)),
+  return KDL::Frame(KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0),
+                                  R(2, 1), R(2, 2)),
                     KDL::Vector(T.translation().x(), T.translation().y(), T.translation().z()));
 }
 
@@ -32,7 +33,9 @@ double angle_between(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 
 }  // namespace
 
-const char* to_string(IkStatus s) { return s == IkStatus::Ok ? "ok" : "unreachable"; }
+const char* to_string(IkStatus s) {
+  return s == IkStatus::Ok ? "ok" : "unreachable";
+}
 
 struct ArmKinematics::Impl {
   KDL::Chain chain;
@@ -40,7 +43,8 @@ struct ArmKinematics::Impl {
   std::unique_ptr<KDL::ChainIkSolverPos_LMA> ik;
 };
 
-ArmKinematics::ArmKinematics(const RobotModel& model, const std::string& base, const std::string& tip)
+ArmKinematics::ArmKinematics(const RobotModel& model, const std::string& base,
+                             const std::string& tip)
     : impl_(std::make_unique<Impl>()) {
   for (int j : model.chain(base, tip)) {
     const RobotJoint& rj = model.joints()[j];
@@ -69,7 +73,9 @@ ArmKinematics::~ArmKinematics() = default;
 ArmKinematics::ArmKinematics(ArmKinematics&&) noexcept = default;
 ArmKinematics& ArmKinematics::operator=(ArmKinematics&&) noexcept = default;
 
-int ArmKinematics::dof() const { return static_cast<int>(joints_.size()); }
+int ArmKinematics::dof() const {
+  return static_cast<int>(joints_.size());
+}
 
 bool ArmKinematics::within_limits(const std::vector<double>& q) const {
   for (int i = 0; i < dof(); ++i)
@@ -90,7 +96,9 @@ IkResult ArmKinematics::inverse(const Eigen::Isometry3d& target, const std::vect
   const int n = dof();
   const KDL::Frame goal = to_kdl(target);
   std::mt19937_64 rng(0x1c0ffee);
-  auto uni = [&rng](double a, double b) { return a + (b - a) * (static_cast<double>(rng() >> 11) / 9007199254740992.0); };
+  auto uni = [&rng](double a, double b) {
+    return a + (b - a) * (static_cast<double>(rng() >> 11) / 9007199254740992.0);
+  };
   IkResult best;
   best.position_error = best.orientation_error = 1e9;
   for (int attempt = 0; attempt <= restarts; ++attempt) {

@@ -33,7 +33,8 @@ Observation Environment::reset(const Scene& scene, std::uint64_t seed) {
   observations_ = 0;
   steps_total_ = scene.episode_steps();
   steps_taken_ = 0;
-  observer_ = std::make_unique<Observer>(default_rig_cameras(), scene.workspace, options_.depth_noise);
+  observer_ =
+      std::make_unique<Observer>(default_rig_cameras(), scene.workspace, options_.depth_noise);
   world_ = std::make_unique<SimWorld>(scene, robot_, options_.sim);
   arm_ = std::make_unique<ArmController>(*world_);
   arm_->reset_home();
@@ -80,7 +81,8 @@ CircuitPlan Environment::draw_circuit(CircuitId c) {
 
 StepResult Environment::step(const Action& a) {
   if (!world_) throw std::logic_error("Environment::step before reset");
-  if (steps_taken_ >= steps_total_) throw std::logic_error("Environment::step after the episode ended");
+  if (steps_taken_ >= steps_total_)
+    throw std::logic_error("Environment::step after the episode ended");
   StepResult r;
   r.info.step = steps_taken_;
   const bool last = steps_taken_ + 1 == steps_total_;

@@ -7,11 +7,16 @@ namespace ink {
 
 const char* to_string(PrimitiveStatus s) {
   switch (s) {
-    case PrimitiveStatus::Ok: return "ok";
-    case PrimitiveStatus::NothingGrasped: return "nothing grasped";
-    case PrimitiveStatus::Unreachable: return "unreachable";
-    case PrimitiveStatus::Collision: return "collision";
-    case PrimitiveStatus::Dropped: return "dropped";
+    case PrimitiveStatus::Ok:
+      return "ok";
+    case PrimitiveStatus::NothingGrasped:
+      return "nothing grasped";
+    case PrimitiveStatus::Unreachable:
+      return "unreachable";
+    case PrimitiveStatus::Collision:
+      return "collision";
+    case PrimitiveStatus::Dropped:
+      return "dropped";
   }
   return "?";
 }
@@ -29,17 +34,22 @@ double PickPlace::max_height(const FusedHeightmap& hm, double x, double y, doubl
   for (int rr = r0; rr <= r1; ++rr)
     for (int cc = c0; cc <= c1; ++cc) {
       const double dx = (cc + 0.5) * res - x, dy = (rr + 0.5) * res - y;
-      if (dx * dx + dy * dy <= r * r + 0.5 * res * res) h = std::max(h, static_cast<double>(hm.at(cc, rr)));
+      if (dx * dx + dy * dy <= r * r + 0.5 * res * res)
+        h = std::max(h, static_cast<double>(hm.at(cc, rr)));
     }
   return h;
 }
 
 PrimitiveStatus PickPlace::from_motion(MotionStatus s) const {
   switch (s) {
-    case MotionStatus::Ok: return PrimitiveStatus::Ok;
-    case MotionStatus::Unreachable: return PrimitiveStatus::Unreachable;
-    case MotionStatus::Collision: return PrimitiveStatus::Collision;
-    case MotionStatus::Dropped: return PrimitiveStatus::Dropped;
+    case MotionStatus::Ok:
+      return PrimitiveStatus::Ok;
+    case MotionStatus::Unreachable:
+      return PrimitiveStatus::Unreachable;
+    case MotionStatus::Collision:
+      return PrimitiveStatus::Collision;
+    case MotionStatus::Dropped:
+      return PrimitiveStatus::Dropped;
   }
   return PrimitiveStatus::Collision;
 }
@@ -49,8 +59,9 @@ PrimitiveStatus PickPlace::pick(const FusedHeightmap& hm, double x, double y, do
   // Heights the robot believes: object top under the gripper, surface where the fingertips land.
   const double top = max_height(hm, x, y, p_.footprint_radius);
   const Eigen::Vector2d across(-std::sin(yaw), std::cos(yaw));
-  const double beside = std::max(max_height(hm, x + p_.finger_reach * across.x(), y + p_.finger_reach * across.y(), 0.004),
-                                 max_height(hm, x - p_.finger_reach * across.x(), y - p_.finger_reach * across.y(), 0.004));
+  const double beside = std::max(
+      max_height(hm, x + p_.finger_reach * across.x(), y + p_.finger_reach * across.y(), 0.004),
+      max_height(hm, x - p_.finger_reach * across.x(), y - p_.finger_reach * across.y(), 0.004));
   double z = p_.fixed_pick_z;
   if (z < 0) {
     // Deep enough to hold, but for low objects the middle of the window between "pads engage"
@@ -89,7 +100,8 @@ PrimitiveStatus PickPlace::pick(const FusedHeightmap& hm, double x, double y, do
   bool engaged = false;
   if (obj >= 0) {
     double obj_top = -1;
-    for (const auto& hp : world_.object_hull(obj)) obj_top = std::max(obj_top, (world_.object_pose(obj) * hp).z());
+    for (const auto& hp : world_.object_hull(obj))
+      obj_top = std::max(obj_top, (world_.object_pose(obj) * hp).z());
     engaged = obj_top - centre.z() >= p_.min_engagement;
   }
   arm_.set_fingers(p_.closed_angle);
@@ -129,23 +141,29 @@ PrimitiveStatus PickPlace::place(const FusedHeightmap& hm, double x, double y, d
   }
   double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
   for (const auto& f : foot) {
-    x0 = std::min(x0, f.x()); x1 = std::max(x1, f.x());
-    y0 = std::min(y0, f.y()); y1 = std::max(y1, f.y());
+    x0 = std::min(x0, f.x());
+    x1 = std::max(x1, f.x());
+    y0 = std::min(y0, f.y());
+    y1 = std::max(y1, f.y());
   }
   // Highest heightmap value over the footprint's box (conservative for rotated footprints).
   Object o = world_.spec().objects[obj];
   o.pose = {obj_at.translation().x() - e.x(), obj_at.translation().y() - e.y(),
             std::atan2(obj_at.linear()(1, 0), obj_at.linear()(0, 0))};
   const double res = hm.resolution;
-  for (int r = std::max(0, static_cast<int>(y0 / res)); r <= std::min(hm.rows - 1, static_cast<int>(y1 / res)); ++r)
-    for (int c = std::max(0, static_cast<int>(x0 / res)); c <= std::min(hm.cols - 1, static_cast<int>(x1 / res)); ++c)
-      if (object_height_at(o, {(c + 0.5) * res, (r + 0.5) * res}) >= 0) surface = std::max(surface, static_cast<double>(hm.at(c, r)));
+  for (int r = std::max(0, static_cast<int>(y0 / res));
+       r <= std::min(hm.rows - 1, static_cast<int>(y1 / res)); ++r)
+    for (int c = std::max(0, static_cast<int>(x0 / res));
+         c <= std::min(hm.cols - 1, static_cast<int>(x1 / res)); ++c)
+      if (object_height_at(o, {(c + 0.5) * res, (r + 0.5) * res}) >= 0)
+        surface = std::max(surface, static_cast<double>(hm.at(c, r)));
   const double release_z = surface + p_.release_clearance - lowest;
   const Eigen::Vector3d above(x + e.x(), y + e.y(), release_z + p_.safe_height);
   const Eigen::Vector3d release(x + e.x(), y + e.y(), release_z + e.z());
   const IkResult ra = arm_.solve(above, used_yaw, seed, &used_yaw);
   if (ra.status != IkStatus::Ok) return PrimitiveStatus::Unreachable;
-  if (arm_.solve(release, used_yaw, ra.q).status != IkStatus::Ok) return PrimitiveStatus::Unreachable;
+  if (arm_.solve(release, used_yaw, ra.q).status != IkStatus::Ok)
+    return PrimitiveStatus::Unreachable;
   MotionStatus ms = arm_.move_joints(ra.q);
   if (ms != MotionStatus::Ok) {
     world_.detach();
@@ -163,6 +181,8 @@ PrimitiveStatus PickPlace::place(const FusedHeightmap& hm, double x, double y, d
   return from_motion(ms);
 }
 
-PrimitiveStatus PickPlace::go_home() { return from_motion(arm_.move_joints(ArmController::home())); }
+PrimitiveStatus PickPlace::go_home() {
+  return from_motion(arm_.move_joints(ArmController::home()));
+}
 
 }  // namespace ink

@@ -22,15 +22,16 @@ const char* to_string(PrimitiveStatus s);
 
 /// Tunables of the primitives (meters, radians).
 struct PickPlaceParams {
-  double safe_height = 0.15;       ///< approach / transport height of the fingertips above the surface
-  double grasp_depth = 0.02;       ///< fingertips go this far below the object's top (tall objects)
-  double finger_clearance = 0.003; ///< fingertips must stay this far above the surface beside the object
-  double min_engagement = 0.005;   ///< at least this much finger pad must overlap the object
-  double grasp_threshold = 0.01;   ///< grasp point within this distance of the object's solid
-  double finger_reach = 0.05;      ///< open fingertips lie +/- this far from the centre across yaw
-  double footprint_radius = 0.012; ///< heightmap disc under the gripper read for the object top
-  double release_clearance = 0.004;///< object bottom this far above the surface when released
-  double closed_angle = 0.9;       ///< finger angle drawn when holding (visual)
+  double safe_height = 0.15;  ///< approach / transport height of the fingertips above the surface
+  double grasp_depth = 0.02;  ///< fingertips go this far below the object's top (tall objects)
+  double finger_clearance =
+      0.003;  ///< fingertips must stay this far above the surface beside the object
+  double min_engagement = 0.005;    ///< at least this much finger pad must overlap the object
+  double grasp_threshold = 0.01;    ///< grasp point within this distance of the object's solid
+  double finger_reach = 0.05;       ///< open fingertips lie +/- this far from the centre across yaw
+  double footprint_radius = 0.012;  ///< heightmap disc under the gripper read for the object top
+  double release_clearance = 0.004;  ///< object bottom this far above the surface when released
+  double closed_angle = 0.9;         ///< finger angle drawn when holding (visual)
   /// Calibration error injected into every commanded position (robustness tests).
   Eigen::Vector3d calibration_error = Eigen::Vector3d::Zero();
   /// When >= 0, pick at this fixed fingertip height instead of the heightmap-derived z.

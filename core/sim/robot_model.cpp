@@ -6,11 +6,11 @@
 #include <limits>
 #include <map>
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
+#include <assimp/Importer.hpp>
 
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
@@ -35,7 +35,8 @@ std::string resolve_mesh(const std::string& uri, const fs::path& urdf_dir) {
   if (rel.rfind("package://", 0) == 0) {
     rel = rel.substr(10);
     // package://name/rest: look for name/rest and rest in the URDF folder and its parents.
-    const std::string rest = rel.find('/') == std::string::npos ? rel : rel.substr(rel.find('/') + 1);
+    const std::string rest =
+        rel.find('/') == std::string::npos ? rel : rel.substr(rel.find('/') + 1);
     for (fs::path d = urdf_dir; !d.empty(); d = d.parent_path()) {
       for (const std::string& cand : {rel, rest})
         if (fs::exists(d / cand)) return (d / cand).string();
@@ -82,12 +83,15 @@ std::vector<Eigen::Vector3d> geometry_triangles(const urdf::Geometry& g, const f
   switch (g.type) {
     case urdf::Geometry::MESH: {
       const auto& m = static_cast<const urdf::Mesh&>(g);
-      return load_mesh(resolve_mesh(m.filename, dir), {m.scale.x, m.scale.y, m.scale.z}, urdf, field);
+      return load_mesh(resolve_mesh(m.filename, dir), {m.scale.x, m.scale.y, m.scale.z}, urdf,
+                       field);
     }
     case urdf::Geometry::BOX: {
       const auto& b = static_cast<const urdf::Box&>(g);
       const Eigen::Vector3d h(b.dim.x / 2, b.dim.y / 2, b.dim.z / 2);
-      auto P = [&h](int x, int y, int z) { return Eigen::Vector3d(x * h.x(), y * h.y(), z * h.z()); };
+      auto P = [&h](int x, int y, int z) {
+        return Eigen::Vector3d(x * h.x(), y * h.y(), z * h.z());
+      };
       quad(P(-1, -1, -1), P(-1, 1, -1), P(1, 1, -1), P(1, -1, -1));
       quad(P(-1, -1, 1), P(1, -1, 1), P(1, 1, 1), P(-1, 1, 1));
       quad(P(-1, -1, -1), P(1, -1, -1), P(1, -1, 1), P(-1, -1, 1));
@@ -102,7 +106,8 @@ std::vector<Eigen::Vector3d> geometry_triangles(const urdf::Geometry& g, const f
       const double r = c.radius, hz = c.length / 2;
       for (int k = 0; k < n; ++k) {
         const double a0 = 2 * M_PI * k / n, a1 = 2 * M_PI * (k + 1) / n;
-        const Eigen::Vector3d p0(r * std::cos(a0), r * std::sin(a0), 0), p1(r * std::cos(a1), r * std::sin(a1), 0);
+        const Eigen::Vector3d p0(r * std::cos(a0), r * std::sin(a0), 0),
+            p1(r * std::cos(a1), r * std::sin(a1), 0);
         const Eigen::Vector3d up(0, 0, hz);
         quad(p0 - up, p1 - up, p1 + up, p0 + up);
         t.insert(t.end(), {-up, p1 - up, p0 - up, up, p0 + up, p1 + up});
@@ -114,8 +119,8 @@ std::vector<Eigen::Vector3d> geometry_triangles(const urdf::Geometry& g, const f
       const int n = 12, m = 8;
       auto P = [&](int i, int j) {
         const double th = M_PI * j / m, ph = 2 * M_PI * i / n;
-        return Eigen::Vector3d(s.radius * std::sin(th) * std::cos(ph), s.radius * std::sin(th) * std::sin(ph),
-                               s.radius * std::cos(th));
+        return Eigen::Vector3d(s.radius * std::sin(th) * std::cos(ph),
+                               s.radius * std::sin(th) * std::sin(ph), s.radius * std::cos(th));
       };
       for (int j = 0; j < m; ++j)
         for (int i = 0; i < n; ++i) quad(P(i, j), P(i, j + 1), P(i + 1, j + 1), P(i + 1, j));
@@ -144,91 +149,110 @@ RobotModel RobotModel::load(const std::string& path) {
   std::map<std::string, int> link_ids;
 
   // Depth-first from the root so parents come before children.
-  std::function<void(const urdf::LinkConstSharedPtr&, int)> visit = [&](const urdf::LinkConstSharedPtr& l,
-                                                                        int parent_joint) {
-    RobotLink link;
-    link.name = l->name;
-    link.parent_joint = parent_joint;
-    const std::string field = "link[" + l->name + "]";
-    if (l->inertial) {
-      link.mass = l->inertial->mass;
-      if (!(link.mass >= 0)) throw Error(path, field + ".inertial.mass", "must be >= 0");
-      link.com = to_iso(l->inertial->origin).translation();
-      Eigen::Matrix3d I;
-      I << l->inertial->ixx, l->inertial->ixy, l->inertial->ixz, l->inertial->ixy, l->inertial->iyy,
-          l->inertial->iyz, l->inertial->ixz, l->inertial->iyz, l->inertial->izz;
-      I = to_iso(l->inertial->origin).linear() * I * to_iso(l->inertial->origin).linear().transpose();
-      link.inertia_diagonal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues().cwiseMax(1e-9);
-    }
-    for (std::size_t k = 0; k < l->visual_array.size(); ++k) {
-      const auto& v = l->visual_array[k];
-      if (!v || !v->geometry) continue;
-      Color c{150, 150, 155};
-      urdf::MaterialSharedPtr mat = v->material;
-      if (mat && mat->color.a == 0 && u->getMaterial(mat->name)) mat = u->getMaterial(mat->name);
-      if (mat) {
-        auto ch = [](float x) { return static_cast<std::uint8_t>(std::lround(std::clamp(x, 0.0f, 1.0f) * 255)); };
-        c = {ch(mat->color.r), ch(mat->color.g), ch(mat->color.b)};
-      }
-      const auto tris = geometry_triangles(*v->geometry, dir, path, field + ".visual[" + std::to_string(k) + "]");
-      const Eigen::Isometry3d T = to_iso(v->origin);
-      for (std::size_t i = 0; i + 2 < tris.size(); i += 3)
-        link.visual.add_triangle((T * tris[i]).cast<float>(), (T * tris[i + 1]).cast<float>(),
-                                 (T * tris[i + 2]).cast<float>(), c);
-    }
-    for (std::size_t k = 0; k < l->collision_array.size(); ++k) {
-      const auto& col = l->collision_array[k];
-      if (!col || !col->geometry) continue;
-      const auto tris = geometry_triangles(*col->geometry, dir, path, field + ".collision[" + std::to_string(k) + "]");
-      const Eigen::Isometry3d T = to_iso(col->origin);
-      std::vector<Eigen::Vector3d> hull;
-      hull.reserve(tris.size());
-      for (const auto& p : tris) hull.push_back(T * p);
-      link.collision_hulls.push_back(std::move(hull));
-    }
-    const int id = static_cast<int>(model.links_.size());
-    link_ids[l->name] = id;
-    model.links_.push_back(std::move(link));
-    for (const auto& cl : l->child_links) {
-      const urdf::JointConstSharedPtr& uj = cl->parent_joint;
-      RobotJoint j;
-      j.name = uj->name;
-      j.parent = id;
-      j.origin = to_iso(uj->parent_to_joint_origin_transform);
-      j.axis = Eigen::Vector3d(uj->axis.x, uj->axis.y, uj->axis.z);
-      const std::string jf = "joint[" + uj->name + "]";
-      switch (uj->type) {
-        case urdf::Joint::FIXED: j.type = RobotJoint::Type::Fixed; break;
-        case urdf::Joint::REVOLUTE: j.type = RobotJoint::Type::Revolute; break;
-        case urdf::Joint::CONTINUOUS: j.type = RobotJoint::Type::Continuous; break;
-        case urdf::Joint::PRISMATIC: j.type = RobotJoint::Type::Prismatic; break;
-        default: throw Error(path, jf + ".type", "only fixed, revolute, continuous and prismatic joints");
-      }
-      if (j.movable()) {
-        if (j.axis.norm() < 1e-9) throw Error(path, jf + ".axis", "zero axis");
-        j.axis.normalize();
-      }
-      if (uj->limits) {
-        j.lower = uj->limits->lower;
-        j.upper = uj->limits->upper;
-        j.velocity = uj->limits->velocity;
-        j.effort = uj->limits->effort;
-      }
-      if (j.type == RobotJoint::Type::Continuous) {
-        j.lower = -std::numeric_limits<double>::infinity();
-        j.upper = std::numeric_limits<double>::infinity();
-      } else if (j.movable() && !(j.lower <= j.upper)) {
-        throw Error(path, jf + ".limit", "lower > upper");
-      }
-      const int jid = static_cast<int>(model.joints_.size());
-      model.joints_.push_back(j);
-      model.links_[id].child_joints.push_back(jid);
-      visit(cl, jid);
-      model.joints_[jid].child = link_ids[cl->name];
-    }
-  };
+  std::function<void(const urdf::LinkConstSharedPtr&, int)> visit =
+      [&](const urdf::LinkConstSharedPtr& l, int parent_joint) {
+        RobotLink link;
+        link.name = l->name;
+        link.parent_joint = parent_joint;
+        const std::string field = "link[" + l->name + "]";
+        if (l->inertial) {
+          link.mass = l->inertial->mass;
+          if (!(link.mass >= 0)) throw Error(path, field + ".inertial.mass", "must be >= 0");
+          link.com = to_iso(l->inertial->origin).translation();
+          Eigen::Matrix3d I;
+          I << l->inertial->ixx, l->inertial->ixy, l->inertial->ixz, l->inertial->ixy,
+              l->inertial->iyy, l->inertial->iyz, l->inertial->ixz, l->inertial->iyz,
+              l->inertial->izz;
+          I = to_iso(l->inertial->origin).linear() * I *
+              to_iso(l->inertial->origin).linear().transpose();
+          link.inertia_diagonal =
+              Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues().cwiseMax(1e-9);
+        }
+        for (std::size_t k = 0; k < l->visual_array.size(); ++k) {
+          const auto& v = l->visual_array[k];
+          if (!v || !v->geometry) continue;
+          Color c{150, 150, 155};
+          urdf::MaterialSharedPtr mat = v->material;
+          if (mat && mat->color.a == 0 && u->getMaterial(mat->name))
+            mat = u->getMaterial(mat->name);
+          if (mat) {
+            auto ch = [](float x) {
+              return static_cast<std::uint8_t>(std::lround(std::clamp(x, 0.0f, 1.0f) * 255));
+            };
+            c = {ch(mat->color.r), ch(mat->color.g), ch(mat->color.b)};
+          }
+          const auto tris = geometry_triangles(*v->geometry, dir, path,
+                                               field + ".visual[" + std::to_string(k) + "]");
+          const Eigen::Isometry3d T = to_iso(v->origin);
+          for (std::size_t i = 0; i + 2 < tris.size(); i += 3)
+            link.visual.add_triangle((T * tris[i]).cast<float>(), (T * tris[i + 1]).cast<float>(),
+                                     (T * tris[i + 2]).cast<float>(), c);
+        }
+        for (std::size_t k = 0; k < l->collision_array.size(); ++k) {
+          const auto& col = l->collision_array[k];
+          if (!col || !col->geometry) continue;
+          const auto tris = geometry_triangles(*col->geometry, dir, path,
+                                               field + ".collision[" + std::to_string(k) + "]");
+          const Eigen::Isometry3d T = to_iso(col->origin);
+          std::vector<Eigen::Vector3d> hull;
+          hull.reserve(tris.size());
+          for (const auto& p : tris) hull.push_back(T * p);
+          link.collision_hulls.push_back(std::move(hull));
+        }
+        const int id = static_cast<int>(model.links_.size());
+        link_ids[l->name] = id;
+        model.links_.push_back(std::move(link));
+        for (const auto& cl : l->child_links) {
+          const urdf::JointConstSharedPtr& uj = cl->parent_joint;
+          RobotJoint j;
+          j.name = uj->name;
+          j.parent = id;
+          j.origin = to_iso(uj->parent_to_joint_origin_transform);
+          j.axis = Eigen::Vector3d(uj->axis.x, uj->axis.y, uj->axis.z);
+          const std::string jf = "joint[" + uj->name + "]";
+          switch (uj->type) {
+            case urdf::Joint::FIXED:
+              j.type = RobotJoint::Type::Fixed;
+              break;
+            case urdf::Joint::REVOLUTE:
+              j.type = RobotJoint::Type::Revolute;
+              break;
+            case urdf::Joint::CONTINUOUS:
+              j.type = RobotJoint::Type::Continuous;
+              break;
+            case urdf::Joint::PRISMATIC:
+              j.type = RobotJoint::Type::Prismatic;
+              break;
+            default:
+              throw Error(path, jf + ".type",
+                          "only fixed, revolute, continuous and prismatic joints");
+          }
+          if (j.movable()) {
+            if (j.axis.norm() < 1e-9) throw Error(path, jf + ".axis", "zero axis");
+            j.axis.normalize();
+          }
+          if (uj->limits) {
+            j.lower = uj->limits->lower;
+            j.upper = uj->limits->upper;
+            j.velocity = uj->limits->velocity;
+            j.effort = uj->limits->effort;
+          }
+          if (j.type == RobotJoint::Type::Continuous) {
+            j.lower = -std::numeric_limits<double>::infinity();
+            j.upper = std::numeric_limits<double>::infinity();
+          } else if (j.movable() && !(j.lower <= j.upper)) {
+            throw Error(path, jf + ".limit", "lower > upper");
+          }
+          const int jid = static_cast<int>(model.joints_.size());
+          model.joints_.push_back(j);
+          model.links_[id].child_joints.push_back(jid);
+          visit(cl, jid);
+          model.joints_[jid].child = link_ids[cl->name];
+        }
+      };
   visit(u->getRoot(), -1);
-  log(LogLevel::Debug, "robot " + model.name_ + ": " + std::to_string(model.links_.size()) + " links");
+  log(LogLevel::Debug,
+      "robot " + model.name_ + ": " + std::to_string(model.links_.size()) + " links");
   return model;
 }
 
@@ -250,7 +274,8 @@ std::vector<int> RobotModel::chain(const std::string& from, const std::string& t
   if (b < 0) throw Error(path_, "link[" + to + "]", "no such link");
   std::vector<int> rev;
   for (int l = b; l != a; l = joints_[links_[l].parent_joint].parent) {
-    if (links_[l].parent_joint < 0) throw Error(path_, "link[" + to + "]", "does not descend from " + from);
+    if (links_[l].parent_joint < 0)
+      throw Error(path_, "link[" + to + "]", "does not descend from " + from);
     rev.push_back(links_[l].parent_joint);
   }
   return {rev.rbegin(), rev.rend()};
@@ -260,7 +285,8 @@ std::vector<Eigen::Isometry3d> RobotModel::link_poses(const std::vector<double>&
   std::vector<Eigen::Isometry3d> T(links_.size(), Eigen::Isometry3d::Identity());
   for (std::size_t l = 1; l < links_.size(); ++l) {  // parents precede children
     const RobotJoint& j = joints_[links_[l].parent_joint];
-    const double v = links_[l].parent_joint < static_cast<int>(q.size()) ? q[links_[l].parent_joint] : 0.0;
+    const double v =
+        links_[l].parent_joint < static_cast<int>(q.size()) ? q[links_[l].parent_joint] : 0.0;
     Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
     if (j.type == RobotJoint::Type::Revolute || j.type == RobotJoint::Type::Continuous)
       M.linear() = Eigen::AngleAxisd(v, j.axis).toRotationMatrix();

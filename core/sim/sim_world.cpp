@@ -4,12 +4,12 @@
 #include <cmath>
 #include <map>
 
-#include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyFixedConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <btBulletDynamicsCommon.h>
 
 #include "core/perception/scene_mesh.h"
 #include "core/util/error.h"
@@ -17,12 +17,18 @@
 namespace ink {
 namespace {
 
-btVector3 bt(const Eigen::Vector3d& v) { return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z())); }
-Eigen::Vector3d eig(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+btVector3 bt(const Eigen::Vector3d& v) {
+  return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z()));
+}
+Eigen::Vector3d eig(const btVector3& v) {
+  return Eigen::Vector3d(v.x(), v.y(), v.z());
+}
 
 btTransform bt(const Eigen::Isometry3d& T) {
   const Eigen::Quaterniond q(T.linear());
-  return btTransform(btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())), bt(T.translation()));
+  return btTransform(
+      btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())),
+      bt(T.translation()));
 }
 
 Eigen::Isometry3d eig(const btTransform& t) {
@@ -39,7 +45,8 @@ Eigen::Vector3d centroid(const TriangleMesh& m) {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   const auto& V = m.vertices();
   for (std::size_t t = 0; t < m.size(); ++t) {
-    const Eigen::Vector3d a = V[3 * t].cast<double>(), b = V[3 * t + 1].cast<double>(), d = V[3 * t + 2].cast<double>();
+    const Eigen::Vector3d a = V[3 * t].cast<double>(), b = V[3 * t + 1].cast<double>(),
+                          d = V[3 * t + 2].cast<double>();
     const double v = a.dot(b.cross(d)) / 6.0;
     vol += v;
     c += v * (a + b + d) / 4.0;
@@ -51,7 +58,9 @@ double volume(const TriangleMesh& m) {
   double vol = 0;
   const auto& V = m.vertices();
   for (std::size_t t = 0; t < m.size(); ++t)
-    vol += V[3 * t].cast<double>().dot(V[3 * t + 1].cast<double>().cross(V[3 * t + 2].cast<double>())) / 6.0;
+    vol += V[3 * t].cast<double>().dot(
+               V[3 * t + 1].cast<double>().cross(V[3 * t + 2].cast<double>())) /
+           6.0;
   return std::abs(vol);
 }
 
@@ -107,7 +116,8 @@ struct SimWorld::Impl {
   }
 };
 
-SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, SimOptions options, ArmLinks arm)
+SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, SimOptions options,
+                   ArmLinks arm)
     : impl_(std::make_unique<Impl>()), spec_(spec), robot_(std::move(robot)), options_(options) {
   auto& W = *impl_->world;
   W.setGravity(btVector3(0, 0, btScalar(-options_.gravity)));
@@ -115,17 +125,21 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
   W.getSolverInfo().m_erp = 0.8f;  // non-contact constraints (the grasp) correct errors fast
 
   // Table: a slab whose top is z = 0, larger than the workspace.
-  const double sx = spec.workspace.size_x + 2 * kTableMargin, sy = spec.workspace.size_y + 2 * kTableMargin;
-  impl_->add_static(std::make_unique<btBoxShape>(btVector3(btScalar(sx / 2), btScalar(sy / 2), 0.015f)),
-                    btTransform(btQuaternion::getIdentity(),
-                                btVector3(btScalar(spec.workspace.size_x / 2), btScalar(spec.workspace.size_y / 2), -0.015f)),
-                    options_.friction);
+  const double sx = spec.workspace.size_x + 2 * kTableMargin,
+               sy = spec.workspace.size_y + 2 * kTableMargin;
+  impl_->add_static(
+      std::make_unique<btBoxShape>(btVector3(btScalar(sx / 2), btScalar(sy / 2), 0.015f)),
+      btTransform(btQuaternion::getIdentity(),
+                  btVector3(btScalar(spec.workspace.size_x / 2),
+                            btScalar(spec.workspace.size_y / 2), -0.015f)),
+      options_.friction);
   for (const auto& e : spec.electrodes.bars) {
     btTransform T(btQuaternion(btVector3(0, 0, 1), btScalar(e.yaw)),
                   btVector3(btScalar(e.center.x), btScalar(e.center.y), btScalar(e.thickness / 2)));
-    impl_->add_static(std::make_unique<btBoxShape>(btVector3(btScalar(e.length / 2), btScalar(e.width / 2),
-                                                             btScalar(e.thickness / 2))),
-                      T, options_.friction);
+    impl_->add_static(
+        std::make_unique<btBoxShape>(
+            btVector3(btScalar(e.length / 2), btScalar(e.width / 2), btScalar(e.thickness / 2))),
+        T, options_.friction);
   }
   // Objects: convex hulls with the centre of mass at the body origin.
   for (const Object& o : spec.objects) {
@@ -144,7 +158,8 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
     Eigen::Isometry3d T = ink::object_pose(o);
     T.translate(st->com);
     st->motion = std::make_unique<btDefaultMotionState>(bt(T));
-    btRigidBody::btRigidBodyConstructionInfo ci(btScalar(mass), st->motion.get(), st->shape.get(), inertia);
+    btRigidBody::btRigidBodyConstructionInfo ci(btScalar(mass), st->motion.get(), st->shape.get(),
+                                                inertia);
     ci.m_friction = btScalar(options_.friction);
     ci.m_rollingFriction = 0.0005f;
     st->body = std::make_unique<btRigidBody>(ci);
@@ -158,14 +173,17 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
   const RobotModel& m = *robot_;
   tool_link_ = m.link_index(arm.tool);
   if (tool_link_ < 0) throw Error("robot", "link[" + arm.tool + "]", "no such link");
-  if (m.link_index(arm.base) != 0) throw Error("robot", "link[" + arm.base + "]", "must be the URDF root");
+  if (m.link_index(arm.base) != 0)
+    throw Error("robot", "link[" + arm.base + "]", "must be the URDF root");
   for (const auto& f : arm.fingers) {
     const int j = m.joint_index(f);
     if (j >= 0) finger_joints_.push_back(j);
   }
   world_from_base_ = Eigen::Isometry3d::Identity();
-  world_from_base_.translation() = Eigen::Vector3d(spec.robot.base.x, spec.robot.base.y, spec.robot.base.z);
-  world_from_base_.linear() = Eigen::AngleAxisd(spec.robot.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  world_from_base_.translation() =
+      Eigen::Vector3d(spec.robot.base.x, spec.robot.base.y, spec.robot.base.z);
+  world_from_base_.linear() =
+      Eigen::AngleAxisd(spec.robot.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   q_.assign(m.joints().size(), 0.0);
   impl_->qdot.assign(m.joints().size(), 0.0);
   impl_->mb_index_of_joint.assign(m.joints().size(), -1);
@@ -179,8 +197,8 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
                      btScalar(kArmMassScale * std::max(1e-5, l.inertia_diagonal.y())),
                      btScalar(kArmMassScale * std::max(1e-5, l.inertia_diagonal.z())));
   };
-  impl_->arm = std::make_unique<btMultiBody>(nlinks, btScalar(std::max(0.01, m.links()[0].mass)), inertia_of(m.links()[0]),
-                                             true, false);
+  impl_->arm = std::make_unique<btMultiBody>(nlinks, btScalar(std::max(0.01, m.links()[0].mass)),
+                                             inertia_of(m.links()[0]), true, false);
   btMultiBody& mb = *impl_->arm;
   mb.setBaseWorldTransform(bt(world_from_base_));
   for (int l = 1; l <= nlinks; ++l) {
@@ -192,9 +210,11 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
     const int parent = j.parent - 1;
     const btVector3 off = bt(Eigen::Vector3d(j.origin.translation()));
     if (j.type == RobotJoint::Type::Revolute || j.type == RobotJoint::Type::Continuous)
-      mb.setupRevolute(l - 1, mass, inertia_of(link), parent, rot, bt(j.axis), off, btVector3(0, 0, 0), true);
+      mb.setupRevolute(l - 1, mass, inertia_of(link), parent, rot, bt(j.axis), off,
+                       btVector3(0, 0, 0), true);
     else if (j.type == RobotJoint::Type::Prismatic)
-      mb.setupPrismatic(l - 1, mass, inertia_of(link), parent, rot, bt(j.axis), off, btVector3(0, 0, 0), true);
+      mb.setupPrismatic(l - 1, mass, inertia_of(link), parent, rot, bt(j.axis), off,
+                        btVector3(0, 0, 0), true);
     else
       mb.setupFixed(l - 1, mass, inertia_of(link), parent, rot, off, btVector3(0, 0, 0));
     impl_->mb_index_of_joint[link.parent_joint] = l - 1;
@@ -205,7 +225,8 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
   for (int l = 0; l <= nlinks; ++l) {
     const RobotLink& link = m.links()[l];
     if (link.collision_hulls.empty()) continue;
-    if (l > 0 && std::find(finger_joints_.begin(), finger_joints_.end(), link.parent_joint) != finger_joints_.end())
+    if (l > 0 && std::find(finger_joints_.begin(), finger_joints_.end(), link.parent_joint) !=
+                     finger_joints_.end())
       continue;  // fingers are visual only: grasping is a constraint (see attach())
     std::unique_ptr<btCollisionShape> shape;
     if (link.collision_hulls.size() == 1) {
@@ -233,7 +254,8 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
                            btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
     } else {
       mb.getLink(l - 1).m_collider = col.get();
-      W.addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+      W.addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter,
+                           btBroadphaseProxy::AllFilter);
       impl_->arm_parts[col.get()] = link.name;
     }
     impl_->shapes.push_back(std::move(shape));
@@ -282,11 +304,14 @@ Eigen::Isometry3d SimWorld::link_pose(int link) const {
 
 Eigen::Isometry3d SimWorld::collider_pose(int link) const {
   const btMultiBody& mb = *impl_->arm;
-  const btMultiBodyLinkCollider* c = link == 0 ? mb.getBaseCollider() : mb.getLink(link - 1).m_collider;
+  const btMultiBodyLinkCollider* c =
+      link == 0 ? mb.getBaseCollider() : mb.getLink(link - 1).m_collider;
   return c ? eig(c->getWorldTransform()) : Eigen::Isometry3d::Identity();
 }
 
-Eigen::Isometry3d SimWorld::tool_pose() const { return link_pose(tool_link_); }
+Eigen::Isometry3d SimWorld::tool_pose() const {
+  return link_pose(tool_link_);
+}
 
 Eigen::Isometry3d SimWorld::object_pose(int i) const {
   const ObjectState& o = *objects_[i];
@@ -295,9 +320,13 @@ Eigen::Isometry3d SimWorld::object_pose(int i) const {
   return T;
 }
 
-const std::vector<Eigen::Vector3d>& SimWorld::object_hull(int i) const { return objects_[i]->hull; }
+const std::vector<Eigen::Vector3d>& SimWorld::object_hull(int i) const {
+  return objects_[i]->hull;
+}
 
-double SimWorld::object_speed(int i) const { return eig(objects_[i]->body->getLinearVelocity()).norm(); }
+double SimWorld::object_speed(int i) const {
+  return eig(objects_[i]->body->getLinearVelocity()).norm();
+}
 
 int SimWorld::object_near(const Eigen::Vector3d& p, double threshold) const {
   int best = -1;
@@ -329,11 +358,12 @@ bool SimWorld::attach(int i) {
   // Constraint frames: on the tool link, the body's pose in the tool frame; on the body, identity.
   const int mb_link = tool_link_ - 1;
   const Eigen::Matrix3d R = tool_from_body.linear();
-  btMatrix3x3 frameA(btScalar(R(0, 0)), btScalar(R(0, 1)), btScalar(R(0, 2)), btScalar(R(1, 0)), btScalar(R(1, 1)),
-                     btScalar(R(1, 2)), btScalar(R(2, 0)), btScalar(R(2, 1)), btScalar(R(2, 2)));
-  impl_->grasp = std::make_unique<btMultiBodyFixedConstraint>(impl_->arm.get(), mb_link, o.body.get(),
-                                                              bt(Eigen::Vector3d(tool_from_body.translation())),
-                                                              btVector3(0, 0, 0), frameA, btMatrix3x3::getIdentity());
+  btMatrix3x3 frameA(btScalar(R(0, 0)), btScalar(R(0, 1)), btScalar(R(0, 2)), btScalar(R(1, 0)),
+                     btScalar(R(1, 1)), btScalar(R(1, 2)), btScalar(R(2, 0)), btScalar(R(2, 1)),
+                     btScalar(R(2, 2)));
+  impl_->grasp = std::make_unique<btMultiBodyFixedConstraint>(
+      impl_->arm.get(), mb_link, o.body.get(), bt(Eigen::Vector3d(tool_from_body.translation())),
+      btVector3(0, 0, 0), frameA, btMatrix3x3::getIdentity());
   impl_->grasp->setMaxAppliedImpulse(btScalar(5.0));
   impl_->world->addMultiBodyConstraint(impl_->grasp.get());
   for (auto& c : impl_->colliders) o.body->setIgnoreCollisionCheck(c.get(), true);
@@ -385,7 +415,8 @@ void SimWorld::add_stroke(const InkStroke& stroke) {
   for (int i = 0; i < object_count(); ++i) {
     now[i] = objects_[i]->spec;
     const Eigen::Isometry3d T = object_pose(i);
-    now[i].pose = {T.translation().x(), T.translation().y(), std::atan2(T.linear()(1, 0), T.linear()(0, 0))};
+    now[i].pose = {T.translation().x(), T.translation().y(),
+                   std::atan2(T.linear()(1, 0), T.linear()(0, 0))};
     now[i].z = T.translation().z();
   }
   for (std::size_t k = 0; k < stroke.points.size(); ++k) {
@@ -406,7 +437,8 @@ void SimWorld::add_stroke(const InkStroke& stroke) {
     std::size_t end = start + 1;
     while (end + 1 < stroke.points.size() && support[end] == support[start]) ++end;
     InkStroke part = stroke;
-    part.points.assign(stroke.points.begin() + static_cast<long>(start), stroke.points.begin() + static_cast<long>(end) + 1);
+    part.points.assign(stroke.points.begin() + static_cast<long>(start),
+                       stroke.points.begin() + static_cast<long>(end) + 1);
     // Points start..end-1 share a support; `end` is shared with the next part.
     const int s = support[start];
     if (s < 0) {
@@ -434,7 +466,8 @@ Scene SimWorld::to_scene() const {
   for (int i = 0; i < object_count(); ++i) {
     const Eigen::Isometry3d T = object_pose(i);
     Object& o = s.objects[i];
-    o.pose = {T.translation().x(), T.translation().y(), std::atan2(T.linear()(1, 0), T.linear()(0, 0))};
+    o.pose = {T.translation().x(), T.translation().y(),
+              std::atan2(T.linear()(1, 0), T.linear()(0, 0))};
     o.z = std::max(0.0, T.translation().z());
     if (std::abs(o.z) < 5e-4) o.z = 0;  // resting on the table (contact margin)
     for (InkStroke st : objects_[i]->ink) {

@@ -19,7 +19,7 @@ namespace ink {
 struct SimOptions {
   double time_step = 1.0 / 240.0;  ///< seconds per physics step
   int solver_iterations = 30;
-  double object_density = 600.0;   ///< kg/m^3 (wood-like blocks)
+  double object_density = 600.0;  ///< kg/m^3 (wood-like blocks)
   double friction = 0.8;
   double gravity = 9.81;
 };

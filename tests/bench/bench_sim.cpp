@@ -11,7 +11,8 @@
 namespace {
 
 std::shared_ptr<const ink::RobotModel> jaco() {
-  static auto m = std::make_shared<const ink::RobotModel>(ink::RobotModel::load(ink::Environment::default_urdf()));
+  static auto m = std::make_shared<const ink::RobotModel>(
+      ink::RobotModel::load(ink::Environment::default_urdf()));
   return m;
 }
 

@@ -35,7 +35,8 @@ std::vector<std::uint8_t> object_borders(const Terrain& t, int radius) {
   for (int r = 0; r < t.rows(); ++r)
     for (int c = 0; c < t.cols(); ++c)
       for (auto [dc, dr] : {std::pair{1, 0}, {0, 1}})
-        if (t.contains(c + dc, r + dr) && t.object[t.index(c, r)] != t.object[t.index(c + dc, r + dr)]) {
+        if (t.contains(c + dc, r + dr) &&
+            t.object[t.index(c, r)] != t.object[t.index(c + dc, r + dr)]) {
           edge[t.index(c, r)] = 1;
           edge[t.index(c + dc, r + dr)] = 1;
         }
@@ -50,8 +51,8 @@ std::vector<std::uint8_t> object_borders(const Terrain& t, int radius) {
 }
 
 struct Stats {
-  double median_top = 0;      // median |error| over object pixels (excluding borders)
-  double within_3mm = 0;      // fraction of non-border pixels within 3 mm
+  double median_top = 0;  // median |error| over object pixels (excluding borders)
+  double within_3mm = 0;  // fraction of non-border pixels within 3 mm
   double max_interior = 0;
   double within_3mm_all = 0;  // the same over all pixels, borders included
   double border_fraction = 0;
@@ -174,10 +175,11 @@ TEST(Fusion, SimulatedSceneMatchesExactTerrain) {
     EXPECT_LT(st.median_top, 0.001) << "seed " << seed;
     EXPECT_GE(st.within_3mm, 0.98) << "seed " << seed;
     EXPECT_EQ(m.empty, 0) << "seed " << seed;
-    std::printf("seed %d: median top error %.3f mm, within 3 mm %.2f%% (%.2f%% incl. the %.2f%% "
-                "border pixels), filled %d px, max interior error %.2f mm\n",
-                static_cast<int>(seed), st.median_top * 1e3, st.within_3mm * 100,
-                st.within_3mm_all * 100, st.border_fraction * 100, m.filled, st.max_interior * 1e3);
+    std::printf(
+        "seed %d: median top error %.3f mm, within 3 mm %.2f%% (%.2f%% incl. the %.2f%% "
+        "border pixels), filled %d px, max interior error %.2f mm\n",
+        static_cast<int>(seed), st.median_top * 1e3, st.within_3mm * 100, st.within_3mm_all * 100,
+        st.border_fraction * 100, m.filled, st.max_interior * 1e3);
     // Colormap: the zone centre shows the zone colour, the table shows the table colour.
     int c, r;
     ASSERT_TRUE(t.to_pixel({s.zones[0].center.x, s.zones[0].center.y}, &c, &r));
@@ -231,7 +233,9 @@ TEST(Capture, SaveLoadRoundTripFusesTheSame) {
   // Sorted by name: front, left, right (the rig order).
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(back.cameras[i].name(), cams[i].name());
-    EXPECT_LT((back.cameras[i].world_from_camera().matrix() - cams[i].world_from_camera().matrix()).norm(), 1e-9);
+    EXPECT_LT((back.cameras[i].world_from_camera().matrix() - cams[i].world_from_camera().matrix())
+                  .norm(),
+              1e-9);
     EXPECT_EQ(back.images[i].rgb, cap.images[i].rgb);
   }
   HeightmapFusion direct(cams, Workspace{}), loaded(back.cameras, Workspace{});

@@ -10,10 +10,13 @@
 namespace ink {
 namespace {
 
-Scene shipped(const std::string& name) { return load_scene(std::string(INK_SOURCE_DIR) + "/scenes/" + name + ".json"); }
+Scene shipped(const std::string& name) {
+  return load_scene(std::string(INK_SOURCE_DIR) + "/scenes/" + name + ".json");
+}
 
 /// Runs the scene's oracle; returns the last step's result.
-StepResult run_oracle(Environment& env, const Scene& s, std::uint64_t seed, std::vector<StepResult>* all = nullptr) {
+StepResult run_oracle(Environment& env, const Scene& s, std::uint64_t seed,
+                      std::vector<StepResult>* all = nullptr) {
   env.reset(s, seed);
   StepResult last;
   Action a;
@@ -33,7 +36,8 @@ TEST(Environment, OracleSolvesRemoveObstacleLikeThePlanner) {
   EXPECT_EQ(r.info.pick, PrimitiveStatus::Ok);
   EXPECT_EQ(r.info.place, PrimitiveStatus::Ok);
   const EpisodeOutcome expect = run_episode(s, s.task.oracle, PlannerKind::AnyAngle);
-  std::printf("remove-obstacle: sim reward %.4f, spec-only episode %.4f\n", r.reward, expect.total_reward);
+  std::printf("remove-obstacle: sim reward %.4f, spec-only episode %.4f\n", r.reward,
+              expect.total_reward);
   EXPECT_GT(r.reward, 0.5);
   EXPECT_NEAR(r.reward, expect.total_reward, 0.05);
   // The obstacle is where the oracle put it, and the input spec is untouched.
@@ -62,14 +66,16 @@ TEST(Environment, InvertedElectrodesDrawCircuitABeforeTheLastAction) {
   EXPECT_TRUE(r.info.drawn[0].feasible);
   EXPECT_EQ(r.info.drawn.back().circuit, CircuitId::B);
   const EpisodeOutcome expect = run_episode(s, s.task.oracle, PlannerKind::AnyAngle);
-  std::printf("draw-above-circuit: sim reward %.4f, spec-only episode %.4f\n", r.reward, expect.total_reward);
+  std::printf("draw-above-circuit: sim reward %.4f, spec-only episode %.4f\n", r.reward,
+              expect.total_reward);
   EXPECT_NEAR(r.reward, expect.total_reward, 0.05);
   // Circuit A's ink shows in the final colormap: dark pixels along its path.
   const auto& path = r.info.drawn[0].path;
   int dark = 0, n = 0;
   const FusedHeightmap& hm = r.observation.heightmap;
   for (std::size_t k = 0; k < path.size(); ++k) {
-    const int c = static_cast<int>(path[k].x / hm.resolution), row = static_cast<int>(path[k].y / hm.resolution);
+    const int c = static_cast<int>(path[k].x / hm.resolution),
+              row = static_cast<int>(path[k].y / hm.resolution);
     if (c < 0 || row < 0 || c >= hm.cols || row >= hm.rows) continue;
     const std::uint8_t* px = &hm.rgb[3 * (static_cast<std::size_t>(row) * hm.cols + c)];
     ++n;
@@ -125,7 +131,8 @@ TEST(Environment, EveryShippedTaskSceneMatchesTheSpecEpisode) {
       EXPECT_EQ(st.info.place, PrimitiveStatus::Ok) << name << " step " << st.info.step;
     }
     const EpisodeOutcome expect = run_episode(s, s.task.oracle, PlannerKind::AnyAngle);
-    std::printf("%-40s sim reward %.4f, spec-only episode %.4f\n", name.c_str(), r.reward, expect.total_reward);
+    std::printf("%-40s sim reward %.4f, spec-only episode %.4f\n", name.c_str(), r.reward,
+                expect.total_reward);
     EXPECT_TRUE(r.done) << name;
     EXPECT_NEAR(r.reward, expect.total_reward, 0.05) << name;
   }

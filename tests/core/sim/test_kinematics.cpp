@@ -19,9 +19,10 @@ constexpr const char* kTip = "j2n6s200_end_effector";
 
 /// Classic DH forward kinematics straight from the DESIGN.md table.
 Eigen::Isometry3d dh_forward(const std::vector<double>& q) {
-  const double a[6][3] = {{M_PI / 2, 0, 0.2755}, {M_PI, 0.41, 0},     {M_PI / 2, 0, -0.0098},
+  const double a[6][3] = {{M_PI / 2, 0, 0.2755},   {M_PI, 0.41, 0},         {M_PI / 2, 0, -0.0098},
                           {M_PI / 3, 0, -0.25008}, {M_PI / 3, 0, -0.08556}, {M_PI, 0, -0.20278}};
-  const double th[6] = {-q[0], q[1] - M_PI / 2, q[2] + M_PI / 2, q[3], q[4] - M_PI, q[5] + M_PI / 2};
+  const double th[6] = {-q[0], q[1] - M_PI / 2, q[2] + M_PI / 2,
+                        q[3],  q[4] - M_PI,     q[5] + M_PI / 2};
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   for (int i = 0; i < 6; ++i) {
     Eigen::Isometry3d A = Eigen::Isometry3d::Identity();
@@ -46,7 +47,8 @@ Eigen::Isometry3d world_from_base() {
 Eigen::Isometry3d top_down(double x, double y, double z, double yaw) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translation() = Eigen::Vector3d(x, y, z);
-  T.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()))
+  T.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()))
                    .toRotationMatrix();
   return T;
 }
@@ -123,7 +125,8 @@ TEST(RobotModel, LoadsAnotherUrdfWithStlMesh) {
 TEST(RobotModel, BadFilesRaiseErrors) {
   EXPECT_THROW(RobotModel::load("/nonexistent.urdf"), Error);
   const auto p = std::filesystem::temp_directory_path() / "ink_bad.urdf";
-  std::ofstream(p) << R"(<robot name="r"><link name="a"><visual><geometry><mesh filename="missing.obj"/></geometry></visual></link></robot>)";
+  std::ofstream(p)
+      << R"(<robot name="r"><link name="a"><visual><geometry><mesh filename="missing.obj"/></geometry></visual></link></robot>)";
   try {
     RobotModel::load(p.string());
     FAIL();
@@ -169,7 +172,8 @@ TEST(ArmKinematics, ReachesRandomReachablePoses) {
     }
     const Eigen::Isometry3d T = W * k.forward(q);
     const Eigen::Vector3d p = T.translation();
-    if (p.x() < 0 || p.x() > 0.8 || p.y() < 0 || p.y() > 0.6 || p.z() < 0.01 || p.z() > 0.25) continue;
+    if (p.x() < 0 || p.x() > 0.8 || p.y() < 0 || p.y() > 0.6 || p.z() < 0.01 || p.z() > 0.25)
+      continue;
     if (T.linear().col(2).z() > -std::cos(M_PI / 4)) continue;
     ++found;
     const IkResult r = k.inverse(B * T, kHome);
@@ -182,7 +186,8 @@ TEST(ArmKinematics, ReachesRandomReachablePoses) {
     ok += (ep <= 0.001 && ea <= M_PI / 180 && k.within_limits(r.q));
   }
   ASSERT_EQ(found, 200);
-  std::printf("IK: %d/200 reached, worst %.4f mm, %.4f deg\n", ok, worst_p * 1e3, worst_a * 180 / M_PI);
+  std::printf("IK: %d/200 reached, worst %.4f mm, %.4f deg\n", ok, worst_p * 1e3,
+              worst_a * 180 / M_PI);
   EXPECT_EQ(ok, 200);
 }
 
@@ -210,7 +215,8 @@ TEST(ArmKinematics, GraspPosesCoverTheWorkspace) {
           }
           ok += r.status == IkStatus::Ok;
           if (r.status != IkStatus::Ok)
-            std::printf("unreachable %.2f %.2f %.2f yaw %.1f (err %.1f mm)\n", x, y, z, yaw, r.position_error * 1e3);
+            std::printf("unreachable %.2f %.2f %.2f yaw %.1f (err %.1f mm)\n", x, y, z, yaw,
+                        r.position_error * 1e3);
         }
   EXPECT_EQ(ok, n);
 }

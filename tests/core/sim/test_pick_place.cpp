@@ -31,8 +31,12 @@ Object make_object(ObjectKind kind) {
   o.id = to_string(kind);
   o.kind = kind;
   switch (kind) {
-    case ObjectKind::Cuboid: o.size = {0.05, 0.04, 0.04}; break;
-    case ObjectKind::Prism: o.size = {0.08, 0.06, 0.03}; break;
+    case ObjectKind::Cuboid:
+      o.size = {0.05, 0.04, 0.04};
+      break;
+    case ObjectKind::Prism:
+      o.size = {0.08, 0.06, 0.03};
+      break;
     case ObjectKind::Ramp:
       o.size = {0, 0.05, 0.02};
       o.deck_length = 0.06;
@@ -43,7 +47,9 @@ Object make_object(ObjectKind kind) {
 }
 
 /// Smallest difference of two yaws for objects symmetric under a half turn.
-double yaw_error(double a, double b) { return std::abs(std::remainder(a - b, M_PI)); }
+double yaw_error(double a, double b) {
+  return std::abs(std::remainder(a - b, M_PI));
+}
 
 TEST(SimWorld, ArmCollidersFollowKinematics) {
   Scene s = make_empty_scene(false);
@@ -63,7 +69,8 @@ TEST(SimWorld, ArmCollidersFollowKinematics) {
       if (w.robot().links()[l].name.find("finger") != std::string::npos) continue;
       const Eigen::Isometry3d a = w.collider_pose(l), b = w.link_pose(l);
       EXPECT_LT((a.translation() - b.translation()).norm(), 1e-5) << w.robot().links()[l].name;
-      EXPECT_LT(Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle(), 1e-4) << w.robot().links()[l].name;
+      EXPECT_LT(Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle(), 1e-4)
+          << w.robot().links()[l].name;
     }
   }
   arm.reset_home();
@@ -106,8 +113,8 @@ struct TrialResult {
   long steps = 0;
 };
 
-TrialResult pick_place_trial(ObjectKind kind, std::uint64_t seed, const Observer& obs, double* seconds = nullptr,
-                             PickPlaceParams params = {}) {
+TrialResult pick_place_trial(ObjectKind kind, std::uint64_t seed, const Observer& obs,
+                             double* seconds = nullptr, PickPlaceParams params = {}) {
   std::mt19937_64 rng(seed);
   Scene s = make_empty_scene(false);
   Object o = make_object(kind);
@@ -123,9 +130,11 @@ TrialResult pick_place_trial(ObjectKind kind, std::uint64_t seed, const Observer
   TrialResult r;
   const auto t0 = std::chrono::steady_clock::now();
   r.pick = pp.pick(obs.observe(w).heightmap, o.pose.x, o.pose.y, o.pose.yaw);
-  if (r.pick == PrimitiveStatus::Ok) r.place = pp.place(obs.observe(w).heightmap, target.x, target.y, target.yaw);
+  if (r.pick == PrimitiveStatus::Ok)
+    r.place = pp.place(obs.observe(w).heightmap, target.x, target.y, target.yaw);
   r.steps = arm.steps();
-  if (seconds) *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (seconds)
+    *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const Scene after = w.to_scene();
   r.pos_err = std::hypot(after.objects[0].pose.x - target.x, after.objects[0].pose.y - target.y);
   r.yaw_err = yaw_error(after.objects[0].pose.yaw, target.yaw);
@@ -160,18 +169,19 @@ TEST_P(PickPlaceStats, HundredRandomTrials) {
   std::map<std::string, int> failures;
   for (int t = 0; t < 100; ++t) {
     const TrialResult r = pick_place_trial(GetParam(), 1000 + t, obs);
-    const bool good = r.pick == PrimitiveStatus::Ok && r.place == PrimitiveStatus::Ok && r.pos_err <= 0.005 &&
-                      r.yaw_err <= 5 * M_PI / 180;
+    const bool good = r.pick == PrimitiveStatus::Ok && r.place == PrimitiveStatus::Ok &&
+                      r.pos_err <= 0.005 && r.yaw_err <= 5 * M_PI / 180;
     ok += good;
     if (r.pick == PrimitiveStatus::Ok && r.place == PrimitiveStatus::Ok) {
       worst_pos = std::max(worst_pos, r.pos_err);
       worst_yaw = std::max(worst_yaw, r.yaw_err);
     }
     if (!good)
-      ++failures[std::string(to_string(r.pick)) + "/" + to_string(r.place) + (r.pos_err > 0.005 ? "/off" : "")];
+      ++failures[std::string(to_string(r.pick)) + "/" + to_string(r.place) +
+                 (r.pos_err > 0.005 ? "/off" : "")];
   }
-  std::printf("%s: %d/100 ok, worst landing %.2f mm %.2f deg\n", to_string(GetParam()), ok, worst_pos * 1e3,
-              worst_yaw * 180 / M_PI);
+  std::printf("%s: %d/100 ok, worst landing %.2f mm %.2f deg\n", to_string(GetParam()), ok,
+              worst_pos * 1e3, worst_yaw * 180 / M_PI);
   for (const auto& [k, v] : failures) std::printf("  failure %s: %d\n", k.c_str(), v);
   EXPECT_GE(ok, 95);
 }
@@ -197,7 +207,8 @@ int calibrated_picks(ObjectKind kind, bool heightmap_z, int trials, const Observ
     o.pose = {uni(rng, 0.15, 0.65), uni(rng, 0.15, 0.50), uni(rng, -M_PI, M_PI)};
     s.objects.push_back(o);
     PickPlaceParams p;
-    p.calibration_error = {uni(rng, -0.003, 0.003), uni(rng, -0.003, 0.003), (rng() & 1) ? 0.005 : -0.005};
+    p.calibration_error = {uni(rng, -0.003, 0.003), uni(rng, -0.003, 0.003),
+                           (rng() & 1) ? 0.005 : -0.005};
     if (!heightmap_z) p.fixed_pick_z = 0.015;  // one nominal fingertip height for every object
     SimWorld w(s, jaco());
     ArmController arm(w);
@@ -206,8 +217,9 @@ int calibrated_picks(ObjectKind kind, bool heightmap_z, int trials, const Observ
     const PrimitiveStatus st = pp.pick(obs.observe(w).heightmap, o.pose.x, o.pose.y, o.pose.yaw);
     ok += st == PrimitiveStatus::Ok && w.held() == 0;
     if (std::getenv("INK_TEST_VERBOSE"))
-      std::printf("  %s e=(%.4f %.4f %.4f) -> %s\n", heightmap_z ? "hm" : "fixed", p.calibration_error.x(),
-                  p.calibration_error.y(), p.calibration_error.z(), to_string(st));
+      std::printf("  %s e=(%.4f %.4f %.4f) -> %s\n", heightmap_z ? "hm" : "fixed",
+                  p.calibration_error.x(), p.calibration_error.y(), p.calibration_error.z(),
+                  to_string(st));
   }
   return ok;
 }
@@ -217,14 +229,15 @@ TEST(PickPlace, RobustToCalibrationErrorWithHeightmapZ) {
   const int n = 40;
   int hm_total = 0, fixed_total = 0;
   for (auto kind : {ObjectKind::Cuboid, ObjectKind::Prism, ObjectKind::Ramp}) {
-    const int hm = calibrated_picks(kind, true, n, obs), fixed = calibrated_picks(kind, false, n, obs);
-    std::printf("calibration error: %s pick success heightmap z %d/%d, fixed z %d/%d\n", to_string(kind), hm, n,
-                fixed, n);
+    const int hm = calibrated_picks(kind, true, n, obs),
+              fixed = calibrated_picks(kind, false, n, obs);
+    std::printf("calibration error: %s pick success heightmap z %d/%d, fixed z %d/%d\n",
+                to_string(kind), hm, n, fixed, n);
     hm_total += hm;
     fixed_total += fixed;
   }
-  std::printf("calibration error: all kinds heightmap z %.1f%%, fixed z %.1f%%\n", 100.0 * hm_total / (3 * n),
-              100.0 * fixed_total / (3 * n));
+  std::printf("calibration error: all kinds heightmap z %.1f%%, fixed z %.1f%%\n",
+              100.0 * hm_total / (3 * n), 100.0 * fixed_total / (3 * n));
   EXPECT_GE(hm_total, 0.95 * 3 * n);
   EXPECT_GE(hm_total, fixed_total);
 }
@@ -273,7 +286,8 @@ TEST(PickPlace, ArmHittingAnObjectIsACollision) {
 
 TEST(PickPlace, DeterministicForTheSameSeed) {
   const Observer obs;
-  const TrialResult a = pick_place_trial(ObjectKind::Prism, 77, obs), b = pick_place_trial(ObjectKind::Prism, 77, obs);
+  const TrialResult a = pick_place_trial(ObjectKind::Prism, 77, obs),
+                    b = pick_place_trial(ObjectKind::Prism, 77, obs);
   EXPECT_EQ(a.pos_err, b.pos_err);
   EXPECT_EQ(a.yaw_err, b.yaw_err);
   EXPECT_EQ(a.steps, b.steps);
@@ -305,7 +319,8 @@ TEST(SimWorld, RampDeckAndSlopesAreSurfaces) {
   // The world's read-back terrain shows the block on the deck.
   Observer obs;
   const FusedHeightmap hm = obs.observe(w).heightmap;
-  EXPECT_NEAR(hm.at(static_cast<int>(0.4 / 0.0025), static_cast<int>(0.3 / 0.0025)), ramp.size.z + 0.02, 2e-3);
+  EXPECT_NEAR(hm.at(static_cast<int>(0.4 / 0.0025), static_cast<int>(0.3 / 0.0025)),
+              ramp.size.z + 0.02, 2e-3);
 }
 
 TEST(SimWorld, InkOnADeckMovesWithTheRamp) {
@@ -318,7 +333,8 @@ TEST(SimWorld, InkOnADeckMovesWithTheRamp) {
   arm.reset_home();
   w.step(30);
   InkStroke st;
-  st.points = {{0.25, 0.30, 0.0}, {0.30, 0.30, 0.0}, {0.32, 0.30, ramp.size.z}, {0.38, 0.30, ramp.size.z}};
+  st.points = {
+      {0.25, 0.30, 0.0}, {0.30, 0.30, 0.0}, {0.32, 0.30, ramp.size.z}, {0.38, 0.30, ramp.size.z}};
   w.add_stroke(st);
   Scene before = w.to_scene();
   ASSERT_EQ(before.strokes.size(), 2u);  // table part and ramp part
@@ -341,7 +357,8 @@ TEST(SimWorld, InkOnADeckMovesWithTheRamp) {
   }
   // ... and the next observation shows it on the deck at the new place.
   const FusedHeightmap hm = obs.observe(w).heightmap;
-  const std::uint8_t* px = &hm.rgb[3 * (static_cast<std::size_t>(0.40 / 0.0025) * hm.cols + static_cast<int>(0.36 / 0.0025))];
+  const std::uint8_t* px = &hm.rgb[3 * (static_cast<std::size_t>(0.40 / 0.0025) * hm.cols +
+                                        static_cast<int>(0.36 / 0.0025))];
   EXPECT_LT(px[0], 60);
 }
 
