@@ -140,3 +140,24 @@ TEST(Environment, EveryShippedTaskSceneMatchesTheSpecEpisode) {
 
 }  // namespace
 }  // namespace ink
+
+namespace ink {
+namespace {
+
+TEST(Environment, ResetFromAGeneratedTask) {
+  Environment env;
+  const Observation o = env.reset("remove-obstacle", 21);
+  EXPECT_EQ(o.heightmap.cols, 320);
+  EXPECT_EQ(env.episode_steps(), 1);
+  Action a;
+  ASSERT_TRUE(env.oracle_action(&a));
+  const StepResult r = env.step(a);
+  EXPECT_TRUE(r.done);
+  EXPECT_EQ(r.info.pick, PrimitiveStatus::Ok);
+  EXPECT_EQ(r.info.place, PrimitiveStatus::Ok);
+  EXPECT_GT(r.reward, 0.9);  // generated oracles reach at least GeneratorOptions::solved
+  EXPECT_THROW(env.reset("no-such-task", 1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ink
