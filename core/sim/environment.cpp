@@ -1,6 +1,7 @@
 #include "core/sim/environment.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "core/planning/episode.h"
@@ -14,7 +15,8 @@
 namespace ink {
 
 std::string Environment::default_urdf() {
-  return std::string(INK_RESOURCE_DIR) + "/robots/j2n6s200/j2n6s200.urdf";
+  const char* dir = std::getenv("INK_RESOURCE_DIR");
+  return std::string(dir && *dir ? dir : INK_RESOURCE_DIR) + "/robots/j2n6s200/j2n6s200.urdf";
 }
 
 Environment::Environment(EnvironmentOptions options) : options_(std::move(options)) {

@@ -79,7 +79,8 @@ class Environment {
   bool oracle_action(Action* action) const;
   /// Observes the current world.
   Observation observe() const;
-  /// The default bundled robot URDF path.
+  /// The bundled robot URDF: $INK_RESOURCE_DIR/robots/j2n6s200/j2n6s200.urdf, where the
+  /// environment variable defaults to the source tree's resources/ folder.
   static std::string default_urdf();
 
  private:
