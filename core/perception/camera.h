@@ -11,12 +11,12 @@ namespace ink {
 
 /// Pinhole intrinsics of a width x height image; u = fx * X/Z + cx, v = fy * Y/Z + cy.
 struct CameraIntrinsics {
-  int width = 640;
-  int height = 480;
-  double fx = 615.0;
-  double fy = 615.0;
-  double cx = 319.5;
-  double cy = 239.5;
+  int width = 640;    ///< pixels
+  int height = 480;   ///< pixels
+  double fx = 615.0;  ///< focal length, pixels
+  double fy = 615.0;  ///< focal length, pixels
+  double cx = 319.5;  ///< principal point, pixels
+  double cy = 239.5;  ///< principal point, pixels
 };
 
 /// RealSense D415-like intrinsics at 640 x 480 (about 55 x 43 degrees field of view).
@@ -25,6 +25,7 @@ CameraIntrinsics d415_intrinsics();
 /// A calibrated camera: intrinsics plus its pose in the world frame.
 class Camera {
  public:
+  /// An unnamed identity camera with D415-like intrinsics.
   Camera() = default;
   /// A camera with the given name, intrinsics and pose (world_from_camera).
   Camera(std::string name, CameraIntrinsics intrinsics, const Eigen::Isometry3d& world_from_camera);

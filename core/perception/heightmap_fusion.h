@@ -16,8 +16,8 @@ namespace ink {
 /// Fused observation: 320 x 240 at 2.5 mm/px for the default workspace (DESIGN.md indexing,
 /// row 0 at y = 0). Grids are row-major.
 struct FusedHeightmap {
-  int cols = 0, rows = 0;
-  double resolution = 0;
+  int cols = 0, rows = 0;          ///< grid size (320 x 240 for the default workspace)
+  double resolution = 0;           ///< meters per pixel
   std::vector<float> height;       ///< meters above the table
   std::vector<std::uint8_t> rgb;   ///< colormap, 3 per pixel
   std::vector<std::uint8_t> seen;  ///< 1 where at least one point fell into the pixel

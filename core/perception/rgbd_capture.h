@@ -21,8 +21,8 @@ constexpr double kCaptureDepthScale = 0.0001;
 
 /// The cameras and images of one capture, in the same order (sorted by camera name).
 struct RgbdCapture {
-  std::vector<Camera> cameras;
-  std::vector<RgbdImage> images;
+  std::vector<Camera> cameras;    ///< calibration of each view
+  std::vector<RgbdImage> images;  ///< colour + depth (meters) of each view
 };
 
 /// Camera description as JSON text (the NAME.json format above).

@@ -9,8 +9,8 @@ namespace ink {
 /// Row-major colour (RGB8) and depth image. Depth is the camera-frame z in meters (not the
 /// ray length); 0 means no return.
 struct RgbdImage {
-  int width = 0;
-  int height = 0;
+  int width = 0;                  ///< pixels
+  int height = 0;                 ///< pixels
   std::vector<std::uint8_t> rgb;  ///< 3 * width * height
   std::vector<float> depth;       ///< width * height
 

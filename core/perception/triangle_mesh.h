@@ -27,6 +27,7 @@ class TriangleMesh {
 
   /// Number of triangles.
   std::size_t size() const { return colors_.size(); }
+  /// True when there are no triangles.
   bool empty() const { return colors_.empty(); }
   /// Vertices, three per triangle.
   const std::vector<Eigen::Vector3f>& vertices() const { return vertices_; }

@@ -19,6 +19,7 @@ enum class MotionStatus {
   Collision,    ///< an arm link (fingers excluded) or the held object penetrated something
   Dropped,      ///< the held object left the grasp
 };
+/// Name of a status ("ok", "unreachable", "collision", "dropped").
 const char* to_string(MotionStatus s);
 
 /// Drives a SimWorld's arm. The kinematic chain runs from the URDF root to the tool link.

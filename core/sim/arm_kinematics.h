@@ -18,6 +18,7 @@ enum class IkStatus {
   Ok,           ///< a solution within the joint limits reaches the pose within tolerance
   Unreachable,  ///< no solution found within the limits (out of reach, or a bad orientation)
 };
+/// Name of a status ("ok", "unreachable").
 const char* to_string(IkStatus s);
 
 /// Result of an IK query; q has one entry per chain joint.
@@ -34,6 +35,7 @@ class ArmKinematics {
   /// Chain from `base_link` to `tip_link` of `model`. Throws ink::Error if there is none.
   ArmKinematics(const RobotModel& model, const std::string& base_link, const std::string& tip_link);
   ~ArmKinematics();
+  /// Movable, not copyable.
   ArmKinematics(ArmKinematics&&) noexcept;
   ArmKinematics& operator=(ArmKinematics&&) noexcept;
 

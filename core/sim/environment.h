@@ -19,8 +19,8 @@ namespace ink {
 
 /// One pick-and-place action: pick pose and place pose (x, y, yaw in the world frame).
 struct Action {
-  Pose2 pick;
-  Pose2 place;
+  Pose2 pick;   ///< where the gripper picks (fingers close across yaw)
+  Pose2 place;  ///< where the gripper releases
 };
 
 /// What a step reports besides observation and reward.

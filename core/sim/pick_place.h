@@ -18,6 +18,7 @@ enum class PrimitiveStatus {
   Collision,       ///< the arm hit something, or the fingertips would jam into the surface
   Dropped,         ///< the object left the grasp while moving
 };
+/// Name of a status ("ok", "nothing grasped", "unreachable", "collision", "dropped").
 const char* to_string(PrimitiveStatus s);
 
 /// Tunables of the primitives (meters, radians).
