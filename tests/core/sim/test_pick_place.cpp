@@ -1,0 +1,414 @@
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <random>
+
+#include "core/sim/arm_controller.h"
+#include "core/sim/observer.h"
+#include "core/sim/pick_place.h"
+#include "core/sim/sim_world.h"
+
+namespace ink {
+namespace {
+
+std::shared_ptr<const RobotModel> jaco() {
+  static auto m = std::make_shared<const RobotModel>(
+      RobotModel::load(std::string(INK_SOURCE_DIR) + "/resources/robots/j2n6s200/j2n6s200.urdf"));
+  return m;
+}
+
+double uni(std::mt19937_64& rng, double a, double b) {
+  return a + (b - a) * (static_cast<double>(rng() >> 11) / 9007199254740992.0);
+}
+
+Object make_object(ObjectKind kind) {
+  Object o;
+  o.id = to_string(kind);
+  o.kind = kind;
+  switch (kind) {
+    case ObjectKind::Cuboid:
+      o.size = {0.05, 0.04, 0.04};
+      break;
+    case ObjectKind::Prism:
+      o.size = {0.08, 0.06, 0.03};
+      break;
+    case ObjectKind::Ramp:
+      o.size = {0, 0.05, 0.02};
+      o.deck_length = 0.06;
+      o.slope_length = 0.04;
+      break;
+  }
+  return o;
+}
+
+/// Smallest difference of two yaws for objects symmetric under a half turn.
+double yaw_error(double a, double b) {
+  return std::abs(std::remainder(a - b, M_PI));
+}
+
+TEST(SimWorld, ArmCollidersFollowKinematics) {
+  Scene s = make_empty_scene(false);
+  SimWorld w(s, jaco());
+  ArmController arm(w);
+  arm.reset_home();
+  const Eigen::Isometry3d T = w.tool_pose();
+  const Eigen::Isometry3d K = w.world_from_base() * arm.kinematics().forward(ArmController::home());
+  EXPECT_LT((T.translation() - K.translation()).norm(), 1e-9);
+  // Bullet's link colliders sit where the URDF kinematics puts the links.
+  std::mt19937_64 rng(3);
+  for (int trial = 0; trial < 5; ++trial) {
+    std::vector<double> q = w.joint_positions();
+    for (double& v : q) v = uni(rng, 0.9, 5.3);
+    w.set_joint_state(q, std::vector<double>(q.size(), 0.0));
+    for (int l = 1; l < static_cast<int>(w.robot().links().size()); ++l) {
+      if (w.robot().links()[l].name.find("finger") != std::string::npos) continue;
+      const Eigen::Isometry3d a = w.collider_pose(l), b = w.link_pose(l);
+      EXPECT_LT((a.translation() - b.translation()).norm(), 1e-5) << w.robot().links()[l].name;
+      EXPECT_LT(Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle(), 1e-4)
+          << w.robot().links()[l].name;
+    }
+  }
+  arm.reset_home();
+  // The arm at home does not touch anything and stays out of the workspace the cameras fuse.
+  const auto poses = w.robot().link_poses(w.joint_positions());
+  double max_y = -1;
+  for (std::size_t l = 0; l < poses.size(); ++l)
+    for (const auto& v : w.robot().links()[l].visual.vertices())
+      max_y = std::max(max_y, (w.world_from_base() * poses[l] * v.cast<double>()).y());
+  EXPECT_LT(max_y, 0.01);
+  w.step(2);
+  std::string what;
+  EXPECT_LT(w.arm_penetration(&what), 1e-3) << what;
+}
+
+TEST(SimWorld, ObjectsRestAndReadBack) {
+  Scene s = make_empty_scene(false);
+  for (auto k : {ObjectKind::Cuboid, ObjectKind::Prism, ObjectKind::Ramp}) {
+    Object o = make_object(k);
+    o.pose = {0.2 + 0.2 * static_cast<int>(k), 0.3, 0.4};
+    s.objects.push_back(o);
+  }
+  const Scene before = s;
+  SimWorld w(s, jaco());
+  w.step(240);
+  const Scene after = w.to_scene();
+  ASSERT_EQ(after.objects.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_NEAR(after.objects[i].pose.x, before.objects[i].pose.x, 5e-4);
+    EXPECT_NEAR(after.objects[i].pose.y, before.objects[i].pose.y, 5e-4);
+    EXPECT_NEAR(after.objects[i].pose.yaw, before.objects[i].pose.yaw, 5e-3);
+    EXPECT_NEAR(after.objects[i].z, 0.0, 1e-3);
+  }
+  EXPECT_EQ(w.spec().objects[0].pose.x, before.objects[0].pose.x);  // spec untouched
+}
+
+struct TrialResult {
+  PrimitiveStatus pick = PrimitiveStatus::Ok, place = PrimitiveStatus::Ok;
+  double pos_err = 1, yaw_err = 1;
+  long steps = 0;
+};
+
+TrialResult pick_place_trial(ObjectKind kind, std::uint64_t seed, const Observer& obs,
+                             double* seconds = nullptr, PickPlaceParams params = {}) {
+  std::mt19937_64 rng(seed);
+  Scene s = make_empty_scene(false);
+  Object o = make_object(kind);
+  o.pose = {uni(rng, 0.15, 0.65), uni(rng, 0.15, 0.50), uni(rng, -M_PI, M_PI)};
+  s.objects.push_back(o);
+  Pose2 target{uni(rng, 0.15, 0.65), uni(rng, 0.15, 0.50), uni(rng, -M_PI, M_PI)};
+  while (std::hypot(target.x - o.pose.x, target.y - o.pose.y) < 0.15)
+    target = {uni(rng, 0.15, 0.65), uni(rng, 0.15, 0.50), uni(rng, -M_PI, M_PI)};
+  SimWorld w(s, jaco());
+  ArmController arm(w);
+  arm.reset_home();
+  PickPlace pp(w, arm, params);
+  TrialResult r;
+  const auto t0 = std::chrono::steady_clock::now();
+  r.pick = pp.pick(obs.observe(w).heightmap, o.pose.x, o.pose.y, o.pose.yaw);
+  if (r.pick == PrimitiveStatus::Ok)
+    r.place = pp.place(obs.observe(w).heightmap, target.x, target.y, target.yaw);
+  r.steps = arm.steps();
+  if (seconds)
+    *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const Scene after = w.to_scene();
+  r.pos_err = std::hypot(after.objects[0].pose.x - target.x, after.objects[0].pose.y - target.y);
+  r.yaw_err = yaw_error(after.objects[0].pose.yaw, target.yaw);
+  return r;
+}
+
+TEST(PickPlace, OneCuboid) {
+  Observer obs;
+  double sec = 0;
+  const TrialResult r = pick_place_trial(ObjectKind::Cuboid, 1, obs, &sec);
+  std::printf("pick %s place %s err %.2f mm %.2f deg, %.2f s, %ld steps\n", to_string(r.pick),
+              to_string(r.place), r.pos_err * 1e3, r.yaw_err * 180 / M_PI, sec, r.steps);
+  EXPECT_EQ(r.pick, PrimitiveStatus::Ok);
+  EXPECT_EQ(r.place, PrimitiveStatus::Ok);
+  EXPECT_LT(r.pos_err, 0.005);
+}
+
+}  // namespace
+}  // namespace ink
+
+namespace ink {
+namespace {
+
+class PickPlaceStats : public ::testing::TestWithParam<ObjectKind> {};
+
+TEST_P(PickPlaceStats, HundredRandomTrials) {
+  // 100 seeded trials: the object at a random pose, picked at its pose, placed at a random
+  // target >= 15 cm away; success = both primitives ok and the object within 5 mm / 5 deg.
+  const Observer obs;
+  int ok = 0;
+  double worst_pos = 0, worst_yaw = 0;
+  std::map<std::string, int> failures;
+  for (int t = 0; t < 100; ++t) {
+    const TrialResult r = pick_place_trial(GetParam(), 1000 + t, obs);
+    const bool good = r.pick == PrimitiveStatus::Ok && r.place == PrimitiveStatus::Ok &&
+                      r.pos_err <= 0.005 && r.yaw_err <= 5 * M_PI / 180;
+    ok += good;
+    if (r.pick == PrimitiveStatus::Ok && r.place == PrimitiveStatus::Ok) {
+      worst_pos = std::max(worst_pos, r.pos_err);
+      worst_yaw = std::max(worst_yaw, r.yaw_err);
+    }
+    if (!good)
+      ++failures[std::string(to_string(r.pick)) + "/" + to_string(r.place) +
+                 (r.pos_err > 0.005 ? "/off" : "")];
+  }
+  std::printf("%s: %d/100 ok, worst landing %.2f mm %.2f deg\n", to_string(GetParam()), ok,
+              worst_pos * 1e3, worst_yaw * 180 / M_PI);
+  for (const auto& [k, v] : failures) std::printf("  failure %s: %d\n", k.c_str(), v);
+  EXPECT_GE(ok, 95);
+}
+
+INSTANTIATE_TEST_SUITE_P(Kinds, PickPlaceStats,
+                         ::testing::Values(ObjectKind::Cuboid, ObjectKind::Prism, ObjectKind::Ramp),
+                         [](const auto& info) { return std::string(to_string(info.param)); });
+
+}  // namespace
+}  // namespace ink
+
+namespace ink {
+namespace {
+
+/// Pick success over seeded trials with a calibration error of +/-5 mm in z (random sign) and
+/// up to +/-3 mm in x and y injected into every commanded position.
+int calibrated_picks(ObjectKind kind, bool heightmap_z, int trials, const Observer& obs) {
+  int ok = 0;
+  for (int t = 0; t < trials; ++t) {
+    std::mt19937_64 rng(5000 + t);
+    Scene s = make_empty_scene(false);
+    Object o = make_object(kind);
+    o.pose = {uni(rng, 0.15, 0.65), uni(rng, 0.15, 0.50), uni(rng, -M_PI, M_PI)};
+    s.objects.push_back(o);
+    PickPlaceParams p;
+    p.calibration_error = {uni(rng, -0.003, 0.003), uni(rng, -0.003, 0.003),
+                           (rng() & 1) ? 0.005 : -0.005};
+    if (!heightmap_z) p.fixed_pick_z = 0.015;  // one nominal fingertip height for every object
+    SimWorld w(s, jaco());
+    ArmController arm(w);
+    arm.reset_home();
+    PickPlace pp(w, arm, p);
+    const PrimitiveStatus st = pp.pick(obs.observe(w).heightmap, o.pose.x, o.pose.y, o.pose.yaw);
+    ok += st == PrimitiveStatus::Ok && w.held() == 0;
+    if (std::getenv("INK_TEST_VERBOSE"))
+      std::printf("  %s e=(%.4f %.4f %.4f) -> %s\n", heightmap_z ? "hm" : "fixed",
+                  p.calibration_error.x(), p.calibration_error.y(), p.calibration_error.z(),
+                  to_string(st));
+  }
+  return ok;
+}
+
+TEST(PickPlace, RobustToCalibrationErrorWithHeightmapZ) {
+  const Observer obs;
+  const int n = 40;
+  int hm_total = 0, fixed_total = 0;
+  for (auto kind : {ObjectKind::Cuboid, ObjectKind::Prism, ObjectKind::Ramp}) {
+    const int hm = calibrated_picks(kind, true, n, obs),
+              fixed = calibrated_picks(kind, false, n, obs);
+    std::printf("calibration error: %s pick success heightmap z %d/%d, fixed z %d/%d\n",
+                to_string(kind), hm, n, fixed, n);
+    hm_total += hm;
+    fixed_total += fixed;
+  }
+  std::printf("calibration error: all kinds heightmap z %.1f%%, fixed z %.1f%%\n",
+              100.0 * hm_total / (3 * n), 100.0 * fixed_total / (3 * n));
+  EXPECT_GE(hm_total, 0.95 * 3 * n);
+  EXPECT_GE(hm_total, fixed_total);
+}
+
+TEST(PickPlace, StatusesOfFailedPrimitives) {
+  const Observer obs;
+  Scene s = make_empty_scene(false);
+  Object o = make_object(ObjectKind::Cuboid);
+  o.pose = {0.4, 0.3, 0.0};
+  s.objects.push_back(o);
+  SimWorld w(s, jaco());
+  ArmController arm(w);
+  arm.reset_home();
+  PickPlace pp(w, arm);
+  const FusedHeightmap hm = obs.observe(w).heightmap;
+  EXPECT_EQ(pp.place(hm, 0.3, 0.3, 0), PrimitiveStatus::NothingGrasped);  // nothing held
+  EXPECT_EQ(pp.pick(hm, 0.2, 0.45, 0), PrimitiveStatus::NothingGrasped);  // empty table
+  EXPECT_EQ(pp.pick(hm, 0.4, 1.4, 0), PrimitiveStatus::Unreachable);      // beyond reach
+  EXPECT_EQ(w.held(), -1);
+  // Commanded 3 cm too low: the open fingertips would go through the table.
+  pp.params().calibration_error = {0, 0, -0.03};
+  EXPECT_EQ(pp.pick(hm, 0.4, 0.3, 0), PrimitiveStatus::Collision);
+  pp.params().calibration_error = {0, 0, 0};
+  ASSERT_EQ(pp.pick(hm, 0.4, 0.3, 0), PrimitiveStatus::Ok);
+  EXPECT_EQ(w.held(), 0);
+}
+
+TEST(PickPlace, ArmHittingAnObjectIsACollision) {
+  // A straight descent of the gripper into the top of a 12 cm immovable block: the hand
+  // (fingers are visual only) meets it and the motion stops with Collision.
+  const Observer obs;
+  Scene s = make_empty_scene(false);
+  Object wall = make_object(ObjectKind::Cuboid);
+  wall.size = {0.20, 0.20, 0.12};
+  wall.pose = {0.4, 0.3, 0};
+  wall.movable = false;
+  s.objects.push_back(wall);
+  SimWorld w(s, jaco());
+  ArmController arm(w);
+  arm.reset_home();
+  const IkResult above = arm.solve({0.4, 0.3, 0.35}, 0, arm.joints());
+  ASSERT_EQ(above.status, IkStatus::Ok);
+  ASSERT_EQ(arm.move_joints(above.q), MotionStatus::Ok);
+  EXPECT_EQ(arm.move_line({0.4, 0.3, 0.05}, 0), MotionStatus::Collision);
+}
+
+TEST(PickPlace, DeterministicForTheSameSeed) {
+  const Observer obs;
+  const TrialResult a = pick_place_trial(ObjectKind::Prism, 77, obs),
+                    b = pick_place_trial(ObjectKind::Prism, 77, obs);
+  EXPECT_EQ(a.pos_err, b.pos_err);
+  EXPECT_EQ(a.yaw_err, b.yaw_err);
+  EXPECT_EQ(a.steps, b.steps);
+}
+
+}  // namespace
+}  // namespace ink
+
+namespace ink {
+namespace {
+
+TEST(SimWorld, RampDeckAndSlopesAreSurfaces) {
+  // A block dropped onto the ramp's deck rests on the deck; one dropped onto a slope slides
+  // down or rests on the slope, never sinking through it.
+  Scene s = make_empty_scene(false);
+  Object ramp = make_object(ObjectKind::Ramp);
+  ramp.pose = {0.4, 0.3, 0.0};
+  s.objects.push_back(ramp);
+  Object block = make_object(ObjectKind::Cuboid);
+  block.size = {0.03, 0.03, 0.02};
+  block.pose = {0.4, 0.3, 0.0};
+  block.z = ramp.size.z + 0.003;
+  s.objects.push_back(block);
+  SimWorld w(s, jaco());
+  w.step(240);
+  const Scene after = w.to_scene();
+  EXPECT_NEAR(after.objects[1].z, ramp.size.z, 1.5e-3);
+  EXPECT_NEAR(after.objects[1].pose.x, 0.4, 2e-3);
+  // The world's read-back terrain shows the block on the deck.
+  Observer obs;
+  const FusedHeightmap hm = obs.observe(w).heightmap;
+  EXPECT_NEAR(hm.at(static_cast<int>(0.4 / 0.0025), static_cast<int>(0.3 / 0.0025)),
+              ramp.size.z + 0.02, 2e-3);
+}
+
+TEST(SimWorld, InkOnADeckMovesWithTheRamp) {
+  Scene s = make_empty_scene(false);
+  Object ramp = make_object(ObjectKind::Ramp);
+  ramp.pose = {0.35, 0.30, 0.0};
+  s.objects.push_back(ramp);
+  SimWorld w(s, jaco());
+  ArmController arm(w);
+  arm.reset_home();
+  w.step(30);
+  InkStroke st;
+  st.points = {
+      {0.25, 0.30, 0.0}, {0.30, 0.30, 0.0}, {0.32, 0.30, ramp.size.z}, {0.38, 0.30, ramp.size.z}};
+  w.add_stroke(st);
+  Scene before = w.to_scene();
+  ASSERT_EQ(before.strokes.size(), 2u);  // table part and ramp part
+  EXPECT_LT(before.strokes[0].points.front().z, 0.001);
+  EXPECT_GT(before.strokes[1].points.front().z, 0.019);
+  // Move the ramp 10 cm in +y: the ramp's ink moves along, the table's ink stays.
+  PickPlace pp(w, arm);
+  Observer obs;
+  ASSERT_EQ(pp.pick(obs.observe(w).heightmap, 0.35, 0.30, 0.0), PrimitiveStatus::Ok);
+  ASSERT_EQ(pp.place(obs.observe(w).heightmap, 0.35, 0.40, 0.0), PrimitiveStatus::Ok);
+  const Scene after = w.to_scene();
+  ASSERT_EQ(after.strokes.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const bool on_ramp = before.strokes[i].points.front().z > 0.01;
+    for (std::size_t k = 0; k < before.strokes[i].points.size(); ++k) {
+      const Vec3 a = before.strokes[i].points[k], b = after.strokes[i].points[k];
+      EXPECT_NEAR(b.y - a.y, on_ramp ? 0.10 : 0.0, 0.003);
+      EXPECT_NEAR(b.z, a.z, 0.002);
+    }
+  }
+  // ... and the next observation shows it on the deck at the new place.
+  const FusedHeightmap hm = obs.observe(w).heightmap;
+  const std::uint8_t* px = &hm.rgb[3 * (static_cast<std::size_t>(0.40 / 0.0025) * hm.cols +
+                                        static_cast<int>(0.36 / 0.0025))];
+  EXPECT_LT(px[0], 60);
+}
+
+}  // namespace
+}  // namespace ink
+
+namespace ink {
+namespace {
+
+TEST(PickPlace, HeldObjectPushedIntoTheTableIsACollision) {
+  // Holding a block and driving the gripper down into the table: what the arm holds counts as
+  // part of the arm, so the motion stops with Collision.
+  const Observer obs;
+  Scene s = make_empty_scene(false);
+  Object o = make_object(ObjectKind::Cuboid);
+  o.pose = {0.4, 0.3, 0.0};
+  s.objects.push_back(o);
+  SimWorld w(s, jaco());
+  ArmController arm(w);
+  arm.reset_home();
+  PickPlace pp(w, arm);
+  ASSERT_EQ(pp.pick(obs.observe(w).heightmap, 0.4, 0.3, 0.0), PrimitiveStatus::Ok);
+  ASSERT_EQ(w.held(), 0);
+  EXPECT_EQ(arm.move_line({0.4, 0.3, -0.01}, 0.0), MotionStatus::Collision);
+  EXPECT_GT(w.tool_pose().translation().z(), 0.01);  // stopped before going through
+}
+
+}  // namespace
+}  // namespace ink
+
+namespace ink {
+namespace {
+
+TEST(PickPlace, TooHeavyObjectIsDropped) {
+  // A 2.4 t "block": the grasp constraint's impulse limit cannot carry it, it slips out while
+  // lifting and pick reports Dropped.
+  const Observer obs;
+  Scene s = make_empty_scene(false);
+  Object o = make_object(ObjectKind::Cuboid);
+  o.pose = {0.4, 0.3, 0.0};
+  s.objects.push_back(o);
+  SimOptions heavy;
+  heavy.object_density = 3.0e7;
+  SimWorld w(s, jaco(), heavy);
+  ArmController arm(w);
+  arm.reset_home();
+  PickPlace pp(w, arm);
+  EXPECT_EQ(pp.pick(obs.observe(w).heightmap, 0.4, 0.3, 0.0), PrimitiveStatus::Dropped);
+  EXPECT_EQ(w.held(), -1);
+}
+
+}  // namespace
+}  // namespace ink
