@@ -1,0 +1,65 @@
+#pragma once
+// A drawing plan: the ordered pick/place actions and ink strokes an operator approves, together
+// with the scene they were planned on (needed to check z against the terrain).
+// Units: SI (meters, radians, m/s). File format: plan_io.h; G-code: gcode_writer.h.
+
+#include <string>
+#include <vector>
+
+#include "core/scene/scene.h"
+
+namespace ink {
+
+/// Move object `object` from pose `pick` to pose `place` (both in the world frame).
+struct PickPlace {
+  std::string object;
+  Pose2 pick;
+  Pose2 place;
+  std::string extra;  ///< unknown JSON fields, kept verbatim for round trips
+};
+
+/// One ink stroke: a 3D polyline on the surface, traced at `speed` while pumping at `flow`.
+struct InkTrace {
+  std::string circuit;       ///< "A", "B" or empty
+  double speed = 0.01;       ///< tracing speed, m/s
+  double flow = 0.5;         ///< pump rate as a fraction (0, 1] of the pump's maximum
+  std::vector<Vec3> points;  ///< >= 2 points, meters, z on the surface
+  std::string extra;
+};
+
+/// One step of a plan: either a pick/place or a stroke.
+struct PlanStep {
+  enum class Kind { PickPlace, Stroke };
+  Kind kind = Kind::Stroke;
+  PickPlace pick_place;  ///< valid when kind == PickPlace
+  InkTrace stroke;       ///< valid when kind == Stroke
+};
+
+/// Who approved the plan and the hash they approved (not part of the hash itself).
+struct Approval {
+  std::string hash;  ///< plan_hash() at approval time, 64 hex characters; empty = unapproved
+  std::string by;
+  std::string at;  ///< ISO 8601 time
+  std::string extra;
+};
+
+/// The whole plan file.
+struct DrawingPlan {
+  static constexpr const char* kFormat = "inkstudio-plan";
+  static constexpr int kVersion = 1;
+
+  std::string name;
+  Scene scene;                  ///< the scene before the first step
+  double travel_height = 0.05;  ///< clearance for travel moves above the start / the surface, m
+  double travel_speed = 0.10;   ///< travel (G0 is rapid; used for G1 approach moves), m/s
+  double approach_speed = 0.01; ///< descend/lift speed near the surface, m/s
+  std::vector<PlanStep> steps;
+  Approval approval;
+  std::string extra;  ///< unknown top-level fields
+};
+
+/// The scene after applying the pick/place steps before step index `step` (objects moved to
+/// their place pose, resting on the surface under them).
+Scene scene_before_step(const DrawingPlan& plan, std::size_t step);
+
+}  // namespace ink

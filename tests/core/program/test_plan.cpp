@@ -1,0 +1,197 @@
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "core/program/gcode_writer.h"
+#include "core/program/plan_io.h"
+#include "core/program/plan_validation.h"
+#include "core/scene/scene.h"
+#include "core/terrain/terrain.h"
+#include "core/util/atomic_file.h"
+
+namespace {
+
+ink::DrawingPlan sample_plan() {
+  ink::DrawingPlan p;
+  p.name = "sample";
+  p.scene = ink::make_empty_scene(false);
+  ink::Object box;
+  box.id = "box1";
+  box.pose = {0.40, 0.30, 0};
+  box.size = {0.06, 0.06, 0.04};
+  p.scene.objects.push_back(box);
+  ink::PlanStep pp;
+  pp.kind = ink::PlanStep::Kind::PickPlace;
+  pp.pick_place = {"box1", {0.40, 0.30, 0}, {0.40, 0.50, 0.5}, ""};
+  p.steps.push_back(pp);
+  ink::PlanStep st;
+  st.kind = ink::PlanStep::Kind::Stroke;
+  st.stroke.circuit = "A";
+  st.stroke.speed = 0.01;
+  st.stroke.flow = 0.4;
+  st.stroke.points = {{0.10, 0.30, 0.0}, {0.40, 0.30, 0.0}, {0.70, 0.30, 0.0}};
+  p.steps.push_back(st);
+  return p;
+}
+
+TEST(PlanIo, RoundTripKeepsContentAndUnknownFields) {
+  ink::DrawingPlan p = sample_plan();
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(ink::serialize_plan(p));
+  j["operator_note"] = "keep me";
+  j["steps"][1]["nozzle"] = 3;
+  const ink::DrawingPlan q = ink::parse_plan(j.dump(), "mem.json");
+  const nlohmann::ordered_json k = nlohmann::ordered_json::parse(ink::serialize_plan(q));
+  EXPECT_EQ(k["operator_note"], "keep me");
+  EXPECT_EQ(k["steps"][1]["nozzle"], 3);
+  ASSERT_EQ(q.steps.size(), 2u);
+  EXPECT_EQ(q.steps[0].pick_place.object, "box1");
+  EXPECT_DOUBLE_EQ(q.steps[1].stroke.points[2].x, 0.70);
+  EXPECT_EQ(ink::serialize_plan(ink::parse_plan(k.dump(), "")), ink::serialize_plan(q));
+}
+
+TEST(PlanIo, SaveLoadAtomic) {
+  const std::string path = ::testing::TempDir() + "/plan_roundtrip.json";
+  ink::DrawingPlan p = sample_plan();
+  ink::save_plan(p, path);
+  EXPECT_EQ(ink::plan_hash(ink::load_plan(path)), ink::plan_hash(p));
+  std::remove(path.c_str());
+}
+
+TEST(PlanIo, ErrorsNameFileAndField) {
+  try {
+    ink::parse_plan(R"({"format":"inkstudio-plan","version":1,"scene":{},"steps":[]})", "p.json");
+    FAIL() << "empty scene accepted";
+  } catch (const ink::Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("p.json:scene", 0), 0u) << e.what();
+  }
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(ink::serialize_plan(sample_plan()));
+  j["steps"][1]["speed"] = "fast";
+  try {
+    ink::parse_plan(j.dump(), "p.json");
+    FAIL();
+  } catch (const ink::Error& e) {
+    EXPECT_STREQ(e.what(), "p.json:steps[1].speed: expected a number, got string");
+  }
+  j["version"] = 2;
+  EXPECT_THROW(ink::parse_plan(j.dump(), "p.json"), ink::Error);
+}
+
+TEST(PlanHash, StableAndSensitiveToContentNotApproval) {
+  ink::DrawingPlan p = sample_plan();
+  const std::string h = ink::plan_hash(p);
+  EXPECT_EQ(h.size(), 64u);
+  EXPECT_EQ(h, ink::plan_hash(ink::parse_plan(ink::serialize_plan(p), "")));
+  p.approval.hash = h;
+  p.approval.by = "operator";
+  EXPECT_EQ(ink::plan_hash(p), h);  // approving does not change the hash
+  p.steps[1].stroke.points[1].z += 1e-6;
+  EXPECT_NE(ink::plan_hash(p), h);
+  ink::DrawingPlan q = sample_plan();
+  q.extra = R"({"unknown":1})";
+  EXPECT_NE(ink::plan_hash(q), h);  // unknown fields are content too
+}
+
+TEST(PlanValidation, SamplePlanIsValid) {
+  const ink::DrawingPlan p = sample_plan();
+  EXPECT_TRUE(ink::validate_plan(p).empty()) << ink::format_issues(ink::validate_plan(p));
+}
+
+TEST(PlanValidation, RefusesOutOfWorkspaceAndUnreachable) {
+  ink::DrawingPlan p = sample_plan();
+  p.steps[1].stroke.points[2].x = 0.85;
+  auto issues = ink::validate_plan(p);
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].field, "steps[1].points[2]");
+  EXPECT_NE(issues[0].reason.find("outside the workspace"), std::string::npos);
+  p = sample_plan();
+  p.scene.robot.reach = 0.3;
+  issues = ink::validate_plan(p);
+  ASSERT_FALSE(issues.empty());
+  EXPECT_NE(ink::format_issues(issues).find("out of reach"), std::string::npos);
+  p = sample_plan();
+  p.steps[0].pick_place.place.y = -0.01;
+  issues = ink::validate_plan(p);
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].field, "steps[0].place");
+}
+
+TEST(PlanValidation, RefusesZBelowSurface) {
+  ink::DrawingPlan p = sample_plan();
+  // After the pick/place the box stands at (0.40, 0.50): a stroke at z = 0 through the box's new
+  // place is below its top, while the old place (0.40, 0.30) is now free table.
+  p.steps[1].stroke.points = {{0.30, 0.50, 0.0}, {0.50, 0.50, 0.0}};
+  auto issues = ink::validate_plan(p);
+  ASSERT_EQ(issues.size(), 1u) << ink::format_issues(issues);
+  EXPECT_NE(issues[0].reason.find("below the surface"), std::string::npos);
+  // Within tolerance passes, just beyond fails, on the table.
+  p.steps[1].stroke.points = {{0.10, 0.20, -0.0015}, {0.20, 0.20, -0.0015}};
+  EXPECT_TRUE(ink::validate_plan(p).empty());
+  p.steps[1].stroke.points[1].z = -0.0025;
+  EXPECT_EQ(ink::validate_plan(p).size(), 1u);
+  // The single-terrain overload sees the box where the scene has it.
+  const ink::Terrain t = ink::build_terrain(p.scene);
+  p.steps[1].stroke.points = {{0.30, 0.30, 0.0}, {0.50, 0.30, 0.0}};
+  EXPECT_EQ(ink::validate_plan(p, t).size(), 1u);
+  EXPECT_TRUE(ink::validate_plan(p).empty());
+}
+
+TEST(PlanValidation, RefusesBadSpeedsAndFlow) {
+  ink::DrawingPlan p = sample_plan();
+  p.steps[1].stroke.speed = 0.5;
+  p.steps[1].stroke.flow = 0;
+  p.travel_speed = -1;
+  const auto issues = ink::validate_plan(p);
+  ASSERT_EQ(issues.size(), 3u) << ink::format_issues(issues);
+  EXPECT_EQ(issues[0].field, "travel_speed");
+  EXPECT_EQ(issues[1].field, "steps[1].speed");
+  EXPECT_EQ(issues[2].field, "steps[1].flow");
+}
+
+TEST(PlanValidation, RefusesPickPlaceOnGrblRigAndUnknownObject) {
+  ink::DrawingPlan p = sample_plan();
+  ink::ProgramOptions o;
+  o.rig = ink::RigProfile::Grbl;
+  auto issues = ink::validate_plan(p, {}, o);
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].field, "steps[0]");
+  p.steps[0].pick_place.object = "nope";
+  issues = ink::validate_plan(p);
+  ASSERT_GE(issues.size(), 1u);
+  EXPECT_EQ(issues[0].field, "steps[0].object");  // then the stroke over the unmoved box
+}
+
+TEST(Gcode, StrokeSequenceFollowsThePaper) {
+  ink::DrawingPlan p = sample_plan();
+  p.steps.erase(p.steps.begin());
+  const ink::MachineProgram prog = ink::make_program(p);
+  std::vector<std::string> want = {
+      "A G21 G90", "P M5", "A G0 Z90.000", "A (step 0 stroke A)", "A G0 Z90.000",
+      "A G0 X100.000 Y300.000", "A G0 Z50.000", "A G1 Z0.000 F600", "P M3 S400",
+      "A G1 X400.000 Y300.000 Z0.000 F600", "A G1 X700.000 Y300.000 Z0.000", "P M5",
+      "A G1 Z50.000 F600", "A G0 Z90.000"};  // safe z clears the 4 cm box
+  std::vector<std::string> got;
+  for (const auto& l : prog.lines) got.push_back((l.device == ink::Device::Arm ? "A " : "P ") + l.text);
+  EXPECT_EQ(got, want);
+  EXPECT_EQ(prog.plan_hash, ink::plan_hash(p));
+  EXPECT_EQ(prog.pump_rate_before(9), 400);
+  EXPECT_EQ(prog.pump_rate_before(12), 0);
+}
+
+TEST(Gcode, PickPlaceUsesVendorCodesAndSurfaceHeights) {
+  const ink::MachineProgram prog = ink::make_program(sample_plan());
+  std::string all;
+  for (const auto& l : prog.lines) {
+    all += l.text + "\n";
+    EXPECT_LE(l.text.size(), 79u);
+  }
+  EXPECT_NE(all.find("M100 P0.00\nM102\nG1 Z25.000 F600\nM101\n"), std::string::npos) << all;
+  EXPECT_NE(all.find("M100 P28.65\nG1 Z25.000 F600\nM102\n"), std::string::npos) << all;
+  ink::ProgramOptions grbl;
+  grbl.rig = ink::RigProfile::Grbl;
+  ink::DrawingPlan p = sample_plan();
+  p.steps.erase(p.steps.begin());
+  for (const auto& l : ink::make_program(p, grbl).lines) EXPECT_EQ(l.device, ink::Device::Arm);
+}
+
+}  // namespace
