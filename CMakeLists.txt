@@ -24,6 +24,8 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(core)
 if(NOT INK_CORE_ONLY)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Core SerialPort)
+  add_subdirectory(hw)
   add_subdirectory(app)
 endif()
 

@@ -1,0 +1,12 @@
+# Serial devices (Qt6 Core + SerialPort): GRBL reply parsing, streaming, the emulator.
+add_library(ink_hw
+  grbl_reply.cpp
+  grbl_engine.cpp
+  pty_emulator.cpp
+  session_log.cpp
+  grbl_channel.cpp
+  program_streamer.cpp
+)
+add_library(ink::hw ALIAS ink_hw)
+target_include_directories(ink_hw PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ink_hw PUBLIC ink_program ink_util Qt6::Core Qt6::SerialPort Threads::Threads)

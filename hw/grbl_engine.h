@@ -1,0 +1,132 @@
+#pragma once
+// The emulator's device model: a GRBL 1.1 controller (arm bridge, pump Arduino or stock GRBL)
+// driven by bytes in and a clock, producing bytes out. Plain C++, deterministic: the caller
+// supplies the time, so tests can run it in-process or on a pseudo-terminal (PtyEmulator).
+//
+// Rules kept from GRBL: 127 usable bytes of serial receive buffer (overflowing bytes are lost
+// and counted), a planner queue of 15 motion blocks, exactly one ok/error:N per line, "ok"
+// when queued, synchronising commands (M3/M5/G4/gripper/$H) wait for the planner to empty,
+// real-time ? ! ~ 0x18, ALARM:N and error:9 lock-out until $X, banner on reset.
+
+#include <deque>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace ink::hw {
+
+/// Which device the emulator plays.
+enum class EmulatorProfile {
+  Arm,   ///< arm bridge: G0/G1 X Y Z F, M100 P<yaw>, M101/M102 gripper, $H
+  Pump,  ///< pump Arduino: M3 S<rate>, M5, watchdog
+  Grbl,  ///< stock GRBL 1.1: G0/G1/G4 X Y Z F, spindle M3 S/M5 drives the pump
+};
+
+/// Fault injection (line and reply numbers count from 1; 0 disables).
+struct FaultOptions {
+  long drop_reply = 0;        ///< never send the Nth ok/error reply
+  long garble_reply = 0;      ///< send the Nth ok/error reply corrupted
+  double reply_delay = 0;     ///< seconds added before every ok/error reply
+  long disconnect_after = 0;  ///< hang up after receiving N lines
+  long error_on_line = 0;     ///< answer line N with error:<error_code> instead of running it
+  int error_code = 20;
+  long alarm_on_line = 0;     ///< raise ALARM:1 (hard limit) when line N arrives
+};
+
+/// Emulator configuration.
+struct EngineOptions {
+  EmulatorProfile profile = EmulatorProfile::Grbl;
+  double time_scale = 1.0;    ///< real seconds per emulated second of motion (0 = instant)
+  int rx_buffer = 128;        ///< GRBL's RX_BUFFER_SIZE (one byte less is usable)
+  int planner_blocks = 16;    ///< GRBL's BLOCK_BUFFER_SIZE (one less is usable)
+  double rapid_rate = 6000;   ///< G0 feed, mm/min
+  double watchdog = 2.0;      ///< pump: seconds of host silence that stop pumping (0 = off)
+  FaultOptions faults;
+};
+
+/// Name of a profile ("arm", "pump", "grbl").
+const char* to_string(EmulatorProfile p);
+
+/// One emulated controller.
+class GrblEngine {
+ public:
+  explicit GrblEngine(EngineOptions options);
+
+  /// Power-on or soft reset at time `now`: clears buffers, prints the banner.
+  void reset(double now);
+  /// Bytes from the host arriving at `now`.
+  void receive(const char* data, std::size_t size, double now);
+  /// Runs motion, timers and line processing up to `now`.
+  void advance(double now);
+  /// Bytes for the host, in order (released replies only).
+  std::string take_output(double now);
+  /// Earliest time something will happen without input (infinity when nothing is pending).
+  double next_event() const;
+
+  /// Replaces the fault injection (e.g. the operator fixed the cable); counters keep running.
+  void set_faults(const FaultOptions& faults) { o_.faults = faults; }
+  /// True once a disconnect fault has fired (the transport should hang up).
+  bool hung_up() const { return hung_up_; }
+  /// Every line received (without the newline), in order.
+  const std::vector<std::string>& received_lines() const { return received_; }
+  /// Bytes lost because the host overflowed the receive buffer.
+  long overflows() const { return overflows_; }
+  /// Current pump/spindle rate (0 = off).
+  int pump_rate() const { return spindle_; }
+  /// Machine state name as in status reports ("Idle", "Run", "Hold:1", "Alarm").
+  std::string state() const;
+  /// Machine position in mm.
+  const double* position() const { return pos_; }
+  /// Number of soft resets received.
+  long resets() const { return resets_; }
+
+ private:
+  struct Block {
+    double target[3];
+    double duration;  ///< emulated seconds; dwell blocks keep the target
+    bool dwell = false;
+  };
+  struct Pending {
+    double release;
+    std::string text;
+  };
+  enum class Run { Idle, Cycle, Hold };
+
+  void realtime(char c, double now);
+  void process(double now);
+  bool needs_sync(const std::string& line) const;
+  std::string execute(const std::string& raw, double now);
+  void reply(const std::string& text, double now, bool counted);
+  void emit(const std::string& text);
+  std::string status() const;
+  void finish_blocks(double now);
+
+  EngineOptions o_;
+  std::string rx_;
+  std::string out_;
+  std::deque<Pending> pending_;
+  std::deque<Block> planner_;
+  double block_start_ = 0;    ///< time the head block started (cycle) or progress so far (hold)
+  double block_done_ = 0;     ///< emulated seconds of the head block already executed
+  double last_advance_ = 0;
+  double busy_until_ = 0;     ///< a synchronous command (dwell, gripper, homing) runs until then
+  bool busy_ = false;
+  std::string busy_reply_;    ///< reply sent when it finishes
+  double last_rx_ = 0;
+  Run run_ = Run::Idle;
+  bool alarm_ = false;
+  bool hung_up_ = false;
+  double pos_[3] = {0, 0, 0};
+  double block_from_[3] = {0, 0, 0};
+  double planned_[3] = {0, 0, 0};  ///< end of the last queued block (modal target base)
+  double feed_ = 0;
+  int motion_mode_ = 0;  ///< modal G0 / G1
+  int spindle_ = 0;
+  long lines_ = 0;
+  long replies_ = 0;
+  long overflows_ = 0;
+  long resets_ = 0;
+  std::vector<std::string> received_;
+};
+
+}  // namespace ink::hw

@@ -1,0 +1,86 @@
+#pragma once
+// Streams a MachineProgram to the rig: the arm (or one stock GRBL controller) and the pump,
+// coordinated so the pump switches only at stroke boundaries, after the arm reports Idle at the
+// stroke's start or end. Any fault (timeout, disconnect, garbled reply, error:N, ALARM, an
+// unexpected reset) stops the stream, forces the pump off (M5 then soft reset) and reports the
+// last acknowledged line, from which run() can resume after the operator confirms.
+// E-STOP: feed hold + soft reset to the arm, M5 + soft reset to the pump, within 100 ms.
+
+#include <atomic>
+#include <string>
+
+#include "core/program/machine_program.h"
+#include "core/util/progress.h"
+#include "hw/grbl_channel.h"
+
+namespace ink::hw {
+
+/// Why a stream ended.
+enum class StreamStatus { Done, Fault, Cancelled, EStopped, Refused };
+
+/// The fault behind StreamStatus::Fault (or Refused).
+enum class FaultKind { None, Timeout, Disconnect, Garbled, DeviceError, Alarm, UnexpectedReset,
+                       HashMismatch, Handshake };
+
+/// Outcome of run().
+struct StreamReport {
+  StreamStatus status = StreamStatus::Done;
+  FaultKind fault = FaultKind::None;
+  std::string device;   ///< device that faulted
+  std::string message;  ///< human-readable reason
+  long last_acked = -1; ///< every program line up to this index was acknowledged, in order
+  long lines_sent = 0;  ///< program lines written during this run
+  double seconds = 0;
+
+  /// Index of the line a resume starts from.
+  long resume_from() const { return last_acked + 1; }
+};
+
+/// Settings of a streamer.
+struct StreamerOptions {
+  ChannelOptions arm{"arm", StreamMode::CharacterCounting, 127, 2500, ""};
+  ChannelOptions pump{"pump", StreamMode::SendResponse, 127, 2500, ""};
+  int ack_timeout_ms = 5000;      ///< device silent (or Idle) with lines outstanding this long
+  int idle_timeout_ms = 600000;   ///< longest wait for the arm to reach Idle
+  int status_poll_ms = 100;       ///< '?' period while waiting or streaming
+  int pump_keepalive_ms = 500;    ///< '?' to the pump while it pumps (its watchdog is 2 s)
+};
+
+/// Name of a status / fault ("done", "timeout"...).
+const char* to_string(StreamStatus s);
+const char* to_string(FaultKind f);
+
+/// Drives one or two devices. Create, connect() and run() in the thread that owns the devices;
+/// request_estop() may be called from any thread.
+class ProgramStreamer {
+ public:
+  /// `pump` is null for a single-controller (RigProfile::Grbl) rig. `log` may be null.
+  ProgramStreamer(QIODevice* arm, QIODevice* pump, StreamerOptions options, SessionLog* log);
+
+  /// Waits for the banners of both devices. False with a reason when one does not answer.
+  bool connect(std::string* error);
+  /// Streams program lines [from, end). Refuses (StreamStatus::Refused) unless
+  /// program.plan_hash equals `approved_hash`. A run with from > 0 is a resume: both devices
+  /// are reset and unlocked ($X), the modal state (G21 G90) and the pump state at `from` are
+  /// restored, then lines continue from `from`; no line before `from` is sent again.
+  StreamReport run(const MachineProgram& program, const std::string& approved_hash, long from = 0,
+                   const CancelToken* cancel = nullptr, const ProgressFn& progress = {});
+  /// Asks a running (or the next) run() to E-STOP. Thread-safe.
+  void request_estop();
+  /// E-STOP now, from the owning thread.
+  void estop();
+
+ private:
+  void safe_stop(const std::string& why);
+  bool restore(const MachineProgram& program, long from, StreamReport* report);
+  bool roundtrip(GrblChannel& ch, const std::string& line, StreamReport* report);
+
+  GrblChannel arm_;
+  GrblChannel pump_;
+  bool has_pump_;
+  StreamerOptions o_;
+  SessionLog* log_;
+  std::atomic<bool> estop_{false};
+};
+
+}  // namespace ink::hw
