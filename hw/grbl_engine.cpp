@@ -89,7 +89,7 @@ const char* to_string(EmulatorProfile p) {
 
 GrblEngine::GrblEngine(EngineOptions options) : o_(options) {}
 
-void GrblEngine::emit(const std::string& text) { out_ += text + "\r\n"; }
+void GrblEngine::put(const std::string& text) { out_ += text + "\r\n"; }
 
 void GrblEngine::reset(double now) {
   rx_.clear();
@@ -99,16 +99,18 @@ void GrblEngine::reset(double now) {
   busy_reply_.clear();
   run_ = Run::Idle;
   spindle_ = 0;
+  feed_ = 0;          // gc_init(): modal state back to defaults (G0 G21 G90 F0 S0)
+  motion_mode_ = 0;
   block_done_ = 0;
   last_advance_ = now;
   last_rx_ = now;
   std::copy(pos_, pos_ + 3, planned_);
   switch (o_.profile) {
-    case EmulatorProfile::Arm: emit("\r\nInkArm 1.0 ['$' for help]"); break;
-    case EmulatorProfile::Pump: emit("\r\nInkPump 1.0 ['$' for help]"); break;
-    case EmulatorProfile::Grbl: emit("\r\nGrbl 1.1h ['$' for help]"); break;
+    case EmulatorProfile::Arm: put("\r\nInkArm 1.0 ['$' for help]"); break;
+    case EmulatorProfile::Pump: put("\r\nInkPump 1.0 ['$' for help]"); break;
+    case EmulatorProfile::Grbl: put("\r\nGrbl 1.1h ['$' for help]"); break;
   }
-  if (alarm_) emit("[MSG:'$H'|'$X' to unlock]");
+  if (alarm_) put("[MSG:'$H'|'$X' to unlock]");
 }
 
 std::string GrblEngine::state() const {
@@ -134,7 +136,7 @@ std::string GrblEngine::status() const {
 
 void GrblEngine::realtime(char c, double now) {
   switch (c) {
-    case '?': emit(status()); break;
+    case '?': put(status()); break;
     case '!':
       if (run_ == Run::Cycle) run_ = Run::Hold;
       break;
@@ -146,7 +148,7 @@ void GrblEngine::realtime(char c, double now) {
       const bool moving = !planner_.empty() || busy_;
       if (moving) {
         alarm_ = true;
-        emit("ALARM:3");
+        put("ALARM:3");
       }
       reset(now);
       break;
@@ -201,7 +203,7 @@ void GrblEngine::reply(const std::string& text, double now, bool counted) {
     if (o_.faults.garble_reply == replies_) t = "o\x7fk~";
   }
   if (o_.faults.reply_delay <= 0 && pending_.empty())
-    emit(t);  // in order with status reports and alarms, as on GRBL's one TX buffer
+    put(t);  // in order with status reports and alarms, as on GRBL's one TX buffer
   else
     pending_.push_back({now + o_.faults.reply_delay, t});
 }
@@ -219,8 +221,8 @@ std::string GrblEngine::execute(const std::string& raw, double now) {
     planner_.clear();
     run_ = Run::Idle;
     spindle_ = 0;
-    emit("ALARM:1");
-    emit("[MSG:Reset to continue]");
+    put("ALARM:1");
+    put("[MSG:Reset to continue]");
     return "error:9";
   }
   if (f.error_on_line == lines_) return "error:" + std::to_string(f.error_code);
@@ -229,7 +231,7 @@ std::string GrblEngine::execute(const std::string& raw, double now) {
   if (s.empty()) return "ok";
   if (s[0] == '$') {
     if (s == "$X") {
-      if (alarm_) emit("[MSG:Caution: Unlocked]");
+      if (alarm_) put("[MSG:Caution: Unlocked]");
       alarm_ = false;
       return "ok";
     }
@@ -244,8 +246,8 @@ std::string GrblEngine::execute(const std::string& raw, double now) {
       return "";
     }
     if (s == "$$" || s == "$#" || s == "$G" || s == "$I" || s == "$N" || s == "$C") {
-      if (s == "$I") emit(std::string("[VER:1.1h.emulated:") + to_string(o_.profile) + "]");
-      if (s == "$G") emit("[GC:G0 G54 G17 G21 G90 G94 M5 M9 T0 F0 S0]");
+      if (s == "$I") put(std::string("[VER:1.1h.emulated:") + to_string(o_.profile) + "]");
+      if (s == "$G") put("[GC:G0 G54 G17 G21 G90 G94 M5 M9 T0 F0 S0]");
       return "ok";
     }
     return "error:3";
@@ -353,14 +355,14 @@ void GrblEngine::advance(double now) {
   if (o_.profile == EmulatorProfile::Pump && spindle_ > 0 && o_.watchdog > 0 &&
       now - last_rx_ >= o_.watchdog) {
     spindle_ = 0;
-    emit("[MSG:Pump watchdog: host silent, pump off]");
+    put("[MSG:Pump watchdog: host silent, pump off]");
   }
 }
 
 std::string GrblEngine::take_output(double now) {
   advance(now);
   while (!pending_.empty() && pending_.front().release <= now) {
-    emit(pending_.front().text);
+    put(pending_.front().text);
     pending_.pop_front();
   }
   std::string s;

@@ -97,7 +97,7 @@ class GrblEngine {
   bool needs_sync(const std::string& line) const;
   std::string execute(const std::string& raw, double now);
   void reply(const std::string& text, double now, bool counted);
-  void emit(const std::string& text);
+  void put(const std::string& text);
   std::string status() const;
   void finish_blocks(double now);
 

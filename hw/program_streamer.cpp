@@ -1,6 +1,7 @@
 #include "hw/program_streamer.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "core/util/log.h"
 
@@ -10,6 +11,9 @@ using Clock = std::chrono::steady_clock;
 using ms = std::chrono::milliseconds;
 
 namespace {
+
+/// Longest wait for the pump's reply to M5 during an E-STOP (the whole E-STOP must take < 100 ms).
+constexpr double kPumpOffWaitMs = 40;
 
 double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
@@ -64,12 +68,22 @@ void ProgramStreamer::estop() {
   // the ink, then flush both controllers with a soft reset.
   if (arm_.connected()) arm_.send_realtime('!');
   if (has_pump_ && pump_.connected()) {
+    // M5 must be executed before the reset flushes the pump's receive buffer: wait (briefly,
+    // bounded) for its reply. Lines still outstanding answer first.
+    std::size_t replies_due = pump_.outstanding() + 1;
     pump_.send_untracked("M5");
+    const auto start = Clock::now();
+    while (replies_due > 0 && since(start) * 1000 < kPumpOffWaitMs && pump_.poll(2)) {
+      ChannelEvent ev;
+      while (replies_due > 0 && pump_.take_event(&ev))
+        if (ev.reply.text == "ok" || ev.reply.text.rfind("error:", 0) == 0) --replies_due;
+    }
     pump_.send_realtime(0x18);
   }
   if (arm_.connected()) arm_.send_realtime(0x18);
   arm_.forget();
   if (has_pump_) pump_.forget();
+  needs_restore_ = true;
   if (log_) {
     log_->note("host", "E-STOP");
     log_->sync();
@@ -124,9 +138,15 @@ bool ProgramStreamer::restore(const MachineProgram& program, long from, StreamRe
     if (!roundtrip(*ch, "$X", report)) return false;
   }
   if (!roundtrip(arm_, "G21 G90", report)) return false;
+  // A reset forgets the modal feed rate; the lines after `from` may rely on it.
+  const double feed = program.feed_before(static_cast<std::size_t>(from));
+  if (feed > 0) {
+    char f[32];
+    std::snprintf(f, sizeof f, "F%.0f", feed);
+    if (!roundtrip(arm_, f, report)) return false;
+  }
   if (has_pump_ && !roundtrip(pump_, "M5", report)) return false;
-  (void)program;
-  (void)from;
+  needs_restore_ = false;
   return true;
 }
 
@@ -164,7 +184,8 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
     safe_stop(msg);
     return finish(StreamStatus::Fault);
   };
-  if (from > 0 && !restore(program, from, &rep)) {
+  const bool resume = from > 0 || needs_restore_;
+  if (resume && !restore(program, from, &rep)) {
     safe_stop(rep.message);
     return finish(StreamStatus::Fault);
   }
@@ -174,7 +195,7 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
   }
 
   // A resume inside a stroke must turn the pump back on before the arm continues the trace.
-  int restore_rate = from > 0 ? program.pump_rate_before(static_cast<std::size_t>(from)) : 0;
+  int restore_rate = resume ? program.pump_rate_before(static_cast<std::size_t>(from)) : 0;
   long next = from;
   bool arm_idle = false;     // arm confirmed Idle since its last line
   int idle_seen = 0;

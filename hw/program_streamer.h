@@ -60,9 +60,10 @@ class ProgramStreamer {
   /// Waits for the banners of both devices. False with a reason when one does not answer.
   bool connect(std::string* error);
   /// Streams program lines [from, end). Refuses (StreamStatus::Refused) unless
-  /// program.plan_hash equals `approved_hash`. A run with from > 0 is a resume: both devices
-  /// are reset and unlocked ($X), the modal state (G21 G90) and the pump state at `from` are
-  /// restored, then lines continue from `from`; no line before `from` is sent again.
+  /// program.plan_hash equals `approved_hash`. A run after a fault or E-STOP (or with from > 0)
+  /// is a resume: both devices are settled after their reset and unlocked ($X), the modal state
+  /// (G21 G90, the feed rate) and the pump state at `from` are restored, then lines continue from `from`; no
+  /// line before `from` is sent again.
   StreamReport run(const MachineProgram& program, const std::string& approved_hash, long from = 0,
                    const CancelToken* cancel = nullptr, const ProgressFn& progress = {});
   /// Asks a running (or the next) run() to E-STOP. Thread-safe.
@@ -81,6 +82,7 @@ class ProgramStreamer {
   StreamerOptions o_;
   SessionLog* log_;
   std::atomic<bool> estop_{false};
+  bool needs_restore_ = false;  ///< the devices were stopped by a reset: restore before streaming
 };
 
 }  // namespace ink::hw

@@ -104,7 +104,7 @@ void PtyEmulator::serve() {
     }
     const int r = ::poll(&p, 1, open ? timeout_ms : 0);
     if (r < 0 && errno != EINTR) break;
-    if (p.revents & POLLHUP) {
+    if ((p.revents & POLLHUP) && !(p.revents & POLLIN)) {
       if (open) log(LogLevel::Info, "emulator: host closed " + slave_path_);
       open = false;
       ::usleep(2000);  // nobody is listening: wait for the host to open the slave
@@ -117,7 +117,7 @@ void PtyEmulator::serve() {
       make_raw(master_);
       engine_.reset(t);  // like an Uno: opening the port resets the board
     }
-    if (p.revents & POLLIN) {
+    if (p.revents & POLLIN) {  // read what the host wrote, even when it has closed since
       const ssize_t n = ::read(master_, buf, sizeof buf);
       if (n > 0) {
         for (ssize_t i = 0; i < n; ++i)

@@ -29,6 +29,18 @@ int MachineProgram::pump_rate_before(std::size_t index) const {
   return rate;
 }
 
+double MachineProgram::feed_before(std::size_t index) const {
+  double f = 0;
+  for (std::size_t i = 0; i < index && i < lines.size(); ++i) {
+    if (lines[i].device != Device::Arm) continue;
+    const std::string& t = lines[i].text;
+    if (t.empty() || t[0] == '(' || t[0] == '$') continue;
+    const auto p = t.find('F');
+    if (p != std::string::npos) f = std::atof(t.c_str() + p + 1);
+  }
+  return f;
+}
+
 std::string MachineProgram::listing() const {
   std::string s;
   for (const ProgramLine& l : lines) s += std::string(l.device == Device::Arm ? "arm | " : "pump| ") + l.text + "\n";

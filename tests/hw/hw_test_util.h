@@ -1,0 +1,57 @@
+#pragma once
+// Helpers shared by the pty-based hw tests.
+
+#include <QSerialPort>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/program/machine_program.h"
+#include "hw/session_log.h"
+
+namespace inktest {
+
+/// Opens a serial port (a pty slave here) by path at 115200 8N1; null on failure.
+inline std::unique_ptr<QSerialPort> open_port(const std::string& path) {
+  auto p = std::make_unique<QSerialPort>();
+  p->setPortName(QString::fromStdString(path));
+  p->setBaudRate(115200);
+  if (!p->open(QIODevice::ReadWrite)) return nullptr;
+  return p;
+}
+
+/// One parsed session-log record.
+struct LogRecord {
+  std::string stamp, device;
+  char dir = '?';
+  std::string bytes;  ///< unescaped
+};
+
+/// Reads a session log back.
+inline std::vector<LogRecord> read_log(const std::string& path) {
+  std::vector<LogRecord> out;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    LogRecord r;
+    const auto a = line.find(' ');
+    const auto b = line.find(' ', a + 1);
+    if (a == std::string::npos || b == std::string::npos || b + 2 >= line.size() + 1) continue;
+    r.stamp = line.substr(0, a);
+    r.device = line.substr(a + 1, b - a - 1);
+    r.dir = line[b + 1];
+    r.bytes = b + 3 <= line.size() ? ink::hw::SessionLog::unescape(line.substr(b + 3)) : "";
+    out.push_back(r);
+  }
+  return out;
+}
+
+/// A fresh temporary file path for this test.
+inline std::string temp_path(const std::string& name) {
+  const std::string p = ::testing::TempDir() + "/" + name;
+  std::remove(p.c_str());
+  return p;
+}
+
+}  // namespace inktest

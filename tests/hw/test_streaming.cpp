@@ -1,0 +1,134 @@
+// Streaming through the emulator over real pseudo-terminals, opened with QSerialPort by path.
+#include <gtest/gtest.h>
+
+#include <QCoreApplication>
+#include <cmath>
+#include <thread>
+
+#include "core/program/gcode_writer.h"
+#include "core/program/plan_io.h"
+#include "hw/program_streamer.h"
+#include "hw/pty_emulator.h"
+#include "tests/hw/hw_test_util.h"
+
+namespace {
+
+using namespace ink::hw;
+using inktest::open_port;
+
+ink::MachineProgram synthetic_program(int n) {
+  ink::MachineProgram p;
+  p.rig = ink::RigProfile::Grbl;
+  p.plan_hash = "synthetic";
+  p.lines.push_back({ink::Device::Arm, "G21 G90", -1});
+  for (int i = 1; i < n; ++i) {
+    char b[64];
+    std::snprintf(b, sizeof b, "G1 X%.3f Y%.3f F6000", 100 + 50 * std::sin(i * 0.01), 100 + 0.01 * i);
+    p.lines.push_back({ink::Device::Arm, b, 0});
+  }
+  return p;
+}
+
+EngineOptions engine(EmulatorProfile p, double scale) {
+  EngineOptions o;
+  o.profile = p;
+  o.time_scale = scale;
+  return o;
+}
+
+StreamerOptions fast_options() {
+  StreamerOptions o;
+  o.status_poll_ms = 20;
+  o.ack_timeout_ms = 400;
+  o.arm.banner_timeout_ms = 1000;
+  o.pump.banner_timeout_ms = 1000;
+  return o;
+}
+
+void stream_synthetic(StreamMode mode, int n, const std::string& log_name) {
+  PtyEmulator emu(engine(EmulatorProfile::Grbl, 0));
+  auto port = open_port(emu.slave_path());
+  ASSERT_TRUE(port) << emu.slave_path();
+  const std::string log_path = inktest::temp_path(log_name);
+  const ink::MachineProgram prog = synthetic_program(n);
+  StreamReport rep;
+  {
+    SessionLog log(log_path);
+    StreamerOptions o = fast_options();
+    o.arm.mode = mode;
+    o.arm.banner_prefix = "Grbl 1.1";
+    ProgramStreamer s(port.get(), nullptr, o, &log);
+    std::string err;
+    ASSERT_TRUE(s.connect(&err)) << err;
+    rep = s.run(prog, prog.plan_hash);
+  }
+  EXPECT_EQ(rep.status, StreamStatus::Done) << rep.message;
+  EXPECT_EQ(rep.last_acked, n - 1);
+  EXPECT_EQ(rep.lines_sent, n);
+  const EmulatorStats st = emu.stats();
+  EXPECT_EQ(st.overflows, 0) << "the host overran GRBL's 127-byte receive buffer";
+  ASSERT_EQ(st.lines.size(), static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) ASSERT_EQ(st.lines[i], prog.lines[i].text) << "line " << i;
+  // The log holds every line sent, in order, and one ok per line.
+  std::vector<std::string> sent;
+  long oks = 0;
+  std::string last_stamp;
+  for (const auto& r : inktest::read_log(log_path)) {
+    EXPECT_GE(r.stamp, last_stamp);
+    last_stamp = r.stamp;
+    if (r.device == "arm" && r.dir == '>' && r.bytes.size() > 1) sent.push_back(r.bytes);
+    if (r.device == "arm" && r.dir == '<' && r.bytes == "ok\r\n") ++oks;
+  }
+  ASSERT_EQ(sent.size(), static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) ASSERT_EQ(sent[i], prog.lines[i].text + "\n");
+  EXPECT_EQ(oks, n);
+}
+
+TEST(Streaming, TenThousandLinesCharacterCounting) {
+  stream_synthetic(StreamMode::CharacterCounting, 10000, "stream10k.log");
+}
+
+TEST(Streaming, SendResponse) { stream_synthetic(StreamMode::SendResponse, 1000, "stream_sr.log"); }
+
+TEST(Streaming, CharacterCountingKeepsTheBufferBusyWithoutOverflow) {
+  // With motion taking time, the planner fills and the host must wait on the budget.
+  PtyEmulator emu(engine(EmulatorProfile::Grbl, 0.1));
+  auto port = open_port(emu.slave_path());
+  ASSERT_TRUE(port);
+  ProgramStreamer s(port.get(), nullptr, fast_options(), nullptr);
+  std::string err;
+  ASSERT_TRUE(s.connect(&err)) << err;
+  const ink::MachineProgram prog = synthetic_program(400);
+  const StreamReport rep = s.run(prog, prog.plan_hash);
+  EXPECT_EQ(rep.status, StreamStatus::Done) << rep.message;
+  EXPECT_EQ(emu.stats().overflows, 0);
+  EXPECT_EQ(emu.stats().state, "Idle");  // completion confirmed by status, not by the last ok
+}
+
+TEST(Streaming, RefusesAChangedPlan) {
+  PtyEmulator emu(engine(EmulatorProfile::Grbl, 0));
+  auto port = open_port(emu.slave_path());
+  ASSERT_TRUE(port);
+  ProgramStreamer s(port.get(), nullptr, fast_options(), nullptr);
+  std::string err;
+  ASSERT_TRUE(s.connect(&err)) << err;
+  const ink::MachineProgram prog = synthetic_program(10);
+  const StreamReport rep = s.run(prog, "0123456789abcdef");
+  EXPECT_EQ(rep.status, StreamStatus::Refused);
+  EXPECT_EQ(rep.fault, FaultKind::HashMismatch);
+  EXPECT_TRUE(emu.stats().lines.empty());
+}
+
+TEST(Streaming, WrongDeviceOnThePortIsRefused) {
+  PtyEmulator emu(engine(EmulatorProfile::Pump, 0));
+  auto port = open_port(emu.slave_path());
+  ASSERT_TRUE(port);
+  StreamerOptions o = fast_options();
+  o.arm.banner_prefix = "InkArm";
+  ProgramStreamer s(port.get(), nullptr, o, nullptr);
+  std::string err;
+  EXPECT_FALSE(s.connect(&err));
+  EXPECT_NE(err.find("unexpected device"), std::string::npos) << err;
+}
+
+}  // namespace
