@@ -1,3 +1,3 @@
-add_executable(inkctl main.cpp cmd_scene.cpp)
+add_executable(inkctl main.cpp cmd_scene.cpp cmd_hw.cpp)
 target_include_directories(inkctl PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(inkctl PRIVATE ink_planning ink_scene nlohmann_json::nlohmann_json)
+target_link_libraries(inkctl PRIVATE ink_planning ink_scene ink_program ink_hw nlohmann_json::nlohmann_json)

@@ -15,5 +15,7 @@ enum Exit : int {
 int cmd_validate(int argc, char** argv);
 int cmd_generate(int argc, char** argv);
 int cmd_plan(int argc, char** argv);
+int cmd_emulate(int argc, char** argv);
+int cmd_send(int argc, char** argv);
 
 }  // namespace inkctl

@@ -20,6 +20,8 @@ const Command kCommands[] = {
      inkctl::cmd_validate},
     {"generate", "generate seeded scenes of a paper task", inkctl::cmd_generate},
     {"plan", "plan both ink circuits of a scene and score them", inkctl::cmd_plan},
+    {"emulate", "play a GRBL device (arm, pump, grbl) on a pseudo-terminal", inkctl::cmd_emulate},
+    {"send", "stream an approved plan to the arm and the pump", inkctl::cmd_send},
 };
 
 void usage(std::FILE* out) {

@@ -1,0 +1,314 @@
+// inkctl emulate | send: the emulated GRBL devices and headless streaming of an approved plan.
+#include <QCoreApplication>
+#include <QSerialPort>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <memory>
+#include <string>
+
+#include "app/inkctl/commands.h"
+#include "core/program/gcode_writer.h"
+#include "core/program/plan_io.h"
+#include "core/program/plan_validation.h"
+#include "hw/program_streamer.h"
+#include "hw/pty_emulator.h"
+
+namespace inkctl {
+
+namespace {
+
+bool wants_help(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) return true;
+  return false;
+}
+
+bool number(const char* s, double* out) {
+  char* end = nullptr;
+  const double v = std::strtod(s, &end);
+  if (!end || *end || end == s || v < 0) return false;
+  *out = v;
+  return true;
+}
+
+bool count(const char* s, long* out) {
+  double d = 0;
+  if (!number(s, &d) || d != static_cast<long>(d)) return false;
+  *out = static_cast<long>(d);
+  return true;
+}
+
+std::atomic<ink::hw::ProgramStreamer*> g_streamer{nullptr};
+
+void on_interrupt(int) {
+  if (auto* s = g_streamer.load()) s->request_estop();  // lock-free atomic store: signal-safe
+}
+
+std::unique_ptr<QSerialPort> open_port(const std::string& path, std::string* err) {
+  auto p = std::make_unique<QSerialPort>();
+  p->setPortName(QString::fromStdString(path));
+  p->setBaudRate(115200);
+  p->setDataBits(QSerialPort::Data8);
+  p->setParity(QSerialPort::NoParity);
+  p->setStopBits(QSerialPort::OneStop);
+  p->setFlowControl(QSerialPort::NoFlowControl);
+  if (!p->open(QIODevice::ReadWrite)) {
+    *err = path + ": " + p->errorString().toStdString();
+    return nullptr;
+  }
+  return p;
+}
+
+}  // namespace
+
+int cmd_emulate(int argc, char** argv) {
+  if (wants_help(argc, argv)) {
+    std::printf(
+        "usage: inkctl emulate --profile arm|pump|grbl [options]\n"
+        "Opens a pseudo-terminal, prints its path on the first line of stdout and plays a GRBL 1.1\n"
+        "device on it until interrupted (or --duration seconds).\n"
+        "  --time-scale X        real seconds per second of emulated motion (default 1, 0 = instant)\n"
+        "  --drop-reply N        never send the Nth ok/error\n"
+        "  --garble-reply N      corrupt the Nth ok/error\n"
+        "  --delay S             delay every ok/error by S seconds\n"
+        "  --disconnect-after N  hang up after receiving N lines\n"
+        "  --error-on-line N     answer line N with error:C (--error-code C, default 20)\n"
+        "  --alarm-on-line N     raise ALARM:1 when line N arrives\n"
+        "  --watchdog S          pump: stop pumping after S silent seconds (default 2, 0 = off)\n"
+        "  --duration S          exit after S seconds\n");
+    return kOk;
+  }
+  ink::hw::EngineOptions o;
+  bool have_profile = false;
+  double duration = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "inkctl emulate: %s needs a value (or is unknown)\n", a.c_str());
+      return kUsage;
+    }
+    const char* v = argv[++i];
+    bool ok = true;
+    double d = 0;
+    if (a == "--profile") {
+      const std::string p = v;
+      have_profile = true;
+      if (p == "arm") o.profile = ink::hw::EmulatorProfile::Arm;
+      else if (p == "pump") o.profile = ink::hw::EmulatorProfile::Pump;
+      else if (p == "grbl") o.profile = ink::hw::EmulatorProfile::Grbl;
+      else ok = false;
+    } else if (a == "--time-scale") {
+      ok = number(v, &o.time_scale);
+    } else if (a == "--drop-reply") {
+      ok = count(v, &o.faults.drop_reply);
+    } else if (a == "--garble-reply") {
+      ok = count(v, &o.faults.garble_reply);
+    } else if (a == "--delay") {
+      ok = number(v, &o.faults.reply_delay);
+    } else if (a == "--disconnect-after") {
+      ok = count(v, &o.faults.disconnect_after);
+    } else if (a == "--error-on-line") {
+      ok = count(v, &o.faults.error_on_line);
+    } else if (a == "--error-code") {
+      long c = 0;
+      ok = count(v, &c);
+      o.faults.error_code = static_cast<int>(c);
+    } else if (a == "--alarm-on-line") {
+      ok = count(v, &o.faults.alarm_on_line);
+    } else if (a == "--watchdog") {
+      ok = number(v, &o.watchdog);
+    } else if (a == "--duration") {
+      ok = number(v, &d);
+      duration = d;
+    } else {
+      std::fprintf(stderr, "inkctl emulate: unknown option %s\n", a.c_str());
+      return kUsage;
+    }
+    if (!ok) {
+      std::fprintf(stderr, "inkctl emulate: bad value \"%s\" for %s\n", v, a.c_str());
+      return kUsage;
+    }
+  }
+  if (!have_profile) {
+    std::fprintf(stderr, "inkctl emulate: --profile arm|pump|grbl is required\n");
+    return kUsage;
+  }
+  // Block the stop signals before the serving thread starts, then wait for one.
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  try {
+    ink::hw::PtyEmulator emu(o);
+    std::printf("%s\n", emu.slave_path().c_str());
+    std::fflush(stdout);
+    if (duration > 0) {
+      timespec ts{static_cast<time_t>(duration), static_cast<long>((duration - static_cast<long>(duration)) * 1e9)};
+      sigtimedwait(&set, nullptr, &ts);
+    } else {
+      int sig = 0;
+      sigwait(&set, &sig);
+    }
+    const ink::hw::EmulatorStats st = emu.stats();
+    std::fprintf(stderr, "inkctl emulate: %zu lines received, %ld receive-buffer overflows, state %s\n",
+                 st.lines.size(), st.overflows, st.state.c_str());
+  } catch (const ink::Error& e) {
+    std::fprintf(stderr, "inkctl emulate: %s\n", e.what());
+    return kDeviceError;
+  }
+  return kOk;
+}
+
+int cmd_send(int argc, char** argv) {
+  if (wants_help(argc, argv) || argc < 2) {
+    std::fprintf(argc < 2 ? stderr : stdout,
+        "usage: inkctl send --plan P --arm PORT [--pump PORT] [options]\n"
+        "Streams an approved plan to the rig. Refuses a plan whose hash differs from the approved\n"
+        "one (--approve-hash H, else the plan file's approval.hash). Ctrl-C is an E-STOP.\n"
+        "  --rig arm+pump|grbl   two ports (default) or one stock GRBL controller (no --pump)\n"
+        "  --mode count|response character counting (default) or send-response for the arm\n"
+        "  --from N              resume from program line N (as reported after a fault)\n"
+        "  --log FILE            session log (default: PLAN.session-<UTC time>.log)\n"
+        "  --ack-timeout MS      fault when a device stays silent this long (default 5000)\n"
+        "  --banner-timeout MS   wait for the startup banner (default 2500)\n"
+        "  --print               print the program and exit (nothing is sent)\n"
+        "exit: 0 done, 1 refused (unapproved, changed or invalid plan), 2 usage, 3 plan file\n"
+        "      unreadable, 4 device error or fault (the resume line is printed)\n");
+    return argc < 2 ? kUsage : kOk;
+  }
+  std::string plan_path, arm_port, pump_port, approve, log_path, rig = "arm+pump", mode = "count";
+  long from = 0;
+  bool print_only = false;
+  ink::hw::StreamerOptions so;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--print") {
+      print_only = true;
+      continue;
+    }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "inkctl send: %s needs a value (or is unknown)\n", a.c_str());
+      return kUsage;
+    }
+    const char* v = argv[++i];
+    long n = 0;
+    if (a == "--plan") plan_path = v;
+    else if (a == "--arm") arm_port = v;
+    else if (a == "--pump") pump_port = v;
+    else if (a == "--approve-hash") approve = v;
+    else if (a == "--log") log_path = v;
+    else if (a == "--rig") rig = v;
+    else if (a == "--mode") mode = v;
+    else if (a == "--from" && count(v, &n)) from = n;
+    else if (a == "--ack-timeout" && count(v, &n)) so.ack_timeout_ms = static_cast<int>(n);
+    else if (a == "--banner-timeout" && count(v, &n)) so.arm.banner_timeout_ms = so.pump.banner_timeout_ms = static_cast<int>(n);
+    else {
+      std::fprintf(stderr, "inkctl send: bad option %s %s\n", a.c_str(), v);
+      return kUsage;
+    }
+  }
+  if (plan_path.empty() || (!print_only && arm_port.empty()) || (rig != "arm+pump" && rig != "grbl") ||
+      (mode != "count" && mode != "response")) {
+    std::fprintf(stderr, "inkctl send: need --plan and --arm (see --help)\n");
+    return kUsage;
+  }
+  const bool grbl = rig == "grbl";
+  if (!print_only && grbl != pump_port.empty()) {
+    std::fprintf(stderr, "inkctl send: --rig %s %s --pump\n", rig.c_str(), grbl ? "takes no" : "needs");
+    return kUsage;
+  }
+  ink::DrawingPlan plan;
+  try {
+    plan = ink::load_plan(plan_path);
+  } catch (const ink::Error& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kInputError;
+  }
+  const std::string hash = ink::plan_hash(plan);
+  if (approve.empty()) approve = plan.approval.hash;
+  if (approve.empty()) {
+    std::fprintf(stderr, "%s: refusing: the plan is not approved (hash %s)\n", plan_path.c_str(), hash.c_str());
+    return kFailed;
+  }
+  if (approve != hash) {
+    std::fprintf(stderr, "%s: refusing: the plan changed since approval (approved %s, now %s)\n",
+                 plan_path.c_str(), approve.c_str(), hash.c_str());
+    return kFailed;
+  }
+  ink::ProgramOptions po;
+  po.rig = grbl ? ink::RigProfile::Grbl : ink::RigProfile::ArmAndPump;
+  const auto issues = ink::validate_plan(plan, {}, po);
+  if (!issues.empty()) {
+    for (const auto& i : issues) std::fprintf(stderr, "%s:%s: %s\n", plan_path.c_str(), i.field.c_str(), i.reason.c_str());
+    return kFailed;
+  }
+  const ink::MachineProgram prog = ink::make_program(plan, po);
+  if (print_only) {
+    std::fputs(prog.listing().c_str(), stdout);
+    return kOk;
+  }
+  if (from < 0 || from > static_cast<long>(prog.lines.size())) {
+    std::fprintf(stderr, "inkctl send: --from %ld is outside the program (0..%zu)\n", from, prog.lines.size());
+    return kUsage;
+  }
+  int qargc = 1;
+  char qname[] = "inkctl";
+  char* qargv[] = {qname, nullptr};
+  QCoreApplication app(qargc, qargv);
+  if (log_path.empty()) {
+    char stamp[32];
+    const std::time_t t = std::time(nullptr);
+    std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", std::gmtime(&t));
+    log_path = plan_path + ".session-" + stamp + ".log";
+  }
+  std::string err;
+  auto arm = open_port(arm_port, &err);
+  std::unique_ptr<QSerialPort> pump;
+  if (arm && !grbl) pump = open_port(pump_port, &err);
+  if (!arm || (!grbl && !pump)) {
+    std::fprintf(stderr, "inkctl send: %s\n", err.c_str());
+    return kDeviceError;
+  }
+  so.arm.mode = mode == "count" ? ink::hw::StreamMode::CharacterCounting : ink::hw::StreamMode::SendResponse;
+  so.arm.banner_prefix = grbl ? "Grbl" : "InkArm";
+  so.pump.banner_prefix = "InkPump";
+  try {
+    ink::hw::SessionLog log(log_path);
+    ink::hw::ProgramStreamer streamer(arm.get(), pump.get(), so, &log);
+    if (!streamer.connect(&err)) {
+      std::fprintf(stderr, "inkctl send: %s\n", err.c_str());
+      return kDeviceError;
+    }
+    g_streamer = &streamer;
+    std::signal(SIGINT, on_interrupt);
+    std::signal(SIGTERM, on_interrupt);
+    const ink::hw::StreamReport r = streamer.run(prog, approve, from);
+    g_streamer = nullptr;
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    std::fprintf(stderr, "inkctl send: %s after %ld lines in %.2f s; session log %s\n",
+                 ink::hw::to_string(r.status), r.lines_sent, r.seconds, log_path.c_str());
+    if (r.status == ink::hw::StreamStatus::Done) return kOk;
+    if (r.status == ink::hw::StreamStatus::Refused) {
+      std::fprintf(stderr, "inkctl send: refused: %s\n", r.message.c_str());
+      return kFailed;
+    }
+    std::fprintf(stderr, "inkctl send: %s: %s\n", ink::hw::to_string(r.fault), r.message.c_str());
+    const long last = r.last_acked;
+    std::fprintf(stderr, "last acknowledged line: %ld%s%s%s\n", last, last >= 0 ? " \"" : "",
+                 last >= 0 ? prog.lines[static_cast<std::size_t>(last)].text.c_str() : "", last >= 0 ? "\"" : "");
+    std::fprintf(stderr, "pump forced off. After checking the rig, resume with: --from %ld\n", r.resume_from());
+    return kDeviceError;
+  } catch (const ink::Error& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kInputError;
+  }
+}
+
+}  // namespace inkctl

@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# End to end: two `inkctl emulate` devices on pseudo-terminals, `inkctl send` refusing an
+# unapproved, a wrongly approved and a changed plan, then streaming the approved one.
+# usage: inkctl_send_test.sh INKCTL PLAN WORKDIR
+set -u
+inkctl="$1"
+work="$3"
+rm -rf "$work"
+mkdir -p "$work"
+plan="$work/plan.json"
+cp "$2" "$plan"
+arm_pid=""
+pump_pid=""
+cleanup() { [ -n "$arm_pid" ] && kill "$arm_pid" 2>/dev/null; [ -n "$pump_pid" ] && kill "$pump_pid" 2>/dev/null; }
+trap cleanup EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$inkctl" emulate --profile arm --time-scale 0.001 >"$work/arm.out" 2>"$work/arm.err" &
+arm_pid=$!
+"$inkctl" emulate --profile pump --time-scale 0.001 >"$work/pump.out" 2>"$work/pump.err" &
+pump_pid=$!
+for _ in $(seq 1 200); do  # bounded wait for both emulators to print their pty paths
+  [ -s "$work/arm.out" ] && [ -s "$work/pump.out" ] && break
+  sleep 0.05
+done
+arm=$(head -n1 "$work/arm.out")
+pump=$(head -n1 "$work/pump.out")
+[ -c "$arm" ] && [ -c "$pump" ] || fail "emulators did not start ($arm, $pump)"
+
+"$inkctl" send --plan "$plan" --arm "$arm" --pump "$pump" 2>"$work/unapproved.err"
+rc=$?
+[ "$rc" -eq 1 ] || fail "unapproved plan: exit $rc, want 1"
+grep -q "not approved" "$work/unapproved.err" || fail "no refusal message"
+hash=$(grep -o 'hash [0-9a-f]\{64\}' "$work/unapproved.err" | head -n1 | cut -d' ' -f2)
+[ "${#hash}" -eq 64 ] || fail "no plan hash in: $(cat "$work/unapproved.err")"
+
+"$inkctl" send --plan "$plan" --arm "$arm" --pump "$pump" \
+  --approve-hash 0000000000000000000000000000000000000000000000000000000000000000 2>"$work/wrong.err"
+rc=$?
+[ "$rc" -eq 1 ] || fail "wrong approval: exit $rc, want 1"
+grep -q "changed since approval" "$work/wrong.err" || fail "no changed-plan message"
+
+sed 's/"speed": 0.02,/"speed": 0.021,/' "$plan" >"$work/changed.json"
+cmp -s "$plan" "$work/changed.json" && fail "the edit did not change the plan"
+"$inkctl" send --plan "$work/changed.json" --arm "$arm" --pump "$pump" --approve-hash "$hash" 2>"$work/changed.err"
+rc=$?
+[ "$rc" -eq 1 ] || fail "changed plan: exit $rc, want 1"
+
+"$inkctl" send --plan "$plan" --arm "$arm" --pump "$pump" --approve-hash "$hash" \
+  --log "$work/session.log" --banner-timeout 1000 2>"$work/send.err"
+rc=$?
+[ "$rc" -eq 0 ] || fail "approved plan: exit $rc: $(cat "$work/send.err")"
+grep -q ' arm > G21 G90\\n$' "$work/session.log" || fail "session log lacks the first arm line"
+grep -q ' pump > M3 S500\\n$' "$work/session.log" || fail "session log lacks the pump on"
+sent=$(grep -c ' arm > [^?]' "$work/session.log")
+lines=$("$inkctl" send --plan "$plan" --approve-hash "$hash" --print | grep -c '^arm |')
+[ "$sent" -ge "$lines" ] || fail "only $sent of $lines arm lines logged"
+echo "ok: refused 3 times, streamed $lines arm lines"
