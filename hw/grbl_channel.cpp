@@ -40,6 +40,7 @@ void GrblChannel::send_realtime(char c) {
 void GrblChannel::send_untracked(const std::string& text) { write(text + "\n"); }
 
 void GrblChannel::forget() {
+  if (!partial_.empty() && log_) log_->received(o_.name, partial_);  // every byte is logged
   inflight_.clear();
   inflight_bytes_ = 0;
   events_.clear();

@@ -332,6 +332,9 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
             }
             break;
           case GrblReply::Kind::Message:
+            if (r.text.find("watchdog") != std::string::npos)  // the ink stopped on its own
+              return fault(FaultKind::DeviceError, ch->name(), ch->name() + ": " + r.text);
+            break;
           case GrblReply::Kind::Empty:
             break;
         }

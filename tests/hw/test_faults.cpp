@@ -140,6 +140,40 @@ TEST(RigStreaming, PumpSwitchesOnlyAtStrokeBoundariesAfterTheArmIsIdle) {
   EXPECT_EQ(pump_out, 0);
 }
 
+TEST(RigStreaming, KeepAliveHoldsOffThePumpWatchdogDuringLongStrokes) {
+  ink::DrawingPlan plan = three_strokes();
+  plan.steps.resize(2);  // the pick/place and one stroke
+  const ink::MachineProgram prog = ink::make_program(plan);
+  Rig rig("keepalive.log", 0.12);  // the stroke takes 3 s: longer than the 2 s watchdog
+  ASSERT_TRUE(rig.connect());
+  const StreamReport rep = rig.streamer->run(prog, ink::plan_hash(plan));
+  ASSERT_EQ(rep.status, StreamStatus::Done) << rep.message;
+  long keepalives = 0;
+  for (const auto& r : inktest::read_log(rig.log_path)) {
+    EXPECT_EQ(r.bytes.find("watchdog"), std::string::npos);
+    keepalives += r.device == "pump" && r.dir == '>' && r.bytes == "?";
+  }
+  EXPECT_GE(keepalives, 4);  // one every 500 ms while pumping
+}
+
+TEST(RigStreaming, PumpWatchdogStopIsAFault) {
+  ink::DrawingPlan plan = three_strokes();
+  plan.steps.resize(2);
+  const ink::MachineProgram prog = ink::make_program(plan);
+  EngineOptions pe = engine(EmulatorProfile::Pump, 0.12);
+  pe.watchdog = 0.3;  // stricter than the host's 500 ms keep-alive: the pump gives up
+  PtyEmulator arm_emu(engine(EmulatorProfile::Arm, 0.12)), pump_emu(pe);
+  auto arm = open_port(arm_emu.slave_path());
+  auto pump = open_port(pump_emu.slave_path());
+  ProgramStreamer s(arm.get(), pump.get(), rig_options(), nullptr);
+  std::string err;
+  ASSERT_TRUE(s.connect(&err)) << err;
+  const StreamReport rep = s.run(prog, ink::plan_hash(plan));
+  EXPECT_EQ(rep.status, StreamStatus::Fault);
+  EXPECT_EQ(rep.device, "pump");
+  EXPECT_NE(rep.message.find("watchdog"), std::string::npos) << rep.message;
+}
+
 enum class Case { ErrorOnLine, AlarmOnLine, GarbleReply, DropReply, Delay };
 
 class FaultCase : public ::testing::TestWithParam<Case> {};

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <QCoreApplication>
+#include <algorithm>
 #include <cmath>
 #include <thread>
 
@@ -103,6 +104,37 @@ TEST(Streaming, CharacterCountingKeepsTheBufferBusyWithoutOverflow) {
   EXPECT_EQ(rep.status, StreamStatus::Done) << rep.message;
   EXPECT_EQ(emu.stats().overflows, 0);
   EXPECT_EQ(emu.stats().state, "Idle");  // completion confirmed by status, not by the last ok
+}
+
+TEST(Streaming, SingleGrblControllerDrivesThePumpOnTheSpindle) {
+  ink::DrawingPlan plan;
+  plan.scene = ink::make_empty_scene(false);
+  ink::PlanStep st;
+  st.kind = ink::PlanStep::Kind::Stroke;
+  st.stroke.speed = 0.02;
+  st.stroke.flow = 0.25;
+  st.stroke.points = {{0.1, 0.3, 0}, {0.3, 0.3, 0}, {0.5, 0.35, 0}};
+  plan.steps = {st, st};
+  ink::ProgramOptions po;
+  po.rig = ink::RigProfile::Grbl;
+  const ink::MachineProgram prog = ink::make_program(plan, po);
+  PtyEmulator emu(engine(EmulatorProfile::Grbl, 0.002));
+  auto port = open_port(emu.slave_path());
+  ASSERT_TRUE(port);
+  StreamerOptions o = fast_options();
+  o.arm.banner_prefix = "Grbl 1.1";
+  ProgramStreamer s(port.get(), nullptr, o, nullptr);
+  std::string err;
+  ASSERT_TRUE(s.connect(&err)) << err;
+  const StreamReport rep = s.run(prog, ink::plan_hash(plan));
+  ASSERT_EQ(rep.status, StreamStatus::Done) << rep.message;
+  std::vector<std::string> want;
+  for (const auto& l : prog.lines) want.push_back(l.text);
+  const EmulatorStats st2 = emu.stats();
+  EXPECT_EQ(st2.lines, want);
+  EXPECT_EQ(std::count(want.begin(), want.end(), "M3 S250"), 2);
+  EXPECT_EQ(st2.pump_rate, 0);
+  EXPECT_EQ(st2.state, "Idle");
 }
 
 TEST(Streaming, RefusesAChangedPlan) {
