@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <deque>
 #include <fcntl.h>
 #include <poll.h>
 #include <stdlib.h>
@@ -92,21 +93,34 @@ EmulatorStats PtyEmulator::stats() const {
 }
 
 void PtyEmulator::serve() {
+  struct Timed {
+    char byte;
+    double time;  ///< when its last bit has arrived
+  };
+  const double byte_time = options_.wire_baud > 0 ? 10.0 / options_.wire_baud : 0;
+  std::deque<Timed> inbound;  // bytes on the wire towards the device
+  std::string outbound;       // bytes on the wire towards the host
+  double in_clock = 0, out_clock = 0;
   bool open = false;
   char buf[4096];
   while (!stop_) {
     pollfd p{master_, POLLIN, 0};
-    int timeout_ms = 10;
+    double wake = now() + 0.010;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      const double dt = engine_.next_event() - now();
-      if (dt < 0.010) timeout_ms = std::max(0, static_cast<int>(dt * 1000.0));
+      wake = std::min(wake, engine_.next_event());
     }
-    const int r = ::poll(&p, 1, open ? timeout_ms : 0);
+    if (!inbound.empty()) wake = std::min(wake, inbound.front().time);
+    if (!outbound.empty()) wake = std::min(wake, out_clock + byte_time);
+    const double dt = open ? std::max(0.0, wake - now()) : 0.0;
+    timespec ts{static_cast<time_t>(dt), static_cast<long>((dt - static_cast<long>(dt)) * 1e9)};
+    const int r = ::ppoll(&p, 1, &ts, nullptr);
     if (r < 0 && errno != EINTR) break;
     if ((p.revents & POLLHUP) && !(p.revents & POLLIN)) {
       if (open) log(LogLevel::Info, "emulator: host closed " + slave_path_);
       open = false;
+      inbound.clear();
+      outbound.clear();
       ::usleep(2000);  // nobody is listening: wait for the host to open the slave
       continue;
     }
@@ -119,15 +133,36 @@ void PtyEmulator::serve() {
     }
     if (p.revents & POLLIN) {  // read what the host wrote, even when it has closed since
       const ssize_t n = ::read(master_, buf, sizeof buf);
-      if (n > 0) {
+      if (byte_time <= 0 && n > 0) {  // unpaced: the whole chunk arrives now
         for (ssize_t i = 0; i < n; ++i)
-          if (buf[i] == '?' || buf[i] == '!' || buf[i] == '~' || buf[i] == 0x18)
-            realtime_.push_back({buf[i], t});
+          if (buf[i] == '?' || buf[i] == '!' || buf[i] == '~' || buf[i] == 0x18) realtime_.push_back({buf[i], t});
         engine_.receive(buf, static_cast<std::size_t>(n), t);
       }
+      for (ssize_t i = 0; byte_time > 0 && i < n; ++i) {
+        in_clock = std::max(in_clock, t) + byte_time;
+        inbound.push_back({buf[i], in_clock});
+      }
     }
-    const std::string out = engine_.take_output(t);
-    if (!out.empty()) write_all(master_, out);
+    while (!inbound.empty() && inbound.front().time <= t) {
+      const Timed b = inbound.front();
+      inbound.pop_front();
+      if (b.byte == '?' || b.byte == '!' || b.byte == '~' || b.byte == 0x18) realtime_.push_back({b.byte, b.time});
+      engine_.receive(&b.byte, 1, b.time);
+    }
+    if (outbound.empty()) out_clock = t;
+    outbound += engine_.take_output(t);
+    if (byte_time <= 0) {
+      write_all(master_, outbound);
+      outbound.clear();
+    } else if (!outbound.empty()) {
+      const auto due = static_cast<std::size_t>(std::max(0.0, (t - out_clock) / byte_time));
+      const std::size_t k = std::min(due, outbound.size());
+      if (k > 0) {
+        write_all(master_, outbound.substr(0, k));
+        outbound.erase(0, k);
+        out_clock += static_cast<double>(k) * byte_time;
+      }
+    }
     if (engine_.hung_up()) {
       log(LogLevel::Info, "emulator: injected disconnect on " + slave_path_);
       ::close(master_);

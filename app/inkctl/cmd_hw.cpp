@@ -78,6 +78,7 @@ int cmd_emulate(int argc, char** argv) {
         "  --disconnect-after N  hang up after receiving N lines\n"
         "  --error-on-line N     answer line N with error:C (--error-code C, default 20)\n"
         "  --alarm-on-line N     raise ALARM:1 when line N arrives\n"
+        "  --baud B              pace bytes like a UART at B baud (e.g. 115200; default: unpaced)\n"
         "  --watchdog S          pump: stop pumping after S silent seconds (default 2, 0 = off)\n"
         "  --duration S          exit after S seconds\n");
     return kOk;
@@ -119,6 +120,8 @@ int cmd_emulate(int argc, char** argv) {
       o.faults.error_code = static_cast<int>(c);
     } else if (a == "--alarm-on-line") {
       ok = count(v, &o.faults.alarm_on_line);
+    } else if (a == "--baud") {
+      ok = number(v, &o.wire_baud);
     } else if (a == "--watchdog") {
       ok = number(v, &o.watchdog);
     } else if (a == "--duration") {

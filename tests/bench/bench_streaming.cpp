@@ -1,6 +1,7 @@
 // Streaming throughput (program lines per second) against the emulator on a real pseudo-terminal:
-// character counting vs send-response. Motion is instant (time scale 0), so this measures the
-// protocol and the serial path, not the machine.
+// character counting vs send-response, on an unpaced pty and with the bytes paced like a
+// 115200-baud UART. Motion is instant (time scale 0), so this measures the protocol and the
+// serial path, not the machine.
 //   build/tests/bench/bench_streaming --benchmark_repetitions=3
 #include <benchmark/benchmark.h>
 
@@ -32,6 +33,7 @@ void stream(benchmark::State& state, ink::hw::StreamMode mode) {
   ink::hw::EngineOptions eo;
   eo.profile = ink::hw::EmulatorProfile::Grbl;
   eo.time_scale = 0;
+  eo.wire_baud = static_cast<double>(state.range(1));  // 0: unpaced pty; 115200: an Uno's UART
   ink::hw::PtyEmulator emu(eo);
   QSerialPort port;
   port.setPortName(QString::fromStdString(emu.slave_path()));
@@ -62,8 +64,9 @@ void stream(benchmark::State& state, ink::hw::StreamMode mode) {
 
 void BM_CharacterCounting(benchmark::State& s) { stream(s, ink::hw::StreamMode::CharacterCounting); }
 void BM_SendResponse(benchmark::State& s) { stream(s, ink::hw::StreamMode::SendResponse); }
-BENCHMARK(BM_CharacterCounting)->Arg(5000)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_SendResponse)->Arg(5000)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Args: {lines, baud}.
+BENCHMARK(BM_CharacterCounting)->Args({5000, 0})->Args({1000, 115200})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SendResponse)->Args({5000, 0})->Args({1000, 115200})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

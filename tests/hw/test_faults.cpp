@@ -142,7 +142,7 @@ TEST(RigStreaming, PumpSwitchesOnlyAtStrokeBoundariesAfterTheArmIsIdle) {
 
 TEST(RigStreaming, KeepAliveHoldsOffThePumpWatchdogDuringLongStrokes) {
   ink::DrawingPlan plan = three_strokes();
-  plan.steps.resize(2);  // the pick/place and one stroke
+  plan.steps = {plan.steps[1]};  // one stroke
   const ink::MachineProgram prog = ink::make_program(plan);
   Rig rig("keepalive.log", 0.12);  // the stroke takes 3 s: longer than the 2 s watchdog
   ASSERT_TRUE(rig.connect());
@@ -158,7 +158,7 @@ TEST(RigStreaming, KeepAliveHoldsOffThePumpWatchdogDuringLongStrokes) {
 
 TEST(RigStreaming, PumpWatchdogStopIsAFault) {
   ink::DrawingPlan plan = three_strokes();
-  plan.steps.resize(2);
+  plan.steps = {plan.steps[1]};
   const ink::MachineProgram prog = ink::make_program(plan);
   EngineOptions pe = engine(EmulatorProfile::Pump, 0.12);
   pe.watchdog = 0.3;  // stricter than the host's 500 ms keep-alive: the pump gives up
