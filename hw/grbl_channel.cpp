@@ -37,7 +37,9 @@ void GrblChannel::send_realtime(char c) {
   write(std::string(1, c));
 }
 
-void GrblChannel::send_untracked(const std::string& text) { write(text + "\n"); }
+void GrblChannel::send_untracked(const std::string& text) {
+  write(text + "\n");
+}
 
 void GrblChannel::forget() {
   if (!partial_.empty() && log_) log_->received(o_.name, partial_);  // every byte is logged
@@ -112,7 +114,8 @@ bool GrblChannel::take_event(ChannelEvent* event) {
 bool GrblChannel::wait_banner(int timeout_ms, std::string* banner) {
   const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
   while (Clock::now() < deadline) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
     if (!poll(static_cast<int>(std::max<long>(1, std::min<long>(left.count(), 50))))) return false;
     ChannelEvent ev;
     while (take_event(&ev))
@@ -142,7 +145,8 @@ bool GrblChannel::settle(std::string* error) {
     send_realtime(0x18);
     ok = wait_settled(o_.banner_timeout_ms);
   }
-  if (!ok && error) *error = o_.name + (connected_ ? ": no banner after a soft reset" : ": disconnected");
+  if (!ok && error)
+    *error = o_.name + (connected_ ? ": no banner after a soft reset" : ": disconnected");
   forget();
   return ok;
 }
@@ -161,7 +165,8 @@ bool GrblChannel::handshake(std::string* error) {
     return false;
   }
   if (!o_.banner_prefix.empty() && banner.rfind(o_.banner_prefix, 0) != 0) {
-    if (error) *error = o_.name + ": unexpected device \"" + banner + "\" (want " + o_.banner_prefix + ")";
+    if (error)
+      *error = o_.name + ": unexpected device \"" + banner + "\" (want " + o_.banner_prefix + ")";
     return false;
   }
   forget();  // start-up chatter before the banner; later [MSG:...] lines are ignored anyway

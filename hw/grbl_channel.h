@@ -21,11 +21,11 @@ enum class StreamMode {
 
 /// Settings of one endpoint.
 struct ChannelOptions {
-  std::string name = "arm";      ///< device name in logs and reports
+  std::string name = "arm";  ///< device name in logs and reports
   StreamMode mode = StreamMode::CharacterCounting;
   int rx_budget = 127;           ///< GRBL's usable serial receive buffer
   int banner_timeout_ms = 2500;  ///< an Uno's bootloader takes about 1.5 s after the reset on open
-  std::string banner_prefix;     ///< expected start of the banner ("Grbl", "InkArm"...), empty = any
+  std::string banner_prefix;  ///< expected start of the banner ("Grbl", "InkArm"...), empty = any
 };
 
 /// A reply, with the id of the line it acknowledges (ok/error only, else -1).

@@ -14,8 +14,8 @@ constexpr std::size_t kMaxLine = 79;
 
 /// Words of one block after stripping spaces and comments.
 struct Words {
-  int error = 0;            ///< GRBL status code of a parse failure
-  std::vector<int> g, m;    ///< G and M numbers (integer part; G4 etc.)
+  int error = 0;          ///< GRBL status code of a parse failure
+  std::vector<int> g, m;  ///< G and M numbers (integer part; G4 etc.)
   bool has[26] = {};
   double v[26] = {};
   bool motion_word() const { return has['X' - 'A'] || has['Y' - 'A'] || has['Z' - 'A']; }
@@ -80,16 +80,21 @@ Words parse_words(const std::string& s) {
 
 const char* to_string(EmulatorProfile p) {
   switch (p) {
-    case EmulatorProfile::Arm: return "arm";
-    case EmulatorProfile::Pump: return "pump";
-    case EmulatorProfile::Grbl: return "grbl";
+    case EmulatorProfile::Arm:
+      return "arm";
+    case EmulatorProfile::Pump:
+      return "pump";
+    case EmulatorProfile::Grbl:
+      return "grbl";
   }
   return "?";
 }
 
 GrblEngine::GrblEngine(EngineOptions options) : o_(options) {}
 
-void GrblEngine::put(const std::string& text) { out_ += text + "\r\n"; }
+void GrblEngine::put(const std::string& text) {
+  out_ += text + "\r\n";
+}
 
 void GrblEngine::reset(double now) {
   rx_.clear();
@@ -99,16 +104,22 @@ void GrblEngine::reset(double now) {
   busy_reply_.clear();
   run_ = Run::Idle;
   spindle_ = 0;
-  feed_ = 0;          // gc_init(): modal state back to defaults (G0 G21 G90 F0 S0)
+  feed_ = 0;  // gc_init(): modal state back to defaults (G0 G21 G90 F0 S0)
   motion_mode_ = 0;
   block_done_ = 0;
   last_advance_ = now;
   last_rx_ = now;
   std::copy(pos_, pos_ + 3, planned_);
   switch (o_.profile) {
-    case EmulatorProfile::Arm: put("\r\nInkArm 1.0 ['$' for help]"); break;
-    case EmulatorProfile::Pump: put("\r\nInkPump 1.0 ['$' for help]"); break;
-    case EmulatorProfile::Grbl: put("\r\nGrbl 1.1h ['$' for help]"); break;
+    case EmulatorProfile::Arm:
+      put("\r\nInkArm 1.0 ['$' for help]");
+      break;
+    case EmulatorProfile::Pump:
+      put("\r\nInkPump 1.0 ['$' for help]");
+      break;
+    case EmulatorProfile::Grbl:
+      put("\r\nGrbl 1.1h ['$' for help]");
+      break;
   }
   if (alarm_) put("[MSG:'$H'|'$X' to unlock]");
 }
@@ -136,7 +147,9 @@ std::string GrblEngine::status() const {
 
 void GrblEngine::realtime(char c, double now) {
   switch (c) {
-    case '?': put(status()); break;
+    case '?':
+      put(status());
+      break;
     case '!':
       if (run_ == Run::Cycle) run_ = Run::Hold;
       break;
@@ -153,7 +166,8 @@ void GrblEngine::realtime(char c, double now) {
       reset(now);
       break;
     }
-    default: break;
+    default:
+      break;
   }
 }
 
@@ -259,14 +273,16 @@ std::string GrblEngine::execute(const std::string& raw, double now) {
   for (int l = 0; l < 26; ++l) {
     if (!w.has[l]) continue;
     const char c = static_cast<char>('A' + l);
-    const bool ok = c == 'N' || (p == EmulatorProfile::Pump ? c == 'S'
-                                 : p == EmulatorProfile::Arm ? (c == 'X' || c == 'Y' || c == 'Z' || c == 'F' || c == 'P')
-                                                             : (c == 'X' || c == 'Y' || c == 'Z' || c == 'F' || c == 'P' || c == 'S'));
+    const bool ok =
+        c == 'N' || (p == EmulatorProfile::Pump ? c == 'S'
+                     : p == EmulatorProfile::Arm
+                         ? (c == 'X' || c == 'Y' || c == 'Z' || c == 'F' || c == 'P')
+                         : (c == 'X' || c == 'Y' || c == 'Z' || c == 'F' || c == 'P' || c == 'S'));
     if (!ok) return "error:20";  // unsupported command / axis word
   }
   for (int g : w.g) {
-    const bool ok = p != EmulatorProfile::Pump &&
-                    (g == 0 || g == 1 || g == 4 || g == 17 || g == 21 || g == 54 || g == 90 || g == 94);
+    const bool ok = p != EmulatorProfile::Pump && (g == 0 || g == 1 || g == 4 || g == 17 ||
+                                                   g == 21 || g == 54 || g == 90 || g == 94);
     if (!ok) return "error:20";
   }
   for (int m : w.m) {
@@ -303,9 +319,9 @@ std::string GrblEngine::execute(const std::string& raw, double now) {
     Block b;
     for (int a = 0; a < 3; ++a)
       b.target[a] = w.has['X' - 'A' + a] ? w.v['X' - 'A' + a] : planned_[a];
-    const double d = std::sqrt(std::pow(b.target[0] - planned_[0], 2) +
-                               std::pow(b.target[1] - planned_[1], 2) +
-                               std::pow(b.target[2] - planned_[2], 2));
+    const double d =
+        std::sqrt(std::pow(b.target[0] - planned_[0], 2) + std::pow(b.target[1] - planned_[1], 2) +
+                  std::pow(b.target[2] - planned_[2], 2));
     const double rate = motion_mode_ == 0 ? o_.rapid_rate : feed_;
     b.duration = d / rate * 60.0 * o_.time_scale;
     std::copy(b.target, b.target + 3, planned_);

@@ -30,19 +30,19 @@ struct FaultOptions {
   long disconnect_after = 0;  ///< hang up after receiving N lines
   long error_on_line = 0;     ///< answer line N with error:<error_code> instead of running it
   int error_code = 20;
-  long alarm_on_line = 0;     ///< raise ALARM:1 (hard limit) when line N arrives
+  long alarm_on_line = 0;  ///< raise ALARM:1 (hard limit) when line N arrives
 };
 
 /// Emulator configuration.
 struct EngineOptions {
   EmulatorProfile profile = EmulatorProfile::Grbl;
-  double time_scale = 1.0;    ///< real seconds per emulated second of motion (0 = instant)
-  int rx_buffer = 128;        ///< GRBL's RX_BUFFER_SIZE (one byte less is usable)
-  int planner_blocks = 16;    ///< GRBL's BLOCK_BUFFER_SIZE (one less is usable)
-  double rapid_rate = 6000;   ///< G0 feed, mm/min
-  double watchdog = 2.0;      ///< pump: seconds of host silence that stop pumping (0 = off)
-  double wire_baud = 0;       ///< PtyEmulator: pace bytes like a UART at this rate, 10 bits a
-                              ///< byte (115200 for an Uno); 0 = as fast as the pty goes
+  double time_scale = 1.0;   ///< real seconds per emulated second of motion (0 = instant)
+  int rx_buffer = 128;       ///< GRBL's RX_BUFFER_SIZE (one byte less is usable)
+  int planner_blocks = 16;   ///< GRBL's BLOCK_BUFFER_SIZE (one less is usable)
+  double rapid_rate = 6000;  ///< G0 feed, mm/min
+  double watchdog = 2.0;     ///< pump: seconds of host silence that stop pumping (0 = off)
+  double wire_baud = 0;      ///< PtyEmulator: pace bytes like a UART at this rate, 10 bits a
+                             ///< byte (115200 for an Uno); 0 = as fast as the pty goes
   FaultOptions faults;
 };
 
@@ -108,12 +108,12 @@ class GrblEngine {
   std::string out_;
   std::deque<Pending> pending_;
   std::deque<Block> planner_;
-  double block_start_ = 0;    ///< time the head block started (cycle) or progress so far (hold)
-  double block_done_ = 0;     ///< emulated seconds of the head block already executed
+  double block_start_ = 0;  ///< time the head block started (cycle) or progress so far (hold)
+  double block_done_ = 0;   ///< emulated seconds of the head block already executed
   double last_advance_ = 0;
-  double busy_until_ = 0;     ///< a synchronous command (dwell, gripper, homing) runs until then
+  double busy_until_ = 0;  ///< a synchronous command (dwell, gripper, homing) runs until then
   bool busy_ = false;
-  std::string busy_reply_;    ///< reply sent when it finishes
+  std::string busy_reply_;  ///< reply sent when it finishes
   double last_rx_ = 0;
   Run run_ = Run::Idle;
   bool alarm_ = false;

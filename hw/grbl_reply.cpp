@@ -46,7 +46,8 @@ GrblReply GrblReply::parse(const std::string& line) {
       if (!std::isalnum(static_cast<unsigned char>(c)) && c != ':') r.kind = Kind::Garbled;
   } else if (t.front() == '[' && t.back() == ']') {
     r.kind = Kind::Message;
-  } else if (t.size() > kHelp.size() && t.compare(t.size() - kHelp.size(), kHelp.size(), kHelp) == 0) {
+  } else if (t.size() > kHelp.size() &&
+             t.compare(t.size() - kHelp.size(), kHelp.size(), kHelp) == 0) {
     r.kind = Kind::Banner;
   } else {
     r.kind = Kind::Garbled;
@@ -56,14 +57,22 @@ GrblReply GrblReply::parse(const std::string& line) {
 
 const char* to_string(GrblReply::Kind k) {
   switch (k) {
-    case GrblReply::Kind::Ok: return "ok";
-    case GrblReply::Kind::Error: return "error";
-    case GrblReply::Kind::Alarm: return "alarm";
-    case GrblReply::Kind::Status: return "status";
-    case GrblReply::Kind::Message: return "message";
-    case GrblReply::Kind::Banner: return "banner";
-    case GrblReply::Kind::Empty: return "empty";
-    case GrblReply::Kind::Garbled: return "garbled";
+    case GrblReply::Kind::Ok:
+      return "ok";
+    case GrblReply::Kind::Error:
+      return "error";
+    case GrblReply::Kind::Alarm:
+      return "alarm";
+    case GrblReply::Kind::Status:
+      return "status";
+    case GrblReply::Kind::Message:
+      return "message";
+    case GrblReply::Kind::Banner:
+      return "banner";
+    case GrblReply::Kind::Empty:
+      return "empty";
+    case GrblReply::Kind::Garbled:
+      return "garbled";
   }
   return "?";
 }

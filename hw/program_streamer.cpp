@@ -23,26 +23,40 @@ double since(Clock::time_point t) {
 
 const char* to_string(StreamStatus s) {
   switch (s) {
-    case StreamStatus::Done: return "done";
-    case StreamStatus::Fault: return "fault";
-    case StreamStatus::Cancelled: return "cancelled";
-    case StreamStatus::EStopped: return "e-stopped";
-    case StreamStatus::Refused: return "refused";
+    case StreamStatus::Done:
+      return "done";
+    case StreamStatus::Fault:
+      return "fault";
+    case StreamStatus::Cancelled:
+      return "cancelled";
+    case StreamStatus::EStopped:
+      return "e-stopped";
+    case StreamStatus::Refused:
+      return "refused";
   }
   return "?";
 }
 
 const char* to_string(FaultKind f) {
   switch (f) {
-    case FaultKind::None: return "none";
-    case FaultKind::Timeout: return "timeout";
-    case FaultKind::Disconnect: return "disconnect";
-    case FaultKind::Garbled: return "garbled reply";
-    case FaultKind::DeviceError: return "device error";
-    case FaultKind::Alarm: return "alarm";
-    case FaultKind::UnexpectedReset: return "unexpected reset";
-    case FaultKind::HashMismatch: return "hash mismatch";
-    case FaultKind::Handshake: return "handshake";
+    case FaultKind::None:
+      return "none";
+    case FaultKind::Timeout:
+      return "timeout";
+    case FaultKind::Disconnect:
+      return "disconnect";
+    case FaultKind::Garbled:
+      return "garbled reply";
+    case FaultKind::DeviceError:
+      return "device error";
+    case FaultKind::Alarm:
+      return "alarm";
+    case FaultKind::UnexpectedReset:
+      return "unexpected reset";
+    case FaultKind::HashMismatch:
+      return "hash mismatch";
+    case FaultKind::Handshake:
+      return "handshake";
   }
   return "?";
 }
@@ -61,7 +75,9 @@ bool ProgramStreamer::connect(std::string* error) {
   return true;
 }
 
-void ProgramStreamer::request_estop() { estop_.store(true); }
+void ProgramStreamer::request_estop() {
+  estop_.store(true);
+}
 
 void ProgramStreamer::estop() {
   // Order matters: stop the motion first (feed hold decelerates without losing position), then
@@ -110,7 +126,8 @@ bool ProgramStreamer::roundtrip(GrblChannel& ch, const std::string& line, Stream
     while (ch.take_event(&ev)) {
       if (ev.reply.kind == GrblReply::Kind::Ok) return true;
       if (ev.reply.kind == GrblReply::Kind::Error || ev.reply.kind == GrblReply::Kind::Garbled) {
-        report->fault = ev.reply.kind == GrblReply::Kind::Error ? FaultKind::DeviceError : FaultKind::Garbled;
+        report->fault =
+            ev.reply.kind == GrblReply::Kind::Error ? FaultKind::DeviceError : FaultKind::Garbled;
         report->device = ch.name();
         report->message = ch.name() + ": \"" + ev.reply.text + "\" to \"" + line + "\"";
         return false;
@@ -151,7 +168,8 @@ bool ProgramStreamer::restore(const MachineProgram& program, long from, StreamRe
 }
 
 StreamReport ProgramStreamer::run(const MachineProgram& program, const std::string& approved_hash,
-                                  long from, const CancelToken* cancel, const ProgressFn& progress) {
+                                  long from, const CancelToken* cancel,
+                                  const ProgressFn& progress) {
   StreamReport rep;
   const auto t0 = Clock::now();
   rep.last_acked = from - 1;
@@ -162,9 +180,15 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
                   " is not the approved " + approved_hash.substr(0, 12);
     return rep;
   }
+  if ((program.rig == RigProfile::ArmAndPump) != has_pump_) {
+    rep.status = StreamStatus::Refused;
+    rep.message = std::string("a program for the ") + ink::to_string(program.rig) + " rig needs " +
+                  (has_pump_ ? "no pump port" : "a pump port");
+    return rep;
+  }
   if (log_) {
-    log_->note("host", "run plan " + program.plan_hash + " program " + program.hash() + " from line " +
-                           std::to_string(from));
+    log_->note("host", "run plan " + program.plan_hash + " program " + program.hash() +
+                           " from line " + std::to_string(from));
   }
   const long n = static_cast<long>(program.lines.size());
   auto finish = [&](StreamStatus s) {
@@ -197,7 +221,7 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
   // A resume inside a stroke must turn the pump back on before the arm continues the trace.
   int restore_rate = resume ? program.pump_rate_before(static_cast<std::size_t>(from)) : 0;
   long next = from;
-  bool arm_idle = false;     // arm confirmed Idle since its last line
+  bool arm_idle = false;  // arm confirmed Idle since its last line
   int idle_seen = 0;
   bool pump_on = false;
   auto last_poll = Clock::now() - ms(o_.status_poll_ms);
@@ -286,10 +310,12 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
     // Read. Block briefly on the device we expect to hear from.
     const bool pump_first = has_pump_ && pump_.outstanding() > 0;
     GrblChannel& wait_on = pump_first ? pump_ : arm_;
-    if (!wait_on.poll(5)) return fault(FaultKind::Disconnect, wait_on.name(), wait_on.name() + ": disconnected");
+    if (!wait_on.poll(5))
+      return fault(FaultKind::Disconnect, wait_on.name(), wait_on.name() + ": disconnected");
     if (has_pump_) {
       GrblChannel& other = pump_first ? arm_ : pump_;
-      if (!other.poll(0)) return fault(FaultKind::Disconnect, other.name(), other.name() + ": disconnected");
+      if (!other.poll(0))
+        return fault(FaultKind::Disconnect, other.name(), other.name() + ": disconnected");
     }
 
     for (GrblChannel* ch : {&arm_, &pump_}) {
@@ -299,8 +325,10 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
         const GrblReply& r = ev.reply;
         switch (r.kind) {
           case GrblReply::Kind::Ok:
-            if (ch == &arm_) arm_alive = Clock::now();
-            else pump_alive = Clock::now();
+            if (ch == &arm_)
+              arm_alive = Clock::now();
+            else
+              pump_alive = Clock::now();
             if (ev.line_id >= 0 && ev.line_id == rep.last_acked + 1) rep.last_acked = ev.line_id;
             if (ch == &pump_ || program.rig == RigProfile::Grbl) {
               if (ev.line_text.rfind("M3 ", 0) == 0) pump_on = true;
@@ -309,16 +337,17 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
             break;
           case GrblReply::Kind::Error:
             return fault(FaultKind::DeviceError, ch->name(),
-                         ch->name() + ": " + r.text + " on line " + std::to_string(ev.line_id) + " \"" +
-                             ev.line_text + "\"");
+                         ch->name() + ": " + r.text + " on line " + std::to_string(ev.line_id) +
+                             " \"" + ev.line_text + "\"");
           case GrblReply::Kind::Alarm:
             return fault(FaultKind::Alarm, ch->name(), ch->name() + ": " + r.text);
           case GrblReply::Kind::Garbled:
-            return fault(FaultKind::Garbled, ch->name(), ch->name() + ": garbled reply \"" +
-                                                             SessionLog::escape(r.text) + "\"");
+            return fault(FaultKind::Garbled, ch->name(),
+                         ch->name() + ": garbled reply \"" + SessionLog::escape(r.text) + "\"");
           case GrblReply::Kind::Banner:
             if (ev.expected) break;
-            return fault(FaultKind::UnexpectedReset, ch->name(), ch->name() + ": device reset itself (\"" + r.text + "\")");
+            return fault(FaultKind::UnexpectedReset, ch->name(),
+                         ch->name() + ": device reset itself (\"" + r.text + "\")");
           case GrblReply::Kind::Status:
             if (ch == &arm_) {
               if (!r.idle()) arm_alive = Clock::now();
@@ -342,18 +371,19 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
     }
 
     if (arm_.outstanding() > 0 && since(arm_alive) * 1000 > o_.ack_timeout_ms)
-      return fault(FaultKind::Timeout, arm_.name(), arm_.name() + ": no reply for " +
-                                                        std::to_string(o_.ack_timeout_ms) + " ms");
+      return fault(FaultKind::Timeout, arm_.name(),
+                   arm_.name() + ": no reply for " + std::to_string(o_.ack_timeout_ms) + " ms");
     if (has_pump_ && pump_.outstanding() > 0 && since(pump_alive) * 1000 > o_.ack_timeout_ms)
-      return fault(FaultKind::Timeout, pump_.name(), pump_.name() + ": no reply for " +
-                                                         std::to_string(o_.ack_timeout_ms) + " ms");
+      return fault(FaultKind::Timeout, pump_.name(),
+                   pump_.name() + ": no reply for " + std::to_string(o_.ack_timeout_ms) + " ms");
     if (waiting_idle && since(arm_.last_rx()) * 1000 > o_.ack_timeout_ms)
       return fault(FaultKind::Timeout, arm_.name(), arm_.name() + ": no status reply");
     if (waiting_idle && since(wait_idle_since) * 1000 > o_.idle_timeout_ms)
       return fault(FaultKind::Timeout, arm_.name(), arm_.name() + ": did not reach Idle");
     if (progress && rep.last_acked - last_progress_report >= 100) {
       last_progress_report = rep.last_acked;
-      progress(n > 0 ? double(rep.last_acked + 1) / n : 1.0, "line " + std::to_string(rep.last_acked + 1));
+      progress(n > 0 ? double(rep.last_acked + 1) / n : 1.0,
+               "line " + std::to_string(rep.last_acked + 1));
     }
   }
   if (progress) progress(1.0, "done");

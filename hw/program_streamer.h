@@ -19,17 +19,26 @@ namespace ink::hw {
 enum class StreamStatus { Done, Fault, Cancelled, EStopped, Refused };
 
 /// The fault behind StreamStatus::Fault (or Refused).
-enum class FaultKind { None, Timeout, Disconnect, Garbled, DeviceError, Alarm, UnexpectedReset,
-                       HashMismatch, Handshake };
+enum class FaultKind {
+  None,
+  Timeout,
+  Disconnect,
+  Garbled,
+  DeviceError,
+  Alarm,
+  UnexpectedReset,
+  HashMismatch,
+  Handshake
+};
 
 /// Outcome of run().
 struct StreamReport {
   StreamStatus status = StreamStatus::Done;
   FaultKind fault = FaultKind::None;
-  std::string device;   ///< device that faulted
-  std::string message;  ///< human-readable reason
-  long last_acked = -1; ///< every program line up to this index was acknowledged, in order
-  long lines_sent = 0;  ///< program lines written during this run
+  std::string device;    ///< device that faulted
+  std::string message;   ///< human-readable reason
+  long last_acked = -1;  ///< every program line up to this index was acknowledged, in order
+  long lines_sent = 0;   ///< program lines written during this run
   double seconds = 0;
 
   /// Index of the line a resume starts from.
@@ -40,10 +49,10 @@ struct StreamReport {
 struct StreamerOptions {
   ChannelOptions arm{"arm", StreamMode::CharacterCounting, 127, 2500, ""};
   ChannelOptions pump{"pump", StreamMode::SendResponse, 127, 2500, ""};
-  int ack_timeout_ms = 5000;      ///< device silent (or Idle) with lines outstanding this long
-  int idle_timeout_ms = 600000;   ///< longest wait for the arm to reach Idle
-  int status_poll_ms = 100;       ///< '?' period while waiting or streaming
-  int pump_keepalive_ms = 500;    ///< '?' to the pump while it pumps (its watchdog is 2 s)
+  int ack_timeout_ms = 5000;     ///< device silent (or Idle) with lines outstanding this long
+  int idle_timeout_ms = 600000;  ///< longest wait for the arm to reach Idle
+  int status_poll_ms = 100;      ///< '?' period while waiting or streaming
+  int pump_keepalive_ms = 500;   ///< '?' to the pump while it pumps (its watchdog is 2 s)
 };
 
 /// Name of a status / fault ("done", "timeout"...).
@@ -62,8 +71,8 @@ class ProgramStreamer {
   /// Streams program lines [from, end). Refuses (StreamStatus::Refused) unless
   /// program.plan_hash equals `approved_hash`. A run after a fault or E-STOP (or with from > 0)
   /// is a resume: both devices are settled after their reset and unlocked ($X), the modal state
-  /// (G21 G90, the feed rate) and the pump state at `from` are restored, then lines continue from `from`; no
-  /// line before `from` is sent again.
+  /// (G21 G90, the feed rate) and the pump state at `from` are restored, then lines continue from
+  /// `from`; no line before `from` is sent again.
   StreamReport run(const MachineProgram& program, const std::string& approved_hash, long from = 0,
                    const CancelToken* cancel = nullptr, const ProgressFn& progress = {});
   /// Asks a running (or the next) run() to E-STOP. Thread-safe.

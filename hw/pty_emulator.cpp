@@ -1,15 +1,15 @@
 #include "hw/pty_emulator.h"
 
-#include <algorithm>
-#include <cerrno>
-#include <chrono>
-#include <cstring>
-#include <deque>
 #include <fcntl.h>
 #include <poll.h>
 #include <stdlib.h>
 #include <termios.h>
 #include <unistd.h>
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <deque>
 
 #include "core/util/error.h"
 #include "core/util/log.h"
@@ -64,7 +64,9 @@ PtyEmulator::PtyEmulator(EngineOptions options) : options_(options), engine_(opt
   thread_ = std::thread(&PtyEmulator::serve, this);
 }
 
-PtyEmulator::~PtyEmulator() { stop(); }
+PtyEmulator::~PtyEmulator() {
+  stop();
+}
 
 void PtyEmulator::stop() {
   stop_ = true;
@@ -135,7 +137,8 @@ void PtyEmulator::serve() {
       const ssize_t n = ::read(master_, buf, sizeof buf);
       if (byte_time <= 0 && n > 0) {  // unpaced: the whole chunk arrives now
         for (ssize_t i = 0; i < n; ++i)
-          if (buf[i] == '?' || buf[i] == '!' || buf[i] == '~' || buf[i] == 0x18) realtime_.push_back({buf[i], t});
+          if (buf[i] == '?' || buf[i] == '!' || buf[i] == '~' || buf[i] == 0x18)
+            realtime_.push_back({buf[i], t});
         engine_.receive(buf, static_cast<std::size_t>(n), t);
       }
       for (ssize_t i = 0; byte_time > 0 && i < n; ++i) {
@@ -146,7 +149,8 @@ void PtyEmulator::serve() {
     while (!inbound.empty() && inbound.front().time <= t) {
       const Timed b = inbound.front();
       inbound.pop_front();
-      if (b.byte == '?' || b.byte == '!' || b.byte == '~' || b.byte == 0x18) realtime_.push_back({b.byte, b.time});
+      if (b.byte == '?' || b.byte == '!' || b.byte == '~' || b.byte == 0x18)
+        realtime_.push_back({b.byte, b.time});
       engine_.receive(&b.byte, 1, b.time);
     }
     if (outbound.empty()) out_clock = t;

@@ -22,8 +22,8 @@ struct RealtimeEvent {
 
 /// What a test or the CLI can read about a running emulator.
 struct EmulatorStats {
-  std::vector<std::string> lines;      ///< every line received, in order
-  std::vector<RealtimeEvent> realtime; ///< ? ! ~ 0x18 as they arrived
+  std::vector<std::string> lines;       ///< every line received, in order
+  std::vector<RealtimeEvent> realtime;  ///< ? ! ~ 0x18 as they arrived
   long overflows = 0;
   long resets = 0;
   int pump_rate = 0;

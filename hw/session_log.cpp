@@ -1,12 +1,12 @@
 #include "hw/session_log.h"
 
+#include <fcntl.h>
+#include <unistd.h>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
-#include <fcntl.h>
-#include <unistd.h>
 
 #include "core/util/error.h"
 
@@ -14,7 +14,8 @@ namespace ink::hw {
 
 SessionLog::SessionLog(const std::string& path) : path_(path) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw Error(path, "", std::string("cannot open session log: ") + std::strerror(errno));
+  if (fd_ < 0)
+    throw Error(path, "", std::string("cannot open session log: ") + std::strerror(errno));
 }
 
 SessionLog::~SessionLog() {
@@ -28,9 +29,12 @@ std::string SessionLog::escape(const std::string& bytes) {
   std::string s;
   s.reserve(bytes.size() + 8);
   for (unsigned char c : bytes) {
-    if (c == '\n') s += "\\n";
-    else if (c == '\r') s += "\\r";
-    else if (c == '\\') s += "\\\\";
+    if (c == '\n')
+      s += "\\n";
+    else if (c == '\r')
+      s += "\\r";
+    else if (c == '\\')
+      s += "\\\\";
     else if (c < 0x20 || c > 0x7e) {
       char b[8];
       std::snprintf(b, sizeof b, "\\x%02x", c);
@@ -50,8 +54,10 @@ std::string SessionLog::unescape(const std::string& t) {
       continue;
     }
     const char n = t[++i];
-    if (n == 'n') s += '\n';
-    else if (n == 'r') s += '\r';
+    if (n == 'n')
+      s += '\n';
+    else if (n == 'r')
+      s += '\r';
     else if (n == 'x' && i + 2 < t.size()) {
       s += static_cast<char>(std::strtol(t.substr(i + 1, 2).c_str(), nullptr, 16));
       i += 2;
@@ -66,7 +72,8 @@ void SessionLog::record(const std::string& device, char dir, const std::string& 
   using namespace std::chrono;
   const auto now = system_clock::now();
   const std::time_t secs = system_clock::to_time_t(now);
-  const long us = static_cast<long>(duration_cast<microseconds>(now.time_since_epoch()).count() % 1000000);
+  const long us =
+      static_cast<long>(duration_cast<microseconds>(now.time_since_epoch()).count() % 1000000);
   std::tm tm{};
   ::gmtime_r(&secs, &tm);
   char stamp[48];

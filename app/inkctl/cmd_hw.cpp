@@ -69,9 +69,11 @@ int cmd_emulate(int argc, char** argv) {
   if (wants_help(argc, argv)) {
     std::printf(
         "usage: inkctl emulate --profile arm|pump|grbl [options]\n"
-        "Opens a pseudo-terminal, prints its path on the first line of stdout and plays a GRBL 1.1\n"
+        "Opens a pseudo-terminal, prints its path on the first line of stdout and plays a GRBL "
+        "1.1\n"
         "device on it until interrupted (or --duration seconds).\n"
-        "  --time-scale X        real seconds per second of emulated motion (default 1, 0 = instant)\n"
+        "  --time-scale X        real seconds per second of emulated motion (default 1, 0 = "
+        "instant)\n"
         "  --drop-reply N        never send the Nth ok/error\n"
         "  --garble-reply N      corrupt the Nth ok/error\n"
         "  --delay S             delay every ok/error by S seconds\n"
@@ -98,10 +100,14 @@ int cmd_emulate(int argc, char** argv) {
     if (a == "--profile") {
       const std::string p = v;
       have_profile = true;
-      if (p == "arm") o.profile = ink::hw::EmulatorProfile::Arm;
-      else if (p == "pump") o.profile = ink::hw::EmulatorProfile::Pump;
-      else if (p == "grbl") o.profile = ink::hw::EmulatorProfile::Grbl;
-      else ok = false;
+      if (p == "arm")
+        o.profile = ink::hw::EmulatorProfile::Arm;
+      else if (p == "pump")
+        o.profile = ink::hw::EmulatorProfile::Pump;
+      else if (p == "grbl")
+        o.profile = ink::hw::EmulatorProfile::Grbl;
+      else
+        ok = false;
     } else if (a == "--time-scale") {
       ok = number(v, &o.time_scale);
     } else if (a == "--drop-reply") {
@@ -152,14 +158,16 @@ int cmd_emulate(int argc, char** argv) {
     std::printf("%s\n", emu.slave_path().c_str());
     std::fflush(stdout);
     if (duration > 0) {
-      timespec ts{static_cast<time_t>(duration), static_cast<long>((duration - static_cast<long>(duration)) * 1e9)};
+      timespec ts{static_cast<time_t>(duration),
+                  static_cast<long>((duration - static_cast<long>(duration)) * 1e9)};
       sigtimedwait(&set, nullptr, &ts);
     } else {
       int sig = 0;
       sigwait(&set, &sig);
     }
     const ink::hw::EmulatorStats st = emu.stats();
-    std::fprintf(stderr, "inkctl emulate: %zu lines received, %ld receive-buffer overflows, state %s\n",
+    std::fprintf(stderr,
+                 "inkctl emulate: %zu lines received, %ld receive-buffer overflows, state %s\n",
                  st.lines.size(), st.overflows, st.state.c_str());
   } catch (const ink::Error& e) {
     std::fprintf(stderr, "inkctl emulate: %s\n", e.what());
@@ -170,7 +178,8 @@ int cmd_emulate(int argc, char** argv) {
 
 int cmd_send(int argc, char** argv) {
   if (wants_help(argc, argv) || argc < 2) {
-    std::fprintf(argc < 2 ? stderr : stdout,
+    std::fprintf(
+        argc < 2 ? stderr : stdout,
         "usage: inkctl send --plan P --arm PORT [--pump PORT] [options]\n"
         "Streams an approved plan to the rig. Refuses a plan whose hash differs from the approved\n"
         "one (--approve-hash H, else the plan file's approval.hash). Ctrl-C is an E-STOP.\n"
@@ -180,7 +189,7 @@ int cmd_send(int argc, char** argv) {
         "  --log FILE            session log (default: PLAN.session-<UTC time>.log)\n"
         "  --ack-timeout MS      fault when a device stays silent this long (default 5000)\n"
         "  --banner-timeout MS   wait for the startup banner (default 2500)\n"
-        "  --print               print the program and exit (nothing is sent)\n"
+        "  --print               print the program and its hashes and exit (nothing is sent)\n"
         "exit: 0 done, 1 refused (unapproved, changed or invalid plan), 2 usage, 3 plan file\n"
         "      unreadable, 4 device error or fault (the resume line is printed)\n");
     return argc < 2 ? kUsage : kOk;
@@ -201,29 +210,40 @@ int cmd_send(int argc, char** argv) {
     }
     const char* v = argv[++i];
     long n = 0;
-    if (a == "--plan") plan_path = v;
-    else if (a == "--arm") arm_port = v;
-    else if (a == "--pump") pump_port = v;
-    else if (a == "--approve-hash") approve = v;
-    else if (a == "--log") log_path = v;
-    else if (a == "--rig") rig = v;
-    else if (a == "--mode") mode = v;
-    else if (a == "--from" && count(v, &n)) from = n;
-    else if (a == "--ack-timeout" && count(v, &n)) so.ack_timeout_ms = static_cast<int>(n);
-    else if (a == "--banner-timeout" && count(v, &n)) so.arm.banner_timeout_ms = so.pump.banner_timeout_ms = static_cast<int>(n);
+    if (a == "--plan")
+      plan_path = v;
+    else if (a == "--arm")
+      arm_port = v;
+    else if (a == "--pump")
+      pump_port = v;
+    else if (a == "--approve-hash")
+      approve = v;
+    else if (a == "--log")
+      log_path = v;
+    else if (a == "--rig")
+      rig = v;
+    else if (a == "--mode")
+      mode = v;
+    else if (a == "--from" && count(v, &n))
+      from = n;
+    else if (a == "--ack-timeout" && count(v, &n))
+      so.ack_timeout_ms = static_cast<int>(n);
+    else if (a == "--banner-timeout" && count(v, &n))
+      so.arm.banner_timeout_ms = so.pump.banner_timeout_ms = static_cast<int>(n);
     else {
       std::fprintf(stderr, "inkctl send: bad option %s %s\n", a.c_str(), v);
       return kUsage;
     }
   }
-  if (plan_path.empty() || (!print_only && arm_port.empty()) || (rig != "arm+pump" && rig != "grbl") ||
-      (mode != "count" && mode != "response")) {
+  if (plan_path.empty() || (!print_only && arm_port.empty()) ||
+      (rig != "arm+pump" && rig != "grbl") || (mode != "count" && mode != "response")) {
     std::fprintf(stderr, "inkctl send: need --plan and --arm (see --help)\n");
     return kUsage;
   }
   const bool grbl = rig == "grbl";
   if (!print_only && grbl != pump_port.empty()) {
-    std::fprintf(stderr, "inkctl send: --rig %s %s --pump\n", rig.c_str(), grbl ? "takes no" : "needs");
+    std::fprintf(stderr, "inkctl send: --rig %s %s --pump\n", rig.c_str(),
+                 grbl ? "takes no" : "needs");
     return kUsage;
   }
   ink::DrawingPlan plan;
@@ -234,9 +254,24 @@ int cmd_send(int argc, char** argv) {
     return kInputError;
   }
   const std::string hash = ink::plan_hash(plan);
+  if (print_only) {  // a preview sends nothing: no approval needed
+    ink::ProgramOptions po;
+    po.rig = grbl ? ink::RigProfile::Grbl : ink::RigProfile::ArmAndPump;
+    try {
+      const ink::MachineProgram prog = ink::make_program(plan, po);
+      std::printf("; plan %s, program %s, %zu lines\n", hash.c_str(), prog.hash().c_str(),
+                  prog.lines.size());
+      std::fputs(prog.listing().c_str(), stdout);
+    } catch (const ink::Error& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return kFailed;
+    }
+    return kOk;
+  }
   if (approve.empty()) approve = plan.approval.hash;
   if (approve.empty()) {
-    std::fprintf(stderr, "%s: refusing: the plan is not approved (hash %s)\n", plan_path.c_str(), hash.c_str());
+    std::fprintf(stderr, "%s: refusing: the plan is not approved (hash %s)\n", plan_path.c_str(),
+                 hash.c_str());
     return kFailed;
   }
   if (approve != hash) {
@@ -248,16 +283,14 @@ int cmd_send(int argc, char** argv) {
   po.rig = grbl ? ink::RigProfile::Grbl : ink::RigProfile::ArmAndPump;
   const auto issues = ink::validate_plan(plan, {}, po);
   if (!issues.empty()) {
-    for (const auto& i : issues) std::fprintf(stderr, "%s:%s: %s\n", plan_path.c_str(), i.field.c_str(), i.reason.c_str());
+    for (const auto& i : issues)
+      std::fprintf(stderr, "%s:%s: %s\n", plan_path.c_str(), i.field.c_str(), i.reason.c_str());
     return kFailed;
   }
   const ink::MachineProgram prog = ink::make_program(plan, po);
-  if (print_only) {
-    std::fputs(prog.listing().c_str(), stdout);
-    return kOk;
-  }
   if (from < 0 || from > static_cast<long>(prog.lines.size())) {
-    std::fprintf(stderr, "inkctl send: --from %ld is outside the program (0..%zu)\n", from, prog.lines.size());
+    std::fprintf(stderr, "inkctl send: --from %ld is outside the program (0..%zu)\n", from,
+                 prog.lines.size());
     return kUsage;
   }
   int qargc = 1;
@@ -278,7 +311,8 @@ int cmd_send(int argc, char** argv) {
     std::fprintf(stderr, "inkctl send: %s\n", err.c_str());
     return kDeviceError;
   }
-  so.arm.mode = mode == "count" ? ink::hw::StreamMode::CharacterCounting : ink::hw::StreamMode::SendResponse;
+  so.arm.mode =
+      mode == "count" ? ink::hw::StreamMode::CharacterCounting : ink::hw::StreamMode::SendResponse;
   so.arm.banner_prefix = grbl ? "Grbl" : "InkArm";
   so.pump.banner_prefix = "InkPump";
   try {
@@ -305,8 +339,10 @@ int cmd_send(int argc, char** argv) {
     std::fprintf(stderr, "inkctl send: %s: %s\n", ink::hw::to_string(r.fault), r.message.c_str());
     const long last = r.last_acked;
     std::fprintf(stderr, "last acknowledged line: %ld%s%s%s\n", last, last >= 0 ? " \"" : "",
-                 last >= 0 ? prog.lines[static_cast<std::size_t>(last)].text.c_str() : "", last >= 0 ? "\"" : "");
-    std::fprintf(stderr, "pump forced off. After checking the rig, resume with: --from %ld\n", r.resume_from());
+                 last >= 0 ? prog.lines[static_cast<std::size_t>(last)].text.c_str() : "",
+                 last >= 0 ? "\"" : "");
+    std::fprintf(stderr, "pump forced off. After checking the rig, resume with: --from %ld\n",
+                 r.resume_from());
     return kDeviceError;
   } catch (const ink::Error& e) {
     std::fprintf(stderr, "%s\n", e.what());

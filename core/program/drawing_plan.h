@@ -49,10 +49,10 @@ struct DrawingPlan {
   static constexpr int kVersion = 1;
 
   std::string name;
-  Scene scene;                  ///< the scene before the first step
-  double travel_height = 0.05;  ///< clearance for travel moves above the start / the surface, m
-  double travel_speed = 0.10;   ///< travel (G0 is rapid; used for G1 approach moves), m/s
-  double approach_speed = 0.01; ///< descend/lift speed near the surface, m/s
+  Scene scene;                   ///< the scene before the first step
+  double travel_height = 0.05;   ///< clearance for travel moves above the start / the surface, m
+  double approach_speed = 0.01;  ///< descend/lift/grasp moves near the surface (G1), m/s;
+                                 ///< travel moves are G0 at the machine's rapid rate
   std::vector<PlanStep> steps;
   Approval approval;
   std::string extra;  ///< unknown top-level fields

@@ -75,7 +75,8 @@ class Writer {
       throw Error("plan", where, "pick/place needs the arm bridge (stock GRBL has no gripper)");
     const Scene before = scene_before_step(plan_, static_cast<std::size_t>(step));
     const int idx = before.find_object(a.object);
-    if (idx < 0) throw Error("plan", where + ".object", "no object \"" + a.object + "\" in the scene");
+    if (idx < 0)
+      throw Error("plan", where + ".object", "no object \"" + a.object + "\" in the scene");
     const Object& ob = before.objects[idx];
     const double depth = std::min(o_.grasp_depth, ob.size.z / 2);
     const double pick_z = ob.z + ob.size.z - depth;
@@ -105,13 +106,13 @@ class Writer {
     travel(a.x, a.y, step);
     arm("G0 Z" + mm(a.z + plan_.travel_height), step);  // 5 cm above the start
     arm("G1 Z" + mm(a.z) + " F" + slow, step);          // descend
-    pump("M3 S" + std::to_string(rate), step);           // pump on at the start
+    pump("M3 S" + std::to_string(rate), step);          // pump on at the start
     const std::string f = " F" + feed(s.speed);
     for (std::size_t k = 1; k < s.points.size(); ++k) {
       const Vec3& p = s.points[k];
       arm("G1 X" + mm(p.x) + " Y" + mm(p.y) + " Z" + mm(p.z) + (k == 1 ? f : ""), step);
     }
-    pump("M5", step);                                    // pump off at the end
+    pump("M5", step);                                                 // pump off at the end
     arm("G1 Z" + mm(b.z + plan_.travel_height) + " F" + slow, step);  // lift
   }
 

@@ -43,11 +43,16 @@ double MachineProgram::feed_before(std::size_t index) const {
 
 std::string MachineProgram::listing() const {
   std::string s;
-  for (const ProgramLine& l : lines) s += std::string(l.device == Device::Arm ? "arm | " : "pump| ") + l.text + "\n";
+  for (const ProgramLine& l : lines)
+    s += std::string(l.device == Device::Arm ? "arm | " : "pump| ") + l.text + "\n";
   return s;
 }
 
-const char* to_string(Device d) { return d == Device::Arm ? "arm" : "pump"; }
-const char* to_string(RigProfile r) { return r == RigProfile::ArmAndPump ? "arm+pump" : "grbl"; }
+const char* to_string(Device d) {
+  return d == Device::Arm ? "arm" : "pump";
+}
+const char* to_string(RigProfile r) {
+  return r == RigProfile::ArmAndPump ? "arm+pump" : "grbl";
+}
 
 }  // namespace ink

@@ -35,7 +35,8 @@ struct MachineProgram {
   std::string hash() const;
   /// Pump rate (M3 S value) in force just before line `index` (0 when the pump is off).
   int pump_rate_before(std::size_t index) const;
-  /// Modal feed rate (last F word of the arm lines, mm/min) in force before line `index`, 0 if none.
+  /// Modal feed rate (last F word of the arm lines, mm/min) in force before line `index`, 0 if
+  /// none.
   double feed_before(std::size_t index) const;
   /// The program as text, one "arm| " or "pump| " prefixed line each (for previews).
   std::string listing() const;

@@ -49,7 +49,8 @@ struct Reader {
       if (required) fail(join(path, key), "required field is missing");
       return "";
     }
-    if (!it->is_string()) fail(join(path, key), std::string("expected a string, got ") + it->type_name());
+    if (!it->is_string())
+      fail(join(path, key), std::string("expected a string, got ") + it->type_name());
     return it->get<std::string>();
   }
   Pose2 pose(const ojson& obj, const char* key, const std::string& path) const {
@@ -78,7 +79,9 @@ void merge_extra(ojson& j, const std::string& extra) {
     if (!j.contains(it.key())) j[it.key()] = it.value();
 }
 
-ojson pose_json(const Pose2& p) { return ojson{{"x", p.x}, {"y", p.y}, {"yaw", p.yaw}}; }
+ojson pose_json(const Pose2& p) {
+  return ojson{{"x", p.x}, {"y", p.y}, {"yaw", p.yaw}};
+}
 
 ojson to_json(const DrawingPlan& plan, bool with_approval) {
   ojson root;
@@ -86,7 +89,6 @@ ojson to_json(const DrawingPlan& plan, bool with_approval) {
   root["version"] = DrawingPlan::kVersion;
   if (!plan.name.empty()) root["name"] = plan.name;
   root["travel_height"] = plan.travel_height;
-  root["travel_speed"] = plan.travel_speed;
   root["approach_speed"] = plan.approach_speed;
   root["scene"] = ojson::parse(serialize_scene(plan.scene));
   ojson steps = ojson::array();
@@ -138,7 +140,6 @@ DrawingPlan parse_plan(const std::string& text, const std::string& file) {
   DrawingPlan plan;
   plan.name = r.string(root, "name", "");
   plan.travel_height = r.number(root, "travel_height", "", plan.travel_height);
-  plan.travel_speed = r.number(root, "travel_speed", "", plan.travel_speed);
   plan.approach_speed = r.number(root, "approach_speed", "", plan.approach_speed);
   auto sc = root.find("scene");
   if (sc == root.end()) r.fail("scene", "required field is missing");
@@ -192,8 +193,7 @@ DrawingPlan parse_plan(const std::string& text, const std::string& file) {
     plan.approval.at = r.string(*ap, "at", "approval");
     plan.approval.extra = Reader::extras(*ap, {"hash", "by", "at"});
   }
-  plan.extra = Reader::extras(root, {"format", "version", "name", "travel_height", "travel_speed",
-                                     "approach_speed", "scene", "steps", "approval"});
+  plan.extra = Reader::extras(root, {"format", "version", "name", "travel_height",                                      "approach_speed", "scene", "steps", "approval"});
   return plan;
 }
 
@@ -201,7 +201,9 @@ DrawingPlan load_plan(const std::string& path) {
   return parse_plan(read_file(path, kMaxPlanBytes), path);
 }
 
-std::string serialize_plan(const DrawingPlan& plan) { return to_json(plan, true).dump(2) + "\n"; }
+std::string serialize_plan(const DrawingPlan& plan) {
+  return to_json(plan, true).dump(2) + "\n";
+}
 
 void save_plan(const DrawingPlan& plan, const std::string& path) {
   write_file_atomic(path, serialize_plan(plan));
@@ -213,6 +215,8 @@ std::string canonical_plan_text(const DrawingPlan& plan) {
   return sorted.dump();
 }
 
-std::string plan_hash(const DrawingPlan& plan) { return Sha256::hex(canonical_plan_text(plan)); }
+std::string plan_hash(const DrawingPlan& plan) {
+  return Sha256::hex(canonical_plan_text(plan));
+}
 
 }  // namespace ink

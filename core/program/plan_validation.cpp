@@ -24,16 +24,16 @@ class Checker {
     }
     const RobotPlacement& r = plan_.scene.robot;
     const double d = std::hypot(p.x - r.base.x, p.y - r.base.y);
-    if (d > r.reach) error(f, "out of reach: " + std::to_string(d) + " m from the robot base axis (reach " + std::to_string(r.reach) + " m)");
+    if (d > r.reach)
+      error(f, "out of reach: " + std::to_string(d) + " m from the robot base axis (reach " +
+                   std::to_string(r.reach) + " m)");
   }
 
   void run(const std::function<const Terrain&(std::size_t)>& terrain_at, const ProgramOptions& po) {
     if (!(plan_.travel_height >= l_.min_travel_height))
       error("travel_height", "must be at least " + std::to_string(l_.min_travel_height) + " m");
-    if (!(plan_.travel_speed > 0 && plan_.travel_speed <= l_.max_travel_speed))
-      error("travel_speed", "must be in (0, " + std::to_string(l_.max_travel_speed) + "] m/s");
-    if (!(plan_.approach_speed > 0 && plan_.approach_speed <= l_.max_travel_speed))
-      error("approach_speed", "must be in (0, " + std::to_string(l_.max_travel_speed) + "] m/s");
+    if (!(plan_.approach_speed > 0 && plan_.approach_speed <= l_.max_approach_speed))
+      error("approach_speed", "must be in (0, " + std::to_string(l_.max_approach_speed) + "] m/s");
     for (std::size_t i = 0; i < plan_.steps.size(); ++i) {
       const PlanStep& s = plan_.steps[i];
       const std::string f = "steps[" + std::to_string(i) + "]";
@@ -101,7 +101,8 @@ std::vector<PlanIssue> validate_plan(const DrawingPlan& plan, const MotionLimits
       [&](std::size_t step) -> const Terrain& {
         for (std::size_t i = built_for; i < step; ++i)
           if (plan.steps[i].kind == PlanStep::Kind::PickPlace) moved = true;
-        if (!ter || moved) ter = std::make_unique<Terrain>(build_terrain(scene_before_step(plan, step)));
+        if (!ter || moved)
+          ter = std::make_unique<Terrain>(build_terrain(scene_before_step(plan, step)));
         moved = false;
         built_for = step;
         return *ter;

@@ -21,7 +21,8 @@ ink::MachineProgram program(int n) {
   p.plan_hash = "bench";
   for (int i = 0; i < n; ++i) {
     char b[64];
-    std::snprintf(b, sizeof b, "G1 X%.3f Y%.3f F6000", 100 + 50 * std::sin(i * 0.01), 100 + 0.01 * i);
+    std::snprintf(b, sizeof b, "G1 X%.3f Y%.3f F6000", 100 + 50 * std::sin(i * 0.01),
+                  100 + 0.01 * i);
     p.lines.push_back({ink::Device::Arm, b, 0});
   }
   return p;
@@ -58,15 +59,27 @@ void stream(benchmark::State& state, ink::hw::StreamMode mode) {
     }
   }
   state.SetItemsProcessed(state.iterations() * n);
-  state.counters["lines/s"] = benchmark::Counter(static_cast<double>(state.iterations() * n),
-                                                 benchmark::Counter::kIsRate);
+  state.counters["lines/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * n), benchmark::Counter::kIsRate);
 }
 
-void BM_CharacterCounting(benchmark::State& s) { stream(s, ink::hw::StreamMode::CharacterCounting); }
-void BM_SendResponse(benchmark::State& s) { stream(s, ink::hw::StreamMode::SendResponse); }
+void BM_CharacterCounting(benchmark::State& s) {
+  stream(s, ink::hw::StreamMode::CharacterCounting);
+}
+void BM_SendResponse(benchmark::State& s) {
+  stream(s, ink::hw::StreamMode::SendResponse);
+}
 // Args: {lines, baud}.
-BENCHMARK(BM_CharacterCounting)->Args({5000, 0})->Args({1000, 115200})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_SendResponse)->Args({5000, 0})->Args({1000, 115200})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CharacterCounting)
+    ->Args({5000, 0})
+    ->Args({1000, 115200})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_SendResponse)
+    ->Args({5000, 0})
+    ->Args({1000, 115200})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -53,6 +53,7 @@ rc=$?
 grep -q ' arm > G21 G90\\n$' "$work/session.log" || fail "session log lacks the first arm line"
 grep -q ' pump > M3 S500\\n$' "$work/session.log" || fail "session log lacks the pump on"
 sent=$(grep -c ' arm > [^?]' "$work/session.log")
-lines=$("$inkctl" send --plan "$plan" --approve-hash "$hash" --print | grep -c '^arm |')
+lines=$("$inkctl" send --plan "$plan" --print | grep -c '^arm |')
+[ "$lines" -gt 20 ] || fail "--print listed only $lines arm lines"
 [ "$sent" -ge "$lines" ] || fail "only $sent of $lines arm lines logged"
 echo "ok: refused 3 times, streamed $lines arm lines"

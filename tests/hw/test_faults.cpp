@@ -34,7 +34,8 @@ ink::DrawingPlan three_strokes() {
     s.kind = ink::PlanStep::Kind::Stroke;
     s.stroke.speed = 0.02;
     s.stroke.flow = 0.5;
-    for (int i = 0; i < 12; ++i) s.stroke.points.push_back({0.1 + 0.5 * i / 11.0, 0.15 + 0.1 * k, 0.0});
+    for (int i = 0; i < 12; ++i)
+      s.stroke.points.push_back({0.1 + 0.5 * i / 11.0, 0.15 + 0.1 * k, 0.0});
     p.steps.push_back(s);
   }
   return p;
@@ -131,7 +132,8 @@ TEST(RigStreaming, PumpSwitchesOnlyAtStrokeBoundariesAfterTheArmIsIdle) {
     } else if (r.dir == '<' && (r.bytes == "ok\r\n" || r.bytes.rfind("error:", 0) == 0)) {
       (r.device == "arm" ? arm_out : pump_out)--;
       if (r.device == "arm") idle_after_last_ok = false;
-    } else if (r.device == "arm" && r.dir == '<' && r.bytes.rfind("<Idle", 0) == 0 && arm_out == 0) {
+    } else if (r.device == "arm" && r.dir == '<' && r.bytes.rfind("<Idle", 0) == 0 &&
+               arm_out == 0) {
       idle_after_last_ok = true;
     }
   }
@@ -248,15 +250,18 @@ TEST_P(FaultCase, StopsPumpOffResumesFromLastAcknowledgedLine) {
   ASSERT_EQ(rep2.status, StreamStatus::Done) << rep2.message;
   EXPECT_EQ(rep2.last_acked, static_cast<long>(prog.lines.size()) - 1);
   std::vector<std::string> want_arm = {"$X", "G21 G90"};
-  if (prog.feed_before(from) > 0) want_arm.push_back("F" + std::to_string(std::lround(prog.feed_before(from))));
+  if (prog.feed_before(from) > 0)
+    want_arm.push_back("F" + std::to_string(std::lround(prog.feed_before(from))));
   for (const auto& s : device_lines_from(prog, ink::Device::Arm, from)) want_arm.push_back(s);
   std::vector<std::string> want_pump = {"$X", "M5"};
-  if (prog.pump_rate_before(from) > 0) want_pump.push_back("M3 S" + std::to_string(prog.pump_rate_before(from)));
+  if (prog.pump_rate_before(from) > 0)
+    want_pump.push_back("M3 S" + std::to_string(prog.pump_rate_before(from)));
   for (const auto& s : device_lines_from(prog, ink::Device::Pump, from)) want_pump.push_back(s);
   const auto arm_all = rig.arm_emu.stats().lines;
   const auto pump_all = rig.pump_emu.stats().lines;
   EXPECT_EQ(std::vector<std::string>(arm_all.begin() + arm.lines.size(), arm_all.end()), want_arm);
-  EXPECT_EQ(std::vector<std::string>(pump_all.begin() + pump.lines.size(), pump_all.end()), want_pump);
+  EXPECT_EQ(std::vector<std::string>(pump_all.begin() + pump.lines.size(), pump_all.end()),
+            want_pump);
   EXPECT_EQ(rig.pump_emu.stats().pump_rate, 0);
 }
 
@@ -293,7 +298,8 @@ TEST(RigStreaming, DisconnectStopsPumpAndResumesOnReopenedPorts) {
   const long from = rep.resume_from();
   const StreamReport rep2 = again.streamer->run(prog, hash, from);
   ASSERT_EQ(rep2.status, StreamStatus::Done) << rep2.message;
-  std::vector<std::string> want_arm = {"$X", "G21 G90", "F" + std::to_string(std::lround(prog.feed_before(from)))};
+  std::vector<std::string> want_arm = {"$X", "G21 G90",
+                                       "F" + std::to_string(std::lround(prog.feed_before(from)))};
   for (const auto& s : device_lines_from(prog, ink::Device::Arm, from)) want_arm.push_back(s);
   EXPECT_EQ(again.arm_emu.stats().lines, want_arm);
   EXPECT_EQ(again.pump_emu.stats().lines[2], "M3 S500");  // back on inside the stroke

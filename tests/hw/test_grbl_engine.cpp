@@ -46,9 +46,12 @@ struct Rig {
 };
 
 TEST(GrblEngine, BannerPerProfile) {
-  EXPECT_EQ(Rig(EmulatorProfile::Grbl).banner, std::vector<std::string>{"Grbl 1.1h ['$' for help]"});
-  EXPECT_EQ(Rig(EmulatorProfile::Arm).banner, std::vector<std::string>{"InkArm 1.0 ['$' for help]"});
-  EXPECT_EQ(Rig(EmulatorProfile::Pump).banner, std::vector<std::string>{"InkPump 1.0 ['$' for help]"});
+  EXPECT_EQ(Rig(EmulatorProfile::Grbl).banner,
+            std::vector<std::string>{"Grbl 1.1h ['$' for help]"});
+  EXPECT_EQ(Rig(EmulatorProfile::Arm).banner,
+            std::vector<std::string>{"InkArm 1.0 ['$' for help]"});
+  EXPECT_EQ(Rig(EmulatorProfile::Pump).banner,
+            std::vector<std::string>{"InkPump 1.0 ['$' for help]"});
 }
 
 TEST(GrblEngine, OneReplyPerLineAndErrorCodes) {
@@ -79,7 +82,8 @@ TEST(GrblEngine, PlannerFullHoldsTheOkAndReceiveBufferOverflowIsCounted) {
   Rig r(EmulatorProfile::Grbl);
   std::string batch;
   for (int i = 1; i <= 15; ++i) batch += "G1 X" + std::to_string(i) + " F60\n";
-  EXPECT_EQ(r.send(batch.substr(0, 100), 0).size(), 0u + std::count(batch.begin(), batch.begin() + 100, '\n'));
+  EXPECT_EQ(r.send(batch.substr(0, 100), 0).size(),
+            0u + std::count(batch.begin(), batch.begin() + 100, '\n'));
   r.send(batch.substr(100), 0);
   // 15 blocks queued: the 16th line waits in the receive buffer without an ok.
   EXPECT_TRUE(r.send("G1 X99 F60\n", 0).empty());
@@ -150,7 +154,8 @@ TEST(GrblEngine, FaultInjection) {
   e.take_output(0);
   const std::string in = "G0 X1\nG0 X2\nG0 X3\nG0 X4\nG0 X5\n";
   e.receive(in.data(), in.size(), 0);
-  EXPECT_EQ(lines_of(e.take_output(0)), (std::vector<std::string>{"ok", "o\x7fk~", "error:33", "ok"}));
+  EXPECT_EQ(lines_of(e.take_output(0)),
+            (std::vector<std::string>{"ok", "o\x7fk~", "error:33", "ok"}));
   o.faults = {};
   o.faults.disconnect_after = 2;
   GrblEngine d(o);

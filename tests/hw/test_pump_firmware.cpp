@@ -8,7 +8,10 @@
 namespace {
 
 struct Board {
-  Board() : parser(&Board::write, this) { parser.reset(); out.clear(); }
+  Board() : parser(&Board::write, this) {
+    parser.reset();
+    out.clear();
+  }
   static void write(void* self, const char* text) { static_cast<Board*>(self)->out += text; }
   std::string send(const std::string& s, uint32_t t) {
     out.clear();

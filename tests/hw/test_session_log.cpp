@@ -2,9 +2,9 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <fstream>
 
 namespace {
 
@@ -35,8 +35,10 @@ TEST(SessionLog, RecordsSurviveACrash) {
   while (std::getline(in, line)) {
     // "2026-12-14T01:02:03.123456Z arm > G1 X0\n"
     ASSERT_EQ(line.size() > 28 && line[10] == 'T' && line[26] == 'Z', true) << line;
-    if (n < 100) EXPECT_EQ(line.substr(28), "arm > G1 X" + std::to_string(n) + "\\n");
-    else EXPECT_EQ(line.substr(28), "arm < ok\\r\\n");
+    if (n < 100)
+      EXPECT_EQ(line.substr(28), "arm > G1 X" + std::to_string(n) + "\\n");
+    else
+      EXPECT_EQ(line.substr(28), "arm < ok\\r\\n");
     ++n;
   }
   EXPECT_EQ(n, 101);

@@ -24,7 +24,8 @@ ink::MachineProgram synthetic_program(int n) {
   p.lines.push_back({ink::Device::Arm, "G21 G90", -1});
   for (int i = 1; i < n; ++i) {
     char b[64];
-    std::snprintf(b, sizeof b, "G1 X%.3f Y%.3f F6000", 100 + 50 * std::sin(i * 0.01), 100 + 0.01 * i);
+    std::snprintf(b, sizeof b, "G1 X%.3f Y%.3f F6000", 100 + 50 * std::sin(i * 0.01),
+                  100 + 0.01 * i);
     p.lines.push_back({ink::Device::Arm, b, 0});
   }
   return p;
@@ -89,7 +90,9 @@ TEST(Streaming, TenThousandLinesCharacterCounting) {
   stream_synthetic(StreamMode::CharacterCounting, 10000, "stream10k.log");
 }
 
-TEST(Streaming, SendResponse) { stream_synthetic(StreamMode::SendResponse, 1000, "stream_sr.log"); }
+TEST(Streaming, SendResponse) {
+  stream_synthetic(StreamMode::SendResponse, 1000, "stream_sr.log");
+}
 
 TEST(Streaming, CharacterCountingKeepsTheBufferBusyWithoutOverflow) {
   // With motion taking time, the planner fills and the host must wait on the budget.

@@ -60,7 +60,9 @@ void hardware_init() {
 
 }  // namespace
 
-ISR(TIMER0_COMPA_vect) { ++g_ms; }
+ISR(TIMER0_COMPA_vect) {
+  ++g_ms;
+}
 
 ISR(USART_RX_vect) {
   const uint8_t c = UDR0;

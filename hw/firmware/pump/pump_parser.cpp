@@ -15,13 +15,17 @@ void utoa10(uint32_t v, char* out) {
   out[n] = 0;
 }
 
-bool is_digit(char c) { return c >= '0' && c <= '9'; }
+bool is_digit(char c) {
+  return c >= '0' && c <= '9';
+}
 
 }  // namespace
 
 PumpParser::PumpParser(WriteFn write, void* context) : write_(write), context_(context) {}
 
-void PumpParser::say(const char* s) { write_(context_, s); }
+void PumpParser::say(const char* s) {
+  write_(context_, s);
+}
 
 void PumpParser::reset() {
   len_ = 0;
@@ -68,11 +72,20 @@ void PumpParser::reply_error(uint8_t code) {
 void PumpParser::feed(char c, uint32_t now_ms) {
   last_rx_ms_ = now_ms;
   switch (c) {  // real-time bytes act at once, outside the line
-    case '?': status(); return;
-    case '!': held_ = rate_ > 0 || held_; return;
-    case '~': held_ = false; return;
-    case 0x18: reset(); return;
-    default: break;
+    case '?':
+      status();
+      return;
+    case '!':
+      held_ = rate_ > 0 || held_;
+      return;
+    case '~':
+      held_ = false;
+      return;
+    case 0x18:
+      reset();
+      return;
+    default:
+      break;
   }
   if (c == '\n' || c == '\r') {
     line_done();
@@ -97,8 +110,10 @@ void PumpParser::feed(char c, uint32_t now_ms) {
 
 void PumpParser::line_done() {
   line_[len_] = 0;
-  if (overflow_) reply_error(11);  // line overflow
-  else execute();
+  if (overflow_)
+    reply_error(11);  // line overflow
+  else
+    execute();
   len_ = 0;
   overflow_ = false;
   comment_ = false;
@@ -135,12 +150,16 @@ void PumpParser::execute() {
     uint32_t v = 0;
     bool frac = false;
     while (is_digit(*p) || *p == '.') {
-      if (*p == '.') frac = true;
-      else if (!frac && v < 100000) v = v * 10 + static_cast<uint32_t>(*p - '0');
+      if (*p == '.')
+        frac = true;
+      else if (!frac && v < 100000)
+        v = v * 10 + static_cast<uint32_t>(*p - '0');
       ++p;
     }
-    if (letter == 'M' && v == 3) m3 = true;
-    else if (letter == 'M' && v == 5) m5 = true;
+    if (letter == 'M' && v == 3)
+      m3 = true;
+    else if (letter == 'M' && v == 5)
+      m5 = true;
     else if (letter == 'S') {
       has_s = true;
       s = v;

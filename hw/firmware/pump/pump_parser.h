@@ -18,9 +18,9 @@ typedef void (*WriteFn)(void* context, const char* text);
 /// Line parser and pump state; no I/O of its own.
 class PumpParser {
  public:
-  static const uint8_t kLineMax = 80;         ///< GRBL's LINE_BUFFER_SIZE (79 characters + NUL)
-  static const uint32_t kWatchdogMs = 2000;   ///< host silence that stops a running pump
-  static const uint16_t kMaxRate = 1000;      ///< S value of full speed
+  static const uint8_t kLineMax = 80;        ///< GRBL's LINE_BUFFER_SIZE (79 characters + NUL)
+  static const uint32_t kWatchdogMs = 2000;  ///< host silence that stops a running pump
+  static const uint16_t kMaxRate = 1000;     ///< S value of full speed
 
   /// `write` receives every reply; `context` is passed back to it.
   PumpParser(WriteFn write, void* context);

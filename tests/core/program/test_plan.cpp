@@ -140,10 +140,10 @@ TEST(PlanValidation, RefusesBadSpeedsAndFlow) {
   ink::DrawingPlan p = sample_plan();
   p.steps[1].stroke.speed = 0.5;
   p.steps[1].stroke.flow = 0;
-  p.travel_speed = -1;
+  p.approach_speed = -1;
   const auto issues = ink::validate_plan(p);
   ASSERT_EQ(issues.size(), 3u) << ink::format_issues(issues);
-  EXPECT_EQ(issues[0].field, "travel_speed");
+  EXPECT_EQ(issues[0].field, "approach_speed");
   EXPECT_EQ(issues[1].field, "steps[1].speed");
   EXPECT_EQ(issues[2].field, "steps[1].flow");
 }
@@ -165,13 +165,23 @@ TEST(Gcode, StrokeSequenceFollowsThePaper) {
   ink::DrawingPlan p = sample_plan();
   p.steps.erase(p.steps.begin());
   const ink::MachineProgram prog = ink::make_program(p);
-  std::vector<std::string> want = {
-      "A G21 G90", "P M5", "A G0 Z90.000", "A (step 0 stroke A)", "A G0 Z90.000",
-      "A G0 X100.000 Y300.000", "A G0 Z50.000", "A G1 Z0.000 F600", "P M3 S400",
-      "A G1 X400.000 Y300.000 Z0.000 F600", "A G1 X700.000 Y300.000 Z0.000", "P M5",
-      "A G1 Z50.000 F600", "A G0 Z90.000"};  // safe z clears the 4 cm box
+  std::vector<std::string> want = {"A G21 G90",
+                                   "P M5",
+                                   "A G0 Z90.000",
+                                   "A (step 0 stroke A)",
+                                   "A G0 Z90.000",
+                                   "A G0 X100.000 Y300.000",
+                                   "A G0 Z50.000",
+                                   "A G1 Z0.000 F600",
+                                   "P M3 S400",
+                                   "A G1 X400.000 Y300.000 Z0.000 F600",
+                                   "A G1 X700.000 Y300.000 Z0.000",
+                                   "P M5",
+                                   "A G1 Z50.000 F600",
+                                   "A G0 Z90.000"};  // safe z clears the 4 cm box
   std::vector<std::string> got;
-  for (const auto& l : prog.lines) got.push_back((l.device == ink::Device::Arm ? "A " : "P ") + l.text);
+  for (const auto& l : prog.lines)
+    got.push_back((l.device == ink::Device::Arm ? "A " : "P ") + l.text);
   EXPECT_EQ(got, want);
   EXPECT_EQ(prog.plan_hash, ink::plan_hash(p));
   EXPECT_EQ(prog.pump_rate_before(9), 400);
