@@ -21,17 +21,17 @@ enum class StreamMode {
 
 /// Settings of one endpoint.
 struct ChannelOptions {
-  std::string name = "arm";  ///< device name in logs and reports
-  StreamMode mode = StreamMode::CharacterCounting;
-  int rx_budget = 127;           ///< GRBL's usable serial receive buffer
+  std::string name = "arm";                         ///< device name in logs and reports
+  StreamMode mode = StreamMode::CharacterCounting;  ///< line pacing
+  int rx_budget = 127;                              ///< GRBL's usable serial receive buffer
   int banner_timeout_ms = 2500;  ///< an Uno's bootloader takes about 1.5 s after the reset on open
   std::string banner_prefix;  ///< expected start of the banner ("Grbl", "InkArm"...), empty = any
 };
 
 /// A reply, with the id of the line it acknowledges (ok/error only, else -1).
 struct ChannelEvent {
-  GrblReply reply;
-  long line_id = -1;
+  GrblReply reply;        ///< the parsed line
+  long line_id = -1;      ///< id given to send_line() (-2 for preamble lines)
   std::string line_text;  ///< the acknowledged line
   bool expected = false;  ///< Banner only: the answer to a soft reset this host sent
 };

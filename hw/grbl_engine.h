@@ -29,13 +29,13 @@ struct FaultOptions {
   double reply_delay = 0;     ///< seconds added before every ok/error reply
   long disconnect_after = 0;  ///< hang up after receiving N lines
   long error_on_line = 0;     ///< answer line N with error:<error_code> instead of running it
-  int error_code = 20;
-  long alarm_on_line = 0;  ///< raise ALARM:1 (hard limit) when line N arrives
+  int error_code = 20;        ///< code used by error_on_line
+  long alarm_on_line = 0;     ///< raise ALARM:1 (hard limit) when line N arrives
 };
 
 /// Emulator configuration.
 struct EngineOptions {
-  EmulatorProfile profile = EmulatorProfile::Grbl;
+  EmulatorProfile profile = EmulatorProfile::Grbl;  ///< device played
   double time_scale = 1.0;   ///< real seconds per emulated second of motion (0 = instant)
   int rx_buffer = 128;       ///< GRBL's RX_BUFFER_SIZE (one byte less is usable)
   int planner_blocks = 16;   ///< GRBL's BLOCK_BUFFER_SIZE (one less is usable)
@@ -52,6 +52,7 @@ const char* to_string(EmulatorProfile p);
 /// One emulated controller.
 class GrblEngine {
  public:
+  /// A powered-off engine; call reset() to boot it (banner).
   explicit GrblEngine(EngineOptions options);
 
   /// Power-on or soft reset at time `now`: clears buffers, prints the banner.
@@ -86,7 +87,6 @@ class GrblEngine {
   struct Block {
     double target[3];
     double duration;  ///< emulated seconds; dwell blocks keep the target
-    bool dwell = false;
   };
   struct Pending {
     double release;
@@ -101,7 +101,6 @@ class GrblEngine {
   void reply(const std::string& text, double now, bool counted);
   void put(const std::string& text);
   std::string status() const;
-  void finish_blocks(double now);
 
   EngineOptions o_;
   std::string rx_;

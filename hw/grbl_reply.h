@@ -17,10 +17,10 @@ struct GrblReply {
     Empty,   ///< blank line (GRBL sends "\r\n" pairs)
     Garbled,  ///< anything else: a protocol fault
   };
-  Kind kind = Kind::Empty;
-  int code = 0;       ///< error or alarm number
-  std::string state;  ///< Status: "Idle", "Run", "Hold:0", "Alarm"... (before the first '|')
-  std::string text;   ///< the line without "\r\n"
+  Kind kind = Kind::Empty;  ///< classification
+  int code = 0;             ///< error or alarm number
+  std::string state;        ///< Status: "Idle", "Run", "Hold:0", "Alarm"... (before the first '|')
+  std::string text;         ///< the line without "\r\n"
 
   /// Parses one line (with or without the line ending).
   static GrblReply parse(const std::string& line);

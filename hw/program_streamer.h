@@ -33,13 +33,13 @@ enum class FaultKind {
 
 /// Outcome of run().
 struct StreamReport {
-  StreamStatus status = StreamStatus::Done;
-  FaultKind fault = FaultKind::None;
-  std::string device;    ///< device that faulted
-  std::string message;   ///< human-readable reason
+  StreamStatus status = StreamStatus::Done;  ///< how it ended
+  FaultKind fault = FaultKind::None;         ///< what went wrong, if anything
+  std::string device;                        ///< device that faulted
+  std::string message;                       ///< human-readable reason
   long last_acked = -1;  ///< every program line up to this index was acknowledged, in order
   long lines_sent = 0;   ///< program lines written during this run
-  double seconds = 0;
+  double seconds = 0;    ///< duration of the run
 
   /// Index of the line a resume starts from.
   long resume_from() const { return last_acked + 1; }
@@ -47,6 +47,7 @@ struct StreamReport {
 
 /// Settings of a streamer.
 struct StreamerOptions {
+  /// The arm (or the single GRBL controller) and the pump.
   ChannelOptions arm{"arm", StreamMode::CharacterCounting, 127, 2500, ""};
   ChannelOptions pump{"pump", StreamMode::SendResponse, 127, 2500, ""};
   int ack_timeout_ms = 5000;     ///< device silent (or Idle) with lines outstanding this long
@@ -57,6 +58,7 @@ struct StreamerOptions {
 
 /// Name of a status / fault ("done", "timeout"...).
 const char* to_string(StreamStatus s);
+/// Name of a fault kind.
 const char* to_string(FaultKind f);
 
 /// Drives one or two devices. Create, connect() and run() in the thread that owns the devices;

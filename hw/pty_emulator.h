@@ -16,19 +16,19 @@ namespace ink::hw {
 
 /// A byte the emulator received out of band, with its arrival time (steady clock seconds).
 struct RealtimeEvent {
-  char byte;
-  double time;
+  char byte;    ///< ?, !, ~ or 0x18
+  double time;  ///< steady-clock seconds (PtyEmulator::now())
 };
 
 /// What a test or the CLI can read about a running emulator.
 struct EmulatorStats {
   std::vector<std::string> lines;       ///< every line received, in order
   std::vector<RealtimeEvent> realtime;  ///< ? ! ~ 0x18 as they arrived
-  long overflows = 0;
-  long resets = 0;
-  int pump_rate = 0;
-  bool hung_up = false;
-  std::string state;
+  long overflows = 0;                   ///< bytes lost to a full receive buffer
+  long resets = 0;                      ///< soft resets received
+  int pump_rate = 0;                    ///< pump / spindle S now
+  bool hung_up = false;                 ///< a disconnect fault fired
+  std::string state;                    ///< "Idle", "Run", "Alarm"...
 };
 
 /// An emulated device on a pseudo-terminal, served by a background thread.
@@ -36,6 +36,7 @@ class PtyEmulator {
  public:
   /// Creates the pty and starts serving. Throws ink::Error if no pty can be opened.
   explicit PtyEmulator(EngineOptions options);
+  /// Stops serving and closes the pty.
   ~PtyEmulator();
   PtyEmulator(const PtyEmulator&) = delete;
   PtyEmulator& operator=(const PtyEmulator&) = delete;

@@ -16,6 +16,7 @@ class SessionLog {
  public:
   /// Opens (creating or appending to) `path`. Throws ink::Error on failure.
   explicit SessionLog(const std::string& path);
+  /// Flushes (fsync) and closes.
   ~SessionLog();
   SessionLog(const SessionLog&) = delete;
   SessionLog& operator=(const SessionLog&) = delete;

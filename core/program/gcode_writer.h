@@ -12,7 +12,7 @@ namespace ink {
 
 /// Knobs of the conversion.
 struct ProgramOptions {
-  RigProfile rig = RigProfile::ArmAndPump;
+  RigProfile rig = RigProfile::ArmAndPump;  ///< which devices the lines go to
   bool home_first = false;     ///< emit $H at the start (needs homing on the controller)
   double grasp_depth = 0.015;  ///< how far below an object's top the fingers close, m
   double max_pump_s = 1000;    ///< S value of flow 1.0 (GRBL's default $30)

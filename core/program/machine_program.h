@@ -20,16 +20,16 @@ enum class RigProfile {
 
 /// One line (no newline, <= 79 characters) for one device.
 struct ProgramLine {
-  Device device = Device::Arm;
-  std::string text;
-  int step = -1;  ///< index of the plan step it belongs to, -1 for preamble/postamble
+  Device device = Device::Arm;  ///< destination
+  std::string text;             ///< the G-code
+  int step = -1;                ///< index of the plan step it belongs to, -1 for preamble/postamble
 };
 
 /// The program of a plan for one rig.
 struct MachineProgram {
-  RigProfile rig = RigProfile::ArmAndPump;
-  std::string plan_hash;  ///< hash of the plan it was generated from
-  std::vector<ProgramLine> lines;
+  RigProfile rig = RigProfile::ArmAndPump;  ///< the rig it was written for
+  std::string plan_hash;                    ///< hash of the plan it was generated from
+  std::vector<ProgramLine> lines;           ///< in streaming order
 
   /// SHA-256 over the device-tagged lines ("A:" or "P:" + text + "\n" each).
   std::string hash() const;

@@ -14,17 +14,17 @@ namespace ink {
 
 /// Limits a plan must respect (SI units).
 struct MotionLimits {
-  double max_draw_speed = 0.05;     ///< m/s
+  double max_draw_speed = 0.05;      ///< m/s
   double max_approach_speed = 0.05;  ///< descend/lift/grasp moves, m/s
-  double min_travel_height = 0.01;  ///< m
-  double z_tolerance = 0.002;       ///< how far below the surface a point may lie, m
-  double sample_step = 0.0025;      ///< spacing of the z checks along each segment, m
+  double min_travel_height = 0.01;   ///< m
+  double z_tolerance = 0.002;        ///< how far below the surface a point may lie, m
+  double sample_step = 0.0025;       ///< spacing of the z checks along each segment, m
 };
 
 /// One problem: the plan field ("steps[3].points[7]") and why.
 struct PlanIssue {
-  std::string field;
-  std::string reason;
+  std::string field;   ///< JSON path in the plan, or "program.lines[i]"
+  std::string reason;  ///< why it is refused
 };
 
 /// Validates against the terrain of the plan's scene as it is before each step (objects moved

@@ -11,6 +11,7 @@ namespace ink {
 /// Incremental SHA-256. update() any number of times, then digest() once.
 class Sha256 {
  public:
+  /// A fresh hash state.
   Sha256();
   /// Feeds bytes.
   void update(const void* data, std::size_t size);
