@@ -1,6 +1,17 @@
-# Google Benchmark programs (INK_BUILD_BENCHMARKS). Not run by ctest; figures in docs/hardware.md.
+# Google Benchmark programs (INK_BUILD_BENCHMARKS). Each gets one very short smoke run in ctest
+# (no timing asserted) so it cannot rot; figures come from full runs (docs/).
 find_package(benchmark REQUIRED)
+add_executable(bench_planning bench_planning.cpp)
+target_link_libraries(bench_planning PRIVATE ink_planning ink_scene benchmark::benchmark)
+target_compile_definitions(bench_planning PRIVATE INK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Keep the benchmark from rotting: one very short run in the test suite (no timing asserted).
+add_test(NAME bench_planning_smoke
+         COMMAND bench_planning --benchmark_filter=anyangle/remove-obstacle$ --benchmark_min_time=0.001)
+
 if(NOT INK_CORE_ONLY)
+  # Streaming throughput against the emulator (docs/hardware.md).
   add_executable(bench_streaming bench_streaming.cpp)
   target_link_libraries(bench_streaming PRIVATE ink_hw benchmark::benchmark)
+  add_test(NAME bench_streaming_smoke
+           COMMAND bench_streaming --benchmark_filter=CharacterCounting/5000/0 --benchmark_min_time=0.001)
 endif()
