@@ -120,6 +120,9 @@ void PtyEmulator::serve() {
     if (r < 0 && errno != EINTR) break;
     if ((p.revents & POLLHUP) && !(p.revents & POLLIN)) {
       if (open) log(LogLevel::Info, "emulator: host closed " + slave_path_);
+      // What the host did not read is lost, as on a real wire (on a pty master, TCOFLUSH drops
+      // the bytes queued for the slave).
+      if (open) ::tcflush(master_, TCOFLUSH);
       open = false;
       inbound.clear();
       outbound.clear();
@@ -131,6 +134,7 @@ void PtyEmulator::serve() {
     if (!open) {
       open = true;
       make_raw(master_);
+      ::tcflush(master_, TCOFLUSH);  // nothing from before this open may reach the new host
       engine_.reset(t);  // like an Uno: opening the port resets the board
     }
     if (p.revents & POLLIN) {  // read what the host wrote, even when it has closed since
@@ -155,7 +159,9 @@ void PtyEmulator::serve() {
     }
     if (outbound.empty()) out_clock = t;
     outbound += engine_.take_output(t);
-    if (byte_time <= 0) {
+    if (p.revents & POLLHUP) {
+      outbound.clear();  // the host has closed the port: replies go nowhere
+    } else if (byte_time <= 0) {
       write_all(master_, outbound);
       outbound.clear();
     } else if (!outbound.empty()) {

@@ -186,6 +186,7 @@ int cmd_send(int argc, char** argv) {
         "  --rig arm+pump|grbl   two ports (default) or one stock GRBL controller (no --pump)\n"
         "  --mode count|response character counting (default) or send-response for the arm\n"
         "  --from N              resume from program line N (as reported after a fault)\n"
+        "  --resume-prompt       after a fault ask on stdin whether to resume at once\n"
         "  --log FILE            session log (default: PLAN.session-<UTC time>.log)\n"
         "  --ack-timeout MS      fault when a device stays silent this long (default 5000)\n"
         "  --banner-timeout MS   wait for the startup banner (default 2500)\n"
@@ -197,11 +198,16 @@ int cmd_send(int argc, char** argv) {
   std::string plan_path, arm_port, pump_port, approve, log_path, rig = "arm+pump", mode = "count";
   long from = 0;
   bool print_only = false;
+  bool prompt = false;
   ink::hw::StreamerOptions so;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--print") {
       print_only = true;
+      continue;
+    }
+    if (a == "--resume-prompt") {
+      prompt = true;
       continue;
     }
     if (i + 1 >= argc) {
@@ -325,25 +331,31 @@ int cmd_send(int argc, char** argv) {
     g_streamer = &streamer;
     std::signal(SIGINT, on_interrupt);
     std::signal(SIGTERM, on_interrupt);
-    const ink::hw::StreamReport r = streamer.run(prog, approve, from);
-    g_streamer = nullptr;
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-    std::fprintf(stderr, "inkctl send: %s after %ld lines in %.2f s; session log %s\n",
-                 ink::hw::to_string(r.status), r.lines_sent, r.seconds, log_path.c_str());
-    if (r.status == ink::hw::StreamStatus::Done) return kOk;
-    if (r.status == ink::hw::StreamStatus::Refused) {
-      std::fprintf(stderr, "inkctl send: refused: %s\n", r.message.c_str());
-      return kFailed;
+    for (;;) {
+      const ink::hw::StreamReport r = streamer.run(prog, approve, from);
+      std::fprintf(stderr, "inkctl send: %s after %ld lines in %.2f s; session log %s\n",
+                   ink::hw::to_string(r.status), r.lines_sent, r.seconds, log_path.c_str());
+      if (r.status == ink::hw::StreamStatus::Done) return kOk;
+      if (r.status == ink::hw::StreamStatus::Refused) {
+        std::fprintf(stderr, "inkctl send: refused: %s\n", r.message.c_str());
+        return kFailed;
+      }
+      if (r.status == ink::hw::StreamStatus::Fault)
+        std::fprintf(stderr, "inkctl send: %s: %s\n", ink::hw::to_string(r.fault), r.message.c_str());
+      const long last = r.last_acked;
+      std::fprintf(stderr, "last acknowledged line: %ld%s%s%s\n", last, last >= 0 ? " \"" : "",
+                   last >= 0 ? prog.lines[static_cast<std::size_t>(last)].text.c_str() : "",
+                   last >= 0 ? "\"" : "");
+      std::fprintf(stderr, "pump forced off. After checking the rig, resume with: --from %ld\n",
+                   r.resume_from());
+      if (!prompt || r.status == ink::hw::StreamStatus::EStopped) return kDeviceError;
+      // The operator confirms on stdin; anything but "y" ends the session.
+      std::fprintf(stderr, "resume from line %ld now? [y/N] ", r.resume_from());
+      char answer[16] = {0};
+      if (!std::fgets(answer, sizeof answer, stdin) || (answer[0] != 'y' && answer[0] != 'Y'))
+        return kDeviceError;
+      from = r.resume_from();
     }
-    std::fprintf(stderr, "inkctl send: %s: %s\n", ink::hw::to_string(r.fault), r.message.c_str());
-    const long last = r.last_acked;
-    std::fprintf(stderr, "last acknowledged line: %ld%s%s%s\n", last, last >= 0 ? " \"" : "",
-                 last >= 0 ? prog.lines[static_cast<std::size_t>(last)].text.c_str() : "",
-                 last >= 0 ? "\"" : "");
-    std::fprintf(stderr, "pump forced off. After checking the rig, resume with: --from %ld\n",
-                 r.resume_from());
-    return kDeviceError;
   } catch (const ink::Error& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kInputError;

@@ -56,4 +56,29 @@ sent=$(grep -c ' arm > [^?]' "$work/session.log")
 lines=$("$inkctl" send --plan "$plan" --print | grep -c '^arm |')
 [ "$lines" -gt 20 ] || fail "--print listed only $lines arm lines"
 [ "$sent" -ge "$lines" ] || fail "only $sent of $lines arm lines logged"
-echo "ok: refused 3 times, streamed $lines arm lines"
+
+# A fault on the arm's 12th line: the pump is forced off and the operator confirms the resume.
+kill "$arm_pid"
+"$inkctl" emulate --profile arm --time-scale 0.001 --error-on-line 12 >"$work/arm2.out" 2>"$work/arm2.err" &
+arm_pid=$!
+for _ in $(seq 1 200); do [ -s "$work/arm2.out" ] && break; sleep 0.05; done
+arm=$(head -n1 "$work/arm2.out")
+echo n | "$inkctl" send --plan "$plan" --arm "$arm" --pump "$pump" --approve-hash "$hash" \
+  --log "$work/declined.log" --banner-timeout 1000 --resume-prompt 2>"$work/declined.err"
+rc=$?
+[ "$rc" -eq 4 ] || fail "declined resume: exit $rc, want 4: $(cat "$work/declined.err")"
+grep -q "error:20" "$work/declined.err" || fail "fault not reported: $(cat "$work/declined.err")"
+grep -q "resume with: --from" "$work/declined.err" || fail "no resume point reported"
+kill "$arm_pid"
+"$inkctl" emulate --profile arm --time-scale 0.001 --error-on-line 12 >"$work/arm3.out" 2>"$work/arm3.err" &
+arm_pid=$!
+for _ in $(seq 1 200); do [ -s "$work/arm3.out" ] && break; sleep 0.05; done
+arm=$(head -n1 "$work/arm3.out")
+echo y | "$inkctl" send --plan "$plan" --arm "$arm" --pump "$pump" --approve-hash "$hash" \
+  --log "$work/resumed.log" --banner-timeout 1000 --resume-prompt 2>"$work/resumed.err"
+rc=$?
+[ "$rc" -eq 0 ] || fail "confirmed resume: exit $rc: $(cat "$work/resumed.err")"
+grep -q "fault after" "$work/resumed.err" || fail "no fault before the resume"
+grep -q ' pump > M5\\n$' "$work/resumed.log" || fail "pump not forced off"
+grep -q ' arm > \$X\\n$' "$work/resumed.log" || fail "resume did not unlock the arm"
+echo "ok: refused 3 times, streamed $lines arm lines, declined and confirmed a resume"
