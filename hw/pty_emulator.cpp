@@ -135,7 +135,7 @@ void PtyEmulator::serve() {
       open = true;
       make_raw(master_);
       ::tcflush(master_, TCOFLUSH);  // nothing from before this open may reach the new host
-      engine_.reset(t);  // like an Uno: opening the port resets the board
+      engine_.reset(t);              // like an Uno: opening the port resets the board
     }
     if (p.revents & POLLIN) {  // read what the host wrote, even when it has closed since
       const ssize_t n = ::read(master_, buf, sizeof buf);

@@ -2,9 +2,11 @@
 // Helpers shared by the pty-based hw tests.
 
 #include <QSerialPort>
+#include <chrono>
 #include <fstream>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/program/machine_program.h"
@@ -45,6 +47,18 @@ inline std::vector<LogRecord> read_log(const std::string& path) {
     out.push_back(r);
   }
   return out;
+}
+
+/// Polls `done` (every millisecond, at most `seconds`) for bytes already written to a pty to be
+/// taken in by the emulator's thread. True once it holds.
+template <class Pred>
+bool eventually(Pred done, double seconds = 2.0) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
 }
 
 /// A fresh temporary file path for this test.

@@ -234,6 +234,8 @@ TEST_P(FaultCase, StopsPumpOffResumesFromLastAcknowledgedLine) {
   EXPECT_EQ(rep.last_acked, want_last) << rep.message;
 
   // The pump is off: M5 was the last line it got, followed by a soft reset.
+  ASSERT_TRUE(inktest::eventually(
+      [&] { return rig.pump_emu.stats().resets == 1 && rig.arm_emu.stats().resets == 1; }));
   const EmulatorStats pump = rig.pump_emu.stats();
   EXPECT_EQ(pump.pump_rate, 0);
   ASSERT_FALSE(pump.lines.empty());
@@ -285,6 +287,7 @@ TEST(RigStreaming, DisconnectStopsPumpAndResumesOnReopenedPorts) {
     rep = rig.streamer->run(prog, hash);
     ASSERT_EQ(rep.status, StreamStatus::Fault);
     EXPECT_EQ(rep.fault, FaultKind::Disconnect) << rep.message;
+    ASSERT_TRUE(inktest::eventually([&] { return rig.pump_emu.stats().resets == 1; }));
     EXPECT_LE(rep.last_acked, target - 1);
     EXPECT_GE(rep.last_acked, m3);  // the pump was on when the arm vanished
     const EmulatorStats pump = rig.pump_emu.stats();
@@ -334,6 +337,8 @@ TEST(RigStreaming, EStopReachesBothDevicesWithin100ms) {
   live.load()->request_estop();
   ASSERT_TRUE(worker->wait(5000));
   delete worker;
+  ASSERT_TRUE(inktest::eventually(
+      [&] { return arm_emu.stats().resets == 1 && pump_emu.stats().resets == 1; }));
   EXPECT_EQ(rep.status, StreamStatus::EStopped);
   auto first_after = [&](const EmulatorStats& s, char byte) {
     for (const auto& e : s.realtime)

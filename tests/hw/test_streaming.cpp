@@ -140,6 +140,34 @@ TEST(Streaming, SingleGrblControllerDrivesThePumpOnTheSpindle) {
   EXPECT_EQ(st2.state, "Idle");
 }
 
+TEST(Streaming, CancelStopsTheMachineAndReportsProgress) {
+  PtyEmulator emu(engine(EmulatorProfile::Grbl, 0));
+  auto port = open_port(emu.slave_path());
+  ASSERT_TRUE(port);
+  ProgramStreamer s(port.get(), nullptr, fast_options(), nullptr);
+  std::string err;
+  ASSERT_TRUE(s.connect(&err)) << err;
+  const ink::MachineProgram prog = synthetic_program(3000);
+  ink::CancelToken cancel;
+  double last_fraction = 0;
+  int reports = 0;
+  const StreamReport rep =
+      s.run(prog, prog.plan_hash, 0, &cancel, [&](double f, const std::string&) {
+        EXPECT_GE(f, last_fraction);
+        last_fraction = f;
+        if (++reports == 5) cancel.cancel();  // the operator presses Stop
+      });
+  EXPECT_EQ(rep.status, StreamStatus::Cancelled);
+  EXPECT_GE(rep.last_acked, 499);
+  EXPECT_LT(rep.last_acked, 2999);
+  ASSERT_TRUE(inktest::eventually([&] { return emu.stats().resets == 1; }));
+  const EmulatorStats st = emu.stats();
+  EXPECT_LT(st.lines.size(), 3000u);
+  ASSERT_GE(st.realtime.size(), 2u);
+  EXPECT_EQ(st.realtime[st.realtime.size() - 2].byte, '!');  // feed hold, then reset
+  EXPECT_EQ(st.realtime.back().byte, 0x18);
+}
+
 TEST(Streaming, RefusesAChangedPlan) {
   PtyEmulator emu(engine(EmulatorProfile::Grbl, 0));
   auto port = open_port(emu.slave_path());
