@@ -5,7 +5,7 @@ ink_add_test(test_hw_faults SOURCES test_faults.cpp qt_environment.cpp LIBS ink_
 
 # Pump firmware: the parser on the host, and the whole sketch with avr-g++ when it is installed.
 ink_add_test(test_pump_firmware SOURCES test_pump_firmware.cpp
-  ${PROJECT_SOURCE_DIR}/hw/firmware/pump/pump_parser.cpp LIBS)
+  ${PROJECT_SOURCE_DIR}/hw/firmware/pump/pump_parser.cpp LIBS ink_hw)
 target_include_directories(test_pump_firmware PRIVATE ${PROJECT_SOURCE_DIR})
 find_program(INK_AVR_GXX avr-g++)
 if(INK_AVR_GXX)

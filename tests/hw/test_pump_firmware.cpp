@@ -90,3 +90,58 @@ TEST(PumpFirmware, WatchdogStopsPumpAfterTwoSilentSeconds) {
 }
 
 }  // namespace
+
+// The emulator's pump profile and the firmware must answer the host alike (status reports aside:
+// the emulator adds the Bf: field), so tests against the emulator speak for the real pump.
+#include "hw/grbl_engine.h"
+
+namespace {
+
+std::vector<std::string> replies(const std::string& out) {
+  std::vector<std::string> v;
+  std::string cur;
+  for (char c : out) {
+    if (c == '\r') continue;
+    if (c != '\n') {
+      cur += c;
+      continue;
+    }
+    if (!cur.empty() && cur[0] != '<') v.push_back(cur);
+    cur.clear();
+  }
+  return v;
+}
+
+TEST(PumpFirmware, AnswersLikeTheEmulatorsPumpProfile) {
+  const std::vector<std::string> inputs = {"M3 S500\n",
+                                           "M5\n",
+                                           "M3 S1500\n",
+                                           "G0 X1\n",
+                                           "M3 SX\n",
+                                           "3\n",
+                                           "$Q\n",
+                                           "$X\n",
+                                           "\n",
+                                           "(note) M5\n",
+                                           std::string(85, 'M') + "\n",
+                                           "M3 S250\n",
+                                           "?",
+                                           std::string(1, 0x18),
+                                           "M5\n"};
+  Board fw;
+  ink::hw::EngineOptions o;
+  o.profile = ink::hw::EmulatorProfile::Pump;
+  o.time_scale = 0;
+  ink::hw::GrblEngine emu(o);
+  emu.reset(0);
+  emu.take_output(0);
+  for (const std::string& in : inputs) {
+    const std::string a = fw.send(in, 0);
+    emu.receive(in.data(), in.size(), 0);
+    const std::string b = emu.take_output(0);
+    EXPECT_EQ(replies(a), replies(b)) << "input " << in;
+    EXPECT_EQ(fw.parser.rate(), emu.pump_rate()) << "input " << in;
+  }
+}
+
+}  // namespace
