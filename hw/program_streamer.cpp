@@ -116,6 +116,10 @@ bool ProgramStreamer::roundtrip(GrblChannel& ch, const std::string& line, Stream
   ch.send_line(line, -2);
   const auto start = Clock::now();
   while (since(start) * 1000 < o_.ack_timeout_ms) {
+    if (estop_.load()) {  // run() turns this into an E-STOP
+      report->message = "E-STOP requested";
+      return false;
+    }
     if (!ch.poll(5)) {
       report->fault = FaultKind::Disconnect;
       report->device = ch.name();
@@ -210,6 +214,10 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
   };
   const bool resume = from > 0 || needs_restore_;
   if (resume && !restore(program, from, &rep)) {
+    if (estop_.exchange(false)) {
+      estop();
+      return finish(StreamStatus::EStopped);
+    }
     safe_stop(rep.message);
     return finish(StreamStatus::Fault);
   }

@@ -182,6 +182,20 @@ TEST(Streaming, RefusesAChangedPlan) {
   EXPECT_TRUE(emu.stats().lines.empty());
 }
 
+TEST(Streaming, RefusesATwoPortProgramOnOnePort) {
+  PtyEmulator emu(engine(EmulatorProfile::Grbl, 0));
+  auto port = open_port(emu.slave_path());
+  ASSERT_TRUE(port);
+  ProgramStreamer s(port.get(), nullptr, fast_options(), nullptr);
+  std::string err;
+  ASSERT_TRUE(s.connect(&err)) << err;
+  ink::MachineProgram prog = synthetic_program(10);
+  prog.rig = ink::RigProfile::ArmAndPump;  // would send M3/M5 to the arm
+  const StreamReport rep = s.run(prog, prog.plan_hash);
+  EXPECT_EQ(rep.status, StreamStatus::Refused);
+  EXPECT_TRUE(emu.stats().lines.empty());
+}
+
 TEST(Streaming, WrongDeviceOnThePortIsRefused) {
   PtyEmulator emu(engine(EmulatorProfile::Pump, 0));
   auto port = open_port(emu.slave_path());
