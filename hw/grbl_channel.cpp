@@ -8,13 +8,12 @@ namespace ink::hw {
 
 using Clock = std::chrono::steady_clock;
 
-namespace {
-/// After a banner, how long the handshake waits for a later one.
-constexpr int kBannerSettleMs = 100;
-}  // namespace
-
 GrblChannel::GrblChannel(QIODevice* io, ChannelOptions options, SessionLog* log)
-    : io_(io), o_(std::move(options)), log_(log), last_rx_(Clock::now()) {}
+    : io_(io), o_(std::move(options)), log_(log), last_rx_(Clock::now()) {
+  // Whatever the OS buffered before the port was opened (an earlier session's last replies) is
+  // stale; the banner of the reset-on-open comes later (an Uno's bootloader takes ~1.5 s).
+  if (auto* sp = qobject_cast<QSerialPort*>(io_)) sp->clear(QSerialPort::Input);
+}
 
 void GrblChannel::write(const std::string& bytes) {
   if (!connected_) return;
@@ -163,12 +162,6 @@ bool GrblChannel::handshake(std::string* error) {
     if (log_) log_->note(o_.name, "no banner after open: sending soft reset");
     send_realtime(0x18);
     got = wait_banner(o_.banner_timeout_ms, &banner);
-  }
-  // A board that was reset just before the open (or stale bytes from an earlier session) can
-  // produce a second banner right after the first: take the last one of a short quiet window.
-  if (got) {
-    std::string later;
-    while (wait_banner(kBannerSettleMs, &later)) banner = later;
   }
   expected_banners_ = 0;
   if (!got) {

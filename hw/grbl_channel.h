@@ -39,7 +39,8 @@ struct ChannelEvent {
 /// Host side of one device.
 class GrblChannel {
  public:
-  /// Wraps an open device; `log` (may be null) receives every byte.
+  /// Wraps a device just opened (input the OS buffered before is discarded); `log` (may be
+  /// null) receives every byte.
   GrblChannel(QIODevice* io, ChannelOptions options, SessionLog* log);
 
   /// Waits for the startup banner; when none arrives in time sends a soft reset (0x18) and waits

@@ -41,6 +41,8 @@ struct EngineOptions {
   int planner_blocks = 16;   ///< GRBL's BLOCK_BUFFER_SIZE (one less is usable)
   double rapid_rate = 6000;  ///< G0 feed, mm/min
   double watchdog = 2.0;     ///< pump: seconds of host silence that stop pumping (0 = off)
+  double boot_delay = 0.05;  ///< PtyEmulator: seconds from the port's open to the banner (an
+                             ///< Uno's bootloader takes about 1.5 s)
   double wire_baud = 0;      ///< PtyEmulator: pace bytes like a UART at this rate, 10 bits a
                              ///< byte (115200 for an Uno); 0 = as fast as the pty goes
   FaultOptions faults;

@@ -104,6 +104,8 @@ void PtyEmulator::serve() {
   std::string outbound;       // bytes on the wire towards the host
   double in_clock = 0, out_clock = 0;
   bool open = false;
+  bool booting = false;  // the port was opened and the board has not printed its banner yet
+  double boot_at = 0;
   char buf[4096];
   while (!stop_) {
     pollfd p{master_, POLLIN, 0};
@@ -112,6 +114,7 @@ void PtyEmulator::serve() {
       std::lock_guard<std::mutex> lock(mutex_);
       wake = std::min(wake, engine_.next_event());
     }
+    if (booting) wake = std::min(wake, boot_at);
     if (!inbound.empty()) wake = std::min(wake, inbound.front().time);
     if (!outbound.empty()) wake = std::min(wake, out_clock + byte_time);
     const double dt = open ? std::max(0.0, wake - now()) : 0.0;
@@ -134,11 +137,17 @@ void PtyEmulator::serve() {
     if (!open) {
       open = true;
       make_raw(master_);
-      ::tcflush(master_, TCOFLUSH);  // nothing from before this open may reach the new host
-      engine_.reset(t);              // like an Uno: opening the port resets the board
+      ::tcflush(master_, TCOFLUSH);       // nothing from before this open may reach the new host
+      booting = true;                     // like an Uno: opening the port resets the board, and the
+      boot_at = t + options_.boot_delay;  // bootloader runs before the firmware says hello
+    }
+    if (booting && t >= boot_at) {
+      booting = false;
+      engine_.reset(t);
     }
     if (p.revents & POLLIN) {  // read what the host wrote, even when it has closed since
-      const ssize_t n = ::read(master_, buf, sizeof buf);
+      ssize_t n = ::read(master_, buf, sizeof buf);
+      if (booting) n = 0;  // bytes sent during the boot go to the bootloader, not the firmware
       if (byte_time <= 0 && n > 0) {  // unpaced: the whole chunk arrives now
         for (ssize_t i = 0; i < n; ++i)
           if (buf[i] == '?' || buf[i] == '!' || buf[i] == '~' || buf[i] == 0x18)

@@ -80,6 +80,7 @@ int cmd_emulate(int argc, char** argv) {
         "  --disconnect-after N  hang up after receiving N lines\n"
         "  --error-on-line N     answer line N with error:C (--error-code C, default 20)\n"
         "  --alarm-on-line N     raise ALARM:1 when line N arrives\n"
+        "  --boot-delay S        seconds from the port's open to the banner (default 0.05)\n"
         "  --baud B              pace bytes like a UART at B baud (e.g. 115200; default: unpaced)\n"
         "  --watchdog S          pump: stop pumping after S silent seconds (default 2, 0 = off)\n"
         "  --duration S          exit after S seconds\n");
@@ -126,6 +127,8 @@ int cmd_emulate(int argc, char** argv) {
       o.faults.error_code = static_cast<int>(c);
     } else if (a == "--alarm-on-line") {
       ok = count(v, &o.faults.alarm_on_line);
+    } else if (a == "--boot-delay") {
+      ok = number(v, &o.boot_delay);
     } else if (a == "--baud") {
       ok = number(v, &o.wire_baud);
     } else if (a == "--watchdog") {
@@ -341,7 +344,8 @@ int cmd_send(int argc, char** argv) {
         return kFailed;
       }
       if (r.status == ink::hw::StreamStatus::Fault)
-        std::fprintf(stderr, "inkctl send: %s: %s\n", ink::hw::to_string(r.fault), r.message.c_str());
+        std::fprintf(stderr, "inkctl send: %s: %s\n", ink::hw::to_string(r.fault),
+                     r.message.c_str());
       const long last = r.last_acked;
       std::fprintf(stderr, "last acknowledged line: %ld%s%s%s\n", last, last >= 0 ? " \"" : "",
                    last >= 0 ? prog.lines[static_cast<std::size_t>(last)].text.c_str() : "",
