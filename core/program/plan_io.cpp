@@ -71,6 +71,40 @@ struct Reader {
   }
 };
 
+/// Nesting depth and the most keys of one object, scanned from the raw text before parsing
+/// (deep nesting would make the parsed tree's destruction recurse; many keys make ordered
+/// objects quadratic). A key is a ':' outside strings inside an object.
+void check_shape(const std::string& text, const std::string& file) {
+  std::vector<char> open;
+  std::vector<std::size_t> keys;
+  bool in_str = false, esc = false;
+  for (char c : text) {
+    if (in_str) {
+      if (esc)
+        esc = false;
+      else if (c == '\\')
+        esc = true;
+      else if (c == '"')
+        in_str = false;
+    } else if (c == '"') {
+      in_str = true;
+    } else if (c == '{' || c == '[') {
+      open.push_back(c);
+      keys.push_back(0);
+      if (static_cast<int>(open.size()) > kMaxPlanJsonDepth)
+        throw Error(file, "",
+                    "JSON nested deeper than " + std::to_string(kMaxPlanJsonDepth) + " levels");
+    } else if ((c == '}' || c == ']') && !open.empty()) {
+      open.pop_back();
+      keys.pop_back();
+    } else if (c == ':' && !open.empty() && open.back() == '{' &&
+               ++keys.back() > kMaxPlanJsonKeys) {
+      throw Error(file, "",
+                  "a JSON object has more than " + std::to_string(kMaxPlanJsonKeys) + " keys");
+    }
+  }
+}
+
 void merge_extra(ojson& j, const std::string& extra) {
   if (extra.empty()) return;
   ojson e = ojson::parse(extra, nullptr, false);
@@ -129,6 +163,9 @@ ojson to_json(const DrawingPlan& plan, bool with_approval) {
 
 DrawingPlan parse_plan(const std::string& text, const std::string& file) {
   Reader r{file};
+  if (text.size() > kMaxPlanBytes)
+    r.fail("", "file larger than " + std::to_string(kMaxPlanBytes) + " bytes");
+  check_shape(text, file);
   ojson root = ojson::parse(text, nullptr, false);
   if (root.is_discarded()) r.fail("", "not valid JSON");
   r.object(root, "");
@@ -153,6 +190,9 @@ DrawingPlan parse_plan(const std::string& text, const std::string& file) {
   auto st = root.find("steps");
   if (st == root.end()) r.fail("steps", "required field is missing");
   if (!st->is_array()) r.fail("steps", "expected an array");
+  if (st->size() > kMaxPlanSteps)
+    r.fail("steps", "more than " + std::to_string(kMaxPlanSteps) + " steps");
+  std::size_t total_points = 0;
   for (std::size_t i = 0; i < st->size(); ++i) {
     const std::string p = "steps[" + std::to_string(i) + "]";
     const ojson& j = r.object((*st)[i], p);
@@ -172,6 +212,10 @@ DrawingPlan parse_plan(const std::string& text, const std::string& file) {
       auto pts = j.find("points");
       if (pts == j.end()) r.fail(p + ".points", "required field is missing");
       if (!pts->is_array()) r.fail(p + ".points", "expected an array");
+      total_points += pts->size();
+      if (total_points > kMaxPlanPoints)
+        r.fail(p + ".points",
+               "more than " + std::to_string(kMaxPlanPoints) + " points in all strokes");
       for (std::size_t k = 0; k < pts->size(); ++k) {
         const std::string pp = p + ".points[" + std::to_string(k) + "]";
         const ojson& v = (*pts)[k];
@@ -193,7 +237,8 @@ DrawingPlan parse_plan(const std::string& text, const std::string& file) {
     plan.approval.at = r.string(*ap, "at", "approval");
     plan.approval.extra = Reader::extras(*ap, {"hash", "by", "at"});
   }
-  plan.extra = Reader::extras(root, {"format", "version", "name", "travel_height",                                      "approach_speed", "scene", "steps", "approval"});
+  plan.extra = Reader::extras(root, {"format", "version", "name", "travel_height", "approach_speed",
+                                     "scene", "steps", "approval"});
   return plan;
 }
 

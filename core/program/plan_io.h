@@ -11,8 +11,12 @@
 
 namespace ink {
 
-/// Largest plan file accepted.
-constexpr std::size_t kMaxPlanBytes = 64u << 20;
+/// Limits on what a plan file may hold (a hostile file is refused before it costs much).
+constexpr std::size_t kMaxPlanBytes = 64u << 20;  ///< file size
+constexpr int kMaxPlanJsonDepth = 32;             ///< JSON nesting
+constexpr std::size_t kMaxPlanJsonKeys = 1000;    ///< keys in one JSON object
+constexpr std::size_t kMaxPlanSteps = 10000;      ///< steps
+constexpr std::size_t kMaxPlanPoints = 1000000;   ///< stroke points, all strokes together
 
 /// Parses plan JSON text (`file` names it in messages). Throws ink::Error on the first error.
 DrawingPlan parse_plan(const std::string& text, const std::string& file);

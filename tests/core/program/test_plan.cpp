@@ -77,6 +77,34 @@ TEST(PlanIo, ErrorsNameFileAndField) {
   EXPECT_THROW(ink::parse_plan(j.dump(), "p.json"), ink::Error);
 }
 
+TEST(PlanIo, RefusesHostileFiles) {
+  const std::string deep = std::string(100, '[') + std::string(100, ']');
+  try {
+    ink::parse_plan(deep, "deep.json");
+    FAIL();
+  } catch (const ink::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("nested deeper"), std::string::npos) << e.what();
+  }
+  std::string wide = "{";
+  for (int i = 0; i < 1001; ++i) wide += (i ? ",\"k" : "\"k") + std::to_string(i) + "\":0";
+  try {
+    ink::parse_plan(wide + "}", "wide.json");
+    FAIL();
+  } catch (const ink::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("more than 1000 keys"), std::string::npos) << e.what();
+  }
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(ink::serialize_plan(sample_plan()));
+  const auto step = j["steps"][1];
+  j["steps"] = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i <= ink::kMaxPlanSteps; ++i) j["steps"].push_back(step);
+  try {
+    ink::parse_plan(j.dump(), "long.json");
+    FAIL();
+  } catch (const ink::Error& e) {
+    EXPECT_EQ(e.field(), "steps");
+  }
+}
+
 TEST(PlanHash, StableAndSensitiveToContentNotApproval) {
   ink::DrawingPlan p = sample_plan();
   const std::string h = ink::plan_hash(p);
