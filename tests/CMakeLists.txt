@@ -1,5 +1,6 @@
 add_subdirectory(core)
 if(NOT INK_CORE_ONLY)
+  add_subdirectory(hw)
   add_subdirectory(app)
 endif()
 if(INK_BUILD_BENCHMARKS)

@@ -17,5 +17,7 @@ int cmd_generate(int argc, char** argv);
 int cmd_plan(int argc, char** argv);
 /// inkctl sim: pick-and-place actions in the Bullet simulation, observations as PNG.
 int cmd_sim(int argc, char** argv);
+int cmd_emulate(int argc, char** argv);
+int cmd_send(int argc, char** argv);
 
 }  // namespace inkctl

@@ -1,4 +1,5 @@
-# Google Benchmark programs. Figures and commands: README.md, docs/simulation.md.
+# Google Benchmark programs (INK_BUILD_BENCHMARKS). Each gets one very short smoke run in ctest
+# (no timing asserted) so it cannot rot; figures come from full runs (docs/).
 find_package(benchmark REQUIRED)
 add_executable(bench_planning bench_planning.cpp)
 target_link_libraries(bench_planning PRIVATE ink_planning ink_scene benchmark::benchmark)
@@ -14,3 +15,10 @@ add_executable(bench_sim bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE ink_sim benchmark::benchmark)
 target_compile_definitions(bench_sim PRIVATE INK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME bench_sim_smoke COMMAND bench_sim --benchmark_filter=BM_PhysicsStep --benchmark_min_time=0.001)
+if(NOT INK_CORE_ONLY)
+  # Streaming throughput against the emulator (docs/hardware.md).
+  add_executable(bench_streaming bench_streaming.cpp)
+  target_link_libraries(bench_streaming PRIVATE ink_hw benchmark::benchmark)
+  add_test(NAME bench_streaming_smoke
+           COMMAND bench_streaming --benchmark_filter=CharacterCounting/5000/0 --benchmark_min_time=0.001)
+endif()
