@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "app/inkctl/cli_args.h"
 #include "app/inkctl/commands.h"
 #include "core/program/gcode_writer.h"
 #include "core/program/plan_io.h"
@@ -20,12 +21,6 @@
 namespace inkctl {
 
 namespace {
-
-bool wants_help(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i)
-    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) return true;
-  return false;
-}
 
 bool number(const char* s, double* out) {
   char* end = nullptr;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "app/inkctl/cli_args.h"
 #include "app/inkctl/commands.h"
 #include "core/planning/circuit_planner.h"
 #include "core/planning/episode.h"
@@ -18,12 +19,6 @@
 namespace inkctl {
 
 namespace {
-
-bool is_help(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i)
-    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) return true;
-  return false;
-}
 
 /// Value of option argv[i] (advances i); prints an error when missing.
 const char* value(int argc, char** argv, int& i) {
@@ -56,7 +51,7 @@ void print_issues(const std::string& file, const std::vector<ink::SceneIssue>& i
 }  // namespace
 
 int cmd_validate(int argc, char** argv) {
-  if (is_help(argc, argv) || argc < 2) {
+  if (wants_help(argc, argv) || argc < 2) {
     std::fprintf(argc < 2 ? stderr : stdout,
                  "usage: inkctl validate FILE...\n"
                  "Checks scene files; prints each problem as file:json.path: reason on stderr.\n"
@@ -92,7 +87,7 @@ double episode_total(const ink::Scene& s, const std::vector<ink::OracleAction>& 
 }  // namespace
 
 int cmd_generate(int argc, char** argv) {
-  if (is_help(argc, argv)) {
+  if (wants_help(argc, argv)) {
     std::printf(
         "usage: inkctl generate --task T --seed S [--count N] --out DIR [--planner P]\n"
         "Writes N seeded scenes of task T (seeds S..S+N-1) to DIR/T-<seed>.json, each with its\n"
@@ -195,7 +190,7 @@ nlohmann::ordered_json circuit_json(const ink::CircuitPlan& c) {
 }  // namespace
 
 int cmd_plan(int argc, char** argv) {
-  if (is_help(argc, argv) || argc < 2) {
+  if (wants_help(argc, argv) || argc < 2) {
     std::fprintf(
         argc < 2 ? stderr : stdout,
         "usage: inkctl plan FILE [--planner paper|anyangle|reference] [--oracle] [--json]\n"

@@ -1,11 +1,14 @@
 #include "core/program/plan_io.h"
 
+#include "core/util/json_shape.h"
+
 #include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "core/program/sha256.h"
 #include "core/scene/scene_io.h"
 #include "core/util/atomic_file.h"
+#include "core/util/json_shape.h"
 
 namespace ink {
 
@@ -71,38 +74,15 @@ struct Reader {
   }
 };
 
-/// Nesting depth and the most keys of one object, scanned from the raw text before parsing
-/// (deep nesting would make the parsed tree's destruction recurse; many keys make ordered
-/// objects quadratic). A key is a ':' outside strings inside an object.
+/// Refuses deep or key-heavy JSON before parsing (see core/util/json_shape.h).
 void check_shape(const std::string& text, const std::string& file) {
-  std::vector<char> open;
-  std::vector<std::size_t> keys;
-  bool in_str = false, esc = false;
-  for (char c : text) {
-    if (in_str) {
-      if (esc)
-        esc = false;
-      else if (c == '\\')
-        esc = true;
-      else if (c == '"')
-        in_str = false;
-    } else if (c == '"') {
-      in_str = true;
-    } else if (c == '{' || c == '[') {
-      open.push_back(c);
-      keys.push_back(0);
-      if (static_cast<int>(open.size()) > kMaxPlanJsonDepth)
-        throw Error(file, "",
-                    "JSON nested deeper than " + std::to_string(kMaxPlanJsonDepth) + " levels");
-    } else if ((c == '}' || c == ']') && !open.empty()) {
-      open.pop_back();
-      keys.pop_back();
-    } else if (c == ':' && !open.empty() && open.back() == '{' &&
-               ++keys.back() > kMaxPlanJsonKeys) {
-      throw Error(file, "",
-                  "a JSON object has more than " + std::to_string(kMaxPlanJsonKeys) + " keys");
-    }
-  }
+  const JsonShape shape = scan_json_shape(text);
+  if (shape.depth > kMaxPlanJsonDepth)
+    throw Error(file, "",
+                "JSON nested deeper than " + std::to_string(kMaxPlanJsonDepth) + " levels");
+  if (shape.keys > kMaxPlanJsonKeys)
+    throw Error(file, "",
+                "a JSON object has more than " + std::to_string(kMaxPlanJsonKeys) + " keys");
 }
 
 void merge_extra(ojson& j, const std::string& extra) {

@@ -6,6 +6,7 @@
 
 #include "core/scene/geometry2d.h"
 #include "core/util/atomic_file.h"
+#include "core/util/json_shape.h"
 
 namespace ink {
 
@@ -196,46 +197,6 @@ class Reader {
   }
 };
 
-// Minimal scan of the raw text, so a pathological file is refused before parsing: nesting
-// depth, and the most keys in one object (ordered JSON objects insert in linear time, so many
-// keys would make parsing quadratic). A key is a ':' outside strings.
-struct JsonShape {
-  int depth = 0;
-  std::size_t keys = 0;
-};
-JsonShape scan_json(const std::string& text) {
-  JsonShape out;
-  std::vector<std::size_t> keys;  // per open container; arrays never count keys
-  std::vector<char> kind;
-  bool in_str = false, esc = false;
-  for (char c : text) {
-    if (in_str) {
-      if (esc)
-        esc = false;
-      else if (c == '\\')
-        esc = true;
-      else if (c == '"')
-        in_str = false;
-      continue;
-    }
-    if (c == '"') {
-      in_str = true;
-    } else if (c == '{' || c == '[') {
-      kind.push_back(c);
-      keys.push_back(0);
-      out.depth = std::max(out.depth, static_cast<int>(kind.size()));
-    } else if (c == '}' || c == ']') {
-      if (!kind.empty()) {
-        kind.pop_back();
-        keys.pop_back();
-      }
-    } else if (c == ':' && !kind.empty() && kind.back() == '{') {
-      out.keys = std::max(out.keys, ++keys.back());
-    }
-  }
-  return out;
-}
-
 Side parse_side(Reader& r, const std::string& s, const std::string& p) {
   if (s == "robot") return Side::Robot;
   if (s == "power") return Side::Power;
@@ -409,7 +370,7 @@ Scene parse_scene(const std::string& text, const std::string& file,
   if (text.size() > kMaxSceneBytes)
     throw SceneError(file, {{SceneIssue::Severity::Error, "",
                              "file larger than " + std::to_string(kMaxSceneBytes) + " bytes"}});
-  const JsonShape shape = scan_json(text);
+  const JsonShape shape = scan_json_shape(text);
   if (shape.depth > kMaxJsonDepth)
     throw SceneError(file,
                      {{SceneIssue::Severity::Error, "",
