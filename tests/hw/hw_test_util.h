@@ -10,9 +10,29 @@
 #include <vector>
 
 #include "core/program/machine_program.h"
+#include "hw/program_streamer.h"
+#include "hw/pty_emulator.h"
 #include "hw/session_log.h"
 
 namespace inktest {
+
+/// Emulator options for a profile, motion time scaled by `scale` (0 = instant).
+inline ink::hw::EngineOptions engine(ink::hw::EmulatorProfile p, double scale) {
+  ink::hw::EngineOptions o;
+  o.profile = p;
+  o.time_scale = scale;
+  return o;
+}
+
+/// Streamer options with short polls and timeouts, so fault tests finish quickly.
+inline ink::hw::StreamerOptions fast_options() {
+  ink::hw::StreamerOptions o;
+  o.status_poll_ms = 20;
+  o.ack_timeout_ms = 400;
+  o.arm.banner_timeout_ms = 1000;
+  o.pump.banner_timeout_ms = 1000;
+  return o;
+}
 
 /// Opens a serial port (a pty slave here) by path at 115200 8N1; null on failure.
 inline std::unique_ptr<QSerialPort> open_port(const std::string& path) {

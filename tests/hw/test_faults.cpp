@@ -41,20 +41,11 @@ ink::DrawingPlan three_strokes() {
   return p;
 }
 
-EngineOptions engine(EmulatorProfile p, double scale) {
-  EngineOptions o;
-  o.profile = p;
-  o.time_scale = scale;
-  return o;
-}
+using inktest::engine;
 
 StreamerOptions rig_options() {
-  StreamerOptions o;
-  o.status_poll_ms = 20;
-  o.ack_timeout_ms = 400;
-  o.arm.banner_timeout_ms = 1000;
+  StreamerOptions o = inktest::fast_options();
   o.arm.banner_prefix = "InkArm";
-  o.pump.banner_timeout_ms = 1000;
   o.pump.banner_prefix = "InkPump";
   return o;
 }

@@ -31,21 +31,8 @@ ink::MachineProgram synthetic_program(int n) {
   return p;
 }
 
-EngineOptions engine(EmulatorProfile p, double scale) {
-  EngineOptions o;
-  o.profile = p;
-  o.time_scale = scale;
-  return o;
-}
-
-StreamerOptions fast_options() {
-  StreamerOptions o;
-  o.status_poll_ms = 20;
-  o.ack_timeout_ms = 400;
-  o.arm.banner_timeout_ms = 1000;
-  o.pump.banner_timeout_ms = 1000;
-  return o;
-}
+using inktest::engine;
+using inktest::fast_options;
 
 void stream_synthetic(StreamMode mode, int n, const std::string& log_name) {
   PtyEmulator emu(engine(EmulatorProfile::Grbl, 0));
