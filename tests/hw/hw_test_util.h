@@ -9,6 +9,8 @@
 #include <thread>
 #include <vector>
 
+#include <unistd.h>
+
 #include "core/program/machine_program.h"
 #include "hw/program_streamer.h"
 #include "hw/pty_emulator.h"
@@ -83,7 +85,8 @@ bool eventually(Pred done, double seconds = 2.0) {
 
 /// A fresh temporary file path for this test.
 inline std::string temp_path(const std::string& name) {
-  const std::string p = ::testing::TempDir() + "/" + name;
+  // The process id keeps two test runs at once (two checkouts, ctest -j) from sharing files.
+  const std::string p = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_" + name;
   std::remove(p.c_str());
   return p;
 }

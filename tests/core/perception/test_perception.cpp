@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -225,7 +226,9 @@ TEST(Capture, SaveLoadRoundTripFusesTheSame) {
   const auto cams = default_rig_cameras();
   const Scene s = test::mixed_scene(5);
   RgbdCapture cap{cams, render_all(s, cams)};
-  const std::string dir = (std::filesystem::temp_directory_path() / "ink_capture_test").string();
+  const std::string dir = (std::filesystem::temp_directory_path() /
+                           (std::to_string(::getpid()) + "_" + "ink_capture_test"))
+                              .string();
   std::filesystem::remove_all(dir);
   save_capture(dir, cap);
   const RgbdCapture back = load_capture(dir);

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -51,7 +52,7 @@ TEST(PlanIo, RoundTripKeepsContentAndUnknownFields) {
 }
 
 TEST(PlanIo, SaveLoadAtomic) {
-  const std::string path = ::testing::TempDir() + "/plan_roundtrip.json";
+  const std::string path = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_plan_roundtrip.json";
   ink::DrawingPlan p = sample_plan();
   ink::save_plan(p, path);
   EXPECT_EQ(ink::plan_hash(ink::load_plan(path)), ink::plan_hash(p));

@@ -1,5 +1,6 @@
 // Scene JSON: round trips, unknown fields, every validation message, hostile files, atomic saves.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -189,7 +190,8 @@ TEST(SceneIo, HostileFilesGiveErrorsNotCrashes) {
   expect_error(with(minimal(), "0.4, \"y\"", "1e999, \"y\""), "json", "number overflow");
 
   // A 100 MB file is refused by size before it is read into memory.
-  const fs::path big = fs::temp_directory_path() / "inkstudio_huge_scene.json";
+  const fs::path big =
+      fs::temp_directory_path() / (std::to_string(::getpid()) + "_" + "inkstudio_huge_scene.json");
   {
     std::ofstream f(big, std::ios::binary);
     f.seekp(100u << 20);
@@ -213,7 +215,8 @@ TEST(SceneIo, HostileFilesGiveErrorsNotCrashes) {
 }
 
 TEST(SceneIo, SaveIsAtomicAndLeavesNoTemporaries) {
-  const fs::path dir = fs::temp_directory_path() / "inkstudio_save_test";
+  const fs::path dir =
+      fs::temp_directory_path() / (std::to_string(::getpid()) + "_" + "inkstudio_save_test");
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path p = dir / "s.json";

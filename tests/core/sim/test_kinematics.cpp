@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -76,7 +77,8 @@ TEST(RobotModel, LoadsJacoWithMeshes) {
 }
 
 TEST(RobotModel, LoadsAnotherUrdfWithStlMesh) {
-  const auto dir = std::filesystem::temp_directory_path() / "ink_two_link";
+  const auto dir =
+      std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + "ink_two_link");
   std::filesystem::create_directories(dir / "meshes");
   {  // A unit-ish tetrahedron as ASCII STL.
     std::ofstream stl(dir / "meshes" / "tet.stl");
@@ -124,7 +126,8 @@ TEST(RobotModel, LoadsAnotherUrdfWithStlMesh) {
 
 TEST(RobotModel, BadFilesRaiseErrors) {
   EXPECT_THROW(RobotModel::load("/nonexistent.urdf"), Error);
-  const auto p = std::filesystem::temp_directory_path() / "ink_bad.urdf";
+  const auto p =
+      std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + "ink_bad.urdf");
   std::ofstream(p)
       << R"(<robot name="r"><link name="a"><visual><geometry><mesh filename="missing.obj"/></geometry></visual></link></robot>)";
   try {
