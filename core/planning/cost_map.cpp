@@ -6,11 +6,6 @@
 
 namespace ink {
 
-namespace {
-constexpr int kDc[8] = {1, -1, 0, 0, 1, 1, -1, -1};
-constexpr int kDr[8] = {0, 0, 1, -1, 1, -1, 1, -1};
-}  // namespace
-
 Vec3 CostMap::point(int i) const {
   const int c = i % cols_, r = i / cols_;
   const Vec2 p = terrain_->center(c, r);
@@ -74,8 +69,7 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   }
   // Clearance: a pixel is free when no blocked pixel centre (and no point outside the map) lies
   // closer than the clearance radius. The nearest blocked pixel of any unblocked pixel is a
-  // boundary pixel (it has an unblocked 8-neighbour), so stamping a disc around each boundary
-  // pixel is exact.
+  // boundary pixel, so stamping a disc around each boundary pixel is exact.
   const double rad_px = clearance_ / res_;
   const double need = rad_px * rad_px - 1e-6;
   const int R = static_cast<int>(std::ceil(rad_px));
@@ -96,11 +90,11 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
     for (int c = 0; c < cols_; ++c) {
       const int i = r * cols_ + c;
       if (!blocked[i]) continue;
-      bool boundary = false;
-      for (int k = 0; k < 8 && !boundary; ++k) {
-        const int c2 = c + kDc[k], r2 = r + kDr[k];
-        boundary = c2 >= 0 && r2 >= 0 && c2 < cols_ && r2 < rows_ && !blocked[r2 * cols_ + c2];
-      }
+      // A 4-neighbour test is enough: the blocked pixel nearest to an unblocked one has a
+      // 4-neighbour nearer still (one step towards it), which is therefore unblocked.
+      const bool boundary = (c > 0 && !blocked[i - 1]) || (c + 1 < cols_ && !blocked[i + 1]) ||
+                            (r > 0 && !blocked[i - cols_]) ||
+                            (r + 1 < rows_ && !blocked[i + cols_]);
       if (boundary) stamp(c, r);
     }
   // The workspace edge: pixels closer than the radius to the outside ring of centres.
