@@ -194,7 +194,7 @@ int cmd_plan(int argc, char** argv) {
     std::fprintf(
         argc < 2 ? stderr : stdout,
         "usage: inkctl plan FILE [--planner paper|anyangle|reference] [--oracle] [--json]\n"
-        "                   [--png OUT.png]\n"
+        "                   [--png OUT.png] [--require-feasible]\n"
         "Plans circuit A (robot+ to power+), paints it as ink, then plans B, and prints per\n"
         "circuit: feasibility, length, direct length, paper reward, resistance, ink volume.\n"
         "  --planner  anyangle (default: grid route pulled taut, 3D surface costs), paper\n"
@@ -203,11 +203,13 @@ int cmd_plan(int argc, char** argv) {
         "  --oracle   first run the scene's task.oracle actions by the paper's episode rule\n"
         "  --json     machine-readable output on stdout\n"
         "  --png      picture: heightmap colour-mapped, labels, A red, B blue\n"
-        "exit: 0 both circuits feasible, 1 some circuit infeasible, 2 usage, 3 bad scene\n");
+        "  --require-feasible  exit 1 when a circuit is infeasible\n"
+        "exit: 0 planned (an infeasible circuit is a result, shown with its reason), 1 a circuit\n"
+        "      is infeasible and --require-feasible was given, 2 usage, 3 bad scene\n");
     return argc < 2 ? kUsage : kOk;
   }
   std::string file, png;
-  bool json = false, oracle = false;
+  bool json = false, oracle = false, require_feasible = false;
   ink::PlannerKind planner = ink::PlannerKind::AnyAngle;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -216,6 +218,8 @@ int cmd_plan(int argc, char** argv) {
       json = true;
     else if (a == "--oracle")
       oracle = true;
+    else if (a == "--require-feasible")
+      require_feasible = true;
     else if (a == "--png" && (v = value(argc, argv, i)))
       png = v;
     else if (a == "--planner" && (v = value(argc, argv, i))) {
@@ -294,7 +298,8 @@ int cmd_plan(int argc, char** argv) {
     std::printf("  total reward %.3f  (weights %.2f / %.2f, mu %.2f)\n", plan.total_reward,
                 scene.reward.weight_a, scene.reward.weight_b, scene.reward.mu);
   }
-  return plan.circuits[0].feasible && plan.circuits[1].feasible ? kOk : kFailed;
+  const bool feasible = plan.circuits[0].feasible && plan.circuits[1].feasible;
+  return feasible || !require_feasible ? kOk : kFailed;
 }
 
 }  // namespace inkctl

@@ -32,7 +32,8 @@ cmp -s "$tmp/gen/draw-above-circuit-3.json" "$tmp/gen2/draw-above-circuit-3.json
 "$INKCTL" generate --task fly --seed 1 --out "$tmp/x" >"$tmp/out" 2>"$tmp/err"; check "generate unknown task" 2 $?
 contains "unknown task message" "$tmp/err" "unknown task \"fly\""
 
-"$INKCTL" plan "$tmp/gen/draw-above-circuit-3.json" >"$tmp/out" 2>"$tmp/err"; check "plan blocked circuit" 1 $?
+"$INKCTL" plan "$tmp/gen/draw-above-circuit-3.json" >"$tmp/out" 2>"$tmp/err"; check "plan blocked circuit" 0 $?
+"$INKCTL" plan "$tmp/gen/draw-above-circuit-3.json" --require-feasible >/dev/null 2>&1; check "plan blocked circuit, strict" 1 $?
 contains "blocked circuit reported" "$tmp/out" "circuit B: infeasible"
 "$INKCTL" plan "$tmp/gen/draw-above-circuit-3.json" --oracle --json --png "$tmp/p.png" >"$tmp/out.json" 2>"$tmp/err"; check "plan after oracle" 0 $?
 python3 - "$tmp/out.json" <<'PY' || fail=1
@@ -48,7 +49,7 @@ print("ok: json output")
 PY
 [ "$(head -c 8 "$tmp/p.png" | od -An -tx1 | tr -d ' ')" = "89504e470d0a1a0a" ]; check "png written" 0 $?
 "$INKCTL" plan "$SRC/scenes/remove-obstacle.json" --planner dijkstra >/dev/null 2>&1; check "bad planner name" 2 $?
-"$INKCTL" plan "$SRC/scenes/real-world-all-in-one.json" --planner paper >"$tmp/out" 2>&1; check "paper planner runs" 1 $?
+"$INKCTL" plan "$SRC/scenes/real-world-all-in-one.json" --planner paper >"$tmp/out" 2>&1; check "paper planner runs" 0 $?
 contains "paper planner named" "$tmp/out" "planner paper"
 "$INKCTL" frobnicate >/dev/null 2>&1; check "unknown command" 2 $?
 "$INKCTL" --help >"$tmp/out"; check "help" 0 $?
