@@ -297,6 +297,10 @@ int cmd_plan(int argc, char** argv) {
     }
     std::printf("  total reward %.3f  (weights %.2f / %.2f, mu %.2f)\n", plan.total_reward,
                 scene.reward.weight_a, scene.reward.weight_b, scene.reward.mu);
+    if (!oracle && !scene.task.oracle.empty())
+      std::printf(
+          "  the scene has an expert rearrangement (%zu steps): add --oracle to plan after it\n",
+          scene.task.oracle.size());
   }
   const bool feasible = plan.circuits[0].feasible && plan.circuits[1].feasible;
   return feasible || !require_feasible ? kOk : kFailed;
