@@ -3,15 +3,7 @@
 set -u
 INKCTL="$1"
 SRC="$2"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-check() {  # check NAME EXPECTED_RC ACTUAL_RC
-  if [ "$2" != "$3" ]; then echo "FAIL: $1: exit $3, expected $2"; fail=1; else echo "ok: $1"; fi
-}
-contains() {  # contains NAME FILE TEXT
-  if grep -qF -- "$3" "$2"; then echo "ok: $1"; else echo "FAIL: $1: '$3' not in $2:"; cat "$2"; fail=1; fi
-}
+. "$(dirname "${BASH_SOURCE[0]}")/cli_test_lib.sh"
 
 "$INKCTL" validate "$SRC"/scenes/*.json >"$tmp/out" 2>"$tmp/err"; check "validate shipped scenes" 0 $?
 contains "validate prints ok" "$tmp/out" "real-world-all-in-one.json: ok (3 objects"

@@ -3,15 +3,7 @@
 set -u
 INKCTL="$1"
 SRC="$2"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-check() {  # check NAME EXPECTED_RC ACTUAL_RC
-  if [ "$2" != "$3" ]; then echo "FAIL: $1: exit $3, expected $2"; fail=1; else echo "ok: $1"; fi
-}
-contains() {  # contains NAME FILE TEXT
-  if grep -qF -- "$3" "$2"; then echo "ok: $1"; else echo "FAIL: $1: '$3' not in $2:"; cat "$2"; fail=1; fi
-}
+. "$(dirname "${BASH_SOURCE[0]}")/cli_test_lib.sh"
 
 "$INKCTL" sim --scene "$SRC/scenes/remove-obstacle.json" --out "$tmp/o" >"$tmp/out" 2>"$tmp/err"; check "sim oracle" 0 $?
 contains "sim reports the step" "$tmp/out" "step 1: pick"
