@@ -3,7 +3,8 @@
 // pulled taut: greedy string pulling over straight free segments, and vertex relaxation (each bend
 // moves to the neighbouring pixel that shortens the path, or is dropped, until nothing improves).
 // Segment costs are 3D surface lengths, so a straight run over a ramp costs what the ink will
-// really cover.
+// really cover. The first search is guided by a coarse distance field (GoalField), so that a goal
+// behind a long obstacle does not send it into every pocket in front of the obstacle.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -190,10 +191,11 @@ struct PaddedGrid {
   double res = 0;
   int start = 0, goal = 0;  ///< padded indices
   int fine_start = 0, fine_goal = 0;
-  std::vector<std::uint8_t> ok;
-  std::vector<float> h;
+  std::vector<std::uint8_t>& ok;  ///< free cells (storage of the caller, reused between calls)
+  std::vector<float>& h;          ///< mean height of each free cell
 
-  PaddedGrid(const CostMap& m, int f, const std::vector<char>* veto)
+  PaddedGrid(const CostMap& m, int f, const std::vector<char>* veto,
+             std::vector<std::uint8_t>& ok_store, std::vector<float>& h_store)
       : cols((m.cols() + f - 1) / f),
         rows((m.rows() + f - 1) / f),
         stride((m.cols() + f - 1) / f + 4),
@@ -202,8 +204,10 @@ struct PaddedGrid {
         res(m.resolution() * f),
         fine_start(m.start()),
         fine_goal(m.goal()),
-        ok(static_cast<std::size_t>(stride) * (rows + 4), 0),
-        h(static_cast<std::size_t>(stride) * (rows + 4), 0.0f) {
+        ok(ok_store),
+        h(h_store) {
+    ok.assign(static_cast<std::size_t>(stride) * (rows + 4), 0);
+    h.assign(ok.size(), 0.0f);
     const std::vector<float>& H = m.terrain().height;
     const int fine_rows = m.rows();
     for (int r = 0; r < rows; ++r) {
@@ -237,9 +241,97 @@ struct PaddedGrid {
   }
 };
 
+/// Buffers of the searches, kept per thread between calls. Planning a scene touches a few MB;
+/// freed after every plan, malloc hands those pages back to the kernel and the next plan faults
+/// them in again, which cost more than the search itself on the benchmark machine (a VM).
+struct Scratch {
+  std::vector<std::uint8_t> ok, closed, open_ok;
+  std::vector<float> h, g;
+  std::vector<int> parent;
+  std::vector<char> veto;
+  BucketQueue open;
+};
+Scratch& scratch() {
+  static thread_local Scratch s;
+  return s;
+}
+
+/// Distances to the goal on a coarse grid, by a 16-move Dijkstra from the goal's cell over cells
+/// of kCell x kCell pixels: the first search's heuristic. It knows the way round obstacles, so
+/// that search stays in a corridor along the route instead of filling the basin in front of a
+/// long obstacle. It is optimistic where it matters: a cell is open when any of its pixels is
+/// free, a diagonal may cut a corner and a knight move needs only one of its two side cells, so
+/// a gap the fine search can pass is never closed. It can overrate a pixel's distance by up to
+/// the coarse lattice's direction error over the fine one, less `slack` (a cell diagonal for
+/// the pixel's and the goal's offsets from their cell centres).
+class GoalField {
+ public:
+  static constexpr int kShift = 2, kCell = 1 << kShift;
+
+  explicit GoalField(const CostMap& m) {
+    const int fc = m.cols(), fr = m.rows();
+    cols_ = (fc + kCell - 1) >> kShift;
+    rows_ = (fr + kCell - 1) >> kShift;
+    stride_ = cols_ + 4;
+    const int n = stride_ * (rows_ + 4);
+    std::vector<std::uint8_t> open(n, 0);
+    const std::uint8_t* fm = m.free_mask().data();
+    for (int r = 0; r < fr; ++r) {
+      std::uint8_t* row = &open[((r >> kShift) + 2) * stride_ + 2];
+      const std::uint8_t* src = fm + static_cast<std::ptrdiff_t>(r) * fc;
+      const int whole = fc >> kShift;
+      for (int c = 0; c < whole; ++c)
+        row[c] |= src[4 * c] | src[4 * c + 1] | src[4 * c + 2] | src[4 * c + 3];
+      for (int c = whole * kCell; c < fc; ++c) row[c >> kShift] |= src[c];
+    }
+    const double cell = m.resolution() * kCell;
+    slack_ = static_cast<float>(cell * std::sqrt(2.0));
+    d_.assign(n, std::numeric_limits<float>::infinity());
+    const Move16* mv = moves16();
+    int delta[16], via0[16], via1[16];
+    float len[16];
+    for (int k = 0; k < 16; ++k) {
+      delta[k] = mv[k].dr * stride_ + mv[k].dc;
+      via0[k] = mv[k].nvia ? mv[k].via[0][1] * stride_ + mv[k].via[0][0] : 0;
+      via1[k] = mv[k].nvia ? mv[k].via[1][1] * stride_ + mv[k].via[1][0] : 0;
+      len[k] = static_cast<float>(mv[k].len * cell);
+    }
+    std::vector<std::uint8_t> done(n, 0);
+    BucketQueue q(0, 1e-4);
+    const int g = index(m.goal() % fc, m.goal() / fc);
+    d_[g] = 0;
+    q.push(0, g);
+    while (!q.empty()) {
+      const int s = q.pop();
+      if (done[s]) continue;
+      done[s] = 1;
+      for (int k = 0; k < 16; ++k) {
+        const int t = s + delta[k];
+        if (!open[t] || done[t] || (k >= 8 && !open[s + via0[k]] && !open[s + via1[k]])) continue;
+        const float cand = d_[s] + len[k];
+        if (cand < d_[t]) {
+          d_[t] = cand;
+          q.push(cand, t);
+        }
+      }
+    }
+  }
+  /// Estimated distance (m) from fine pixel (c, r) to the goal; infinite where the goal cannot
+  /// be reached.
+  float h(int c, int r) const { return std::max(0.0f, d_[index(c, r)] - slack_); }
+
+ private:
+  int index(int c, int r) const { return ((r >> kShift) + 2) * stride_ + (c >> kShift) + 2; }
+  int cols_ = 0, rows_ = 0, stride_ = 0;
+  float slack_ = 0;
+  std::vector<float> d_;
+};
+
 /// `f_limit`: nodes whose lattice f exceeds it are not queued (the route is not wanted then).
-Route route16(const PaddedGrid& pg, const CostMap& m, double f_limit, const CancelToken* cancel,
-              std::size_t* expanded) {
+/// `field` (may be null) guides the search; without it the heuristic is the exact 16-move
+/// lattice distance on open ground, admissible and consistent, and the route lattice-optimal.
+Route route16(const PaddedGrid& pg, const CostMap& m, const GoalField* field, double f_limit,
+              const CancelToken* cancel, std::size_t* expanded) {
   Route out;
   const int stride = pg.stride, n = static_cast<int>(pg.ok.size());
   const int start = pg.start, goal = pg.goal;
@@ -261,17 +353,24 @@ Route route16(const PaddedGrid& pg, const CostMap& m, double f_limit, const Canc
     const double l = 2 * dy <= dx
                          ? dy * 2.23606797749979 + (dx - 2 * dy)
                          : (dx - dy) * 2.23606797749979 + (2 * dy - dx) * 1.4142135623730951;
-    return l * px;
+    if (!field) return l * px;
+    return std::max(l * px,
+                    static_cast<double>(field->h((c - 2) * pg.factor, (r - 2) * pg.factor)));
   };
-  std::vector<float> g(n, std::numeric_limits<float>::infinity());
-  std::vector<int> parent(n, -1);
-  std::vector<std::uint8_t> closed(n, 0);
+  Scratch& sc0 = scratch();
+  std::vector<float>& g = sc0.g;
+  std::vector<int>& parent = sc0.parent;
+  std::vector<std::uint8_t>& closed = sc0.closed;
+  g.assign(n, std::numeric_limits<float>::infinity());
+  parent.assign(n, -1);
+  closed.assign(n, 0);
   // open_ok: free and not yet expanded (a move's end must be, its via cells only free).
-  std::vector<std::uint8_t> open_ok(pg.ok);
+  sc0.open_ok = pg.ok;
   const std::uint8_t* ok = pg.ok.data();
-  std::uint8_t* can = open_ok.data();
+  std::uint8_t* can = sc0.open_ok.data();
   const double h0 = h16(start % stride, start / stride);
-  BucketQueue open(h0, 1e-4);
+  BucketQueue& open = sc0.open;
+  open.reset(h0, 1e-4);
   g[start] = 0;
   open.push(h0, start);
   while (!open.empty()) {
@@ -294,7 +393,7 @@ Route route16(const PaddedGrid& pg, const CostMap& m, double f_limit, const Canc
       const float cand = gs + (dz == 0 ? len[k] : std::sqrt(len2[k] + dz * dz));
       if (cand < g[q]) {
         const double f = cand + h16(sc + mv[k].dc, sr + mv[k].dr);
-        if (f > f_limit) continue;
+        if (f > f_limit || f == kInf) continue;  // (infinite: the field sees no way on)
         g[q] = cand;
         parent[q] = s;
         open.push(f, q);
@@ -320,11 +419,42 @@ Route route16(const PaddedGrid& pg, const CostMap& m, double f_limit, const Canc
 }
 
 /// Pulls a route taut and returns its vertices and surface length.
+/// Surface length of a polyline of pixels.
+double path_length(const CostMap& m, const std::vector<int>& v) {
+  double len = 0;
+  for (std::size_t k = 1; k < v.size(); ++k) len += seg(m, v[k - 1], v[k]);
+  return len;
+}
+
+/// The pixels under a polyline of free segments (their supercover, so every step between two
+/// of them is free), with cumulative surface costs.
+Route densify(const CostMap& m, const std::vector<int>& v) {
+  Route out;
+  out.chain.push_back(v.front());
+  for (std::size_t k = 1; k < v.size(); ++k) segment_pixels(m, v[k - 1], v[k], &out.chain);
+  out.g.assign(out.chain.size(), 0.0);
+  for (std::size_t k = 1; k < out.chain.size(); ++k)
+    out.g[k] = out.g[k - 1] + seg(m, out.chain[k - 1], out.chain[k]);
+  return out;
+}
+
+/// Pulls a route taut and returns its vertices and surface length. Relaxation moves one bend a
+/// pixel at a time, so a bend that only two coordinated moves would remove can survive it;
+/// pulling the result again over the pixels under it lets such bends go.
 std::vector<int> taut(const CostMap& m, const Route& r, double* length) {
   std::vector<int> v = string_pull(m, r.chain, r.g);
   relax(m, v);
-  *length = 0;
-  for (std::size_t k = 1; k < v.size(); ++k) *length += seg(m, v[k - 1], v[k]);
+  *length = path_length(m, v);
+  for (int round = 0; round < 4 && v.size() > 2; ++round) {
+    const Route dense = densify(m, v);
+    if (dense.g.back() == kInf) break;
+    std::vector<int> w = string_pull(m, dense.chain, dense.g);
+    relax(m, w);
+    const double len = path_length(m, w);
+    if (!(len < *length - 1e-9)) break;
+    v = std::move(w);
+    *length = len;
+  }
   return v;
 }
 
@@ -332,7 +462,14 @@ std::vector<int> taut(const CostMap& m, const Route& r, double* length) {
 
 PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
   PathSearch res;
-  const Route first = route16(PaddedGrid(m, 1, nullptr), m, kInf, cancel, &res.expanded);
+  Scratch& sc = scratch();
+  const GoalField field(m);
+  Route first =
+      route16(PaddedGrid(m, 1, nullptr, sc.ok, sc.h), m, &field, kInf, cancel, &res.expanded);
+  // The field never closes a gap the search can pass, so this is only a safety net.
+  if (first.chain.empty() && !first.cancelled)
+    first =
+        route16(PaddedGrid(m, 1, nullptr, sc.ok, sc.h), m, nullptr, kInf, cancel, &res.expanded);
   if (first.cancelled) {
     res.status = PathSearch::Status::Cancelled;
     return res;
@@ -351,7 +488,8 @@ PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
   // The veto is 3 px wide so that it also walls off the 2x coarser grid.
   if (res.vertices.size() > 2) {
     const int cols = m.cols();
-    std::vector<char> veto(static_cast<std::size_t>(cols) * m.rows(), 0);
+    std::vector<char>& veto = sc.veto;
+    veto.assign(static_cast<std::size_t>(cols) * m.rows(), 0);
     for (std::size_t k = 1; k < res.vertices.size(); ++k) {
       const int a = res.vertices[k - 1], b = res.vertices[k];
       const int ca = a % cols, ra = a / cols, cb = b % cols, rb = b / cols;
@@ -378,7 +516,9 @@ PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
     const double limit = res.cost * (1 + lattice16_excess()) + 1e-9;
     // The check runs on a 2x coarser grid: a quarter of the nodes, and only a hint (the result
     // is pulled taut on the full map and kept only when shorter).
-    const Route second = route16(PaddedGrid(m, 2, &veto), m, limit, cancel, &res.expanded);
+    // It runs without the field: its limit prunes by f, which must not overrate.
+    const Route second =
+        route16(PaddedGrid(m, 2, &veto, sc.ok, sc.h), m, nullptr, limit, cancel, &res.expanded);
     if (second.cancelled) {
       res.status = PathSearch::Status::Cancelled;
       return res;

@@ -29,6 +29,8 @@ class CostMap {
   double resolution() const { return res_; }
   CircuitId circuit() const { return circuit_; }
   bool free(int i) const { return free_[i] != 0; }
+  /// The free flags (1 free, 0 blocked), row-major.
+  const std::vector<std::uint8_t>& free_mask() const { return free_; }
   bool free(int col, int row) const {
     return col >= 0 && row >= 0 && col < cols_ && row < rows_ && free_[row * cols_ + col] != 0;
   }

@@ -1,6 +1,7 @@
 #pragma once
 // Binary-heap open list with lazy deletion, shared by the grid searches.
 
+#include <algorithm>
 #include <queue>
 #include <utility>
 #include <vector>
@@ -31,8 +32,16 @@ class GridQueue {
 /// boundary, i.e. within `width` overall for a monotone f.
 class BucketQueue {
  public:
-  BucketQueue(double base, double width) : base_(base), inv_(1.0 / width) {
-    entries_.reserve(1 << 14);
+  BucketQueue() = default;
+  BucketQueue(double base, double width) { reset(base, width); }
+  /// Empties the queue for a new search, keeping its memory.
+  void reset(double base, double width) {
+    base_ = base;
+    inv_ = 1.0 / width;
+    cursor_ = 0;
+    size_ = 0;
+    std::fill(head_.begin(), head_.end(), -1);
+    entries_.clear();
   }
   void push(double f, int node) {
     long k = static_cast<long>((f - base_) * inv_);
@@ -56,7 +65,7 @@ class BucketQueue {
   struct Entry {
     int node, next;  ///< next: previous entry of the same bucket (a singly linked stack)
   };
-  double base_, inv_;
+  double base_ = 0, inv_ = 1;
   long cursor_ = 0;
   std::size_t size_ = 0;
   std::vector<int> head_;       ///< per bucket: index of its newest entry, -1 when empty

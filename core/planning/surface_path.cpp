@@ -70,6 +70,15 @@ double integrate(const Terrain& t, Vec3 a, Vec3 b, std::vector<std::pair<double,
 
 }  // namespace
 
+void segment_pixels(const CostMap& m, int a, int b, std::vector<int>* out) {
+  const int cols = m.cols();
+  walk(a % cols, a / cols, b % cols, b / cols, [&](int c, int r) {
+    const int p = r * cols + c;
+    if (p != a) out->push_back(p);
+    return true;
+  });
+}
+
 double euclid3(const CostMap& m, int a, int b) {
   const int ca = a % m.cols(), ra = a / m.cols(), cb = b % m.cols(), rb = b / m.cols();
   const double dx = (cb - ca) * m.resolution(), dy = (rb - ra) * m.resolution();

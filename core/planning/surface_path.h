@@ -7,6 +7,11 @@
 
 namespace ink {
 
+/// Appends to `out` the pixels the straight segment between the centres of pixels a and b passes
+/// through, in order, without a (both pixels at a corner crossing, so each step to the next is
+/// a straight move between free pixels when the segment is free).
+void segment_pixels(const CostMap& map, int a, int b, std::vector<int>* out);
+
 /// Visits every pixel the straight segment between the centres of pixels a and b passes
 /// through (both pixels at a corner crossing); true when all of them are free. When `length`
 /// is given and the segment is free, it receives the 3D surface length along the segment

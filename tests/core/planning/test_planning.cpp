@@ -209,42 +209,6 @@ TEST(Planning, CoveredElectrodeIsReported) {
       << p.circuits[1].reason;
 }
 
-TEST(Planning, AnyAngleIsWithinOnePercentOfTheReferenceOnShippedScenes) {
-  // The reference searches every lattice move up to 8 px; its excess over the continuous
-  // optimum in free space is bounded by the lattice error (about 0.2 %), so the true optimum
-  // lies in [ref / (1 + err), ref]. Any-angle <= 1.01 * optimum is then guaranteed by
-  // any <= 1.01 * ref / (1 + err).
-  const double err = reference_lattice_error();
-  EXPECT_LT(err, 0.003);
-  int compared = 0;
-  for (const auto& entry :
-       std::filesystem::directory_iterator(std::filesystem::path(INK_SOURCE_DIR) / "scenes")) {
-    if (entry.path().extension() != ".json") continue;
-    const Scene s = load_scene(entry.path().string());
-    Terrain t = build_terrain(s);
-    for (CircuitId c : {CircuitId::A, CircuitId::B}) {
-      const CostMap m(s, t, c);
-      const PathSearch any = find_path(m, PlannerKind::AnyAngle);
-      const PathSearch ref = find_path(m, PlannerKind::Reference);
-      const PathSearch paper = find_path(m, PlannerKind::Paper);
-      ASSERT_EQ(any.status == PathSearch::Status::Found, ref.status == PathSearch::Status::Found)
-          << entry.path();
-      ASSERT_EQ(paper.status == PathSearch::Status::Found, ref.status == PathSearch::Status::Found)
-          << entry.path();
-      if (ref.status != PathSearch::Status::Found) continue;
-      const double la = polyline_length(surface_polyline(m, any.vertices));
-      const double lr = polyline_length(surface_polyline(m, ref.vertices));
-      const double lp = polyline_length(surface_polyline(m, paper.vertices));
-      EXPECT_LE(la, 1.01 * lr / (1 + err)) << entry.path() << " circuit " << to_string(c);
-      EXPECT_GE(lp, la * 0.999) << entry.path();
-      ++compared;
-      InkStroke st{c, s.ink.width, surface_polyline(m, any.vertices), ""};
-      paint_ink(t, st);
-    }
-  }
-  EXPECT_GE(compared, 8);
-}
-
 TEST(Planning, CancelledSearchReportsCancelled) {
   Scene s = make_empty_scene(false);
   s.objects = {cuboid("box", 0.40, 0.40125, 0.05, 0.30, 0.05)};

@@ -1,0 +1,78 @@
+// Path quality of the fast planners against the reference (dense-lattice A*), on the shipped
+// scenes and on generated ones, before and after their expert rearrangement.
+//
+// The reference searches every lattice move up to 8 px; its excess over the continuous optimum
+// in free space is bounded by the lattice error (about 0.2 %), so the true optimum lies in
+// [ref / (1 + err), ref]. Any-angle <= 1.01 * optimum is then guaranteed by
+// any <= 1.01 * ref / (1 + err).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "core/planning/circuit_planner.h"
+#include "core/planning/cost_map.h"
+#include "core/planning/episode.h"
+#include "core/planning/surface_path.h"
+#include "core/scene/scene_io.h"
+#include "core/scene/task_generator.h"
+
+namespace ink {
+namespace {
+
+/// Plans A then B (A painted as ink) with all three planners and checks any-angle against the
+/// reference; returns how many circuits were compared.
+int compare_with_reference(const Scene& s, const std::string& what) {
+  const double err = reference_lattice_error();
+  int compared = 0;
+  Terrain t = build_terrain(s);
+  for (CircuitId c : {CircuitId::A, CircuitId::B}) {
+    const CostMap m(s, t, c);
+    const PathSearch any = find_path(m, PlannerKind::AnyAngle);
+    const PathSearch ref = find_path(m, PlannerKind::Reference);
+    const PathSearch paper = find_path(m, PlannerKind::Paper);
+    const bool found = ref.status == PathSearch::Status::Found;
+    EXPECT_EQ(any.status == PathSearch::Status::Found, found) << what;
+    EXPECT_EQ(paper.status == PathSearch::Status::Found, found) << what;
+    if (!found || any.status != PathSearch::Status::Found) continue;
+    const double la = polyline_length(surface_polyline(m, any.vertices));
+    const double lr = polyline_length(surface_polyline(m, ref.vertices));
+    const double lp = polyline_length(surface_polyline(m, paper.vertices));
+    EXPECT_LE(la, 1.01 * lr / (1 + err)) << what << " circuit " << to_string(c);
+    EXPECT_GE(lp, la * 0.999) << what;
+    ++compared;
+    paint_ink(t, InkStroke{c, s.ink.width, surface_polyline(m, any.vertices), ""});
+  }
+  return compared;
+}
+
+TEST(PlannerQuality, AnyAngleIsWithinOnePercentOfTheReferenceOnShippedScenes) {
+  EXPECT_LT(reference_lattice_error(), 0.003);
+  int compared = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(INK_SOURCE_DIR) / "scenes")) {
+    if (entry.path().extension() != ".json") continue;
+    compared += compare_with_reference(load_scene(entry.path().string()), entry.path().string());
+  }
+  EXPECT_GE(compared, 8);
+}
+
+TEST(PlannerQuality, AnyAngleIsWithinOnePercentOfTheReferenceOnGeneratedScenes) {
+  const EpisodeScorer scorer = [](const Scene& s, const std::vector<OracleAction>& a) {
+    return run_episode(s, a, PlannerKind::AnyAngle).total_reward;
+  };
+  int compared = 0;
+  for (const std::string& task : paper_task_names())
+    for (std::uint64_t seed = 2; seed <= 4; ++seed) {
+      const Scene before = generate_task(task, seed, scorer).scene;
+      Scene after = before;
+      for (const auto& a : before.task.oracle) after = apply_action(after, a);
+      const std::string what = task + " seed " + std::to_string(seed);
+      compared += compare_with_reference(before, what + " before");
+      compared += compare_with_reference(after, what + " after");
+    }
+  EXPECT_GE(compared, 60);
+}
+
+}  // namespace
+}  // namespace ink
