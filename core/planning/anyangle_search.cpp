@@ -99,6 +99,9 @@ void relax(const CostMap& m, std::vector<int>& v) {
         if (c2 < 0 || r2 < 0 || c2 >= cols || r2 >= rows) continue;
         const int q = r2 * cols + c2;
         if (!m.free(q)) continue;
+        // The straight 3D distance never exceeds a surface length: most moves lengthen the
+        // path, and this rejects them without walking their segments.
+        if (euclid3(m, v[i - 1], q) + euclid3(m, q, v[i + 1]) >= best - 1e-12) continue;
         const double a = cached(v[i - 1], q);
         if (a >= best) continue;
         const double len = a + cached(q, v[i + 1]);

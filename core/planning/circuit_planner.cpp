@@ -88,7 +88,10 @@ bool circuit_drawn(const Scene& scene, const Terrain& t, CircuitId circuit) {
 ScenePlan plan_scene(const Scene& scene, PlannerKind planner, const CancelToken* cancel) {
   ScenePlan out;
   out.planner = planner;
-  Terrain terrain = build_terrain(scene);
+  // Kept per thread: a fresh 2 MB terrain per plan would be faulted in page by page each time
+  // (see Scratch in anyangle_search.cpp).
+  static thread_local Terrain terrain;
+  build_terrain(scene, &terrain);
   for (CircuitId c : {CircuitId::A, CircuitId::B}) {
     CircuitPlan& p = out.circuits[static_cast<int>(c)];
     double drawn_len = 0;

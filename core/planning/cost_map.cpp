@@ -31,72 +31,99 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   const Polarity own = circuit_polarity(circuit);
   const int other = circuit == CircuitId::A ? 1 : 0;
   const float insul = static_cast<float>(params_.insulation_height);
-  std::vector<std::uint8_t> blocked(n, 0);
-  flat_.assign(n, 1);
+  const float* H = t.height.data();
 
-  // Wall edges: check each undirected 8-neighbour edge once (E, N, NE, NW). Most edges are
-  // flat (dh == 0), so that case costs one compare.
+  // Per pixel, over its 8 neighbours: bit 0 when a height differs (not flat), bit 1 when one
+  // differs by more than max_slope * distance (a wall edge, which blocks both ends). Written as
+  // a gather over neighbours so the compiler vectorizes it; a neighbour past the map edge is
+  // replaced by the pixel itself (no difference), and on the first and last row a diagonal
+  // then falls on a side neighbour, whose axial test is the stricter one anyway.
   const float max_axial = static_cast<float>(params_.max_slope * res_);
   const float max_diag = static_cast<float>(params_.max_slope * res_ * std::sqrt(2.0));
-  const float* H = t.height.data();
-  auto edge = [&](int i, int j, float limit) {
-    const float dh = std::abs(H[j] - H[i]);
-    if (dh == 0.0f) return;
-    flat_[i] = flat_[j] = 0;
-    if (dh > limit) blocked[i] = blocked[j] = 1;
+  thread_local std::vector<std::uint8_t> code, blocked;
+  code.assign(n, 0);
+  blocked.assign(n, 0);
+  auto edge = [](float a, float b, float limit) {
+    const float dh = std::fabs(a - b);
+    return static_cast<std::uint8_t>((dh != 0.0f ? 1 : 0) | (dh > limit ? 2 : 0));
   };
   for (int r = 0; r < rows_; ++r) {
-    const int row = r * cols_;
-    const bool up = r + 1 < rows_;
-    for (int c = 0; c < cols_; ++c) {
-      const int i = row + c;
-      if (c + 1 < cols_) edge(i, i + 1, max_axial);
-      if (!up) continue;
-      edge(i, i + cols_, max_axial);
-      if (c + 1 < cols_) edge(i, i + cols_ + 1, max_diag);
-      if (c > 0) edge(i, i + cols_ - 1, max_diag);
-    }
+    const float* h = H + static_cast<std::ptrdiff_t>(r) * cols_;
+    const float* up = r + 1 < rows_ ? h + cols_ : h;
+    const float* dn = r > 0 ? h - cols_ : h;
+    std::uint8_t* out = &code[static_cast<std::size_t>(r) * cols_];
+    auto at = [&](int c) {
+      const int l = c > 0 ? c - 1 : c, rr = c + 1 < cols_ ? c + 1 : c;
+      return static_cast<std::uint8_t>(edge(h[c], h[l], max_axial) | edge(h[c], h[rr], max_axial) |
+                                       edge(h[c], up[c], max_axial) | edge(h[c], dn[c], max_axial) |
+                                       edge(h[c], up[l], max_diag) | edge(h[c], up[rr], max_diag) |
+                                       edge(h[c], dn[l], max_diag) | edge(h[c], dn[rr], max_diag));
+    };
+    out[0] = at(0);
+    const int last = cols_ - 1;  // (a local: stores to out may alias members)
+    for (int c = 1; c < last; ++c)
+      out[c] = edge(h[c], h[c - 1], max_axial) | edge(h[c], h[c + 1], max_axial) |
+               edge(h[c], up[c], max_axial) | edge(h[c], dn[c], max_axial) |
+               edge(h[c], up[c - 1], max_diag) | edge(h[c], up[c + 1], max_diag) |
+               edge(h[c], dn[c - 1], max_diag) | edge(h[c], dn[c + 1], max_diag);
+    if (cols_ > 1) out[cols_ - 1] = at(cols_ - 1);
   }
+  // Blocked: a wall edge, the other circuit's electrode, an uncovered zone, or the other
+  // circuit's ink less than the insulation height below the surface (NaN, no ink, compares
+  // false).
+  std::uint8_t foreign[129] = {};  // by electrode index + 1
+  for (std::size_t e = 0; e < scene.electrodes.bars.size() && e < 128; ++e)
+    foreign[e + 1] = scene.electrodes.bars[e].polarity != own ? 1 : 0;
+  const std::int8_t* el = t.electrode.data();
+  const std::uint8_t* forb = t.forbidden.data();
+  const std::int32_t* obj = t.object.data();
+  const float* iz = t.ink_z[other].data();
+  flat_.resize(n);
+  std::uint8_t* bl = blocked.data();
+  std::uint8_t* fl = flat_.data();
+  const std::uint8_t* cd = code.data();
   for (int i = 0; i < n; ++i) {
-    const int e = t.electrode[i];
-    if (e >= 0) {
-      const Electrode& bar = scene.electrodes.bars[e];
-      if (bar.polarity != own) blocked[i] = 1;
-    }
-    if (t.forbidden[i] && !(t.object[i] >= 0 && t.height[i] >= insul)) blocked[i] = 1;
-    const float iz = t.ink_z[other][i];
-    if (!std::isnan(iz) && t.height[i] - iz < insul) blocked[i] = 1;
+    const int covered = (obj[i] >= 0) & (H[i] >= insul);
+    bl[i] = static_cast<std::uint8_t>((cd[i] >> 1) | (forb[i] & (covered ^ 1)) |
+                                      (H[i] - iz[i] < insul));
+    fl[i] = static_cast<std::uint8_t>((cd[i] & 1) ^ 1);
   }
+  for (int i = 0; i < n; ++i)
+    if (el[i] >= 0) bl[i] |= foreign[el[i] + 1];
   // Clearance: a pixel is free when no blocked pixel centre (and no point outside the map) lies
   // closer than the clearance radius. The nearest blocked pixel of any unblocked pixel is a
-  // boundary pixel, so stamping a disc around each boundary pixel is exact.
+  // boundary pixel, so stamping a disc around each boundary pixel is exact. The disc is kept as
+  // a half-width per row offset.
   const double rad_px = clearance_ / res_;
   const double need = rad_px * rad_px - 1e-6;
   const int R = static_cast<int>(std::ceil(rad_px));
-  std::vector<std::pair<int, int>> disc;  // offsets (dc, dr) with dc^2 + dr^2 < need
+  std::vector<int> span(2 * R + 1, -1);  // per dr + R: largest dc with dc^2 + dr^2 < need
   for (int dr = -R; dr <= R; ++dr)
-    for (int dc = -R; dc <= R; ++dc)
-      if (dc * dc + dr * dr < need) disc.emplace_back(dc, dr);
-  free_.assign(n, 1);
-  for (int i = 0; i < n; ++i)
-    if (blocked[i]) free_[i] = 0;
-  auto stamp = [&](int c, int r) {
-    for (const auto& [dc, dr] : disc) {
-      const int c2 = c + dc, r2 = r + dr;
-      if (c2 >= 0 && r2 >= 0 && c2 < cols_ && r2 < rows_) free_[r2 * cols_ + c2] = 0;
-    }
-  };
-  for (int r = 0; r < rows_; ++r)
+    for (int dc = 0; dc <= R; ++dc)
+      if (dc * dc + dr * dr < need) span[dr + R] = dc;
+  free_.resize(n);
+  std::uint8_t* fr = free_.data();
+  for (int i = 0; i < n; ++i) fr[i] = bl[i] ^ 1;
+  for (int r = 0; r < rows_; ++r) {
+    const std::uint8_t* b = &blocked[static_cast<std::size_t>(r) * cols_];
+    const std::uint8_t* bu = r + 1 < rows_ ? b + cols_ : b;
+    const std::uint8_t* bd = r > 0 ? b - cols_ : b;
     for (int c = 0; c < cols_; ++c) {
-      const int i = r * cols_ + c;
-      if (!blocked[i]) continue;
+      if (!b[c]) continue;
       // A 4-neighbour test is enough: the blocked pixel nearest to an unblocked one has a
       // 4-neighbour nearer still (one step towards it), which is therefore unblocked.
-      const bool boundary = (c > 0 && !blocked[i - 1]) || (c + 1 < cols_ && !blocked[i + 1]) ||
-                            (r > 0 && !blocked[i - cols_]) ||
-                            (r + 1 < rows_ && !blocked[i + cols_]);
-      if (boundary) stamp(c, r);
+      const bool boundary =
+          (c > 0 && !b[c - 1]) || (c + 1 < cols_ && !b[c + 1]) || !bu[c] || !bd[c];
+      if (!boundary) continue;
+      for (int dr = -R; dr <= R; ++dr) {
+        const int r2 = r + dr, w = span[dr + R];
+        if (w < 0 || r2 < 0 || r2 >= rows_) continue;
+        const int lo = std::max(0, c - w), hi = std::min(cols_ - 1, c + w);
+        std::fill(&free_[static_cast<std::size_t>(r2) * cols_ + lo],
+                  &free_[static_cast<std::size_t>(r2) * cols_ + hi] + 1, 0);
+      }
     }
+  }
   // The workspace edge: pixels closer than the radius to the outside ring of centres.
   for (int r = 0; r < rows_; ++r)
     for (int c = 0; c < cols_; ++c) {
@@ -125,7 +152,8 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
     // Scanline flood fill from the start with 4-connectivity, which reaches exactly what the
     // searches reach: they step diagonally (or by a knight move) only when the side pixels are
     // free, so every such step has a 4-connected detour. Stops once the goal is reached.
-    std::vector<std::uint8_t> seen(n, 0);
+    thread_local std::vector<std::uint8_t> seen;
+    seen.assign(n, 0);
     std::vector<int> seeds{start_};
     while (!seeds.empty() && !connected_) {
       const int s0 = seeds.back();

@@ -31,6 +31,8 @@ class CostMap {
   bool free(int i) const { return free_[i] != 0; }
   /// The free flags (1 free, 0 blocked), row-major.
   const std::vector<std::uint8_t>& free_mask() const { return free_; }
+  /// The flat flags (see flat()), row-major.
+  const std::vector<std::uint8_t>& flat_mask() const { return flat_; }
   bool free(int col, int row) const {
     return col >= 0 && row >= 0 && col < cols_ && row < rows_ && free_[row * cols_ + col] != 0;
   }

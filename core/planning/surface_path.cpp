@@ -89,21 +89,51 @@ double euclid3(const CostMap& m, int a, int b) {
 bool segment_free(const CostMap& m, int a, int b, double* length) {
   const int cols = m.cols();
   const int ca = a % cols, ra = a / cols, cb = b % cols, rb = b / cols;
+  // The walk of walk() on pixel indices (both ends are on the map, so every pixel between them
+  // is too): the hot loop of the any-angle planner's pulling.
+  const std::uint8_t* fr = m.free_mask().data();
+  const std::uint8_t* fl = m.flat_mask().data();
+  thread_local std::vector<int> bumpy;  // non-flat pixels on the way
+  bumpy.clear();
+  const int sc = cb > ca ? 1 : -1, sr = rb > ra ? 1 : -1, srow = sr * cols;
+  const long adc = std::labs(cb - ca), adr = std::labs(rb - ra);
+  int p = a;
+  if (!fr[p]) return false;
+  if (!fl[p]) bumpy.push_back(p);
+  long ix = 0, iy = 0, lhs = adr, rhs = adc;  // lhs = (1 + 2 ix) adr, rhs = (1 + 2 iy) adc
+  while (ix < adc || iy < adr) {
+    if (lhs == rhs) {
+      if (!fr[p + sc] || !fr[p + srow]) return false;
+      if (!fl[p + sc]) bumpy.push_back(p + sc);
+      if (!fl[p + srow]) bumpy.push_back(p + srow);
+      p += sc + srow;
+      ++ix;
+      ++iy;
+      lhs += 2 * adr;
+      rhs += 2 * adc;
+    } else if (lhs < rhs) {
+      p += sc;
+      ++ix;
+      lhs += 2 * adr;
+    } else {
+      p += srow;
+      ++iy;
+      rhs += 2 * adc;
+    }
+    if (!fr[p]) return false;
+    if (!fl[p]) bumpy.push_back(p);
+  }
   // Parameter intervals around non-flat pixels on the way (0.75 px either side of the
   // projection of the pixel centre covers the pixel and the bilinear support).
   thread_local std::vector<std::pair<double, double>> spans;
   spans.clear();
   const double ddc = cb - ca, ddr = rb - ra, l2 = ddc * ddc + ddr * ddr;
   const double half = l2 > 0 ? 0.75 / std::sqrt(l2) : 1;
-  const bool ok = walk(ca, ra, cb, rb, [&](int c, int r) {
-    if (!m.free(c, r)) return false;
-    if (length && !m.flat(r * cols + c)) {
-      const double u = l2 > 0 ? ((c - ca) * ddc + (r - ra) * ddr) / l2 : 0;
+  if (length)
+    for (int q : bumpy) {
+      const double u = l2 > 0 ? ((q % cols - ca) * ddc + (q / cols - ra) * ddr) / l2 : 0;
       spans.emplace_back(u - half, u + half);
     }
-    return true;
-  });
-  if (!ok) return false;
   if (length) {
     if (spans.empty())
       *length = std::hypot(ddc * m.resolution(), ddr * m.resolution());

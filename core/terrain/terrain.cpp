@@ -28,17 +28,21 @@ const char* to_string(Label l) {
   return "?";
 }
 
-Terrain::Terrain(int cols, int rows, double resolution)
-    : height(static_cast<std::size_t>(cols) * rows, 0.0f),
-      label(static_cast<std::size_t>(cols) * rows, Label::Table),
-      forbidden(static_cast<std::size_t>(cols) * rows, 0),
-      electrode(static_cast<std::size_t>(cols) * rows, -1),
-      object(static_cast<std::size_t>(cols) * rows, -1),
-      cols_(cols),
-      rows_(rows),
-      res_(resolution) {
-  for (auto& z : ink_z)
-    z.assign(static_cast<std::size_t>(cols) * rows, std::numeric_limits<float>::quiet_NaN());
+Terrain::Terrain(int cols, int rows, double resolution) {
+  reset(cols, rows, resolution);
+}
+
+void Terrain::reset(int cols, int rows, double resolution) {
+  const std::size_t n = static_cast<std::size_t>(cols) * rows;
+  height.assign(n, 0.0f);
+  label.assign(n, Label::Table);
+  forbidden.assign(n, 0);
+  electrode.assign(n, -1);
+  object.assign(n, -1);
+  for (auto& z : ink_z) z.assign(n, std::numeric_limits<float>::quiet_NaN());
+  cols_ = cols;
+  rows_ = rows;
+  res_ = resolution;
 }
 
 bool Terrain::to_pixel(Vec2 p, int* col, int* row) const {
@@ -92,10 +96,17 @@ PixelBox pixel_box(const Terrain& t, const Pts& pts, double pad) {
 }  // namespace
 
 Terrain build_terrain(const Scene& s, double resolution) {
+  Terrain t;
+  build_terrain(s, &t, resolution);
+  return t;
+}
+
+void build_terrain(const Scene& s, Terrain* out, double resolution) {
   const double res = resolution > 0 ? resolution : s.workspace.resolution;
   const int cols = static_cast<int>(std::lround(s.workspace.size_x / res));
   const int rows = static_cast<int>(std::lround(s.workspace.size_y / res));
-  Terrain t(cols, rows, res);
+  Terrain& t = *out;
+  t.reset(cols, rows, res);
 
   if (s.waste) {
     const auto& w = *s.waste;
@@ -153,7 +164,6 @@ Terrain build_terrain(const Scene& s, double resolution) {
       }
   }
   for (const auto& st : s.strokes) paint_ink(t, st);
-  return t;
 }
 
 void paint_ink(Terrain& t, const InkStroke& st) {
@@ -165,8 +175,23 @@ void paint_ink(Terrain& t, const InkStroke& st) {
     std::vector<Vec2> seg{{a.x, a.y}, {b.x, b.y}};
     PixelBox box = pixel_box(t, seg, hw);
     const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
-    for (int r = box.r0; r <= box.r1; ++r)
-      for (int c = box.c0; c <= box.c1; ++c) {
+    const double res = t.resolution();
+    for (int r = box.r0; r <= box.r1; ++r) {
+      // Only the columns where this row can meet the stroke: points within hw of the segment
+      // have a segment point at most hw lower or higher, whose x spans [xl, xr].
+      int c0 = box.c0, c1 = box.c1;
+      const double y = (r + 0.5) * res;
+      if (dy != 0) {
+        double u0 = (y - hw - a.y) / dy, u1 = (y + hw - a.y) / dy;
+        if (u0 > u1) std::swap(u0, u1);
+        u0 = std::clamp(u0, 0.0, 1.0);
+        u1 = std::clamp(u1, 0.0, 1.0);
+        const double xl = std::min(a.x + u0 * dx, a.x + u1 * dx) - hw;
+        const double xr = std::max(a.x + u0 * dx, a.x + u1 * dx) + hw;
+        c0 = std::max(c0, static_cast<int>(std::floor(xl / res - 0.5)) - 1);
+        c1 = std::min(c1, static_cast<int>(std::ceil(xr / res - 0.5)) + 1);
+      }
+      for (int c = c0; c <= c1; ++c) {
         const Vec2 p = t.center(c, r);
         double u = l2 > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / l2 : 0;
         u = std::clamp(u, 0.0, 1.0);
@@ -176,6 +201,7 @@ void paint_ink(Terrain& t, const InkStroke& st) {
         if (std::isnan(zmap[i]) || z > zmap[i]) zmap[i] = z;
         if (z >= t.height[i] - 0.003f) t.label[i] = Label::Ink;
       }
+    }
   }
 }
 

@@ -28,6 +28,8 @@ class Terrain {
  public:
   Terrain() = default;
   Terrain(int cols, int rows, double resolution);
+  /// Empties the grids to a bare table of the given size, keeping their memory.
+  void reset(int cols, int rows, double resolution);
 
   int cols() const { return cols_; }
   int rows() const { return rows_; }
@@ -58,6 +60,8 @@ class Terrain {
 
 /// Rasterizes a scene at its workspace resolution (or `resolution` when > 0).
 Terrain build_terrain(const Scene& scene, double resolution = 0);
+/// The same into an existing terrain, reusing its memory (for repeated planning).
+void build_terrain(const Scene& scene, Terrain* out, double resolution = 0);
 
 /// Paints an ink stroke onto a terrain: each covered pixel records the stroke's z for its
 /// circuit, and the label becomes Ink where the ink lies on top (within 3 mm of the surface).
