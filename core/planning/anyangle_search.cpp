@@ -67,10 +67,11 @@ std::vector<int> string_pull(const CostMap& m, const std::vector<int>& chain,
 
 /// Moves bends to neighbouring pixels while that shortens the path; drops bends that are not
 /// needed. Stops when a full pass improves nothing (or after a bounded number of passes).
-void relax(const CostMap& m, std::vector<int>& v) {
+using SegmentMemo = std::unordered_map<std::uint64_t, double>;
+
+void relax(const CostMap& m, std::vector<int>& v, SegmentMemo& memo) {
   const int cols = m.cols(), rows = m.rows();
-  // Passes re-test the same segments: remember them.
-  std::unordered_map<std::uint64_t, double> memo;
+  // Passes (and later rounds) re-test the same segments: remember them.
   auto cached = [&](int a, int b) {
     const std::uint64_t key = static_cast<std::uint64_t>(std::min(a, b)) << 32 |
                               static_cast<std::uint32_t>(std::max(a, b));
@@ -213,7 +214,21 @@ struct PaddedGrid {
     h.assign(ok.size(), 0.0f);
     const std::vector<float>& H = m.terrain().height;
     const int fine_rows = m.rows();
-    for (int r = 0; r < rows; ++r) {
+    if (f == 1 && !veto) {  // the common case: a padded copy of the map
+      const std::uint8_t* fm = m.free_mask().data();
+      for (int r = 0; r < rows; ++r) {
+        std::uint8_t* okrow = &ok[pad(0, r)];
+        float* hrow = &h[pad(0, r)];
+        const std::uint8_t* frow = fm + static_cast<std::ptrdiff_t>(r) * fine_cols;
+        const float* Hrow = H.data() + static_cast<std::ptrdiff_t>(r) * fine_cols;
+        const int n = cols;
+        for (int c = 0; c < n; ++c) {
+          okrow[c] = frow[c];
+          hrow[c] = frow[c] ? Hrow[c] : 0.0f;
+        }
+      }
+    }
+    for (int r = 0; r < rows && !(f == 1 && !veto); ++r) {
       std::uint8_t* okrow = &ok[pad(0, r)];
       float* hrow = &h[pad(0, r)];
       for (int c = 0; c < cols; ++c) {
@@ -248,7 +263,7 @@ struct PaddedGrid {
 /// freed after every plan, malloc hands those pages back to the kernel and the next plan faults
 /// them in again, which cost more than the search itself on the benchmark machine (a VM).
 struct Scratch {
-  std::vector<std::uint8_t> ok, closed, open_ok;
+  std::vector<std::uint8_t> ok, state;
   std::vector<float> h, g;
   std::vector<int> parent;
   std::vector<char> veto;
@@ -363,24 +378,26 @@ Route route16(const PaddedGrid& pg, const CostMap& m, const GoalField* field, do
   Scratch& sc0 = scratch();
   std::vector<float>& g = sc0.g;
   std::vector<int>& parent = sc0.parent;
-  std::vector<std::uint8_t>& closed = sc0.closed;
-  g.assign(n, std::numeric_limits<float>::infinity());
-  parent.assign(n, -1);
-  closed.assign(n, 0);
-  // open_ok: free and not yet expanded (a move's end must be, its via cells only free).
-  sc0.open_ok = pg.ok;
+  // Node states. Bit 0: may still be reached (free, not expanded); bit 1: g and parent set.
+  // g and parent are only read once set, so they need no clearing between searches.
+  enum : std::uint8_t { kBlocked = 0, kFree = 1, kOpen = 3, kClosed = 2 };
+  std::vector<std::uint8_t>& state = sc0.state;
+  state = pg.ok;
+  g.resize(n);
+  parent.resize(n);
   const std::uint8_t* ok = pg.ok.data();
-  std::uint8_t* can = sc0.open_ok.data();
+  std::uint8_t* st = state.data();
   const double h0 = h16(start % stride, start / stride);
   BucketQueue& open = sc0.open;
   open.reset(h0, 1e-4);
   g[start] = 0;
+  parent[start] = -1;
+  st[start] = kOpen;
   open.push(h0, start);
   while (!open.empty()) {
     const int s = open.pop();
-    if (closed[s]) continue;
-    closed[s] = 1;
-    can[s] = 0;
+    if (st[s] == kClosed) continue;
+    st[s] = kClosed;
     ++*expanded;
     if (s == goal) break;
     if (cancel && (*expanded & 1023) == 0 && cancel->cancelled()) {
@@ -391,19 +408,22 @@ Route route16(const PaddedGrid& pg, const CostMap& m, const GoalField* field, do
     const float hs = pg.h[s], gs = g[s];
     for (int k = 0; k < 16; ++k) {
       const int q = s + delta[k];
-      if (!can[q] || !ok[s + via0[k]] || !ok[s + via1[k]]) continue;
+      const std::uint8_t sq = st[q];
+      // A move's end must be free and not expanded, its via cells only free.
+      if (!(sq & 1) || !ok[s + via0[k]] || !ok[s + via1[k]]) continue;
       const float dz = pg.h[q] - hs;
       const float cand = gs + (dz == 0 ? len[k] : std::sqrt(len2[k] + dz * dz));
-      if (cand < g[q]) {
+      if (!(sq & 2) || cand < g[q]) {
         const double f = cand + h16(sc + mv[k].dc, sr + mv[k].dr);
         if (f > f_limit || f == kInf) continue;  // (infinite: the field sees no way on)
         g[q] = cand;
         parent[q] = s;
+        st[q] = kOpen;
         open.push(f, q);
       }
     }
   }
-  if (!closed[goal]) return out;
+  if (st[goal] != kClosed) return out;
   for (int v = goal; v != -1; v = parent[v]) out.chain.push_back(pg.fine(v));
   std::reverse(out.chain.begin(), out.chain.end());
   // Cumulative surface costs along the chain, on the fine map (the floats above only order the
@@ -446,13 +466,14 @@ Route densify(const CostMap& m, const std::vector<int>& v) {
 /// pulling the result again over the pixels under it lets such bends go.
 std::vector<int> taut(const CostMap& m, const Route& r, double* length) {
   std::vector<int> v = string_pull(m, r.chain, r.g);
-  relax(m, v);
+  SegmentMemo memo;
+  relax(m, v, memo);
   *length = path_length(m, v);
   for (int round = 0; round < 4 && v.size() > 2; ++round) {
     const Route dense = densify(m, v);
     if (dense.g.back() == kInf) break;
     std::vector<int> w = string_pull(m, dense.chain, dense.g);
-    relax(m, w);
+    relax(m, w, memo);
     const double len = path_length(m, w);
     if (!(len < *length - 1e-9)) break;
     v = std::move(w);
@@ -507,6 +528,37 @@ PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
           }
       }
     }
+    // When every bend turns the same way, a copy of the path just outside its bends avoids the
+    // veto at almost the same cost, and the search would find it instead of the other side.
+    // A ray from each bend outwards to the nearest blocked pixel cuts such copies off.
+    const std::vector<int>& v = res.vertices;
+    int left = 0, right = 0;
+    for (std::size_t k = 1; k + 1 < v.size(); ++k) {
+      const long cross =
+          static_cast<long>(v[k] % cols - v[k - 1] % cols) * (v[k + 1] / cols - v[k] / cols) -
+          static_cast<long>(v[k] / cols - v[k - 1] / cols) * (v[k + 1] % cols - v[k] % cols);
+      (cross > 0 ? left : right) += cross != 0;
+    }
+    if (left == 0 || right == 0)
+      for (std::size_t k = 1; k + 1 < v.size(); ++k) {
+        const double c0 = v[k] % cols, r0 = v[k] / cols;
+        double d1c = c0 - v[k - 1] % cols, d1r = r0 - v[k - 1] / cols;
+        double d2c = v[k + 1] % cols - c0, d2r = v[k + 1] / cols - r0;
+        const double l1 = std::hypot(d1c, d1r), l2 = std::hypot(d2c, d2r);
+        const double oc = d1c / l1 - d2c / l2, orr = d1r / l1 - d2r / l2;  // outwards
+        const double lo = std::hypot(oc, orr);
+        if (!(lo > 0)) continue;
+        for (int step = 1;; ++step) {
+          const int c = static_cast<int>(std::lround(c0 + oc / lo * 0.5 * step));
+          const int r = static_cast<int>(std::lround(r0 + orr / lo * 0.5 * step));
+          if (!m.free(c, r)) break;
+          for (int dr = -1; dr <= 1; ++dr)
+            for (int dc = -1; dc <= 1; ++dc) {
+              const int cc = c + dc, rr = r + dr;
+              if (cc >= 0 && rr >= 0 && cc < cols && rr < m.rows()) veto[rr * cols + cc] = 1;
+            }
+        }
+      }
     const int keep = 4;  // pixels around the contacts stay open
     for (int p : {m.start(), m.goal()})
       for (int dr = -keep; dr <= keep; ++dr)
@@ -516,7 +568,9 @@ PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
         }
     // A route on the other side is only wanted if its taut length beats ours; its lattice
     // length is then below (1 + excess) times ours, so nothing beyond that bound is searched.
-    const double limit = res.cost * (1 + lattice16_excess()) + 1e-9;
+    // Plus two cells of the coarser grid it runs on: its cells stand for their corner pixel and
+    // keep up to a pixel more clearance, so a route costs a little more there.
+    const double limit = res.cost * (1 + lattice16_excess()) + 4 * m.resolution() + 1e-9;
     // The check runs on a 2x coarser grid: a quarter of the nodes, and only a hint (the result
     // is pulled taut on the full map and kept only when shorter).
     // It runs without the field: its limit prunes by f, which must not overrate.
