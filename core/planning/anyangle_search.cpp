@@ -470,11 +470,25 @@ std::vector<int> taut(const CostMap& m, const Route& r, double* length) {
   relax(m, v, memo);
   *length = path_length(m, v);
   for (int round = 0; round < 4 && v.size() > 2; ++round) {
-    const Route dense = densify(m, v);
+    Route dense = densify(m, v);
     if (dense.g.back() == kInf) break;
+    // Greedy pulling from the start keeps a bend that pulling from the goal removes (and the
+    // other way round), so pull both ways and keep the shorter.
     std::vector<int> w = string_pull(m, dense.chain, dense.g);
     relax(m, w, memo);
-    const double len = path_length(m, w);
+    double len = path_length(m, w);
+    std::reverse(dense.chain.begin(), dense.chain.end());
+    const double total = dense.g.back();
+    std::reverse(dense.g.begin(), dense.g.end());
+    for (double& x : dense.g) x = total - x;
+    std::vector<int> back = string_pull(m, dense.chain, dense.g);
+    std::reverse(back.begin(), back.end());
+    relax(m, back, memo);
+    const double len_back = path_length(m, back);
+    if (len_back < len) {
+      w = std::move(back);
+      len = len_back;
+    }
     if (!(len < *length - 1e-9)) break;
     v = std::move(w);
     *length = len;
