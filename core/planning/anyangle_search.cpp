@@ -263,7 +263,7 @@ struct PaddedGrid {
 /// freed after every plan, malloc hands those pages back to the kernel and the next plan faults
 /// them in again, which cost more than the search itself on the benchmark machine (a VM).
 struct Scratch {
-  std::vector<std::uint8_t> ok, state;
+  std::vector<std::uint8_t> ok, state, reachable;
   std::vector<float> h, g;
   std::vector<int> parent;
   std::vector<char> veto;
@@ -585,6 +585,18 @@ PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
     // Plus two cells of the coarser grid it runs on: its cells stand for their corner pixel and
     // keep up to a pixel more clearance, so a route costs a little more there.
     const double limit = res.cost * (1 + lattice16_excess()) + 4 * m.resolution() + 1e-9;
+    // Often no route is left at all (the path bends round the end of a long obstacle, whose
+    // other end is walled in): a flood fill on the full map proves it much faster than the
+    // search, which would first fill the pocket it starts in.
+    std::vector<std::uint8_t>& open = sc.reachable;
+    const int n = cols * m.rows();
+    open.resize(n);
+    const std::uint8_t* fm = m.free_mask().data();
+    for (int i = 0; i < n; ++i) open[i] = fm[i] & (veto[i] ? 0 : 1);
+    if (!four_connected(open.data(), cols, m.rows(), m.start(), m.goal())) {
+      res.status = PathSearch::Status::Found;
+      return res;
+    }
     // The check runs on a 2x coarser grid: a quarter of the nodes, and only a hint (the result
     // is pulled taut on the full map and kept only when shorter).
     // It runs without the field: its limit prunes by f, which must not overrate.

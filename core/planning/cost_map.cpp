@@ -6,6 +6,34 @@
 
 namespace ink {
 
+bool four_connected(const std::uint8_t* open, int cols, int rows, int a, int b) {
+  // Scanline flood fill from a; stops once b is reached.
+  thread_local std::vector<std::uint8_t> seen;
+  seen.assign(static_cast<std::size_t>(cols) * rows, 0);
+  thread_local std::vector<int> seeds;
+  seeds.assign(1, a);
+  while (!seeds.empty()) {
+    const int s0 = seeds.back();
+    seeds.pop_back();
+    if (seen[s0]) continue;
+    const int r = s0 / cols, row = r * cols;
+    int lo = s0 % cols, hi = lo;
+    while (lo > 0 && open[row + lo - 1] && !seen[row + lo - 1]) --lo;
+    while (hi + 1 < cols && open[row + hi + 1] && !seen[row + hi + 1]) ++hi;
+    for (int c = lo; c <= hi; ++c) seen[row + c] = 1;
+    if (b >= row + lo && b <= row + hi) return true;
+    for (int r2 : {r - 1, r + 1}) {
+      if (r2 < 0 || r2 >= rows) continue;
+      const int row2 = r2 * cols;
+      for (int c = lo; c <= hi; ++c)
+        if (open[row2 + c] && !seen[row2 + c] &&
+            (c == lo || !open[row2 + c - 1] || seen[row2 + c - 1]))
+          seeds.push_back(row2 + c);
+    }
+  }
+  return false;
+}
+
 Vec3 CostMap::point(int i) const {
   const int c = i % cols_, r = i / cols_;
   const Vec2 p = terrain_->center(c, r);
@@ -149,31 +177,10 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   goal_ = contact(Side::Power);
   const char* name = circuit == CircuitId::A ? "A" : "B";
   if (start_ >= 0 && goal_ >= 0 && free_[start_] && free_[goal_]) {
-    // Scanline flood fill from the start with 4-connectivity, which reaches exactly what the
-    // searches reach: they step diagonally (or by a knight move) only when the side pixels are
-    // free, so every such step has a 4-connected detour. Stops once the goal is reached.
-    thread_local std::vector<std::uint8_t> seen;
-    seen.assign(n, 0);
-    std::vector<int> seeds{start_};
-    while (!seeds.empty() && !connected_) {
-      const int s0 = seeds.back();
-      seeds.pop_back();
-      if (seen[s0]) continue;
-      const int r = s0 / cols_, row = r * cols_;
-      int lo = s0 % cols_, hi = lo;
-      while (lo > 0 && free_[row + lo - 1] && !seen[row + lo - 1]) --lo;
-      while (hi + 1 < cols_ && free_[row + hi + 1] && !seen[row + hi + 1]) ++hi;
-      for (int c = lo; c <= hi; ++c) seen[row + c] = 1;
-      if (goal_ >= row + lo && goal_ <= row + hi) connected_ = true;
-      for (int r2 : {r - 1, r + 1}) {
-        if (r2 < 0 || r2 >= rows_) continue;
-        const int row2 = r2 * cols_;
-        for (int c = lo; c <= hi; ++c)
-          if (free_[row2 + c] && !seen[row2 + c] &&
-              (c == lo || !free_[row2 + c - 1] || seen[row2 + c - 1]))
-            seeds.push_back(row2 + c);
-      }
-    }
+    // 4-connectivity reaches exactly what the searches reach: they step diagonally (or by a
+    // knight move) only when the side pixels are free, so every such step has a 4-connected
+    // detour.
+    connected_ = four_connected(free_.data(), cols_, rows_, start_, goal_);
   }
   auto covered = [&](int i) { return t.object[i] >= 0 || t.electrode[i] < 0; };
   const std::string c = std::string("circuit ") + name + ": ";

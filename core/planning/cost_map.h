@@ -76,4 +76,8 @@ class CostMap {
   std::string problem_;
 };
 
+/// True when pixel b is reachable from pixel a through 4-connected pixels whose `open` flag is
+/// set (cols x rows, row-major; a must be open).
+bool four_connected(const std::uint8_t* open, int cols, int rows, int a, int b);
+
 }  // namespace ink
