@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace ink {
@@ -61,40 +62,41 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   const float insul = static_cast<float>(params_.insulation_height);
   const float* H = t.height.data();
 
-  // Per pixel, over its 8 neighbours: bit 0 when a height differs (not flat), bit 1 when one
-  // differs by more than max_slope * distance (a wall edge, which blocks both ends). Written as
-  // a gather over neighbours so the compiler vectorizes it; a neighbour past the map edge is
-  // replaced by the pixel itself (no difference), and on the first and last row a diagonal
-  // then falls on a side neighbour, whose axial test is the stricter one anyway.
+  // Per pixel: bit 0 when a neighbour's height differs (not flat), bit 1 when one differs by
+  // more than max_slope * distance (a wall edge, which blocks both ends). Each undirected edge
+  // (E, N, NE, NW of every pixel) is tested once per row into a buffer, then ORed into both of
+  // its ends; written as plain loops over rows so that the compiler vectorizes them.
   const float max_axial = static_cast<float>(params_.max_slope * res_);
   const float max_diag = static_cast<float>(params_.max_slope * res_ * std::sqrt(2.0));
-  thread_local std::vector<std::uint8_t> code, blocked;
+  const int cols = cols_, rows = rows_;  // (locals: byte stores may alias members)
+  thread_local std::vector<std::uint8_t> code, blocked, edges;
   code.assign(n, 0);
-  blocked.assign(n, 0);
+  blocked.resize(n);
+  edges.assign(4 * static_cast<std::size_t>(cols), 0);
+  std::uint8_t* e_e = edges.data();
+  std::uint8_t* e_n = e_e + cols;
+  std::uint8_t* e_ne = e_n + cols;
+  std::uint8_t* e_nw = e_ne + cols;
   auto edge = [](float a, float b, float limit) {
     const float dh = std::fabs(a - b);
     return static_cast<std::uint8_t>((dh != 0.0f ? 1 : 0) | (dh > limit ? 2 : 0));
   };
-  for (int r = 0; r < rows_; ++r) {
-    const float* h = H + static_cast<std::ptrdiff_t>(r) * cols_;
-    const float* up = r + 1 < rows_ ? h + cols_ : h;
-    const float* dn = r > 0 ? h - cols_ : h;
-    std::uint8_t* out = &code[static_cast<std::size_t>(r) * cols_];
-    auto at = [&](int c) {
-      const int l = c > 0 ? c - 1 : c, rr = c + 1 < cols_ ? c + 1 : c;
-      return static_cast<std::uint8_t>(edge(h[c], h[l], max_axial) | edge(h[c], h[rr], max_axial) |
-                                       edge(h[c], up[c], max_axial) | edge(h[c], dn[c], max_axial) |
-                                       edge(h[c], up[l], max_diag) | edge(h[c], up[rr], max_diag) |
-                                       edge(h[c], dn[l], max_diag) | edge(h[c], dn[rr], max_diag));
-    };
-    out[0] = at(0);
-    const int last = cols_ - 1;  // (a local: stores to out may alias members)
-    for (int c = 1; c < last; ++c)
-      out[c] = edge(h[c], h[c - 1], max_axial) | edge(h[c], h[c + 1], max_axial) |
-               edge(h[c], up[c], max_axial) | edge(h[c], dn[c], max_axial) |
-               edge(h[c], up[c - 1], max_diag) | edge(h[c], up[c + 1], max_diag) |
-               edge(h[c], dn[c - 1], max_diag) | edge(h[c], dn[c + 1], max_diag);
-    if (cols_ > 1) out[cols_ - 1] = at(cols_ - 1);
+  for (int r = 0; r < rows; ++r) {
+    const float* h = H + static_cast<std::ptrdiff_t>(r) * cols;
+    std::uint8_t* out = code.data() + static_cast<std::ptrdiff_t>(r) * cols;
+    for (int c = 0; c + 1 < cols; ++c) e_e[c] = edge(h[c], h[c + 1], max_axial);
+    for (int c = 0; c + 1 < cols; ++c) out[c] |= e_e[c];
+    for (int c = 0; c + 1 < cols; ++c) out[c + 1] |= e_e[c];
+    if (r + 1 == rows) break;
+    const float* up = h + cols;
+    std::uint8_t* out_up = out + cols;
+    for (int c = 0; c < cols; ++c) e_n[c] = edge(h[c], up[c], max_axial);
+    for (int c = 0; c + 1 < cols; ++c) e_ne[c] = edge(h[c], up[c + 1], max_diag);
+    for (int c = 1; c < cols; ++c) e_nw[c] = edge(h[c], up[c - 1], max_diag);
+    for (int c = 0; c < cols; ++c) out[c] |= e_n[c] | e_ne[c] | e_nw[c];
+    for (int c = 0; c < cols; ++c) out_up[c] |= e_n[c];
+    for (int c = 0; c + 1 < cols; ++c) out_up[c + 1] |= e_ne[c];
+    for (int c = 1; c < cols; ++c) out_up[c - 1] |= e_nw[c];
   }
   // Blocked: a wall edge, the other circuit's electrode, an uncovered zone, or the other
   // circuit's ink less than the insulation height below the surface (NaN, no ink, compares
@@ -111,13 +113,23 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   std::uint8_t* fl = flat_.data();
   const std::uint8_t* cd = code.data();
   for (int i = 0; i < n; ++i) {
-    const int covered = (obj[i] >= 0) & (H[i] >= insul);
-    bl[i] = static_cast<std::uint8_t>((cd[i] >> 1) | (forb[i] & (covered ^ 1)) |
-                                      (H[i] - iz[i] < insul));
+    bl[i] = static_cast<std::uint8_t>(cd[i] >> 1);
     fl[i] = static_cast<std::uint8_t>((cd[i] & 1) ^ 1);
   }
-  for (int i = 0; i < n; ++i)
-    if (el[i] >= 0) bl[i] |= foreign[el[i] + 1];
+  for (int i = 0; i < n; ++i) bl[i] |= static_cast<std::uint8_t>(H[i] - iz[i] < insul);
+  for (int i0 = 0; i0 < n; i0 += 8) {  // zones and bars cover few pixels: skip 8 at a time
+    const int i1 = std::min(n, i0 + 8);
+    if (i1 - i0 == 8) {
+      std::uint64_t f, e;
+      std::memcpy(&f, forb + i0, 8);
+      std::memcpy(&e, el + i0, 8);
+      if (f == 0 && e == ~std::uint64_t{0}) continue;  // no zone, no bar (index -1 everywhere)
+    }
+    for (int i = i0; i < i1; ++i) {
+      if (forb[i] && !(obj[i] >= 0 && H[i] >= insul)) bl[i] = 1;
+      if (el[i] >= 0) bl[i] |= foreign[el[i] + 1];
+    }
+  }
   // Clearance: a pixel is free when no blocked pixel centre (and no point outside the map) lies
   // closer than the clearance radius. The nearest blocked pixel of any unblocked pixel is a
   // boundary pixel, so stamping a disc around each boundary pixel is exact. The disc is kept as
@@ -137,6 +149,14 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
     const std::uint8_t* bu = r + 1 < rows_ ? b + cols_ : b;
     const std::uint8_t* bd = r > 0 ? b - cols_ : b;
     for (int c = 0; c < cols_; ++c) {
+      if (c + 8 <= cols_ && (c & 7) == 0) {  // skip 8 unblocked pixels at a time
+        std::uint64_t w;
+        std::memcpy(&w, b + c, 8);
+        if (w == 0) {
+          c += 7;
+          continue;
+        }
+      }
       if (!b[c]) continue;
       // A 4-neighbour test is enough: the blocked pixel nearest to an unblocked one has a
       // 4-neighbour nearer still (one step towards it), which is therefore unblocked.
