@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <unordered_map>
 
@@ -221,10 +222,11 @@ struct PaddedGrid {
         float* hrow = &h[pad(0, r)];
         const std::uint8_t* frow = fm + static_cast<std::ptrdiff_t>(r) * fine_cols;
         const float* Hrow = H.data() + static_cast<std::ptrdiff_t>(r) * fine_cols;
+        std::memcpy(okrow, frow, static_cast<std::size_t>(cols));
         const int n = cols;
         for (int c = 0; c < n; ++c) {
-          okrow[c] = frow[c];
-          hrow[c] = frow[c] ? Hrow[c] : 0.0f;
+          const float z = Hrow[c];  // (loaded unconditionally, so the select vectorizes)
+          hrow[c] = frow[c] ? z : 0.0f;
         }
       }
     }
@@ -592,7 +594,9 @@ PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
     const int n = cols * m.rows();
     open.resize(n);
     const std::uint8_t* fm = m.free_mask().data();
-    for (int i = 0; i < n; ++i) open[i] = fm[i] & (veto[i] ? 0 : 1);
+    std::uint8_t* o = open.data();
+    const char* vt = veto.data();
+    for (int i = 0; i < n; ++i) o[i] = static_cast<std::uint8_t>(fm[i] & (vt[i] ^ 1));
     if (!four_connected(open.data(), cols, m.rows(), m.start(), m.goal())) {
       res.status = PathSearch::Status::Found;
       return res;
