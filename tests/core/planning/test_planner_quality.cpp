@@ -9,6 +9,8 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/planning/circuit_planner.h"
 #include "core/planning/cost_map.h"
@@ -61,17 +63,23 @@ TEST(PlannerQuality, AnyAngleIsWithinOnePercentOfTheReferenceOnGeneratedScenes) 
   const EpisodeScorer scorer = [](const Scene& s, const std::vector<OracleAction>& a) {
     return run_episode(s, a, PlannerKind::AnyAngle).total_reward;
   };
-  int compared = 0;
+  std::vector<std::pair<std::string, std::uint64_t>> cases;
   for (const std::string& task : paper_task_names())
-    for (std::uint64_t seed = 2; seed <= 4; ++seed) {
-      const Scene before = generate_task(task, seed, scorer).scene;
-      Scene after = before;
-      for (const auto& a : before.task.oracle) after = apply_action(after, a);
-      const std::string what = task + " seed " + std::to_string(seed);
-      compared += compare_with_reference(before, what + " before");
-      compared += compare_with_reference(after, what + " after");
-    }
-  EXPECT_GE(compared, 60);
+    for (std::uint64_t seed = 2; seed <= 4; ++seed) cases.emplace_back(task, seed);
+  // Scenes where an earlier version was more than 1 % longer than the reference: the lattice
+  // picked the wrong side of an obstacle and the check found a copy of the path instead of the
+  // other side (204, 215), or pulling kept a bend (228).
+  for (std::uint64_t seed : {204, 215, 228}) cases.emplace_back("all-in-one", seed);
+  int compared = 0;
+  for (const auto& [task, seed] : cases) {
+    const Scene before = generate_task(task, seed, scorer).scene;
+    Scene after = before;
+    for (const auto& a : before.task.oracle) after = apply_action(after, a);
+    const std::string what = task + " seed " + std::to_string(seed);
+    compared += compare_with_reference(before, what + " before");
+    compared += compare_with_reference(after, what + " after");
+  }
+  EXPECT_GE(compared, 66);
 }
 
 }  // namespace
