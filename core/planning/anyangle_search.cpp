@@ -502,6 +502,17 @@ std::vector<int> taut(const CostMap& m, const Route& r, double* length) {
 
 PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
   PathSearch res;
+  // A free straight segment whose surface length is within 0.05 % of the straight 3D distance
+  // (which bounds every path from below) is as good as any search result: the usual case once
+  // the scene is cleared. (Not exactly equal: the contacts sit on the bars, 0.5 mm up.)
+  double direct = 0;
+  if (m.start() >= 0 && m.goal() >= 0 && segment_free(m, m.start(), m.goal(), &direct) &&
+      direct <= euclid3(m, m.start(), m.goal()) * (1 + 5e-4)) {
+    res.status = PathSearch::Status::Found;
+    res.vertices = {m.start(), m.goal()};
+    res.cost = direct;
+    return res;
+  }
   Scratch& sc = scratch();
   const GoalField field(m);
   Route first =
