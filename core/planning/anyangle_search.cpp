@@ -1,10 +1,16 @@
-// Any-angle planner on the surface: grid A* over 16 moves (8 neighbours + knight moves, 3D step
-// costs, exact 16-move lattice heuristic, 0.1 mm bucket queue) for the route, then the route is
-// pulled taut: greedy string pulling over straight free segments, and vertex relaxation (each bend
-// moves to the neighbouring pixel that shortens the path, or is dropped, until nothing improves).
+// Any-angle planner on the surface.
+//  1. A free straight segment as short as the straight 3D distance is the answer.
+//  2. Otherwise a grid A* over 16 moves (8 neighbours + knight moves, 3D step costs, 0.1 mm
+//     bucket queue) finds the route, guided by a coarse distance field to the goal (GoalField)
+//     so that a goal behind a long obstacle does not send it into every pocket in front of it.
+//  3. The route is pulled taut: greedy string pulling over straight free segments, vertex
+//     relaxation (each bend moves to the neighbouring pixel that shortens the path, or is
+//     dropped), and pulling again over the pixels under the result, from both ends.
+//  4. The 16-move lattice overrates some directions by up to 2.7 %, which can pick the wrong
+//     side of an obstacle: a second search with the path walled off looks for the other side,
+//     within that bound, and the shorter taut path wins.
 // Segment costs are 3D surface lengths, so a straight run over a ramp costs what the ink will
-// really cover. The first search is guided by a coarse distance field (GoalField), so that a goal
-// behind a long obstacle does not send it into every pocket in front of the obstacle.
+// really cover. Search buffers are kept per thread between calls.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
