@@ -3,6 +3,8 @@
 
 #include <QSerialPort>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -83,11 +85,21 @@ bool eventually(Pred done, double seconds = 2.0) {
   return true;
 }
 
-/// A fresh temporary file path for this test.
+/// A fresh temporary file path for this test. The files are removed when the test program
+/// exits with every test passed (kept for a look otherwise).
 inline std::string temp_path(const std::string& name) {
   // The process id keeps two test runs at once (two checkouts, ctest -j) from sharing files.
   const std::string p = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_" + name;
   std::remove(p.c_str());
+  static std::vector<std::string>* made = [] {
+    static std::vector<std::string> list;
+    std::atexit([] {
+      if (!::testing::UnitTest::GetInstance()->Passed()) return;
+      for (const std::string& f : list) std::remove(f.c_str());
+    });
+    return &list;
+  }();
+  made->push_back(p);
   return p;
 }
 
