@@ -1,5 +1,5 @@
 // Any-angle planner on the surface.
-//  1. A free straight segment as short as the straight 3D distance is the answer.
+//  1. A free straight segment within 0.05 % of the straight 3D distance is the answer.
 //  2. Otherwise a grid A* over 16 moves (8 neighbours + knight moves, 3D step costs, 0.1 mm
 //     bucket queue) finds the route, guided by a coarse distance field to the goal (GoalField)
 //     so that a goal behind a long obstacle does not send it into every pocket in front of it.
@@ -396,6 +396,7 @@ Route route16(const PaddedGrid& pg, const CostMap& m, const GoalField* field, do
   const std::uint8_t* ok = pg.ok.data();
   std::uint8_t* st = state.data();
   const double h0 = h16(start % stride, start / stride);
+  if (!std::isfinite(h0)) return out;  // the field sees no way from the start
   BucketQueue& open = sc0.open;
   open.reset(h0, 1e-4);
   g[start] = 0;
@@ -449,7 +450,6 @@ Route route16(const PaddedGrid& pg, const CostMap& m, const GoalField* field, do
   return out;
 }
 
-/// Pulls a route taut and returns its vertices and surface length.
 /// Surface length of a polyline of pixels.
 double path_length(const CostMap& m, const std::vector<int>& v) {
   double len = 0;
@@ -508,6 +508,13 @@ std::vector<int> taut(const CostMap& m, const Route& r, double* length) {
 
 PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
   PathSearch res;
+  auto cancelled = [&] {
+    if (!cancel || !cancel->cancelled()) return false;
+    res.status = PathSearch::Status::Cancelled;
+    res.vertices.clear();
+    return true;
+  };
+  if (cancelled()) return res;
   // A free straight segment whose surface length is within 0.05 % of the straight 3D distance
   // (which bounds every path from below) is as good as any search result: the usual case once
   // the scene is cleared. (Not exactly equal: the contacts sit on the bars, 0.5 mm up.)
@@ -538,7 +545,9 @@ PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
                  "circuit's ink cut them off)";
     return res;
   }
+  if (cancelled()) return res;
   res.vertices = taut(m, first, &res.cost);
+  if (cancelled()) return res;
   // The 16-move lattice overrates some directions by up to 2.7 %, which can pick the wrong
   // side of an obstacle when both sides are close. When the taut path bends, search once more
   // with that path walled off (except near the contacts) and keep the shorter taut result.
@@ -623,13 +632,15 @@ PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
     // It runs without the field: its limit prunes by f, which must not overrate.
     const Route second =
         route16(PaddedGrid(m, 2, &veto, sc.ok, sc.h), m, nullptr, limit, cancel, &res.expanded);
-    if (second.cancelled) {
+    if (second.cancelled || cancelled()) {
       res.status = PathSearch::Status::Cancelled;
+      res.vertices.clear();
       return res;
     }
     if (!second.chain.empty()) {
       double len2 = 0;
       std::vector<int> v2 = taut(m, second, &len2);
+      if (cancelled()) return res;
       if (len2 < res.cost) {
         res.vertices = std::move(v2);
         res.cost = len2;

@@ -2,6 +2,8 @@
 // Binary-heap open list with lazy deletion, shared by the grid searches.
 
 #include <algorithm>
+#include <cassert>
+#include <cmath>
 #include <queue>
 #include <utility>
 #include <vector>
@@ -43,7 +45,9 @@ class BucketQueue {
     std::fill(head_.begin(), head_.end(), -1);
     entries_.clear();
   }
+  /// `f` must be finite (the caller skips nodes with an infinite estimate).
   void push(double f, int node) {
+    assert(std::isfinite(f));
     long k = static_cast<long>((f - base_) * inv_);
     if (k < cursor_) k = cursor_;
     if (static_cast<std::size_t>(k) >= head_.size())

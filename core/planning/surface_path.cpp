@@ -1,6 +1,7 @@
 #include "core/planning/surface_path.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdlib>
 #include <utility>
@@ -91,6 +92,7 @@ bool segment_free(const CostMap& m, int a, int b, double* length) {
   const int ca = a % cols, ra = a / cols, cb = b % cols, rb = b / cols;
   // The walk of walk() on pixel indices (both ends are on the map, so every pixel between them
   // is too): the hot loop of the any-angle planner's pulling.
+  assert(a >= 0 && b >= 0 && a < cols * m.rows() && b < cols * m.rows());
   const std::uint8_t* fr = m.free_mask().data();
   const std::uint8_t* fl = m.flat_mask().data();
   thread_local std::vector<int> bumpy;  // non-flat pixels on the way

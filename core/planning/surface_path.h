@@ -17,6 +17,7 @@ void segment_pixels(const CostMap& map, int a, int b, std::vector<int>* out);
 /// is given and the segment is free, it receives the 3D surface length along the segment
 /// (exact 2D length when every pixel on the way is flat at one height; otherwise integrated
 /// over bilinear heights in steps of a quarter pixel).
+/// a and b must be pixels of the map (0 <= a, b < cols * rows).
 bool segment_free(const CostMap& map, int a, int b, double* length = nullptr);
 
 /// 3D straight-line distance between two pixel centres on the surface (a lower bound of the

@@ -172,6 +172,7 @@ void paint_ink(Terrain& t, const InkStroke& st) {
   auto& zmap = t.ink_z[static_cast<int>(st.circuit)];
   for (std::size_t k = 0; k + 1 < st.points.size(); ++k) {
     const Vec3 a = st.points[k], b = st.points[k + 1];
+    if (!std::isfinite(a.x + a.y + a.z + b.x + b.y + b.z)) continue;  // nothing to paint
     std::vector<Vec2> seg{{a.x, a.y}, {b.x, b.y}};
     PixelBox box = pixel_box(t, seg, hw);
     const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;

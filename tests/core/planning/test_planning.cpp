@@ -219,6 +219,11 @@ TEST(Planning, CancelledSearchReportsCancelled) {
   EXPECT_EQ(find_path(m, PlannerKind::Reference, &cancel).status, PathSearch::Status::Cancelled);
   EXPECT_EQ(find_path(m, PlannerKind::AnyAngle, &cancel).status, PathSearch::Status::Cancelled);
   EXPECT_EQ(find_path(m, PlannerKind::Paper, &cancel).status, PathSearch::Status::Cancelled);
+  // Also when the answer is a straight segment found without a search.
+  const Scene open = make_empty_scene(false);
+  const Terrain t2 = build_terrain(open);
+  const CostMap m2(open, t2, CircuitId::A);
+  EXPECT_EQ(find_path(m2, PlannerKind::AnyAngle, &cancel).status, PathSearch::Status::Cancelled);
 }
 
 TEST(Planning, PlannerNames) {
