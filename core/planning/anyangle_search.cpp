@@ -8,7 +8,8 @@
 //     dropped), and pulling again over the pixels under the result, from both ends.
 //  4. The 16-move lattice overrates some directions by up to 2.7 %, which can pick the wrong
 //     side of an obstacle: a second search with the path walled off looks for the other side,
-//     within that bound, and the shorter taut path wins.
+//     within that bound, and the shorter taut path wins. Walled off, it can only find routes
+//     that do not cross the first path.
 // Segment costs are 3D surface lengths, so a straight run over a ramp costs what the ink will
 // really cover. Search buffers are kept per thread between calls.
 #include <algorithm>
