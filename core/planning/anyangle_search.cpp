@@ -159,14 +159,29 @@ const Move16* moves16() {
   return m.data();
 }
 
-/// Exact length of the shortest path over the 16-move lattice on open flat ground (pixels):
-/// admissible and consistent for the 16-move 3D costs.
-inline double lattice16(int a, int b, int cols) {
-  int dx = std::abs(a % cols - b % cols), dy = std::abs(a / cols - b / cols);
+/// Exact length of the shortest path over the 16-move lattice on open flat ground across
+/// dx x dy cells (dx, dy >= 0), in cells: admissible and consistent for the 16-move 3D costs.
+inline double lattice16(int dx, int dy) {
   if (dx < dy) std::swap(dx, dy);
   if (2 * dy <= dx) return dy * 2.23606797749979 + (dx - 2 * dy);
   return (dx - dy) * 2.23606797749979 + (2 * dy - dx) * 1.4142135623730951;
 }
+
+/// The 16 moves as index offsets on a grid of `stride` columns: the end, the two cells passed
+/// between (the start itself for axial moves) and the planar length for cells of `size` m.
+struct MoveTable {
+  int delta[16], via0[16], via1[16];
+  float len[16];
+  MoveTable(int stride, double size) {
+    const Move16* mv = moves16();
+    for (int k = 0; k < 16; ++k) {
+      delta[k] = mv[k].dr * stride + mv[k].dc;
+      via0[k] = mv[k].nvia ? mv[k].via[0][1] * stride + mv[k].via[0][0] : 0;
+      via1[k] = mv[k].nvia ? mv[k].via[1][1] * stride + mv[k].via[1][0] : 0;
+      len[k] = static_cast<float>(mv[k].len * size);
+    }
+  }
+};
 
 /// One grid route: 16-move A* from start to goal over free pixels not in `veto` (may be
 /// empty). Returns the pixel chain (empty when none) and its cumulative costs.
@@ -221,7 +236,6 @@ struct PaddedGrid {
     ok.assign(static_cast<std::size_t>(stride) * (rows + 4), 0);
     h.assign(ok.size(), 0.0f);
     const std::vector<float>& H = m.terrain().height;
-    const int fine_rows = m.rows();
     if (f == 1 && !veto) {  // the common case: a padded copy of the map
       const std::uint8_t* fm = m.free_mask().data();
       for (int r = 0; r < rows; ++r) {
@@ -236,8 +250,18 @@ struct PaddedGrid {
           hrow[c] = frow[c] ? z : 0.0f;
         }
       }
+    } else {
+      fill_cells(m, veto, H);
     }
-    for (int r = 0; r < rows && !(f == 1 && !veto); ++r) {
+    start = pad(fine_start % fine_cols / f, fine_start / fine_cols / f);
+    goal = pad(fine_goal % fine_cols / f, fine_goal / fine_cols / f);
+    ok[start] = ok[goal] = 1;
+  }
+  /// Cells of `factor` x `factor` pixels: free when all are free and not vetoed, at their mean
+  /// height.
+  void fill_cells(const CostMap& m, const std::vector<char>* veto, const std::vector<float>& H) {
+    const int f = factor, fine_rows = m.rows();
+    for (int r = 0; r < rows; ++r) {
       std::uint8_t* okrow = &ok[pad(0, r)];
       float* hrow = &h[pad(0, r)];
       for (int c = 0; c < cols; ++c) {
@@ -255,9 +279,6 @@ struct PaddedGrid {
         hrow[c] = all ? sum / static_cast<float>(f * f) : 0.0f;
       }
     }
-    start = pad(fine_start % fine_cols / f, fine_start / fine_cols / f);
-    goal = pad(fine_goal % fine_cols / f, fine_goal / fine_cols / f);
-    ok[start] = ok[goal] = 1;
   }
   int pad(int c, int r) const { return (r + 2) * stride + c + 2; }
   /// The fine pixel standing for a padded cell (the contacts map to themselves).
@@ -314,15 +335,9 @@ class GoalField {
     const double cell = m.resolution() * kCell;
     slack_ = static_cast<float>(cell * std::sqrt(2.0));
     d_.assign(n, std::numeric_limits<float>::infinity());
-    const Move16* mv = moves16();
-    int delta[16], via0[16], via1[16];
-    float len[16];
-    for (int k = 0; k < 16; ++k) {
-      delta[k] = mv[k].dr * stride_ + mv[k].dc;
-      via0[k] = mv[k].nvia ? mv[k].via[0][1] * stride_ + mv[k].via[0][0] : 0;
-      via1[k] = mv[k].nvia ? mv[k].via[1][1] * stride_ + mv[k].via[1][0] : 0;
-      len[k] = static_cast<float>(mv[k].len * cell);
-    }
+    const MoveTable mt(stride_, cell);
+    const int *delta = mt.delta, *via0 = mt.via0, *via1 = mt.via1;
+    const float* len = mt.len;
     std::vector<std::uint8_t> done(n, 0);
     BucketQueue q(0, 1e-4);
     const int g = index(m.goal() % fc, m.goal() / fc);
@@ -364,22 +379,14 @@ Route route16(const PaddedGrid& pg, const CostMap& m, const GoalField* field, do
   const int start = pg.start, goal = pg.goal;
   const int gc = goal % stride, gr = goal / stride;
   const Move16* mv = moves16();
-  int delta[16], via0[16], via1[16];
-  float len[16], len2[16];
   const double px = pg.res;
-  for (int k = 0; k < 16; ++k) {
-    delta[k] = mv[k].dr * stride + mv[k].dc;
-    via0[k] = mv[k].nvia ? mv[k].via[0][1] * stride + mv[k].via[0][0] : 0;
-    via1[k] = mv[k].nvia ? mv[k].via[1][1] * stride + mv[k].via[1][0] : 0;
-    len[k] = static_cast<float>(mv[k].len * px);
-    len2[k] = len[k] * len[k];
-  }
+  const MoveTable mt(stride, px);
+  const int *delta = mt.delta, *via0 = mt.via0, *via1 = mt.via1;
+  const float* len = mt.len;
+  float len2[16];
+  for (int k = 0; k < 16; ++k) len2[k] = len[k] * len[k];
   auto h16 = [&](int c, int r) {
-    int dx = c > gc ? c - gc : gc - c, dy = r > gr ? r - gr : gr - r;
-    if (dx < dy) std::swap(dx, dy);
-    const double l = 2 * dy <= dx
-                         ? dy * 2.23606797749979 + (dx - 2 * dy)
-                         : (dx - dy) * 2.23606797749979 + (2 * dy - dx) * 1.4142135623730951;
+    const double l = lattice16(c > gc ? c - gc : gc - c, r > gr ? r - gr : gr - r);
     if (!field) return l * px;
     return std::max(l * px,
                     static_cast<double>(field->h((c - 2) * pg.factor, (r - 2) * pg.factor)));
