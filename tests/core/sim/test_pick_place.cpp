@@ -46,6 +46,15 @@ Object make_object(ObjectKind kind) {
   return o;
 }
 
+/// An empty scene with one standard cuboid at (x, y), yaw 0.
+Scene one_cuboid_at(double x, double y) {
+  Scene s = make_empty_scene(false);
+  Object o = make_object(ObjectKind::Cuboid);
+  o.pose = {x, y, 0.0};
+  s.objects.push_back(o);
+  return s;
+}
+
 /// Smallest difference of two yaws for objects symmetric under a half turn.
 double yaw_error(double a, double b) {
   return std::abs(std::remainder(a - b, M_PI));
@@ -152,12 +161,6 @@ TEST(PickPlace, OneCuboid) {
   EXPECT_LT(r.pos_err, 0.005);
 }
 
-}  // namespace
-}  // namespace ink
-
-namespace ink {
-namespace {
-
 class PickPlaceStats : public ::testing::TestWithParam<ObjectKind> {};
 
 TEST_P(PickPlaceStats, HundredRandomTrials) {
@@ -189,12 +192,6 @@ TEST_P(PickPlaceStats, HundredRandomTrials) {
 INSTANTIATE_TEST_SUITE_P(Kinds, PickPlaceStats,
                          ::testing::Values(ObjectKind::Cuboid, ObjectKind::Prism, ObjectKind::Ramp),
                          [](const auto& info) { return std::string(to_string(info.param)); });
-
-}  // namespace
-}  // namespace ink
-
-namespace ink {
-namespace {
 
 /// Pick success over seeded trials with a calibration error of +/-5 mm in z (random sign) and
 /// up to +/-3 mm in x and y injected into every commanded position.
@@ -244,10 +241,7 @@ TEST(PickPlace, RobustToCalibrationErrorWithHeightmapZ) {
 
 TEST(PickPlace, StatusesOfFailedPrimitives) {
   const Observer obs;
-  Scene s = make_empty_scene(false);
-  Object o = make_object(ObjectKind::Cuboid);
-  o.pose = {0.4, 0.3, 0.0};
-  s.objects.push_back(o);
+  const Scene s = one_cuboid_at(0.4, 0.3);
   SimWorld w(s, jaco());
   ArmController arm(w);
   arm.reset_home();
@@ -292,12 +286,6 @@ TEST(PickPlace, DeterministicForTheSameSeed) {
   EXPECT_EQ(a.yaw_err, b.yaw_err);
   EXPECT_EQ(a.steps, b.steps);
 }
-
-}  // namespace
-}  // namespace ink
-
-namespace ink {
-namespace {
 
 TEST(SimWorld, RampDeckAndSlopesAreSurfaces) {
   // A block dropped onto the ramp's deck rests on the deck; one dropped onto a slope slides
@@ -362,20 +350,11 @@ TEST(SimWorld, InkOnADeckMovesWithTheRamp) {
   EXPECT_LT(px[0], 60);
 }
 
-}  // namespace
-}  // namespace ink
-
-namespace ink {
-namespace {
-
 TEST(PickPlace, HeldObjectPushedIntoTheTableIsACollision) {
   // Holding a block and driving the gripper down into the table: what the arm holds counts as
   // part of the arm, so the motion stops with Collision.
   const Observer obs;
-  Scene s = make_empty_scene(false);
-  Object o = make_object(ObjectKind::Cuboid);
-  o.pose = {0.4, 0.3, 0.0};
-  s.objects.push_back(o);
+  const Scene s = one_cuboid_at(0.4, 0.3);
   SimWorld w(s, jaco());
   ArmController arm(w);
   arm.reset_home();
@@ -386,20 +365,11 @@ TEST(PickPlace, HeldObjectPushedIntoTheTableIsACollision) {
   EXPECT_GT(w.tool_pose().translation().z(), 0.01);  // stopped before going through
 }
 
-}  // namespace
-}  // namespace ink
-
-namespace ink {
-namespace {
-
 TEST(PickPlace, TooHeavyObjectIsDropped) {
   // A 2.4 t "block": the grasp constraint's impulse limit cannot carry it, it slips out while
   // lifting and pick reports Dropped.
   const Observer obs;
-  Scene s = make_empty_scene(false);
-  Object o = make_object(ObjectKind::Cuboid);
-  o.pose = {0.4, 0.3, 0.0};
-  s.objects.push_back(o);
+  const Scene s = one_cuboid_at(0.4, 0.3);
   SimOptions heavy;
   heavy.object_density = 3.0e7;
   SimWorld w(s, jaco(), heavy);
