@@ -34,6 +34,25 @@ ink::MachineProgram synthetic_program(int n) {
 using inktest::engine;
 using inktest::fast_options;
 
+/// An emulated device on a pseudo-terminal, a port open on it and a streamer on that port.
+struct Rig {
+  PtyEmulator emu;
+  std::unique_ptr<QSerialPort> port;
+  std::unique_ptr<ProgramStreamer> streamer;
+  Rig(EmulatorProfile profile, double time_scale, const StreamerOptions& o = fast_options())
+      : emu(engine(profile, time_scale)), port(open_port(emu.slave_path())) {
+    if (port) streamer = std::make_unique<ProgramStreamer>(port.get(), nullptr, o, nullptr);
+  }
+  /// Opens the port and runs the streamer's handshake; false with `err` set otherwise.
+  bool connect(std::string* err) {
+    if (!streamer) {
+      *err = "cannot open " + emu.slave_path();
+      return false;
+    }
+    return streamer->connect(err);
+  }
+};
+
 void stream_synthetic(StreamMode mode, int n, const std::string& log_name) {
   PtyEmulator emu(engine(EmulatorProfile::Grbl, 0));
   auto port = open_port(emu.slave_path());
@@ -83,12 +102,11 @@ TEST(Streaming, SendResponse) {
 
 TEST(Streaming, CharacterCountingKeepsTheBufferBusyWithoutOverflow) {
   // With motion taking time, the planner fills and the host must wait on the budget.
-  PtyEmulator emu(engine(EmulatorProfile::Grbl, 0.1));
-  auto port = open_port(emu.slave_path());
-  ASSERT_TRUE(port);
-  ProgramStreamer s(port.get(), nullptr, fast_options(), nullptr);
+  Rig rig(EmulatorProfile::Grbl, 0.1);
   std::string err;
-  ASSERT_TRUE(s.connect(&err)) << err;
+  ASSERT_TRUE(rig.connect(&err)) << err;
+  PtyEmulator& emu = rig.emu;
+  ProgramStreamer& s = *rig.streamer;
   const ink::MachineProgram prog = synthetic_program(400);
   const StreamReport rep = s.run(prog, prog.plan_hash);
   EXPECT_EQ(rep.status, StreamStatus::Done) << rep.message;
@@ -108,14 +126,13 @@ TEST(Streaming, SingleGrblControllerDrivesThePumpOnTheSpindle) {
   ink::ProgramOptions po;
   po.rig = ink::RigProfile::Grbl;
   const ink::MachineProgram prog = ink::make_program(plan, po);
-  PtyEmulator emu(engine(EmulatorProfile::Grbl, 0.002));
-  auto port = open_port(emu.slave_path());
-  ASSERT_TRUE(port);
   StreamerOptions o = fast_options();
   o.arm.banner_prefix = "Grbl 1.1";
-  ProgramStreamer s(port.get(), nullptr, o, nullptr);
+  Rig rig(EmulatorProfile::Grbl, 0.002, o);
   std::string err;
-  ASSERT_TRUE(s.connect(&err)) << err;
+  ASSERT_TRUE(rig.connect(&err)) << err;
+  PtyEmulator& emu = rig.emu;
+  ProgramStreamer& s = *rig.streamer;
   const StreamReport rep = s.run(prog, ink::plan_hash(plan));
   ASSERT_EQ(rep.status, StreamStatus::Done) << rep.message;
   std::vector<std::string> want;
@@ -128,12 +145,11 @@ TEST(Streaming, SingleGrblControllerDrivesThePumpOnTheSpindle) {
 }
 
 TEST(Streaming, CancelStopsTheMachineAndReportsProgress) {
-  PtyEmulator emu(engine(EmulatorProfile::Grbl, 0));
-  auto port = open_port(emu.slave_path());
-  ASSERT_TRUE(port);
-  ProgramStreamer s(port.get(), nullptr, fast_options(), nullptr);
+  Rig rig(EmulatorProfile::Grbl, 0);
   std::string err;
-  ASSERT_TRUE(s.connect(&err)) << err;
+  ASSERT_TRUE(rig.connect(&err)) << err;
+  PtyEmulator& emu = rig.emu;
+  ProgramStreamer& s = *rig.streamer;
   const ink::MachineProgram prog = synthetic_program(3000);
   ink::CancelToken cancel;
   double last_fraction = 0;
@@ -156,12 +172,11 @@ TEST(Streaming, CancelStopsTheMachineAndReportsProgress) {
 }
 
 TEST(Streaming, RefusesAChangedPlan) {
-  PtyEmulator emu(engine(EmulatorProfile::Grbl, 0));
-  auto port = open_port(emu.slave_path());
-  ASSERT_TRUE(port);
-  ProgramStreamer s(port.get(), nullptr, fast_options(), nullptr);
+  Rig rig(EmulatorProfile::Grbl, 0);
   std::string err;
-  ASSERT_TRUE(s.connect(&err)) << err;
+  ASSERT_TRUE(rig.connect(&err)) << err;
+  PtyEmulator& emu = rig.emu;
+  ProgramStreamer& s = *rig.streamer;
   const ink::MachineProgram prog = synthetic_program(10);
   const StreamReport rep = s.run(prog, "0123456789abcdef");
   EXPECT_EQ(rep.status, StreamStatus::Refused);
@@ -170,12 +185,11 @@ TEST(Streaming, RefusesAChangedPlan) {
 }
 
 TEST(Streaming, RefusesATwoPortProgramOnOnePort) {
-  PtyEmulator emu(engine(EmulatorProfile::Grbl, 0));
-  auto port = open_port(emu.slave_path());
-  ASSERT_TRUE(port);
-  ProgramStreamer s(port.get(), nullptr, fast_options(), nullptr);
+  Rig rig(EmulatorProfile::Grbl, 0);
   std::string err;
-  ASSERT_TRUE(s.connect(&err)) << err;
+  ASSERT_TRUE(rig.connect(&err)) << err;
+  PtyEmulator& emu = rig.emu;
+  ProgramStreamer& s = *rig.streamer;
   ink::MachineProgram prog = synthetic_program(10);
   prog.rig = ink::RigProfile::ArmAndPump;  // would send M3/M5 to the arm
   const StreamReport rep = s.run(prog, prog.plan_hash);
@@ -184,14 +198,12 @@ TEST(Streaming, RefusesATwoPortProgramOnOnePort) {
 }
 
 TEST(Streaming, WrongDeviceOnThePortIsRefused) {
-  PtyEmulator emu(engine(EmulatorProfile::Pump, 0));
-  auto port = open_port(emu.slave_path());
-  ASSERT_TRUE(port);
   StreamerOptions o = fast_options();
   o.arm.banner_prefix = "InkArm";
-  ProgramStreamer s(port.get(), nullptr, o, nullptr);
+  Rig rig(EmulatorProfile::Pump, 0, o);
+  ASSERT_TRUE(rig.port);
   std::string err;
-  EXPECT_FALSE(s.connect(&err));
+  EXPECT_FALSE(rig.connect(&err));
   EXPECT_NE(err.find("unexpected device"), std::string::npos) << err;
 }
 
