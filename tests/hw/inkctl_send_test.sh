@@ -14,6 +14,17 @@ pump_pid=""
 cleanup() { [ -n "$arm_pid" ] && kill "$arm_pid" 2>/dev/null; [ -n "$pump_pid" ] && kill "$pump_pid" 2>/dev/null; }
 trap cleanup EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
+# Replaces the arm emulator by one started with extra options "$2..."; its output goes to
+# $work/$1.out and its pty path to $arm.
+restart_arm() {
+  local name="$1"
+  shift
+  kill "$arm_pid"
+  "$inkctl" emulate --profile arm --time-scale 0.001 "$@" >"$work/$name.out" 2>"$work/$name.err" &
+  arm_pid=$!
+  for _ in $(seq 1 200); do [ -s "$work/$name.out" ] && break; sleep 0.05; done
+  arm=$(head -n1 "$work/$name.out")
+}
 
 "$inkctl" emulate --profile arm --time-scale 0.001 >"$work/arm.out" 2>"$work/arm.err" &
 arm_pid=$!
@@ -58,22 +69,14 @@ lines=$("$inkctl" send --plan "$plan" --print | grep -c '^arm |')
 [ "$sent" -ge "$lines" ] || fail "only $sent of $lines arm lines logged"
 
 # A fault on the arm's 12th line: the pump is forced off and the operator confirms the resume.
-kill "$arm_pid"
-"$inkctl" emulate --profile arm --time-scale 0.001 --error-on-line 12 >"$work/arm2.out" 2>"$work/arm2.err" &
-arm_pid=$!
-for _ in $(seq 1 200); do [ -s "$work/arm2.out" ] && break; sleep 0.05; done
-arm=$(head -n1 "$work/arm2.out")
+restart_arm arm2 --error-on-line 12
 echo n | "$inkctl" send --plan "$plan" --arm "$arm" --pump "$pump" --approve-hash "$hash" \
   --log "$work/declined.log" --banner-timeout 1000 --resume-prompt 2>"$work/declined.err"
 rc=$?
 [ "$rc" -eq 4 ] || fail "declined resume: exit $rc, want 4: $(cat "$work/declined.err")"
 grep -q "error:20" "$work/declined.err" || fail "fault not reported: $(cat "$work/declined.err")"
 grep -q "resume with: --from" "$work/declined.err" || fail "no resume point reported"
-kill "$arm_pid"
-"$inkctl" emulate --profile arm --time-scale 0.001 --error-on-line 12 >"$work/arm3.out" 2>"$work/arm3.err" &
-arm_pid=$!
-for _ in $(seq 1 200); do [ -s "$work/arm3.out" ] && break; sleep 0.05; done
-arm=$(head -n1 "$work/arm3.out")
+restart_arm arm3 --error-on-line 12
 echo y | "$inkctl" send --plan "$plan" --arm "$arm" --pump "$pump" --approve-hash "$hash" \
   --log "$work/resumed.log" --banner-timeout 1000 --resume-prompt 2>"$work/resumed.err"
 rc=$?
