@@ -36,7 +36,9 @@ std::string strip(const std::string& raw) {
       continue;
     }
     if (c == ';') break;
-    if (c == ' ' || c == '\t' || c == '\r') continue;
+    // GRBL's protocol.c drops whitespace and control characters, and '/' (block delete is not
+    // supported), outside comments.
+    if (static_cast<unsigned char>(c) <= ' ' || c == '/') continue;
     s += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   }
   return s;
@@ -103,7 +105,11 @@ void GrblEngine::reset(double now) {
   busy_ = false;
   busy_reply_.clear();
   run_ = Run::Idle;
+  if (sleep_) alarm_ = true;  // GRBL re-initializes into an alarm state after sleep
+  sleep_ = false;
+  door_ = false;
   spindle_ = 0;
+  feed_ovr_ = rapid_ovr_ = spindle_ovr_ = 100;  // overrides back to their defaults
   feed_ = 0;  // gc_init(): modal state back to defaults (G0 G21 G90 F0 S0)
   motion_mode_ = 0;
   block_done_ = 0;
@@ -124,8 +130,15 @@ void GrblEngine::reset(double now) {
   if (alarm_) put("[MSG:'$H'|'$X' to unlock]");
 }
 
+int GrblEngine::pump_rate() const {
+  if (door_ || sleep_) return 0;  // the door and sleep states stop the spindle
+  return static_cast<int>(std::lround(spindle_ * spindle_ovr_ / 100.0));
+}
+
 std::string GrblEngine::state() const {
+  if (sleep_) return "Sleep";
   if (alarm_) return "Alarm";
+  if (door_) return run_ == Run::Cycle ? "Door:2" : "Door:0";
   if (run_ == Run::Hold) return planner_.empty() ? "Hold:0" : "Hold:1";
   if (run_ == Run::Cycle || busy_) return "Run";
   return "Idle";
@@ -137,11 +150,12 @@ std::string GrblEngine::status() const {
   const int free_rx = o_.rx_buffer - 1 - static_cast<int>(rx_.size());
   if (o_.profile == EmulatorProfile::Pump)
     std::snprintf(b, sizeof b, "<%s|Bf:%d,%d|FS:0,%d>", state().c_str(), free_blocks, free_rx,
-                  spindle_);
+                  pump_rate());
   else
-    std::snprintf(b, sizeof b, "<%s|MPos:%.3f,%.3f,%.3f|Bf:%d,%d|FS:%.0f,%d>", state().c_str(),
-                  pos_[0], pos_[1], pos_[2], free_blocks, free_rx, run_ == Run::Cycle ? feed_ : 0.0,
-                  spindle_);
+    std::snprintf(b, sizeof b, "<%s|MPos:%.3f,%.3f,%.3f|Bf:%d,%d|FS:%.0f,%d|Ov:%d,%d,%d>",
+                  state().c_str(), pos_[0], pos_[1], pos_[2], free_blocks, free_rx,
+                  run_ == Run::Cycle ? feed_ * feed_ovr_ / 100.0 : 0.0, pump_rate(), feed_ovr_,
+                  rapid_ovr_, spindle_ovr_);
   return b;
 }
 
@@ -154,6 +168,7 @@ void GrblEngine::realtime(char c, double now) {
       if (run_ == Run::Cycle) run_ = Run::Hold;
       break;
     case '~':
+      door_ = false;  // door closed (no switch here) and cycle start: spindle back, then motion
       if (run_ == Run::Hold) run_ = planner_.empty() ? Run::Idle : Run::Cycle;
       break;
     case 0x18: {
@@ -171,12 +186,84 @@ void GrblEngine::realtime(char c, double now) {
   }
 }
 
+void GrblEngine::extended_realtime(unsigned char c) {
+  extended_ += static_cast<char>(c);
+  auto clamp = [](int v, int lo, int hi) { return std::max(lo, std::min(hi, v)); };
+  switch (c) {
+    case 0x84:  // CMD_SAFETY_DOOR
+      if (!door_ && !alarm_ && !sleep_) {
+        door_ = true;
+        if (run_ == Run::Cycle) run_ = Run::Hold;
+      }
+      break;
+    case 0x90:
+      feed_ovr_ = 100;
+      break;  // feed override reset
+    case 0x91:
+      feed_ovr_ = clamp(feed_ovr_ + 10, 10, 200);
+      break;  // coarse +10 %
+    case 0x92:
+      feed_ovr_ = clamp(feed_ovr_ - 10, 10, 200);
+      break;  // coarse -10 %
+    case 0x93:
+      feed_ovr_ = clamp(feed_ovr_ + 1, 10, 200);
+      break;  // fine +1 %
+    case 0x94:
+      feed_ovr_ = clamp(feed_ovr_ - 1, 10, 200);
+      break;  // fine -1 %
+    case 0x95:
+      rapid_ovr_ = 100;
+      break;
+    case 0x96:
+      rapid_ovr_ = 50;
+      break;
+    case 0x97:
+      rapid_ovr_ = 25;
+      break;
+    case 0x99:
+      spindle_ovr_ = 100;
+      break;
+    case 0x9A:
+      spindle_ovr_ = clamp(spindle_ovr_ + 10, 10, 200);
+      break;
+    case 0x9B:
+      spindle_ovr_ = clamp(spindle_ovr_ - 10, 10, 200);
+      break;
+    case 0x9C:
+      spindle_ovr_ = clamp(spindle_ovr_ + 1, 10, 200);
+      break;
+    case 0x9D:
+      spindle_ovr_ = clamp(spindle_ovr_ - 1, 10, 200);
+      break;
+    default:
+      break;  // 0x85 jog cancel, 0x9E spindle stop (in hold), 0xA0/0xA1 coolant: no effect
+  }
+}
+
+void GrblEngine::enter_state_fault(const std::string& which) {
+  if (which == "door") {
+    extended_realtime(0x84);
+  } else if (which == "hold") {
+    run_ = Run::Hold;  // as if a feed-hold button was pressed
+  } else if (which == "sleep") {
+    sleep_ = true;  // steppers and spindle off; only a reset wakes it
+    planner_.clear();
+    run_ = Run::Idle;
+    busy_ = false;
+    spindle_ = 0;
+  }
+}
+
 void GrblEngine::receive(const char* data, std::size_t size, double now) {
   advance(now);
   last_rx_ = now;
   for (std::size_t i = 0; i < size; ++i) {
     const char c = data[i];
-    if (c == '?' || c == '!' || c == '~' || c == 0x18) {
+    if (static_cast<unsigned char>(c) >= 0x80) {
+      // GRBL 1.1h's serial ISR: every byte above 0x7F is a real-time command (or dropped);
+      // none reaches the line buffer, wherever it stands in a line.
+      extended_realtime(static_cast<unsigned char>(c));
+    } else if (c == '?' || c == '!' || c == '~' || c == 0x18) {
       realtime(c, now);
     } else if (static_cast<int>(rx_.size()) < o_.rx_buffer - 1) {
       rx_ += c;
@@ -197,7 +284,7 @@ bool GrblEngine::needs_sync(const std::string& line) const {
 }
 
 void GrblEngine::process(double now) {
-  while (!hung_up_ && !busy_) {
+  while (!hung_up_ && !busy_ && !sleep_) {
     const auto eol = rx_.find_first_of("\n\r");
     if (eol == std::string::npos) break;
     const std::string line = rx_.substr(0, eol);
@@ -239,6 +326,10 @@ std::string GrblEngine::execute(const std::string& raw, double now) {
     put("[MSG:Reset to continue]");
     return "error:9";
   }
+  if (f.state_on_line == lines_) {
+    enter_state_fault(f.state_fault);
+    if (sleep_) return "";  // asleep: the line is never answered
+  }
   if (f.error_on_line == lines_) return "error:" + std::to_string(f.error_code);
   if (raw.size() > kMaxLine) return "error:11";  // line overflow
   const std::string s = strip(raw);
@@ -257,6 +348,11 @@ std::string GrblEngine::execute(const std::string& raw, double now) {
       busy_until_ = now + 0.5 * o_.time_scale;
       busy_reply_ = "ok";
       busy_ = true;
+      return "";
+    }
+    if (s == "$SLP") {
+      put("ok");
+      enter_state_fault("sleep");
       return "";
     }
     if (s == "$$" || s == "$#" || s == "$G" || s == "$I" || s == "$N" || s == "$C") {
@@ -322,7 +418,8 @@ std::string GrblEngine::execute(const std::string& raw, double now) {
     const double d =
         std::sqrt(std::pow(b.target[0] - planned_[0], 2) + std::pow(b.target[1] - planned_[1], 2) +
                   std::pow(b.target[2] - planned_[2], 2));
-    const double rate = motion_mode_ == 0 ? o_.rapid_rate : feed_;
+    const double rate =
+        motion_mode_ == 0 ? o_.rapid_rate * rapid_ovr_ / 100.0 : feed_ * feed_ovr_ / 100.0;
     b.duration = d / rate * 60.0 * o_.time_scale;
     std::copy(b.target, b.target + 3, planned_);
     if (planner_.empty()) {
@@ -330,7 +427,7 @@ std::string GrblEngine::execute(const std::string& raw, double now) {
       block_done_ = 0;
     }
     planner_.push_back(b);
-    if (run_ == Run::Idle) run_ = Run::Cycle;  // auto cycle start
+    if (run_ == Run::Idle) run_ = door_ ? Run::Hold : Run::Cycle;  // auto cycle start
   }
   return "ok";
 }

@@ -6,7 +6,11 @@
 // Rules kept from GRBL: 127 usable bytes of serial receive buffer (overflowing bytes are lost
 // and counted), a planner queue of 15 motion blocks, exactly one ok/error:N per line, "ok"
 // when queued, synchronising commands (M3/M5/G4/gripper/$H) wait for the planner to empty,
-// real-time ? ! ~ 0x18, ALARM:N and error:9 lock-out until $X, banner on reset.
+// real-time ? ! ~ 0x18 and GRBL 1.1h's extended real-time bytes 0x80-0xFF (taken out of the
+// stream wherever they occur, even inside a comment: 0x84 safety door, 0x90-0x9D feed, rapid and
+// spindle overrides; unknown ones dropped), comments stripped as GRBL's protocol.c does (a ')'
+// ends a comment, so "(a(b))" leaves ")" behind: error:1), ALARM:N and error:9 lock-out until
+// $X, Door / Hold / Sleep states, banner on reset.
 
 #include <deque>
 #include <limits>
@@ -31,6 +35,11 @@ struct FaultOptions {
   long error_on_line = 0;     ///< answer line N with error:<error_code> instead of running it
   int error_code = 20;        ///< code used by error_on_line
   long alarm_on_line = 0;     ///< raise ALARM:1 (hard limit) when line N arrives
+  long state_on_line = 0;     ///< enter `state_fault` when line N arrives (before running it)
+  /// State entered by state_on_line: "door" (safety door opened: motion held, spindle off),
+  /// "hold" (feed hold the host did not ask for, e.g. a pendant button), "sleep" ($SLP: motion
+  /// and spindle off, nothing but a reset wakes it).
+  std::string state_fault = "door";
 };
 
 /// Emulator configuration.
@@ -76,14 +85,21 @@ class GrblEngine {
   const std::vector<std::string>& received_lines() const { return received_; }
   /// Bytes lost because the host overflowed the receive buffer.
   long overflows() const { return overflows_; }
-  /// Current pump/spindle rate (0 = off).
-  int pump_rate() const { return spindle_; }
+  /// Current pump/spindle rate (0 = off): the programmed S times the spindle override, 0 in the
+  /// Door and Sleep states.
+  int pump_rate() const;
   /// Machine state name as in status reports ("Idle", "Run", "Hold:1", "Alarm").
   std::string state() const;
   /// Machine position in mm.
   const double* position() const { return pos_; }
   /// Number of soft resets received.
   long resets() const { return resets_; }
+  /// Overrides in percent as GRBL reports them in "Ov:feed,rapid,spindle".
+  int feed_override() const { return feed_ovr_; }
+  int rapid_override() const { return rapid_ovr_; }      ///< see feed_override()
+  int spindle_override() const { return spindle_ovr_; }  ///< see feed_override()
+  /// Extended real-time bytes (0x80-0xFF) received, in order.
+  const std::string& extended_realtime() const { return extended_; }
 
  private:
   struct Block {
@@ -97,6 +113,8 @@ class GrblEngine {
   enum class Run { Idle, Cycle, Hold };
 
   void realtime(char c, double now);
+  void extended_realtime(unsigned char c);
+  void enter_state_fault(const std::string& which);
   void process(double now);
   bool needs_sync(const std::string& line) const;
   std::string execute(const std::string& raw, double now);
@@ -118,7 +136,11 @@ class GrblEngine {
   double last_rx_ = 0;
   Run run_ = Run::Idle;
   bool alarm_ = false;
+  bool door_ = false;   ///< safety door: motion held, spindle off until '~'
+  bool sleep_ = false;  ///< sleep mode: only a reset wakes the controller
   bool hung_up_ = false;
+  int feed_ovr_ = 100, rapid_ovr_ = 100, spindle_ovr_ = 100;
+  std::string extended_;
   double pos_[3] = {0, 0, 0};
   double block_from_[3] = {0, 0, 0};
   double planned_[3] = {0, 0, 0};  ///< end of the last queued block (modal target base)

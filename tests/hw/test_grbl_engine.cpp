@@ -165,4 +165,70 @@ TEST(GrblEngine, FaultInjection) {
   EXPECT_EQ(d.received_lines().size(), 2u);
 }
 
+// GRBL 1.1h's protocol.c ends a comment at the first ')': what follows is parsed as words.
+TEST(GrblEngine, CommentsEndAtTheFirstClosingParenthesisAsOnGrbl) {
+  Rig r(EmulatorProfile::Grbl);
+  EXPECT_EQ(r.send("(step 0 stroke A)\n", 0), std::vector<std::string>{"ok"});
+  EXPECT_EQ(r.send("(step 0 stroke A(1))\n", 0), std::vector<std::string>{"error:1"});
+  EXPECT_EQ(r.send("(step 0 stroke B)x)\n", 0), std::vector<std::string>{"error:2"});
+  EXPECT_EQ(r.send("G21 ; mm\n", 0), std::vector<std::string>{"ok"});
+}
+
+// Every byte above 0x7F is a real-time command on GRBL 1.1h, even inside a comment: "Ñ" (C3 91)
+// raises the feed override by 10 %, "Ä" (C3 84) opens the safety door.
+TEST(GrblEngine, BytesAbove0x7FAreRealTimeCommandsEvenInComments) {
+  Rig r(EmulatorProfile::Grbl);
+  EXPECT_EQ(r.send("(stroke \xC3\x91)\n", 0), std::vector<std::string>{"ok"});
+  EXPECT_EQ(r.e.feed_override(), 110);
+  EXPECT_EQ(r.e.extended_realtime(), "\xC3\x91");
+  // 60 mm at 600 mm/min takes 6 s at 100 %, 6 / 1.1 = 5.45 s at 110 %.
+  r.send("G1 X60 F600\n", 0);
+  const auto st = r.send("?", 5.6);
+  ASSERT_EQ(st.size(), 1u);
+  EXPECT_EQ(st[0].rfind("<Idle|MPos:60.000,", 0), 0u) << st[0];
+  EXPECT_NE(st[0].find("|Ov:110,100,100>"), std::string::npos) << st[0];
+  // Spindle override: the pump runs at S times the override.
+  r.send(
+      "\x9A"
+      "M3 S500\n",
+      6);
+  EXPECT_EQ(r.e.pump_rate(), 550);
+  // Safety door while moving: motion held, spindle off, state Door until '~'.
+  r.send("G1 X0 F600\n(door \xC3\x84)\n", 6);
+  EXPECT_EQ(r.e.state().rfind("Door", 0), 0u) << r.e.state();
+  EXPECT_EQ(r.e.pump_rate(), 0);
+  const double x = r.e.position()[0];
+  r.send("", 9);
+  EXPECT_EQ(r.e.position()[0], x);  // nothing moves behind the open door
+  r.send("~", 9);
+  EXPECT_EQ(r.e.pump_rate(), 550);
+  EXPECT_EQ(r.send("?", 9.1).at(0).rfind("<Run|", 0), 0u);
+  r.send(std::string(1, 0x18), 20);  // a reset brings the overrides back to 100 %
+  EXPECT_EQ(r.e.feed_override(), 100);
+  EXPECT_EQ(r.e.spindle_override(), 100);
+}
+
+TEST(GrblEngine, InjectedStatesDoorHoldSleep) {
+  for (const char* which : {"door", "hold", "sleep"}) {
+    Rig r(EmulatorProfile::Grbl);
+    ink::hw::FaultOptions f;
+    f.state_on_line = 2;
+    f.state_fault = which;
+    r.e.set_faults(f);
+    r.send("G1 X60 F600\n", 0);
+    r.send("G1 X0\n", 1);
+    const auto out = r.send("?", 1);
+    const std::string want = std::string(which) == "door"   ? "<Door"
+                             : std::string(which) == "hold" ? "<Hold"
+                                                            : "<Sleep";
+    ASSERT_FALSE(out.empty()) << which;
+    EXPECT_EQ(out.back().rfind(want, 0), 0u) << which << ": " << out.back();
+  }
+  Rig s(EmulatorProfile::Grbl);  // $SLP, then a reset: GRBL wakes up in alarm
+  EXPECT_EQ(s.send("$SLP\n", 0), std::vector<std::string>{"ok"});
+  EXPECT_EQ(s.e.state(), "Sleep");
+  EXPECT_TRUE(s.send("G0 X1\n", 0).empty());  // asleep: lines are not even answered
+  s.send(std::string(1, 0x18), 1);
+  EXPECT_EQ(s.e.state(), "Alarm");
+}
 }  // namespace
