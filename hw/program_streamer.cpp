@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "core/program/gcode_writer.h"
 #include "core/util/log.h"
 
 namespace ink::hw {
@@ -57,6 +58,10 @@ const char* to_string(FaultKind f) {
       return "hash mismatch";
     case FaultKind::Handshake:
       return "handshake";
+    case FaultKind::UnsafeLine:
+      return "unsafe line";
+    case FaultKind::State:
+      return "controller state";
   }
   return "?";
 }
@@ -182,6 +187,19 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
     rep.fault = FaultKind::HashMismatch;
     rep.message = "the program's plan hash " + program.plan_hash.substr(0, 12) +
                   " is not the approved " + approved_hash.substr(0, 12);
+    return rep;
+  }
+  // Defence in depth: whatever produced the program, nothing outside the whitelist reaches a
+  // device (a byte above 0x7F is a real-time command to GRBL, a stray ')' an error).
+  for (long i = std::max(0L, from); i < static_cast<long>(program.lines.size()); ++i) {
+    const std::string why = ink::grbl_line_problem(program.lines[static_cast<std::size_t>(i)].text);
+    if (why.empty()) continue;
+    rep.status = StreamStatus::Refused;
+    rep.fault = FaultKind::UnsafeLine;
+    rep.message = "program line " + std::to_string(i) + " \"" +
+                  SessionLog::escape(program.lines[static_cast<std::size_t>(i)].text) +
+                  "\" must not reach a controller: " + why;
+    if (log_) log_->note("host", "refused: " + rep.message);
     return rep;
   }
   if ((program.rig == RigProfile::ArmAndPump) != has_pump_) {

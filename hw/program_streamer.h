@@ -28,7 +28,9 @@ enum class FaultKind {
   Alarm,
   UnexpectedReset,
   HashMismatch,
-  Handshake
+  Handshake,
+  UnsafeLine,  ///< a program line outside the GRBL whitelist (ink::grbl_line_problem)
+  State,       ///< the controller reported Door, Hold (not asked for), Alarm, Sleep...
 };
 
 /// Outcome of run().
@@ -71,7 +73,8 @@ class ProgramStreamer {
   /// Waits for the banners of both devices. False with a reason when one does not answer.
   bool connect(std::string* error);
   /// Streams program lines [from, end). Refuses (StreamStatus::Refused) unless
-  /// program.plan_hash equals `approved_hash`. A run after a fault or E-STOP (or with from > 0)
+  /// program.plan_hash equals `approved_hash` and every line passes ink::grbl_line_problem()
+  /// (nothing is sent then). A run after a fault or E-STOP (or with from > 0)
   /// is a resume: both devices are settled after their reset and unlocked ($X), the modal state
   /// (G21 G90, the feed rate) and the pump state at `from` are restored, then lines continue from
   /// `from`; no line before `from` is sent again.

@@ -91,6 +91,9 @@ EmulatorStats PtyEmulator::stats() const {
   s.pump_rate = engine_.pump_rate();
   s.hung_up = engine_.hung_up();
   s.state = engine_.state();
+  s.feed_override = engine_.feed_override();
+  s.spindle_override = engine_.spindle_override();
+  s.extended_realtime = engine_.extended_realtime();
   return s;
 }
 

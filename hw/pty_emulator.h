@@ -29,6 +29,9 @@ struct EmulatorStats {
   int pump_rate = 0;                    ///< pump / spindle S now
   bool hung_up = false;                 ///< a disconnect fault fired
   std::string state;                    ///< "Idle", "Run", "Alarm"...
+  int feed_override = 100;              ///< percent, as in GRBL's "Ov:" field
+  int spindle_override = 100;           ///< percent
+  std::string extended_realtime;        ///< bytes above 0x7F received (real-time commands)
 };
 
 /// An emulated device on a pseudo-terminal, served by a background thread.

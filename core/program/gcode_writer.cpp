@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string_view>
 
 #include "core/program/plan_io.h"
 #include "core/util/error.h"
@@ -83,7 +84,8 @@ class Writer {
     const Scene after = scene_before_step(plan_, static_cast<std::size_t>(step) + 1);
     const double place_z = after.objects[idx].z + ob.size.z - depth;
     const std::string slow = feed(plan_.approach_speed);
-    arm("(step " + std::to_string(step) + " pick " + a.object.substr(0, 40) + ")", step);
+    arm("(step " + std::to_string(step) + " pick " + comment_safe(a.object.substr(0, 40)) + ")",
+        step);
     travel(a.pick.x, a.pick.y, step);
     arm("M100 P" + yaw(a.pick.yaw), step);
     arm("M102", step);
@@ -102,7 +104,8 @@ class Writer {
     const Vec3& b = s.points.back();
     const std::string slow = feed(plan_.approach_speed);
     const long rate = std::lround(std::clamp(s.flow, 0.0, 1.0) * o_.max_pump_s);
-    arm("(step " + std::to_string(step) + " stroke " + s.circuit.substr(0, 8) + ")", step);
+    arm("(step " + std::to_string(step) + " stroke " + comment_safe(s.circuit.substr(0, 8)) + ")",
+        step);
     travel(a.x, a.y, step);
     arm("G0 Z" + mm(a.z + plan_.travel_height), step);  // 5 cm above the start
     arm("G1 Z" + mm(a.z) + " F" + slow, step);          // descend
@@ -123,6 +126,44 @@ class Writer {
 };
 
 }  // namespace
+
+std::string grbl_line_problem(const std::string& line) {
+  if (line.size() > static_cast<std::size_t>(kMaxLineLength))
+    return "longer than " + std::to_string(kMaxLineLength) + " characters";
+  bool comment = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(line[i]);
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02X", c);
+    const std::string at = " at column " + std::to_string(i + 1);
+    if (c >= 0x80)
+      return std::string("byte ") + hex + at +
+             " (GRBL takes bytes above 0x7F as real-time commands)";
+    if (c < 0x20 || c == 0x7F) return std::string("control character ") + hex + at;
+    if (c == '?' || c == '!' || c == '~')
+      return std::string("real-time character '") + static_cast<char>(c) + "'" + at;
+    if (c == ';') return "';'" + at + " (comment to the end of the line)";
+    if (c == '(') {
+      if (comment) return "nested '('" + at + " (GRBL ends a comment at the first ')')";
+      comment = true;
+    } else if (c == ')') {
+      if (!comment) return "')' outside a comment" + at;
+      comment = false;
+    }
+  }
+  if (comment) return "comment not closed";
+  return "";
+}
+
+std::string comment_safe(const std::string& text) {
+  std::string s = text;
+  for (char& c : s) {
+    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                    std::string_view(" _.,:+#=/-").find(c) != std::string_view::npos;
+    if (!ok) c = '_';
+  }
+  return s;
+}
 
 MachineProgram make_program(const DrawingPlan& plan, const ProgramOptions& options) {
   return Writer(plan, options).run();

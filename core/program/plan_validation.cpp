@@ -75,10 +75,10 @@ class Checker {
     if (!out.empty()) return;
     try {
       const MachineProgram prog = make_program(plan_, po);
-      for (std::size_t i = 0; i < prog.lines.size(); ++i)
-        if (prog.lines[i].text.size() > static_cast<std::size_t>(kMaxLineLength))
-          error("program.lines[" + std::to_string(i) + "]",
-                "longer than " + std::to_string(kMaxLineLength) + " characters");
+      for (std::size_t i = 0; i < prog.lines.size(); ++i) {
+        const std::string why = grbl_line_problem(prog.lines[i].text);
+        if (!why.empty()) error("program.lines[" + std::to_string(i) + "]", why);
+      }
     } catch (const Error& e) {
       error(e.field(), e.reason());
     }

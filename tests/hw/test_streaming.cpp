@@ -8,6 +8,7 @@
 
 #include "core/program/gcode_writer.h"
 #include "core/program/plan_io.h"
+#include "core/program/plan_validation.h"
 #include "hw/program_streamer.h"
 #include "hw/pty_emulator.h"
 #include "tests/hw/hw_test_util.h"
@@ -142,6 +143,54 @@ TEST(Streaming, SingleGrblControllerDrivesThePumpOnTheSpindle) {
   EXPECT_EQ(std::count(want.begin(), want.end(), "M3 S250"), 2);
   EXPECT_EQ(st2.pump_rate, 0);
   EXPECT_EQ(st2.state, "Idle");
+}
+
+// Circuit names that broke a stock GRBL 1.1h: "A(1)" (error:1), "B)x" (error:2), "Ñ" (C3 91:
+// feed override +10 %) and "Ä" (C3 84: safety door, then an endless wait).
+TEST(Streaming, NamesFromThePlanReachTheControllerOnlyThroughTheWhitelist) {
+  ink::DrawingPlan plan;
+  plan.scene = ink::make_empty_scene(false);
+  for (const char* name : {"A(1)", "B)x", "\xC3\x91", "\xC3\x84", "a;b?!~"}) {
+    ink::PlanStep st;
+    st.kind = ink::PlanStep::Kind::Stroke;
+    st.stroke.circuit = name;
+    st.stroke.speed = 0.05;
+    st.stroke.flow = 0.5;
+    st.stroke.points = {{0.1, 0.3, 0}, {0.2, 0.3, 0}};
+    plan.steps.push_back(st);
+  }
+  ink::ProgramOptions po;
+  po.rig = ink::RigProfile::Grbl;
+  const auto issues = ink::validate_plan(plan, {}, po);
+  EXPECT_TRUE(issues.empty()) << ink::format_issues(issues);
+  const ink::MachineProgram prog = ink::make_program(plan, po);
+  StreamerOptions o = fast_options();
+  o.arm.banner_prefix = "Grbl 1.1";
+  Rig rig(EmulatorProfile::Grbl, 0.001, o);
+  std::string err;
+  ASSERT_TRUE(rig.connect(&err)) << err;
+  const StreamReport rep = rig.streamer->run(prog, ink::plan_hash(plan));
+  ASSERT_EQ(rep.status, StreamStatus::Done) << rep.message;
+  const EmulatorStats st = rig.emu.stats();
+  EXPECT_EQ(st.lines.size(), prog.lines.size());
+  EXPECT_EQ(st.extended_realtime, "");
+  EXPECT_EQ(st.feed_override, 100);
+  EXPECT_EQ(st.state, "Idle");
+}
+
+TEST(Streaming, RefusesAProgramWithALineOutsideTheWhitelist) {
+  for (const std::string bad : {"(stroke \xC3\x84)", "(a(b))", "G1 X1 ; note", "G1 X1?"}) {
+    Rig rig(EmulatorProfile::Grbl, 0);
+    std::string err;
+    ASSERT_TRUE(rig.connect(&err)) << err;
+    ink::MachineProgram prog = synthetic_program(10);
+    prog.lines[5].text = bad;
+    const StreamReport rep = rig.streamer->run(prog, prog.plan_hash);
+    EXPECT_EQ(rep.status, StreamStatus::Refused) << bad;
+    EXPECT_EQ(rep.fault, FaultKind::UnsafeLine) << bad;
+    EXPECT_NE(rep.message.find("program line 5"), std::string::npos) << rep.message;
+    EXPECT_TRUE(rig.emu.stats().lines.empty()) << bad;  // nothing was sent, not even line 0
+  }
 }
 
 TEST(Streaming, CancelStopsTheMachineAndReportsProgress) {

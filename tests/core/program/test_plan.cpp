@@ -52,7 +52,8 @@ TEST(PlanIo, RoundTripKeepsContentAndUnknownFields) {
 }
 
 TEST(PlanIo, SaveLoadAtomic) {
-  const std::string path = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_plan_roundtrip.json";
+  const std::string path =
+      ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_plan_roundtrip.json";
   ink::DrawingPlan p = sample_plan();
   ink::save_plan(p, path);
   EXPECT_EQ(ink::plan_hash(ink::load_plan(path)), ink::plan_hash(p));
@@ -231,6 +232,40 @@ TEST(Gcode, PickPlaceUsesVendorCodesAndSurfaceHeights) {
   ink::DrawingPlan p = sample_plan();
   p.steps.erase(p.steps.begin());
   for (const auto& l : ink::make_program(p, grbl).lines) EXPECT_EQ(l.device, ink::Device::Arm);
+}
+
+TEST(Gcode, LineWhitelistFollowsGrbl) {
+  EXPECT_EQ(ink::grbl_line_problem("G1 X1.000 Y2.000 F600"), "");
+  EXPECT_EQ(ink::grbl_line_problem("(step 0 stroke A)"), "");
+  EXPECT_EQ(ink::grbl_line_problem("$X"), "");
+  EXPECT_NE(ink::grbl_line_problem("(step 0 stroke A(1))"), "");
+  EXPECT_NE(ink::grbl_line_problem("(step 0 stroke B)x)"), "");
+  EXPECT_NE(ink::grbl_line_problem("(open"), "");
+  EXPECT_NE(ink::grbl_line_problem("G1 X1 ; c"), "");
+  EXPECT_NE(ink::grbl_line_problem("(a?)"), "");
+  EXPECT_NE(ink::grbl_line_problem("(a!)"), "");
+  EXPECT_NE(ink::grbl_line_problem("(a~)"), "");
+  EXPECT_NE(ink::grbl_line_problem("(\xC3\x91)").find("0xC3"), std::string::npos);
+  EXPECT_NE(ink::grbl_line_problem("(a\nb)"), "");
+  EXPECT_NE(ink::grbl_line_problem(std::string(80, 'G')), "");
+  EXPECT_EQ(ink::comment_safe("A(1)"), "A_1_");
+  EXPECT_EQ(ink::comment_safe("\xC3\x91"), "__");
+  EXPECT_EQ(ink::comment_safe("box-1 #2"), "box-1 #2");
+}
+
+TEST(Gcode, NamesFromTheFileAreSanitisedInComments) {
+  ink::DrawingPlan p = sample_plan();
+  p.scene.objects[0].id = "b(o)x;\n?\xC3\x84";
+  p.steps[0].pick_place.object = p.scene.objects[0].id;
+  p.steps[1].stroke.circuit = "A(1)";
+  const ink::MachineProgram prog = ink::make_program(p);
+  std::string comments;
+  for (const auto& l : prog.lines) {
+    EXPECT_EQ(ink::grbl_line_problem(l.text), "") << l.text;
+    if (l.text[0] == '(') comments += l.text + "|";
+  }
+  EXPECT_EQ(comments, "(step 0 pick b_o_x_____)|(step 1 stroke A_1_)|");
+  EXPECT_TRUE(ink::validate_plan(p).empty()) << ink::format_issues(ink::validate_plan(p));
 }
 
 }  // namespace
