@@ -20,6 +20,24 @@ double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+/// Why a controller state reported while streaming is a fault, or "" for Idle, Run, Jog and
+/// Home (the states a stream drives the controller through; this host asks for no hold).
+std::string state_fault(const std::string& state) {
+  auto is = [&](const char* s) { return state.rfind(s, 0) == 0; };
+  if (state == "Idle" || state == "Run" || state == "Jog" || state == "Home") return "";
+  if (is("Door"))
+    return "safety door open (state " + state +
+           "): motion held and spindle off; close it, "
+           "check the rig and resume";
+  if (is("Hold"))
+    return "feed hold this host did not ask for (state " + state +
+           "): someone pressed hold or a pause input fired";
+  if (is("Alarm")) return "controller in alarm (state Alarm): motion stopped, position may be lost";
+  if (is("Sleep")) return "controller asleep (state Sleep): motion and spindle off until a reset";
+  if (is("Check")) return "controller in check mode ($C): lines are parsed but not run";
+  return "unexpected controller state \"" + state + "\"";
+}
+
 }  // namespace
 
 const char* to_string(StreamStatus s) {
@@ -374,7 +392,9 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
             if (ev.expected) break;
             return fault(FaultKind::UnexpectedReset, ch->name(),
                          ch->name() + ": device reset itself (\"" + r.text + "\")");
-          case GrblReply::Kind::Status:
+          case GrblReply::Kind::Status: {
+            const std::string why = state_fault(r.state);
+            if (!why.empty()) return fault(FaultKind::State, ch->name(), ch->name() + ": " + why);
             if (ch == &arm_) {
               if (!r.idle()) arm_alive = Clock::now();
               if (waiting_idle && arm_.outstanding() == 0) {
@@ -386,6 +406,7 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
               }
             }
             break;
+          }
           case GrblReply::Kind::Message:
             if (r.text.find("watchdog") != std::string::npos)  // the ink stopped on its own
               return fault(FaultKind::DeviceError, ch->name(), ch->name() + ": " + r.text);

@@ -75,6 +75,8 @@ int cmd_emulate(int argc, char** argv) {
         "  --disconnect-after N  hang up after receiving N lines\n"
         "  --error-on-line N     answer line N with error:C (--error-code C, default 20)\n"
         "  --alarm-on-line N     raise ALARM:1 when line N arrives\n"
+        "  --state-on-line N     enter a state when line N arrives (--state door|hold|sleep,\n"
+        "                        default door: safety door open)\n"
         "  --boot-delay S        seconds from the port's open to the banner (default 0.05)\n"
         "  --baud B              pace bytes like a UART at B baud (e.g. 115200; default: unpaced)\n"
         "  --watchdog S          pump: stop pumping after S silent seconds (default 2, 0 = off)\n"
@@ -122,6 +124,12 @@ int cmd_emulate(int argc, char** argv) {
       o.faults.error_code = static_cast<int>(c);
     } else if (a == "--alarm-on-line") {
       ok = count(v, &o.faults.alarm_on_line);
+    } else if (a == "--state-on-line") {
+      ok = count(v, &o.faults.state_on_line);
+    } else if (a == "--state") {
+      o.faults.state_fault = v;
+      ok = o.faults.state_fault == "door" || o.faults.state_fault == "hold" ||
+           o.faults.state_fault == "sleep";
     } else if (a == "--boot-delay") {
       ok = number(v, &o.boot_delay);
     } else if (a == "--baud") {

@@ -167,7 +167,7 @@ TEST(RigStreaming, PumpWatchdogStopIsAFault) {
   EXPECT_NE(rep.message.find("watchdog"), std::string::npos) << rep.message;
 }
 
-enum class Case { ErrorOnLine, AlarmOnLine, GarbleReply, DropReply, Delay };
+enum class Case { ErrorOnLine, AlarmOnLine, GarbleReply, DropReply, Delay, Door, Hold, Sleep };
 
 class FaultCase : public ::testing::TestWithParam<Case> {};
 
@@ -216,13 +216,37 @@ TEST_P(FaultCase, StopsPumpOffResumesFromLastAcknowledgedLine) {
       want = FaultKind::Timeout;
       want_last = -1;
       break;
+    case Case::Door:
+    case Case::Hold:
+    case Case::Sleep:
+      // The controller leaves Run on its own: Door (safety door), Hold (a hold nobody asked
+      // for), Sleep. GRBL still queues (and acknowledges) lines behind a door or a hold, so the
+      // last acknowledged line is the target's predecessor or later.
+      f.state_on_line = n_arm;
+      f.state_fault = GetParam() == Case::Door   ? "door"
+                      : GetParam() == Case::Hold ? "hold"
+                                                 : "sleep";
+      want = FaultKind::State;
+      want_last = -2;
+      break;
   }
   rig.arm_emu.set_faults(f);
   const StreamReport rep = rig.streamer->run(prog, hash);
   ASSERT_EQ(rep.status, StreamStatus::Fault) << rep.message;
   EXPECT_EQ(rep.fault, want) << rep.message;
   EXPECT_EQ(rep.device, "arm");
-  EXPECT_EQ(rep.last_acked, want_last) << rep.message;
+  if (want_last == -2) {
+    EXPECT_GE(rep.last_acked, target - 1) << rep.message;
+    EXPECT_LT(rep.last_acked, static_cast<long>(prog.lines.size()) - 1) << rep.message;
+    const std::string state = GetParam() == Case::Door   ? "state Door"
+                              : GetParam() == Case::Hold ? "state Hold"
+                                                         : "state Sleep";
+    EXPECT_NE(rep.message.find(state), std::string::npos) << rep.message;
+    // Seen at the next status poll, well within the ack timeout of the line it stopped.
+    EXPECT_LT(rep.seconds, 5.0);
+  } else {
+    EXPECT_EQ(rep.last_acked, want_last) << rep.message;
+  }
 
   // The pump is off: M5 was the last line it got, followed by a soft reset.
   ASSERT_TRUE(inktest::eventually(
@@ -260,7 +284,8 @@ TEST_P(FaultCase, StopsPumpOffResumesFromLastAcknowledgedLine) {
 
 INSTANTIATE_TEST_SUITE_P(Faults, FaultCase,
                          ::testing::Values(Case::ErrorOnLine, Case::AlarmOnLine, Case::GarbleReply,
-                                           Case::DropReply, Case::Delay));
+                                           Case::DropReply, Case::Delay, Case::Door, Case::Hold,
+                                           Case::Sleep));
 
 TEST(RigStreaming, DisconnectStopsPumpAndResumesOnReopenedPorts) {
   const ink::DrawingPlan plan = three_strokes();
