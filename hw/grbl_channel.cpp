@@ -155,7 +155,27 @@ bool GrblChannel::settle(std::string* error) {
   return ok;
 }
 
+std::string GrblChannel::query_state(int timeout_ms) {
+  send_realtime('?');
+  const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
+  while (Clock::now() < deadline) {
+    if (!poll(5)) return "";
+    ChannelEvent ev;
+    while (take_event(&ev))
+      if (ev.reply.kind == GrblReply::Kind::Status) {
+        state_ = ev.reply.state;
+        return state_;
+      }
+  }
+  return "";
+}
+
 bool GrblChannel::handshake(std::string* error) {
+  auto refuse = [&](const std::string& why) {
+    if (log_) log_->note(o_.name, "handshake refused: " + why);
+    if (error) *error = why;
+    return false;
+  };
   std::string banner;
   bool got = wait_banner(o_.banner_timeout_ms, &banner);
   if (!got && connected_) {
@@ -164,17 +184,31 @@ bool GrblChannel::handshake(std::string* error) {
     got = wait_banner(o_.banner_timeout_ms, &banner);
   }
   expected_banners_ = 0;
-  if (!got) {
-    if (error) *error = o_.name + ": no startup banner (is it a GRBL device? wrong port or baud?)";
-    return false;
+  if (!got)
+    return refuse(o_.name + ": no startup banner (is it a GRBL device? wrong port or baud?)");
+  bool accepted = o_.banner_prefix.empty();
+  for (std::size_t a = 0; !accepted && a <= o_.banner_prefix.size();) {
+    std::size_t b = o_.banner_prefix.find('|', a);
+    if (b == std::string::npos) b = o_.banner_prefix.size();
+    const std::string want = o_.banner_prefix.substr(a, b - a);
+    accepted = !want.empty() && banner.rfind(want, 0) == 0;
+    a = b + 1;
   }
-  if (!o_.banner_prefix.empty() && banner.rfind(o_.banner_prefix, 0) != 0) {
-    if (error)
-      *error = o_.name + ": unexpected device \"" + banner + "\" (want " + o_.banner_prefix + ")";
-    return false;
+  if (!accepted) {
+    std::string want = o_.banner_prefix;
+    for (char& c : want)
+      if (c == '|') c = '/';
+    return refuse(o_.name + ": unexpected device \"" + SessionLog::escape(banner) + "\" (want " +
+                  want + ")");
   }
+  banner_ = banner;
   forget();  // start-up chatter before the banner; later [MSG:...] lines are ignored anyway
-  log(LogLevel::Info, o_.name + ": connected to \"" + banner + "\"");
+  if (query_state(o_.banner_timeout_ms).empty())
+    return refuse(o_.name + ": no status report in answer to '?' after the banner \"" +
+                  SessionLog::escape(banner) + "\"");
+  forget();
+  if (log_) log_->note(o_.name, "connected to \"" + banner + "\", state " + state_);
+  log(LogLevel::Info, o_.name + ": connected to \"" + banner + "\", state " + state_);
   return true;
 }
 

@@ -25,7 +25,8 @@ struct ChannelOptions {
   StreamMode mode = StreamMode::CharacterCounting;  ///< line pacing
   int rx_budget = 127;                              ///< GRBL's usable serial receive buffer
   int banner_timeout_ms = 2500;  ///< an Uno's bootloader takes about 1.5 s after the reset on open
-  std::string banner_prefix;  ///< expected start of the banner ("Grbl", "InkArm"...), empty = any
+  /// Accepted starts of the banner, separated by '|' ("InkArm", "InkPump|Grbl"...), empty = any.
+  std::string banner_prefix;
 };
 
 /// A reply, with the id of the line it acknowledges (ok/error only, else -1).
@@ -44,8 +45,16 @@ class GrblChannel {
   GrblChannel(QIODevice* io, ChannelOptions options, SessionLog* log);
 
   /// Waits for the startup banner; when none arrives in time sends a soft reset (0x18) and waits
-  /// once more. Returns false with a reason when no banner (or the wrong one) arrives.
+  /// once more; then asks '?' for the controller's state (state()). Returns false with a reason
+  /// when no banner (or the wrong one) or no status arrives; every refusal is noted in the log.
   bool handshake(std::string* error);
+  /// Sends '?' and waits up to `timeout_ms` for the status report; its state ("Idle", "Alarm"...)
+  /// is returned and kept in state(). Empty when none came.
+  std::string query_state(int timeout_ms);
+  /// The state of the last status report seen by handshake() / query_state().
+  const std::string& state() const { return state_; }
+  /// The banner the device printed at the handshake.
+  const std::string& banner() const { return banner_; }
   /// Waits until every soft reset this host sent has been answered by a banner; when that
   /// does not happen in time sends one more reset and waits again. False when it never does.
   bool settle(std::string* error);
@@ -94,6 +103,8 @@ class GrblChannel {
   std::deque<ChannelEvent> events_;
   bool connected_ = true;
   int expected_banners_ = 0;  ///< soft resets sent and not yet answered
+  std::string state_;
+  std::string banner_;
   std::chrono::steady_clock::time_point last_rx_;
 };
 

@@ -93,8 +93,49 @@ ProgramStreamer::ProgramStreamer(QIODevice* arm, QIODevice* pump, StreamerOption
       log_(log) {}
 
 bool ProgramStreamer::connect(std::string* error) {
+  alarmed_.clear();
   if (!arm_.handshake(error)) return false;
   if (has_pump_ && !pump_.handshake(error)) return false;
+  std::string names;
+  for (GrblChannel* ch : {&arm_, &pump_}) {
+    if (ch == &pump_ && !has_pump_) continue;
+    if (ch->state() != "Alarm") continue;
+    alarmed_.push_back(ch);
+    names += (names.empty() ? "" : " and ") + ch->name();
+  }
+  if (alarmed_.empty()) return true;
+  if (o_.unlock_alarm) {
+    if (log_) log_->note("host", "unlocking " + names + " ($X): the operator confirmed");
+    return unlock(error);
+  }
+  const std::string why =
+      names + (alarmed_.size() > 1 ? " are" : " is") +
+      " in alarm (GRBL stays locked after a fault, an E-STOP or Ctrl-C during motion, and its "
+      "position may be lost): check the rig (re-home it if needed), then clear the alarm with $X "
+      "(inkctl send --unlock, or confirm when asked)";
+  if (log_) log_->note("host", "handshake refused: " + why);
+  if (error) *error = why;
+  return false;
+}
+
+bool ProgramStreamer::unlock(std::string* error) {
+  for (GrblChannel* ch : alarmed_) {
+    StreamReport rep;
+    if (!roundtrip(*ch, "$X", &rep)) {
+      if (error) *error = rep.message;
+      return false;
+    }
+    const std::string st =
+        ch->query_state(ch == &arm_ ? o_.arm.banner_timeout_ms : o_.pump.banner_timeout_ms);
+    ch->forget();
+    if (st.empty() || st == "Alarm") {
+      if (error)
+        *error = ch->name() + ": still " + (st.empty() ? "silent" : "in alarm") + " after $X";
+      return false;
+    }
+    if (log_) log_->note(ch->name(), "alarm cleared with $X, state " + st);
+  }
+  alarmed_.clear();
   return true;
 }
 
@@ -200,6 +241,12 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
   StreamReport rep;
   const auto t0 = Clock::now();
   rep.last_acked = from - 1;
+  if (alarmed()) {
+    rep.status = StreamStatus::Refused;
+    rep.fault = FaultKind::Alarm;
+    rep.message = "a device is in alarm: unlock() it first (after the operator confirmed)";
+    return rep;
+  }
   if (program.plan_hash.empty() || program.plan_hash != approved_hash) {
     rep.status = StreamStatus::Refused;
     rep.fault = FaultKind::HashMismatch;

@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <string>
+#include <vector>
 
 #include "core/program/machine_program.h"
 #include "core/util/progress.h"
@@ -47,6 +48,13 @@ struct StreamReport {
   long resume_from() const { return last_acked + 1; }
 };
 
+/// Banners each profile accepts (ChannelOptions::banner_prefix, docs/hardware.md): the arm needs
+/// the bridge's vendor codes; the pump's M3 S / M5 / $X are plain GRBL, so a stock GRBL board is
+/// a pump too; the single-controller rig is a stock GRBL board.
+constexpr const char* kArmBanners = "InkArm";
+constexpr const char* kPumpBanners = "InkPump|Grbl";  ///< see kArmBanners
+constexpr const char* kGrblBanners = "Grbl";          ///< see kArmBanners
+
 /// Settings of a streamer.
 struct StreamerOptions {
   /// The arm (or the single GRBL controller) and the pump.
@@ -56,6 +64,9 @@ struct StreamerOptions {
   int idle_timeout_ms = 600000;  ///< longest wait for the arm to reach Idle
   int status_poll_ms = 100;      ///< '?' period while waiting or streaming
   int pump_keepalive_ms = 500;   ///< '?' to the pump while it pumps (its watchdog is 2 s)
+  /// connect() clears an alarm it finds with $X (the operator confirmed, `inkctl send --unlock`)
+  /// instead of refusing.
+  bool unlock_alarm = false;
 };
 
 /// Name of a status / fault ("done", "timeout"...).
@@ -70,8 +81,16 @@ class ProgramStreamer {
   /// `pump` is null for a single-controller (RigProfile::Grbl) rig. `log` may be null.
   ProgramStreamer(QIODevice* arm, QIODevice* pump, StreamerOptions options, SessionLog* log);
 
-  /// Waits for the banners of both devices. False with a reason when one does not answer.
+  /// Waits for the banners of both devices and asks each for its state. False with a reason when
+  /// one does not answer, is the wrong device, or is in alarm (GRBL stays in alarm after a fault,
+  /// an E-STOP or Ctrl-C during motion) and unlock_alarm is off: alarmed() is true then, and
+  /// unlock() clears it once the operator has confirmed.
   bool connect(std::string* error);
+  /// True when connect() found a device in alarm and it has not been unlocked.
+  bool alarmed() const { return !alarmed_.empty(); }
+  /// Sends $X to every device connect() found in alarm and checks it left the alarm. False with
+  /// a reason when it did not.
+  bool unlock(std::string* error);
   /// Streams program lines [from, end). Refuses (StreamStatus::Refused) unless
   /// program.plan_hash equals `approved_hash` and every line passes ink::grbl_line_problem()
   /// (nothing is sent then). A run after a fault or E-STOP (or with from > 0)
@@ -97,6 +116,7 @@ class ProgramStreamer {
   SessionLog* log_;
   std::atomic<bool> estop_{false};
   bool needs_restore_ = false;  ///< the devices were stopped by a reset: restore before streaming
+  std::vector<GrblChannel*> alarmed_;  ///< devices connect() found in alarm
 };
 
 }  // namespace ink::hw

@@ -10,6 +10,8 @@
 #include <memory>
 #include <string>
 
+#include <unistd.h>
+
 #include "app/inkctl/cli_args.h"
 #include "app/inkctl/commands.h"
 #include "core/program/gcode_writer.h"
@@ -193,6 +195,8 @@ int cmd_send(int argc, char** argv) {
         "  --mode count|response character counting (default) or send-response for the arm\n"
         "  --from N              resume from program line N (as reported after a fault)\n"
         "  --resume-prompt       after a fault ask on stdin whether to resume at once\n"
+        "  --unlock              a controller found in alarm (after a fault, E-STOP or Ctrl-C) is\n"
+        "                        cleared with $X without asking (else: asked on a terminal)\n"
         "  --log FILE            session log (default: PLAN.session-<UTC time>.log)\n"
         "  --ack-timeout MS      fault when a device stays silent this long (default 5000)\n"
         "  --banner-timeout MS   wait for the startup banner (default 2500)\n"
@@ -214,6 +218,10 @@ int cmd_send(int argc, char** argv) {
     }
     if (a == "--resume-prompt") {
       prompt = true;
+      continue;
+    }
+    if (a == "--unlock") {
+      so.unlock_alarm = true;
       continue;
     }
     if (i + 1 >= argc) {
@@ -325,14 +333,37 @@ int cmd_send(int argc, char** argv) {
   }
   so.arm.mode =
       mode == "count" ? ink::hw::StreamMode::CharacterCounting : ink::hw::StreamMode::SendResponse;
-  so.arm.banner_prefix = grbl ? "Grbl" : "InkArm";
-  so.pump.banner_prefix = "InkPump";
+  // The arm needs the bridge's vendor codes (M100-M102); the pump's M3 S / M5 / $X are plain
+  // GRBL, so a stock GRBL board is a pump too (docs/hardware.md, "Device profiles").
+  so.arm.banner_prefix = grbl ? ink::hw::kGrblBanners : ink::hw::kArmBanners;
+  so.pump.banner_prefix = ink::hw::kPumpBanners;
   try {
     ink::hw::SessionLog log(log_path);
     ink::hw::ProgramStreamer streamer(arm.get(), pump.get(), so, &log);
     if (!streamer.connect(&err)) {
       std::fprintf(stderr, "inkctl send: %s\n", err.c_str());
-      return kDeviceError;
+      if (!grbl && err.find("\"Grbl") != std::string::npos && err.rfind("arm:", 0) == 0)
+        std::fprintf(stderr,
+                     "inkctl send: a stock GRBL board has no gripper or yaw codes; for a plan "
+                     "of strokes only use --rig grbl (no --pump)\n");
+      if (!streamer.alarmed()) return kDeviceError;
+      // The operator confirms on a terminal (or with --resume-prompt on stdin); else exit with
+      // the exact advice.
+      if (!(prompt || isatty(STDIN_FILENO))) {
+        std::fprintf(stderr, "inkctl send: nothing sent. Run again with --unlock to clear it.\n");
+        return kDeviceError;
+      }
+      std::fprintf(stderr, "clear the alarm with $X now? [y/N] ");
+      char answer[16] = {0};
+      if (!std::fgets(answer, sizeof answer, stdin) || (answer[0] != 'y' && answer[0] != 'Y')) {
+        std::fprintf(stderr, "inkctl send: nothing sent. Run again with --unlock to clear it.\n");
+        return kDeviceError;
+      }
+      log.note("host", "the operator confirmed the unlock");
+      if (!streamer.unlock(&err)) {
+        std::fprintf(stderr, "inkctl send: %s\n", err.c_str());
+        return kDeviceError;
+      }
     }
     g_streamer = &streamer;
     std::signal(SIGINT, on_interrupt);
@@ -353,7 +384,9 @@ int cmd_send(int argc, char** argv) {
       std::fprintf(stderr, "last acknowledged line: %ld%s%s%s\n", last, last >= 0 ? " \"" : "",
                    last >= 0 ? prog.lines[static_cast<std::size_t>(last)].text.c_str() : "",
                    last >= 0 ? "\"" : "");
-      std::fprintf(stderr, "pump forced off. After checking the rig, resume with: --from %ld\n",
+      std::fprintf(stderr,
+                   "pump forced off. After checking the rig, resume with: --from %ld --unlock\n"
+                   "(--unlock clears with $X the alarm a reset during motion leaves)\n",
                    r.resume_from());
       if (!prompt || r.status == ink::hw::StreamStatus::EStopped) return kDeviceError;
       // The operator confirms on stdin; anything but "y" ends the session.

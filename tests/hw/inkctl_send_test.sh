@@ -84,4 +84,25 @@ rc=$?
 grep -q "fault after" "$work/resumed.err" || fail "no fault before the resume"
 grep -q ' pump > M5\\n$' "$work/resumed.log" || fail "pump not forced off"
 grep -q ' arm > \$X\\n$' "$work/resumed.log" || fail "resume did not unlock the arm"
-echo "ok: refused 3 times, streamed $lines arm lines, declined and confirmed a resume"
+# An alarm on the arm's 12th line: GRBL stays in alarm, so a fresh send finds it at the
+# handshake, sends nothing and says what to do; with --unlock it clears it with $X and streams.
+restart_arm arm4 --alarm-on-line 12
+"$inkctl" send --plan "$plan" --arm "$arm" --pump "$pump" --approve-hash "$hash" \
+  --log "$work/alarm.log" --banner-timeout 1000 </dev/null 2>"$work/alarm.err"
+rc=$?
+[ "$rc" -eq 4 ] || fail "alarm: exit $rc, want 4: $(cat "$work/alarm.err")"
+grep -q -- "--from [0-9]* --unlock" "$work/alarm.err" || fail "no unlock advice: $(cat "$work/alarm.err")"
+"$inkctl" send --plan "$plan" --arm "$arm" --pump "$pump" --approve-hash "$hash" \
+  --log "$work/fresh.log" --banner-timeout 1000 </dev/null 2>"$work/fresh.err"
+rc=$?
+[ "$rc" -eq 4 ] || fail "fresh send in alarm: exit $rc, want 4: $(cat "$work/fresh.err")"
+grep -q "arm is in alarm" "$work/fresh.err" || fail "alarm not found at the handshake: $(cat "$work/fresh.err")"
+grep -q -- "--unlock" "$work/fresh.err" || fail "no --unlock advice: $(cat "$work/fresh.err")"
+grep -q ' host # handshake refused: arm is in alarm' "$work/fresh.log" || fail "refusal not logged"
+grep -q ' arm > G21 G90' "$work/fresh.log" && fail "a line was sent to the locked arm"
+"$inkctl" send --plan "$plan" --arm "$arm" --pump "$pump" --approve-hash "$hash" --unlock \
+  --log "$work/unlocked.log" --banner-timeout 1000 </dev/null 2>"$work/unlocked.err"
+rc=$?
+[ "$rc" -eq 0 ] || fail "send --unlock: exit $rc: $(cat "$work/unlocked.err")"
+grep -q ' arm > \$X\\n$' "$work/unlocked.log" || fail "--unlock sent no \$X"
+echo "ok: refused 3 times, streamed $lines arm lines, declined and confirmed a resume, unlocked an alarm"

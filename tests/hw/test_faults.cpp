@@ -45,8 +45,8 @@ using inktest::engine;
 
 StreamerOptions rig_options() {
   StreamerOptions o = inktest::fast_options();
-  o.arm.banner_prefix = "InkArm";
-  o.pump.banner_prefix = "InkPump";
+  o.arm.banner_prefix = kArmBanners;
+  o.pump.banner_prefix = kPumpBanners;
   return o;
 }
 
@@ -131,6 +131,34 @@ TEST(RigStreaming, PumpSwitchesOnlyAtStrokeBoundariesAfterTheArmIsIdle) {
   EXPECT_EQ(pump_lines, static_cast<long>(device_lines_from(prog, ink::Device::Pump, 0).size()));
   EXPECT_EQ(arm_out, 0);
   EXPECT_EQ(pump_out, 0);
+}
+
+// The pump's commands (M3 S, M5, $X) are plain GRBL: a stock GRBL 1.1h board is a valid pump.
+TEST(RigStreaming, AStockGrblBoardIsAcceptedAsThePump) {
+  const ink::DrawingPlan plan = three_strokes();
+  const ink::MachineProgram prog = ink::make_program(plan);
+  PtyEmulator arm_emu(engine(EmulatorProfile::Arm, 0.002));
+  PtyEmulator pump_emu(engine(EmulatorProfile::Grbl, 0.002));
+  auto arm = open_port(arm_emu.slave_path());
+  auto pump = open_port(pump_emu.slave_path());
+  StreamerOptions o = inktest::fast_options();
+  o.arm.banner_prefix = kArmBanners;
+  o.pump.banner_prefix = kPumpBanners;
+  ProgramStreamer s(arm.get(), pump.get(), o, nullptr);
+  std::string err;
+  ASSERT_TRUE(s.connect(&err)) << err;
+  const StreamReport rep = s.run(prog, ink::plan_hash(plan));
+  ASSERT_EQ(rep.status, StreamStatus::Done) << rep.message;
+  EXPECT_EQ(pump_emu.stats().lines, device_lines_from(prog, ink::Device::Pump, 0));
+  EXPECT_EQ(pump_emu.stats().pump_rate, 0);
+  // The arm still needs the bridge: a stock GRBL board there is refused.
+  PtyEmulator grbl_arm(engine(EmulatorProfile::Grbl, 0));
+  auto port = open_port(grbl_arm.slave_path());
+  auto pump2 = open_port(pump_emu.slave_path());
+  pump.reset();
+  ProgramStreamer s2(port.get(), pump2.get(), o, nullptr);
+  EXPECT_FALSE(s2.connect(&err));
+  EXPECT_NE(err.find("want InkArm"), std::string::npos) << err;
 }
 
 TEST(RigStreaming, KeepAliveHoldsOffThePumpWatchdogDuringLongStrokes) {

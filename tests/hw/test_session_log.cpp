@@ -16,7 +16,8 @@ TEST(SessionLog, EscapeRoundTrip) {
 }
 
 TEST(SessionLog, RecordsSurviveACrash) {
-  const std::string path = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_crash_session.log";
+  const std::string path =
+      ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_crash_session.log";
   std::remove(path.c_str());
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);

@@ -193,6 +193,74 @@ TEST(Streaming, RefusesAProgramWithALineOutsideTheWhitelist) {
   }
 }
 
+// After a fault GRBL stays in alarm; a fresh session must see that at the handshake and clear
+// it with $X only once the operator confirmed (or asked for it up front).
+TEST(Streaming, AFreshSessionFindsTheAlarmAndUnlocksOnlyWhenConfirmed) {
+  EngineOptions eo = engine(EmulatorProfile::Grbl, 0);
+  eo.faults.alarm_on_line = 3;
+  PtyEmulator emu(eo);
+  const ink::MachineProgram prog = synthetic_program(20);
+  StreamerOptions o = fast_options();
+  o.arm.banner_prefix = "Grbl";
+  {
+    auto port = open_port(emu.slave_path());
+    ProgramStreamer s(port.get(), nullptr, o, nullptr);
+    std::string err;
+    ASSERT_TRUE(s.connect(&err)) << err;
+    EXPECT_EQ(s.run(prog, prog.plan_hash).fault, FaultKind::Alarm);
+  }
+  ASSERT_TRUE(inktest::eventually([&] { return emu.stats().state == "Alarm"; }));
+  const std::size_t before = emu.stats().lines.size();
+  const std::string log_path = inktest::temp_path("alarm_handshake.log");
+  {
+    SessionLog log(log_path);
+    auto port = open_port(emu.slave_path());  // a new `inkctl send`
+    ProgramStreamer s(port.get(), nullptr, o, &log);
+    std::string err;
+    EXPECT_FALSE(s.connect(&err));
+    EXPECT_TRUE(s.alarmed());
+    EXPECT_NE(err.find("arm is in alarm"), std::string::npos) << err;
+    EXPECT_NE(err.find("--unlock"), std::string::npos) << err;
+    EXPECT_EQ(s.run(prog, prog.plan_hash).status, StreamStatus::Refused);
+    EXPECT_EQ(emu.stats().lines.size(), before);  // nothing sent before the operator confirmed
+    ASSERT_TRUE(s.unlock(&err)) << err;
+    const StreamReport rep = s.run(prog, prog.plan_hash);
+    EXPECT_EQ(rep.status, StreamStatus::Done) << rep.message;
+  }
+  bool refusal_logged = false;
+  for (const auto& r : inktest::read_log(log_path))
+    refusal_logged = refusal_logged || (r.dir == '#' && r.bytes.find("handshake refused") == 0);
+  EXPECT_TRUE(refusal_logged);
+  const auto lines = emu.stats().lines;
+  ASSERT_GT(lines.size(), before);
+  EXPECT_EQ(lines[before], "$X");
+  EXPECT_EQ(lines[before + 1], "G21 G90");
+  EXPECT_EQ(emu.stats().state, "Idle");
+}
+
+TEST(Streaming, AlarmAtHandshakeIsClearedWithUnlockAlarm) {
+  EngineOptions eo = engine(EmulatorProfile::Grbl, 0);
+  eo.faults.alarm_on_line = 1;
+  PtyEmulator emu(eo);
+  StreamerOptions o = fast_options();
+  {
+    auto port = open_port(emu.slave_path());
+    ProgramStreamer s(port.get(), nullptr, o, nullptr);
+    std::string err;
+    ASSERT_TRUE(s.connect(&err)) << err;
+    s.run(synthetic_program(5), "synthetic");
+  }
+  ASSERT_TRUE(inktest::eventually([&] { return emu.stats().state == "Alarm"; }));
+  o.unlock_alarm = true;
+  auto port = open_port(emu.slave_path());
+  ProgramStreamer s(port.get(), nullptr, o, nullptr);
+  std::string err;
+  ASSERT_TRUE(s.connect(&err)) << err;
+  EXPECT_FALSE(s.alarmed());
+  EXPECT_EQ(emu.stats().lines.back(), "$X");
+  EXPECT_EQ(s.run(synthetic_program(5), "synthetic").status, StreamStatus::Done);
+}
+
 TEST(Streaming, CancelStopsTheMachineAndReportsProgress) {
   Rig rig(EmulatorProfile::Grbl, 0);
   std::string err;
@@ -254,6 +322,27 @@ TEST(Streaming, WrongDeviceOnThePortIsRefused) {
   std::string err;
   EXPECT_FALSE(rig.connect(&err));
   EXPECT_NE(err.find("unexpected device"), std::string::npos) << err;
+}
+
+TEST(Streaming, EveryHandshakeRefusalIsInTheSessionLog) {
+  StreamerOptions o = fast_options();
+  o.arm.banner_prefix = "InkArm";
+  PtyEmulator emu(engine(EmulatorProfile::Grbl, 0));
+  auto port = open_port(emu.slave_path());
+  const std::string log_path = inktest::temp_path("refusal.log");
+  {
+    SessionLog log(log_path);
+    ProgramStreamer s(port.get(), nullptr, o, &log);
+    std::string err;
+    EXPECT_FALSE(s.connect(&err));
+  }
+  std::string notes;
+  for (const auto& r : inktest::read_log(log_path))
+    if (r.dir == '#') notes += r.bytes + "\n";
+  EXPECT_NE(notes.find("handshake refused: arm: unexpected device \"Grbl 1.1h ['$' for help]\" "
+                       "(want InkArm)"),
+            std::string::npos)
+      << notes;
 }
 
 }  // namespace
