@@ -1,7 +1,5 @@
 #include "core/program/plan_io.h"
 
-#include "core/util/json_shape.h"
-
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -9,6 +7,7 @@
 #include "core/scene/scene_io.h"
 #include "core/util/atomic_file.h"
 #include "core/util/json_shape.h"
+#include "core/util/json_text.h"
 
 namespace ink {
 
@@ -146,8 +145,9 @@ DrawingPlan parse_plan(const std::string& text, const std::string& file) {
   if (text.size() > kMaxPlanBytes)
     r.fail("", "file larger than " + std::to_string(kMaxPlanBytes) + " bytes");
   check_shape(text, file);
-  ojson root = ojson::parse(text, nullptr, false);
-  if (root.is_discarded()) r.fail("", "not valid JSON");
+  ojson root;
+  const std::string bad = parse_json_text(text, &root);
+  if (!bad.empty()) r.fail("", bad);
   r.object(root, "");
   if (r.string(root, "format", "", true) != DrawingPlan::kFormat)
     r.fail("format", std::string("expected \"") + DrawingPlan::kFormat + "\"");
@@ -163,9 +163,15 @@ DrawingPlan parse_plan(const std::string& text, const std::string& file) {
   r.object(*sc, "scene");
   try {
     plan.scene = parse_scene(sc->dump(), file);
-  } catch (const Error& e) {
-    // Re-anchor the scene's own field path under "scene.".
-    throw Error(file, "scene." + e.field(), e.reason());
+  } catch (const SceneError& e) {
+    // Re-anchor every error of the scene under "scene." (a whole-scene error at "scene").
+    std::vector<SceneIssue> issues = e.issues();
+    for (SceneIssue& i : issues) {
+      i.field = i.field.empty() || i.field == "json" ? "scene" : "scene." + i.field;
+      if (i.reason.rfind("file larger than", 0) == 0)
+        i.reason = "embedded scene " + i.reason.substr(5);
+    }
+    throw SceneError(file, std::move(issues));
   }
   auto st = root.find("steps");
   if (st == root.end()) r.fail("steps", "required field is missing");

@@ -21,7 +21,11 @@ struct MotionLimits {
   double sample_step = 0.0025;       ///< spacing of the z checks along each segment, m
 };
 
-/// One problem: the plan field ("steps[3].points[7]") and why.
+/// Most problems validate_plan() lists; one more entry then says how many were left out.
+constexpr std::size_t kMaxPlanIssues = 50;
+
+/// One problem: the plan field ("steps[3].points[7]") and why. A run of neighbouring stroke
+/// points or samples with the same problem is one issue naming its extent.
 struct PlanIssue {
   std::string field;   ///< JSON path in the plan, or "program.lines[i]"
   std::string reason;  ///< why it is refused
@@ -37,7 +41,7 @@ std::vector<PlanIssue> validate_plan(const DrawingPlan& plan, const Terrain& ter
                                      const MotionLimits& limits = {},
                                      const ProgramOptions& program = {});
 
-/// "field: reason" lines joined by newlines.
+/// "field: reason" lines joined by newlines (control characters escaped: one line each).
 std::string format_issues(const std::vector<PlanIssue>& issues);
 
 }  // namespace ink

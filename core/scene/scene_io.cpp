@@ -7,6 +7,7 @@
 #include "core/scene/geometry2d.h"
 #include "core/util/atomic_file.h"
 #include "core/util/json_shape.h"
+#include "core/util/json_text.h"
 
 namespace ink {
 
@@ -14,21 +15,41 @@ using json = nlohmann::ordered_json;
 
 namespace {
 
+/// One composed line per error, at most kMaxListedIssues, then one line with the count left.
 std::string join_issues(const std::string& file, const std::vector<SceneIssue>& issues) {
   std::string s;
+  std::size_t listed = 0, more = 0;
+  std::string more_field;
   for (const auto& i : issues) {
     if (i.severity != SceneIssue::Severity::Error) continue;
-    if (!s.empty())
-      s += "\n" + (file.empty() ? std::string("<memory>") : file) + ":" + i.field + ": ";
-    s += i.reason;
+    if (listed == kMaxListedIssues) {
+      if (more++ == 0) more_field = i.field;
+      continue;
+    }
+    s += (listed++ ? "\n" : "") + Error::compose(file, i.field, i.reason);
   }
+  if (more > 0)
+    s += "\n" +
+         Error::compose(file, more_field,
+                        "and " + std::to_string(more) + " more error" + (more > 1 ? "s" : "") +
+                            " not listed (the first " + std::to_string(kMaxListedIssues) + " are)");
   return s;
 }
 
-std::string first_field(const std::vector<SceneIssue>& issues) {
+const SceneIssue* first_error(const std::vector<SceneIssue>& issues) {
   for (const auto& i : issues)
-    if (i.severity == SceneIssue::Severity::Error) return i.field;
-  return "";
+    if (i.severity == SceneIssue::Severity::Error) return &i;
+  return nullptr;
+}
+
+std::string first_field(const std::vector<SceneIssue>& issues) {
+  const SceneIssue* i = first_error(issues);
+  return i ? i->field : "";
+}
+
+std::string first_reason(const std::vector<SceneIssue>& issues) {
+  const SceneIssue* i = first_error(issues);
+  return i ? i->reason : "";
 }
 
 /// Reads typed fields out of JSON while remembering the JSON path for messages.
@@ -352,7 +373,8 @@ const json* section(Reader& r, const json& root, const char* key) {
 }  // namespace
 
 SceneError::SceneError(const std::string& file, std::vector<SceneIssue> issues)
-    : Error(file, first_field(issues), join_issues(file, issues)), issues_(std::move(issues)) {}
+    : Error(file, first_field(issues), first_reason(issues), join_issues(file, issues)),
+      issues_(std::move(issues)) {}
 
 const std::vector<std::string>& paper_task_names() {
   static const std::vector<std::string> names = {"remove-obstacle",
@@ -380,14 +402,8 @@ Scene parse_scene(const std::string& text, const std::string& file,
                      {{SceneIssue::Severity::Error, "json",
                        "a JSON object has more than " + std::to_string(kMaxJsonKeys) + " keys"}});
   json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::exception& e) {
-    std::string what = e.what();
-    auto pos = what.find("parse error");
-    throw SceneError(file, {{SceneIssue::Severity::Error, "json",
-                             pos == std::string::npos ? what : what.substr(pos)}});
-  }
+  const std::string bad = parse_json_text(text, &root);
+  if (!bad.empty()) throw SceneError(file, {{SceneIssue::Severity::Error, "json", bad}});
   Reader r;
   Scene s;
   if (!r.is_object(root, "json")) throw SceneError(file, r.issues);

@@ -20,7 +20,12 @@ struct SceneIssue {
   std::string reason;
 };
 
-/// A scene that could not be loaded: every error found, each "file:field: reason".
+/// Most errors what() lists, one line each; one more line says how many were left out.
+constexpr std::size_t kMaxListedIssues = 50;
+
+/// A scene that could not be loaded: every error found in issues(); what() has one line
+/// "file:field: reason" per error (control characters escaped), at most kMaxListedIssues and a
+/// last line with the count of the others; field() and reason() are the first error's.
 class SceneError : public Error {
  public:
   SceneError(const std::string& file, std::vector<SceneIssue> issues);

@@ -3,6 +3,7 @@ add_library(ink_util
   atomic_file.cpp
   png.cpp
   json_shape.cpp
+  json_text.cpp
 )
 add_library(ink::util ALIAS ink_util)
 target_include_directories(ink_util PUBLIC ${PROJECT_SOURCE_DIR})

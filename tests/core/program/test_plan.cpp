@@ -8,6 +8,7 @@
 #include "core/program/plan_io.h"
 #include "core/program/plan_validation.h"
 #include "core/scene/scene.h"
+#include "core/scene/scene_io.h"
 #include "core/terrain/terrain.h"
 #include "core/util/atomic_file.h"
 
@@ -266,6 +267,129 @@ TEST(Gcode, NamesFromTheFileAreSanitisedInComments) {
   }
   EXPECT_EQ(comments, "(step 0 pick b_o_x_____)|(step 1 stroke A_1_)|");
   EXPECT_TRUE(ink::validate_plan(p).empty()) << ink::format_issues(ink::validate_plan(p));
+}
+
+std::string what_of_plan(const std::string& text) {
+  try {
+    ink::parse_plan(text, "p.json");
+  } catch (const ink::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::vector<std::string> lines_of(const std::string& s) {
+  std::vector<std::string> v;
+  std::size_t a = 0;
+  while (a <= s.size()) {
+    const auto b = s.find('\n', a);
+    v.push_back(s.substr(a, b == std::string::npos ? std::string::npos : b - a));
+    if (b == std::string::npos) break;
+    a = b + 1;
+  }
+  return v;
+}
+
+TEST(PlanMessages, EveryErrorOfTheEmbeddedSceneKeepsItsScenePrefix) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(ink::serialize_plan(sample_plan()));
+  j["scene"]["objects"].push_back(j["scene"]["objects"][0]);
+  j["scene"]["objects"][1]["id"] = "box2";
+  j["scene"]["objects"][0]["size"][1] = -1;
+  j["scene"]["objects"][1]["size"][1] = -2;
+  const auto lines = lines_of(what_of_plan(j.dump()));
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0].rfind("p.json:scene.objects[0].size[1]: ", 0), 0u) << lines[0];
+  EXPECT_EQ(lines[1].rfind("p.json:scene.objects[1].size[1]: ", 0), 0u) << lines[1];
+}
+
+TEST(PlanMessages, NoLibraryTextForANumberOverflow) {
+  std::string text = ink::serialize_plan(sample_plan());
+  const auto at = text.find("\"x\": 0.4");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 9, "\"x\": 1e400");
+  const std::string w = what_of_plan(text);
+  EXPECT_EQ(w.find("json.exception"), std::string::npos) << w;
+  EXPECT_EQ(w, "p.json: number overflow: 1e400 is too large for a double (at most about 1.8e308)");
+  EXPECT_EQ(what_of_plan("{\"format\": tru}"),
+            "p.json: parse error at line 1, column 15 (not valid JSON)");
+}
+
+TEST(PlanMessages, ControlCharactersInIdsAreEscaped) {
+  ink::DrawingPlan p = sample_plan();
+  p.steps[0].pick_place.object = "bo\nx\r\x01";
+  const auto issues = ink::validate_plan(p);
+  ASSERT_FALSE(issues.empty());
+  const std::string text = ink::format_issues(issues);
+  EXPECT_EQ(lines_of(text).size(), issues.size()) << text;
+  EXPECT_NE(text.find("no object \"bo\\nx\\r\\x01\""), std::string::npos) << text;
+  // A newline inside a duplicate id in the embedded scene: still one line per error.
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(ink::serialize_plan(sample_plan()));
+  j["scene"]["objects"][0]["id"] = "a\nb";
+  j["scene"]["objects"].push_back(j["scene"]["objects"][0]);
+  const auto lines = lines_of(what_of_plan(j.dump()));
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0], "p.json:scene.objects[1].id: duplicate id \"a\\nb\"");
+}
+
+TEST(PlanMessages, EmbeddedSceneOverTheSizeLimitIsReportedAtScene) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(ink::serialize_plan(sample_plan()));
+  j["scene"]["padding"] = std::string(ink::kMaxSceneBytes, 'x');
+  const std::string w = what_of_plan(j.dump());
+  EXPECT_EQ(w.rfind("p.json:scene: embedded scene larger than", 0), 0u) << w.substr(0, 200);
+}
+
+TEST(PlanMessages, ARunOfBadSamplesIsReportedOnceWithItsExtentAndTheListIsCapped) {
+  ink::DrawingPlan p = sample_plan();
+  p.steps.erase(p.steps.begin());  // the box stays at (0.40, 0.30), 6 x 6 cm, 4 cm high
+  ink::InkTrace& t = p.steps[0].stroke;
+  t.points.clear();
+  for (int i = 0; i <= 1000; ++i) t.points.push_back({0.1 + 0.5 * i / 1000.0, 0.30, 0.0});
+  auto issues = ink::validate_plan(p);
+  ASSERT_EQ(issues.size(), 1u) << ink::format_issues(issues);
+  // The box spans x 0.37..0.43: points 540..660 (bilinear terrain: a pixel more each side).
+  EXPECT_EQ(issues[0].field.rfind("steps[0].points[5", 0), 0u) << issues[0].field;
+  EXPECT_NE(issues[0].reason.find("] to points[6"), std::string::npos) << issues[0].reason;
+  EXPECT_NE(issues[0].reason.find("below the surface over 0.0"), std::string::npos)
+      << issues[0].reason;
+  // 120 strokes, each through the box: 50 listed, one more entry with the count of the rest.
+  p.steps.assign(120, p.steps[0]);
+  issues = ink::validate_plan(p);
+  ASSERT_EQ(issues.size(), ink::kMaxPlanIssues + 1);
+  EXPECT_EQ(issues.back().field.rfind("steps[50].points[", 0), 0u) << issues.back().field;
+  EXPECT_EQ(issues.back().reason, "and 70 more problems not listed (the first 50 are)");
+  // A run of points outside the workspace is one issue as well.
+  p = sample_plan();
+  p.steps[1].stroke.points = {{0.1, 0.3, 0}, {0.9, 0.3, 0}, {0.95, 0.3, 0}, {1.0, 0.3, 0}};
+  issues = ink::validate_plan(p);
+  ASSERT_EQ(issues.size(), 1u) << ink::format_issues(issues);
+  EXPECT_EQ(issues[0].field, "steps[1].points[1]");
+  EXPECT_NE(issues[0].reason.find("points[1] to points[3] (3 points) outside the workspace"),
+            std::string::npos)
+      << issues[0].reason;
+}
+
+TEST(PlanIo, RefusesAnythingButCleanUtf8JsonToTheEnd) {
+  const std::string text = ink::serialize_plan(sample_plan());
+  std::string nul = text + std::string(1, '\0') + "garbage after a NUL";
+  EXPECT_NE(what_of_plan(nul).find("NUL byte at line"), std::string::npos) << what_of_plan(nul);
+  std::string inner = text;
+  inner.insert(inner.find("\"sample\"") + 1, std::string(1, '\0'));
+  EXPECT_NE(what_of_plan(inner).find("NUL byte"), std::string::npos);
+  std::string latin1 = text;
+  latin1.replace(latin1.find("\"sample\"") + 1, 6, "sampl\xE9");
+  EXPECT_NE(what_of_plan(latin1).find("invalid UTF-8 (byte 0xE9)"), std::string::npos)
+      << what_of_plan(latin1);
+  std::string overlong = text;
+  overlong.replace(overlong.find("\"sample\"") + 1, 6,
+                   "\xC0\xAF"
+                   "ample");
+  EXPECT_NE(what_of_plan(overlong).find("invalid UTF-8"), std::string::npos);
+  std::string utf8 = text;
+  utf8.replace(utf8.find("\"sample\"") + 1, 6,
+               "\xC3\x91"
+               "and"
+               "\xE2\x82\xAC");  // Ñand€: fine
+  EXPECT_EQ(what_of_plan(utf8), "");
 }
 
 }  // namespace

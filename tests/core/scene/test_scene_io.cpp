@@ -318,5 +318,32 @@ TEST(SceneIoLimits, SeedsRoundTripExactlyAndUnknownFieldsSurviveInActionsAndPose
                "non-negative");
 }
 
+TEST(SceneIo, RefusesBytesAfterANulAndInvalidUtf8) {
+  const std::string full = minimal();
+  expect_error(full + std::string(1, '\0') + "{garbage", "json", "NUL byte at line");
+  std::string bad = full;
+  bad.insert(bad.rfind('}'), "\xFF");
+  expect_error(bad, "json", "invalid UTF-8 (byte 0xFF)");
+}
+
+TEST(SceneIo, ErrorListIsCappedOneLinePerError) {
+  std::string objs;
+  for (int i = 0; i < 80; ++i)
+    objs += std::string(i ? "," : "") + R"({"id": "o)" + std::to_string(i) +
+            R"(", "kind": "cuboid", "pose": {"x": 0.4, "y": 0.3}, "size": [-1, 0.1, 0.1]})";
+  const std::string text =
+      R"({"format": "inkstudio-scene", "version": 1, "objects": [)" + objs + "]}";
+  try {
+    parse_scene(text, "t.json");
+    FAIL();
+  } catch (const SceneError& e) {
+    const std::string w = e.what();
+    EXPECT_EQ(static_cast<std::size_t>(std::count(w.begin(), w.end(), '\n')), kMaxListedIssues);
+    EXPECT_NE(w.find("\nt.json:objects["), std::string::npos);
+    EXPECT_NE(w.find(" more errors not listed (the first 50 are)"), std::string::npos)
+        << w.substr(w.size() - 300);
+  }
+}
+
 }  // namespace
 }  // namespace ink
