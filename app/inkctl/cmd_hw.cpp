@@ -200,7 +200,8 @@ int cmd_send(int argc, char** argv) {
         "  --log FILE            session log (default: PLAN.session-<UTC time>.log)\n"
         "  --ack-timeout MS      fault when a device stays silent this long (default 5000)\n"
         "  --banner-timeout MS   wait for the startup banner (default 2500)\n"
-        "  --print               print the program and its hashes and exit (nothing is sent)\n"
+        "  --print               print the program, its hashes and the approval, run send's\n"
+        "                        checks and exit (nothing is sent; exit 1 if the plan is invalid)\n"
         "exit: 0 done, 1 refused (unapproved, changed or invalid plan), 2 usage, 3 plan file\n"
         "      unreadable, 4 device error or fault (the resume line is printed)\n");
     return argc < 2 ? kUsage : kOk;
@@ -274,16 +275,34 @@ int cmd_send(int argc, char** argv) {
     return kInputError;
   }
   const std::string hash = ink::plan_hash(plan);
-  if (print_only) {  // a preview sends nothing: no approval needed
-    ink::ProgramOptions po;
-    po.rig = grbl ? ink::RigProfile::Grbl : ink::RigProfile::ArmAndPump;
+  ink::ProgramOptions po;
+  po.rig = grbl ? ink::RigProfile::Grbl : ink::RigProfile::ArmAndPump;
+  // The same checks for a preview and for a send: --print says what send would refuse.
+  const auto issues = ink::validate_plan(plan, {}, po);
+  for (const auto& i : issues)
+    std::fprintf(stderr, "%s\n", ink::Error::compose(plan_path, i.field, i.reason).c_str());
+  if (print_only) {  // a preview sends nothing
+    if (approve.empty()) approve = plan.approval.hash;
+    const std::string approval = approve.empty() ? "not approved (send would refuse it)"
+                                 : approve != hash
+                                     ? "changed since approval (send would refuse it; approved " +
+                                           approve.substr(0, 12) + ")"
+                                     : "approved";
     try {
       const ink::MachineProgram prog = ink::make_program(plan, po);
       std::printf("; plan %s, program %s, %zu lines\n", hash.c_str(), prog.hash().c_str(),
                   prog.lines.size());
+      std::printf("; approval: %s\n", approval.c_str());
       std::fputs(prog.listing().c_str(), stdout);
-    } catch (const ink::Error& e) {
-      std::fprintf(stderr, "%s\n", e.what());
+    } catch (const ink::Error& e) {  // validation has reported it already
+      if (issues.empty())
+        std::fprintf(stderr, "%s\n", ink::Error::compose(plan_path, e.field(), e.reason()).c_str());
+      std::fprintf(stderr, "%s: send would refuse this plan\n", plan_path.c_str());
+      return kFailed;
+    }
+    if (!issues.empty()) {
+      std::fprintf(stderr, "%s: send would refuse this plan (%zu problem%s above)\n",
+                   plan_path.c_str(), issues.size(), issues.size() > 1 ? "s" : "");
       return kFailed;
     }
     return kOk;
@@ -299,14 +318,7 @@ int cmd_send(int argc, char** argv) {
                  plan_path.c_str(), approve.c_str(), hash.c_str());
     return kFailed;
   }
-  ink::ProgramOptions po;
-  po.rig = grbl ? ink::RigProfile::Grbl : ink::RigProfile::ArmAndPump;
-  const auto issues = ink::validate_plan(plan, {}, po);
-  if (!issues.empty()) {
-    for (const auto& i : issues)
-      std::fprintf(stderr, "%s:%s: %s\n", plan_path.c_str(), i.field.c_str(), i.reason.c_str());
-    return kFailed;
-  }
+  if (!issues.empty()) return kFailed;
   const ink::MachineProgram prog = ink::make_program(plan, po);
   if (from < 0 || from > static_cast<long>(prog.lines.size())) {
     std::fprintf(stderr, "inkctl send: --from %ld is outside the program (0..%zu)\n", from,

@@ -68,6 +68,19 @@ lines=$("$inkctl" send --plan "$plan" --print | grep -c '^arm |')
 [ "$lines" -gt 20 ] || fail "--print listed only $lines arm lines"
 [ "$sent" -ge "$lines" ] || fail "only $sent of $lines arm lines logged"
 
+# --print runs send's checks: an invalid plan is refused by name and path, exit 1.
+sed 's/"speed": 0.02,/"speed": 0.5,/' "$plan" >"$work/fast.json"
+"$inkctl" send --plan "$work/fast.json" --print >"$work/fast.out" 2>"$work/fast.err"
+rc=$?
+[ "$rc" -eq 1 ] || fail "--print of an invalid plan: exit $rc, want 1"
+grep -q "^$work/fast.json:steps\[[0-9]*\].speed: must be in" "$work/fast.err" || fail "--print: no refusal: $(cat "$work/fast.err")"
+grep -q "send would refuse this plan" "$work/fast.err" || fail "--print: no summary"
+grep -q "^; approval: not approved" "$work/fast.out" || fail "--print: no approval status"
+"$inkctl" send --plan "$plan" --print --rig grbl >/dev/null 2>"$work/grbl.err"
+rc=$?
+[ "$rc" -eq 1 ] || fail "--print --rig grbl of a pick/place plan: exit $rc, want 1"
+grep -q "^$plan:steps\[0\]: pick/place needs the arm bridge" "$work/grbl.err" || fail "--print names no file: $(cat "$work/grbl.err")"
+
 # A fault on the arm's 12th line: the pump is forced off and the operator confirms the resume.
 restart_arm arm2 --error-on-line 12
 echo n | "$inkctl" send --plan "$plan" --arm "$arm" --pump "$pump" --approve-hash "$hash" \
