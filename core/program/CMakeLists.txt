@@ -2,6 +2,7 @@
 add_library(ink_program
   sha256.cpp
   drawing_plan.cpp
+  plan_scene.cpp
   plan_io.cpp
   machine_program.cpp
   gcode_writer.cpp

@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "core/program/plan_io.h"
+#include "core/program/plan_scene.h"
 #include "core/util/error.h"
 
 namespace ink {
@@ -27,7 +28,8 @@ std::string feed(double mps) {
 
 class Writer {
  public:
-  Writer(const DrawingPlan& plan, const ProgramOptions& o) : plan_(plan), o_(o) {
+  Writer(const DrawingPlan& plan, const ProgramOptions& o)
+      : plan_(plan), o_(o), scene_(plan.scene) {
     prog_.rig = o.rig;
     prog_.plan_hash = plan_hash(plan);
     double top = 0;
@@ -74,15 +76,14 @@ class Writer {
     const std::string where = "steps[" + std::to_string(step) + "]";
     if (o_.rig == RigProfile::Grbl)
       throw Error("plan", where, "pick/place needs the arm bridge (stock GRBL has no gripper)");
-    const Scene before = scene_before_step(plan_, static_cast<std::size_t>(step));
-    const int idx = before.find_object(a.object);
+    const int idx = scene_.find(a.object);
     if (idx < 0)
       throw Error("plan", where + ".object", "no object \"" + a.object + "\" in the scene");
-    const Object& ob = before.objects[idx];
+    const Object& ob = scene_.scene().objects[idx];
     const double depth = std::min(o_.grasp_depth, ob.size.z / 2);
     const double pick_z = ob.z + ob.size.z - depth;
-    const Scene after = scene_before_step(plan_, static_cast<std::size_t>(step) + 1);
-    const double place_z = after.objects[idx].z + ob.size.z - depth;
+    scene_.apply(a);  // the scene after this step
+    const double place_z = scene_.scene().objects[idx].z + ob.size.z - depth;
     const std::string slow = feed(plan_.approach_speed);
     arm("(step " + std::to_string(step) + " pick " + comment_safe(a.object.substr(0, 40)) + ")",
         step);
@@ -121,6 +122,7 @@ class Writer {
 
   const DrawingPlan& plan_;
   ProgramOptions o_;
+  PlanScene scene_;  ///< the scene before the step being written
   MachineProgram prog_;
   double safe_z_ = 0.05;
 };

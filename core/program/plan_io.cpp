@@ -179,6 +179,7 @@ DrawingPlan parse_plan(const std::string& text, const std::string& file) {
   if (st->size() > kMaxPlanSteps)
     r.fail("steps", "more than " + std::to_string(kMaxPlanSteps) + " steps");
   std::size_t total_points = 0;
+  double total_length = 0;
   for (std::size_t i = 0; i < st->size(); ++i) {
     const std::string p = "steps[" + std::to_string(i) + "]";
     const ojson& j = r.object((*st)[i], p);
@@ -209,6 +210,15 @@ DrawingPlan parse_plan(const std::string& text, const std::string& file) {
         step.stroke.points.push_back({r.number(v[0], pp), r.number(v[1], pp), r.number(v[2], pp)});
       }
       if (step.stroke.points.size() < 2) r.fail(p + ".points", "a stroke needs at least 2 points");
+      for (std::size_t k = 1; k < step.stroke.points.size(); ++k) {
+        const Vec3& a = step.stroke.points[k - 1];
+        const Vec3& b = step.stroke.points[k];
+        total_length += std::hypot(b.x - a.x, b.y - a.y);
+      }
+      if (!(total_length <= kMaxPlanStrokeLength))
+        r.fail(p + ".points", "strokes longer than " +
+                                  std::to_string(static_cast<long>(kMaxPlanStrokeLength)) +
+                                  " m in all");
       step.stroke.extra = Reader::extras(j, {"type", "circuit", "speed", "flow", "points"});
     } else {
       r.fail(p + ".type", "expected \"pick_place\" or \"stroke\", got \"" + type + "\"");

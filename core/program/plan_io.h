@@ -16,7 +16,8 @@ constexpr std::size_t kMaxPlanBytes = 64u << 20;  ///< file size
 constexpr int kMaxPlanJsonDepth = 32;             ///< JSON nesting
 constexpr std::size_t kMaxPlanJsonKeys = 1000;    ///< keys in one JSON object
 constexpr std::size_t kMaxPlanSteps = 10000;      ///< steps
-constexpr std::size_t kMaxPlanPoints = 1000000;   ///< stroke points, all strokes together
+constexpr std::size_t kMaxPlanPoints = 200000;    ///< stroke points, all strokes together
+constexpr double kMaxPlanStrokeLength = 200.0;    ///< meters of stroke, all strokes together
 
 /// Parses plan JSON text (`file` names it in messages). Throws ink::Error on the first error.
 DrawingPlan parse_plan(const std::string& text, const std::string& file);

@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 
+#include "core/program/plan_scene.h"
 #include "core/util/error.h"
 
 namespace ink {
@@ -135,7 +136,8 @@ class Checker {
     close();
   }
 
-  void run(const std::function<const Terrain&(std::size_t)>& terrain_at, const ProgramOptions& po) {
+  /// `surface(i, p)`: the surface height under p before step i (steps come in order).
+  void run(const std::function<double(std::size_t, Vec2)>& surface, const ProgramOptions& po) {
     if (!(plan_.travel_height >= l_.min_travel_height))
       error("travel_height", "must be at least " + fmt(l_.min_travel_height) + " m");
     if (!(plan_.approach_speed > 0 && plan_.approach_speed <= l_.max_approach_speed))
@@ -158,8 +160,7 @@ class Checker {
       const std::size_t before = found;
       stroke_points(t, f);
       if (found != before) continue;  // z is meaningless off the table
-      const Terrain& ter = terrain_at(i);
-      stroke_z(t, f, [&](const Vec3& p) { return ter.height_at({p.x, p.y}); });
+      stroke_z(t, f, [&](const Vec3& p) { return surface(i, {p.x, p.y}); });
     }
     if (found > 0) return;
     try {
@@ -184,18 +185,14 @@ class Checker {
 std::vector<PlanIssue> validate_plan(const DrawingPlan& plan, const MotionLimits& limits,
                                      const ProgramOptions& program) {
   Checker c(plan, limits);
-  std::unique_ptr<Terrain> ter;
-  std::size_t built_for = 0;
-  bool moved = true;
+  // One scene advanced move by move, heights computed only under the strokes: the cost grows
+  // with the plan's content, not with steps x the workspace's pixels.
+  PlanScene scene(plan.scene);
+  std::size_t applied = 0;
   c.run(
-      [&](std::size_t step) -> const Terrain& {
-        for (std::size_t i = built_for; i < step; ++i)
-          if (plan.steps[i].kind == PlanStep::Kind::PickPlace) moved = true;
-        if (!ter || moved)
-          ter = std::make_unique<Terrain>(build_terrain(scene_before_step(plan, step)));
-        moved = false;
-        built_for = step;
-        return *ter;
+      [&](std::size_t step, Vec2 p) {
+        for (; applied < step; ++applied) scene.apply(plan.steps[applied]);
+        return scene.terrain_height_at(p);
       },
       program);
   c.finish();
@@ -205,7 +202,7 @@ std::vector<PlanIssue> validate_plan(const DrawingPlan& plan, const MotionLimits
 std::vector<PlanIssue> validate_plan(const DrawingPlan& plan, const Terrain& terrain,
                                      const MotionLimits& limits, const ProgramOptions& program) {
   Checker c(plan, limits);
-  c.run([&](std::size_t) -> const Terrain& { return terrain; }, program);
+  c.run([&](std::size_t, Vec2 p) { return terrain.height_at(p); }, program);
   c.finish();
   return c.out;
 }

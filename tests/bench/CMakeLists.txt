@@ -15,6 +15,11 @@ add_executable(bench_sim bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE ink_sim benchmark::benchmark)
 target_compile_definitions(bench_sim PRIVATE INK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME bench_sim_smoke COMMAND bench_sim --benchmark_filter=BM_PhysicsStep --benchmark_min_time=0.001)
+# send --print on the heaviest plans within the limits (docs/hardware.md).
+add_executable(bench_program bench_program.cpp)
+target_link_libraries(bench_program PRIVATE ink_program benchmark::benchmark)
+target_include_directories(bench_program PRIVATE ${PROJECT_SOURCE_DIR})
+add_test(NAME bench_program_smoke COMMAND bench_program --benchmark_filter=moves)
 if(NOT INK_CORE_ONLY)
   # Streaming throughput against the emulator (docs/hardware.md).
   add_executable(bench_streaming bench_streaming.cpp)

@@ -5,6 +5,7 @@ ink_add_test(test_planner_quality SOURCES planning/test_planner_quality.cpp LIBS
 ink_add_test(test_definitions SOURCES planning/test_definitions.cpp LIBS ink_planning ink_scene)
 ink_add_test(test_episode_generators SOURCES planning/test_episode_and_generators.cpp LIBS ink_planning ink_scene)
 ink_add_test(test_program SOURCES program/test_sha256.cpp program/test_plan.cpp
+  program/test_plan_limits.cpp
   LIBS ink_program nlohmann_json::nlohmann_json)
 add_subdirectory(perception)
 add_subdirectory(sim)
