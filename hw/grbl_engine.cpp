@@ -107,7 +107,7 @@ void GrblEngine::reset(double now) {
   run_ = Run::Idle;
   if (sleep_) alarm_ = true;  // GRBL re-initializes into an alarm state after sleep
   sleep_ = false;
-  door_ = false;
+  door_ = o_.door_switch_open;
   spindle_ = 0;
   feed_ovr_ = rapid_ovr_ = spindle_ovr_ = 100;  // overrides back to their defaults
   feed_ = 0;  // gc_init(): modal state back to defaults (G0 G21 G90 F0 S0)
@@ -168,7 +168,8 @@ void GrblEngine::realtime(char c, double now) {
       if (run_ == Run::Cycle) run_ = Run::Hold;
       break;
     case '~':
-      door_ = false;  // door closed (no switch here) and cycle start: spindle back, then motion
+      if (o_.door_switch_open) break;  // GRBL does not resume while the door is open
+      door_ = false;                   // door closed and cycle start: spindle back, then motion
       if (run_ == Run::Hold) run_ = planner_.empty() ? Run::Idle : Run::Cycle;
       break;
     case 0x18: {

@@ -54,6 +54,9 @@ struct EngineOptions {
                              ///< Uno's bootloader takes about 1.5 s)
   double wire_baud = 0;      ///< PtyEmulator: pace bytes like a UART at this rate, 10 bits a
                              ///< byte (115200 for an Uno); 0 = as fast as the pty goes
+  /// The safety-door switch is open: the controller is in the Door state from every reset on,
+  /// and '~' does not resume (GRBL 1.1h with a door switch wired).
+  bool door_switch_open = false;
   FaultOptions faults;
 };
 

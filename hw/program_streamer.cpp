@@ -99,6 +99,13 @@ bool ProgramStreamer::connect(std::string* error) {
   std::string names;
   for (GrblChannel* ch : {&arm_, &pump_}) {
     if (ch == &pump_ && !has_pump_) continue;
+    const std::string other = ch->state() == "Alarm" ? "" : state_fault(ch->state());
+    if (!other.empty()) {  // a door open, asleep...: nothing to unlock, the rig needs a look
+      const std::string why = ch->name() + ": " + other;
+      if (log_) log_->note("host", "handshake refused: " + why);
+      if (error) *error = why;
+      return false;
+    }
     if (ch->state() != "Alarm") continue;
     alarmed_.push_back(ch);
     names += (names.empty() ? "" : " and ") + ch->name();

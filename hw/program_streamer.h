@@ -82,9 +82,9 @@ class ProgramStreamer {
   ProgramStreamer(QIODevice* arm, QIODevice* pump, StreamerOptions options, SessionLog* log);
 
   /// Waits for the banners of both devices and asks each for its state. False with a reason when
-  /// one does not answer, is the wrong device, or is in alarm (GRBL stays in alarm after a fault,
-  /// an E-STOP or Ctrl-C during motion) and unlock_alarm is off: alarmed() is true then, and
-  /// unlock() clears it once the operator has confirmed.
+  /// one does not answer, is the wrong device, reports Door, Sleep, Hold or Check, or is in alarm
+  /// (GRBL stays in alarm after a fault, an E-STOP or Ctrl-C during motion) and unlock_alarm is
+  /// off: alarmed() is true then, and unlock() clears it once the operator has confirmed.
   bool connect(std::string* error);
   /// True when connect() found a device in alarm and it has not been unlocked.
   bool alarmed() const { return !alarmed_.empty(); }

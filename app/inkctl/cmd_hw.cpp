@@ -79,6 +79,7 @@ int cmd_emulate(int argc, char** argv) {
         "  --alarm-on-line N     raise ALARM:1 when line N arrives\n"
         "  --state-on-line N     enter a state when line N arrives (--state door|hold|sleep,\n"
         "                        default door: safety door open)\n"
+        "  --door-open 1         the safety-door switch is open (state Door from the start)\n"
         "  --boot-delay S        seconds from the port's open to the banner (default 0.05)\n"
         "  --baud B              pace bytes like a UART at B baud (e.g. 115200; default: unpaced)\n"
         "  --watchdog S          pump: stop pumping after S silent seconds (default 2, 0 = off)\n"
@@ -132,6 +133,9 @@ int cmd_emulate(int argc, char** argv) {
       o.faults.state_fault = v;
       ok = o.faults.state_fault == "door" || o.faults.state_fault == "hold" ||
            o.faults.state_fault == "sleep";
+    } else if (a == "--door-open") {
+      o.door_switch_open = std::string(v) == "1";
+      ok = o.door_switch_open || std::string(v) == "0";
     } else if (a == "--boot-delay") {
       ok = number(v, &o.boot_delay);
     } else if (a == "--baud") {

@@ -11,7 +11,12 @@ plan="$work/plan.json"
 cp "$2" "$plan"
 arm_pid=""
 pump_pid=""
-cleanup() { [ -n "$arm_pid" ] && kill "$arm_pid" 2>/dev/null; [ -n "$pump_pid" ] && kill "$pump_pid" 2>/dev/null; }
+grbl_pid=""
+cleanup() {
+  [ -n "$arm_pid" ] && kill "$arm_pid" 2>/dev/null
+  [ -n "$pump_pid" ] && kill "$pump_pid" 2>/dev/null
+  [ -n "$grbl_pid" ] && kill "$grbl_pid" 2>/dev/null
+}
 trap cleanup EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 # Replaces the arm emulator by one started with extra options "$2..."; its output goes to
@@ -118,4 +123,31 @@ grep -q ' arm > G21 G90' "$work/fresh.log" && fail "a line was sent to the locke
 rc=$?
 [ "$rc" -eq 0 ] || fail "send --unlock: exit $rc: $(cat "$work/unlocked.err")"
 grep -q ' arm > \$X\\n$' "$work/unlocked.log" || fail "--unlock sent no \$X"
-echo "ok: refused 3 times, streamed $lines arm lines, declined and confirmed a resume, unlocked an alarm"
+# The operator confirms the unlock at the prompt instead of --unlock.
+restart_arm arm5 --alarm-on-line 12
+"$inkctl" send --plan "$plan" --arm "$arm" --pump "$pump" --approve-hash "$hash" \
+  --log "$work/alarm5.log" --banner-timeout 1000 </dev/null 2>/dev/null
+echo y | "$inkctl" send --plan "$plan" --arm "$arm" --pump "$pump" --approve-hash "$hash" \
+  --log "$work/confirmed.log" --banner-timeout 1000 --resume-prompt 2>"$work/confirmed.err"
+rc=$?
+[ "$rc" -eq 0 ] || fail "confirmed unlock: exit $rc: $(cat "$work/confirmed.err")"
+grep -q "clear the alarm with \$X now?" "$work/confirmed.err" || fail "no unlock prompt"
+
+# A stock GRBL board is accepted as the pump, refused as the arm (with a hint).
+"$inkctl" emulate --profile grbl --time-scale 0.001 >"$work/grbl.out" 2>"$work/grbl.err" &
+grbl_pid=$!
+for _ in $(seq 1 200); do [ -s "$work/grbl.out" ] && break; sleep 0.05; done
+grbl=$(head -n1 "$work/grbl.out")
+"$inkctl" send --plan "$plan" --arm "$arm" --pump "$grbl" --approve-hash "$hash" \
+  --log "$work/grbl-pump.log" --banner-timeout 1000 </dev/null 2>"$work/grbl-pump.err"
+rc=$?
+[ "$rc" -eq 0 ] || fail "stock GRBL as the pump: exit $rc: $(cat "$work/grbl-pump.err")"
+grep -q ' pump # connected to "Grbl 1.1h' "$work/grbl-pump.log" || fail "pump not the GRBL board"
+"$inkctl" send --plan "$plan" --arm "$grbl" --pump "$pump" --approve-hash "$hash" \
+  --log "$work/grbl-arm.log" --banner-timeout 1000 </dev/null 2>"$work/grbl-arm.err"
+rc=$?
+kill "$grbl_pid" 2>/dev/null
+[ "$rc" -eq 4 ] || fail "stock GRBL as the arm: exit $rc, want 4"
+grep -q "use --rig grbl" "$work/grbl-arm.err" || fail "no --rig grbl hint: $(cat "$work/grbl-arm.err")"
+grep -q 'arm # handshake refused: arm: unexpected device' "$work/grbl-arm.log" || fail "refusal not logged"
+echo "ok: refused 3 times, streamed $lines arm lines, declined and confirmed a resume, unlocked an alarm twice, GRBL as pump"

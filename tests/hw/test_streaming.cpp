@@ -261,6 +261,22 @@ TEST(Streaming, AlarmAtHandshakeIsClearedWithUnlockAlarm) {
   EXPECT_EQ(s.run(synthetic_program(5), "synthetic").status, StreamStatus::Done);
 }
 
+// A board whose safety-door switch is open reports Door from its start: nothing to unlock, the
+// rig needs a look first.
+TEST(Streaming, ADoorOpenAtTheHandshakeIsRefused) {
+  EngineOptions eo = engine(EmulatorProfile::Grbl, 0);
+  eo.door_switch_open = true;
+  PtyEmulator emu(eo);
+  auto port = open_port(emu.slave_path());
+  StreamerOptions o = fast_options();
+  o.unlock_alarm = true;  // even so: a door is not an alarm
+  ProgramStreamer s(port.get(), nullptr, o, nullptr);
+  std::string err;
+  EXPECT_FALSE(s.connect(&err));
+  EXPECT_NE(err.find("arm: safety door open (state Door:0)"), std::string::npos) << err;
+  EXPECT_TRUE(emu.stats().lines.empty());
+}
+
 TEST(Streaming, CancelStopsTheMachineAndReportsProgress) {
   Rig rig(EmulatorProfile::Grbl, 0);
   std::string err;
