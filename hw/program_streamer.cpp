@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "core/program/gcode_writer.h"
 #include "core/util/log.h"
 
 namespace ink::hw {
@@ -17,6 +18,24 @@ constexpr double kPumpOffWaitMs = 40;
 
 double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+/// Why a controller state reported while streaming is a fault, or "" for Idle, Run, Jog and
+/// Home (the states a stream drives the controller through; this host asks for no hold).
+std::string state_fault(const std::string& state) {
+  auto is = [&](const char* s) { return state.rfind(s, 0) == 0; };
+  if (state == "Idle" || state == "Run" || state == "Jog" || state == "Home") return "";
+  if (is("Door"))
+    return "safety door open (state " + state +
+           "): motion held and spindle off; close it, "
+           "check the rig and resume";
+  if (is("Hold"))
+    return "feed hold this host did not ask for (state " + state +
+           "): someone pressed hold or a pause input fired";
+  if (is("Alarm")) return "controller in alarm (state Alarm): motion stopped, position may be lost";
+  if (is("Sleep")) return "controller asleep (state Sleep): motion and spindle off until a reset";
+  if (is("Check")) return "controller in check mode ($C): lines are parsed but not run";
+  return "unexpected controller state \"" + state + "\"";
 }
 
 }  // namespace
@@ -57,6 +76,10 @@ const char* to_string(FaultKind f) {
       return "hash mismatch";
     case FaultKind::Handshake:
       return "handshake";
+    case FaultKind::UnsafeLine:
+      return "unsafe line";
+    case FaultKind::State:
+      return "controller state";
   }
   return "?";
 }
@@ -70,8 +93,56 @@ ProgramStreamer::ProgramStreamer(QIODevice* arm, QIODevice* pump, StreamerOption
       log_(log) {}
 
 bool ProgramStreamer::connect(std::string* error) {
+  alarmed_.clear();
   if (!arm_.handshake(error)) return false;
   if (has_pump_ && !pump_.handshake(error)) return false;
+  std::string names;
+  for (GrblChannel* ch : {&arm_, &pump_}) {
+    if (ch == &pump_ && !has_pump_) continue;
+    const std::string other = ch->state() == "Alarm" ? "" : state_fault(ch->state());
+    if (!other.empty()) {  // a door open, asleep...: nothing to unlock, the rig needs a look
+      const std::string why = ch->name() + ": " + other;
+      if (log_) log_->note("host", "handshake refused: " + why);
+      if (error) *error = why;
+      return false;
+    }
+    if (ch->state() != "Alarm") continue;
+    alarmed_.push_back(ch);
+    names += (names.empty() ? "" : " and ") + ch->name();
+  }
+  if (alarmed_.empty()) return true;
+  if (o_.unlock_alarm) {
+    if (log_) log_->note("host", "unlocking " + names + " ($X): the operator confirmed");
+    return unlock(error);
+  }
+  const std::string why =
+      names + (alarmed_.size() > 1 ? " are" : " is") +
+      " in alarm (GRBL stays locked after a fault, an E-STOP or Ctrl-C during motion, and its "
+      "position may be lost): check the rig (re-home it if needed), then clear the alarm with $X "
+      "(inkctl send --unlock, or confirm when asked)";
+  if (log_) log_->note("host", "handshake refused: " + why);
+  if (error) *error = why;
+  return false;
+}
+
+bool ProgramStreamer::unlock(std::string* error) {
+  for (GrblChannel* ch : alarmed_) {
+    StreamReport rep;
+    if (!roundtrip(*ch, "$X", &rep)) {
+      if (error) *error = rep.message;
+      return false;
+    }
+    const std::string st =
+        ch->query_state(ch == &arm_ ? o_.arm.banner_timeout_ms : o_.pump.banner_timeout_ms);
+    ch->forget();
+    if (st.empty() || st == "Alarm") {
+      if (error)
+        *error = ch->name() + ": still " + (st.empty() ? "silent" : "in alarm") + " after $X";
+      return false;
+    }
+    if (log_) log_->note(ch->name(), "alarm cleared with $X, state " + st);
+  }
+  alarmed_.clear();
   return true;
 }
 
@@ -177,11 +248,30 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
   StreamReport rep;
   const auto t0 = Clock::now();
   rep.last_acked = from - 1;
+  if (alarmed()) {
+    rep.status = StreamStatus::Refused;
+    rep.fault = FaultKind::Alarm;
+    rep.message = "a device is in alarm: unlock() it first (after the operator confirmed)";
+    return rep;
+  }
   if (program.plan_hash.empty() || program.plan_hash != approved_hash) {
     rep.status = StreamStatus::Refused;
     rep.fault = FaultKind::HashMismatch;
     rep.message = "the program's plan hash " + program.plan_hash.substr(0, 12) +
                   " is not the approved " + approved_hash.substr(0, 12);
+    return rep;
+  }
+  // Defence in depth: whatever produced the program, nothing outside the whitelist reaches a
+  // device (a byte above 0x7F is a real-time command to GRBL, a stray ')' an error).
+  for (long i = std::max(0L, from); i < static_cast<long>(program.lines.size()); ++i) {
+    const std::string why = ink::grbl_line_problem(program.lines[static_cast<std::size_t>(i)].text);
+    if (why.empty()) continue;
+    rep.status = StreamStatus::Refused;
+    rep.fault = FaultKind::UnsafeLine;
+    rep.message = "program line " + std::to_string(i) + " \"" +
+                  SessionLog::escape(program.lines[static_cast<std::size_t>(i)].text) +
+                  "\" must not reach a controller: " + why;
+    if (log_) log_->note("host", "refused: " + rep.message);
     return rep;
   }
   if ((program.rig == RigProfile::ArmAndPump) != has_pump_) {
@@ -356,7 +446,9 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
             if (ev.expected) break;
             return fault(FaultKind::UnexpectedReset, ch->name(),
                          ch->name() + ": device reset itself (\"" + r.text + "\")");
-          case GrblReply::Kind::Status:
+          case GrblReply::Kind::Status: {
+            const std::string why = state_fault(r.state);
+            if (!why.empty()) return fault(FaultKind::State, ch->name(), ch->name() + ": " + why);
             if (ch == &arm_) {
               if (!r.idle()) arm_alive = Clock::now();
               if (waiting_idle && arm_.outstanding() == 0) {
@@ -368,6 +460,7 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
               }
             }
             break;
+          }
           case GrblReply::Kind::Message:
             if (r.text.find("watchdog") != std::string::npos)  // the ink stopped on its own
               return fault(FaultKind::DeviceError, ch->name(), ch->name() + ": " + r.text);

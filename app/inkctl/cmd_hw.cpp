@@ -10,6 +10,8 @@
 #include <memory>
 #include <string>
 
+#include <unistd.h>
+
 #include "app/inkctl/cli_args.h"
 #include "app/inkctl/commands.h"
 #include "core/program/gcode_writer.h"
@@ -75,6 +77,9 @@ int cmd_emulate(int argc, char** argv) {
         "  --disconnect-after N  hang up after receiving N lines\n"
         "  --error-on-line N     answer line N with error:C (--error-code C, default 20)\n"
         "  --alarm-on-line N     raise ALARM:1 when line N arrives\n"
+        "  --state-on-line N     enter a state when line N arrives (--state door|hold|sleep,\n"
+        "                        default door: safety door open)\n"
+        "  --door-open 1         the safety-door switch is open (state Door from the start)\n"
         "  --boot-delay S        seconds from the port's open to the banner (default 0.05)\n"
         "  --baud B              pace bytes like a UART at B baud (e.g. 115200; default: unpaced)\n"
         "  --watchdog S          pump: stop pumping after S silent seconds (default 2, 0 = off)\n"
@@ -122,6 +127,15 @@ int cmd_emulate(int argc, char** argv) {
       o.faults.error_code = static_cast<int>(c);
     } else if (a == "--alarm-on-line") {
       ok = count(v, &o.faults.alarm_on_line);
+    } else if (a == "--state-on-line") {
+      ok = count(v, &o.faults.state_on_line);
+    } else if (a == "--state") {
+      o.faults.state_fault = v;
+      ok = o.faults.state_fault == "door" || o.faults.state_fault == "hold" ||
+           o.faults.state_fault == "sleep";
+    } else if (a == "--door-open") {
+      o.door_switch_open = std::string(v) == "1";
+      ok = o.door_switch_open || std::string(v) == "0";
     } else if (a == "--boot-delay") {
       ok = number(v, &o.boot_delay);
     } else if (a == "--baud") {
@@ -185,10 +199,13 @@ int cmd_send(int argc, char** argv) {
         "  --mode count|response character counting (default) or send-response for the arm\n"
         "  --from N              resume from program line N (as reported after a fault)\n"
         "  --resume-prompt       after a fault ask on stdin whether to resume at once\n"
+        "  --unlock              a controller found in alarm (after a fault, E-STOP or Ctrl-C) is\n"
+        "                        cleared with $X without asking (else: asked on a terminal)\n"
         "  --log FILE            session log (default: PLAN.session-<UTC time>.log)\n"
         "  --ack-timeout MS      fault when a device stays silent this long (default 5000)\n"
         "  --banner-timeout MS   wait for the startup banner (default 2500)\n"
-        "  --print               print the program and its hashes and exit (nothing is sent)\n"
+        "  --print               print the program, its hashes and the approval, run send's\n"
+        "                        checks and exit (nothing is sent; exit 1 if the plan is invalid)\n"
         "exit: 0 done, 1 refused (unapproved, changed or invalid plan), 2 usage, 3 plan file\n"
         "      unreadable, 4 device error or fault (the resume line is printed)\n");
     return argc < 2 ? kUsage : kOk;
@@ -206,6 +223,10 @@ int cmd_send(int argc, char** argv) {
     }
     if (a == "--resume-prompt") {
       prompt = true;
+      continue;
+    }
+    if (a == "--unlock") {
+      so.unlock_alarm = true;
       continue;
     }
     if (i + 1 >= argc) {
@@ -258,16 +279,34 @@ int cmd_send(int argc, char** argv) {
     return kInputError;
   }
   const std::string hash = ink::plan_hash(plan);
-  if (print_only) {  // a preview sends nothing: no approval needed
-    ink::ProgramOptions po;
-    po.rig = grbl ? ink::RigProfile::Grbl : ink::RigProfile::ArmAndPump;
+  ink::ProgramOptions po;
+  po.rig = grbl ? ink::RigProfile::Grbl : ink::RigProfile::ArmAndPump;
+  // The same checks for a preview and for a send: --print says what send would refuse.
+  const auto issues = ink::validate_plan(plan, {}, po);
+  for (const auto& i : issues)
+    std::fprintf(stderr, "%s\n", ink::Error::compose(plan_path, i.field, i.reason).c_str());
+  if (print_only) {  // a preview sends nothing
+    if (approve.empty()) approve = plan.approval.hash;
+    const std::string approval = approve.empty() ? "not approved (send would refuse it)"
+                                 : approve != hash
+                                     ? "changed since approval (send would refuse it; approved " +
+                                           approve.substr(0, 12) + ")"
+                                     : "approved";
     try {
       const ink::MachineProgram prog = ink::make_program(plan, po);
       std::printf("; plan %s, program %s, %zu lines\n", hash.c_str(), prog.hash().c_str(),
                   prog.lines.size());
+      std::printf("; approval: %s\n", approval.c_str());
       std::fputs(prog.listing().c_str(), stdout);
-    } catch (const ink::Error& e) {
-      std::fprintf(stderr, "%s\n", e.what());
+    } catch (const ink::Error& e) {  // validation has reported it already
+      if (issues.empty())
+        std::fprintf(stderr, "%s\n", ink::Error::compose(plan_path, e.field(), e.reason()).c_str());
+      std::fprintf(stderr, "%s: send would refuse this plan\n", plan_path.c_str());
+      return kFailed;
+    }
+    if (!issues.empty()) {
+      std::fprintf(stderr, "%s: send would refuse this plan (%zu problem%s above)\n",
+                   plan_path.c_str(), issues.size(), issues.size() > 1 ? "s" : "");
       return kFailed;
     }
     return kOk;
@@ -283,14 +322,7 @@ int cmd_send(int argc, char** argv) {
                  plan_path.c_str(), approve.c_str(), hash.c_str());
     return kFailed;
   }
-  ink::ProgramOptions po;
-  po.rig = grbl ? ink::RigProfile::Grbl : ink::RigProfile::ArmAndPump;
-  const auto issues = ink::validate_plan(plan, {}, po);
-  if (!issues.empty()) {
-    for (const auto& i : issues)
-      std::fprintf(stderr, "%s:%s: %s\n", plan_path.c_str(), i.field.c_str(), i.reason.c_str());
-    return kFailed;
-  }
+  if (!issues.empty()) return kFailed;
   const ink::MachineProgram prog = ink::make_program(plan, po);
   if (from < 0 || from > static_cast<long>(prog.lines.size())) {
     std::fprintf(stderr, "inkctl send: --from %ld is outside the program (0..%zu)\n", from,
@@ -317,14 +349,37 @@ int cmd_send(int argc, char** argv) {
   }
   so.arm.mode =
       mode == "count" ? ink::hw::StreamMode::CharacterCounting : ink::hw::StreamMode::SendResponse;
-  so.arm.banner_prefix = grbl ? "Grbl" : "InkArm";
-  so.pump.banner_prefix = "InkPump";
+  // The arm needs the bridge's vendor codes (M100-M102); the pump's M3 S / M5 / $X are plain
+  // GRBL, so a stock GRBL board is a pump too (docs/hardware.md, "Device profiles").
+  so.arm.banner_prefix = grbl ? ink::hw::kGrblBanners : ink::hw::kArmBanners;
+  so.pump.banner_prefix = ink::hw::kPumpBanners;
   try {
     ink::hw::SessionLog log(log_path);
     ink::hw::ProgramStreamer streamer(arm.get(), pump.get(), so, &log);
     if (!streamer.connect(&err)) {
       std::fprintf(stderr, "inkctl send: %s\n", err.c_str());
-      return kDeviceError;
+      if (!grbl && err.find("\"Grbl") != std::string::npos && err.rfind("arm:", 0) == 0)
+        std::fprintf(stderr,
+                     "inkctl send: a stock GRBL board has no gripper or yaw codes; for a plan "
+                     "of strokes only use --rig grbl (no --pump)\n");
+      if (!streamer.alarmed()) return kDeviceError;
+      // The operator confirms on a terminal (or with --resume-prompt on stdin); else exit with
+      // the exact advice.
+      if (!(prompt || isatty(STDIN_FILENO))) {
+        std::fprintf(stderr, "inkctl send: nothing sent. Run again with --unlock to clear it.\n");
+        return kDeviceError;
+      }
+      std::fprintf(stderr, "clear the alarm with $X now? [y/N] ");
+      char answer[16] = {0};
+      if (!std::fgets(answer, sizeof answer, stdin) || (answer[0] != 'y' && answer[0] != 'Y')) {
+        std::fprintf(stderr, "inkctl send: nothing sent. Run again with --unlock to clear it.\n");
+        return kDeviceError;
+      }
+      log.note("host", "the operator confirmed the unlock");
+      if (!streamer.unlock(&err)) {
+        std::fprintf(stderr, "inkctl send: %s\n", err.c_str());
+        return kDeviceError;
+      }
     }
     g_streamer = &streamer;
     std::signal(SIGINT, on_interrupt);
@@ -345,7 +400,9 @@ int cmd_send(int argc, char** argv) {
       std::fprintf(stderr, "last acknowledged line: %ld%s%s%s\n", last, last >= 0 ? " \"" : "",
                    last >= 0 ? prog.lines[static_cast<std::size_t>(last)].text.c_str() : "",
                    last >= 0 ? "\"" : "");
-      std::fprintf(stderr, "pump forced off. After checking the rig, resume with: --from %ld\n",
+      std::fprintf(stderr,
+                   "pump forced off. After checking the rig, resume with: --from %ld --unlock\n"
+                   "(--unlock clears with $X the alarm a reset during motion leaves)\n",
                    r.resume_from());
       if (!prompt || r.status == ink::hw::StreamStatus::EStopped) return kDeviceError;
       // The operator confirms on stdin; anything but "y" ends the session.

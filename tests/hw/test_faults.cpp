@@ -45,8 +45,8 @@ using inktest::engine;
 
 StreamerOptions rig_options() {
   StreamerOptions o = inktest::fast_options();
-  o.arm.banner_prefix = "InkArm";
-  o.pump.banner_prefix = "InkPump";
+  o.arm.banner_prefix = kArmBanners;
+  o.pump.banner_prefix = kPumpBanners;
   return o;
 }
 
@@ -133,6 +133,34 @@ TEST(RigStreaming, PumpSwitchesOnlyAtStrokeBoundariesAfterTheArmIsIdle) {
   EXPECT_EQ(pump_out, 0);
 }
 
+// The pump's commands (M3 S, M5, $X) are plain GRBL: a stock GRBL 1.1h board is a valid pump.
+TEST(RigStreaming, AStockGrblBoardIsAcceptedAsThePump) {
+  const ink::DrawingPlan plan = three_strokes();
+  const ink::MachineProgram prog = ink::make_program(plan);
+  PtyEmulator arm_emu(engine(EmulatorProfile::Arm, 0.002));
+  PtyEmulator pump_emu(engine(EmulatorProfile::Grbl, 0.002));
+  auto arm = open_port(arm_emu.slave_path());
+  auto pump = open_port(pump_emu.slave_path());
+  StreamerOptions o = inktest::fast_options();
+  o.arm.banner_prefix = kArmBanners;
+  o.pump.banner_prefix = kPumpBanners;
+  ProgramStreamer s(arm.get(), pump.get(), o, nullptr);
+  std::string err;
+  ASSERT_TRUE(s.connect(&err)) << err;
+  const StreamReport rep = s.run(prog, ink::plan_hash(plan));
+  ASSERT_EQ(rep.status, StreamStatus::Done) << rep.message;
+  EXPECT_EQ(pump_emu.stats().lines, device_lines_from(prog, ink::Device::Pump, 0));
+  EXPECT_EQ(pump_emu.stats().pump_rate, 0);
+  // The arm still needs the bridge: a stock GRBL board there is refused.
+  PtyEmulator grbl_arm(engine(EmulatorProfile::Grbl, 0));
+  auto port = open_port(grbl_arm.slave_path());
+  auto pump2 = open_port(pump_emu.slave_path());
+  pump.reset();
+  ProgramStreamer s2(port.get(), pump2.get(), o, nullptr);
+  EXPECT_FALSE(s2.connect(&err));
+  EXPECT_NE(err.find("want InkArm"), std::string::npos) << err;
+}
+
 TEST(RigStreaming, KeepAliveHoldsOffThePumpWatchdogDuringLongStrokes) {
   ink::DrawingPlan plan = three_strokes();
   plan.steps = {plan.steps[1]};  // one stroke
@@ -167,7 +195,7 @@ TEST(RigStreaming, PumpWatchdogStopIsAFault) {
   EXPECT_NE(rep.message.find("watchdog"), std::string::npos) << rep.message;
 }
 
-enum class Case { ErrorOnLine, AlarmOnLine, GarbleReply, DropReply, Delay };
+enum class Case { ErrorOnLine, AlarmOnLine, GarbleReply, DropReply, Delay, Door, Hold, Sleep };
 
 class FaultCase : public ::testing::TestWithParam<Case> {};
 
@@ -216,13 +244,37 @@ TEST_P(FaultCase, StopsPumpOffResumesFromLastAcknowledgedLine) {
       want = FaultKind::Timeout;
       want_last = -1;
       break;
+    case Case::Door:
+    case Case::Hold:
+    case Case::Sleep:
+      // The controller leaves Run on its own: Door (safety door), Hold (a hold nobody asked
+      // for), Sleep. GRBL still queues (and acknowledges) lines behind a door or a hold, so the
+      // last acknowledged line is the target's predecessor or later.
+      f.state_on_line = n_arm;
+      f.state_fault = GetParam() == Case::Door   ? "door"
+                      : GetParam() == Case::Hold ? "hold"
+                                                 : "sleep";
+      want = FaultKind::State;
+      want_last = -2;
+      break;
   }
   rig.arm_emu.set_faults(f);
   const StreamReport rep = rig.streamer->run(prog, hash);
   ASSERT_EQ(rep.status, StreamStatus::Fault) << rep.message;
   EXPECT_EQ(rep.fault, want) << rep.message;
   EXPECT_EQ(rep.device, "arm");
-  EXPECT_EQ(rep.last_acked, want_last) << rep.message;
+  if (want_last == -2) {
+    EXPECT_GE(rep.last_acked, target - 1) << rep.message;
+    EXPECT_LT(rep.last_acked, static_cast<long>(prog.lines.size()) - 1) << rep.message;
+    const std::string state = GetParam() == Case::Door   ? "state Door"
+                              : GetParam() == Case::Hold ? "state Hold"
+                                                         : "state Sleep";
+    EXPECT_NE(rep.message.find(state), std::string::npos) << rep.message;
+    // Seen at the next status poll, well within the ack timeout of the line it stopped.
+    EXPECT_LT(rep.seconds, 5.0);
+  } else {
+    EXPECT_EQ(rep.last_acked, want_last) << rep.message;
+  }
 
   // The pump is off: M5 was the last line it got, followed by a soft reset.
   ASSERT_TRUE(inktest::eventually(
@@ -260,7 +312,8 @@ TEST_P(FaultCase, StopsPumpOffResumesFromLastAcknowledgedLine) {
 
 INSTANTIATE_TEST_SUITE_P(Faults, FaultCase,
                          ::testing::Values(Case::ErrorOnLine, Case::AlarmOnLine, Case::GarbleReply,
-                                           Case::DropReply, Case::Delay));
+                                           Case::DropReply, Case::Delay, Case::Door, Case::Hold,
+                                           Case::Sleep));
 
 TEST(RigStreaming, DisconnectStopsPumpAndResumesOnReopenedPorts) {
   const ink::DrawingPlan plan = three_strokes();

@@ -8,6 +8,7 @@
 
 #include "core/program/gcode_writer.h"
 #include "core/program/plan_io.h"
+#include "core/program/plan_validation.h"
 #include "hw/program_streamer.h"
 #include "hw/pty_emulator.h"
 #include "tests/hw/hw_test_util.h"
@@ -144,6 +145,138 @@ TEST(Streaming, SingleGrblControllerDrivesThePumpOnTheSpindle) {
   EXPECT_EQ(st2.state, "Idle");
 }
 
+// Circuit names that broke a stock GRBL 1.1h: "A(1)" (error:1), "B)x" (error:2), "Ñ" (C3 91:
+// feed override +10 %) and "Ä" (C3 84: safety door, then an endless wait).
+TEST(Streaming, NamesFromThePlanReachTheControllerOnlyThroughTheWhitelist) {
+  ink::DrawingPlan plan;
+  plan.scene = ink::make_empty_scene(false);
+  for (const char* name : {"A(1)", "B)x", "\xC3\x91", "\xC3\x84", "a;b?!~"}) {
+    ink::PlanStep st;
+    st.kind = ink::PlanStep::Kind::Stroke;
+    st.stroke.circuit = name;
+    st.stroke.speed = 0.05;
+    st.stroke.flow = 0.5;
+    st.stroke.points = {{0.1, 0.3, 0}, {0.2, 0.3, 0}};
+    plan.steps.push_back(st);
+  }
+  ink::ProgramOptions po;
+  po.rig = ink::RigProfile::Grbl;
+  const auto issues = ink::validate_plan(plan, {}, po);
+  EXPECT_TRUE(issues.empty()) << ink::format_issues(issues);
+  const ink::MachineProgram prog = ink::make_program(plan, po);
+  StreamerOptions o = fast_options();
+  o.arm.banner_prefix = "Grbl 1.1";
+  Rig rig(EmulatorProfile::Grbl, 0.001, o);
+  std::string err;
+  ASSERT_TRUE(rig.connect(&err)) << err;
+  const StreamReport rep = rig.streamer->run(prog, ink::plan_hash(plan));
+  ASSERT_EQ(rep.status, StreamStatus::Done) << rep.message;
+  const EmulatorStats st = rig.emu.stats();
+  EXPECT_EQ(st.lines.size(), prog.lines.size());
+  EXPECT_EQ(st.extended_realtime, "");
+  EXPECT_EQ(st.feed_override, 100);
+  EXPECT_EQ(st.state, "Idle");
+}
+
+TEST(Streaming, RefusesAProgramWithALineOutsideTheWhitelist) {
+  for (const std::string bad : {"(stroke \xC3\x84)", "(a(b))", "G1 X1 ; note", "G1 X1?"}) {
+    Rig rig(EmulatorProfile::Grbl, 0);
+    std::string err;
+    ASSERT_TRUE(rig.connect(&err)) << err;
+    ink::MachineProgram prog = synthetic_program(10);
+    prog.lines[5].text = bad;
+    const StreamReport rep = rig.streamer->run(prog, prog.plan_hash);
+    EXPECT_EQ(rep.status, StreamStatus::Refused) << bad;
+    EXPECT_EQ(rep.fault, FaultKind::UnsafeLine) << bad;
+    EXPECT_NE(rep.message.find("program line 5"), std::string::npos) << rep.message;
+    EXPECT_TRUE(rig.emu.stats().lines.empty()) << bad;  // nothing was sent, not even line 0
+  }
+}
+
+// After a fault GRBL stays in alarm; a fresh session must see that at the handshake and clear
+// it with $X only once the operator confirmed (or asked for it up front).
+TEST(Streaming, AFreshSessionFindsTheAlarmAndUnlocksOnlyWhenConfirmed) {
+  EngineOptions eo = engine(EmulatorProfile::Grbl, 0);
+  eo.faults.alarm_on_line = 3;
+  PtyEmulator emu(eo);
+  const ink::MachineProgram prog = synthetic_program(20);
+  StreamerOptions o = fast_options();
+  o.arm.banner_prefix = "Grbl";
+  {
+    auto port = open_port(emu.slave_path());
+    ProgramStreamer s(port.get(), nullptr, o, nullptr);
+    std::string err;
+    ASSERT_TRUE(s.connect(&err)) << err;
+    EXPECT_EQ(s.run(prog, prog.plan_hash).fault, FaultKind::Alarm);
+  }
+  ASSERT_TRUE(inktest::eventually([&] { return emu.stats().state == "Alarm"; }));
+  const std::size_t before = emu.stats().lines.size();
+  const std::string log_path = inktest::temp_path("alarm_handshake.log");
+  {
+    SessionLog log(log_path);
+    auto port = open_port(emu.slave_path());  // a new `inkctl send`
+    ProgramStreamer s(port.get(), nullptr, o, &log);
+    std::string err;
+    EXPECT_FALSE(s.connect(&err));
+    EXPECT_TRUE(s.alarmed());
+    EXPECT_NE(err.find("arm is in alarm"), std::string::npos) << err;
+    EXPECT_NE(err.find("--unlock"), std::string::npos) << err;
+    EXPECT_EQ(s.run(prog, prog.plan_hash).status, StreamStatus::Refused);
+    EXPECT_EQ(emu.stats().lines.size(), before);  // nothing sent before the operator confirmed
+    ASSERT_TRUE(s.unlock(&err)) << err;
+    const StreamReport rep = s.run(prog, prog.plan_hash);
+    EXPECT_EQ(rep.status, StreamStatus::Done) << rep.message;
+  }
+  bool refusal_logged = false;
+  for (const auto& r : inktest::read_log(log_path))
+    refusal_logged = refusal_logged || (r.dir == '#' && r.bytes.find("handshake refused") == 0);
+  EXPECT_TRUE(refusal_logged);
+  const auto lines = emu.stats().lines;
+  ASSERT_GT(lines.size(), before);
+  EXPECT_EQ(lines[before], "$X");
+  EXPECT_EQ(lines[before + 1], "G21 G90");
+  EXPECT_EQ(emu.stats().state, "Idle");
+}
+
+TEST(Streaming, AlarmAtHandshakeIsClearedWithUnlockAlarm) {
+  EngineOptions eo = engine(EmulatorProfile::Grbl, 0);
+  eo.faults.alarm_on_line = 1;
+  PtyEmulator emu(eo);
+  StreamerOptions o = fast_options();
+  {
+    auto port = open_port(emu.slave_path());
+    ProgramStreamer s(port.get(), nullptr, o, nullptr);
+    std::string err;
+    ASSERT_TRUE(s.connect(&err)) << err;
+    s.run(synthetic_program(5), "synthetic");
+  }
+  ASSERT_TRUE(inktest::eventually([&] { return emu.stats().state == "Alarm"; }));
+  o.unlock_alarm = true;
+  auto port = open_port(emu.slave_path());
+  ProgramStreamer s(port.get(), nullptr, o, nullptr);
+  std::string err;
+  ASSERT_TRUE(s.connect(&err)) << err;
+  EXPECT_FALSE(s.alarmed());
+  EXPECT_EQ(emu.stats().lines.back(), "$X");
+  EXPECT_EQ(s.run(synthetic_program(5), "synthetic").status, StreamStatus::Done);
+}
+
+// A board whose safety-door switch is open reports Door from its start: nothing to unlock, the
+// rig needs a look first.
+TEST(Streaming, ADoorOpenAtTheHandshakeIsRefused) {
+  EngineOptions eo = engine(EmulatorProfile::Grbl, 0);
+  eo.door_switch_open = true;
+  PtyEmulator emu(eo);
+  auto port = open_port(emu.slave_path());
+  StreamerOptions o = fast_options();
+  o.unlock_alarm = true;  // even so: a door is not an alarm
+  ProgramStreamer s(port.get(), nullptr, o, nullptr);
+  std::string err;
+  EXPECT_FALSE(s.connect(&err));
+  EXPECT_NE(err.find("arm: safety door open (state Door:0)"), std::string::npos) << err;
+  EXPECT_TRUE(emu.stats().lines.empty());
+}
+
 TEST(Streaming, CancelStopsTheMachineAndReportsProgress) {
   Rig rig(EmulatorProfile::Grbl, 0);
   std::string err;
@@ -205,6 +338,27 @@ TEST(Streaming, WrongDeviceOnThePortIsRefused) {
   std::string err;
   EXPECT_FALSE(rig.connect(&err));
   EXPECT_NE(err.find("unexpected device"), std::string::npos) << err;
+}
+
+TEST(Streaming, EveryHandshakeRefusalIsInTheSessionLog) {
+  StreamerOptions o = fast_options();
+  o.arm.banner_prefix = "InkArm";
+  PtyEmulator emu(engine(EmulatorProfile::Grbl, 0));
+  auto port = open_port(emu.slave_path());
+  const std::string log_path = inktest::temp_path("refusal.log");
+  {
+    SessionLog log(log_path);
+    ProgramStreamer s(port.get(), nullptr, o, &log);
+    std::string err;
+    EXPECT_FALSE(s.connect(&err));
+  }
+  std::string notes;
+  for (const auto& r : inktest::read_log(log_path))
+    if (r.dir == '#') notes += r.bytes + "\n";
+  EXPECT_NE(notes.find("handshake refused: arm: unexpected device \"Grbl 1.1h ['$' for help]\" "
+                       "(want InkArm)"),
+            std::string::npos)
+      << notes;
 }
 
 }  // namespace
