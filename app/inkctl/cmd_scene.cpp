@@ -38,14 +38,17 @@ bool parse_u64(const char* s, std::uint64_t* out) {
   return true;
 }
 
-void print_issues(const std::string& file, const std::vector<ink::SceneIssue>& issues) {
-  for (const auto& i : issues) {
-    const char* warn = i.severity == ink::SceneIssue::Severity::Warning ? "warning: " : "";
-    if (i.field.empty())
-      std::fprintf(stderr, "%s: %s%s\n", file.c_str(), warn, i.reason.c_str());
-    else
-      std::fprintf(stderr, "%s:%s: %s%s\n", file.c_str(), i.field.c_str(), warn, i.reason.c_str());
-  }
+/// Prints the warnings among `issues`, one line each with control characters escaped.
+void print_warnings(const std::string& file, const std::vector<ink::SceneIssue>& issues) {
+  for (const auto& i : issues)
+    if (i.severity == ink::SceneIssue::Severity::Warning)
+      std::fprintf(stderr, "%s\n", ink::Error::compose(file, i.field, "warning: " + i.reason).c_str());
+}
+
+/// Prints a load failure: the errors (one line each, capped with a count), then the warnings.
+void print_failure(const std::string& file, const ink::SceneError& e) {
+  std::fprintf(stderr, "%s\n", e.what());
+  print_warnings(file, e.issues());
 }
 
 }  // namespace
@@ -63,12 +66,12 @@ int cmd_validate(int argc, char** argv) {
     std::vector<ink::SceneIssue> warnings;
     try {
       const ink::Scene s = ink::load_scene(argv[i], &warnings);
-      print_issues(argv[i], warnings);
+      print_warnings(argv[i], warnings);
       std::printf("%s: ok (%zu objects, %zu forbidden zones, %s electrodes, %d steps)\n", argv[i],
                   s.objects.size(), s.zones.size(), s.electrodes.inverted ? "inverted" : "normal",
                   s.episode_steps());
     } catch (const ink::SceneError& e) {
-      print_issues(argv[i], e.issues());
+      print_failure(argv[i], e);
       const bool unreadable = e.issues().size() == 1 && e.issues()[0].field.empty() &&
                               !std::filesystem::is_regular_file(argv[i]);
       rc = std::max(rc, unreadable ? int(kInputError) : int(kFailed));
@@ -241,10 +244,10 @@ int cmd_plan(int argc, char** argv) {
   try {
     scene = ink::load_scene(file, &warnings);
   } catch (const ink::SceneError& e) {
-    print_issues(file, e.issues());
+    print_failure(file, e);
     return kInputError;
   }
-  print_issues(file, warnings);
+  print_warnings(file, warnings);
   const auto t0 = std::chrono::steady_clock::now();
   ink::ScenePlan plan;
   ink::Scene shown = scene;
