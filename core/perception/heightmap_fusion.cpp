@@ -1,5 +1,6 @@
 #include "core/perception/heightmap_fusion.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -103,6 +104,17 @@ FusedHeightmap HeightmapFusion::fuse(const std::vector<RgbdImage>& images, int f
       ++m.empty;
     }
   return m;
+}
+
+double table_level(const FusedHeightmap& m, double band) {
+  std::vector<float> near;
+  near.reserve(m.height.size());
+  for (float h : m.height)
+    if (std::abs(h) <= band) near.push_back(h);
+  if (near.empty()) return 0;
+  auto mid = near.begin() + static_cast<long>(near.size() / 2);
+  std::nth_element(near.begin(), mid, near.end());
+  return *mid;
 }
 
 }  // namespace ink

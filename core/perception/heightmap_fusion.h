@@ -28,6 +28,13 @@ struct FusedHeightmap {
   float at(int col, int row) const { return height[static_cast<std::size_t>(row) * cols + col]; }
 };
 
+/// Height at which `m` shows the table (z = 0 in the world): the median of the heights within
+/// +/- `band` of 0, which the bare table dominates in every workspace. 0 for a noise-free
+/// rendering; depth noise lifts it (each pixel keeps the highest of several noisy points), by
+/// about 1 mm for the D415-like noise. Consumers that need absolute heights (the pick z)
+/// subtract it. 0 when no pixel lies in the band.
+double table_level(const FusedHeightmap& m, double band = 0.005);
+
 /// Fuses images of a fixed camera set into heightmaps. Per-pixel world rays are computed once
 /// per camera, so fusing is one multiply-add per coordinate and point.
 class HeightmapFusion {

@@ -24,20 +24,78 @@ const char* to_string(PrimitiveStatus s) {
 PickPlace::PickPlace(SimWorld& world, ArmController& arm, PickPlaceParams params)
     : world_(world), arm_(arm), p_(params) {}
 
-double PickPlace::max_height(const FusedHeightmap& hm, double x, double y, double r) const {
+namespace {
+
+/// Heights of the heightmap pixels whose centres lie within r (plus half a pixel) of (x, y).
+std::vector<float> heights_within(const FusedHeightmap& hm, double x, double y, double r) {
   const double res = hm.resolution;
   const int c0 = std::max(0, static_cast<int>(std::floor((x - r) / res)));
   const int c1 = std::min(hm.cols - 1, static_cast<int>(std::floor((x + r) / res)));
   const int r0 = std::max(0, static_cast<int>(std::floor((y - r) / res)));
   const int r1 = std::min(hm.rows - 1, static_cast<int>(std::floor((y + r) / res)));
-  double h = 0;
+  std::vector<float> out;
   for (int rr = r0; rr <= r1; ++rr)
     for (int cc = c0; cc <= c1; ++cc) {
       const double dx = (cc + 0.5) * res - x, dy = (rr + 0.5) * res - y;
-      if (dx * dx + dy * dy <= r * r + 0.5 * res * res)
-        h = std::max(h, static_cast<double>(hm.at(cc, rr)));
+      if (dx * dx + dy * dy <= r * r + 0.5 * res * res) out.push_back(hm.at(cc, rr));
     }
-  return h;
+  return out;
+}
+
+/// Quantile q (0..1, nearest rank) of v; `none` when v is empty.
+double quantile(std::vector<float> v, double q, double none) {
+  if (v.empty()) return none;
+  const std::size_t k =
+      std::min(v.size() - 1,
+               static_cast<std::size_t>(std::lround(std::clamp(q, 0.0, 1.0) * (v.size() - 1))));
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
+
+}  // namespace
+
+PickEstimate estimate_pick(const FusedHeightmap& hm, double x, double y, double yaw,
+                           const PickPlaceParams& p) {
+  PickEstimate e;
+  e.table_level = table_level(hm);
+  // Surface where the open fingertips land, +/- finger_reach across yaw.
+  const Eigen::Vector2d across(-std::sin(yaw), std::cos(yaw));
+  e.surface = 0;
+  for (double s : {-1.0, 1.0}) {
+    const double h = quantile(heights_within(hm, x + s * p.finger_reach * across.x(),
+                                             y + s * p.finger_reach * across.y(), p.surface_radius),
+                              p.surface_percentile, e.table_level);
+    e.surface = std::max(e.surface, h - e.table_level);
+  }
+  // The object's pixels under the gripper: those clearly above that surface.
+  std::vector<float> obj;
+  for (float h : heights_within(hm, x, y, p.footprint_radius))
+    if (h - e.table_level >= e.surface + p.object_min_height)
+      obj.push_back(static_cast<float>(h - e.table_level));
+  e.object_pixels = static_cast<int>(obj.size());
+  e.top = std::max(e.surface, quantile(obj, p.top_percentile, e.surface));
+  e.height = e.top - e.surface;
+  // Grasp depth from the measured height: tall objects are held grasp_depth deep; low ones at
+  // the middle of the window between "tips clear the surface" and "pads engage", which
+  // tolerates the same z error up and down; never lower than the clearance.
+  const double lo = p.finger_clearance, hi = e.height - p.min_engagement;
+  e.z = e.surface + std::max({e.height - p.grasp_depth, 0.5 * (lo + hi), lo});
+  return e;
+}
+
+double PickPlace::tip_clearance(const Eigen::Vector3d& tip) const {
+  double below = 0;  // the table
+  for (int i = 0; i < world_.object_count(); ++i) {
+    const Eigen::Isometry3d T = world_.object_pose(i);
+    const Eigen::Vector3d l = T.inverse() * tip;
+    Object o = world_.spec().objects[i];
+    o.pose = {0, 0, 0};
+    o.z = 0;
+    const double h = object_height_at(o, {l.x(), l.y()});
+    if (h >= 0 && l.z() >= -0.001)
+      below = std::max(below, (T * Eigen::Vector3d(l.x(), l.y(), h)).z());
+  }
+  return tip.z() - below;
 }
 
 PrimitiveStatus PickPlace::from_motion(MotionStatus s) const {
@@ -57,18 +115,10 @@ PrimitiveStatus PickPlace::from_motion(MotionStatus s) const {
 PrimitiveStatus PickPlace::pick(const FusedHeightmap& hm, double x, double y, double yaw) {
   if (world_.held() >= 0) return PrimitiveStatus::Ok;
   // Heights the robot believes: object top under the gripper, surface where the fingertips land.
-  const double top = max_height(hm, x, y, p_.footprint_radius);
-  const Eigen::Vector2d across(-std::sin(yaw), std::cos(yaw));
-  const double beside = std::max(
-      max_height(hm, x + p_.finger_reach * across.x(), y + p_.finger_reach * across.y(), 0.004),
-      max_height(hm, x - p_.finger_reach * across.x(), y - p_.finger_reach * across.y(), 0.004));
-  double z = p_.fixed_pick_z;
-  if (z < 0) {
-    // Deep enough to hold, but for low objects the middle of the window between "pads engage"
-    // (top - min_engagement) and "tips clear the surface" (beside + finger_clearance).
-    const double window_mid = 0.5 * ((top - p_.min_engagement) + (beside + p_.finger_clearance));
-    z = std::max({top - p_.grasp_depth, window_mid, beside + p_.finger_clearance});
-  }
+  last_estimate_ = estimate_pick(hm, x, y, yaw, p_);
+  last_tip_clearance_ = std::nan("");
+  const double top = last_estimate_.top, beside = last_estimate_.surface;
+  const double z = p_.fixed_pick_z >= 0 ? p_.fixed_pick_z : last_estimate_.z;
   last_pick_z_ = z;
   const Eigen::Vector3d e = p_.calibration_error;
   const Eigen::Vector3d above(x + e.x(), y + e.y(), std::max(top, beside) + p_.safe_height);
@@ -86,6 +136,11 @@ PrimitiveStatus PickPlace::pick(const FusedHeightmap& hm, double x, double y, do
   if (ms != MotionStatus::Ok) return from_motion(ms);
   // Fingertips (open) jammed into what is really below them?
   const Eigen::Isometry3d tool = world_.tool_pose();
+  for (double s : {-1.0, 1.0}) {
+    const Eigen::Vector3d tip = tool * Eigen::Vector3d(0, s * p_.finger_reach, 0);
+    const double c = tip_clearance(tip);
+    last_tip_clearance_ = std::isnan(last_tip_clearance_) ? c : std::min(last_tip_clearance_, c);
+  }
   for (double s : {-1.0, 1.0}) {
     const Eigen::Vector3d tip = tool * Eigen::Vector3d(0, s * p_.finger_reach, 0);
     if (tip.z() < 0.0 || world_.object_near(tip, 0.0) >= 0) {
@@ -150,13 +205,15 @@ PrimitiveStatus PickPlace::place(const FusedHeightmap& hm, double x, double y, d
   Object o = world_.spec().objects[obj];
   o.pose = {obj_at.translation().x() - e.x(), obj_at.translation().y() - e.y(),
             std::atan2(obj_at.linear()(1, 0), obj_at.linear()(0, 0))};
+  // Heights relative to the table level the heightmap shows (depth noise lifts it).
+  const double level = table_level(hm);
   const double res = hm.resolution;
   for (int r = std::max(0, static_cast<int>(y0 / res));
        r <= std::min(hm.rows - 1, static_cast<int>(y1 / res)); ++r)
     for (int c = std::max(0, static_cast<int>(x0 / res));
          c <= std::min(hm.cols - 1, static_cast<int>(x1 / res)); ++c)
       if (object_height_at(o, {(c + 0.5) * res, (r + 0.5) * res}) >= 0)
-        surface = std::max(surface, static_cast<double>(hm.at(c, r)));
+        surface = std::max(surface, hm.at(c, r) - level);
   const double release_z = surface + p_.release_clearance - lowest;
   const Eigen::Vector3d above(x + e.x(), y + e.y(), release_z + p_.safe_height);
   const Eigen::Vector3d release(x + e.x(), y + e.y(), release_z + e.z());

@@ -1,6 +1,9 @@
 #pragma once
 // Pick and place primitives of the 2-finger gripper: approach at a safe height, descend to a
 // z computed from the heightmap under the gripper, close (grasp constraint) or open, lift.
+// The pick z comes from a robust estimate of the object's top and of the surface beside it
+// (high percentiles of the fused heightmap, relative to the table level it shows), and the
+// grasp depth from the measured height, so depth noise and calibration error are tolerated.
 
 #include <Eigen/Geometry>
 
@@ -31,6 +34,15 @@ struct PickPlaceParams {
   double grasp_threshold = 0.01;    ///< grasp point within this distance of the object's solid
   double finger_reach = 0.05;       ///< open fingertips lie +/- this far from the centre across yaw
   double footprint_radius = 0.012;  ///< heightmap disc under the gripper read for the object top
+  double surface_radius = 0.004;    ///< heightmap disc read where each open fingertip lands
+  /// Quantile (0..1) of the object's pixels under the gripper read as its top: a high
+  /// percentile, not the maximum, which depth noise lifts by several sigma.
+  double top_percentile = 0.9;
+  /// Quantile of the pixels where a fingertip lands read as the surface there: the median,
+  /// unbiased on a flat surface once the table level is subtracted.
+  double surface_percentile = 0.5;
+  /// Pixels under the gripper at least this far above the surface belong to the object.
+  double object_min_height = 0.002;
   double release_clearance = 0.004;  ///< object bottom this far above the surface when released
   double closed_angle = 0.9;         ///< finger angle drawn when holding (visual)
   /// Calibration error injected into every commanded position (robustness tests).
@@ -38,6 +50,23 @@ struct PickPlaceParams {
   /// When >= 0, pick at this fixed fingertip height instead of the heightmap-derived z.
   double fixed_pick_z = -1;
 };
+
+/// What a pick reads from the heightmap (meters, relative to the table level the heightmap
+/// shows, see table_level()).
+struct PickEstimate {
+  double table_level = 0;  ///< height of the bare table in the heightmap (subtracted below)
+  double surface = 0;      ///< surface where the open fingertips land (higher of the two)
+  double top = 0;          ///< object's top: top_percentile of its pixels under the gripper
+  double height = 0;       ///< top - surface (0: nothing under the gripper)
+  int object_pixels = 0;   ///< pixels under the gripper that belong to the object
+  double z = 0;            ///< fingertip height the pick descends to
+};
+
+/// Reads the pick at (x, y), fingers closing across `yaw`, from `hm` with params `p`:
+/// fingertips at height_above = max(height - grasp_depth, middle of the window [finger_clearance,
+/// height - min_engagement], finger_clearance) over the surface. Pure function of its inputs.
+PickEstimate estimate_pick(const FusedHeightmap& hm, double x, double y, double yaw,
+                           const PickPlaceParams& p);
 
 /// Executes pick / place on a SimWorld with heightmap-derived heights.
 class PickPlace {
@@ -53,17 +82,25 @@ class PickPlace {
   PrimitiveStatus go_home();
   /// The fingertip height chosen by the last pick (before calibration error).
   double last_pick_z() const { return last_pick_z_; }
+  /// What the last pick read from the heightmap.
+  const PickEstimate& last_estimate() const { return last_estimate_; }
+  /// True clearance of the open fingertips above what lies below them (table or object) at
+  /// the bottom of the last pick's descent, from the world's geometry; negative: driven into
+  /// the surface. NaN when the last pick did not descend.
+  double last_tip_clearance() const { return last_tip_clearance_; }
   /// Parameters.
   PickPlaceParams& params() { return p_; }
 
  private:
-  double max_height(const FusedHeightmap& hm, double x, double y, double r) const;
+  double tip_clearance(const Eigen::Vector3d& tip) const;
   PrimitiveStatus from_motion(MotionStatus s) const;
 
   SimWorld& world_;
   ArmController& arm_;
   PickPlaceParams p_;
   double last_pick_z_ = 0;
+  PickEstimate last_estimate_;
+  double last_tip_clearance_ = 0;
 };
 
 }  // namespace ink

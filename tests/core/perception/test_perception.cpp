@@ -222,6 +222,21 @@ TEST(Fusion, DepthNoiseKeepsTopsAndIsDeterministic) {
   EXPECT_LT(compare(a, t).median_top, 0.003);
 }
 
+TEST(Fusion, TableLevelIsZeroWithoutNoiseAndShowsTheNoiseLift) {
+  const auto cams = default_rig_cameras();
+  HeightmapFusion fusion(cams, Workspace{});
+  const Scene s = test::mixed_scene(4);
+  auto imgs = render_all(s, cams);
+  EXPECT_NEAR(table_level(fusion.fuse(imgs)), 0.0, 1e-4);
+  for (std::size_t k = 0; k < imgs.size(); ++k)
+    apply_depth_noise(DepthNoise{0.0002, 0.0008}, 70 + k, &imgs[k]);
+  // Each pixel keeps the highest of several noisy points: the table reads about 1 mm high.
+  const double level = table_level(fusion.fuse(imgs));
+  std::printf("table level under D415-like noise: %.2f mm\n", level * 1e3);
+  EXPECT_GT(level, 0.0008);
+  EXPECT_LT(level, 0.002);
+}
+
 TEST(Capture, SaveLoadRoundTripFusesTheSame) {
   const auto cams = default_rig_cameras();
   const Scene s = test::mixed_scene(5);

@@ -103,6 +103,22 @@ TEST(Environment, SameSeedSameObservations) {
   EXPECT_NE(oa.heightmap.height, oc.heightmap.height);
 }
 
+TEST(Environment, ShippedRampScenesPickUnderDepthNoise) {
+  // With the D415-like noise the noisy maximum read the 12 mm ramp deck 2.7 mm high and the
+  // pick closed too high ("nothing grasped" in 17 of 18 runs of the six ramp scenes).
+  EnvironmentOptions o;
+  o.depth_noise = {0.0002, 0.0008};
+  Environment env(o);
+  for (const char* name : {"bridge-forbidden-zone", "draw-above-circuit"}) {
+    std::vector<StepResult> steps;
+    run_oracle(env, shipped(name), 1, &steps);
+    for (const auto& st : steps) {
+      EXPECT_EQ(st.info.pick, PrimitiveStatus::Ok) << name << " step " << st.info.step;
+      EXPECT_EQ(st.info.place, PrimitiveStatus::Ok) << name << " step " << st.info.step;
+    }
+  }
+}
+
 TEST(Environment, FailedPickStillCountsAsAStep) {
   Environment env;
   const Scene s = shipped("remove-obstacle");

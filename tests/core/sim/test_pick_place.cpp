@@ -239,6 +239,112 @@ TEST(PickPlace, RobustToCalibrationErrorWithHeightmapZ) {
   EXPECT_GE(hm_total, fixed_total);
 }
 
+/// The rig's D415-like depth noise (inkctl sim --noise).
+constexpr DepthNoise kD415Noise{0.0002, 0.0008};
+
+/// One condition of the pick experiment: depth noise and/or calibration error.
+struct PickCondition {
+  const char* name;
+  bool noise, calibration;
+};
+constexpr PickCondition kPickConditions[] = {
+    {"depth noise", true, false}, {"calibration", false, true}, {"both", true, true}};
+
+/// Pick outcomes over seeded trials.
+struct PickTally {
+  int ok = 0, trials = 0, into_surface = 0;
+  double min_clearance = 1;  ///< lowest true fingertip clearance over the trials (m)
+  std::map<std::string, int> failures;
+};
+
+/// Seeded picks of one object (random pose and yaw, picked at its pose across its narrower
+/// side) under a condition: depth noise seeded per trial; calibration error +/-5 mm in z
+/// (random sign) and up to +/-3 mm in x and y. Success = pick ok, the object held, and the open
+/// fingertips never below the true surface under them.
+PickTally seeded_picks(const Object& proto, PickCondition cond, int trials,
+                       PickPlaceParams base = {}) {
+  const Observer obs(default_rig_cameras(), Workspace{}, cond.noise ? kD415Noise : DepthNoise{});
+  PickTally tally;
+  for (int t = 0; t < trials; ++t) {
+    std::mt19937_64 rng(9000 + t);
+    Scene s = make_empty_scene(false);
+    Object o = proto;
+    o.pose = {uni(rng, 0.15, 0.65), uni(rng, 0.15, 0.50), uni(rng, -M_PI, M_PI)};
+    s.objects.push_back(o);
+    PickPlaceParams p = base;
+    const Eigen::Vector3d err(uni(rng, -0.003, 0.003), uni(rng, -0.003, 0.003),
+                              (rng() & 1) ? 0.005 : -0.005);
+    if (cond.calibration) p.calibration_error = err;
+    SimWorld w(s, jaco());
+    ArmController arm(w);
+    arm.reset_home();
+    w.step(60);  // settle, as Environment::reset does
+    PickPlace pp(w, arm, p);
+    const double turn = object_length(o) < o.size.y ? M_PI / 2 : 0.0;
+    const PrimitiveStatus st =
+        pp.pick(obs.observe(w, 31 * t + 7).heightmap, o.pose.x, o.pose.y, o.pose.yaw + turn);
+    const double clear = pp.last_tip_clearance();
+    const bool into = std::isnan(clear) || clear <= 0;
+    const bool good = st == PrimitiveStatus::Ok && w.held() == 0 && !into;
+    ++tally.trials;
+    tally.ok += good;
+    tally.into_surface += !std::isnan(clear) && clear <= 0;
+    if (!std::isnan(clear)) tally.min_clearance = std::min(tally.min_clearance, clear);
+    if (!good) ++tally.failures[to_string(st)];
+    if (std::getenv("INK_TEST_VERBOSE"))
+      std::printf("  %s %s t=%d e=(%.4f %.4f %.4f) z=%.2f mm h=%.2f mm clear=%.2f mm -> %s\n",
+                  o.id.c_str(), cond.name, t, p.calibration_error.x(), p.calibration_error.y(),
+                  p.calibration_error.z(), pp.last_pick_z() * 1e3, pp.last_estimate().height * 1e3,
+                  clear * 1e3, to_string(st));
+  }
+  return tally;
+}
+
+/// Trials per kind and condition: INK_PICK_TRIALS (the documented table uses 50), default 6
+/// so that the test stays a few seconds on CI.
+int pick_trials() {
+  const char* v = std::getenv("INK_PICK_TRIALS");
+  return v && std::atoi(v) > 0 ? std::atoi(v) : 6;
+}
+
+TEST(PickPlace, PicksSurviveDepthNoiseAndCalibrationError) {
+  // The paper's real-world failure mode: the pick z. Every kind, every condition >= 98 %, and no
+  // pick drives the open fingertips into the surface below them.
+  const int n = pick_trials();
+  std::printf("| object | depth noise | calibration +/-5 mm z, +/-3 mm xy | both |\n");
+  for (auto kind : {ObjectKind::Cuboid, ObjectKind::Prism, ObjectKind::Ramp}) {
+    std::string row = std::string("| ") + to_string(kind);
+    for (const PickCondition& c : kPickConditions) {
+      const PickTally t = seeded_picks(make_object(kind), c, n);
+      char cell[96];
+      std::snprintf(cell, sizeof cell, " | %d/%d (%.0f %%), min clearance %.1f mm", t.ok, t.trials,
+                    100.0 * t.ok / t.trials, t.min_clearance * 1e3);
+      row += cell;
+      for (const auto& [k, v] : t.failures)
+        std::printf("  %s %s: %d %s\n", to_string(kind), c.name, v, k.c_str());
+      EXPECT_GE(t.ok, 0.98 * t.trials) << to_string(kind) << " " << c.name;
+      EXPECT_EQ(t.into_surface, 0) << to_string(kind) << " " << c.name;
+    }
+    std::printf("%s |\n", row.c_str());
+  }
+}
+
+TEST(PickPlace, ShippedLowRampSurvivesDepthNoise) {
+  // The 12 mm ramp of the shipped scenes leaves a window of 4 mm between "tips clear the table"
+  // and "5 mm of pad engage": depth noise alone (which lifted the noisy maximum by 2.7 mm and
+  // failed 17 of 18 shipped runs) must not matter.
+  Object ramp = make_object(ObjectKind::Ramp);
+  ramp.id = "ramp12";
+  ramp.size = {0, 0.06, 0.012};
+  ramp.deck_length = 0.05;
+  ramp.slope_length = 0.045;
+  const PickTally t = seeded_picks(ramp, kPickConditions[0], 2 * pick_trials());
+  std::printf("12 mm ramp under depth noise: %d/%d, min clearance %.1f mm\n", t.ok, t.trials,
+              t.min_clearance * 1e3);
+  EXPECT_GE(t.ok, 0.98 * t.trials);
+  EXPECT_EQ(t.into_surface, 0);
+}
+
 TEST(PickPlace, StatusesOfFailedPrimitives) {
   const Observer obs;
   const Scene s = one_cuboid_at(0.4, 0.3);
