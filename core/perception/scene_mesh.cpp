@@ -1,5 +1,6 @@
 #include "core/perception/scene_mesh.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ink {
@@ -156,28 +157,71 @@ TriangleMesh build_static_mesh(const Scene& s) {
   return m;
 }
 
-TriangleMesh build_stroke_mesh(const InkStroke& st) {
+InkSurface objects_ink_surface(std::vector<Object> objects) {
+  return [objects = std::move(objects)](double x, double y, double z_hint) {
+    double best = std::nan("");
+    for (const Object& o : objects) {
+      const double h = object_height_at(o, {x, y});
+      if (h < 0) continue;
+      const double top = o.z + h;
+      if (std::abs(top - z_hint) <= 0.004 && !(top <= best)) best = top;
+    }
+    return best;
+  };
+}
+
+TriangleMesh build_stroke_mesh(const InkStroke& st, const InkSurface& surface) {
   TriangleMesh m;
   const double hw = st.width / 2;
+  auto V = [](double x, double y, double z) {
+    return V3(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
+  };
+  // z of ink at (x, y): on the surface (plus the lift for its slope), else the stroke's z.
+  auto ink_z = [&](double x, double y, double z_hint) {
+    const double h = surface ? surface(x, y, z_hint) : std::nan("");
+    if (std::isnan(h)) return z_hint + kInkLift;
+    const double e = 0.0005;
+    const double hx0 = surface(x - e, y, z_hint), hx1 = surface(x + e, y, z_hint),
+                 hy0 = surface(x, y - e, z_hint), hy1 = surface(x, y + e, z_hint);
+    double slope = 0;
+    if (!std::isnan(hx0 + hx1 + hy0 + hy1)) slope = std::hypot(hx1 - hx0, hy1 - hy0) / (2 * e);
+    return h + kInkLift + slope * kInkSlopeReach;
+  };
   for (std::size_t k = 0; k + 1 < st.points.size(); ++k) {
     const Vec3 a = st.points[k], b = st.points[k + 1];
     const double dx = b.x - a.x, dy = b.y - a.y, l = std::hypot(dx, dy);
     if (l < 1e-9) continue;
     // Extend each segment by half a width at both ends so consecutive segments overlap.
     const double ux = dx / l, uy = dy / l, nx = -uy * hw, ny = ux * hw, ex = ux * hw, ey = uy * hw;
-    const float za = static_cast<float>(a.z + kInkLift), zb = static_cast<float>(b.z + kInkLift);
-    auto V = [](double x, double y, float z) {
-      return V3(static_cast<float>(x), static_cast<float>(y), z);
-    };
-    m.add_quad(V(a.x - ex - nx, a.y - ey - ny, za), V(b.x + ex - nx, b.y + ey - ny, zb),
-               V(b.x + ex + nx, b.y + ey + ny, zb), V(a.x - ex + nx, a.y - ey + ny, za), kInkColor);
+    if (!surface) {
+      const double za = a.z + kInkLift, zb = b.z + kInkLift;
+      m.add_quad(V(a.x - ex - nx, a.y - ey - ny, za), V(b.x + ex - nx, b.y + ey - ny, zb),
+                 V(b.x + ex + nx, b.y + ey + ny, zb), V(a.x - ex + nx, a.y - ey + ny, za),
+                 kInkColor);
+      continue;
+    }
+    // Draped: pieces of at most kInkDrapeSpacing, every corner on the surface; the first and
+    // last pieces extended by half a width like the flat strip.
+    const int pieces = std::max(1, static_cast<int>(std::ceil(l / kInkDrapeSpacing)));
+    for (int j = 0; j < pieces; ++j) {
+      const double s0 = static_cast<double>(j) / pieces, s1 = static_cast<double>(j + 1) / pieces;
+      const double x0 = a.x + dx * s0 - (j == 0 ? ex : 0), y0 = a.y + dy * s0 - (j == 0 ? ey : 0);
+      const double x1 = a.x + dx * s1 + (j + 1 == pieces ? ex : 0),
+                   y1 = a.y + dy * s1 + (j + 1 == pieces ? ey : 0);
+      const double z0 = a.z + (b.z - a.z) * s0, z1 = a.z + (b.z - a.z) * s1;
+      m.add_quad(V(x0 - nx, y0 - ny, ink_z(x0 - nx, y0 - ny, z0)),
+                 V(x1 - nx, y1 - ny, ink_z(x1 - nx, y1 - ny, z1)),
+                 V(x1 + nx, y1 + ny, ink_z(x1 + nx, y1 + ny, z1)),
+                 V(x0 + nx, y0 + ny, ink_z(x0 + nx, y0 + ny, z0)), kInkColor);
+    }
   }
   return m;
 }
 
 TriangleMesh build_scene_mesh(const Scene& s) {
   TriangleMesh m = build_static_mesh(s);
-  for (const auto& st : s.strokes) m.append(build_stroke_mesh(st));
+  const InkSurface surface = objects_ink_surface(s.objects);
+  for (const auto& st : s.strokes) m.append(build_stroke_mesh(st, surface));
   for (const auto& o : s.objects) m.append(build_object_mesh(o), object_pose(o));
   return m;
 }

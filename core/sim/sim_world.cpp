@@ -487,7 +487,13 @@ TriangleMesh SimWorld::render_mesh(bool with_robot) const {
   for (int i = 0; i < object_count(); ++i) {
     const Eigen::Isometry3d T = object_pose(i);
     m.append(build_object_mesh(objects_[i]->spec), T);
-    for (const auto& st : objects_[i]->ink) m.append(build_stroke_mesh(st), T);
+    if (objects_[i]->ink.empty()) continue;
+    // Object ink lies on the object's top, in its frame: laid onto that surface.
+    Object local = objects_[i]->spec;
+    local.pose = {0, 0, 0};
+    local.z = 0;
+    const InkSurface surface = objects_ink_surface({local});
+    for (const auto& st : objects_[i]->ink) m.append(build_stroke_mesh(st, surface), T);
   }
   if (with_robot) {
     const auto poses = robot_->link_poses(q_);
