@@ -88,7 +88,7 @@ int cmd_sim(int argc, char** argv) {
   if (help || argc < 2) {
     std::fprintf(help ? stdout : stderr,
                  "usage: inkctl sim --scene FILE --out DIR [--actions FILE] [--seed N]\n"
-                 "                  [--planner paper|anyangle|reference] [--noise]\n"
+                 "                  [--planner paper|anyangle|reference] [--noise] [--with-arm]\n"
                  "Runs the actions (default: the scene's task.oracle) in the Bullet simulation of\n"
                  "the rig and writes DIR/step_NN/ for the initial observation (00) and after each\n"
                  "action: heightmap.png (grey 0..255 = 0..0.10 m), colormap.png (both +y up),\n"
@@ -97,6 +97,8 @@ int cmd_sim(int argc, char** argv) {
                  "  --actions  {\"actions\": [{\"pick\": {\"x\":..,\"y\":..,\"yaw\":..}, "
                  "\"place\": {...}}]}\n"
                  "  --noise    D415-like depth noise (seeded by --seed, default 0)\n"
+                 "  --with-arm pictures draw the arm, and DIR/step_NN/grasp/ shows the moment the\n"
+                 "             fingers close (the primitives still decide without the arm)\n"
                  "exit: 0 all primitives ok, 1 a primitive failed, 2 usage, 3 bad input file\n");
     return help ? kOk : kUsage;
   }
@@ -132,6 +134,8 @@ int cmd_sim(int argc, char** argv) {
                kUsage;
     } else if (a == "--noise") {
       opt.depth_noise = {0.0002, 0.0008};
+    } else if (a == "--with-arm") {
+      opt.observe_with_arm = true;
     } else {
       if (!v) std::fprintf(stderr, "inkctl sim: unexpected argument %s (see --help)\n", argv[i]);
       return kUsage;
@@ -177,6 +181,8 @@ int cmd_sim(int argc, char** argv) {
       const ink::StepResult r = env.step(a);
       std::snprintf(name, sizeof name, "/step_%02d", k + 1);
       write_observation(out + name, r.observation, cams);
+      if (!r.info.grasp_observation.images.empty())
+        write_observation(out + name + "/grasp", r.info.grasp_observation, cams);
       all_ok &= r.info.pick == ink::PrimitiveStatus::Ok && r.info.place == ink::PrimitiveStatus::Ok;
       std::printf("step %d: pick (%.3f, %.3f, %.2f) %s, place (%.3f, %.3f, %.2f) %s\n", k + 1,
                   a.pick.x, a.pick.y, a.pick.yaw, ink::to_string(r.info.pick), a.place.x, a.place.y,

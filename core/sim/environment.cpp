@@ -54,7 +54,11 @@ Observation Environment::reset(const std::string& task, std::uint64_t seed) {
 }
 
 Observation Environment::observe() const {
-  return observer_->observe(*world_, seed_ * 1000003 + observations_++);
+  return observe(options_.observe_with_arm);
+}
+
+Observation Environment::observe(bool with_arm) const {
+  return observer_->observe(*world_, seed_ * 1000003 + observations_++, with_arm);
 }
 
 bool Environment::oracle_action(Action* action) const {
@@ -90,9 +94,13 @@ StepResult Environment::step(const Action& a) {
   const bool last = steps_taken_ + 1 == steps_total_;
   // Inverted electrodes: circuit A is drawn one step before the last action.
   if (last && initial_.electrodes.inverted) r.info.drawn.push_back(draw_circuit(CircuitId::A));
-  r.info.pick = pick_place_->pick(observe().heightmap, a.pick.x, a.pick.y, a.pick.yaw);
+  if (options_.observe_with_arm)
+    pick_place_->set_on_grasp([this, &r] { r.info.grasp_observation = observe(true); });
+  // The primitives decide on observations without the arm, whatever the pictures show.
+  r.info.pick = pick_place_->pick(observe(false).heightmap, a.pick.x, a.pick.y, a.pick.yaw);
+  pick_place_->set_on_grasp({});
   if (r.info.pick == PrimitiveStatus::Ok) {
-    r.info.place = pick_place_->place(observe().heightmap, a.place.x, a.place.y, a.place.yaw);
+    r.info.place = pick_place_->place(observe(false).heightmap, a.place.x, a.place.y, a.place.yaw);
   } else {
     r.info.place = PrimitiveStatus::NothingGrasped;
   }

@@ -30,6 +30,9 @@ struct StepInfo {
   PrimitiveStatus place = PrimitiveStatus::Ok;
   std::vector<CircuitPlan> drawn;  ///< circuits planned and drawn during this step
   double total_reward = 0;         ///< weighted reward of the circuits (final step only)
+  /// With EnvironmentOptions::observe_with_arm: the world seen when the fingers closed on the
+  /// object, arm drawn (no images when the pick closed on nothing).
+  Observation grasp_observation;
 };
 
 /// Result of step().
@@ -47,6 +50,9 @@ struct EnvironmentOptions {
   DepthNoise depth_noise;  ///< camera depth noise (seeded by the episode seed)
   PickPlaceParams pick_place;
   SimOptions sim;
+  /// Pictures: every observation draws the arm (at home it stays outside the fused workspace
+  /// but shows in the camera images), and each step also observes the moment of the grasp.
+  bool observe_with_arm = false;
 };
 
 /// A simulated episode of the rig.
@@ -77,7 +83,7 @@ class Environment {
   /// The oracle's next action on the current world (pick at the object's current pose,
   /// fingers across its narrower side), or false when the scene has no oracle step left.
   bool oracle_action(Action* action) const;
-  /// Observes the current world.
+  /// Observes the current world (with the arm when EnvironmentOptions::observe_with_arm).
   Observation observe() const;
   /// The bundled robot URDF: $INK_RESOURCE_DIR/robots/j2n6s200/j2n6s200.urdf, where the
   /// environment variable defaults to the source tree's resources/ folder.
@@ -85,6 +91,7 @@ class Environment {
 
  private:
   CircuitPlan draw_circuit(CircuitId c);
+  Observation observe(bool with_arm) const;
   EnvironmentOptions options_;
   std::shared_ptr<const RobotModel> robot_;
   std::unique_ptr<Observer> observer_;

@@ -7,8 +7,8 @@ namespace ink {
 Observer::Observer(std::vector<Camera> cameras, Workspace workspace, DepthNoise noise)
     : fusion_(std::move(cameras), std::move(workspace)), noise_(noise) {}
 
-Observation Observer::observe(const SimWorld& world, std::uint64_t seed) const {
-  return observe_mesh(world.render_mesh(false), seed);
+Observation Observer::observe(const SimWorld& world, std::uint64_t seed, bool with_arm) const {
+  return observe_mesh(world.render_mesh(with_arm), seed);
 }
 
 Observation Observer::observe(const Scene& scene, std::uint64_t seed) const {

@@ -1,6 +1,7 @@
 #pragma once
-// Observation of a SimWorld: the three rig cameras render the world (CPU rasterizer, the arm
-// parked outside the view is not drawn), optional depth noise, fusion into heightmap+colormap.
+// Observation of a SimWorld: the three rig cameras render the world (CPU rasterizer; the arm,
+// parked outside the view, is not drawn unless asked for pictures), optional depth noise,
+// fusion into heightmap+colormap.
 
 #include <cstdint>
 #include <vector>
@@ -26,7 +27,8 @@ class Observer {
   explicit Observer(std::vector<Camera> cameras = default_rig_cameras(), Workspace workspace = {},
                     DepthNoise noise = {});
   /// Renders every camera and fuses. `seed` drives the depth noise (same seed, same images).
-  Observation observe(const SimWorld& world, std::uint64_t seed = 0) const;
+  /// `with_arm` draws the arm too (pictures; the policy's observations leave it out).
+  Observation observe(const SimWorld& world, std::uint64_t seed = 0, bool with_arm = false) const;
   /// Same for a scene spec (no physics), e.g. the exact scene before simulation.
   Observation observe(const Scene& scene, std::uint64_t seed = 0) const;
   /// The cameras.

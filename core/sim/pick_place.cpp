@@ -166,6 +166,7 @@ PrimitiveStatus PickPlace::pick(const FusedHeightmap& hm, double x, double y, do
     return PrimitiveStatus::NothingGrasped;
   }
   world_.attach(obj);
+  if (on_grasp_) on_grasp_();
   ms = arm_.move_line(above, used_yaw);
   if (ms != MotionStatus::Ok) {
     world_.detach();

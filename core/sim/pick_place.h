@@ -5,6 +5,8 @@
 // (high percentiles of the fused heightmap, relative to the table level it shows), and the
 // grasp depth from the measured height, so depth noise and calibration error are tolerated.
 
+#include <functional>
+
 #include <Eigen/Geometry>
 
 #include "core/perception/heightmap_fusion.h"
@@ -90,6 +92,9 @@ class PickPlace {
   double last_tip_clearance() const { return last_tip_clearance_; }
   /// Parameters.
   PickPlaceParams& params() { return p_; }
+  /// Called once per pick when the fingers have closed on an object, before lifting (e.g. to
+  /// take a picture with the arm at the object). Empty: none.
+  void set_on_grasp(std::function<void()> f) { on_grasp_ = std::move(f); }
 
  private:
   double tip_clearance(const Eigen::Vector3d& tip) const;
@@ -101,6 +106,7 @@ class PickPlace {
   double last_pick_z_ = 0;
   PickEstimate last_estimate_;
   double last_tip_clearance_ = 0;
+  std::function<void()> on_grasp_;
 };
 
 }  // namespace ink

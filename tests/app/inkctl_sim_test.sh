@@ -13,6 +13,13 @@ for f in final_scene.json summary.json step_00/heightmap.png step_00/colormap.pn
          step_01/cameras/front_depth.png step_01/cameras/left_depth.png step_01/cameras/right_color.png; do
   [ -s "$tmp/o/$f" ]; check "sim wrote $f" 0 $?
 done
+"$INKCTL" sim --help >"$tmp/out" 2>&1; check "sim --help" 0 $?
+"$INKCTL" sim --scene "$SRC/scenes/remove-obstacle.json" --out "$tmp/oa" --with-arm >"$tmp/out" 2>"$tmp/err"; check "sim --with-arm" 0 $?
+for f in step_01/grasp/colormap.png step_01/grasp/heightmap.png step_01/grasp/cameras/front_color.png; do
+  [ -s "$tmp/oa/$f" ]; check "sim --with-arm wrote $f" 0 $?
+done
+cmp -s "$tmp/o/step_01/cameras/front_color.png" "$tmp/oa/step_01/cameras/front_color.png"
+check "the arm shows in the --with-arm camera images" 1 $?
 "$INKCTL" validate "$tmp/o/final_scene.json" >"$tmp/out" 2>"$tmp/err"; check "final scene is valid" 0 $?
 
 printf '{"actions": [{"pick": {"x": 0.05, "y": 0.05, "yaw": 0}, "place": {"x": 0.3, "y": 0.3, "yaw": 0}}]}' >"$tmp/a.json"

@@ -8,6 +8,7 @@
 
 #include "core/planning/episode.h"
 #include "core/scene/scene_io.h"
+#include "core/sim/arm_controller.h"
 #include "core/sim/environment.h"
 #include "core/terrain/terrain.h"
 
@@ -126,6 +127,76 @@ TEST(Observation, InkAcrossSlopesAtEveryAngleStaysVisible) {
               slope_dark, slope, 100.0 * slope_dark / std::max(1, slope));
   ASSERT_GT(slope, 100);
   EXPECT_GE(slope_dark, 0.975 * slope);
+}
+
+TEST(Observation, WithTheArmItsPixelsAppearWhereItsLinksProject) {
+  // The gripper 10 cm above the middle of an empty table: in every camera, at each link's
+  // visual centroid that projects into the image the arm is seen (something at most as deep as
+  // the centroid, well in front of what the camera sees there without the arm).
+  Scene s = make_empty_scene(false);
+  SimWorld w(s, jaco());
+  ArmController arm(w);
+  arm.reset_home();
+  const IkResult r = arm.solve({0.40, 0.30, 0.10}, 0.3, arm.joints());
+  ASSERT_EQ(r.status, IkStatus::Ok);
+  ASSERT_EQ(arm.move_joints(r.q), MotionStatus::Ok);
+  const Observer obs;
+  const Observation with = obs.observe(w, 0, true), without = obs.observe(w, 0, false);
+  const auto poses = w.robot().link_poses(w.joint_positions());
+  int checked = 0;
+  for (std::size_t c = 0; c < obs.cameras().size(); ++c) {
+    const Camera& cam = obs.cameras()[c];
+    for (std::size_t l = 0; l < poses.size(); ++l) {
+      const auto& V = w.robot().links()[l].visual.vertices();
+      if (V.empty()) continue;
+      Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+      for (const auto& p : V) centroid += w.world_from_base() * poses[l] * p.cast<double>();
+      centroid /= static_cast<double>(V.size());
+      double u, v, depth;
+      if (!cam.project(centroid, &u, &v, &depth)) continue;
+      const int iu = static_cast<int>(std::lround(u)), iv = static_cast<int>(std::lround(v));
+      if (iu < 0 || iv < 0 || iu >= cam.intrinsics().width || iv >= cam.intrinsics().height)
+        continue;
+      const std::size_t i = static_cast<std::size_t>(iv) * cam.intrinsics().width + iu;
+      const double d_with = with.images[c].depth[i], d_without = without.images[c].depth[i];
+      EXPECT_GT(d_with, 0) << cam.name() << " " << w.robot().links()[l].name;
+      EXPECT_LE(d_with, depth + 1e-3) << cam.name() << " " << w.robot().links()[l].name;
+      if (d_without > 0) {
+        EXPECT_LT(d_with, d_without - 0.01) << cam.name() << " " << w.robot().links()[l].name;
+      }
+      ++checked;
+    }
+  }
+  std::printf("arm links checked in the camera images: %d\n", checked);
+  EXPECT_GE(checked, 12);
+  // The fused heightmap shows the fingers (0.10-0.17 m up) around the grasp point, only with
+  // the arm (points above z_max = 0.30 m are cut, as for any arm over the table).
+  float hw = 0, hwo = 0;
+  for (int row = 96; row <= 144; ++row)
+    for (int col = 136; col <= 184; ++col) {
+      hw = std::max(hw, with.heightmap.at(col, row));
+      hwo = std::max(hwo, without.heightmap.at(col, row));
+    }
+  EXPECT_GT(hw, 0.09);
+  EXPECT_LT(hwo, 0.001);
+}
+
+TEST(Observation, EnvironmentWithArmObservesTheGrasp) {
+  EnvironmentOptions o;
+  o.observe_with_arm = true;
+  Environment env(o);
+  env.reset(shipped("remove-obstacle"), 1);
+  Action a;
+  ASSERT_TRUE(env.oracle_action(&a));
+  const StepResult r = env.step(a);
+  EXPECT_EQ(r.info.pick, PrimitiveStatus::Ok);
+  ASSERT_EQ(r.info.grasp_observation.images.size(), 3u);
+  // At the grasp the hand stands above the object's top (about 3.6 cm) at the pick point.
+  const FusedHeightmap& g = r.info.grasp_observation.heightmap;
+  const int col = static_cast<int>(a.pick.x / g.resolution),
+            row = static_cast<int>(a.pick.y / g.resolution);
+  EXPECT_GT(g.at(col, row), 0.06);
+  EXPECT_LT(r.observation.heightmap.at(col, row), 0.005);  // the arm went home, object moved
 }
 
 }  // namespace
