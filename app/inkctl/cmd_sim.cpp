@@ -11,10 +11,12 @@
 #include <vector>
 
 #include "app/inkctl/commands.h"
+#include "core/perception/heightmap_io.h"
 #include "core/perception/rgbd_capture.h"
 #include "core/planning/path_search.h"
 #include "core/scene/scene_io.h"
 #include "core/sim/environment.h"
+#include "core/sim/heightmap_image.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/util/png.h"
@@ -22,26 +24,21 @@
 namespace inkctl {
 namespace {
 
-constexpr double kHeightPngMax = 0.10;  ///< heightmap.png: grey 0..255 = 0..0.10 m
-
-/// Writes heightmap.png, colormap.png (both +y up) and the camera capture of an observation.
+/// Writes heightmap.png (colour-mapped with a scale), heightmap_raw.png (16-bit, 0.1 mm),
+/// colormap.png (all +y up) and the camera capture of an observation.
 void write_observation(const std::string& dir, const ink::Observation& o,
                        const std::vector<ink::Camera>& cams) {
   std::filesystem::create_directories(dir);
   const ink::FusedHeightmap& m = o.heightmap;
-  std::vector<std::uint8_t> grey(static_cast<std::size_t>(m.cols) * m.rows * 3),
-      colour(grey.size());
+  std::vector<std::uint8_t> colour(static_cast<std::size_t>(m.cols) * m.rows * 3);
   for (int r = 0; r < m.rows; ++r)
     for (int c = 0; c < m.cols; ++c) {
       const std::size_t src = static_cast<std::size_t>(r) * m.cols + c;
       const std::size_t dst = static_cast<std::size_t>(m.rows - 1 - r) * m.cols + c;
-      const double h = std::clamp(m.height[src] / kHeightPngMax, 0.0, 1.0);
-      for (int k = 0; k < 3; ++k) {
-        grey[3 * dst + k] = static_cast<std::uint8_t>(std::lround(h * 255));
-        colour[3 * dst + k] = m.rgb[3 * src + k];
-      }
+      for (int k = 0; k < 3; ++k) colour[3 * dst + k] = m.rgb[3 * src + k];
     }
-  ink::write_png_rgb8(dir + "/heightmap.png", m.cols, m.rows, grey);
+  ink::write_heightmap_png(dir + "/heightmap.png", m);
+  ink::save_height_png16(dir + "/heightmap_raw.png", m);
   ink::write_png_rgb8(dir + "/colormap.png", m.cols, m.rows, colour);
   ink::save_capture(dir + "/cameras", ink::RgbdCapture{cams, o.images});
 }
@@ -86,20 +83,24 @@ int cmd_sim(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
     help |= !std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h");
   if (help || argc < 2) {
-    std::fprintf(help ? stdout : stderr,
-                 "usage: inkctl sim --scene FILE --out DIR [--actions FILE] [--seed N]\n"
-                 "                  [--planner paper|anyangle|reference] [--noise] [--with-arm]\n"
-                 "Runs the actions (default: the scene's task.oracle) in the Bullet simulation of\n"
-                 "the rig and writes DIR/step_NN/ for the initial observation (00) and after each\n"
-                 "action: heightmap.png (grey 0..255 = 0..0.10 m), colormap.png (both +y up),\n"
-                 "cameras/NAME_{color,depth}.png + NAME.json (depth 16-bit, 0.1 mm units); and\n"
-                 "DIR/final_scene.json, DIR/summary.json.\n"
-                 "  --actions  {\"actions\": [{\"pick\": {\"x\":..,\"y\":..,\"yaw\":..}, "
-                 "\"place\": {...}}]}\n"
-                 "  --noise    D415-like depth noise (seeded by --seed, default 0)\n"
-                 "  --with-arm pictures draw the arm, and DIR/step_NN/grasp/ shows the moment the\n"
-                 "             fingers close (the primitives still decide without the arm)\n"
-                 "exit: 0 all primitives ok, 1 a primitive failed, 2 usage, 3 bad input file\n");
+    std::fprintf(
+        help ? stdout : stderr,
+        "usage: inkctl sim --scene FILE --out DIR [--actions FILE] [--seed N]\n"
+        "                  [--planner paper|anyangle|reference] [--noise] [--with-arm]\n"
+        "Runs the actions (default: the scene's task.oracle) in the Bullet simulation of\n"
+        "the rig and writes DIR/step_NN/ for the initial observation (00) and after each\n"
+        "action, all pictures drawn +y up:\n"
+        "  heightmap.png      heights colour-mapped 0..60 mm (plan --png ramp), scale bar\n"
+        "  heightmap_raw.png  16-bit grey heights in 0.1 mm units (for tools)\n"
+        "  colormap.png       fused colours\n"
+        "  cameras/NAME_{color,depth}.png + NAME.json (depth 16-bit, 0.1 mm units)\n"
+        "and DIR/final_scene.json, DIR/summary.json.\n"
+        "  --actions  {\"actions\": [{\"pick\": {\"x\":..,\"y\":..,\"yaw\":..}, "
+        "\"place\": {...}}]}\n"
+        "  --noise    D415-like depth noise (seeded by --seed, default 0)\n"
+        "  --with-arm pictures draw the arm, and DIR/step_NN/grasp/ shows the moment the\n"
+        "             fingers close (the primitives still decide without the arm)\n"
+        "exit: 0 all primitives ok, 1 a primitive failed, 2 usage, 3 bad input file\n");
     return help ? kOk : kUsage;
   }
   std::string scene_file, actions_file, out;

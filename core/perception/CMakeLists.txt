@@ -20,6 +20,7 @@ add_library(ink_perception
   rasterizer.cpp
   depth_noise.cpp
   heightmap_fusion.cpp
+  heightmap_io.cpp
   rgbd_capture.cpp
 )
 add_library(ink::perception ALIAS ink_perception)

@@ -43,6 +43,12 @@ void disc(Image& im, double cx, double cy, double rad, Rgb c) {
 
 }  // namespace
 
+std::array<std::uint8_t, 3> height_ramp_color(double h, double max_height) {
+  const Rgb c = height_color(max_height > 0 ? h * (0.06 / max_height) : 0.0);
+  return {static_cast<std::uint8_t>(std::lround(c.r)), static_cast<std::uint8_t>(std::lround(c.g)),
+          static_cast<std::uint8_t>(std::lround(c.b))};
+}
+
 Image render_plan_image(const Scene& scene, const Terrain& t, const ScenePlan* plan, int scale) {
   scale = std::max(1, scale);
   Image im;

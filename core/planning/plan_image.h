@@ -1,6 +1,7 @@
 #pragma once
 // Picture of a terrain with its labels and planned circuits (for `inkctl plan --png`).
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -14,6 +15,10 @@ struct Image {
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgb;
 };
+
+/// The colour ramp of these pictures' heights (violet, blue, teal, green, yellow over
+/// [0, max_height]; clamped outside), e.g. for a fused heightmap's picture.
+std::array<std::uint8_t, 3> height_ramp_color(double h, double max_height = 0.06);
 
 /// Heightmap colour-mapped, labels tinted (zones, waste, electrodes, ink), circuit A in red and
 /// B in blue with their contacts marked; `scale` output pixels per terrain pixel.

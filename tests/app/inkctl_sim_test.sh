@@ -13,7 +13,10 @@ for f in final_scene.json summary.json step_00/heightmap.png step_00/colormap.pn
          step_01/cameras/front_depth.png step_01/cameras/left_depth.png step_01/cameras/right_color.png; do
   [ -s "$tmp/o/$f" ]; check "sim wrote $f" 0 $?
 done
+file "$tmp/o/step_01/heightmap_raw.png" | grep -q "16-bit grayscale"; check "raw heights are 16-bit grey" 0 $?
+file "$tmp/o/step_01/heightmap.png" | grep -q "RGB"; check "heightmap picture is colour" 0 $?
 "$INKCTL" sim --help >"$tmp/out" 2>&1; check "sim --help" 0 $?
+contains "help names the raw heights" "$tmp/out" "heightmap_raw.png  16-bit grey heights in 0.1 mm"
 "$INKCTL" sim --scene "$SRC/scenes/remove-obstacle.json" --out "$tmp/oa" --with-arm >"$tmp/out" 2>"$tmp/err"; check "sim --with-arm" 0 $?
 for f in step_01/grasp/colormap.png step_01/grasp/heightmap.png step_01/grasp/cameras/front_color.png; do
   [ -s "$tmp/oa/$f" ]; check "sim --with-arm wrote $f" 0 $?

@@ -10,6 +10,7 @@
 #include "core/perception/camera.h"
 #include "core/perception/depth_noise.h"
 #include "core/perception/heightmap_fusion.h"
+#include "core/perception/heightmap_io.h"
 #include "core/perception/rasterizer.h"
 #include "core/perception/rgbd_capture.h"
 #include "core/perception/scene_mesh.h"
@@ -268,6 +269,29 @@ TEST(Capture, SaveLoadRoundTripFusesTheSame) {
   // 0.1 mm depth quantisation moves points by < 0.1 mm; rarely a point changes pixel.
   EXPECT_LT(big, static_cast<int>(a.height.size() / 100));
   std::filesystem::remove_all(dir);
+}
+
+TEST(HeightPng, RawHeightsRoundTripIn0p1Millimetres) {
+  const auto cams = default_rig_cameras();
+  HeightmapFusion fusion(cams, Workspace{});
+  const FusedHeightmap m = fusion.fuse(render_all(test::mixed_scene(2), cams));
+  const std::string path =
+      (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_ink_height.png"))
+          .string();
+  save_height_png16(path, m);
+  int cols = 0, rows = 0;
+  const std::vector<float> h = load_height_png16(path, &cols, &rows);
+  ASSERT_EQ(cols, m.cols);
+  ASSERT_EQ(rows, m.rows);
+  double worst = 0, top = 0;
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    worst = std::max(worst, static_cast<double>(std::abs(h[i] - std::max(0.0f, m.height[i]))));
+    top = std::max(top, static_cast<double>(h[i]));
+  }
+  EXPECT_LE(worst, 0.5 * kHeightPngScale + 1e-7);  // rounding to 0.1 mm, same orientation
+  EXPECT_NEAR(top, 0.04, 0.002);                   // the 40 mm cuboid
+  std::filesystem::remove(path);
+  EXPECT_THROW(load_height_png16(path, &cols, &rows), Error);
 }
 
 TEST(Capture, BadCameraJsonNamesTheField) {

@@ -10,6 +10,7 @@
 #include "core/scene/scene_io.h"
 #include "core/sim/arm_controller.h"
 #include "core/sim/environment.h"
+#include "core/sim/heightmap_image.h"
 #include "core/terrain/terrain.h"
 
 namespace ink {
@@ -197,6 +198,30 @@ TEST(Observation, EnvironmentWithArmObservesTheGrasp) {
             row = static_cast<int>(a.pick.y / g.resolution);
   EXPECT_GT(g.at(col, row), 0.06);
   EXPECT_LT(r.observation.heightmap.at(col, row), 0.005);  // the arm went home, object moved
+}
+
+TEST(Observation, HeightmapPictureUsesThePlanRampAndHasAScale) {
+  FusedHeightmap m;
+  m.cols = 40;
+  m.rows = 30;
+  m.resolution = 0.0025;
+  m.height.assign(40 * 30, 0.0f);
+  m.height[5 * 40 + 7] = 0.012f;  // a ramp deck at (col 7, row 5)
+  const Image im = render_heightmap_image(m, 0.06, 2);
+  ASSERT_GT(im.width, 80);  // picture plus the scale bar
+  ASSERT_EQ(im.height, 60);
+  auto px = [&](int x, int y) {
+    const std::uint8_t* p = &im.rgb[(static_cast<std::size_t>(y) * im.width + x) * 3];
+    return std::array<std::uint8_t, 3>{p[0], p[1], p[2]};
+  };
+  // +y up: row 5 is drawn at picture rows (29 - 5) * 2 .. +1.
+  EXPECT_EQ(px(7 * 2, (29 - 5) * 2), height_ramp_color(0.012, 0.06));
+  EXPECT_EQ(px(0, 0), height_ramp_color(0.0, 0.06));
+  EXPECT_NE(height_ramp_color(0.012, 0.06), height_ramp_color(0.0, 0.06));
+  // The bar runs from the ramp's bottom colour (0 mm) to its top (60 mm).
+  const int bar_x = 40 * 2 + 4 * 2 + 2;
+  EXPECT_EQ(px(bar_x, 60 - 6 * 2), height_ramp_color(0.0, 0.06));
+  EXPECT_EQ(px(bar_x, 6 * 2), height_ramp_color(0.06, 0.06));
 }
 
 }  // namespace
