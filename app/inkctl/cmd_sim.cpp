@@ -87,6 +87,7 @@ int cmd_sim(int argc, char** argv) {
         help ? stdout : stderr,
         "usage: inkctl sim --scene FILE --out DIR [--actions FILE] [--seed N]\n"
         "                  [--planner paper|anyangle|reference] [--noise] [--with-arm]\n"
+        "                  [--grasp constraint|contact]\n"
         "Runs the actions (default: the scene's task.oracle) in the Bullet simulation of\n"
         "the rig and writes DIR/step_NN/ for the initial observation (00) and after each\n"
         "action, all pictures drawn +y up:\n"
@@ -100,6 +101,9 @@ int cmd_sim(int argc, char** argv) {
         "  --noise    D415-like depth noise (seeded by --seed, default 0)\n"
         "  --with-arm pictures draw the arm, and DIR/step_NN/grasp/ shows the moment the\n"
         "             fingers close (the primitives still decide without the arm)\n"
+        "  --grasp    constraint (default, the paper's fixed grasp constraint) or contact\n"
+        "             (motor-driven fingers hold by friction; EXPERIMENTAL: it does not\n"
+        "             hold objects yet, see docs/simulation.md)\n"
         "exit: 0 all primitives ok, 1 a primitive failed, 2 usage, 3 bad input file\n");
     return help ? kOk : kUsage;
   }
@@ -135,6 +139,10 @@ int cmd_sim(int argc, char** argv) {
                kUsage;
     } else if (a == "--noise") {
       opt.depth_noise = {0.0002, 0.0008};
+    } else if (a == "--grasp" && (v = need("--grasp"))) {
+      if (!ink::parse_grasp_mode(v, &opt.grasp))
+        return std::fprintf(stderr, "inkctl sim: --grasp: expected constraint or contact\n"),
+               kUsage;
     } else if (a == "--with-arm") {
       opt.observe_with_arm = true;
     } else {

@@ -146,6 +146,19 @@ MotionStatus ArmController::move_line(const Eigen::Vector3d& p, double yaw, doub
 
 void ArmController::set_fingers(double angle, double seconds) {
   const int n = std::max(1, static_cast<int>(std::ceil(seconds / world_.time_step())));
+  if (world_.contact_fingers()) {
+    // Motor-driven fingers: the target moves at the fingers' speed limit (1 rad/s, the URDF's)
+    // and they follow until something stops them; the motors then squeeze with their torque.
+    const double from = world_.finger_target(), speed = 1.0;
+    for (int k = 1; k <= n; ++k) {
+      const double step = speed * k * world_.time_step();
+      world_.set_finger_target(angle > from ? std::min(angle, from + step)
+                                            : std::max(angle, from - step));
+      world_.step();
+      ++steps_;
+    }
+    return;
+  }
   std::vector<double> q = world_.joint_positions();
   std::vector<double> start;
   for (int j : world_.finger_joints()) start.push_back(q[j]);

@@ -47,7 +47,8 @@ class ArmController {
   MotionStatus move_joints(const std::vector<double>& q);
   /// Straight line of the tool to `p` keeping yaw `yaw` (waypoints every `spacing` m).
   MotionStatus move_line(const Eigen::Vector3d& p, double yaw, double spacing = 0.01);
-  /// Sets both finger joints (0 open .. 1.4 closed), over `seconds` of simulated time.
+  /// Sets both finger joints (0 open .. 1.4 closed), over `seconds` of simulated time (contact
+  /// fingers: drives their motors towards the angle for that time; they stop on contact).
   void set_fingers(double angle, double seconds = 0.25);
   /// Waits (steps the physics with the arm still).
   void wait(double seconds);

@@ -37,7 +37,9 @@ Observation Environment::reset(const Scene& scene, std::uint64_t seed) {
   steps_taken_ = 0;
   observer_ =
       std::make_unique<Observer>(default_rig_cameras(), scene.workspace, options_.depth_noise);
-  world_ = std::make_unique<SimWorld>(scene, robot_, options_.sim);
+  SimOptions sim = options_.sim;
+  sim.contact_fingers = sim.contact_fingers || options_.grasp == GraspMode::Contact;
+  world_ = std::make_unique<SimWorld>(scene, robot_, sim);
   arm_ = std::make_unique<ArmController>(*world_);
   arm_->reset_home();
   pick_place_ = std::make_unique<PickPlace>(*world_, *arm_, options_.pick_place);

@@ -50,6 +50,9 @@ struct EnvironmentOptions {
   DepthNoise depth_noise;  ///< camera depth noise (seeded by the episode seed)
   PickPlaceParams pick_place;
   SimOptions sim;
+  /// How the gripper holds objects: the paper's fixed constraint, or motor-driven fingers by
+  /// contact and friction (sets SimOptions::contact_fingers of each episode's world).
+  GraspMode grasp = GraspMode::Constraint;
   /// Pictures: every observation draws the arm (at home it stays outside the fused workspace
   /// but shows in the camera images), and each step also observes the moment of the grasp.
   bool observe_with_arm = false;

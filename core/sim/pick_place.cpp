@@ -21,6 +21,20 @@ const char* to_string(PrimitiveStatus s) {
   return "?";
 }
 
+const char* to_string(GraspMode m) {
+  return m == GraspMode::Contact ? "contact" : "constraint";
+}
+
+bool parse_grasp_mode(const std::string& s, GraspMode* out) {
+  if (s == "constraint")
+    *out = GraspMode::Constraint;
+  else if (s == "contact")
+    *out = GraspMode::Contact;
+  else
+    return false;
+  return true;
+}
+
 PickPlace::PickPlace(SimWorld& world, ArmController& arm, PickPlaceParams params)
     : world_(world), arm_(arm), p_(params) {}
 
@@ -148,9 +162,29 @@ PrimitiveStatus PickPlace::pick(const FusedHeightmap& hm, double x, double y, do
       return PrimitiveStatus::Collision;
     }
   }
+  const Eigen::Vector3d centre = tool.translation();
+  if (world_.contact_fingers()) {
+    // Contact grasp: the motors close the fingers until they stop on something; held when both
+    // touch the object, and it must then stay in the fingers by friction while lifting.
+    arm_.set_fingers(1.4, p_.contact_close_time);  // closes at 1 rad/s, squeezes on contact
+    const int obj = world_.object_near(centre, p_.grasp_threshold);
+    if (obj < 0 || !world_.fingers_touch(obj)) {
+      arm_.set_fingers(0.0, 0.2);
+      arm_.move_line(above, used_yaw);
+      return PrimitiveStatus::NothingGrasped;
+    }
+    world_.attach(obj, false);
+    if (on_grasp_) on_grasp_();
+    ms = arm_.move_line(above, used_yaw);
+    if (ms != MotionStatus::Ok) {
+      world_.detach();
+      arm_.set_fingers(0.0, 0.2);
+      return from_motion(ms);
+    }
+    return PrimitiveStatus::Ok;
+  }
   // Close: the paper's simulated grasp, a fixed constraint to an object within the threshold,
   // provided the finger pads overlap it by min_engagement.
-  const Eigen::Vector3d centre = tool.translation();
   const int obj = world_.object_near(centre, p_.grasp_threshold);
   bool engaged = false;
   if (obj >= 0) {

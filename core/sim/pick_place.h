@@ -6,6 +6,7 @@
 // grasp depth from the measured height, so depth noise and calibration error are tolerated.
 
 #include <functional>
+#include <string>
 
 #include <Eigen/Geometry>
 
@@ -25,6 +26,16 @@ enum class PrimitiveStatus {
 };
 /// Name of a status ("ok", "nothing grasped", "unreachable", "collision", "dropped").
 const char* to_string(PrimitiveStatus s);
+
+/// How a closed gripper holds an object.
+enum class GraspMode {
+  Constraint,  ///< the paper's simulation: a fixed constraint when the pads overlap the object
+  Contact,     ///< motor-driven fingers hold it by contact and friction (can slip)
+};
+/// Name of a grasp mode ("constraint", "contact").
+const char* to_string(GraspMode m);
+/// Parses "constraint" or "contact"; false otherwise.
+bool parse_grasp_mode(const std::string& s, GraspMode* out);
 
 /// Tunables of the primitives (meters, radians).
 struct PickPlaceParams {
@@ -47,6 +58,9 @@ struct PickPlaceParams {
   double object_min_height = 0.002;
   double release_clearance = 0.004;  ///< object bottom this far above the surface when released
   double closed_angle = 0.9;         ///< finger angle drawn when holding (visual)
+  /// Contact grasp (the world's SimOptions::contact_fingers): seconds the finger motors get to
+  /// close on the object before lifting.
+  double contact_close_time = 0.8;
   /// Calibration error injected into every commanded position (robustness tests).
   Eigen::Vector3d calibration_error = Eigen::Vector3d::Zero();
   /// When >= 0, pick at this fixed fingertip height instead of the heightmap-derived z.

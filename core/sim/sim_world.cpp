@@ -8,6 +8,8 @@
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyFixedConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyGearConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <btBulletDynamicsCommon.h>
 
@@ -90,6 +92,9 @@ struct SimWorld::Impl {
   std::map<const btCollisionObject*, std::string> arm_parts;  ///< collider -> link name
   std::vector<int> mb_index_of_joint;  ///< model joint -> multibody link (-1: none)
   std::unique_ptr<btMultiBodyFixedConstraint> grasp;
+  std::vector<std::unique_ptr<btMultiBodyJointMotor>> finger_motors;
+  std::unique_ptr<btMultiBodyGearConstraint> finger_gear;
+  std::vector<const btCollisionObject*> finger_colliders;
   std::vector<double> qdot;
   btAlignedObjectArray<btQuaternion> scratch_q;
   btAlignedObjectArray<btVector3> scratch_m;
@@ -99,6 +104,8 @@ struct SimWorld::Impl {
   }
   ~Impl() {
     if (grasp) world->removeMultiBodyConstraint(grasp.get());
+    for (auto& m : finger_motors) world->removeMultiBodyConstraint(m.get());
+    if (finger_gear) world->removeMultiBodyConstraint(finger_gear.get());
     for (auto& c : colliders) world->removeCollisionObject(c.get());
     if (arm) world->removeMultiBody(arm.get());
     for (auto& s : statics) world->removeRigidBody(s.get());
@@ -206,12 +213,19 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
     const RobotJoint& j = m.joints()[link.parent_joint];
     const Eigen::Quaterniond qp(j.origin.linear().transpose());
     const btQuaternion rot(btScalar(qp.x()), btScalar(qp.y()), btScalar(qp.z()), btScalar(qp.w()));
-    const btScalar mass = btScalar(kArmMassScale * std::max(0.01, link.mass));
+    const bool finger = std::find(finger_joints_.begin(), finger_joints_.end(),
+                                  link.parent_joint) != finger_joints_.end();
+    // Contact fingers are dynamic (motor-driven): their own mass, not the stiff arm's.
+    const double scale = finger && options_.contact_fingers ? 1.0 : kArmMassScale;
+    const btScalar mass = btScalar(scale * std::max(0.01, link.mass));
+    const btVector3 link_inertia = finger && options_.contact_fingers
+                                       ? inertia_of(link) / btScalar(kArmMassScale)
+                                       : inertia_of(link);
     const int parent = j.parent - 1;
     const btVector3 off = bt(Eigen::Vector3d(j.origin.translation()));
     if (j.type == RobotJoint::Type::Revolute || j.type == RobotJoint::Type::Continuous)
-      mb.setupRevolute(l - 1, mass, inertia_of(link), parent, rot, bt(j.axis), off,
-                       btVector3(0, 0, 0), true);
+      mb.setupRevolute(l - 1, mass, link_inertia, parent, rot, bt(j.axis), off, btVector3(0, 0, 0),
+                       true);
     else if (j.type == RobotJoint::Type::Prismatic)
       mb.setupPrismatic(l - 1, mass, inertia_of(link), parent, rot, bt(j.axis), off,
                         btVector3(0, 0, 0), true);
@@ -225,14 +239,17 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
   for (int l = 0; l <= nlinks; ++l) {
     const RobotLink& link = m.links()[l];
     if (link.collision_hulls.empty()) continue;
-    if (l > 0 && std::find(finger_joints_.begin(), finger_joints_.end(), link.parent_joint) !=
-                     finger_joints_.end())
+    const bool finger = l > 0 && std::find(finger_joints_.begin(), finger_joints_.end(),
+                                           link.parent_joint) != finger_joints_.end();
+    if (finger && !options_.contact_fingers)
       continue;  // fingers are visual only: grasping is a constraint (see attach())
     std::unique_ptr<btCollisionShape> shape;
     if (link.collision_hulls.size() == 1) {
       auto h = std::make_unique<btConvexHullShape>();
       for (const auto& p : link.collision_hulls[0]) h->addPoint(bt(p), false);
       h->recalcLocalAabb();
+      // Contact fingers touch what they hold: a thin margin (Bullet's default is 4 cm).
+      if (finger) h->setMargin(0.0005f);
       shape = std::move(h);
     } else {
       auto c = std::make_unique<btCompoundShape>();
@@ -247,7 +264,8 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
     }
     auto col = std::make_unique<btMultiBodyLinkCollider>(&mb, l - 1);
     col->setCollisionShape(shape.get());
-    col->setFriction(btScalar(options_.friction));
+    // Contact fingers: rubber-like pads.
+    col->setFriction(btScalar(finger ? options_.finger_friction : options_.friction));
     if (l == 0) {
       mb.setBaseCollider(col.get());
       W.addCollisionObject(col.get(), btBroadphaseProxy::StaticFilter,
@@ -256,10 +274,39 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
       mb.getLink(l - 1).m_collider = col.get();
       W.addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter,
                            btBroadphaseProxy::AllFilter);
-      impl_->arm_parts[col.get()] = link.name;
+      if (finger)
+        impl_->finger_colliders.push_back(col.get());  // expected to touch what they hold
+      else
+        impl_->arm_parts[col.get()] = link.name;
     }
     impl_->shapes.push_back(std::move(shape));
     impl_->colliders.push_back(std::move(col));
+  }
+  if (options_.contact_fingers)
+    for (int f : finger_joints_) {
+      const int i = impl_->mb_index_of_joint[f];
+      if (i < 0) continue;
+      auto motor = std::make_unique<btMultiBodyJointMotor>(
+          &mb, i, btScalar(0), btScalar(options_.finger_torque * options_.time_step));
+      motor->setPositionTarget(0, 0.2f);
+      motor->setVelocityTarget(0, 1.0f);
+      W.addMultiBodyConstraint(motor.get());
+      impl_->finger_motors.push_back(std::move(motor));
+    }
+  if (options_.contact_fingers && finger_joints_.size() == 2) {
+    // The two fingers geared to one angle (like a single-motor gripper): two independent
+    // torque-limited hinges pinch unstably, the finger touching nearer its hinge wins.
+    const int a = impl_->mb_index_of_joint[finger_joints_[0]],
+              b = impl_->mb_index_of_joint[finger_joints_[1]];
+    if (a >= 0 && b >= 0) {
+      impl_->finger_gear = std::make_unique<btMultiBodyGearConstraint>(
+          &mb, a, &mb, b, btVector3(0, 0, 0), btVector3(0, 0, 0), btMatrix3x3::getIdentity(),
+          btMatrix3x3::getIdentity());
+      impl_->finger_gear->setGearRatio(1);
+      impl_->finger_gear->setMaxAppliedImpulse(
+          btScalar(10 * options_.finger_torque * options_.time_step));
+      W.addMultiBodyConstraint(impl_->finger_gear.get());
+    }
   }
   set_joint_state(q_, impl_->qdot);
   for (const auto& s : spec.strokes) add_stroke(s);
@@ -280,6 +327,11 @@ void SimWorld::set_joint_state(const std::vector<double>& q, const std::vector<d
   for (std::size_t j = 0; j < q_.size(); ++j) {
     const int i = impl_->mb_index_of_joint[j];
     if (i < 0 || !robot_->joints()[j].movable()) continue;
+    if (options_.contact_fingers && std::find(finger_joints_.begin(), finger_joints_.end(),
+                                              static_cast<int>(j)) != finger_joints_.end()) {
+      q_[j] = mb.getJointPos(i);  // motor-driven: read, never written
+      continue;
+    }
     mb.setJointPos(i, btScalar(q_[j]));
     mb.setJointVel(i, btScalar(j < qdot.size() ? qdot[j] : 0.0));
   }
@@ -293,7 +345,7 @@ void SimWorld::step(int n) {
     // The arm follows its commanded velocity exactly (kinematic drive): contacts and the grasp
     // saw the same velocity during the step, so held objects keep up.
     for (std::size_t j = 0; j < q_.size(); ++j) q_[j] += impl_->qdot[j] * options_.time_step;
-    set_joint_state(q_, impl_->qdot);
+    set_joint_state(q_, impl_->qdot);  // contact fingers: reads their new angles back
     time_ += options_.time_step;
   }
 }
@@ -349,10 +401,20 @@ int SimWorld::object_near(const Eigen::Vector3d& p, double threshold) const {
   return best;
 }
 
-bool SimWorld::attach(int i) {
+bool SimWorld::attach(int i, bool constraint) {
   if (held_ >= 0 || i < 0 || i >= object_count()) return false;
   ObjectState& o = *objects_[i];
   const Eigen::Isometry3d tool = tool_pose();
+  if (!constraint) {
+    // Contact grasp: the fingers hold it; the rest of the arm stops colliding with it.
+    for (auto& c : impl_->colliders)
+      if (std::find(impl_->finger_colliders.begin(), impl_->finger_colliders.end(), c.get()) ==
+          impl_->finger_colliders.end())
+        o.body->setIgnoreCollisionCheck(c.get(), true);
+    held_ = i;
+    held_offset_ = tool.inverse() * object_pose(i);
+    return true;
+  }
   const Eigen::Isometry3d body = eig(o.body->getWorldTransform());
   const Eigen::Isometry3d tool_from_body = tool.inverse() * body;
   // Constraint frames: on the tool link, the body's pose in the tool frame; on the body, identity.
@@ -374,7 +436,7 @@ bool SimWorld::attach(int i) {
 
 void SimWorld::detach() {
   if (held_ < 0) return;
-  impl_->world->removeMultiBodyConstraint(impl_->grasp.get());
+  if (impl_->grasp) impl_->world->removeMultiBodyConstraint(impl_->grasp.get());
   impl_->grasp.reset();
   ObjectState& o = *objects_[held_];
   for (auto& c : impl_->colliders) o.body->setIgnoreCollisionCheck(c.get(), false);
@@ -393,6 +455,10 @@ double SimWorld::arm_penetration(std::string* what) const {
     const bool arm_a = ia != impl_->arm_parts.end() || (held_body && a == held_body);
     const bool arm_b = ib != impl_->arm_parts.end() || (held_body && b == held_body);
     if (arm_a == arm_b) continue;  // the arm (with what it holds) against something else only
+    const auto& fc = impl_->finger_colliders;
+    if (std::find(fc.begin(), fc.end(), a) != fc.end() ||
+        std::find(fc.begin(), fc.end(), b) != fc.end())
+      continue;  // contact fingers touching what they hold (or the held object) is expected
     for (int c = 0; c < mf->getNumContacts(); ++c) {
       const double pen = -mf->getContactPoint(c).getDistance();
       if (pen > worst) {
@@ -405,6 +471,30 @@ double SimWorld::arm_penetration(std::string* what) const {
     }
   }
   return worst;
+}
+
+void SimWorld::set_finger_target(double angle) {
+  finger_target_ = angle;
+  for (auto& m : impl_->finger_motors) m->setPositionTarget(btScalar(angle), 0.2f);
+}
+
+bool SimWorld::fingers_touch(int i) const {
+  if (impl_->finger_colliders.empty() || i < 0 || i >= object_count()) return false;
+  const btCollisionObject* body = objects_[i]->body.get();
+  std::vector<bool> touch(impl_->finger_colliders.size(), false);
+  auto& d = impl_->dispatcher;
+  for (int k = 0; k < d.getNumManifolds(); ++k) {
+    const btPersistentManifold* mf = d.getManifoldByIndexInternal(k);
+    const btCollisionObject* other = mf->getBody0() == body   ? mf->getBody1()
+                                     : mf->getBody1() == body ? mf->getBody0()
+                                                              : nullptr;
+    if (!other) continue;
+    for (std::size_t f = 0; f < touch.size(); ++f)
+      if (other == impl_->finger_colliders[f])
+        for (int c = 0; c < mf->getNumContacts(); ++c)
+          touch[f] = touch[f] || mf->getContactPoint(c).getDistance() < 0.001f;
+  }
+  return std::all_of(touch.begin(), touch.end(), [](bool t) { return t; });
 }
 
 void SimWorld::add_stroke(const InkStroke& stroke) {

@@ -22,6 +22,12 @@ struct SimOptions {
   double object_density = 600.0;  ///< kg/m^3 (wood-like blocks)
   double friction = 0.8;
   double gravity = 9.81;
+  /// Contact grasp: the fingers get colliders and are driven by joint motors (position targets,
+  /// torque limited by finger_torque), so a held object stays only by contact and friction.
+  /// Off: the fingers are visual only and grasping is a fixed constraint (the paper's).
+  bool contact_fingers = false;
+  double finger_torque = 0.2;    ///< N m per finger motor (0.2 N m = about 3 N at the tips)
+  double finger_friction = 1.5;  ///< friction of the finger pads (rubber-like)
 };
 
 /// Names of the arm's links in the j2n6s200 URDF (or any URDF that uses them).
@@ -90,13 +96,25 @@ class SimWorld {
 
   /// Attaches object i to the tool link with a fixed constraint at their current relative
   /// pose; the arm stops colliding with it. Returns false if something is already held.
-  bool attach(int i);
+  /// With `constraint` false (contact grasp) it only records the hold: the fingers keep
+  /// colliding with the object and hold it by friction, the other links stop colliding with it.
+  bool attach(int i, bool constraint = true);
   /// Releases the held object, if any.
   void detach();
   /// Index of the held object, or -1.
   int held() const { return held_; }
   /// Pose of the held object in the tool frame when it was attached.
   const Eigen::Isometry3d& held_offset() const { return held_offset_; }
+
+  /// Contact grasp: sets the finger motors' target angle (0 open .. 1.4 closed); the fingers
+  /// move there over the following steps unless something stops them. No-op otherwise.
+  void set_finger_target(double angle);
+  /// The finger motors' target angle (contact grasp).
+  double finger_target() const { return finger_target_; }
+  /// True when both fingers touch object i (contact grasp; false otherwise).
+  bool fingers_touch(int i) const;
+  /// True when the fingers are physical (SimOptions::contact_fingers).
+  bool contact_fingers() const { return options_.contact_fingers; }
 
   /// Deepest penetration (meters, >= 0) between the arm (its links, fingers excluded, and the
   /// object it holds) and anything else, from the last step's contacts; `what` names the part.
@@ -119,6 +137,7 @@ class SimWorld {
   struct ObjectState;
   std::vector<std::unique_ptr<ObjectState>> objects_;
   int held_ = -1;
+  double finger_target_ = 0;
   Eigen::Isometry3d held_offset_ = Eigen::Isometry3d::Identity();
   double time_ = 0;
   std::vector<InkStroke> table_ink_;

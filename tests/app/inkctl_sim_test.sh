@@ -23,6 +23,11 @@ for f in step_01/grasp/colormap.png step_01/grasp/heightmap.png step_01/grasp/ca
 done
 cmp -s "$tmp/o/step_01/cameras/front_color.png" "$tmp/oa/step_01/cameras/front_color.png"
 check "the arm shows in the --with-arm camera images" 1 $?
+"$INKCTL" sim --scene "$SRC/scenes/remove-obstacle.json" --out "$tmp/og" --grasp sideways >"$tmp/out" 2>"$tmp/err"
+check "sim --grasp bad value" 2 $?
+contains "bad --grasp message" "$tmp/err" "--grasp: expected constraint or contact"
+"$INKCTL" sim --scene "$SRC/scenes/remove-obstacle.json" --out "$tmp/og" --grasp constraint >"$tmp/out" 2>"$tmp/err"
+check "sim --grasp constraint" 0 $?
 "$INKCTL" validate "$tmp/o/final_scene.json" >"$tmp/out" 2>"$tmp/err"; check "final scene is valid" 0 $?
 
 printf '{"actions": [{"pick": {"x": 0.05, "y": 0.05, "yaw": 0}, "place": {"x": 0.3, "y": 0.3, "yaw": 0}}]}' >"$tmp/a.json"

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -262,7 +263,8 @@ struct PickTally {
 /// (random sign) and up to +/-3 mm in x and y. Success = pick ok, the object held, and the open
 /// fingertips never below the true surface under them.
 PickTally seeded_picks(const Object& proto, PickCondition cond, int trials,
-                       PickPlaceParams base = {}) {
+                       PickPlaceParams base = {}, SimOptions sim = {},
+                       std::vector<bool>* outcomes = nullptr) {
   const Observer obs(default_rig_cameras(), Workspace{}, cond.noise ? kD415Noise : DepthNoise{});
   PickTally tally;
   for (int t = 0; t < trials; ++t) {
@@ -275,7 +277,7 @@ PickTally seeded_picks(const Object& proto, PickCondition cond, int trials,
     const Eigen::Vector3d err(uni(rng, -0.003, 0.003), uni(rng, -0.003, 0.003),
                               (rng() & 1) ? 0.005 : -0.005);
     if (cond.calibration) p.calibration_error = err;
-    SimWorld w(s, jaco());
+    SimWorld w(s, jaco(), sim);
     ArmController arm(w);
     arm.reset_home();
     w.step(60);  // settle, as Environment::reset does
@@ -286,6 +288,9 @@ PickTally seeded_picks(const Object& proto, PickCondition cond, int trials,
     const double clear = pp.last_tip_clearance();
     const bool into = std::isnan(clear) || clear <= 0;
     const bool good = st == PrimitiveStatus::Ok && w.held() == 0 && !into;
+    // Held after the lift: still in the grasp, well above the table.
+    const bool lifted = good && w.object_pose(0).translation().z() > 0.05;
+    if (outcomes) outcomes->push_back(lifted);
     ++tally.trials;
     tally.ok += good;
     tally.into_surface += !std::isnan(clear) && clear <= 0;
@@ -329,6 +334,40 @@ TEST(PickPlace, PicksSurviveDepthNoiseAndCalibrationError) {
   }
 }
 
+TEST(PickPlace, ContactAndConstraintGraspsOverTheSameSeededPicks) {
+  // The same seeded picks with the paper's constraint grasp and with motor-driven fingers that
+  // hold by contact and friction: success of each and how often they disagree (held well above
+  // the table after the lift). One pick per cell on CI; INK_PICK_TRIALS for the report.
+  const int n = std::getenv("INK_PICK_TRIALS") ? pick_trials() : 1;
+  SimOptions contact;
+  contact.contact_fingers = true;
+  int disagree = 0, total = 0, constraint_ok = 0, contact_ok = 0;
+  for (auto kind : {ObjectKind::Cuboid, ObjectKind::Prism, ObjectKind::Ramp})
+    for (const PickCondition& c : kPickConditions) {
+      std::vector<bool> a, b;
+      seeded_picks(make_object(kind), c, n, {}, {}, &a);
+      const PickTally t = seeded_picks(make_object(kind), c, n, {}, contact, &b);
+      int d = 0;
+      for (std::size_t i = 0; i < a.size(); ++i) d += a[i] != b[i];
+      const int ca = static_cast<int>(std::count(a.begin(), a.end(), true)),
+                cb = static_cast<int>(std::count(b.begin(), b.end(), true));
+      std::printf("grasp %s %s: constraint %d/%d, contact %d/%d, disagree %d", to_string(kind),
+                  c.name, ca, n, cb, n, d);
+      for (const auto& [k, v] : t.failures) std::printf(", contact %s %d", k.c_str(), v);
+      std::printf("\n");
+      disagree += d;
+      total += n;
+      constraint_ok += ca;
+      contact_ok += cb;
+      EXPECT_EQ(t.into_surface, 0) << to_string(kind) << " " << c.name;
+    }
+  std::printf(
+      "grasp modes over %d seeded picks: constraint %d ok, contact %d ok, disagree %d "
+      "(%.0f %%)\n",
+      total, constraint_ok, contact_ok, disagree, 100.0 * disagree / total);
+  EXPECT_GE(constraint_ok, 0.98 * total);
+}
+
 TEST(PickPlace, ShippedLowRampSurvivesDepthNoise) {
   // The 12 mm ramp of the shipped scenes leaves a window of 4 mm between "tips clear the table"
   // and "5 mm of pad engage": depth noise alone (which lifted the noisy maximum by 2.7 mm and
@@ -343,6 +382,26 @@ TEST(PickPlace, ShippedLowRampSurvivesDepthNoise) {
               t.min_clearance * 1e3);
   EXPECT_GE(t.ok, 0.98 * t.trials);
   EXPECT_EQ(t.into_surface, 0);
+}
+
+TEST(PickPlace, DISABLED_ContactGraspHoldsByFriction) {
+  // KNOWN TO FAIL (docs/simulation.md, "Contact grasp"): the motor-driven fingers close on the
+  // cuboid and touch it, but it does not rise with them. The target for the next session.
+  const Observer obs;
+  const Scene s = one_cuboid_at(0.4, 0.3);
+  SimOptions contact;
+  contact.contact_fingers = true;
+  SimWorld w(s, jaco(), contact);
+  ArmController arm(w);
+  arm.reset_home();
+  w.step(60);
+  PickPlace pp(w, arm);
+  ASSERT_EQ(pp.pick(obs.observe(w).heightmap, 0.4, 0.3, 0.0), PrimitiveStatus::Ok);
+  ASSERT_EQ(w.held(), 0);
+  EXPECT_GT(w.object_pose(0).translation().z(), 0.10);  // lifted with the gripper
+  ASSERT_EQ(pp.place(obs.observe(w).heightmap, 0.3, 0.4, 0.5), PrimitiveStatus::Ok);
+  const Scene after = w.to_scene();
+  EXPECT_LT(std::hypot(after.objects[0].pose.x - 0.3, after.objects[0].pose.y - 0.4), 0.005);
 }
 
 TEST(PickPlace, StatusesOfFailedPrimitives) {
