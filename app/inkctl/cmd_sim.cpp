@@ -11,10 +11,12 @@
 #include <vector>
 
 #include "app/inkctl/commands.h"
+#include "core/perception/heightmap_io.h"
 #include "core/perception/rgbd_capture.h"
 #include "core/planning/path_search.h"
 #include "core/scene/scene_io.h"
 #include "core/sim/environment.h"
+#include "core/sim/heightmap_image.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/util/png.h"
@@ -22,26 +24,21 @@
 namespace inkctl {
 namespace {
 
-constexpr double kHeightPngMax = 0.10;  ///< heightmap.png: grey 0..255 = 0..0.10 m
-
-/// Writes heightmap.png, colormap.png (both +y up) and the camera capture of an observation.
+/// Writes heightmap.png (colour-mapped with a scale), heightmap_raw.png (16-bit, 0.1 mm),
+/// colormap.png (all +y up) and the camera capture of an observation.
 void write_observation(const std::string& dir, const ink::Observation& o,
                        const std::vector<ink::Camera>& cams) {
   std::filesystem::create_directories(dir);
   const ink::FusedHeightmap& m = o.heightmap;
-  std::vector<std::uint8_t> grey(static_cast<std::size_t>(m.cols) * m.rows * 3),
-      colour(grey.size());
+  std::vector<std::uint8_t> colour(static_cast<std::size_t>(m.cols) * m.rows * 3);
   for (int r = 0; r < m.rows; ++r)
     for (int c = 0; c < m.cols; ++c) {
       const std::size_t src = static_cast<std::size_t>(r) * m.cols + c;
       const std::size_t dst = static_cast<std::size_t>(m.rows - 1 - r) * m.cols + c;
-      const double h = std::clamp(m.height[src] / kHeightPngMax, 0.0, 1.0);
-      for (int k = 0; k < 3; ++k) {
-        grey[3 * dst + k] = static_cast<std::uint8_t>(std::lround(h * 255));
-        colour[3 * dst + k] = m.rgb[3 * src + k];
-      }
+      for (int k = 0; k < 3; ++k) colour[3 * dst + k] = m.rgb[3 * src + k];
     }
-  ink::write_png_rgb8(dir + "/heightmap.png", m.cols, m.rows, grey);
+  ink::write_heightmap_png(dir + "/heightmap.png", m);
+  ink::save_height_png16(dir + "/heightmap_raw.png", m);
   ink::write_png_rgb8(dir + "/colormap.png", m.cols, m.rows, colour);
   ink::save_capture(dir + "/cameras", ink::RgbdCapture{cams, o.images});
 }
@@ -86,18 +83,28 @@ int cmd_sim(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
     help |= !std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h");
   if (help || argc < 2) {
-    std::fprintf(help ? stdout : stderr,
-                 "usage: inkctl sim --scene FILE --out DIR [--actions FILE] [--seed N]\n"
-                 "                  [--planner paper|anyangle|reference] [--noise]\n"
-                 "Runs the actions (default: the scene's task.oracle) in the Bullet simulation of\n"
-                 "the rig and writes DIR/step_NN/ for the initial observation (00) and after each\n"
-                 "action: heightmap.png (grey 0..255 = 0..0.10 m), colormap.png (both +y up),\n"
-                 "cameras/NAME_{color,depth}.png + NAME.json (depth 16-bit, 0.1 mm units); and\n"
-                 "DIR/final_scene.json, DIR/summary.json.\n"
-                 "  --actions  {\"actions\": [{\"pick\": {\"x\":..,\"y\":..,\"yaw\":..}, "
-                 "\"place\": {...}}]}\n"
-                 "  --noise    D415-like depth noise (seeded by --seed, default 0)\n"
-                 "exit: 0 all primitives ok, 1 a primitive failed, 2 usage, 3 bad input file\n");
+    std::fprintf(
+        help ? stdout : stderr,
+        "usage: inkctl sim --scene FILE --out DIR [--actions FILE] [--seed N]\n"
+        "                  [--planner paper|anyangle|reference] [--noise] [--with-arm]\n"
+        "                  [--grasp constraint|contact]\n"
+        "Runs the actions (default: the scene's task.oracle) in the Bullet simulation of\n"
+        "the rig and writes DIR/step_NN/ for the initial observation (00) and after each\n"
+        "action, all pictures drawn +y up:\n"
+        "  heightmap.png      heights colour-mapped 0..60 mm (plan --png ramp), scale bar\n"
+        "  heightmap_raw.png  16-bit grey heights in 0.1 mm units (for tools)\n"
+        "  colormap.png       fused colours\n"
+        "  cameras/NAME_{color,depth}.png + NAME.json (depth 16-bit, 0.1 mm units)\n"
+        "and DIR/final_scene.json, DIR/summary.json.\n"
+        "  --actions  {\"actions\": [{\"pick\": {\"x\":..,\"y\":..,\"yaw\":..}, "
+        "\"place\": {...}}]}\n"
+        "  --noise    D415-like depth noise (seeded by --seed, default 0)\n"
+        "  --with-arm pictures draw the arm, and DIR/step_NN/grasp/ shows the moment the\n"
+        "             fingers close (the primitives still decide without the arm)\n"
+        "  --grasp    constraint (default, the paper's fixed grasp constraint) or contact\n"
+        "             (motor-driven fingers hold by friction; EXPERIMENTAL: it does not\n"
+        "             hold objects yet, see docs/simulation.md)\n"
+        "exit: 0 all primitives ok, 1 a primitive failed, 2 usage, 3 bad input file\n");
     return help ? kOk : kUsage;
   }
   std::string scene_file, actions_file, out;
@@ -132,6 +139,12 @@ int cmd_sim(int argc, char** argv) {
                kUsage;
     } else if (a == "--noise") {
       opt.depth_noise = {0.0002, 0.0008};
+    } else if (a == "--grasp" && (v = need("--grasp"))) {
+      if (!ink::parse_grasp_mode(v, &opt.grasp))
+        return std::fprintf(stderr, "inkctl sim: --grasp: expected constraint or contact\n"),
+               kUsage;
+    } else if (a == "--with-arm") {
+      opt.observe_with_arm = true;
     } else {
       if (!v) std::fprintf(stderr, "inkctl sim: unexpected argument %s (see --help)\n", argv[i]);
       return kUsage;
@@ -177,6 +190,8 @@ int cmd_sim(int argc, char** argv) {
       const ink::StepResult r = env.step(a);
       std::snprintf(name, sizeof name, "/step_%02d", k + 1);
       write_observation(out + name, r.observation, cams);
+      if (!r.info.grasp_observation.images.empty())
+        write_observation(out + name + "/grasp", r.info.grasp_observation, cams);
       all_ok &= r.info.pick == ink::PrimitiveStatus::Ok && r.info.place == ink::PrimitiveStatus::Ok;
       std::printf("step %d: pick (%.3f, %.3f, %.2f) %s, place (%.3f, %.3f, %.2f) %s\n", k + 1,
                   a.pick.x, a.pick.y, a.pick.yaw, ink::to_string(r.info.pick), a.place.x, a.place.y,

@@ -1,6 +1,12 @@
 #pragma once
 // Pick and place primitives of the 2-finger gripper: approach at a safe height, descend to a
 // z computed from the heightmap under the gripper, close (grasp constraint) or open, lift.
+// The pick z comes from a robust estimate of the object's top and of the surface beside it
+// (high percentiles of the fused heightmap, relative to the table level it shows), and the
+// grasp depth from the measured height, so depth noise and calibration error are tolerated.
+
+#include <functional>
+#include <string>
 
 #include <Eigen/Geometry>
 
@@ -21,6 +27,16 @@ enum class PrimitiveStatus {
 /// Name of a status ("ok", "nothing grasped", "unreachable", "collision", "dropped").
 const char* to_string(PrimitiveStatus s);
 
+/// How a closed gripper holds an object.
+enum class GraspMode {
+  Constraint,  ///< the paper's simulation: a fixed constraint when the pads overlap the object
+  Contact,     ///< motor-driven fingers hold it by contact and friction (can slip)
+};
+/// Name of a grasp mode ("constraint", "contact").
+const char* to_string(GraspMode m);
+/// Parses "constraint" or "contact"; false otherwise.
+bool parse_grasp_mode(const std::string& s, GraspMode* out);
+
 /// Tunables of the primitives (meters, radians).
 struct PickPlaceParams {
   double safe_height = 0.15;  ///< approach / transport height of the fingertips above the surface
@@ -31,13 +47,42 @@ struct PickPlaceParams {
   double grasp_threshold = 0.01;    ///< grasp point within this distance of the object's solid
   double finger_reach = 0.05;       ///< open fingertips lie +/- this far from the centre across yaw
   double footprint_radius = 0.012;  ///< heightmap disc under the gripper read for the object top
+  double surface_radius = 0.004;    ///< heightmap disc read where each open fingertip lands
+  /// Quantile (0..1) of the object's pixels under the gripper read as its top: a high
+  /// percentile, not the maximum, which depth noise lifts by several sigma.
+  double top_percentile = 0.9;
+  /// Quantile of the pixels where a fingertip lands read as the surface there: the median,
+  /// unbiased on a flat surface once the table level is subtracted.
+  double surface_percentile = 0.5;
+  /// Pixels under the gripper at least this far above the surface belong to the object.
+  double object_min_height = 0.002;
   double release_clearance = 0.004;  ///< object bottom this far above the surface when released
   double closed_angle = 0.9;         ///< finger angle drawn when holding (visual)
+  /// Contact grasp (the world's SimOptions::contact_fingers): seconds the finger motors get to
+  /// close on the object before lifting.
+  double contact_close_time = 0.8;
   /// Calibration error injected into every commanded position (robustness tests).
   Eigen::Vector3d calibration_error = Eigen::Vector3d::Zero();
   /// When >= 0, pick at this fixed fingertip height instead of the heightmap-derived z.
   double fixed_pick_z = -1;
 };
+
+/// What a pick reads from the heightmap (meters, relative to the table level the heightmap
+/// shows, see table_level()).
+struct PickEstimate {
+  double table_level = 0;  ///< height of the bare table in the heightmap (subtracted below)
+  double surface = 0;      ///< surface where the open fingertips land (higher of the two)
+  double top = 0;          ///< object's top: top_percentile of its pixels under the gripper
+  double height = 0;       ///< top - surface (0: nothing under the gripper)
+  int object_pixels = 0;   ///< pixels under the gripper that belong to the object
+  double z = 0;            ///< fingertip height the pick descends to
+};
+
+/// Reads the pick at (x, y), fingers closing across `yaw`, from `hm` with params `p`:
+/// fingertips at height_above = max(height - grasp_depth, middle of the window [finger_clearance,
+/// height - min_engagement], finger_clearance) over the surface. Pure function of its inputs.
+PickEstimate estimate_pick(const FusedHeightmap& hm, double x, double y, double yaw,
+                           const PickPlaceParams& p);
 
 /// Executes pick / place on a SimWorld with heightmap-derived heights.
 class PickPlace {
@@ -53,17 +98,29 @@ class PickPlace {
   PrimitiveStatus go_home();
   /// The fingertip height chosen by the last pick (before calibration error).
   double last_pick_z() const { return last_pick_z_; }
+  /// What the last pick read from the heightmap.
+  const PickEstimate& last_estimate() const { return last_estimate_; }
+  /// True clearance of the open fingertips above what lies below them (table or object) at
+  /// the bottom of the last pick's descent, from the world's geometry; negative: driven into
+  /// the surface. NaN when the last pick did not descend.
+  double last_tip_clearance() const { return last_tip_clearance_; }
   /// Parameters.
   PickPlaceParams& params() { return p_; }
+  /// Called once per pick when the fingers have closed on an object, before lifting (e.g. to
+  /// take a picture with the arm at the object). Empty: none.
+  void set_on_grasp(std::function<void()> f) { on_grasp_ = std::move(f); }
 
  private:
-  double max_height(const FusedHeightmap& hm, double x, double y, double r) const;
+  double tip_clearance(const Eigen::Vector3d& tip) const;
   PrimitiveStatus from_motion(MotionStatus s) const;
 
   SimWorld& world_;
   ArmController& arm_;
   PickPlaceParams p_;
   double last_pick_z_ = 0;
+  PickEstimate last_estimate_;
+  double last_tip_clearance_ = 0;
+  std::function<void()> on_grasp_;
 };
 
 }  // namespace ink
