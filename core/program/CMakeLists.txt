@@ -6,8 +6,9 @@ add_library(ink_program
   machine_program.cpp
   gcode_writer.cpp
   plan_validation.cpp
+  plan_builder.cpp
 )
 add_library(ink::program ALIAS ink_program)
 target_include_directories(ink_program PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ink_program PUBLIC ink_scene ink_terrain ink_util
+target_link_libraries(ink_program PUBLIC ink_scene ink_terrain ink_planning ink_util
   PRIVATE nlohmann_json::nlohmann_json)

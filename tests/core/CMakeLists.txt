@@ -6,5 +6,6 @@ ink_add_test(test_definitions SOURCES planning/test_definitions.cpp LIBS ink_pla
 ink_add_test(test_episode_generators SOURCES planning/test_episode_and_generators.cpp LIBS ink_planning ink_scene)
 ink_add_test(test_program SOURCES program/test_sha256.cpp program/test_plan.cpp
   LIBS ink_program nlohmann_json::nlohmann_json)
+ink_add_test(test_plan_builder SOURCES program/test_plan_builder.cpp LIBS ink_program ink_planning)
 add_subdirectory(perception)
 add_subdirectory(sim)
