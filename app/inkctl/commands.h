@@ -19,5 +19,9 @@ int cmd_plan(int argc, char** argv);
 int cmd_sim(int argc, char** argv);
 int cmd_emulate(int argc, char** argv);
 int cmd_send(int argc, char** argv);
+/// inkctl program: a drawing plan from a scene and its actions (core/program/plan_builder.h).
+int cmd_program(int argc, char** argv);
+/// inkctl approve: record the operator's approval (name, time, hash) in a plan file.
+int cmd_approve(int argc, char** argv);
 
 }  // namespace inkctl

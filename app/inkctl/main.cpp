@@ -22,6 +22,8 @@ const Command kCommands[] = {
     {"generate", "generate seeded scenes of a paper task", inkctl::cmd_generate},
     {"plan", "plan both ink circuits of a scene and score them", inkctl::cmd_plan},
     {"sim", "run pick-and-place actions in simulation, write observations", inkctl::cmd_sim},
+    {"program", "make a drawing plan from a scene and its actions", inkctl::cmd_program},
+    {"approve", "record the operator's approval in a plan file", inkctl::cmd_approve},
     {"emulate", "play a GRBL device (arm, pump, grbl) on a pseudo-terminal", inkctl::cmd_emulate},
     {"send", "stream an approved plan to the arm and the pump", inkctl::cmd_send},
 };
