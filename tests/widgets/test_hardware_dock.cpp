@@ -1,0 +1,212 @@
+// Hardware dock against the in-process emulator on pseudo-terminals: the approved real-world
+// plan streams with every line acknowledged; an injected fault stops the stream with the pump
+// off and offers the right resume line; Esc reaches the emulator as a reset within 100 ms.
+#include <QApplication>
+#include <QMainWindow>
+#include <QSignalSpy>
+#include <QTest>
+
+#include "core/program/gcode_writer.h"
+#include "core/program/plan_builder.h"
+#include "core/scene/scene_io.h"
+#include "hw/pty_emulator.h"
+#include "widgets/hardware_dock.h"
+#include "widgets/plan_dock.h"
+
+using ink::widgets::HardwareDock;
+using ink::widgets::PlanDock;
+
+Q_DECLARE_METATYPE(ink::hw::StreamReport)
+
+namespace {
+
+/// The real-world plan made and approved through the plan dock, feeding `hw`.
+struct Rig {
+  QMainWindow window;
+  PlanDock* plan = new PlanDock(&window);
+  HardwareDock* hw = new HardwareDock(&window);
+
+  bool start(const ink::widgets::EmulatorSettings& emu) {
+    window.addDockWidget(Qt::RightDockWidgetArea, plan);
+    window.addDockWidget(Qt::RightDockWidgetArea, hw);
+    hw->setSessionLogDir(QDir::tempPath() + "/inkstudio-test-sessions");
+    QObject::connect(plan, &PlanDock::planForSendChanged, hw, &HardwareDock::setPlanForSend);
+    plan->setScene(
+        ink::load_scene(std::string(INK_SOURCE_DIR) + "/scenes/real-world-all-in-one.json"));
+    QSignalSpy done(plan, &PlanDock::planningFinished);
+    plan->makePlan();
+    if (!done.wait(30000) || !plan->approve("Ada")) return false;
+    if (!hw->startEmulator(emu)) return false;
+    hw->connectAll();
+    return QTest::qWaitFor([&] { return hw->rigConnected(); }, 10000) && hw->canSend();
+  }
+  ink::MachineProgram program() const { return ink::make_program(plan->plan()); }
+  ink::hw::StreamReport stream(std::function<void()> start, int timeout_ms = 60000) {
+    QSignalSpy fin(hw, &HardwareDock::streamFinished);
+    start();
+    if (!fin.wait(timeout_ms)) return {ink::hw::StreamStatus::Refused, {}, {}, "no report"};
+    return *hw->lastReport();
+  }
+};
+
+std::vector<std::string> lines_for(const ink::MachineProgram& p, ink::Device d) {
+  std::vector<std::string> out;
+  for (const auto& l : p.lines)
+    if (l.device == d) out.push_back(l.text);
+  return out;
+}
+
+/// Time of the first real-time byte `c` the emulator received at or after `since`, or -1.
+double first_realtime(const ink::hw::PtyEmulator& e, char c, double since) {
+  for (const auto& ev : e.stats().realtime)
+    if (ev.byte == c && ev.time >= since) return ev.time;
+  return -1;
+}
+
+}  // namespace
+
+class TestHardwareDock : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void initTestCase() { qRegisterMetaType<ink::hw::StreamReport>(); }
+
+  void streamsTheApprovedRealWorldPlanWithEveryLineAcknowledged() {
+    Rig rig;
+    ink::widgets::EmulatorSettings emu;
+    emu.time_scale = 0;  // motion instant: the test checks the protocol, not the clock
+    QVERIFY(rig.start(emu));
+    const ink::MachineProgram prog = rig.program();
+    const auto r = rig.stream([&] { rig.hw->send(); });
+    QCOMPARE(ink::hw::to_string(r.status), "done");
+    QCOMPARE(r.last_acked, long(prog.lines.size()) - 1);
+    QCOMPARE(r.lines_sent, long(prog.lines.size()));
+    // Each device received exactly its lines, once each, in order.
+    const auto* arm = rig.hw->emulator(ink::Device::Arm);
+    const auto* pump = rig.hw->emulator(ink::Device::Pump);
+    QVERIFY(arm->stats().lines == lines_for(prog, ink::Device::Arm));
+    QVERIFY(pump->stats().lines == lines_for(prog, ink::Device::Pump));
+    QCOMPARE(pump->stats().pump_rate, 0);
+    QCOMPARE(rig.hw->resumeLine(), -1L);
+    QVERIFY(rig.hw->canSend());  // may be sent again
+    // The session log was written live.
+    QFile log(rig.hw->sessionLogPath());
+    QVERIFY(log.open(QIODevice::ReadOnly));
+    const QByteArray text = log.readAll();
+    QVERIFY(text.contains("end: done"));
+    QVERIFY(text.contains("pump > M3 S500"));
+  }
+
+  void anInjectedFaultStopsWithThePumpOffAndOffersTheResumeLine() {
+    Rig rig;
+    ink::widgets::EmulatorSettings emu;
+    emu.time_scale = 0;
+    // The arm rejects the third trace line of stroke A, while the pump pumps.
+    QVERIFY(rig.start(emu));
+    const ink::MachineProgram prog = rig.program();
+    long fault_index = -1, arm_count = 0;
+    bool pumping = false;
+    int trace = 0;
+    for (std::size_t i = 0; i < prog.lines.size(); ++i) {
+      const auto& l = prog.lines[i];
+      if (l.device == ink::Device::Pump) pumping = l.text.rfind("M3", 0) == 0;
+      if (l.device != ink::Device::Arm) continue;
+      ++arm_count;
+      if (pumping && l.text.rfind("G1 X", 0) == 0 && ++trace == 3) {
+        fault_index = long(i);
+        break;
+      }
+    }
+    QVERIFY(fault_index > 0);
+    ink::hw::FaultOptions f;
+    f.error_on_line = arm_count;
+    rig.hw->emulator(ink::Device::Arm)->set_faults(f);
+    const auto r = rig.stream([&] { rig.hw->send(); });
+    QCOMPARE(ink::hw::to_string(r.status), "fault");
+    QCOMPARE(ink::hw::to_string(r.fault), "device error");
+    QCOMPARE(r.last_acked, fault_index - 1);
+    QCOMPARE(rig.hw->resumeLine(), fault_index);
+    QTRY_COMPARE_WITH_TIMEOUT(rig.hw->emulator(ink::Device::Pump)->stats().pump_rate, 0, 2000);
+    // The operator confirms: the rest of the program goes out, nothing before it again.
+    rig.hw->emulator(ink::Device::Arm)->set_faults({});
+    const std::size_t before = rig.hw->emulator(ink::Device::Arm)->stats().lines.size();
+    const auto r2 = rig.stream([&] { rig.hw->resumeFromFault(true); });
+    QCOMPARE(ink::hw::to_string(r2.status), "done");
+    QCOMPARE(r2.last_acked, long(prog.lines.size()) - 1);
+    const auto arm_lines = rig.hw->emulator(ink::Device::Arm)->stats().lines;
+    // After the restore preamble ($X, G21 G90, F) the faulted line is the first program line.
+    std::vector<std::string> after(arm_lines.begin() + long(before), arm_lines.end());
+    const auto it =
+        std::find(after.begin(), after.end(), prog.lines[std::size_t(fault_index)].text);
+    QVERIFY(it != after.end());
+    QCOMPARE(std::size_t(it - after.begin()), std::size_t(3));
+    QCOMPARE(rig.hw->emulator(ink::Device::Pump)->stats().pump_rate, 0);
+  }
+
+  void escReachesTheEmulatorAsAResetWithin100ms() {
+    Rig rig;
+    ink::widgets::EmulatorSettings emu;
+    emu.time_scale = 1;  // real-time motion: the stream is still running when Esc comes
+    QVERIFY(rig.start(emu));
+    rig.window.show();
+    QApplication::setActiveWindow(&rig.window);
+    QVERIFY(QTest::qWaitForWindowActive(&rig.window));
+    auto* arm = rig.hw->emulator(ink::Device::Arm);
+    auto* pump = rig.hw->emulator(ink::Device::Pump);
+
+    // Idle, connected.
+    double t0 = ink::hw::PtyEmulator::now();
+    QTest::keyClick(rig.plan, Qt::Key_Escape);
+    QTRY_VERIFY_WITH_TIMEOUT(
+        first_realtime(*arm, 0x18, t0) > 0 && first_realtime(*pump, 0x18, t0) > 0, 2000);
+    QVERIFY2(first_realtime(*arm, 0x18, t0) - t0 < 0.1,
+             qPrintable(QString::number(first_realtime(*arm, 0x18, t0) - t0)));
+    QVERIFY(first_realtime(*pump, 0x18, t0) - t0 < 0.1);
+    QVERIFY(first_realtime(*arm, '!', t0) > 0);
+    qInfo("E-STOP while idle: reset at the arm after %.1f ms, at the pump after %.1f ms",
+          (first_realtime(*arm, 0x18, t0) - t0) * 1000,
+          (first_realtime(*pump, 0x18, t0) - t0) * 1000);
+
+    // While streaming.
+    QSignalSpy fin(rig.hw, &HardwareDock::streamFinished);
+    rig.hw->send();
+    QVERIFY(rig.hw->isStreaming());
+    QTRY_VERIFY_WITH_TIMEOUT(arm->stats().lines.size() > 5, 10000);
+    t0 = ink::hw::PtyEmulator::now();
+    QTest::keyClick(rig.hw, Qt::Key_Escape);
+    QTRY_VERIFY_WITH_TIMEOUT(
+        first_realtime(*arm, 0x18, t0) > 0 && first_realtime(*pump, 0x18, t0) > 0, 2000);
+    const double da = first_realtime(*arm, 0x18, t0) - t0;
+    const double dp = first_realtime(*pump, 0x18, t0) - t0;
+    qInfo("E-STOP while streaming: reset at the arm after %.1f ms, at the pump after %.1f ms",
+          da * 1000, dp * 1000);
+    QVERIFY2(da < 0.1 && dp < 0.1, qPrintable(QString("arm %1 s, pump %2 s").arg(da).arg(dp)));
+    QTRY_COMPARE_WITH_TIMEOUT(fin.count(), 1, 5000);
+    QCOMPARE(rig.hw->lastReport()->status, ink::hw::StreamStatus::EStopped);
+    QCOMPARE(pump->stats().pump_rate, 0);
+    QVERIFY(rig.hw->resumeLine() >= 0);
+  }
+
+  void sendStaysDisabledWithoutConnectedDevices() {
+    PlanDock plan;
+    HardwareDock hw;
+    connect(&plan, &PlanDock::planForSendChanged, &hw, &HardwareDock::setPlanForSend);
+    plan.setScene(ink::load_scene(std::string(INK_SOURCE_DIR) + "/scenes/remove-obstacle.json"));
+    QSignalSpy done(&plan, &PlanDock::planningFinished);
+    plan.makePlan();
+    QVERIFY(done.wait(30000));
+    QVERIFY(plan.approve("Ada"));
+    QString why;
+    QVERIFY(!hw.canSend(&why));
+    QVERIFY2(why.contains("connect"), qPrintable(why));
+    // A forged "sendable" verdict with a wrong approval hash is refused by the dock itself.
+    ink::DrawingPlan forged = plan.plan();
+    forged.approval.hash = std::string(64, '0');
+    hw.setPlanForSend(forged, true, {});
+    QVERIFY(!hw.canSend(&why));
+    QVERIFY2(why.contains("approval"), qPrintable(why));
+  }
+};
+
+QTEST_MAIN(TestHardwareDock)
+#include "test_hardware_dock.moc"

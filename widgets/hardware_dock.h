@@ -1,0 +1,207 @@
+#pragma once
+// Hardware dock: sending an approved plan to the arm and the ink pump (DESIGN.md "Hardware
+// protocol", docs/hardware.md). Ports (QSerialPortInfo list plus a free path), baud, rig
+// profile, Connect/Disconnect per device, live state and position from status reports, a raw
+// console per device; "Start emulator" runs hw's GRBL emulator in-process on pseudo-terminals.
+// Send streams on a worker thread through hw::ProgramStreamer with progress, Pause (feed hold),
+// Resume, Abort; a fault shows what happened and offers Resume from the first unacknowledged
+// line after confirmation. E-STOP (big button, Esc) goes through the streamer's E-STOP path.
+
+#include <QDockWidget>
+#include <QElapsedTimer>
+#include <memory>
+#include <optional>
+
+#include "core/program/drawing_plan.h"
+#include "core/program/machine_program.h"
+#include "hw/grbl_engine.h"
+#include "hw/program_streamer.h"
+
+class QAction;
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QGroupBox;
+class QLabel;
+class QLineEdit;
+class QPlainTextEdit;
+class QProgressBar;
+class QPushButton;
+class QSpinBox;
+class QThread;
+class QTimer;
+
+namespace ink::hw {
+class PtyEmulator;
+}
+
+namespace ink::widgets {
+
+class DeviceLink;
+
+/// How "Start emulator" sets up the emulated devices.
+struct EmulatorSettings {
+  double time_scale = 1.0;     ///< real seconds per emulated second of motion (0 = instant)
+  ink::hw::FaultOptions arm;   ///< fault injection of the arm (or the single GRBL)
+  ink::hw::FaultOptions pump;  ///< fault injection of the pump
+};
+
+/// The hardware dock (a QDockWidget, object name "HardwareDock").
+class HardwareDock : public QDockWidget {
+  Q_OBJECT
+
+ public:
+  /// Starts the device thread; nothing is connected.
+  explicit HardwareDock(QWidget* parent = nullptr);
+  /// E-STOPs a running stream, disconnects, stops the emulators and the device thread.
+  ~HardwareDock() override;
+
+  /// Folder for the session logs (default: <temp>/inkstudio-sessions).
+  void setSessionLogDir(const QString& dir);
+  /// Streamer settings (timeouts, streaming mode); the banner prefixes follow the rig.
+  void setStreamerOptions(const ink::hw::StreamerOptions& options);
+  /// The rig profile (only while nothing is connected).
+  void setRig(ink::RigProfile rig);
+  ink::RigProfile rig() const { return rig_; }
+
+  /// Starts the emulated devices of the rig on pseudo-terminals and fills in their paths.
+  /// Returns false (with a message) when no pty can be opened.
+  bool startEmulator(const EmulatorSettings& settings);
+  /// Stops the emulated devices (disconnecting first).
+  void stopEmulator();
+  /// The running emulator of a device, or null (for tests and dry runs).
+  ink::hw::PtyEmulator* emulator(ink::Device device) const;
+
+  /// Port path field of a device.
+  void setPortPath(ink::Device device, const QString& path);
+  /// Connects one device (asynchronous; connectedChanged() reports the outcome).
+  void connectDevice(ink::Device device);
+  /// Disconnects one device.
+  void disconnectDevice(ink::Device device);
+  /// True when the device's port is open and its banner was seen.
+  bool isConnected(ink::Device device) const;
+  /// True when every device the rig needs is connected.
+  bool rigConnected() const;
+  /// True while a stream runs.
+  bool isStreaming() const { return streaming_; }
+  /// Whether Send is possible now; `why` gets the reason when not.
+  bool canSend(QString* why = nullptr) const;
+  /// The last stream's report (status Done after a full stream).
+  const std::optional<ink::hw::StreamReport>& lastReport() const { return last_report_; }
+  /// The program line a resume would start from, or -1 when none is offered.
+  long resumeLine() const { return resume_from_; }
+  /// Path of the current session log (empty before the first connect).
+  QString sessionLogPath() const;
+
+  /// Actions for the main window's Device menu. The E-STOP action has the Esc shortcut
+  /// (application-wide while a device is connected).
+  QAction* estopAction() const { return estop_action_; }
+  QAction* sendAction() const { return send_action_; }
+  QAction* startEmulatorAction() const { return emulator_action_; }
+  QAction* connectAction() const { return connect_action_; }
+
+ public slots:
+  /// The plan dock's verdict (connect PlanDock::planForSendChanged). The dock checks the
+  /// approval hash and the validation for its rig itself as well.
+  void setPlanForSend(const ink::DrawingPlan& plan, bool sendable, const QString& reason);
+  /// Connects every device of the rig.
+  void connectAll();
+  /// Disconnects every device.
+  void disconnectAll();
+  /// Streams the plan from line 0 (enabled only when canSend()).
+  void send();
+  /// Feed hold (!) to the devices / cycle resume (~).
+  void pause();
+  void resume();
+  /// Stops the stream (pump off, both devices reset).
+  void abort();
+  /// E-STOP: feed hold + reset to the arm, M5 + reset to the pump, now.
+  void estop();
+  /// Resumes from resumeLine(); `confirmed` false asks the operator first.
+  void resumeFromFault(bool confirmed = false);
+  /// Sends one raw console line to a device (when not streaming).
+  void sendConsole(ink::Device device, const QString& line);
+
+ signals:
+  /// The rig profile changed (connect to PlanDock::setRig).
+  void rigChanged(ink::RigProfile rig);
+  /// A device connected (true) or disconnected (false); `message` says why on failure.
+  void connectedChanged(ink::Device device, bool connected, const QString& message);
+  /// A stream started.
+  void streamStarted(long from, long total);
+  /// A stream ended.
+  void streamFinished(const ink::hw::StreamReport& report);
+  /// A line for the log dock / status bar.
+  void message(const QString& text);
+
+ protected:
+  /// Up/Down in a console input walk its history.
+  bool eventFilter(QObject* obj, QEvent* ev) override;
+
+ private:
+  struct DeviceUi;
+  DeviceUi& ui(ink::Device d);
+  const DeviceUi& ui(ink::Device d) const;
+  void buildUi();
+  QGroupBox* buildDevice(ink::Device d);
+  void refreshPorts();
+  void updateEnabled();
+  void startStream(long from);
+  void onProgress(long acked, long total);
+  void onFinished(const ink::hw::StreamReport& report);
+  void onStatus(int device, const QString& state, const QString& pos);
+  void onConsole(int device, const QString& text);
+  void tailSessionLog();
+  void updateFaultUi();
+
+  ink::RigProfile rig_ = ink::RigProfile::ArmAndPump;
+  ink::hw::StreamerOptions streamer_options_;
+  QString log_dir_;
+  ink::DrawingPlan plan_;
+  bool plan_sendable_ = false;
+  QString plan_reason_;
+  ink::MachineProgram program_;
+  QString program_problem_;
+  bool streaming_ = false;
+  bool connected_[2] = {false, false};
+  bool connecting_[2] = {false, false};
+  std::optional<ink::hw::StreamReport> last_report_;
+  long resume_from_ = -1;
+  long stream_total_ = 0;
+  long stream_from_ = 0;
+  QElapsedTimer stream_clock_;
+  std::unique_ptr<ink::hw::PtyEmulator> emulators_[2];
+
+  QThread* thread_ = nullptr;
+  DeviceLink* link_ = nullptr;
+
+  std::unique_ptr<DeviceUi> ui_[2];
+  QComboBox* rig_combo_ = nullptr;
+  QDoubleSpinBox* time_scale_ = nullptr;
+  QComboBox* fault_device_ = nullptr;
+  QComboBox* fault_kind_ = nullptr;
+  QSpinBox* fault_n_ = nullptr;
+  QPushButton* emulator_button_ = nullptr;
+  QPushButton* connect_all_ = nullptr;
+  QPushButton* send_button_ = nullptr;
+  QPushButton* pause_button_ = nullptr;
+  QPushButton* resume_button_ = nullptr;
+  QPushButton* abort_button_ = nullptr;
+  QPushButton* estop_button_ = nullptr;
+  QLabel* send_reason_ = nullptr;
+  QProgressBar* progress_ = nullptr;
+  QLabel* progress_label_ = nullptr;
+  QLabel* fault_label_ = nullptr;
+  QPushButton* resume_fault_button_ = nullptr;
+  QLabel* log_path_label_ = nullptr;
+  QPlainTextEdit* log_view_ = nullptr;
+  QTimer* log_timer_ = nullptr;
+  qint64 log_offset_ = 0;
+  QString log_path_;
+  QAction* estop_action_ = nullptr;
+  QAction* send_action_ = nullptr;
+  QAction* emulator_action_ = nullptr;
+  QAction* connect_action_ = nullptr;
+};
+
+}  // namespace ink::widgets

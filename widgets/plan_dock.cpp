@@ -1,0 +1,457 @@
+#include "widgets/plan_dock.h"
+
+#include <QAction>
+#include <QComboBox>
+#include <QFileDialog>
+#include <QFontDatabase>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QInputDialog>
+#include <QLabel>
+#include <QListWidget>
+#include <QPlainTextEdit>
+#include <QPushButton>
+#include <QTabWidget>
+#include <QTreeWidget>
+#include <QVBoxLayout>
+#include <QtConcurrent/QtConcurrentRun>
+
+#include "core/program/plan_io.h"
+#include "core/scene/scene_io.h"
+#include "core/util/error.h"
+
+namespace ink::widgets {
+
+/// What the worker hands back.
+struct PlanDock::Built {
+  int generation = 0;
+  ink::PlanBuildResult result;
+  ink::PlanSummary summary;
+  QString error;  ///< an action list that grasps nothing
+};
+
+namespace {
+
+QString mm3_to_ul(double m3) {
+  return QString::number(m3 * 1e9, 'f', 1);
+}
+
+QString duration_text(double s) {
+  if (s < 90) return QString::number(s, 'f', 0) + " s";
+  return QString("%1 min %2 s").arg(int(s) / 60).arg(int(s) % 60);
+}
+
+}  // namespace
+
+PlanDock::PlanDock(QWidget* parent) : QDockWidget(tr("Plan"), parent) {
+  setObjectName("PlanDock");
+  auto* body = new QWidget(this);
+  auto* v = new QVBoxLayout(body);
+
+  make_action_ = new QAction(tr("Make plan"), this);
+  make_action_->setToolTip(tr("Plan the pick-and-place steps and both circuits (paper's rule)"));
+  approve_action_ = new QAction(tr("Approve plan..."), this);
+  approve_action_->setToolTip(tr("Record your name, the time and the plan hash"));
+  connect(make_action_, &QAction::triggered, this, &PlanDock::makePlan);
+  connect(approve_action_, &QAction::triggered, this, &PlanDock::approveInteractive);
+
+  auto* row = new QHBoxLayout;
+  make_button_ = new QPushButton(make_action_->text(), body);
+  connect(make_button_, &QPushButton::clicked, make_action_, &QAction::trigger);
+  planner_combo_ = new QComboBox(body);
+  planner_combo_->addItem(tr("any-angle"), int(ink::PlannerKind::AnyAngle));
+  planner_combo_->addItem(tr("paper (double-layer A*)"), int(ink::PlannerKind::Paper));
+  planner_combo_->addItem(tr("reference (slow)"), int(ink::PlannerKind::Reference));
+  planner_combo_->setToolTip(tr("Ink path planner"));
+  connect(planner_combo_, &QComboBox::currentIndexChanged, this, [this](int) {
+    options_.planner = static_cast<ink::PlannerKind>(planner_combo_->currentData().toInt());
+  });
+  approve_button_ = new QPushButton(tr("Approve..."), body);
+  connect(approve_button_, &QPushButton::clicked, approve_action_, &QAction::trigger);
+  save_button_ = new QPushButton(tr("Save plan..."), body);
+  connect(save_button_, &QPushButton::clicked, this, &PlanDock::savePlanInteractive);
+  row->addWidget(make_button_);
+  row->addWidget(planner_combo_);
+  row->addStretch();
+  row->addWidget(approve_button_);
+  row->addWidget(save_button_);
+  v->addLayout(row);
+
+  source_label_ = new QLabel(body);
+  source_label_->setWordWrap(true);
+  totals_label_ = new QLabel(tr("No plan yet: press \"Make plan\"."), body);
+  totals_label_->setWordWrap(true);
+  hash_label_ = new QLabel(body);
+  hash_label_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  hash_label_->setFont(QFontDatabase::systemFont(QFontDatabase::FixedFont));
+  approval_label_ = new QLabel(body);
+  approval_label_->setWordWrap(true);
+  approval_label_->setMargin(4);
+  v->addWidget(source_label_);
+  v->addWidget(totals_label_);
+  v->addWidget(hash_label_);
+  v->addWidget(approval_label_);
+
+  tabs_ = new QTabWidget(body);
+  steps_ = new QTreeWidget(tabs_);
+  steps_->setRootIsDecorated(false);
+  steps_->setHeaderLabels(
+      {tr("#"), tr("Step"), tr("Length mm"), tr("R ohm"), tr("Ink ul"), tr("Time"), tr("Lines")});
+  steps_->header()->setSectionResizeMode(1, QHeaderView::Stretch);
+  steps_->header()->setStretchLastSection(false);
+  steps_->setWordWrap(true);
+  problems_ = new QListWidget(tabs_);
+  problems_->setWordWrap(true);
+  const QFont mono = QFontDatabase::systemFont(QFontDatabase::FixedFont);
+  gcode_arm_ = new QPlainTextEdit(tabs_);
+  gcode_pump_ = new QPlainTextEdit(tabs_);
+  for (QPlainTextEdit* e : {gcode_arm_, gcode_pump_}) {
+    e->setReadOnly(true);
+    e->setFont(mono);
+    e->setLineWrapMode(QPlainTextEdit::NoWrap);
+  }
+  tabs_->addTab(steps_, tr("Steps"));
+  tabs_->addTab(problems_, tr("Problems"));
+  tabs_->addTab(gcode_arm_, tr("G-code arm"));
+  tabs_->addTab(gcode_pump_, tr("G-code pump"));
+  v->addWidget(tabs_, 1);
+  setWidget(body);
+
+  watcher_ = new QFutureWatcher<std::shared_ptr<Built>>(this);
+  connect(watcher_, &QFutureWatcherBase::finished, this, &PlanDock::showBuilt);
+  refresh();
+}
+
+PlanDock::~PlanDock() {
+  if (cancel_) cancel_->cancel();
+  watcher_->waitForFinished();  // the job holds only copies; this just avoids a stray thread
+}
+
+void PlanDock::setScene(const ink::Scene& scene) {
+  scene_ = scene;
+  has_scene_ = true;
+  if (has_plan_) {
+    const bool differs = ink::serialize_scene(scene) != ink::serialize_scene(plan_.scene);
+    if (differs != scene_changed_) {
+      scene_changed_ = differs;
+      refresh();
+    }
+  } else {
+    refresh();
+  }
+}
+
+void PlanDock::setActions(const std::vector<ink::PickPlace>& actions, const QString& source) {
+  actions_ = actions;
+  actions_source_ = source;
+  refresh();
+}
+
+void PlanDock::setBuilderOptions(const ink::PlanBuilderOptions& options) {
+  options_ = options;
+  const int i = planner_combo_->findData(int(options.planner));
+  if (i >= 0) planner_combo_->setCurrentIndex(i);
+}
+
+void PlanDock::setRig(ink::RigProfile rig) {
+  if (rig == rig_) return;
+  rig_ = rig;
+  if (has_plan_)
+    summary_ = ink::summarize_plan(plan_, [&] {
+      ink::ProgramOptions po;
+      po.rig = rig_;
+      return po;
+    }());
+  refresh();
+}
+
+void PlanDock::setPlan(const ink::DrawingPlan& plan, const QString& path) {
+  if (cancel_) cancel_->cancel();
+  ++generation_;
+  plan_ = plan;
+  has_plan_ = true;
+  path_ = path;
+  notes_.clear();
+  ink::ProgramOptions po;
+  po.rig = rig_;
+  summary_ = ink::summarize_plan(plan_, po);
+  scene_changed_ = has_scene_ && ink::serialize_scene(scene_) != ink::serialize_scene(plan_.scene);
+  refresh();
+  emit planChanged(plan_);
+}
+
+bool PlanDock::busy() const {
+  return watcher_->isRunning();
+}
+
+void PlanDock::makePlan() {
+  if (!has_scene_) {
+    emit message(tr("Make plan: no scene"));
+    return;
+  }
+  if (cancel_) cancel_->cancel();  // the newest request wins
+  cancel_ = std::make_shared<ink::CancelToken>();
+  const int gen = ++generation_;
+  const ink::Scene scene = scene_;
+  const std::vector<ink::PickPlace> actions = actions_;
+  const ink::PlanBuilderOptions options = options_;
+  ink::ProgramOptions po;
+  po.rig = rig_;
+  std::shared_ptr<ink::CancelToken> cancel = cancel_;
+  if (watcher_->isRunning()) {
+    // The old job sees its token and returns soon; its result is dropped (older generation).
+    disconnect(watcher_, nullptr, this, nullptr);
+    watcher_->deleteLater();
+    watcher_ = new QFutureWatcher<std::shared_ptr<Built>>(this);
+    connect(watcher_, &QFutureWatcherBase::finished, this, &PlanDock::showBuilt);
+  }
+  watcher_->setFuture(QtConcurrent::run([=]() {
+    auto b = std::make_shared<Built>();
+    b->generation = gen;
+    std::vector<ink::OracleAction> moves = scene.task.oracle;
+    if (!actions.empty()) {
+      try {
+        moves = ink::moves_from_actions(scene, actions);
+      } catch (const ink::Error& e) {
+        b->error = QString::fromStdString(e.field() + ": " + e.reason());
+        b->result.status = ink::PlanBuildStatus::BadAction;
+        return b;
+      }
+    }
+    b->result = ink::build_plan(scene, moves, options, cancel.get());
+    if (b->result.status == ink::PlanBuildStatus::Ok ||
+        b->result.status == ink::PlanBuildStatus::NoCircuit)
+      b->summary = ink::summarize_plan(b->result.plan, po);
+    return b;
+  }));
+  make_button_->setText(tr("Planning..."));
+  emit message(tr("Planning the scene..."));
+}
+
+void PlanDock::showBuilt() {
+  if (sender() != watcher_) return;
+  const std::shared_ptr<Built> b = watcher_->result();
+  make_button_->setText(make_action_->text());
+  if (!b || b->generation != generation_) return;  // a stale result
+  const ink::PlanBuildStatus st = b->result.status;
+  if (st != ink::PlanBuildStatus::Ok && st != ink::PlanBuildStatus::NoCircuit) {
+    QString why = b->error;
+    for (const auto& m : b->result.messages)
+      why += (why.isEmpty() ? "" : "\n") + QString::fromStdString(m);
+    const QString text =
+        tr("Make plan: %1%2").arg(ink::to_string(st), why.isEmpty() ? "" : ": " + why);
+    emit message(text);
+    emit planningFinished(false, text);
+    return;
+  }
+  plan_ = b->result.plan;
+  has_plan_ = true;
+  path_.clear();
+  // The document may have changed while the job ran.
+  scene_changed_ = ink::serialize_scene(scene_) != ink::serialize_scene(plan_.scene);
+  summary_ = b->summary;
+  notes_.clear();
+  for (const auto& m : b->result.messages) notes_ << QString::fromStdString(m);
+  notes_ << tr("episode reward %1").arg(b->result.total_reward, 0, 'f', 4);
+  refresh();
+  emit planChanged(plan_);
+  const QString text = tr("Plan made: %1 steps, %2 program lines, reward %3")
+                           .arg(plan_.steps.size())
+                           .arg(summary_.program.lines.size())
+                           .arg(b->result.total_reward, 0, 'f', 4);
+  emit message(text);
+  emit planningFinished(true, text);
+}
+
+void PlanDock::sceneChanged() {
+  if (!has_plan_ || scene_changed_) return;
+  scene_changed_ = true;
+  refresh();
+}
+
+bool PlanDock::sendable(QString* why) const {
+  QString reason;
+  if (!has_plan_)
+    reason = tr("no plan");
+  else if (scene_changed_)
+    reason = tr("the scene changed after the plan was made: make the plan again");
+  else if (!summary_.problems.empty())
+    reason = tr("the plan has %1 problem(s)").arg(summary_.problems.size());
+  else if (ink::approval_state(plan_) == ink::ApprovalState::Unapproved)
+    reason = tr("the plan is not approved");
+  else if (ink::approval_state(plan_) == ink::ApprovalState::Stale)
+    reason = tr("the plan changed after approval");
+  if (why) *why = reason;
+  return reason.isEmpty();
+}
+
+QString PlanDock::approvalText() const {
+  return approval_label_->text();
+}
+
+bool PlanDock::approve(const QString& name) {
+  QString why;
+  if (!has_plan_ || scene_changed_ || !summary_.problems.empty()) {
+    sendable(&why);
+    emit message(tr("Cannot approve: %1").arg(why));
+    return false;
+  }
+  try {
+    ink::approve_plan(&plan_, name.toStdString());
+    if (!path_.isEmpty()) ink::save_plan(plan_, path_.toStdString());
+  } catch (const ink::Error& e) {
+    emit message(tr("Cannot approve: %1").arg(QString::fromStdString(e.what())));
+    return false;
+  }
+  refresh();
+  emit message(tr("Plan approved by %1 (hash %2)")
+                   .arg(QString::fromStdString(plan_.approval.by),
+                        QString::fromStdString(plan_.approval.hash.substr(0, 12))));
+  return true;
+}
+
+void PlanDock::approveInteractive() {
+  bool ok = false;
+  const QString name =
+      QInputDialog::getText(this, tr("Approve plan"),
+                            tr("You approve plan %1 for drawing.\nYour name:")
+                                .arg(QString::fromStdString(summary_.hash.substr(0, 12))),
+                            QLineEdit::Normal, QString::fromStdString(plan_.approval.by), &ok);
+  if (ok) approve(name);
+}
+
+void PlanDock::savePlanInteractive() {
+  if (!has_plan_) return;
+  const QString file = QFileDialog::getSaveFileName(this, tr("Save plan"), path_,
+                                                    tr("Plan files (*.plan.json *.json)"));
+  if (file.isEmpty()) return;
+  try {
+    ink::save_plan(plan_, file.toStdString());
+    path_ = file;
+    emit message(tr("Plan saved to %1").arg(file));
+  } catch (const ink::Error& e) {
+    emit message(QString::fromStdString(e.what()));
+  }
+}
+
+void PlanDock::refresh() {
+  const QString src =
+      actions_.empty() ? tr("Actions: the scene's oracle (%1 moves)").arg(scene_.task.oracle.size())
+                       : tr("Actions: %1 (%2 picks)")
+                             .arg(actions_source_.isEmpty() ? tr("loaded list") : actions_source_)
+                             .arg(actions_.size());
+  source_label_->setText(has_scene_ ? src : tr("No scene."));
+  make_button_->setEnabled(has_scene_);
+  make_action_->setEnabled(has_scene_);
+  save_button_->setEnabled(has_plan_);
+  steps_->clear();
+  problems_->clear();
+  gcode_arm_->clear();
+  gcode_pump_->clear();
+  if (!has_plan_) {
+    totals_label_->setText(tr("No plan yet: press \"Make plan\"."));
+    hash_label_->clear();
+    updateApproval();
+    emitSendState();
+    return;
+  }
+  const ink::PlanSummary& s = summary_;
+  totals_label_->setText(tr("%1 steps, %2 program lines; ink %3 mm (%4 ul); about %5")
+                             .arg(plan_.steps.size())
+                             .arg(s.program.lines.size())
+                             .arg(s.ink_length * 1000, 0, 'f', 1)
+                             .arg(mm3_to_ul(s.ink_volume))
+                             .arg(duration_text(s.seconds)));
+  hash_label_->setText(tr("hash %1").arg(QString::fromStdString(s.hash)));
+  for (std::size_t i = 0; i < s.steps.size(); ++i) {
+    const ink::StepSummary& st = s.steps[i];
+    const bool stroke = st.kind == ink::PlanStep::Kind::Stroke;
+    auto* it = new QTreeWidgetItem(steps_);
+    it->setText(0, QString::number(i));
+    it->setText(1, QString::fromStdString(st.title));
+    it->setToolTip(1, QString::fromStdString(st.title));
+    it->setText(2, stroke ? QString::number(st.length * 1000, 'f', 1) : "");
+    it->setText(3, stroke ? QString::number(st.resistance, 'f', 1) : "");
+    it->setText(4, stroke ? mm3_to_ul(st.ink_volume) : "");
+    it->setText(5, duration_text(st.seconds));
+    it->setText(6,
+                st.first_line < 0
+                    ? ""
+                    : QString("%1-%2").arg(st.first_line).arg(st.first_line + st.line_count - 1));
+    for (int c : {2, 3, 4, 5, 6}) it->setTextAlignment(c, Qt::AlignRight | Qt::AlignVCenter);
+  }
+  for (int c : {0, 2, 3, 4, 5, 6}) steps_->resizeColumnToContents(c);
+  for (const auto& p : s.problems) {
+    auto* it = new QListWidgetItem(
+        QIcon::fromTheme("dialog-error"),
+        tr("problem: %1: %2")
+            .arg(QString::fromStdString(p.field), QString::fromStdString(p.reason)),
+        problems_);
+    it->setForeground(QColor(180, 0, 0));
+  }
+  for (const auto& w : s.warnings)
+    new QListWidgetItem(tr("warning: %1").arg(QString::fromStdString(w)), problems_);
+  for (const auto& n : notes_) new QListWidgetItem(tr("note: %1").arg(n), problems_);
+  tabs_->setTabText(
+      1, s.problems.empty() ? tr("Problems (0)") : tr("Problems (%1!)").arg(s.problems.size()));
+  QString arm, pump;
+  int n_arm = 0, n_pump = 0;
+  for (std::size_t i = 0; i < s.program.lines.size(); ++i) {
+    const ink::ProgramLine& l = s.program.lines[i];
+    const QString line = QString("%1  %2\n").arg(i, 4).arg(QString::fromStdString(l.text));
+    if (l.device == ink::Device::Arm)
+      arm += line, ++n_arm;
+    else
+      pump += line, ++n_pump;
+  }
+  gcode_arm_->setPlainText(arm);
+  gcode_pump_->setPlainText(pump);
+  const bool grbl = s.program.rig == ink::RigProfile::Grbl;
+  tabs_->setTabText(2, grbl ? tr("G-code GRBL (%1)").arg(n_arm) : tr("G-code arm (%1)").arg(n_arm));
+  tabs_->setTabText(3, tr("G-code pump (%1)").arg(n_pump));
+  tabs_->setTabEnabled(3, !grbl);
+  updateApproval();
+  emitSendState();
+}
+
+void PlanDock::updateApproval() {
+  QString text, style;
+  const bool can_approve = has_plan_ && !scene_changed_ && summary_.problems.empty();
+  approve_button_->setEnabled(can_approve);
+  approve_action_->setEnabled(can_approve);
+  if (!has_plan_) {
+    approval_label_->clear();
+    approval_label_->setStyleSheet({});
+    return;
+  }
+  const ink::Approval& a = plan_.approval;
+  const ink::ApprovalState st = ink::approval_state(plan_);
+  if (st == ink::ApprovalState::Unapproved) {
+    text = summary_.problems.empty()
+               ? tr("Not approved. Review the steps and the G-code, then Approve.")
+               : tr("Not approved: fix the problems first.");
+    style = "background:#fff3cd; color:#664d03;";
+  } else if (st == ink::ApprovalState::Stale) {
+    text = tr("Approval VOID: the plan changed after %1 approved it (approved hash %2).")
+               .arg(QString::fromStdString(a.by), QString::fromStdString(a.hash.substr(0, 12)));
+    style = "background:#f8d7da; color:#842029; font-weight:bold;";
+  } else if (scene_changed_) {
+    text = tr("Approval VOID: the scene changed after %1 approved this plan. Make the plan again.")
+               .arg(QString::fromStdString(a.by));
+    style = "background:#f8d7da; color:#842029; font-weight:bold;";
+  } else {
+    text = tr("Approved by %1 at %2 - valid (hash matches)")
+               .arg(QString::fromStdString(a.by), QString::fromStdString(a.at));
+    style = "background:#d1e7dd; color:#0f5132; font-weight:bold;";
+  }
+  approval_label_->setText(text);
+  approval_label_->setStyleSheet(style);
+}
+
+void PlanDock::emitSendState() {
+  QString why;
+  const bool ok = sendable(&why);
+  emit planForSendChanged(plan_, ok, why);
+}
+
+}  // namespace ink::widgets
