@@ -289,6 +289,68 @@ double estimate_duration(const MachineProgram& program, const DurationModel& mod
   return t;
 }
 
+std::vector<MotionKey> plan_motion(const MachineProgram& program, const DurationModel& model) {
+  std::vector<MotionKey> keys;
+  MotionKey k;
+  bool have_xy = false;
+  double feed = 0;
+  for (std::size_t li = 0; li < program.lines.size(); ++li) {
+    const ProgramLine& l = program.lines[li];
+    const std::string& s = l.text;
+    if (s.empty() || s[0] == '(') continue;
+    k.line = static_cast<long>(li);
+    if (l.step != k.step) k.ink_points = 0;
+    k.step = l.step;
+    auto number_after = [&](char c, double* out) {
+      const auto p = s.find(c);
+      if (p == std::string::npos) return false;
+      *out = std::strtod(s.c_str() + p + 1, nullptr);
+      return true;
+    };
+    if (s.rfind("M3", 0) == 0 || s.rfind("M5", 0) == 0) {
+      k.pumping = s[1] == '3';
+      if (k.pumping) k.ink_points = 1;  // the stroke's first point, where the pen came down
+      k.t += model.pump_switch_s;
+      if (have_xy) keys.push_back(k);
+      continue;
+    }
+    if (s.rfind("M100", 0) == 0) {
+      double deg = 0;
+      if (number_after('P', &deg)) k.yaw = deg * kPi / 180;
+      k.t += model.gripper_s;
+      if (have_xy) keys.push_back(k);
+      continue;
+    }
+    if (s == "M101" || s == "M102") {
+      k.closed = s == "M101";
+      k.t += model.gripper_s;
+      if (have_xy) keys.push_back(k);
+      continue;
+    }
+    const bool g0 = s.rfind("G0 ", 0) == 0, g1 = s.rfind("G1 ", 0) == 0;
+    if (!g0 && !g1) continue;
+    double v = 0;
+    Vec3 to = k.tool;
+    bool x = false, y = false;
+    if ((x = number_after('X', &v))) to.x = v / 1000;
+    if ((y = number_after('Y', &v))) to.y = v / 1000;
+    if (number_after('Z', &v)) to.z = v / 1000;
+    if (number_after('F', &v)) feed = v;
+    if (have_xy) {
+      const double d =
+          std::sqrt((to.x - k.tool.x) * (to.x - k.tool.x) + (to.y - k.tool.y) * (to.y - k.tool.y) +
+                    (to.z - k.tool.z) * (to.z - k.tool.z));
+      const double speed = g0 ? model.rapid_speed : feed / 60000.0;
+      if (speed > 0) k.t += d / speed;
+    }
+    k.tool = to;
+    if (k.pumping && g1 && (x || y)) ++k.ink_points;
+    if (x && y) have_xy = true;
+    if (have_xy) keys.push_back(k);
+  }
+  return keys;
+}
+
 PlanSummary summarize_plan(const DrawingPlan& plan, const ProgramOptions& po,
                            const DurationModel& model) {
   PlanSummary out;

@@ -84,6 +84,23 @@ struct DurationModel {
 /// its modal F, G0 at the rapid speed), plus the fixed times of the model.
 double estimate_duration(const MachineProgram& program, const DurationModel& model = {});
 
+/// One moment of the tool's motion through a program (for previews and animations).
+struct MotionKey {
+  double t = 0;          ///< seconds from the program's start (estimate_duration's model)
+  Vec3 tool;             ///< tool point, meters (world frame)
+  double yaw = 0;        ///< gripper yaw (M100), radians
+  bool closed = false;   ///< gripper closed (M101) - holding the step's object
+  bool pumping = false;  ///< the pump runs
+  int step = -1;         ///< plan step of the line that leads here, -1 for preamble/postamble
+  int ink_points = 0;    ///< stroke steps: points of the stroke reached with the pump on
+  long line = -1;        ///< program line that leads here
+};
+
+/// The tool's path through a program as keys at the end of each motion or state change
+/// (the tool moves in straight lines between keys). The first key is the first full
+/// X Y Z position; a G-code line that only sets Z starts from the last key's X Y.
+std::vector<MotionKey> plan_motion(const MachineProgram& program, const DurationModel& model = {});
+
 /// One step of a plan summary.
 struct StepSummary {
   PlanStep::Kind kind = PlanStep::Kind::Stroke;  ///< the step's kind

@@ -239,3 +239,39 @@ TEST(Approval, ValidUntilThePlanChangesAndSurvivesTheFile) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(PlanMotion, FollowsTheProgramWithInkAndGripperStates) {
+  const ink::Scene scene = load("remove-obstacle.json");
+  const ink::PlanBuildResult r = ink::build_plan(scene, scene.task.oracle);
+  const ink::MachineProgram prog = ink::make_program(r.plan);
+  const auto keys = ink::plan_motion(prog);
+  ASSERT_GT(keys.size(), 10u);
+  EXPECT_NEAR(keys.back().t, ink::estimate_duration(prog), 1e-9);
+  int max_ink[3] = {0, 0, 0};
+  bool closed_outside_pick = false, closed_in_pick = false;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const ink::MotionKey& k = keys[i];
+    if (i > 0) EXPECT_GE(k.t, keys[i - 1].t);
+    if (k.step >= 0) max_ink[k.step] = std::max(max_ink[k.step], k.ink_points);
+    if (k.closed) (k.step == 0 ? closed_in_pick : closed_outside_pick) = true;
+    if (k.pumping) {
+      EXPECT_NE(k.step, 0);
+    }
+  }
+  EXPECT_TRUE(closed_in_pick);
+  EXPECT_FALSE(closed_outside_pick);
+  EXPECT_EQ(max_ink[0], 0);
+  EXPECT_EQ(max_ink[1], int(r.plan.steps[1].stroke.points.size()));
+  EXPECT_EQ(max_ink[2], int(r.plan.steps[2].stroke.points.size()));
+  // While pumping the tool is on the stroke's points.
+  for (const auto& k : keys) {
+    if (!k.pumping || k.step != 1 || k.ink_points < 1) continue;
+    const ink::Vec3& p = r.plan.steps[1].stroke.points[std::size_t(k.ink_points - 1)];
+    EXPECT_NEAR(k.tool.x, p.x, 1e-6);  // G-code keeps 1 um
+    EXPECT_NEAR(k.tool.z, p.z, 1e-6);
+  }
+}
+
+}  // namespace
