@@ -253,7 +253,9 @@ TEST(PlanMotion, FollowsTheProgramWithInkAndGripperStates) {
   bool closed_outside_pick = false, closed_in_pick = false;
   for (std::size_t i = 0; i < keys.size(); ++i) {
     const ink::MotionKey& k = keys[i];
-    if (i > 0) EXPECT_GE(k.t, keys[i - 1].t);
+    if (i > 0) {
+      EXPECT_GE(k.t, keys[i - 1].t);
+    }
     if (k.step >= 0) max_ink[k.step] = std::max(max_ink[k.step], k.ink_points);
     if (k.closed) (k.step == 0 ? closed_in_pick : closed_outside_pick) = true;
     if (k.pumping) {
