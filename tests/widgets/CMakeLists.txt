@@ -23,3 +23,11 @@ endfunction()
 
 ink_add_widget_test(test_plan_dock SOURCES test_plan_dock.cpp LIBS ink_widgets)
 ink_add_widget_test(test_hardware_dock SOURCES test_hardware_dock.cpp LIBS ink_widgets)
+ink_add_widget_test(test_view3d XVFB SOURCES test_view3d.cpp LIBS ink_widgets)
+
+# A window with the 3D panel, the plan dock and the hardware dock on the real-world scene, for
+# looking at them and for screenshots (docs/screenshots): not a test, not part of the app.
+add_executable(app2_harness app2_harness.cpp)
+set_target_properties(app2_harness PROPERTIES AUTOMOC ON)
+target_link_libraries(app2_harness PRIVATE ink_widgets Qt6::Test)
+target_compile_definitions(app2_harness PRIVATE INK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
