@@ -72,13 +72,44 @@ GlGeometry terrain_geometry(const Terrain& t, const Scene& scene) {
                std::uint8_t((col.b + zone.b) / 2)};
       rgb(col, v.c);
     }
-  g.indices.reserve(static_cast<std::size_t>(cols - 1) * (rows - 1) * 6);
-  for (int r = 0; r + 1 < rows; ++r)
-    for (int c = 0; c + 1 < cols; ++c) {
-      const unsigned a = unsigned(t.index(c, r)), b = unsigned(t.index(c + 1, r)),
-                     d = unsigned(t.index(c, r + 1)), e = unsigned(t.index(c + 1, r + 1));
-      g.indices.insert(g.indices.end(), {a, b, e, a, e, d});
+  // Cells whose four corners share height and colour are merged into one quad per run along
+  // the row (the table, zones and bars are flat): the same surface with a few thousand
+  // triangles instead of 150,000, which is what keeps llvmpipe at an interactive frame rate.
+  const std::vector<GlVertex> grid = std::move(g.vertices);
+  g.vertices.clear();
+  auto same = [&](const GlVertex& a, const GlVertex& b) {
+    return a.p[2] == b.p[2] && a.c[0] == b.c[0] && a.c[1] == b.c[1] && a.c[2] == b.c[2];
+  };
+  auto flat = [&](int c, int r) {
+    const GlVertex& a = grid[std::size_t(t.index(c, r))];
+    return same(a, grid[std::size_t(t.index(c + 1, r))]) &&
+           same(a, grid[std::size_t(t.index(c, r + 1))]) &&
+           same(a, grid[std::size_t(t.index(c + 1, r + 1))]);
+  };
+  auto quad = [&](const GlVertex& a, const GlVertex& b, const GlVertex& e, const GlVertex& d) {
+    const unsigned base = unsigned(g.vertices.size());
+    g.vertices.insert(g.vertices.end(), {a, b, e, d});
+    g.indices.insert(g.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+  };
+  for (int r = 0; r + 1 < rows; ++r) {
+    int c = 0;
+    while (c + 1 < cols) {
+      if (!flat(c, r)) {
+        quad(grid[std::size_t(t.index(c, r))], grid[std::size_t(t.index(c + 1, r))],
+             grid[std::size_t(t.index(c + 1, r + 1))], grid[std::size_t(t.index(c, r + 1))]);
+        ++c;
+        continue;
+      }
+      const GlVertex& first = grid[std::size_t(t.index(c, r))];
+      int e = c + 1;
+      while (e + 1 < cols && flat(e, r) && same(first, grid[std::size_t(t.index(e, r))])) ++e;
+      GlVertex v[4] = {first, grid[std::size_t(t.index(e, r))],
+                       grid[std::size_t(t.index(e, r + 1))], grid[std::size_t(t.index(c, r + 1))]};
+      for (GlVertex& x : v) x.n[0] = 0, x.n[1] = 0, x.n[2] = 1;
+      quad(v[0], v[1], v[2], v[3]);
+      c = e;
     }
+  }
   return g;
 }
 

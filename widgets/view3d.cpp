@@ -97,7 +97,8 @@ View3D::View3D(QWidget* parent) : QOpenGLWidget(parent) {
   f.setVersion(3, 3);
   f.setProfile(QSurfaceFormat::CoreProfile);
   f.setDepthBufferSize(24);
-  f.setSamples(4);
+  // Multisampling costs llvmpipe a factor of 2-3; INK_GL_SAMPLES=4 turns it on (real GPUs).
+  f.setSamples(qEnvironmentVariableIntValue("INK_GL_SAMPLES"));
   setFormat(f);
   setMinimumSize(320, 240);
   setFocusPolicy(Qt::StrongFocus);

@@ -22,3 +22,9 @@ if(NOT INK_CORE_ONLY)
   add_test(NAME bench_streaming_smoke
            COMMAND bench_streaming --benchmark_filter=CharacterCounting/5000/0 --benchmark_min_time=0.001)
 endif()
+if(NOT INK_CORE_ONLY)
+  # Frame rate of the 3D view (a plain program: run it under xvfb-run, docs/app-operator.md).
+  add_executable(bench_view3d bench_view3d.cpp)
+  target_link_libraries(bench_view3d PRIVATE ink_widgets)
+  target_compile_definitions(bench_view3d PRIVATE INK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
