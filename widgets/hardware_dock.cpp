@@ -572,7 +572,7 @@ void HardwareDock::buildUi() {
   v->addLayout(rig_row);
 
   auto* emu = new QGroupBox(tr("Emulator (dry run on pseudo-terminals)"), body);
-  auto* ef = new QHBoxLayout(emu);
+  auto* ef = new QVBoxLayout(emu);
   time_scale_ = new QDoubleSpinBox(emu);
   time_scale_->setRange(0, 10);
   time_scale_->setDecimals(2);
@@ -587,6 +587,7 @@ void HardwareDock::buildUi() {
   fault_n_ = new QSpinBox(emu);
   fault_n_->setRange(1, 1000000);
   fault_n_->setValue(20);
+  fault_n_->setToolTip(tr("Line (or reply) number the fault hits, counted from 1 on that device"));
   emulator_button_ = new QPushButton(tr("Start emulator"), emu);
   emulator_action_ = new QAction(tr("Start emulator"), this);
   connect(emulator_action_, &QAction::triggered, emulator_button_, &QPushButton::click);
@@ -620,14 +621,20 @@ void HardwareDock::buildUi() {
     }
     startEmulator(s);
   });
-  ef->addWidget(new QLabel(tr("time x"), emu));
-  ef->addWidget(time_scale_);
-  ef->addWidget(new QLabel(tr("fault:"), emu));
-  ef->addWidget(fault_device_);
-  ef->addWidget(fault_kind_);
-  ef->addWidget(fault_n_);
-  ef->addStretch();
-  ef->addWidget(emulator_button_);
+  auto* r1 = new QHBoxLayout;
+  r1->addWidget(new QLabel(tr("Time scale:"), emu));
+  r1->addWidget(time_scale_);
+  r1->addStretch();
+  r1->addWidget(emulator_button_);
+  auto* r2 = new QHBoxLayout;
+  r2->addWidget(new QLabel(tr("Inject:"), emu));
+  r2->addWidget(fault_kind_, 1);
+  r2->addWidget(new QLabel(tr("on"), emu));
+  r2->addWidget(fault_device_);
+  r2->addWidget(new QLabel(tr("N ="), emu));
+  r2->addWidget(fault_n_);
+  ef->addLayout(r1);
+  ef->addLayout(r2);
   v->addWidget(emu);
 
   v->addWidget(buildDevice(ink::Device::Arm));

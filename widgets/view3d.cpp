@@ -126,6 +126,7 @@ View3D::~View3D() {
   terrain_.destroy();
   for (auto& o : objects_) o->destroy();
   for (auto& t : tubes_) t.mesh->destroy();
+  tip_.destroy();
   for (auto& l : links_)
     if (l) l->destroy();
   doneCurrent();
@@ -242,6 +243,7 @@ void View3D::updateState() {
   carried_ = -1;
   stroke_step_ = -1;
   stroke_points_ = 0;
+  has_tip_ = false;
   pose_problem_.clear();
   pose_bad_ = false;
   std::vector<double> chain = home_;
@@ -307,6 +309,12 @@ void View3D::updateState() {
       stroke_step_ = step;
       stroke_points_ = a.ink_points;
       const auto& st = plan_.steps[std::size_t(step)].stroke;
+      if (a.pumping && a.ink_points >= 1 && std::size_t(a.ink_points) <= st.points.size()) {
+        has_tip_ = true;
+        tip_from_ = st.points[std::size_t(a.ink_points - 1)];
+        tip_to_ = {a.tool.x + f * (b.tool.x - a.tool.x), a.tool.y + f * (b.tool.y - a.tool.y),
+                   a.tool.z + f * (b.tool.z - a.tool.z)};
+      }
       activity_ = tr("step %1: stroke %2, %3 of %4 points drawn")
                       .arg(step)
                       .arg(QString::fromStdString(st.circuit))
@@ -478,6 +486,13 @@ void View3D::paintGL() {
     else if (current == t.step && stroke_points_ >= 2)
       drawMesh(*t.mesh, id, none, tube_index_count(stroke_points_));
   }
+  if (has_tip_) {  // the ink between the last point reached and the pen, growing
+    const Scene& sc = has_plan_ ? plan_.scene : scene_;
+    const auto& st = plan_.steps[std::size_t(stroke_step_)].stroke;
+    tip_.create(
+        tube_geometry({tip_from_, tip_to_}, sc.ink.width / 2, st.circuit == "B" ? kInkB : kInkA));
+    drawMesh(tip_, id, none);
+  }
   if (robot_ && links_.size() == robot_->links().size()) {
     const std::vector<Eigen::Isometry3d> poses = robot_->link_poses(q_);
     const Eigen::Isometry3d B = world_from_base(has_plan_ ? plan_.scene : scene_);
@@ -507,9 +522,11 @@ void View3D::setPreset(Preset p) {
 }
 
 void View3D::fit() {
+  // The workspace and the arm standing beside it (base off the table edge, about 0.5 m tall).
   const Scene& s = has_plan_ ? plan_.scene : scene_;
-  target_ = QVector3D(float(s.workspace.size_x / 2), float(s.workspace.size_y / 2), 0.04f);
-  const float radius = float(0.5 * std::hypot(s.workspace.size_x, s.workspace.size_y)) * 1.08f;
+  const float y0 = float(std::min(0.0, s.robot.base.y)), y1 = float(s.workspace.size_y);
+  target_ = QVector3D(float(s.workspace.size_x / 2), (y0 + y1) / 2, 0.08f);
+  const float radius = 0.5f * std::hypot(float(s.workspace.size_x), y1 - y0) * 1.1f;
   dist_ = radius / std::sin(qDegreesToRadians(35.0f / 2));
   update();
 }

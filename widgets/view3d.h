@@ -125,6 +125,9 @@ class View3D : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   QMatrix4x4 carried_pose_;
   int stroke_step_ = -1;   ///< plan step being drawn now
   int stroke_points_ = 0;  ///< its points drawn so far
+  bool has_tip_ = false;   ///< the pen is down: ink from the last point reached to the pen
+  ink::Vec3 tip_from_, tip_to_;
+  GlMesh tip_;
 
   // GPU.
   bool gl_ready_ = false;

@@ -1,5 +1,7 @@
 // Dev harness: the 3D panel with the plan and hardware docks on the real-world scene.
 //   app2_harness [--approve] [--emulator] [--stream] [--time T] [--preset top|front|side|iso]
+//                [--time-scale S] [--fault-arm-line N] [--show-plan|--show-hardware]
+//                [--quit-after S]
 // --approve makes and approves the plan, --emulator starts the in-process emulator and
 // connects, --stream sends the plan. For screenshots under xvfb-run with `import -window root`.
 #include <QApplication>
@@ -49,7 +51,8 @@ int main(int argc, char** argv) {
   }
   if (opt("--emulator") || opt("--stream")) {
     ink::widgets::EmulatorSettings s;
-    s.time_scale = 0.2;
+    s.time_scale = value("--time-scale").isEmpty() ? 0.2 : value("--time-scale").toDouble();
+    s.arm.error_on_line = value("--fault-arm-line").toLong();
     hw->startEmulator(s);
     hw->connectAll();
     QSignalSpy c(hw, &ink::widgets::HardwareDock::connectedChanged);
@@ -57,6 +60,7 @@ int main(int argc, char** argv) {
     }
   }
   if (opt("--show-hardware")) hw->raise();
+  if (opt("--show-plan")) plan->raise();
   if (opt("--stream")) hw->send();
   if (!value("--time").isEmpty()) view->view()->setTime(value("--time").toDouble());
   const QString preset = value("--preset");
