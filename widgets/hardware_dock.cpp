@@ -20,6 +20,7 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QScrollArea>
+#include <QScrollBar>
 #include <QSerialPort>
 #include <QSerialPortInfo>
 #include <QSpinBox>
@@ -680,7 +681,19 @@ void HardwareDock::buildUi() {
   resume_fault_button_ = new QPushButton(sg);
   resume_fault_button_->hide();
   connect(resume_fault_button_, &QPushButton::clicked, this, [this] { resumeFromFault(false); });
-  sv->addWidget(resume_fault_button_);
+  start_over_button_ = new QPushButton(tr("Start over"), sg);
+  start_over_button_->setToolTip(
+      tr("Forget the stopped stream: Send then starts from line 0 (check the rig first)"));
+  start_over_button_->hide();
+  connect(start_over_button_, &QPushButton::clicked, this, [this] {
+    resume_from_ = -1;
+    updateFaultUi();
+    updateEnabled();
+  });
+  auto* fr = new QHBoxLayout;
+  fr->addWidget(resume_fault_button_, 1);
+  fr->addWidget(start_over_button_);
+  sv->addLayout(fr);
   v->addWidget(sg);
 
   auto* tabs = new QTabWidget(body);
@@ -828,6 +841,20 @@ bool HardwareDock::startEmulator(const EmulatorSettings& s) {
   for (int d = 0; d < 2; ++d)
     if (emulators_[d])
       ui_[d]->port->setEditText(QString::fromStdString(emulators_[d]->slave_path()));
+  // Show the settings in force (they may come from code, not from these fields).
+  time_scale_->setValue(s.time_scale);
+  fault_kind_->setCurrentIndex(0);
+  for (int d = 0; d < 2; ++d) {
+    const ink::hw::FaultOptions& f = d == 0 ? s.arm : s.pump;
+    const long v[] = {f.error_on_line, f.alarm_on_line, f.drop_reply, f.garble_reply,
+                      f.disconnect_after};
+    for (int k = 0; k < 5; ++k)
+      if (v[k] > 0 && fault_kind_->currentIndex() == 0) {
+        fault_kind_->setCurrentIndex(k + 1);
+        fault_device_->setCurrentIndex(d);
+        fault_n_->setValue(int(v[k]));
+      }
+  }
   emulator_button_->setText(tr("Stop emulator"));
   emit message(tr("Emulator running: %1%2")
                    .arg(QString::fromStdString(emulators_[0]->slave_path()),
@@ -952,6 +979,15 @@ void HardwareDock::setPlanForSend(const ink::DrawingPlan& plan, bool sendable,
 }
 
 bool HardwareDock::canSend(QString* why) const {
+  QString r = blocker();
+  if (r.isEmpty() && resume_from_ >= 0)
+    r = tr("the stopped stream can be resumed from line %1 (or press Start over)")
+            .arg(resume_from_);
+  if (why) *why = r;
+  return r.isEmpty();
+}
+
+QString HardwareDock::blocker() const {
   QString r;
   if (streaming_)
     r = tr("streaming");
@@ -962,8 +998,7 @@ bool HardwareDock::canSend(QString* why) const {
   else if (!rigConnected())
     r = rig_ == ink::RigProfile::Grbl ? tr("connect the GRBL controller")
                                       : tr("connect the arm and the pump");
-  if (why) *why = r;
-  return r.isEmpty();
+  return r;
 }
 
 void HardwareDock::send() {
@@ -1015,8 +1050,8 @@ void HardwareDock::estop() {
 
 void HardwareDock::resumeFromFault(bool confirmed) {
   if (resume_from_ < 0 || streaming_) return;
-  QString why;
-  if (!canSend(&why)) {
+  const QString why = blocker();
+  if (!why.isEmpty()) {
     emit message(tr("Cannot resume: %1").arg(why));
     return;
   }
@@ -1098,6 +1133,7 @@ void HardwareDock::updateFaultUi() {
   if (!last_report_ || resume_from_ < 0) {
     fault_label_->hide();
     resume_fault_button_->hide();
+    start_over_button_->hide();
     return;
   }
   const ink::hw::StreamReport& r = *last_report_;
@@ -1105,7 +1141,9 @@ void HardwareDock::updateFaultUi() {
       r.status == ink::hw::StreamStatus::Fault
           ? tr("FAULT (%1) on the %2: %3")
                 .arg(ink::hw::to_string(r.fault), QString::fromStdString(r.device),
-                     QString::fromStdString(r.message))
+                     QString::fromStdString(r.message.rfind(r.device + ": ", 0) == 0
+                                                ? r.message.substr(r.device.size() + 2)
+                                                : r.message))
           : tr("Stopped (%1): %2")
                 .arg(ink::hw::to_string(r.status), QString::fromStdString(r.message));
   const QString last =
@@ -1118,6 +1156,7 @@ void HardwareDock::updateFaultUi() {
   fault_label_->show();
   resume_fault_button_->setText(tr("Resume from line %1...").arg(resume_from_));
   resume_fault_button_->show();
+  start_over_button_->show();
 }
 
 void HardwareDock::updateEnabled() {
@@ -1145,7 +1184,8 @@ void HardwareDock::updateEnabled() {
   pause_button_->setEnabled(streaming_);
   resume_button_->setEnabled(streaming_);
   abort_button_->setEnabled(streaming_);
-  resume_fault_button_->setEnabled(!streaming_ && resume_from_ >= 0 && canSend());
+  resume_fault_button_->setEnabled(!streaming_ && resume_from_ >= 0 && blocker().isEmpty());
+  start_over_button_->setEnabled(!streaming_ && resume_from_ >= 0);
 }
 
 void HardwareDock::onStatus(int device, const QString& state, const QString& pos) {
@@ -1175,7 +1215,10 @@ void HardwareDock::tailSessionLog() {
   if (nl < 0) return;
   data.truncate(nl);
   log_offset_ += nl + 1;
+  QScrollBar* bar = log_view_->verticalScrollBar();
+  const bool follow = bar->value() >= bar->maximum() - 2;  // the operator did not scroll up
   log_view_->appendPlainText(QString::fromUtf8(data));
+  if (follow) bar->setValue(bar->maximum());
 }
 
 bool HardwareDock::eventFilter(QObject* obj, QEvent* ev) {

@@ -84,7 +84,8 @@ class HardwareDock : public QDockWidget {
   bool rigConnected() const;
   /// True while a stream runs.
   bool isStreaming() const { return streaming_; }
-  /// Whether Send is possible now; `why` gets the reason when not.
+  /// Whether Send (from line 0) is possible now; `why` gets the reason when not. While a
+  /// stopped stream can be resumed, only the resume (or "Start over") is offered.
   bool canSend(QString* why = nullptr) const;
   /// The last stream's report (status Done after a full stream).
   const std::optional<ink::hw::StreamReport>& lastReport() const { return last_report_; }
@@ -153,6 +154,8 @@ class HardwareDock : public QDockWidget {
   void onConsole(int device, const QString& text);
   void tailSessionLog();
   void updateFaultUi();
+  /// Why neither Send nor a resume is possible now (empty: both are).
+  QString blocker() const;
 
   ink::RigProfile rig_ = ink::RigProfile::ArmAndPump;
   ink::hw::StreamerOptions streamer_options_;
@@ -193,6 +196,7 @@ class HardwareDock : public QDockWidget {
   QLabel* progress_label_ = nullptr;
   QLabel* fault_label_ = nullptr;
   QPushButton* resume_fault_button_ = nullptr;
+  QPushButton* start_over_button_ = nullptr;
   QLabel* log_path_label_ = nullptr;
   QPlainTextEdit* log_view_ = nullptr;
   QTimer* log_timer_ = nullptr;

@@ -15,6 +15,7 @@
 #include <QTreeWidget>
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
+#include <cmath>
 
 #include "core/program/plan_io.h"
 #include "core/scene/scene_io.h"
@@ -32,6 +33,7 @@ struct PlanDock::Built {
 
 namespace {
 
+/// Cubic meters as microlitres.
 QString mm3_to_ul(double m3) {
   return QString::number(m3 * 1e9, 'f', 1);
 }
@@ -94,9 +96,9 @@ PlanDock::PlanDock(QWidget* parent) : QDockWidget(tr("Plan"), parent) {
 
   tabs_ = new QTabWidget(body);
   steps_ = new QTreeWidget(tabs_);
-  steps_->setRootIsDecorated(false);
-  steps_->setHeaderLabels(
-      {tr("#"), tr("Step"), tr("Length mm"), tr("R ohm"), tr("Ink ul"), tr("Time"), tr("Lines")});
+  steps_->setRootIsDecorated(true);
+  steps_->setHeaderLabels({tr("#"), tr("Step"), tr("Length mm"), tr("R \u03a9"), tr("Ink \u00b5l"),
+                           tr("Time"), tr("Lines")});
   steps_->header()->setSectionResizeMode(1, QHeaderView::Stretch);
   steps_->header()->setStretchLastSection(false);
   steps_->setWordWrap(true);
@@ -356,7 +358,7 @@ void PlanDock::refresh() {
     return;
   }
   const ink::PlanSummary& s = summary_;
-  totals_label_->setText(tr("%1 steps, %2 program lines; ink %3 mm (%4 ul); about %5")
+  totals_label_->setText(tr("%1 steps, %2 program lines; ink %3 mm (%4 \u00b5l); about %5")
                              .arg(plan_.steps.size())
                              .arg(s.program.lines.size())
                              .arg(s.ink_length * 1000, 0, 'f', 1)
@@ -368,8 +370,32 @@ void PlanDock::refresh() {
     const bool stroke = st.kind == ink::PlanStep::Kind::Stroke;
     auto* it = new QTreeWidgetItem(steps_);
     it->setText(0, QString::number(i));
-    it->setText(1, QString::fromStdString(st.title));
     it->setToolTip(1, QString::fromStdString(st.title));
+    // One line per step, its poses (mm, degrees) or stroke parameters in child lines.
+    const ink::PlanStep& ps = plan_.steps[i];
+    auto detail = [&](const QString& text) {
+      auto* c = new QTreeWidgetItem(it);
+      c->setText(0, text);
+      c->setForeground(0, QColor(90, 90, 90));
+      c->setFirstColumnSpanned(true);
+    };
+    auto pose = [](const ink::Pose2& p) {
+      return QString("(%1, %2) mm, %3 deg")
+          .arg(p.x * 1000, 0, 'f', 1)
+          .arg(p.y * 1000, 0, 'f', 1)
+          .arg(std::remainder(p.yaw, 2 * M_PI) * 180 / M_PI, 0, 'f', 1);
+    };
+    if (stroke) {
+      it->setText(1, tr("stroke %1").arg(QString::fromStdString(ps.stroke.circuit)));
+      detail(tr("%1 points, %2 mm/s, flow %3")
+                 .arg(ps.stroke.points.size())
+                 .arg(ps.stroke.speed * 1000, 0, 'f', 1)
+                 .arg(ps.stroke.flow, 0, 'f', 2));
+    } else {
+      it->setText(1, tr("move %1").arg(QString::fromStdString(ps.pick_place.object)));
+      detail(tr("pick  %1").arg(pose(ps.pick_place.pick)));
+      detail(tr("place %1").arg(pose(ps.pick_place.place)));
+    }
     it->setText(2, stroke ? QString::number(st.length * 1000, 'f', 1) : "");
     it->setText(3, stroke ? QString::number(st.resistance, 'f', 1) : "");
     it->setText(4, stroke ? mm3_to_ul(st.ink_volume) : "");
@@ -380,6 +406,7 @@ void PlanDock::refresh() {
                     : QString("%1-%2").arg(st.first_line).arg(st.first_line + st.line_count - 1));
     for (int c : {2, 3, 4, 5, 6}) it->setTextAlignment(c, Qt::AlignRight | Qt::AlignVCenter);
   }
+  steps_->expandAll();
   for (int c : {0, 2, 3, 4, 5, 6}) steps_->resizeColumnToContents(c);
   for (const auto& p : s.problems) {
     auto* it = new QListWidgetItem(

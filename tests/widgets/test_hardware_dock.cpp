@@ -127,6 +127,9 @@ class TestHardwareDock : public QObject {
     QCOMPARE(r.last_acked, fault_index - 1);
     QCOMPARE(rig.hw->resumeLine(), fault_index);
     QTRY_COMPARE_WITH_TIMEOUT(rig.hw->emulator(ink::Device::Pump)->stats().pump_rate, 0, 2000);
+    QString why;
+    QVERIFY(!rig.hw->canSend(&why));  // no restart from line 0 by accident
+    QVERIFY2(why.contains("resumed from line"), qPrintable(why));
     // The operator confirms: the rest of the program goes out, nothing before it again.
     rig.hw->emulator(ink::Device::Arm)->set_faults({});
     const std::size_t before = rig.hw->emulator(ink::Device::Arm)->stats().lines.size();

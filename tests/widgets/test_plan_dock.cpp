@@ -50,8 +50,11 @@ class TestPlanDock : public QObject {
     auto* tree = dock.findChild<QTreeWidget*>();
     QVERIFY(tree);
     QCOMPARE(tree->topLevelItemCount(), 5);
-    QVERIFY(tree->topLevelItem(2)->text(1).startsWith("stroke A"));
-    QVERIFY(tree->topLevelItem(3)->text(1).startsWith("pick ramp"));
+    QCOMPARE(tree->topLevelItem(2)->text(1), QString("stroke A"));
+    QCOMPARE(tree->topLevelItem(3)->text(1), QString("move ramp"));
+    QCOMPARE(tree->topLevelItem(3)->child(0)->text(0), QString("pick  (620.0, 90.0) mm, 0.0 deg"));
+    QCOMPARE(tree->topLevelItem(3)->child(1)->text(0),
+             QString("place (199.0, 360.0) mm, 45.0 deg"));
     QVERIFY(tree->topLevelItem(4)->text(2).toDouble() > 100);  // stroke B length, mm
     QString why;
     QVERIFY(!dock.sendable(&why));
