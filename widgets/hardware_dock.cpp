@@ -25,6 +25,7 @@
 #include <QSerialPortInfo>
 #include <QSpinBox>
 #include <QTabWidget>
+#include <QTextCursor>
 #include <QThread>
 #include <QTimer>
 #include <QVBoxLayout>
@@ -520,6 +521,15 @@ HardwareDock::HardwareDock(QWidget* parent) : QDockWidget(tr("Hardware"), parent
   log_timer_->setInterval(200);
   connect(log_timer_, &QTimer::timeout, this, &HardwareDock::tailSessionLog);
   log_timer_->start();
+  // Lines that arrived while the dock was hidden (e.g. tabbed behind another dock) are laid
+  // out lazily: show the end when it comes back.
+  connect(this, &QDockWidget::visibilityChanged, this, [this](bool visible) {
+    if (!visible) return;
+    QTimer::singleShot(0, log_view_, [v = log_view_] {
+      v->moveCursor(QTextCursor::End);
+      v->horizontalScrollBar()->setValue(0);
+    });
+  });
   refreshPorts();
   updateEnabled();
 }
@@ -1218,7 +1228,11 @@ void HardwareDock::tailSessionLog() {
   QScrollBar* bar = log_view_->verticalScrollBar();
   const bool follow = bar->value() >= bar->maximum() - 2;  // the operator did not scroll up
   log_view_->appendPlainText(QString::fromUtf8(data));
-  if (follow) bar->setValue(bar->maximum());
+  if (follow)  // after the layout caught up with the new lines
+    QTimer::singleShot(0, log_view_, [v = log_view_] {
+      v->verticalScrollBar()->setValue(v->verticalScrollBar()->maximum());
+      v->horizontalScrollBar()->setValue(0);
+    });
 }
 
 bool HardwareDock::eventFilter(QObject* obj, QEvent* ev) {

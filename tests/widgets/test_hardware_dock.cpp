@@ -190,6 +190,26 @@ class TestHardwareDock : public QObject {
     QVERIFY(rig.hw->resumeLine() >= 0);
   }
 
+  void pauseIsAFeedHoldAndResumeFinishesTheStream() {
+    Rig rig;
+    ink::widgets::EmulatorSettings emu;
+    emu.time_scale = 0.02;  // the episode's 215 s of motion in about 4 s
+    QVERIFY(rig.start(emu));
+    auto* arm = rig.hw->emulator(ink::Device::Arm);
+    QSignalSpy fin(rig.hw, &HardwareDock::streamFinished);
+    rig.hw->send();
+    QTRY_VERIFY_WITH_TIMEOUT(arm->stats().state == "Run", 5000);
+    rig.hw->pause();
+    QTRY_VERIFY_WITH_TIMEOUT(arm->stats().state.rfind("Hold", 0) == 0, 1000);
+    QTest::qWait(300);
+    QVERIFY(arm->stats().state.rfind("Hold", 0) == 0);  // held, the stream waits
+    QVERIFY(rig.hw->isStreaming());
+    rig.hw->resume();
+    QTRY_COMPARE_WITH_TIMEOUT(fin.count(), 1, 30000);
+    QCOMPARE(rig.hw->lastReport()->status, ink::hw::StreamStatus::Done);
+    QCOMPARE(rig.hw->lastReport()->last_acked, long(rig.program().lines.size()) - 1);
+  }
+
   void sendStaysDisabledWithoutConnectedDevices() {
     PlanDock plan;
     HardwareDock hw;
