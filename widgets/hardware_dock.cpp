@@ -559,6 +559,7 @@ void HardwareDock::buildUi() {
   estop_action_->setShortcut(QKeySequence(Qt::Key_Escape));
   estop_action_->setShortcutContext(Qt::ApplicationShortcut);
   addAction(estop_action_);
+  qApp->installEventFilter(this);  // Esc inside modal dialogs too (see eventFilter)
   connect(estop_action_, &QAction::triggered, this, &HardwareDock::estop);
   connect(estop_button_, &QPushButton::clicked, this, &HardwareDock::estop);
 
@@ -1236,6 +1237,19 @@ void HardwareDock::tailSessionLog() {
 }
 
 bool HardwareDock::eventFilter(QObject* obj, QEvent* ev) {
+  // A modal dialog (the resume confirmation, the approval's name) blocks the Esc shortcut and
+  // the button: Esc still reaches the devices (and closes the dialog as usual).
+  if (ev->type() == QEvent::KeyPress && static_cast<QKeyEvent*>(ev)->key() == Qt::Key_Escape &&
+      QApplication::activeModalWidget() && obj->isWidgetType() &&
+      static_cast<QWidget*>(obj)->window() == QApplication::activeModalWidget() &&
+      estop_action_->isEnabled()) {
+    // The same key event passes here once per widget it propagates to: act once.
+    const auto* k = static_cast<QKeyEvent*>(ev);
+    if (k != last_esc_ || k->timestamp() != last_esc_time_) estop();
+    last_esc_ = k;
+    last_esc_time_ = k->timestamp();
+    return false;
+  }
   if (ev->type() == QEvent::KeyPress)
     for (int d = 0; d < 2; ++d) {
       DeviceUi& u = *ui_[d];

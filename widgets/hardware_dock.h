@@ -203,6 +203,8 @@ class HardwareDock : public QDockWidget {
   qint64 log_offset_ = 0;
   QString log_path_;
   QAction* estop_action_ = nullptr;
+  const QEvent* last_esc_ = nullptr;  ///< Esc in a modal dialog: the event last acted on
+  quint64 last_esc_time_ = 0;
   QAction* send_action_ = nullptr;
   QAction* emulator_action_ = nullptr;
   QAction* connect_action_ = nullptr;

@@ -3,6 +3,7 @@
 // off and offers the right resume line; Esc reaches the emulator as a reset within 100 ms.
 #include <QApplication>
 #include <QMainWindow>
+#include <QMessageBox>
 #include <QSignalSpy>
 #include <QTest>
 
@@ -188,6 +189,32 @@ class TestHardwareDock : public QObject {
     QCOMPARE(rig.hw->lastReport()->status, ink::hw::StreamStatus::EStopped);
     QCOMPARE(pump->stats().pump_rate, 0);
     QVERIFY(rig.hw->resumeLine() >= 0);
+  }
+
+  void escInAModalDialogStillReachesTheDevices() {
+    Rig rig;
+    ink::widgets::EmulatorSettings emu;
+    emu.time_scale = 0;
+    QVERIFY(rig.start(emu));
+    rig.window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&rig.window));
+    auto* arm = rig.hw->emulator(ink::Device::Arm);
+    const double t0 = ink::hw::PtyEmulator::now();
+    QMessageBox box(QMessageBox::Question, "Resume", "Resume?", QMessageBox::Yes | QMessageBox::No,
+                    &rig.window);
+    box.setModal(true);
+    box.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&box));
+    QApplication::setActiveWindow(&box);
+    QTRY_VERIFY(QApplication::activeModalWidget() == &box);
+    QTest::keyClick(&box, Qt::Key_Escape);
+    QTRY_VERIFY_WITH_TIMEOUT(first_realtime(*arm, 0x18, t0) > 0, 2000);
+    QVERIFY(first_realtime(*arm, 0x18, t0) - t0 < 0.1);
+    // Once per key press: one reset, not one per widget the event passed through.
+    QTest::qWait(200);
+    int resets = 0;
+    for (const auto& e : arm->stats().realtime) resets += e.byte == 0x18 && e.time >= t0;
+    QCOMPARE(resets, 1);
   }
 
   void pauseIsAFeedHoldAndResumeFinishesTheStream() {
