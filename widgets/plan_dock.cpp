@@ -133,7 +133,7 @@ void PlanDock::setScene(const ink::Scene& scene) {
   scene_ = scene;
   has_scene_ = true;
   if (has_plan_) {
-    const bool differs = ink::serialize_scene(scene) != ink::serialize_scene(plan_.scene);
+    const bool differs = ink::serialize_scene(scene) != plan_scene_text_;
     if (differs != scene_changed_) {
       scene_changed_ = differs;
       refresh();
@@ -177,7 +177,8 @@ void PlanDock::setPlan(const ink::DrawingPlan& plan, const QString& path) {
   ink::ProgramOptions po;
   po.rig = rig_;
   summary_ = ink::summarize_plan(plan_, po);
-  scene_changed_ = has_scene_ && ink::serialize_scene(scene_) != ink::serialize_scene(plan_.scene);
+  plan_scene_text_ = ink::serialize_scene(plan_.scene);
+  scene_changed_ = has_scene_ && ink::serialize_scene(scene_) != plan_scene_text_;
   refresh();
   emit planChanged(plan_);
 }
@@ -250,7 +251,8 @@ void PlanDock::showBuilt() {
   has_plan_ = true;
   path_.clear();
   // The document may have changed while the job ran.
-  scene_changed_ = ink::serialize_scene(scene_) != ink::serialize_scene(plan_.scene);
+  plan_scene_text_ = ink::serialize_scene(plan_.scene);
+  scene_changed_ = ink::serialize_scene(scene_) != plan_scene_text_;
   summary_ = b->summary;
   notes_.clear();
   for (const auto& m : b->result.messages) notes_ << QString::fromStdString(m);

@@ -106,7 +106,8 @@ class PlanDock : public QDockWidget {
   bool has_plan_ = false;
   bool scene_changed_ = false;  ///< the document changed since the plan was made
   QString path_;
-  QStringList notes_;  ///< the builder's messages
+  std::string plan_scene_text_;  ///< serialize_scene(plan_.scene), compared on every change
+  QStringList notes_;            ///< the builder's messages
   ink::PlanSummary summary_;
   std::shared_ptr<ink::CancelToken> cancel_;
   QFutureWatcher<std::shared_ptr<Built>>* watcher_ = nullptr;
