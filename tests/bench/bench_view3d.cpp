@@ -58,7 +58,18 @@ int main(int argc, char** argv) {
     ++frames;
   }
   const double fps = frames / (t.elapsed() / 1000.0);
-  std::printf("%ld frames in %.2f s: %.1f fps (slowest frame %.1f ms)\n", frames,
+  std::printf("on screen: %ld frames in %.2f s: %.1f fps (slowest frame %.1f ms)\n", frames,
               t.elapsed() / 1000.0, fps, worst);
+  // The rendering alone, into the widget's framebuffer object (no window compositing, but a
+  // read-back of the image), for comparison.
+  QElapsedTimer g;
+  g.start();
+  long grabs = 0;
+  while (g.elapsed() < seconds * 1000) {
+    view.setTime(std::fmod(grabs * 0.5, view.duration()));
+    (void)view.grabFramebuffer();
+    ++grabs;
+  }
+  std::printf("offscreen (render + read-back): %.1f fps\n", grabs / (g.elapsed() / 1000.0));
   return 0;
 }
