@@ -14,6 +14,7 @@
 
 #include "core/perception/scene_mesh.h"
 #include "core/program/gcode_writer.h"
+#include "core/scene/scene_io.h"
 #include "core/sim/arm_controller.h"
 #include "core/sim/arm_kinematics.h"
 #include "core/sim/robot_model.h"
@@ -134,7 +135,16 @@ View3D::~View3D() {
 
 void View3D::setScene(const Scene& scene) {
   scene_ = scene;
-  if (has_plan_) return;  // the plan's scene is shown until clearPlan()
+  if (has_plan_) {
+    // The plan's episode is shown while the document is the plan's scene; an edit makes the
+    // plan out of date, and the view shows the document again.
+    if (serialize_scene(scene) == plan_scene_text_) return;
+    has_plan_ = false;
+    keys_.clear();
+    arm_keys_.clear();
+    time_ = 0;
+    emit timeChanged(time_);
+  }
   objects_scene_ = scene;
   static_dirty_ = objects_dirty_ = strokes_dirty_ = true;
   updateState();
@@ -150,6 +160,7 @@ void View3D::setCircuitPaths(const std::vector<Vec3>& a, const std::vector<Vec3>
 
 void View3D::setPlan(const DrawingPlan& plan) {
   plan_ = plan;
+  plan_scene_text_ = serialize_scene(plan.scene);
   has_plan_ = true;
   keys_.clear();
   try {

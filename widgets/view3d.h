@@ -46,7 +46,8 @@ class View3D : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   explicit View3D(QWidget* parent = nullptr);
   ~View3D() override;
 
-  /// The scene shown (without a plan, or before the plan's first step).
+  /// The document's scene. While a plan is shown and this is the plan's scene, nothing changes;
+  /// a different scene ends the plan's preview (the plan is out of date) and is shown.
   void setScene(const ink::Scene& scene);
   /// Planned circuits shown as ink when there is no plan (e.g. the live planner's result).
   void setCircuitPaths(const std::vector<ink::Vec3>& a, const std::vector<ink::Vec3>& b);
@@ -104,6 +105,7 @@ class View3D : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   ink::Scene scene_;
   ink::DrawingPlan plan_;
   bool has_plan_ = false;
+  std::string plan_scene_text_;  ///< serialize_scene(plan_.scene)
   std::vector<ink::MotionKey> keys_;
   std::vector<ArmKey> arm_keys_;
   std::vector<ink::Vec3> circuits_[2];

@@ -9,7 +9,9 @@
 #include <QElapsedTimer>
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "core/program/plan_builder.h"
 #include "core/scene/scene_io.h"

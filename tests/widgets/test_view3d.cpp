@@ -176,6 +176,13 @@ class TestView3D : public QObject {
     const double t0 = v->time();
     QTest::qWait(300);
     QVERIFY(v->time() > t0);
+    // The same scene from the document keeps the preview; an edited one ends it.
+    panel.setScene(plan.scene);
+    QVERIFY(v->duration() > 0);
+    ink::Scene edited = plan.scene;
+    edited.objects[0].pose.x += 0.01;
+    panel.setScene(edited);
+    QCOMPARE(v->duration(), 0.0);
   }
 
   void unreachablePosesAreReportedWithTheReason() {
