@@ -221,6 +221,13 @@ class DeviceLink : public QObject {
       return;
     }
     connect(sp.get(), &QSerialPort::readyRead, this, [this, dev] { readIdle(dev); });
+    connect(
+        sp.get(), &QSerialPort::errorOccurred, this, [this, dev](QSerialPort::SerialPortError e) {
+          // A hang-up while idle (during a stream the streamer reports it as a fault).
+          if (e == QSerialPort::ResourceError && !blocking_)
+            QMetaObject::invokeMethod(
+                this, [this, dev] { close(dev, "disconnected (hang-up)"); }, Qt::QueuedConnection);
+        });
     {
       std::lock_guard<std::mutex> lock(streamer_mutex_);
       streamer_.reset();  // the devices changed: a fresh streamer at the next stream
@@ -323,6 +330,12 @@ class DeviceLink : public QObject {
       suspend_idle_ = true;  // the reset banners belong to the streamer's next resume
     }
     emit progress(rep.last_acked + 1, total_);
+    // A device that hung up is gone: the operator reconnects it (then may resume).
+    if (rep.fault == hw::FaultKind::Disconnect)
+      for (int d = 0; d < 2; ++d)
+        if (rep.device == device_name(d) && ports_[d].sp)
+          QMetaObject::invokeMethod(
+              this, [this, d] { close(d, "disconnected (hang-up)"); }, Qt::QueuedConnection);
     emit finished(rep);
   }
 

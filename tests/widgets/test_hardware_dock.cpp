@@ -217,6 +217,39 @@ class TestHardwareDock : public QObject {
     QCOMPARE(resets, 1);
   }
 
+  void aDisconnectIsResumedOnReconnectedDevices() {
+    Rig rig;
+    ink::widgets::EmulatorSettings emu;
+    emu.time_scale = 0;
+    QVERIFY(rig.start(emu));
+    ink::hw::FaultOptions f;
+    f.disconnect_after = 30;  // the arm's cable comes off after 30 lines
+    rig.hw->emulator(ink::Device::Arm)->set_faults(f);
+    const auto r = rig.stream([&] { rig.hw->send(); });
+    QCOMPARE(r.status, ink::hw::StreamStatus::Fault);
+    QCOMPARE(r.fault, ink::hw::FaultKind::Disconnect);
+    QTRY_VERIFY_WITH_TIMEOUT(!rig.hw->isConnected(ink::Device::Arm), 2000);
+    const long from = rig.hw->resumeLine();
+    QVERIFY(from > 0);
+    QVERIFY(!rig.hw->canSend());
+    // New "cable": the emulators again (new ptys), connect, confirm the resume.
+    rig.hw->disconnectAll();
+    QTRY_VERIFY_WITH_TIMEOUT(!rig.hw->isConnected(ink::Device::Pump), 2000);
+    QVERIFY(rig.hw->startEmulator(emu));
+    rig.hw->connectAll();
+    QTRY_VERIFY_WITH_TIMEOUT(rig.hw->rigConnected(), 10000);
+    QCOMPARE(rig.hw->resumeLine(), from);
+    const auto r2 = rig.stream([&] { rig.hw->resumeFromFault(true); });
+    QCOMPARE(ink::hw::to_string(r2.status), "done");
+    const ink::MachineProgram prog = rig.program();
+    QCOMPARE(r2.last_acked, long(prog.lines.size()) - 1);
+    // Nothing before the resume line was sent to the new devices (after the restore preamble).
+    const auto lines = rig.hw->emulator(ink::Device::Arm)->stats().lines;
+    const auto first = std::find(lines.begin(), lines.end(), prog.lines[std::size_t(from)].text);
+    QVERIFY(first != lines.end());
+    QVERIFY(first - lines.begin() <= 3);
+  }
+
   void pauseIsAFeedHoldAndResumeFinishesTheStream() {
     Rig rig;
     ink::widgets::EmulatorSettings emu;
