@@ -7,5 +7,6 @@ ink_add_test(test_episode_generators SOURCES planning/test_episode_and_generator
 ink_add_test(test_program SOURCES program/test_sha256.cpp program/test_plan.cpp
   program/test_plan_limits.cpp
   LIBS ink_program nlohmann_json::nlohmann_json)
+ink_add_test(test_plan_builder SOURCES program/test_plan_builder.cpp LIBS ink_program ink_planning)
 add_subdirectory(perception)
 add_subdirectory(sim)
