@@ -26,8 +26,9 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(core)
 if(NOT INK_CORE_ONLY)
-  find_package(Qt6 6.4 REQUIRED COMPONENTS Core SerialPort)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Core SerialPort Gui Widgets Test)
   add_subdirectory(hw)
+  add_subdirectory(widgets)
   add_subdirectory(app)
 endif()
 

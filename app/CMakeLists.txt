@@ -1,1 +1,2 @@
 add_subdirectory(inkctl)
+add_subdirectory(inkstudio)

@@ -1,0 +1,370 @@
+#include "app/inkstudio/main_window.h"
+
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDir>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QSettings>
+#include <QStandardPaths>
+#include <QStatusBar>
+#include <QTabWidget>
+#include <exception>
+
+#include "core/util/atomic_file.h"
+#include "widgets/generate_task_dialog.h"
+#include "widgets/heightmap_view.h"
+#include "widgets/log_panel.h"
+#include "widgets/properties_panel.h"
+#include "widgets/scene_editor.h"
+#include "widgets/simulation_panel.h"
+#include "widgets/validation_panel.h"
+
+namespace inkstudio {
+
+using namespace ink::widgets;
+
+MainWindow::MainWindow() {
+  setObjectName("MainWindow");
+  resize(1400, 900);
+  doc_ = new SceneDocument(this);
+  planner_ = new LivePlanner(this);
+  log_ = new LogPanel;  // first, so it receives core's log from the start
+
+  tabs_ = new QTabWidget(this);
+  tabs_->setDocumentMode(true);
+  setCentralWidget(tabs_);
+  editor_ = new SceneEditor(doc_, planner_);
+  addCentralTab("Scene", editor_);
+  heightmap_ = new HeightmapView(doc_, planner_);
+  addCentralTab("Heightmap", heightmap_);
+  simulation_ = new SimulationPanel(doc_);
+  addCentralTab("Simulation", simulation_);
+
+  properties_ = new PropertiesPanel(doc_);
+  addDock("Properties", properties_, Qt::RightDockWidgetArea);
+  validation_ = new ValidationPanel(doc_);
+  addDock("Validation", validation_, Qt::RightDockWidgetArea);
+  addDock("Log", log_, Qt::BottomDockWidgetArea);
+
+  buildMenus();
+  planner_->setDocument(doc_);
+
+  connect(editor_, &SceneEditor::message, this,
+          [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+  connect(simulation_, &SimulationPanel::message, this,
+          [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+  connect(simulation_, &SimulationPanel::openScene, this, [this](const ink::Scene& s) {
+    if (!maybeSave()) return;
+    doc_->reset(s, QString());
+    tabs_->setCurrentWidget(editor_);
+  });
+  connect(doc_, &SceneDocument::modifiedChanged, this, &MainWindow::updateTitle);
+  connect(doc_, &SceneDocument::pathChanged, this, &MainWindow::updateTitle);
+  connect(planner_, &LivePlanner::planned, this, [this](const PlanOutcome& o) {
+    if (!o.planned) log_->append(ink::LogLevel::Warning, o.error);
+    const QString p = plan_problems(o);
+    if (!p.isEmpty() && o.planned) log_->append(ink::LogLevel::Info, p);
+  });
+  autosave_.setInterval(30000);
+  connect(&autosave_, &QTimer::timeout, this, &MainWindow::autosave);
+  autosave_.start();
+  updateTitle();
+  statusBar()->showMessage("ready");
+}
+
+MainWindow::~MainWindow() = default;
+
+int MainWindow::addCentralTab(const QString& name, QWidget* widget) {
+  widget->setObjectName(name + "Tab");
+  return tabs_->addTab(widget, name);
+}
+
+QDockWidget* MainWindow::addDock(const QString& name, QWidget* widget, Qt::DockWidgetArea area) {
+  auto* dock = new QDockWidget(name, this);
+  dock->setObjectName(name + "Dock");
+  dock->setWidget(widget);
+  addDockWidget(area, dock);
+  if (viewMenu_) viewMenu_->addAction(dock->toggleViewAction());
+  if (findChild<QDockWidget*>("PlanDock") && findChild<QDockWidget*>("HardwareDock"))
+    for (QAction* a : device_)
+      if (a) a->setEnabled(true);
+  return dock;
+}
+
+QAction* MainWindow::deviceAction(DeviceAction a) const { return device_[static_cast<int>(a)]; }
+
+void MainWindow::restoreLayout() {
+  QSettings s;
+  restoreGeometry(s.value("window/geometry").toByteArray());
+  restoreState(s.value("window/state").toByteArray());
+}
+
+void MainWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu("&File");
+  file->addAction("&New", QKeySequence::New, this, &MainWindow::newScene);
+  file->addAction("&Open...", QKeySequence::Open, this, &MainWindow::openDialog);
+  recentMenu_ = file->addMenu("Open &Recent");
+  rebuildRecentMenu();
+  file->addAction("&Save", QKeySequence::Save, this, &MainWindow::save);
+  file->addAction("Save &As...", QKeySequence::SaveAs, this, &MainWindow::saveAs);
+  file->addSeparator();
+  file->addAction("&Export view as PNG...", QKeySequence(Qt::CTRL | Qt::Key_E), this,
+                  &MainWindow::exportPng);
+  file->addSeparator();
+  file->addAction("&Quit", QKeySequence::Quit, this, &QWidget::close);
+
+  QMenu* edit = menuBar()->addMenu("&Edit");
+  QAction* undo = doc_->undoStack()->createUndoAction(this, "&Undo");
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = doc_->undoStack()->createRedoAction(this, "&Redo");
+  redo->setShortcut(QKeySequence::Redo);
+  edit->addAction(undo);
+  edit->addAction(redo);
+  edit->addSeparator();
+  edit->addAction("Cu&t", QKeySequence::Cut, editor_, &SceneEditor::cut);
+  edit->addAction("&Copy", QKeySequence::Copy, editor_, &SceneEditor::copy);
+  edit->addAction("&Paste", QKeySequence::Paste, editor_, &SceneEditor::paste);
+  edit->addAction("&Delete", QKeySequence::Delete, editor_, &SceneEditor::deleteSelection);
+  edit->addAction("D&uplicate", QKeySequence(Qt::CTRL | Qt::Key_D), editor_,
+                  &SceneEditor::duplicateSelection);
+  edit->addAction("Select &All", QKeySequence::SelectAll, editor_, &SceneEditor::selectAll);
+  // Editing shortcuts act on the scene only while a scene panel has focus, so Ctrl+C and
+  // Delete keep working in text fields.
+  for (QAction* a : edit->actions()) a->setShortcutContext(Qt::WindowShortcut);
+
+  QMenu* scene = menuBar()->addMenu("&Scene");
+  scene->addAction("Add &cuboid", this, [this] { editor_->addObject(ink::ObjectKind::Cuboid); });
+  scene->addAction("Add &prism", this, [this] { editor_->addObject(ink::ObjectKind::Prism); });
+  scene->addAction("Add &ramp", this, [this] { editor_->addObject(ink::ObjectKind::Ramp); });
+  scene->addAction("Add &forbidden zone", editor_, &SceneEditor::addZone);
+  scene->addAction("Add &waste zone", editor_, &SceneEditor::addWaste);
+  scene->addSeparator();
+  scene->addAction("&Generate task scene...", QKeySequence(Qt::CTRL | Qt::Key_G), this,
+                   &MainWindow::generateTask);
+  scene->addAction("&Validate", QKeySequence(Qt::Key_F7), this, [this] {
+    if (auto* d = findChild<QDockWidget*>("ValidationDock")) d->show(), d->raise();
+    statusBar()->showMessage(doc_->isValid() ? "scene valid" : "scene has errors (see Validation)");
+  });
+
+  QMenu* run = menuBar()->addMenu("&Run");
+  run->addAction("&Plan circuits", QKeySequence(Qt::Key_F5), planner_, &LivePlanner::replan);
+  run->addAction("Run &oracle in simulation", QKeySequence(Qt::Key_F6), this, [this] {
+    tabs_->setCurrentWidget(simulation_);
+    simulation_->runAll();
+  });
+  run->addAction("&Step", QKeySequence(Qt::Key_F10), this, [this] {
+    tabs_->setCurrentWidget(simulation_);
+    simulation_->step();
+  });
+  run->addAction("&Reset", QKeySequence(Qt::SHIFT | Qt::Key_F5), this, [this] {
+    tabs_->setCurrentWidget(simulation_);
+    simulation_->resetEpisode();
+  });
+
+  QMenu* device = menuBar()->addMenu("&Device");
+  const char* names[5] = {"&Connect", "Start &emulator", "&Approve plan...", "&Send", "E-&STOP"};
+  for (int i = 0; i < 5; ++i) {
+    device_[i] = device->addAction(names[i]);
+    device_[i]->setEnabled(false);
+    device_[i]->setToolTip("needs the Plan and Hardware docks");
+  }
+  device_[int(DeviceAction::EStop)]->setShortcut(QKeySequence(Qt::Key_Escape));
+  device_[int(DeviceAction::EStop)]->setShortcutContext(Qt::ApplicationShortcut);
+
+  viewMenu_ = menuBar()->addMenu("&View");
+  for (QDockWidget* d : findChildren<QDockWidget*>()) viewMenu_->addAction(d->toggleViewAction());
+}
+
+void MainWindow::updateTitle() {
+  const QString name = doc_->path().isEmpty() ? "untitled" : QFileInfo(doc_->path()).fileName();
+  setWindowTitle(QString("%1%2 \u2014 InkStudio").arg(name, doc_->isModified() ? "*" : ""));
+}
+
+bool MainWindow::openFile(const QString& path, bool interactive) {
+  try {
+    doc_->load(path);
+  } catch (const ink::SceneError& e) {
+    QStringList lines;
+    for (const auto& is : e.issues())
+      lines << QString("%1:%2: %3").arg(path, QString::fromStdString(is.field),
+                                        QString::fromStdString(is.reason));
+    validation_->showLoadErrors(path, e.issues());
+    for (const auto& l : lines) log_->append(ink::LogLevel::Error, l);
+    if (auto* d = findChild<QDockWidget*>("ValidationDock")) d->show(), d->raise();
+    auto* box = new QMessageBox(QMessageBox::Warning, "Scene did not load",
+                                QString("%1 could not be loaded (%2 problems).")
+                                    .arg(QFileInfo(path).fileName())
+                                    .arg(lines.size()),
+                                QMessageBox::Ok, this);
+    box->setDetailedText(lines.join("\n"));
+    box->setInformativeText(lines.mid(0, 8).join("\n"));
+    box->setAttribute(Qt::WA_DeleteOnClose);
+    interactive ? box->open() : box->show();
+    return false;
+  } catch (const std::exception& e) {
+    const QString m = QString::fromStdString(e.what());
+    validation_->showLoadErrors(path, {{ink::SceneIssue::Severity::Error, "", m.toStdString()}});
+    log_->append(ink::LogLevel::Error, m);
+    auto* box = new QMessageBox(QMessageBox::Warning, "Scene did not load", m, QMessageBox::Ok, this);
+    box->setAttribute(Qt::WA_DeleteOnClose);
+    box->open();
+    return false;
+  }
+  addRecent(path);
+  log_->append(ink::LogLevel::Info, "opened " + path);
+  statusBar()->showMessage("opened " + path, 5000);
+  return true;
+}
+
+bool MainWindow::maybeSave() {
+  if (!doc_->isModified()) return true;
+  const auto r = QMessageBox::warning(
+      this, "Unsaved changes",
+      QString("Save the changes to %1?")
+          .arg(doc_->path().isEmpty() ? "the new scene" : QFileInfo(doc_->path()).fileName()),
+      QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+  if (r == QMessageBox::Save) return save();
+  return r == QMessageBox::Discard;
+}
+
+bool MainWindow::save() {
+  if (doc_->path().isEmpty()) return saveAs();
+  try {
+    doc_->save(doc_->path());
+  } catch (const std::exception& e) {
+    QMessageBox::critical(this, "Save failed", QString::fromStdString(e.what()));
+    return false;
+  }
+  QFile::remove(recoveryPath());
+  addRecent(doc_->path());
+  statusBar()->showMessage("saved " + doc_->path(), 5000);
+  return true;
+}
+
+bool MainWindow::saveAs() {
+  QString p = QFileDialog::getSaveFileName(this, "Save scene", doc_->path(), "Scenes (*.json)");
+  if (p.isEmpty()) return false;
+  if (!p.endsWith(".json")) p += ".json";
+  try {
+    doc_->save(p);
+  } catch (const std::exception& e) {
+    QMessageBox::critical(this, "Save failed", QString::fromStdString(e.what()));
+    return false;
+  }
+  addRecent(p);
+  return true;
+}
+
+void MainWindow::newScene() {
+  if (!maybeSave()) return;
+  ink::Scene s = ink::make_empty_scene(false);
+  s.name = "untitled";
+  doc_->reset(s, QString());
+}
+
+void MainWindow::openDialog() {
+  if (!maybeSave()) return;
+  const QString p = QFileDialog::getOpenFileName(this, "Open scene", QFileInfo(doc_->path()).path(),
+                                                 "Scenes (*.json);;All files (*)");
+  if (!p.isEmpty()) openFile(p);
+}
+
+void MainWindow::exportPng() {
+  QString p = QFileDialog::getSaveFileName(this, "Export view as PNG",
+                                           tabs_->tabText(tabs_->currentIndex()).toLower() + ".png",
+                                           "PNG images (*.png)");
+  if (p.isEmpty()) return;
+  if (!p.endsWith(".png")) p += ".png";
+  if (!tabs_->currentWidget()->grab().save(p, "PNG"))
+    QMessageBox::warning(this, "Export failed", "Could not write " + p);
+}
+
+void MainWindow::generateTask() {
+  if (!maybeSave()) return;
+  GenerateTaskDialog dlg(this);
+  if (dlg.exec() != QDialog::Accepted) return;
+  const QString p = dlg.chosenPath();
+  if (!p.isEmpty()) openFile(p);
+}
+
+void MainWindow::addRecent(const QString& path) {
+  QSettings s;
+  QStringList r = s.value("recentFiles").toStringList();
+  const QString abs = QFileInfo(path).absoluteFilePath();
+  r.removeAll(abs);
+  r.prepend(abs);
+  while (r.size() > 8) r.removeLast();
+  s.setValue("recentFiles", r);
+  rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu() {
+  if (!recentMenu_) return;
+  recentMenu_->clear();
+  const QStringList r = QSettings().value("recentFiles").toStringList();
+  for (const QString& p : r)
+    recentMenu_->addAction(QFileInfo(p).fileName(), this, [this, p] {
+      if (maybeSave()) openFile(p);
+    })->setToolTip(p);
+  recentMenu_->setEnabled(!r.isEmpty());
+}
+
+QString MainWindow::recoveryPath() {
+  const QString dir = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation);
+  QDir().mkpath(dir);
+  return dir + "/recovery.json";
+}
+
+void MainWindow::autosave() {
+  if (!doc_->isModified()) return;
+  try {
+    ink::write_file_atomic(recoveryPath().toStdString(), doc_->text());
+    QSettings().setValue("recovery/original", doc_->path());
+  } catch (const std::exception& e) {
+    log_->append(ink::LogLevel::Warning, QString("autosave failed: %1").arg(e.what()));
+  }
+}
+
+void MainWindow::offerRecovery() {
+  const QString rp = recoveryPath();
+  if (!QFile::exists(rp)) return;
+  const QString original = QSettings().value("recovery/original").toString();
+  ink::Scene recovered;
+  try {
+    recovered = ink::load_scene(rp.toStdString());
+  } catch (const std::exception& e) {
+    log_->append(ink::LogLevel::Warning, QString("recovery file unreadable: %1").arg(e.what()));
+    QFile::remove(rp);
+    return;
+  }
+  const auto r = QMessageBox::question(
+      this, "Recover unsaved changes",
+      QString("InkStudio did not close cleanly. Recover the autosaved changes%1?")
+          .arg(original.isEmpty() ? "" : " to " + QFileInfo(original).fileName()),
+      QMessageBox::Yes | QMessageBox::Discard, QMessageBox::Yes);
+  if (r == QMessageBox::Yes) {
+    if (original.isEmpty() || !QFile::exists(original) || !openFile(original, false))
+      doc_->reset(ink::make_empty_scene(false), original);
+    doc_->edit("Recover autosave", recovered);
+    log_->append(ink::LogLevel::Info, "recovered autosaved changes from " + rp);
+  }
+  QFile::remove(rp);
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+  if (!maybeSave()) {
+    e->ignore();
+    return;
+  }
+  QSettings s;
+  s.setValue("window/geometry", saveGeometry());
+  s.setValue("window/state", saveState());
+  QFile::remove(recoveryPath());
+  e->accept();
+}
+
+}  // namespace inkstudio

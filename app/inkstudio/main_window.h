@@ -1,0 +1,102 @@
+#pragma once
+// InkStudio's main window: composes the panels of widgets/ around one SceneDocument and one
+// LivePlanner, lays them out and wires the menus. No logic of its own beyond file handling
+// (open / save / recent files / autosave recovery) and window state.
+
+#include <QMainWindow>
+#include <QPointer>
+#include <QStringList>
+#include <QTimer>
+
+#include "widgets/live_planner.h"
+#include "widgets/scene_document.h"
+
+class QTabWidget;
+class QDockWidget;
+class QMenu;
+
+namespace ink::widgets {
+class SceneEditor;
+class PropertiesPanel;
+class ValidationPanel;
+class LogPanel;
+class HeightmapView;
+class SimulationPanel;
+}  // namespace ink::widgets
+
+namespace inkstudio {
+
+/// Actions of the Device menu. They exist from the start and are enabled once both the Plan
+/// and the Hardware dock are added (addDock("Plan", ...), addDock("Hardware", ...)); the code
+/// adding those docks connects them.
+enum class DeviceAction { Connect, StartEmulator, ApprovePlan, Send, EStop };
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  MainWindow();
+  ~MainWindow() override;
+
+  /// Adds a central tab after the existing ones (Scene, Heightmap, Simulation, then e.g. "3D",
+  /// "Policy"); returns its index. The window takes ownership.
+  int addCentralTab(const QString& name, QWidget* widget);
+  /// Adds a dock named `name` (its object name, title and View-menu entry; the layout is saved
+  /// under that name). The window takes ownership. Adding "Plan" and "Hardware" enables the
+  /// Device menu.
+  QDockWidget* addDock(const QString& name, QWidget* widget,
+                       Qt::DockWidgetArea area = Qt::RightDockWidgetArea);
+  /// The Device menu action `a` (for the code that wires the Hardware and Plan docks).
+  QAction* deviceAction(DeviceAction a) const;
+  /// Restores dock layout and geometry from QSettings (call after every dock was added).
+  void restoreLayout();
+
+  /// The document every panel observes.
+  ink::widgets::SceneDocument* document() const { return doc_; }
+  /// The live planner (its `planned` signal carries every new plan).
+  ink::widgets::LivePlanner* planner() const { return planner_; }
+  ink::widgets::SceneEditor* sceneEditor() const { return editor_; }
+  ink::widgets::ValidationPanel* validationPanel() const { return validation_; }
+  ink::widgets::LogPanel* logPanel() const { return log_; }
+
+  /// Opens a scene file; on failure lists the problems (dialog when `interactive`, always in
+  /// the Validation dock and the log) and keeps the current document. Returns success.
+  bool openFile(const QString& path, bool interactive = true);
+  /// Offers the autosave recovery file of a session that did not end cleanly, if there is one.
+  void offerRecovery();
+  /// Path of the autosave recovery file.
+  static QString recoveryPath();
+  /// Writes the recovery file now when the document is modified (what the 30 s timer does).
+  void autosave();
+
+ protected:
+  void closeEvent(QCloseEvent* e) override;
+
+ private:
+  void buildMenus();
+  bool maybeSave();
+  bool save();
+  bool saveAs();
+  void newScene();
+  void openDialog();
+  void exportPng();
+  void generateTask();
+  void addRecent(const QString& path);
+  void rebuildRecentMenu();
+  void updateTitle();
+
+  ink::widgets::SceneDocument* doc_ = nullptr;
+  ink::widgets::LivePlanner* planner_ = nullptr;
+  QTabWidget* tabs_ = nullptr;
+  ink::widgets::SceneEditor* editor_ = nullptr;
+  ink::widgets::HeightmapView* heightmap_ = nullptr;
+  ink::widgets::SimulationPanel* simulation_ = nullptr;
+  ink::widgets::PropertiesPanel* properties_ = nullptr;
+  ink::widgets::ValidationPanel* validation_ = nullptr;
+  ink::widgets::LogPanel* log_ = nullptr;
+  QMenu* viewMenu_ = nullptr;
+  QMenu* recentMenu_ = nullptr;
+  QAction* device_[5] = {};
+  QTimer autosave_;
+};
+
+}  // namespace inkstudio

@@ -1,0 +1,19 @@
+# Qt Widgets panels and views of the desktop app (DESIGN.md "The desktop app"). One class per
+# panel; they call core for everything (no parsing, planning or G-code here).
+add_library(ink_widgets STATIC
+  scene_edit.cpp
+  scene_document.cpp
+  live_planner.cpp
+  scene_view.cpp
+  scene_editor.cpp
+  properties_panel.cpp
+  validation_panel.cpp
+  log_panel.cpp
+  heightmap_view.cpp
+  simulation_panel.cpp
+  generate_task_dialog.cpp
+)
+set_target_properties(ink_widgets PROPERTIES AUTOMOC ON)
+target_include_directories(ink_widgets PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ink_widgets PUBLIC Qt6::Widgets Qt6::Gui ink_sim ink_perception ink_planning
+                                         ink_scene ink_terrain ink_util)

@@ -1,0 +1,466 @@
+#include "widgets/heightmap_view.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QFileDialog>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QVBoxLayout>
+#include <QWheelEvent>
+#include <algorithm>
+#include <cmath>
+#include <exception>
+
+#include "core/perception/rgbd_capture.h"
+#include "core/planning/cost_map.h"
+#include "core/sim/observer.h"
+
+namespace ink::widgets {
+namespace {
+
+/// Turbo-like colormap, t in [0, 1].
+QRgb turbo(double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  const double r = 0.13572138 + t * (4.61539260 + t * (-42.66032258 + t * (132.13108234 + t * (-152.94239396 + t * 59.28637943))));
+  const double g = 0.09140261 + t * (2.19418839 + t * (4.84296658 + t * (-14.18503333 + t * (4.27729857 + t * 2.82956604))));
+  const double b = 0.10667330 + t * (12.64194608 + t * (-60.58204836 + t * (110.36276771 + t * (-89.90310912 + t * 27.34824973))));
+  auto c = [](double v) { return std::clamp(int(std::lround(v * 255)), 0, 255); };
+  return qRgb(c(r), c(g), c(b));
+}
+
+/// Blue - white - red for t in [-1, 1].
+QRgb diverging(double t) {
+  t = std::clamp(t, -1.0, 1.0);
+  const int a = int(std::lround(255 * (1 - std::abs(t))));
+  return t < 0 ? qRgb(a, a, 255) : qRgb(255, a, a);
+}
+
+QRgb labelColor(ink::Label l) {
+  switch (l) {
+    case ink::Label::Table: return qRgb(235, 235, 225);
+    case ink::Label::Obstacle: return qRgb(200, 60, 60);
+    case ink::Label::Ramp: return qRgb(90, 170, 90);
+    case ink::Label::Forbidden: return qRgb(140, 90, 50);
+    case ink::Label::Ink: return qRgb(20, 20, 20);
+    case ink::Label::Electrode: return qRgb(190, 190, 30);
+    case ink::Label::Waste: return qRgb(70, 110, 220);
+  }
+  return qRgb(255, 0, 255);
+}
+
+QImage colourBar(bool diverge) {
+  QImage bar(1, 256, QImage::Format_RGB32);
+  for (int i = 0; i < 256; ++i) {
+    const double t = (255 - i) / 255.0;
+    bar.setPixel(0, i, diverge ? diverging(2 * t - 1) : turbo(t));
+  }
+  return bar;
+}
+
+QImage fromRgb(const std::vector<std::uint8_t>& rgb, int w, int h, bool flip) {
+  QImage img(w, h, QImage::Format_RGB32);
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c) {
+      const std::size_t i = (static_cast<std::size_t>(r) * w + c) * 3;
+      img.setPixel(c, flip ? h - 1 - r : r, qRgb(rgb[i], rgb[i + 1], rgb[i + 2]));
+    }
+  return img;
+}
+
+}  // namespace
+
+HeightmapCanvas::HeightmapCanvas(QWidget* parent) : QWidget(parent) {
+  setMouseTracking(true);
+  setMinimumSize(400, 300);
+  setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Expanding);
+}
+
+void HeightmapCanvas::setImage(const QImage& image, const QString& barTitle, double barMin,
+                               double barMax, const QImage& bar) {
+  image_ = image;
+  barTitle_ = barTitle;
+  barMin_ = barMin;
+  barMax_ = barMax;
+  bar_ = bar;
+  update();
+}
+
+void HeightmapCanvas::setPaths(const std::vector<QPolygonF>& paths) {
+  paths_ = paths;
+  update();
+}
+
+void HeightmapCanvas::setZoom(double z) {
+  zoom_ = std::clamp(z, 0.5, 16.0);
+  update();
+}
+
+QPointF HeightmapCanvas::origin() const {
+  const double w = image_.width() * zoom_, h = image_.height() * zoom_;
+  return QPointF((width() - 90 - w) / 2, (height() - h) / 2) + pan_;
+}
+
+QPoint HeightmapCanvas::widgetPoint(int col, int row) const {
+  const QPointF o = origin();
+  const int flippedRow = image_.height() - 1 - row;
+  return QPointF(o.x() + (col + 0.5) * zoom_, o.y() + (flippedRow + 0.5) * zoom_).toPoint();
+}
+
+void HeightmapCanvas::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.fillRect(rect(), QColor(60, 60, 64));
+  if (image_.isNull()) return;
+  const QPointF o = origin();
+  const QRectF target(o, QSizeF(image_.width() * zoom_, image_.height() * zoom_));
+  p.drawImage(target, image_);
+  p.setPen(QColor(200, 200, 200));
+  p.drawRect(target);
+  if (!paths_.empty()) {
+    p.setRenderHint(QPainter::Antialiasing);
+    int c = 0;
+    for (const auto& poly : paths_) {
+      QPolygonF screen;
+      for (const QPointF& q : poly)
+        screen << QPointF(o.x() + q.x() * zoom_, o.y() + (image_.height() - q.y()) * zoom_);
+      QPen pen(c == 0 ? QColor(255, 40, 40) : QColor(60, 120, 255), std::max(1.5, 1.6 * zoom_));
+      pen.setCapStyle(Qt::RoundCap);
+      p.setPen(pen);
+      p.drawPolyline(screen);
+      ++c;
+    }
+  }
+  // Colour bar at the right edge.
+  if (!bar_.isNull()) {
+    const QRect br(width() - 70, 30, 18, height() - 60);
+    p.drawImage(br, bar_);
+    p.setPen(QColor(230, 230, 230));
+    p.drawRect(br);
+    QFont f = font();
+    f.setPointSize(8);
+    p.setFont(f);
+    p.drawText(QRect(width() - 88, 4, 88, 22), Qt::AlignCenter, barTitle_);
+    for (int i = 0; i <= 4; ++i) {
+      const double v = barMax_ - (barMax_ - barMin_) * i / 4.0;
+      const int y = br.top() + br.height() * i / 4;
+      p.drawLine(br.right(), y, br.right() + 4, y);
+      p.drawText(br.right() + 6, y + 4, QString::number(v, 'f', std::abs(barMax_ - barMin_) < 10 ? 1 : 0));
+    }
+  }
+}
+
+void HeightmapCanvas::wheelEvent(QWheelEvent* e) {
+  setZoom(zoom_ * std::pow(1.0015, e->angleDelta().y()));
+}
+
+void HeightmapCanvas::mousePressEvent(QMouseEvent* e) {
+  dragging_ = true;
+  last_ = e->pos();
+}
+
+void HeightmapCanvas::mouseMoveEvent(QMouseEvent* e) {
+  if (dragging_ && (e->buttons() & Qt::LeftButton)) {
+    pan_ += e->pos() - last_;
+    last_ = e->pos();
+    update();
+  } else {
+    dragging_ = false;
+  }
+  if (image_.isNull()) return;
+  const QPointF o = origin();
+  const int col = int(std::floor((e->position().x() - o.x()) / zoom_));
+  const int fr = int(std::floor((e->position().y() - o.y()) / zoom_));
+  const int row = image_.height() - 1 - fr;
+  if (col < 0 || fr < 0 || col >= image_.width() || fr >= image_.height())
+    emit hovered(-1, -1);
+  else
+    emit hovered(col, row);
+}
+
+void HeightmapCanvas::leaveEvent(QEvent*) { emit hovered(-1, -1); }
+
+HeightmapView::HeightmapView(SceneDocument* doc, LivePlanner* planner, QWidget* parent)
+    : QWidget(parent), doc_(doc), planner_(planner), alive_(std::make_shared<bool>(true)) {
+  pool_.setMaxThreadCount(1);
+  auto* l = new QVBoxLayout(this);
+  l->setContentsMargins(4, 4, 4, 4);
+  auto* bar = new QHBoxLayout;
+  bar->addWidget(new QLabel("Source:"));
+  source_ = new QComboBox(this);
+  source_->addItems({"exact terrain", "fused observation", "fused observation + depth noise",
+                     "capture folder..."});
+  bar->addWidget(source_);
+  bar->addWidget(new QLabel("Layer:"));
+  layer_ = new QComboBox(this);
+  layer_->addItems({"height", "colormap (RGB)", "labels", "cost map A", "cost map B",
+                    "difference fused \u2212 exact"});
+  bar->addWidget(layer_);
+  paths_ = new QCheckBox("planned paths", this);
+  paths_->setChecked(true);
+  bar->addWidget(paths_);
+  auto* one = new QPushButton("1:1", this);
+  one->setToolTip("one screen pixel per heightmap pixel");
+  auto* fit = new QPushButton("2x", this);
+  bar->addWidget(one);
+  bar->addWidget(fit);
+  status_ = new QLabel(this);
+  bar->addWidget(status_, 1);
+  l->addLayout(bar);
+  canvas_ = new HeightmapCanvas(this);
+  l->addWidget(canvas_, 1);
+  readout_ = new QLabel("hover the image for pixel, position, height and label", this);
+  readout_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  l->addWidget(readout_);
+  auto* stripBox = new QWidget(this);
+  strip_ = new QHBoxLayout(stripBox);
+  strip_->setContentsMargins(0, 0, 0, 0);
+  auto* scroll = new QScrollArea(this);
+  scroll->setWidget(stripBox);
+  scroll->setWidgetResizable(true);
+  scroll->setFixedHeight(150);
+  l->addWidget(scroll);
+
+  connect(source_, &QComboBox::activated, this, [this](int i) {
+    if (i == 3) {
+      const QString dir = QFileDialog::getExistingDirectory(this, "Capture folder (NAME.json, NAME_color.png, NAME_depth.png)");
+      if (dir.isEmpty() || !loadCapture(dir)) source_->setCurrentIndex(0), setSource(Source::Exact);
+      return;
+    }
+    setSource(static_cast<Source>(i));
+  });
+  connect(layer_, &QComboBox::currentIndexChanged, this, [this](int i) { setLayer(static_cast<Layer>(i)); });
+  connect(paths_, &QCheckBox::toggled, this, &HeightmapView::render);
+  connect(one, &QPushButton::clicked, this, [this] { canvas_->setZoom(1); });
+  connect(fit, &QPushButton::clicked, this, [this] { canvas_->setZoom(2); });
+  connect(canvas_, &HeightmapCanvas::hovered, this, [this](int c, int r) {
+    readout_->setText(c < 0 ? QString("outside the grid") : readout(c, r));
+  });
+  connect(doc_, &SceneDocument::changed, this, &HeightmapView::sceneChanged);
+  if (planner_) connect(planner_, &LivePlanner::planned, this, &HeightmapView::render);
+  debounce_.setSingleShot(true);
+  debounce_.setInterval(400);
+  connect(&debounce_, &QTimer::timeout, this, &HeightmapView::observe);
+  sceneChanged();
+  showCameras();
+}
+
+HeightmapView::~HeightmapView() {
+  *alive_ = false;
+  pool_.clear();
+  pool_.waitForDone();
+}
+
+void HeightmapView::setSource(Source s) {
+  if (source_->currentIndex() != int(s)) source_->setCurrentIndex(int(s));
+  if (s == Source::Fused || s == Source::FusedNoisy) {
+    fused_.reset();
+    images_.clear();
+    observe();
+  }
+  if (s == Source::Exact) render();
+}
+
+void HeightmapView::setLayer(Layer l) {
+  if (layer_->currentIndex() != int(l)) layer_->setCurrentIndex(int(l));
+  render();
+}
+
+bool HeightmapView::loadCapture(const QString& dir) {
+  try {
+    ink::RgbdCapture cap = ink::load_capture(dir.toStdString());
+    ink::HeightmapFusion fusion(cap.cameras, doc_->scene().workspace);
+    fused_ = fusion.fuse(cap.images);
+    images_ = cap.images;
+    captureDir_ = dir;
+  } catch (const std::exception& e) {
+    status_->setText(QString("<span style='color:#c00'>%1</span>").arg(QString::fromStdString(e.what()).toHtmlEscaped()));
+    return false;
+  }
+  source_->setCurrentIndex(int(Source::Capture));
+  status_->setText("capture " + dir);
+  showCameras();
+  render();
+  return true;
+}
+
+void HeightmapView::sceneChanged() {
+  ink::build_terrain(doc_->scene(), &terrain_);
+  const auto s = static_cast<Source>(source_->currentIndex());
+  if (s == Source::Fused || s == Source::FusedNoisy) debounce_.start();
+  render();
+}
+
+void HeightmapView::observe() {
+  const auto s = static_cast<Source>(source_->currentIndex());
+  if (s != Source::Fused && s != Source::FusedNoisy) return;
+  const ink::Scene scene = doc_->scene();
+  const bool noisy = s == Source::FusedNoisy;
+  const quint64 n = ++observeRequest_;
+  observing_ = true;
+  status_->setText("rendering the three cameras\u2026");
+  auto alive = alive_;
+  pool_.clear();
+  pool_.start([this, alive, scene, noisy, n] {
+    ink::Observation obs;
+    QString error;
+    try {
+      ink::DepthNoise noise;
+      if (noisy) noise = {0.0002, 0.0008};
+      ink::Observer observer(ink::default_rig_cameras(), scene.workspace, noise);
+      obs = observer.observe(scene, 0);
+    } catch (const std::exception& e) {
+      error = QString::fromStdString(e.what());
+    }
+    if (!*alive) return;
+    QMetaObject::invokeMethod(this, [this, obs = std::move(obs), error, n]() mutable {
+      if (n != observeRequest_) return;
+      observing_ = false;
+      if (!error.isEmpty()) {
+        status_->setText("observation failed: " + error);
+      } else {
+        fused_ = std::move(obs.heightmap);
+        images_ = std::move(obs.images);
+        status_->setText(QString("fused from %1 cameras, %2 pixels hole-filled, %3 empty")
+                             .arg(images_.size()).arg(fused_->filled).arg(fused_->empty));
+      }
+      showCameras();
+      render();
+      emit observationReady();
+    }, Qt::QueuedConnection);
+  });
+}
+
+QString HeightmapView::readout(int col, int row) const {
+  if (!terrain_.contains(col, row)) return "outside the grid";
+  const ink::Vec2 c = terrain_.center(col, row);
+  const int i = terrain_.index(col, row);
+  QString s = QString("col %1, row %2 | x %3 mm, y %4 mm | ")
+                  .arg(col).arg(row).arg(c.x * 1000, 0, 'f', 2).arg(c.y * 1000, 0, 'f', 2);
+  const auto src = static_cast<Source>(source_->currentIndex());
+  const double exact = terrain_.height[i] * 1000;
+  if (src != Source::Exact && fused_ && col < fused_->cols && row < fused_->rows) {
+    const double f = fused_->at(col, row) * 1000;
+    s += QString("height %1 mm (fused; exact %2 mm, diff %3 mm)").arg(f, 0, 'f', 2).arg(exact, 0, 'f', 2).arg(f - exact, 0, 'f', 2);
+  } else {
+    s += QString("height %1 mm").arg(exact, 0, 'f', 2);
+  }
+  s += QString(" | label %1").arg(ink::to_string(terrain_.label[i]));
+  return s;
+}
+
+QString HeightmapView::readoutText() const { return readout_->text(); }
+
+void HeightmapView::render() {
+  const int W = terrain_.cols(), H = terrain_.rows();
+  if (W == 0 || H == 0) return;
+  const auto src = static_cast<Source>(source_->currentIndex());
+  const auto layer = static_cast<Layer>(layer_->currentIndex());
+  const bool useFused = src != Source::Exact && fused_ && fused_->cols == W && fused_->rows == H;
+  const float* height = useFused ? fused_->height.data() : terrain_.height.data();
+  QImage img(W, H, QImage::Format_RGB32);
+  QString title;
+  double lo = 0, hi = 1;
+  QImage bar;
+  if (layer == Layer::Height) {
+    double mx = 0.01;
+    for (int i = 0; i < W * H; ++i) mx = std::max(mx, double(height[i]));
+    for (int r = 0; r < H; ++r)
+      for (int c = 0; c < W; ++c) img.setPixel(c, H - 1 - r, turbo(height[r * W + c] / mx));
+    title = "height mm";
+    hi = mx * 1000;
+    bar = colourBar(false);
+  } else if (layer == Layer::Colormap) {
+    if (useFused) {
+      img = fromRgb(fused_->rgb, W, H, true);
+    } else {
+      // The exact terrain has no colours: show labels coloured like the scene items.
+      for (int r = 0; r < H; ++r)
+        for (int c = 0; c < W; ++c) img.setPixel(c, H - 1 - r, labelColor(terrain_.label[r * W + c]));
+      title = "no colormap";
+    }
+  } else if (layer == Layer::Labels) {
+    for (int r = 0; r < H; ++r)
+      for (int c = 0; c < W; ++c) img.setPixel(c, H - 1 - r, labelColor(terrain_.label[r * W + c]));
+    title = "labels";
+  } else if (layer == Layer::CostA || layer == Layer::CostB) {
+    const ink::CircuitId cid = layer == Layer::CostA ? ink::CircuitId::A : ink::CircuitId::B;
+    try {
+      const ink::CostMap map(doc_->scene(), terrain_, cid);
+      for (int r = 0; r < H; ++r)
+        for (int c = 0; c < W; ++c) {
+          const int i = r * W + c;
+          QRgb px = !map.free(i) ? qRgb(70, 20, 20) : map.flat(i) ? qRgb(235, 245, 235) : qRgb(240, 200, 60);
+          img.setPixel(c, H - 1 - r, px);
+        }
+      title = QString("cost %1: free / slope / blocked").arg(cid == ink::CircuitId::A ? "A" : "B");
+      status_->setText(QString("cost map %1: white free, yellow slope, dark blocked%2")
+                           .arg(cid == ink::CircuitId::A ? "A" : "B")
+                           .arg(map.problem().empty() ? "" : " \u2014 " + QString::fromStdString(map.problem())));
+    } catch (const std::exception& e) {
+      img.fill(Qt::black);
+      status_->setText(QString("cost map: %1").arg(e.what()));
+    }
+  } else if (layer == Layer::Difference) {
+    if (!fused_ || fused_->cols != W || fused_->rows != H) {
+      img.fill(QColor(80, 80, 80));
+      status_->setText("difference: choose a fused observation or a capture as the source first");
+    } else {
+      const double range = 5.0;  // mm either way
+      for (int r = 0; r < H; ++r)
+        for (int c = 0; c < W; ++c) {
+          const int i = r * W + c;
+          img.setPixel(c, H - 1 - r, diverging((fused_->height[i] - terrain_.height[i]) * 1000 / range));
+        }
+      title = "fused\u2212exact mm";
+      lo = -range;
+      hi = range;
+      bar = colourBar(true);
+    }
+  }
+  canvas_->setImage(img, title, lo, hi, bar);
+  std::vector<QPolygonF> polys;
+  if (paths_->isChecked() && planner_ && planner_->latest().planned) {
+    const double res = terrain_.resolution();
+    for (const auto& cp : planner_->latest().plan.circuits) {
+      QPolygonF p;
+      if (cp.feasible)
+        for (const auto& q : cp.path) p << QPointF(q.x / res, q.y / res);
+      polys.push_back(p);
+    }
+  }
+  canvas_->setPaths(polys);
+}
+
+void HeightmapView::showCameras() {
+  while (QLayoutItem* it = strip_->takeAt(0)) {
+    delete it->widget();
+    delete it;
+  }
+  for (const auto& im : images_) {
+    if (im.width <= 0 || im.height <= 0) continue;
+    auto* colour = new QLabel;
+    colour->setPixmap(QPixmap::fromImage(fromRgb(im.rgb, im.width, im.height, false)).scaledToHeight(128, Qt::SmoothTransformation));
+    colour->setToolTip("colour");
+    strip_->addWidget(colour);
+    float mx = 0, mn = 1e9;
+    for (float d : im.depth)
+      if (d > 0) mx = std::max(mx, d), mn = std::min(mn, d);
+    QImage depth(im.width, im.height, QImage::Format_RGB32);
+    for (int r = 0; r < im.height; ++r)
+      for (int c = 0; c < im.width; ++c) {
+        const float d = im.depth[static_cast<std::size_t>(r) * im.width + c];
+        depth.setPixel(c, r, d <= 0 ? qRgb(0, 0, 0) : turbo(mx > mn ? (mx - d) / (mx - mn) : 0.5));
+      }
+    auto* dl = new QLabel;
+    dl->setPixmap(QPixmap::fromImage(depth).scaledToHeight(128, Qt::SmoothTransformation));
+    dl->setToolTip(QString("depth %1..%2 m (near = red)").arg(mn, 0, 'f', 2).arg(mx, 0, 'f', 2));
+    strip_->addWidget(dl);
+  }
+  if (images_.empty()) strip_->addWidget(new QLabel("camera images appear here for a fused observation or a capture"));
+  strip_->addStretch(1);
+}
+
+}  // namespace ink::widgets

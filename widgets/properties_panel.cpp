@@ -1,0 +1,300 @@
+#include "widgets/properties_panel.h"
+
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QLabel>
+#include <QScrollArea>
+#include <QVBoxLayout>
+#include <cmath>
+
+namespace ink::widgets {
+namespace {
+
+using U = PropertyField::Unit;
+constexpr double kDeg = M_PI / 180;
+
+double scaleOf(U u) { return u == U::Millimetre ? 1000.0 : u == U::Degree ? 1 / kDeg : 1.0; }
+
+template <class Get, class Set>
+PropertyField field(QString key, QString label, U unit, double lo, double hi, Get g, Set s) {
+  PropertyField f;
+  f.key = std::move(key);
+  f.label = std::move(label);
+  f.unit = unit;
+  f.min = lo;
+  f.max = hi;
+  f.get = g;
+  f.set = s;
+  return f;
+}
+
+#define FIELD_OBJ(key, label, unit, lo, hi, expr)                                          \
+  field(key, label, unit, lo, hi,                                                          \
+        [](const ink::Scene& s, const ItemRef& r) { return double(s.objects[r.index].expr); }, \
+        [](ink::Scene& s, const ItemRef& r, double v) { s.objects[r.index].expr = v; })
+
+}  // namespace
+
+std::vector<PropertyField> fields_of(const ink::Scene& scene, const ItemRef* item) {
+  std::vector<PropertyField> f;
+  if (!item) {
+#define FIELD_SCENE(key, label, unit, lo, hi, expr)                                        \
+  f.push_back(field(key, label, unit, lo, hi,                                              \
+                    [](const ink::Scene& s, const ItemRef&) { return double(s.expr); },    \
+                    [](ink::Scene& s, const ItemRef&, double v) { s.expr = v; }))
+    f.push_back(field("inverted", "inverted electrodes", U::Bool, 0, 1,
+                      [](const ink::Scene& s, const ItemRef&) { return s.electrodes.inverted ? 1.0 : 0.0; },
+                      [](ink::Scene& s, const ItemRef&, double v) {
+                        if ((v != 0) != s.electrodes.inverted)
+                          s.electrodes.bars = ink::default_electrodes(s.workspace, v != 0);
+                        s.electrodes.inverted = v != 0;
+                      }));
+    FIELD_SCENE("ink.width", "ink width", U::Millimetre, 0.5, 20, ink.width);
+    FIELD_SCENE("ink.sheet_resistance", "sheet resistance (ohm/sq)", U::Plain, 0, 1000,
+                ink.sheet_resistance);
+    FIELD_SCENE("ink.wet_thickness", "wet film thickness", U::Millimetre, 0, 5, ink.wet_thickness);
+    FIELD_SCENE("reward.mu", "reward mu", U::Plain, 0, 100, reward.mu);
+    FIELD_SCENE("reward.weight_a", "weight A", U::Plain, 0, 1, reward.weight_a);
+    FIELD_SCENE("reward.weight_b", "weight B", U::Plain, 0, 1, reward.weight_b);
+    FIELD_SCENE("planner.min_slope", "min slope (rise/run)", U::Plain, 0, 10, planner.min_slope);
+    FIELD_SCENE("planner.max_slope", "max slope (rise/run)", U::Plain, 0, 10, planner.max_slope);
+    FIELD_SCENE("planner.clearance_margin", "clearance margin", U::Millimetre, 0, 50,
+                planner.clearance_margin);
+    FIELD_SCENE("planner.insulation_height", "insulation height", U::Millimetre, 0, 100,
+                planner.insulation_height);
+#undef FIELD_SCENE
+    return f;
+  }
+  const ItemRef r = *item;
+  if (!item_exists(scene, r)) return f;
+  switch (r.kind) {
+    case ItemKind::Object: {
+      f.push_back(FIELD_OBJ("x", "x", U::Millimetre, -100, 2000, pose.x));
+      f.push_back(FIELD_OBJ("y", "y", U::Millimetre, -100, 2000, pose.y));
+      f.push_back(field("yaw", "yaw", U::Degree, -180, 180,
+                        [](const ink::Scene& s, const ItemRef& r) { return s.objects[r.index].pose.yaw; },
+                        [](ink::Scene& s, const ItemRef& r, double v) { s.objects[r.index].pose.yaw = v; }));
+      f.push_back(FIELD_OBJ("z", "base height z", U::Millimetre, 0, 500, z));
+      const bool ramp = scene.objects[r.index].kind == ObjectKind::Ramp;
+      if (!ramp) f.push_back(FIELD_OBJ("size.x", scene.objects[r.index].kind == ObjectKind::Prism ? "ridge length" : "size x", U::Millimetre, 1, 1000, size.x));
+      f.push_back(FIELD_OBJ("size.y", ramp ? "width" : scene.objects[r.index].kind == ObjectKind::Prism ? "base width" : "size y", U::Millimetre, 1, 1000, size.y));
+      f.push_back(FIELD_OBJ("size.z", ramp ? "deck height" : "height", U::Millimetre, 1, 500, size.z));
+      if (ramp) {
+        f.push_back(field("deck_length", "deck length", U::Millimetre, 1, 1000,
+                          [](const ink::Scene& s, const ItemRef& r) { return s.objects[r.index].deck_length; },
+                          [](ink::Scene& s, const ItemRef& r, double v) {
+                            auto& o = s.objects[r.index];
+                            o.deck_length = v;
+                            o.size.x = o.deck_length + 2 * o.slope_length;
+                          }));
+        f.push_back(field("slope_length", "slope length", U::Millimetre, 1, 1000,
+                          [](const ink::Scene& s, const ItemRef& r) { return s.objects[r.index].slope_length; },
+                          [](ink::Scene& s, const ItemRef& r, double v) {
+                            auto& o = s.objects[r.index];
+                            o.slope_length = v;
+                            o.size.x = o.deck_length + 2 * o.slope_length;
+                          }));
+      }
+      f.push_back(field("movable", "movable", U::Bool, 0, 1,
+                        [](const ink::Scene& s, const ItemRef& r) { return s.objects[r.index].movable ? 1.0 : 0.0; },
+                        [](ink::Scene& s, const ItemRef& r, double v) { s.objects[r.index].movable = v != 0; }));
+      break;
+    }
+    case ItemKind::Zone: {
+      const bool rect = scene.zones[r.index].shape == ZoneShape::Rect;
+      if (rect) {
+#define FIELD_ZONE(key, label, unit, lo, hi, expr)                                              \
+  f.push_back(field(key, label, unit, lo, hi,                                                   \
+                    [](const ink::Scene& s, const ItemRef& r) { return s.zones[r.index].expr; }, \
+                    [](ink::Scene& s, const ItemRef& r, double v) { s.zones[r.index].expr = v; }))
+        FIELD_ZONE("x", "x", U::Millimetre, -100, 2000, center.x);
+        FIELD_ZONE("y", "y", U::Millimetre, -100, 2000, center.y);
+        FIELD_ZONE("yaw", "yaw", U::Degree, -180, 180, center.yaw);
+        FIELD_ZONE("size.x", "size x", U::Millimetre, 1, 2000, size.x);
+        FIELD_ZONE("size.y", "size y", U::Millimetre, 1, 2000, size.y);
+#undef FIELD_ZONE
+      } else {
+        for (const char* axis : {"x", "y"}) {
+          const bool isX = axis[0] == 'x';
+          f.push_back(field(axis, QString("centroid ") + axis, U::Millimetre, -100, 2000,
+                            [isX](const ink::Scene& s, const ItemRef& r) {
+                              const Vec2 c = item_position(s, r);
+                              return isX ? c.x : c.y;
+                            },
+                            [isX](ink::Scene& s, const ItemRef& r, double v) {
+                              const Vec2 c = item_position(s, r);
+                              s = move_items(s, {r}, isX ? v - c.x : 0, isX ? 0 : v - c.y);
+                            }));
+        }
+      }
+      break;
+    }
+    case ItemKind::Electrode: {
+#define FIELD_EL(key, label, unit, lo, hi, expr)                                                          \
+  f.push_back(field(key, label, unit, lo, hi,                                                             \
+                    [](const ink::Scene& s, const ItemRef& r) { return s.electrodes.bars[r.index].expr; }, \
+                    [](ink::Scene& s, const ItemRef& r, double v) { s.electrodes.bars[r.index].expr = v; }))
+      FIELD_EL("x", "x", U::Millimetre, -100, 2000, center.x);
+      FIELD_EL("y", "y", U::Millimetre, -100, 2000, center.y);
+      FIELD_EL("yaw", "yaw", U::Degree, -180, 180, yaw);
+      FIELD_EL("length", "length", U::Millimetre, 1, 500, length);
+      FIELD_EL("width", "width", U::Millimetre, 1, 100, width);
+      FIELD_EL("thickness", "thickness", U::Millimetre, 0.01, 20, thickness);
+#undef FIELD_EL
+      break;
+    }
+    case ItemKind::Waste: {
+#define FIELD_W(key, label, expr)                                                           \
+  f.push_back(field(key, label, U::Millimetre, -100, 2000,                                  \
+                    [](const ink::Scene& s, const ItemRef&) { return s.waste->expr; },      \
+                    [](ink::Scene& s, const ItemRef&, double v) { s.waste->expr = v; }))
+      FIELD_W("min.x", "min x", min.x);
+      FIELD_W("min.y", "min y", min.y);
+      FIELD_W("max.x", "max x", max.x);
+      FIELD_W("max.y", "max y", max.y);
+#undef FIELD_W
+      break;
+    }
+    case ItemKind::Stroke:
+      f.push_back(field("width", "ink width", U::Millimetre, 0.5, 20,
+                        [](const ink::Scene& s, const ItemRef& r) { return s.strokes[r.index].width; },
+                        [](ink::Scene& s, const ItemRef& r, double v) { s.strokes[r.index].width = v; }));
+      break;
+  }
+  return f;
+}
+
+PropertiesPanel::PropertiesPanel(SceneDocument* doc, QWidget* parent) : QWidget(parent), doc_(doc) {
+  auto* outer = new QVBoxLayout(this);
+  outer->setContentsMargins(4, 4, 4, 4);
+  title_ = new QLabel(this);
+  title_->setWordWrap(true);
+  QFont bold = title_->font();
+  bold.setBold(true);
+  title_->setFont(bold);
+  outer->addWidget(title_);
+  auto* scroll = new QScrollArea(this);
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  auto* inner = new QWidget(scroll);
+  form_ = new QFormLayout(inner);
+  form_->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+  scroll->setWidget(inner);
+  outer->addWidget(scroll, 1);
+  connect(doc_, &SceneDocument::selectionChanged, this, &PropertiesPanel::rebuild);
+  connect(doc_, &SceneDocument::changed, this, &PropertiesPanel::rebuild);
+  rebuild();
+}
+
+QStringList PropertiesPanel::shownKeys() const {
+  QStringList k;
+  for (const auto& f : fields_) k << f.key;
+  return k;
+}
+
+bool PropertiesPanel::applyValue(const QString& key, double displayValue) {
+  ink::Scene s = doc_->scene();
+  bool any = false;
+  const auto sel = doc_->selectedItems();
+  auto applyTo = [&](const ItemRef* r) {
+    for (const auto& f : fields_of(s, r))
+      if (f.key == key) {
+        const double v = f.unit == U::Bool ? displayValue : displayValue / scaleOf(f.unit);
+        f.set(s, r ? *r : ItemRef{}, v);
+        any = true;
+      }
+  };
+  if (sel.empty()) {
+    applyTo(nullptr);
+  } else {
+    for (const auto& r : sel) applyTo(&r);
+  }
+  if (any) doc_->edit("Set " + key, s);
+  return any;
+}
+
+void PropertiesPanel::rebuild() {
+  const ink::Scene& s = doc_->scene();
+  const auto sel = doc_->selectedItems();
+  // Common fields: those of the first item whose key every selected item has.
+  std::vector<PropertyField> common;
+  if (sel.empty()) {
+    common = fields_of(s, nullptr);
+    title_->setText(QString("Scene \"%1\" (nothing selected)").arg(QString::fromStdString(s.name)));
+  } else {
+    common = fields_of(s, &sel.front());
+    for (std::size_t i = 1; i < sel.size(); ++i) {
+      const auto other = fields_of(s, &sel[i]);
+      common.erase(std::remove_if(common.begin(), common.end(),
+                                  [&](const PropertyField& f) {
+                                    return std::none_of(other.begin(), other.end(),
+                                                        [&](const PropertyField& g) {
+                                                          return g.key == f.key;
+                                                        });
+                                  }),
+                   common.end());
+    }
+    title_->setText(sel.size() == 1
+                        ? QString::fromStdString(item_name(s, sel.front()))
+                        : QString("%1 items selected: common fields").arg(sel.size()));
+  }
+  QString key;
+  for (const auto& f : common) key += f.key + "|";
+  key += QString::number(sel.size());
+  if (!sel.empty()) key += QString::number(int(sel.front().kind));
+  if (key == layoutKey_) {
+    fields_ = common;
+    refresh();
+    return;
+  }
+  layoutKey_ = key;
+  while (form_->rowCount() > 0) form_->removeRow(0);
+  editors_.clear();
+  fields_ = common;
+  if (!sel.empty() && sel.front().kind == ItemKind::Object && sel.size() == 1)
+    form_->addRow("id", new QLabel(QString::fromStdString(s.objects[sel.front().index].id)));
+  for (const auto& f : fields_) {
+    const QString k = f.key;
+    if (f.unit == U::Bool) {
+      auto* cb = new QCheckBox;
+      connect(cb, &QCheckBox::toggled, this, [this, k](bool on) { applyValue(k, on ? 1 : 0); });
+      form_->addRow(f.label, cb);
+      editors_.push_back(cb);
+      continue;
+    }
+    auto* sb = new QDoubleSpinBox;
+    sb->setKeyboardTracking(false);
+    const double sc = scaleOf(f.unit);
+    sb->setRange(f.unit == U::Degree ? -360 : f.min * (f.unit == U::Plain ? 1 : 1),
+                 f.unit == U::Degree ? 360 : f.max);
+    if (f.unit == U::Millimetre) sb->setRange(f.min, f.max);
+    sb->setDecimals(f.unit == U::Plain ? 3 : 2);
+    sb->setSingleStep(f.unit == U::Degree ? 15 : f.unit == U::Millimetre ? 1 : 0.05);
+    sb->setSuffix(f.unit == U::Millimetre ? " mm" : f.unit == U::Degree ? " \u00b0" : "");
+    (void)sc;
+    connect(sb, &QDoubleSpinBox::valueChanged, this, [this, k](double v) { applyValue(k, v); });
+    form_->addRow(f.label, sb);
+    editors_.push_back(sb);
+  }
+  refresh();
+}
+
+void PropertiesPanel::refresh() {
+  const ink::Scene& s = doc_->scene();
+  const auto sel = doc_->selectedItems();
+  for (std::size_t i = 0; i < fields_.size() && i < editors_.size(); ++i) {
+    const auto& f = fields_[i];
+    const double v = f.get(s, sel.empty() ? ItemRef{} : sel.front());
+    if (auto* cb = qobject_cast<QCheckBox*>(editors_[i])) {
+      QSignalBlocker b(cb);
+      cb->setChecked(v != 0);
+    } else if (auto* sb = qobject_cast<QDoubleSpinBox*>(editors_[i])) {
+      if (sb->hasFocus() && sb->property("editing").toBool()) continue;
+      QSignalBlocker b(sb);
+      sb->setValue(v * scaleOf(f.unit));
+    }
+  }
+}
+
+}  // namespace ink::widgets

@@ -1,0 +1,173 @@
+#include "widgets/scene_editor.h"
+
+#include <QApplication>
+#include <QCheckBox>
+#include <QClipboard>
+#include <QComboBox>
+#include <QLabel>
+#include <QMimeData>
+#include <QToolBar>
+#include <QToolButton>
+#include <QVBoxLayout>
+#include <exception>
+
+namespace ink::widgets {
+namespace {
+constexpr const char* kMime = "application/x-inkstudio-scene";
+constexpr double kOffset = 0.02;
+}  // namespace
+
+SceneEditor::SceneEditor(SceneDocument* doc, LivePlanner* planner, QWidget* parent)
+    : QWidget(parent), doc_(doc), planner_(planner) {
+  auto* l = new QVBoxLayout(this);
+  l->setContentsMargins(0, 0, 0, 0);
+  l->setSpacing(2);
+  auto* bar = new QToolBar(this);
+  bar->setToolButtonStyle(Qt::ToolButtonTextOnly);
+  bar->addWidget(new QLabel(" Add: "));
+  bar->addAction("Cuboid", this, [this] { addObject(ink::ObjectKind::Cuboid); })
+      ->setToolTip("Add a cuboid obstacle");
+  bar->addAction("Prism", this, [this] { addObject(ink::ObjectKind::Prism); })
+      ->setToolTip("Add a triangular prism (ridge along its x)");
+  bar->addAction("Ramp", this, [this] { addObject(ink::ObjectKind::Ramp); })
+      ->setToolTip("Add a ramp (arrow: travel direction)");
+  bar->addAction("Zone", this, &SceneEditor::addZone)->setToolTip("Add a forbidden zone");
+  bar->addAction("Waste", this, &SceneEditor::addWaste)->setToolTip("Add the waste zone");
+  bar->addSeparator();
+  view_ = new SceneView(doc, this);
+  auto* snap = new QCheckBox("Snap 5 mm / 15\u00b0", this);
+  snap->setChecked(view_->snap());
+  connect(snap, &QCheckBox::toggled, view_, &SceneView::setSnap);
+  bar->addWidget(snap);
+  auto* oracle = new QCheckBox("Oracle moves", this);
+  oracle->setChecked(view_->showOracle());
+  connect(oracle, &QCheckBox::toggled, view_, &SceneView::setShowOracle);
+  bar->addWidget(oracle);
+  bar->addSeparator();
+  bar->addWidget(new QLabel(" Planner: "));
+  plannerBox_ = new QComboBox(this);
+  plannerBox_->addItem("anyangle", int(ink::PlannerKind::AnyAngle));
+  plannerBox_->addItem("paper", int(ink::PlannerKind::Paper));
+  plannerBox_->addItem("reference", int(ink::PlannerKind::Reference));
+  plannerBox_->setToolTip("anyangle: fast, taut paths; paper: double-layer A*; reference: slow, near-optimal");
+  bar->addWidget(plannerBox_);
+  afterOracle_ = new QCheckBox("Plan after oracle", this);
+  afterOracle_->setToolTip("Show the circuits the paper's episode rule draws after the oracle's moves");
+  bar->addWidget(afterOracle_);
+  bar->addSeparator();
+  bar->addAction("Fit", view_, &SceneView::fitWorkspace);
+  bar->addAction("1:1", view_, &SceneView::trueScale)->setToolTip("True scale on this screen");
+  l->addWidget(bar);
+  l->addWidget(view_, 1);
+  summary_ = new QLabel(this);
+  summary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  summary_->setStyleSheet("QLabel { background: #f4f4f0; padding: 3px; border-top: 1px solid #ccc; }");
+  summary_->setWordWrap(true);
+  l->addWidget(summary_);
+  if (planner_) {
+    connect(plannerBox_, &QComboBox::currentIndexChanged, this, [this] {
+      planner_->setPlanner(static_cast<ink::PlannerKind>(plannerBox_->currentData().toInt()));
+    });
+    connect(afterOracle_, &QCheckBox::toggled, planner_, &LivePlanner::setAfterOracle);
+    connect(planner_, &LivePlanner::planned, this, &SceneEditor::onPlanned);
+    connect(planner_, &LivePlanner::started, this, [this] {
+      if (!summary_->text().startsWith("planning"))
+        summary_->setText("planning\u2026 " + summary_->text());
+    });
+  }
+}
+
+QString SceneEditor::summary() const { return summary_->text(); }
+
+void SceneEditor::onPlanned(const PlanOutcome& o) {
+  view_->setPlan(o);
+  QString html = plan_summary(o).toHtmlEscaped();
+  html.replace("A: ", "<b style='color:#d00'>A</b>: ").replace("B: ", "<b style='color:#14e'>B</b>: ");
+  summary_->setText(html);
+  const QString p = plan_problems(o);
+  emit message(p.isEmpty() ? QString("planned in %1 ms").arg(o.milliseconds, 0, 'f', 0) : p);
+}
+
+void SceneEditor::addObject(ink::ObjectKind kind) {
+  ink::Scene s = doc_->scene();
+  s.objects.push_back(default_object(s, kind, view_->visibleCentre()));
+  doc_->edit(QString("Add %1").arg(ink::to_string(kind)), s);
+  doc_->setSelection({{ItemKind::Object, int(doc_->scene().objects.size()) - 1}});
+}
+
+void SceneEditor::addZone() {
+  ink::Scene s = doc_->scene();
+  s.zones.push_back(default_zone(s, view_->visibleCentre()));
+  doc_->edit("Add forbidden zone", s);
+  doc_->setSelection({{ItemKind::Zone, int(doc_->scene().zones.size()) - 1}});
+}
+
+void SceneEditor::addWaste() {
+  if (!doc_->scene().waste) {
+    ink::Scene s = doc_->scene();
+    s.waste = default_waste(view_->visibleCentre());
+    doc_->edit("Add waste zone", s);
+  }
+  doc_->setSelection({{ItemKind::Waste, 0}});
+}
+
+void SceneEditor::deleteSelection() {
+  const auto sel = doc_->selectedItems();
+  if (!deletable(sel)) {
+    if (!sel.empty()) emit message("electrodes cannot be deleted (a scene has four); move them instead");
+    return;
+  }
+  doc_->setSelection({});
+  doc_->edit("Delete", delete_items(doc_->scene(), sel));
+}
+
+void SceneEditor::duplicateSelection() {
+  std::vector<ItemRef> added;
+  const ink::Scene s = duplicate_items(doc_->scene(), doc_->selectedItems(), kOffset, 0, &added);
+  if (added.empty()) return;
+  doc_->edit("Duplicate", s);
+  doc_->setSelection(QList<ItemRef>(added.begin(), added.end()));
+}
+
+void SceneEditor::copy() {
+  const auto sel = doc_->selectedItems();
+  if (std::none_of(sel.begin(), sel.end(), [](const ItemRef& r) {
+        return r.kind == ItemKind::Object || r.kind == ItemKind::Zone;
+      })) {
+    emit message("select objects or zones to copy");
+    return;
+  }
+  const QByteArray text = QByteArray::fromStdString(items_to_fragment(doc_->scene(), sel));
+  auto* mime = new QMimeData;
+  mime->setData(kMime, text);
+  mime->setText(QString::fromUtf8(text));
+  QApplication::clipboard()->setMimeData(mime);
+}
+
+void SceneEditor::cut() {
+  copy();
+  deleteSelection();
+}
+
+void SceneEditor::paste() {
+  const QMimeData* mime = QApplication::clipboard()->mimeData();
+  if (!mime) return;
+  const QByteArray text = mime->hasFormat(kMime) ? mime->data(kMime) : mime->text().toUtf8();
+  if (text.isEmpty()) return;
+  std::vector<ItemRef> added;
+  try {
+    const ink::Scene s = paste_fragment(doc_->scene(), text.toStdString(), kOffset, -kOffset, &added);
+    if (added.empty()) return;
+    doc_->edit("Paste", s);
+    doc_->setSelection(QList<ItemRef>(added.begin(), added.end()));
+  } catch (const std::exception& e) {
+    emit message(QString("clipboard holds no scene objects: %1").arg(QString::fromStdString(e.what()).left(200)));
+  }
+}
+
+void SceneEditor::selectAll() {
+  const auto all = all_items(doc_->scene());
+  doc_->setSelection(QList<ItemRef>(all.begin(), all.end()));
+}
+
+}  // namespace ink::widgets
