@@ -101,13 +101,13 @@ void HeightmapCanvas::setZoom(double z) {
 
 QPointF HeightmapCanvas::origin() const {
   const double w = image_.width() * zoom_, h = image_.height() * zoom_;
-  return QPointF((width() - 90 - w) / 2, (height() - h) / 2) + pan_;
+  return QPointF(std::floor((width() - 90 - w) / 2 + pan_.x()), std::floor((height() - h) / 2 + pan_.y()));
 }
 
 QPoint HeightmapCanvas::widgetPoint(int col, int row) const {
   const QPointF o = origin();
   const int flippedRow = image_.height() - 1 - row;
-  return QPointF(o.x() + (col + 0.5) * zoom_, o.y() + (flippedRow + 0.5) * zoom_).toPoint();
+  return QPoint(int(std::floor(o.x() + (col + 0.5) * zoom_)), int(std::floor(o.y() + (flippedRow + 0.5) * zoom_)));
 }
 
 void HeightmapCanvas::paintEvent(QPaintEvent*) {

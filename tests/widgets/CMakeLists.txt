@@ -1,1 +1,9 @@
-# GUI tests (QtTest, offscreen).
+# GUI tests (gtest + one QApplication per binary, offscreen platform; see qt_app_environment.cpp).
+function(ink_add_widget_test name)
+  ink_add_test(${name} SOURCES ${ARGN} qt_app_environment.cpp LIBS ink_widgets Qt6::Test)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+endfunction()
+ink_add_widget_test(test_scene_editor test_scene_editor.cpp)
+ink_add_widget_test(test_live_planning test_live_planning.cpp)
+ink_add_widget_test(test_heightmap_view test_heightmap_view.cpp)
+ink_add_widget_test(test_simulation_panel test_simulation_panel.cpp)

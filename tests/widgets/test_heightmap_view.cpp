@@ -1,0 +1,88 @@
+// Heightmap tab: the hover readout at a known pixel gives the exact terrain height; the fused
+// view of a simulated observation is within the documented error of the exact one
+// (docs/app.md: non-border pixels within 3 mm, as docs/simulation.md measures for fusion).
+#include <gtest/gtest.h>
+
+#include <QSignalSpy>
+#include <QTest>
+#include <cmath>
+
+#include "core/scene/scene_io.h"
+#include "tests/widgets/widget_test_util.h"
+#include "widgets/heightmap_view.h"
+
+namespace ink::widgets {
+namespace {
+
+struct Rig {
+  SceneDocument doc;
+  HeightmapView view{&doc, nullptr};
+  Rig() {
+    doc.reset(ink::load_scene(test::scene_file("real-world-all-in-one.json")), QString());
+    view.resize(1100, 800);
+    view.show();
+    EXPECT_TRUE(QTest::qWaitForWindowExposed(&view));
+  }
+};
+
+TEST(HeightmapView, HoverReadoutGivesTheExactTerrainHeight) {
+  Rig rig;
+  const ink::Scene& s = rig.doc.scene();
+  const ink::Object& cuboid = s.objects[s.find_object("cuboid")];
+  const ink::Terrain exact = ink::build_terrain(s);
+  int col = 0, row = 0;
+  ASSERT_TRUE(exact.to_pixel({cuboid.pose.x, cuboid.pose.y}, &col, &row));
+  const double h = exact.height[exact.index(col, row)];
+  EXPECT_NEAR(h, cuboid.size.z, 1e-6);  // the cuboid stands on the table
+  for (double zoom : {1.0, 3.0}) {
+    rig.view.canvas()->setZoom(zoom);
+    test::hover(rig.view.canvas(), rig.view.canvas()->widgetPoint(col, row));
+    const QString text = rig.view.readoutText();
+    EXPECT_TRUE(text.contains(QString("col %1, row %2").arg(col).arg(row))) << text.toStdString();
+    EXPECT_TRUE(text.contains(QString("height %1 mm").arg(h * 1000, 0, 'f', 2))) << text.toStdString();
+    EXPECT_TRUE(text.contains("label obstacle")) << text.toStdString();
+    const ink::Vec2 c = exact.center(col, row);
+    EXPECT_TRUE(text.contains(QString("x %1 mm").arg(c.x * 1000, 0, 'f', 2))) << text.toStdString();
+  }
+  // A table pixel near the corner.
+  test::hover(rig.view.canvas(), rig.view.canvas()->widgetPoint(100, 10));
+  EXPECT_TRUE(rig.view.readoutText().contains("height 0.00 mm")) << rig.view.readoutText().toStdString();
+  // Every layer renders without a fused source (difference says what it needs).
+  for (int l = 0; l <= 5; ++l) rig.view.setLayer(static_cast<HeightmapView::Layer>(l));
+}
+
+TEST(HeightmapView, FusedObservationIsWithinTheDocumentedErrorOfTheExactTerrain) {
+  Rig rig;
+  QSignalSpy ready(&rig.view, &HeightmapView::observationReady);
+  rig.view.setSource(HeightmapView::Source::Fused);
+  ASSERT_TRUE(test::wait_until([&] { return ready.count() > 0; }, 120000));
+  const ink::FusedHeightmap* f = rig.view.fused();
+  ASSERT_NE(f, nullptr);
+  const ink::Terrain& t = rig.view.terrain();
+  ASSERT_EQ(f->cols, t.cols());
+  ASSERT_EQ(f->rows, t.rows());
+  int inner = 0, within = 0;
+  double worst = 0;
+  for (int r = 2; r < t.rows() - 2; ++r)
+    for (int c = 2; c < t.cols() - 2; ++c) {
+      const float h = t.height[t.index(c, r)];
+      bool border = false;  // within 2 px of a height step of the exact terrain
+      for (int dr = -2; dr <= 2 && !border; ++dr)
+        for (int dc = -2; dc <= 2 && !border; ++dc)
+          border = std::abs(t.height[t.index(c + dc, r + dr)] - h) > 0.001f;
+      if (border) continue;
+      ++inner;
+      const double e = std::abs(f->at(c, r) - h);
+      worst = std::max(worst, e);
+      within += e <= 0.003;
+    }
+  ASSERT_GT(inner, t.size() / 2);
+  EXPECT_GE(double(within) / inner, 0.999) << "worst " << worst * 1000 << " mm";
+  // The readout shows the fused height beside the exact one.
+  rig.view.setLayer(HeightmapView::Layer::Difference);
+  test::hover(rig.view.canvas(), rig.view.canvas()->widgetPoint(160, 120));
+  EXPECT_TRUE(rig.view.readoutText().contains("fused")) << rig.view.readoutText().toStdString();
+}
+
+}  // namespace
+}  // namespace ink::widgets

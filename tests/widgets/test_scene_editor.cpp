@@ -1,0 +1,256 @@
+// Scene editor: a scene built through the editor's actions (palette, properties, keys, mouse),
+// undo all / redo all, save and reload compared with the expected scene; validation of an
+// invalid edit; selection gestures; clipboard between two documents.
+#include <gtest/gtest.h>
+
+#include <QClipboard>
+#include <QFile>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QTest>
+#include <cmath>
+
+#include "core/scene/scene_io.h"
+#include "tests/widgets/widget_test_util.h"
+#include "widgets/live_planner.h"
+#include "widgets/properties_panel.h"
+#include "widgets/scene_document.h"
+#include "widgets/scene_editor.h"
+#include "widgets/validation_panel.h"
+
+namespace ink::widgets {
+namespace {
+
+QByteArray bytes(const QString& path) {
+  QFile f(path);
+  EXPECT_TRUE(f.open(QIODevice::ReadOnly)) << path.toStdString();
+  return f.readAll();
+}
+
+/// Editor + properties around one document, shown so that mouse and keys reach the view.
+struct Rig {
+  SceneDocument doc;
+  SceneEditor editor{&doc, nullptr};
+  PropertiesPanel props{&doc};
+  explicit Rig(const ink::Scene& s) {
+    doc.reset(s, QString());
+    editor.resize(1000, 760);
+    editor.show();
+    EXPECT_TRUE(QTest::qWaitForWindowExposed(&editor));
+    editor.view()->fitWorkspace();
+  }
+  SceneView* view() { return editor.view(); }
+  QWidget* port() { return editor.view()->viewport(); }
+};
+
+TEST(SceneEditor, BuildUndoAllRedoAllSaveReloadMatchesExpected) {
+  ink::Scene start = ink::make_empty_scene(false);
+  start.name = "editor-test";
+  Rig rig(start);
+  QTemporaryDir dir;
+  ASSERT_TRUE(dir.isValid());
+  const QString startFile = dir.filePath("start.json");
+  rig.doc.save(startFile);
+  const std::string startText = rig.doc.text();
+
+  // Cuboid: palette, then properties in mm, arrow keys, Q, a property.
+  rig.editor.addObject(ink::ObjectKind::Cuboid);
+  ASSERT_TRUE(rig.props.applyValue("x", 200));
+  ASSERT_TRUE(rig.props.applyValue("y", 150));
+  for (int i = 0; i < 3; ++i) QTest::keyClick(rig.view(), Qt::Key_Right);
+  QTest::keyClick(rig.view(), Qt::Key_Up, Qt::ShiftModifier);
+  QTest::keyClick(rig.view(), Qt::Key_Q);
+  ASSERT_TRUE(rig.props.applyValue("size.z", 30));
+  // Ramp: rotated by E with Shift (-1 degree).
+  rig.editor.addObject(ink::ObjectKind::Ramp);
+  ASSERT_TRUE(rig.props.applyValue("x", 500));
+  ASSERT_TRUE(rig.props.applyValue("y", 300));
+  QTest::keyClick(rig.view(), Qt::Key_E, Qt::ShiftModifier);
+  // Zone: properties, then a mouse drag of 50 mm to the right (snapped to 5 mm).
+  rig.editor.addZone();
+  ASSERT_TRUE(rig.props.applyValue("x", 600));
+  ASSERT_TRUE(rig.props.applyValue("y", 450));
+  ASSERT_TRUE(rig.props.applyValue("size.x", 40));
+  const QPoint from = rig.view()->viewportPoint(0.600, 0.450);
+  const QPoint to = rig.view()->viewportPoint(0.650, 0.450);
+  QTest::mousePress(rig.port(), Qt::LeftButton, Qt::NoModifier, from);
+  for (int k = 1; k <= 10; ++k) test::drag_move(rig.port(), from + (to - from) * k / 10);
+  QTest::mouseRelease(rig.port(), Qt::LeftButton, Qt::NoModifier, to);
+
+  // One command per edit; the drag's ten moves are one.
+  EXPECT_EQ(rig.doc.undoStack()->count(), 18);
+
+  // The expected scene, written out field by field.
+  ink::Scene expected = start;
+  ink::Object box;
+  box.id = "box1";
+  box.kind = ink::ObjectKind::Cuboid;
+  box.pose.x = 0.2;
+  for (int i = 0; i < 3; ++i) box.pose.x += 0.001;
+  box.pose.y = 0.15 + 0.010;
+  box.pose.yaw = 15.0 * M_PI / 180;
+  box.size = {0.05, 0.05, 0.03};
+  expected.objects.push_back(box);
+  ink::Object ramp = ink::make_ramp("ramp1", {0.5, 0.3, -1.0 * M_PI / 180}, 0.06, 0.02, 0.04, 0.04);
+  ramp.color = {120, 170, 110};
+  expected.objects.push_back(ramp);
+  ink::ForbiddenZone zone;
+  zone.id = "zone1";
+  zone.center = {0.6 + (std::round(0.65 / 0.005) * 0.005 - 0.6),
+                 0.45 + (std::round(0.45 / 0.005) * 0.005 - 0.45), 0};
+  zone.size = {0.04, 0.10};
+  expected.zones.push_back(zone);
+  const std::string expectedText = ink::serialize_scene(expected);
+  EXPECT_EQ(rig.doc.text(), expectedText);
+  EXPECT_NEAR(rig.doc.scene().zones[0].center.x, 0.65, 1e-12);
+  EXPECT_TRUE(rig.doc.isModified());
+
+  // Undo all: the scene and the saved file are exactly the start again.
+  while (rig.doc.undoStack()->canUndo()) rig.doc.undoStack()->undo();
+  EXPECT_EQ(rig.doc.text(), startText);
+  EXPECT_FALSE(rig.doc.isModified());
+  const QString undone = dir.filePath("undone.json");
+  rig.doc.save(undone);
+  EXPECT_EQ(bytes(undone), bytes(startFile));
+
+  // Redo all, save, reload: the expected scene.
+  while (rig.doc.undoStack()->canRedo()) rig.doc.undoStack()->redo();
+  EXPECT_EQ(rig.doc.text(), expectedText);
+  const QString final = dir.filePath("final.json");
+  rig.doc.save(final);
+  EXPECT_FALSE(rig.doc.isModified());
+  SceneDocument reloaded;
+  reloaded.load(final);
+  EXPECT_EQ(reloaded.text(), expectedText);
+  EXPECT_EQ(reloaded.path(), final);
+}
+
+TEST(SceneEditor, MouseSelectsWithClickCtrlClickAndRubberBand) {
+  Rig rig(ink::load_scene(test::scene_file("real-world-all-in-one.json")));
+  const ink::Scene& s = rig.doc.scene();
+  const int prism = s.find_object("prism"), cuboid = s.find_object("cuboid");
+  ASSERT_GE(prism, 0);
+  ASSERT_GE(cuboid, 0);
+  auto at = [&](int i) { return rig.view()->viewportPoint(s.objects[i].pose.x, s.objects[i].pose.y); };
+  QTest::mouseClick(rig.port(), Qt::LeftButton, Qt::NoModifier, at(prism));
+  ASSERT_EQ(rig.doc.selection().size(), 1);
+  EXPECT_EQ(rig.doc.selection().front(), (ItemRef{ItemKind::Object, prism}));
+  QTest::mouseClick(rig.port(), Qt::LeftButton, Qt::ControlModifier, at(cuboid));
+  EXPECT_EQ(rig.doc.selection().size(), 2);
+  QTest::mouseClick(rig.port(), Qt::LeftButton, Qt::ControlModifier, at(prism));
+  ASSERT_EQ(rig.doc.selection().size(), 1);
+  EXPECT_EQ(rig.doc.selection().front(), (ItemRef{ItemKind::Object, cuboid}));
+  // Rubber band from outside the table's corner over the whole workspace: everything.
+  const QPoint a = rig.view()->viewportPoint(-0.02, 0.62), b = rig.view()->viewportPoint(0.82, -0.02);
+  QTest::mousePress(rig.port(), Qt::LeftButton, Qt::NoModifier, a);
+  test::drag_move(rig.port(), (a + b) / 2);
+  test::drag_move(rig.port(), b);
+  QTest::mouseRelease(rig.port(), Qt::LeftButton, Qt::NoModifier, b);
+  EXPECT_EQ(static_cast<std::size_t>(rig.doc.selection().size()), all_items(s).size());
+  // Electrode bars move too (arrow key, 10 mm with Shift).
+  rig.doc.setSelection({{ItemKind::Electrode, 0}});
+  const double y0 = s.electrodes.bars[0].center.y;
+  QTest::keyClick(rig.view(), Qt::Key_Down, Qt::ShiftModifier);
+  EXPECT_NEAR(rig.doc.scene().electrodes.bars[0].center.y, y0 - 0.010, 1e-12);
+}
+
+TEST(SceneEditor, InvalidEditIsListedWithItsPathAndNeverPlanned) {
+  SceneDocument doc;
+  doc.reset(ink::load_scene(test::scene_file("real-world-all-in-one.json")), QString());
+  ValidationPanel validation(&doc);
+  PropertiesPanel props(&doc);
+  LivePlanner planner;
+  QSignalSpy started(&planner, &LivePlanner::started);
+  planner.setDocument(&doc);
+  ASSERT_TRUE(test::wait_until([&] { return planner.latest().planned; }));
+  EXPECT_TRUE(doc.isValid());
+  const int before = started.count();
+  EXPECT_GE(before, 1);
+
+  doc.setSelection({{ItemKind::Object, 0}});
+  ASSERT_TRUE(props.applyValue("x", 900));  // beyond the 800 mm table
+  EXPECT_FALSE(doc.isValid());
+  int row = -1;
+  const QStringList lines = validation.lines();
+  for (int i = 0; i < lines.size(); ++i)
+    if (lines[i].contains("objects[0]")) row = i;
+  ASSERT_GE(row, 0) << lines.join("\n").toStdString();
+  EXPECT_FALSE(doc.issuesOf({ItemKind::Object, 0}).empty());  // the view outlines it in red
+  ASSERT_TRUE(test::wait_until([&] { return !planner.latest().planned; }));
+  EXPECT_TRUE(planner.latest().error.contains("invalid"));
+  QTest::qWait(300);
+  EXPECT_EQ(started.count(), before);  // no planning job for the invalid scene
+
+  doc.setSelection({});
+  validation.activate(row);
+  ASSERT_EQ(doc.selection().size(), 1);
+  EXPECT_EQ(doc.selection().front(), (ItemRef{ItemKind::Object, 0}));
+
+  doc.undoStack()->undo();
+  EXPECT_TRUE(doc.isValid());
+  ASSERT_TRUE(test::wait_until([&] { return planner.latest().planned; }));
+  EXPECT_GT(started.count(), before);
+}
+
+TEST(SceneEditor, CopyPasteBetweenScenesDuplicateDelete) {
+  Rig a(ink::load_scene(test::scene_file("real-world-all-in-one.json")));
+  Rig b(ink::make_empty_scene(false));
+  const int cuboid = a.doc.scene().find_object("cuboid");
+  a.doc.setSelection({{ItemKind::Object, cuboid}});
+  a.editor.copy();
+  b.editor.paste();
+  ASSERT_EQ(b.doc.scene().objects.size(), 1u);
+  const ink::Object& src = a.doc.scene().objects[cuboid];
+  const ink::Object& dst = b.doc.scene().objects[0];
+  EXPECT_EQ(dst.id, src.id);
+  EXPECT_EQ(dst.size.z, src.size.z);
+  EXPECT_NEAR(dst.pose.x, src.pose.x + 0.02, 1e-12);
+  EXPECT_NEAR(dst.pose.y, src.pose.y - 0.02, 1e-12);
+  // Pasting again gives a fresh id.
+  b.editor.paste();
+  ASSERT_EQ(b.doc.scene().objects.size(), 2u);
+  EXPECT_NE(b.doc.scene().objects[1].id, src.id);
+  // Text that is no scene is refused with a message, the scene unchanged.
+  QSignalSpy msg(&b.editor, &SceneEditor::message);
+  QApplication::clipboard()->setText("{\"not\": \"a scene\"");
+  b.editor.paste();
+  EXPECT_EQ(b.doc.scene().objects.size(), 2u);
+  EXPECT_EQ(msg.count(), 1);
+  // Duplicate and delete.
+  b.doc.setSelection({{ItemKind::Object, 0}});
+  b.editor.duplicateSelection();
+  EXPECT_EQ(b.doc.scene().objects.size(), 3u);
+  b.editor.selectAll();
+  b.editor.deleteSelection();
+  EXPECT_TRUE(b.doc.scene().objects.empty());
+  EXPECT_EQ(b.doc.scene().electrodes.bars.size(), 4u);  // bars are never deleted
+}
+
+TEST(SceneEdit, FieldPathsNameTheirItems) {
+  ItemRef r;
+  ASSERT_TRUE(item_for_field("objects[12].size.x", &r));
+  EXPECT_EQ(r, (ItemRef{ItemKind::Object, 12}));
+  ASSERT_TRUE(item_for_field("electrodes.bars[3]", &r));
+  EXPECT_EQ(r, (ItemRef{ItemKind::Electrode, 3}));
+  ASSERT_TRUE(item_for_field("forbidden_zones[0].points[2]", &r));
+  EXPECT_EQ(r, (ItemRef{ItemKind::Zone, 0}));
+  ASSERT_TRUE(item_for_field("waste_zone.min", &r));
+  EXPECT_EQ(r.kind, ItemKind::Waste);
+  EXPECT_FALSE(item_for_field("objects[", &r));
+  EXPECT_FALSE(item_for_field("objects[x]", &r));
+  EXPECT_FALSE(item_for_field("reward.mu", &r));
+  EXPECT_EQ(field_of_item({ItemKind::Zone, 2}), "forbidden_zones[2]");
+}
+
+TEST(SceneEdit, DeletingAnObjectDropsItsOracleMoves) {
+  const ink::Scene s = ink::load_scene(test::scene_file("real-world-all-in-one.json"));
+  ASSERT_FALSE(s.task.oracle.empty());
+  const int i = s.find_object(s.task.oracle.front().object);
+  const ink::Scene d = delete_items(s, {{ItemKind::Object, i}});
+  EXPECT_EQ(d.objects.size(), s.objects.size() - 1);
+  for (const auto& a : d.task.oracle) EXPECT_NE(a.object, s.task.oracle.front().object);
+  for (const auto& is : ink::validate_scene(d)) EXPECT_NE(is.field.rfind("task", 0), 0u) << is.field;
+}
+
+}  // namespace
+}  // namespace ink::widgets
