@@ -32,6 +32,16 @@ QRgb turbo(double t) {
   return qRgb(c(r), c(g), c(b));
 }
 
+/// turbo() sampled at 1024 levels (rendering a grid is a table lookup per pixel).
+QRgb turboFast(double t) {
+  static const std::vector<QRgb> lut = [] {
+    std::vector<QRgb> v(1024);
+    for (int i = 0; i < 1024; ++i) v[i] = turbo(i / 1023.0);
+    return v;
+  }();
+  return lut[static_cast<int>(std::clamp(t, 0.0, 1.0) * 1023 + 0.5)];
+}
+
 /// Blue - white - red for t in [-1, 1].
 QRgb diverging(double t) {
   t = std::clamp(t, -1.0, 1.0);
@@ -239,11 +249,18 @@ HeightmapView::HeightmapView(SceneDocument* doc, LivePlanner* planner, QWidget* 
     readout_->setText(c < 0 ? QString("outside the grid") : readout(c, r));
   });
   connect(doc_, &SceneDocument::changed, this, &HeightmapView::sceneChanged);
-  if (planner_) connect(planner_, &LivePlanner::planned, this, &HeightmapView::render);
+  if (planner_)
+    connect(planner_, &LivePlanner::planned, this, [this] {
+      if (isVisible()) render();
+      else dirty_ = true;
+    });
   debounce_.setSingleShot(true);
   debounce_.setInterval(400);
   connect(&debounce_, &QTimer::timeout, this, &HeightmapView::observe);
-  sceneChanged();
+  coalesce_.setSingleShot(true);
+  coalesce_.setInterval(30);
+  connect(&coalesce_, &QTimer::timeout, this, &HeightmapView::refreshNow);
+  refreshNow();
   showCameras();
 }
 
@@ -286,10 +303,21 @@ bool HeightmapView::loadCapture(const QString& dir) {
   return true;
 }
 
+void HeightmapView::showEvent(QShowEvent* e) {
+  QWidget::showEvent(e);
+  if (dirty_) refreshNow();
+}
+
 void HeightmapView::sceneChanged() {
-  ink::build_terrain(doc_->scene(), &terrain_);
+  dirty_ = true;
   const auto s = static_cast<Source>(source_->currentIndex());
   if (s == Source::Fused || s == Source::FusedNoisy) debounce_.start();
+  if (isVisible() && !coalesce_.isActive()) coalesce_.start();
+}
+
+void HeightmapView::refreshNow() {
+  ink::build_terrain(doc_->scene(), &terrain_);
+  dirty_ = false;
   render();
 }
 
@@ -368,7 +396,7 @@ void HeightmapView::render() {
     double mx = 0.01;
     for (int i = 0; i < W * H; ++i) mx = std::max(mx, double(height[i]));
     for (int r = 0; r < H; ++r)
-      for (int c = 0; c < W; ++c) img.setPixel(c, H - 1 - r, turbo(height[r * W + c] / mx));
+      for (int c = 0; c < W; ++c) reinterpret_cast<QRgb*>(img.scanLine(H - 1 - r))[c] = turboFast(height[r * W + c] / mx);
     title = "height mm";
     hi = mx * 1000;
     bar = colourBar(false);
@@ -378,12 +406,12 @@ void HeightmapView::render() {
     } else {
       // The exact terrain has no colours: show labels coloured like the scene items.
       for (int r = 0; r < H; ++r)
-        for (int c = 0; c < W; ++c) img.setPixel(c, H - 1 - r, labelColor(terrain_.label[r * W + c]));
+        for (int c = 0; c < W; ++c) reinterpret_cast<QRgb*>(img.scanLine(H - 1 - r))[c] = labelColor(terrain_.label[r * W + c]);
       title = "no colormap";
     }
   } else if (layer == Layer::Labels) {
     for (int r = 0; r < H; ++r)
-      for (int c = 0; c < W; ++c) img.setPixel(c, H - 1 - r, labelColor(terrain_.label[r * W + c]));
+      for (int c = 0; c < W; ++c) reinterpret_cast<QRgb*>(img.scanLine(H - 1 - r))[c] = labelColor(terrain_.label[r * W + c]);
     title = "labels";
   } else if (layer == Layer::CostA || layer == Layer::CostB) {
     const ink::CircuitId cid = layer == Layer::CostA ? ink::CircuitId::A : ink::CircuitId::B;
@@ -393,7 +421,7 @@ void HeightmapView::render() {
         for (int c = 0; c < W; ++c) {
           const int i = r * W + c;
           QRgb px = !map.free(i) ? qRgb(70, 20, 20) : map.flat(i) ? qRgb(235, 245, 235) : qRgb(240, 200, 60);
-          img.setPixel(c, H - 1 - r, px);
+          reinterpret_cast<QRgb*>(img.scanLine(H - 1 - r))[c] = px;
         }
       title = QString("cost %1: free / slope / blocked").arg(cid == ink::CircuitId::A ? "A" : "B");
       status_->setText(QString("cost map %1: white free, yellow slope, dark blocked%2")

@@ -98,7 +98,9 @@ class HeightmapView : public QWidget {
   void observationReady();
 
  private:
+  void showEvent(QShowEvent* e) override;
   void sceneChanged();
+  void refreshNow();
   void observe();
   void render();
   void showCameras();
@@ -112,6 +114,8 @@ class HeightmapView : public QWidget {
   QLabel* status_ = nullptr;
   QHBoxLayout* strip_ = nullptr;
   QTimer debounce_;
+  QTimer coalesce_;  ///< terrain + image rebuilt at most every 30 ms, only while visible
+  bool dirty_ = true;
   ink::Terrain terrain_;
   std::optional<ink::FusedHeightmap> fused_;
   std::vector<ink::RgbdImage> images_;

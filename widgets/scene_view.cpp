@@ -84,6 +84,8 @@ SceneView::SceneView(SceneDocument* doc, QWidget* parent) : QGraphicsView(parent
   setScene(&scene_);
   setRenderHint(QPainter::Antialiasing);
   setViewportUpdateMode(QGraphicsView::FullViewportUpdate);
+  setCacheMode(QGraphicsView::CacheBackground);  // table and grid change only with zoom or size
+  setOptimizationFlag(QGraphicsView::DontSavePainterState);
   setTransformationAnchor(QGraphicsView::AnchorUnderMouse);
   setDragMode(QGraphicsView::NoDrag);
   setMouseTracking(true);
@@ -91,8 +93,8 @@ SceneView::SceneView(SceneDocument* doc, QWidget* parent) : QGraphicsView(parent
   setMinimumSize(320, 240);
   scale(1, -1);  // +y up
   band_ = new QRubberBand(QRubberBand::Rectangle, viewport());
-  connect(doc_, &SceneDocument::changed, this, &SceneView::rebuild);
-  connect(doc_, &SceneDocument::selectionChanged, this, &SceneView::rebuild);
+  connect(doc_, &SceneDocument::changed, this, &SceneView::scheduleRebuild);
+  connect(doc_, &SceneDocument::selectionChanged, this, &SceneView::scheduleRebuild);
   rebuild();
 }
 
@@ -109,12 +111,12 @@ void SceneView::setPlan(const PlanOutcome& outcome) {
       const auto c = ink::object_corners(o);
       ghosts_.emplace_back(c.begin(), c.end());
     }
-  rebuild();
+  scheduleRebuild();
 }
 
 void SceneView::setShowOracle(bool on) {
   showOracle_ = on;
-  rebuild();
+  scheduleRebuild();
 }
 
 void SceneView::fitWorkspace() {
@@ -137,7 +139,15 @@ Vec2 SceneView::worldPoint(const QPoint& p) const {
 
 Vec2 SceneView::visibleCentre() const { return worldPoint(viewport()->rect().center()); }
 
+void SceneView::scheduleRebuild() {
+  // Changes, selection and plans arriving in one event-loop pass are drawn once.
+  if (rebuildQueued_) return;
+  rebuildQueued_ = true;
+  QMetaObject::invokeMethod(this, &SceneView::rebuild, Qt::QueuedConnection);
+}
+
 void SceneView::rebuild() {
+  rebuildQueued_ = false;
   scene_.clear();
   const auto& s = doc_->scene();
   const double w = s.workspace.size_x * kMm, h = s.workspace.size_y * kMm;
@@ -364,6 +374,7 @@ bool SceneView::hitTest(const QPoint& p, ItemRef* ref, bool* handle) const {
 }
 
 void SceneView::mousePressEvent(QMouseEvent* e) {
+  if (rebuildQueued_) rebuild();  // hit-test what the document holds now
   setFocus();
   pressView_ = e->pos();
   pressScene_ = mapToScene(e->pos());
@@ -521,6 +532,7 @@ void SceneView::showEvent(QShowEvent* e) {
 }
 
 void SceneView::drawBackground(QPainter* p, const QRectF& rect) {
+  p->setRenderHint(QPainter::Antialiasing, false);
   p->fillRect(rect, QColor(225, 225, 228));
   const auto& ws = doc_->scene().workspace;
   const QRectF table(0, 0, ws.size_x * kMm, ws.size_y * kMm);
@@ -551,6 +563,7 @@ void SceneView::drawForeground(QPainter* p, const QRectF&) {
   // Rulers live in the viewport margins: paint them on the view widget itself.
   p->save();
   p->resetTransform();
+  p->setRenderHint(QPainter::Antialiasing, false);
   const double pxPerMm = std::abs(transform().m11());
   double major = 10;
   for (double m : {10.0, 20.0, 50.0, 100.0, 200.0})

@@ -66,6 +66,7 @@ class SceneView : public QGraphicsView {
  private:
   enum class Gesture { None, Move, Rotate, Band, Pan };
   void rebuild();
+  void scheduleRebuild();
   void addItemGraphics(const ItemRef& ref);
   void addPaths();
   void addOracle();
@@ -93,6 +94,7 @@ class SceneView : public QGraphicsView {
   int mergeKey_ = 0;
   int keyMergeKey_ = 0;
   QRubberBand* band_ = nullptr;
+  bool rebuildQueued_ = false;
   QList<ItemRef> bandBase_;
 };
 

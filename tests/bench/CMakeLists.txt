@@ -22,3 +22,11 @@ if(NOT INK_CORE_ONLY)
   add_test(NAME bench_streaming_smoke
            COMMAND bench_streaming --benchmark_filter=CharacterCounting/5000/0 --benchmark_min_time=0.001)
 endif()
+if(NOT INK_CORE_ONLY)
+  # GUI thread stalls and re-plan latency during a synthesized drag (docs/app.md).
+  add_executable(bench_live_planning bench_live_planning.cpp)
+  target_link_libraries(bench_live_planning PRIVATE ink_widgets Qt6::Test)
+  target_compile_definitions(bench_live_planning PRIVATE INK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME bench_live_planning_smoke COMMAND bench_live_planning --seconds 0.2)
+  set_tests_properties(bench_live_planning_smoke PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+endif()
