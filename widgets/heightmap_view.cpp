@@ -217,6 +217,7 @@ HeightmapView::HeightmapView(SceneDocument* doc, LivePlanner* planner, QWidget* 
   bar->addWidget(one);
   bar->addWidget(fit);
   status_ = new QLabel(this);
+  status_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);  // long messages never widen the tab
   bar->addWidget(status_, 1);
   l->addLayout(bar);
   canvas_ = new HeightmapCanvas(this);
@@ -228,6 +229,7 @@ HeightmapView::HeightmapView(SceneDocument* doc, LivePlanner* planner, QWidget* 
   strip_ = new QHBoxLayout(stripBox);
   strip_->setContentsMargins(0, 0, 0, 0);
   auto* scroll = new QScrollArea(this);
+  scroll->setObjectName("cameraStrip");
   scroll->setWidget(stripBox);
   scroll->setWidgetResizable(true);
   scroll->setFixedHeight(150);
@@ -416,16 +418,25 @@ void HeightmapView::render() {
   } else if (layer == Layer::CostA || layer == Layer::CostB) {
     const ink::CircuitId cid = layer == Layer::CostA ? ink::CircuitId::A : ink::CircuitId::B;
     try {
-      const ink::CostMap map(doc_->scene(), terrain_, cid);
+      // As plan_scene does: B is planned with A's ink on the surface.
+      ink::Terrain t = terrain_;
+      bool withA = false;
+      if (cid == ink::CircuitId::B && planner_ && planner_->latest().planned &&
+          !planner_->latest().afterOracle && planner_->latest().plan.circuits[0].feasible) {
+        ink::paint_ink(t, ink::plan_stroke(planner_->latest().plan.circuits[0], doc_->scene()));
+        withA = true;
+      }
+      const ink::CostMap map(doc_->scene(), t, cid);
       for (int r = 0; r < H; ++r)
         for (int c = 0; c < W; ++c) {
           const int i = r * W + c;
           QRgb px = !map.free(i) ? qRgb(70, 20, 20) : map.flat(i) ? qRgb(235, 245, 235) : qRgb(240, 200, 60);
           reinterpret_cast<QRgb*>(img.scanLine(H - 1 - r))[c] = px;
         }
-      title = QString("cost %1: free / slope / blocked").arg(cid == ink::CircuitId::A ? "A" : "B");
-      status_->setText(QString("cost map %1: white free, yellow slope, dark blocked%2")
+      title = QString("cost %1").arg(cid == ink::CircuitId::A ? "A" : "B");
+      status_->setText(QString("cost map %1%2: white free, yellow slope, dark blocked%3")
                            .arg(cid == ink::CircuitId::A ? "A" : "B")
+                           .arg(withA ? " (with A's planned ink)" : "")
                            .arg(map.problem().empty() ? "" : " \u2014 " + QString::fromStdString(map.problem())));
     } catch (const std::exception& e) {
       img.fill(Qt::black);
@@ -442,7 +453,7 @@ void HeightmapView::render() {
           const int i = r * W + c;
           img.setPixel(c, H - 1 - r, diverging((fused_->height[i] - terrain_.height[i]) * 1000 / range));
         }
-      title = "fused\u2212exact mm";
+      title = "\u0394z mm";
       lo = -range;
       hi = range;
       bar = colourBar(true);
@@ -487,7 +498,9 @@ void HeightmapView::showCameras() {
     dl->setToolTip(QString("depth %1..%2 m (near = red)").arg(mn, 0, 'f', 2).arg(mx, 0, 'f', 2));
     strip_->addWidget(dl);
   }
-  if (images_.empty()) strip_->addWidget(new QLabel("camera images appear here for a fused observation or a capture"));
+  if (auto* strip = findChild<QWidget*>("cameraStrip")) strip->setFixedHeight(images_.empty() ? 34 : 150);
+  if (images_.empty())
+    strip_->addWidget(new QLabel("camera images (colour and depth of the three rig cameras) appear here for a fused observation or a capture"));
   strip_->addStretch(1);
 }
 

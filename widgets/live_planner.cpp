@@ -169,11 +169,14 @@ QString plan_summary(const PlanOutcome& o) {
     s += QString("%1: %2  ").arg(c == 0 ? "A" : "B").arg(cp.feasible ? QString::number(cp.reward, 'f', 3) : QString("\u2014"));
     if (cp.feasible) length += cp.length, ohm += cp.resistance, volume += cp.ink_volume;
   }
-  s += QString("| total reward %1 | length %2 mm | resistance A %3 \u03a9, B %4 \u03a9 | ink %5 \u00b5l | %6 %7 ms%8")
+  auto ohms = [&](int c) {
+    const auto& cp = o.plan.circuits[c];
+    return cp.feasible ? QString::number(cp.resistance, 'f', 1) + " \u03a9" : QString("\u2014");
+  };
+  s += QString("| total reward %1 | length %2 mm | resistance A %3, B %4 | ink %5 \u00b5l | %6 %7 ms%8")
            .arg(o.plan.total_reward, 0, 'f', 3)
            .arg(length * 1000, 0, 'f', 1)
-           .arg(o.plan.circuits[0].resistance, 0, 'f', 1)
-           .arg(o.plan.circuits[1].resistance, 0, 'f', 1)
+           .arg(ohms(0), ohms(1))
            .arg(volume * 1e9, 0, 'f', 2)
            .arg(ink::to_string(o.planner))
            .arg(o.milliseconds, 0, 'f', 0)

@@ -165,6 +165,8 @@ void SceneEditor::paste() {
   }
 }
 
+void SceneEditor::setPlanAfterOracle(bool on) { afterOracle_->setChecked(on); }
+
 void SceneEditor::selectAll() {
   const auto all = all_items(doc_->scene());
   doc_->setSelection(QList<ItemRef>(all.begin(), all.end()));

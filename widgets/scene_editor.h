@@ -45,6 +45,8 @@ class SceneEditor : public QWidget {
   void paste();
   /// Selects every item.
   void selectAll();
+  /// Ticks "Plan after oracle" (the planner then follows the paper's episode rule).
+  void setPlanAfterOracle(bool on);
 
  signals:
   /// A short message for the status bar.

@@ -177,7 +177,8 @@ void SceneView::addItemGraphics(const ItemRef& ref) {
       auto* it = scene_.addPolygon(outline, pen, QBrush(qcolor(s.waste->color, 90)));
       tag(it, ref);
       it->setZValue(0);
-      label(&scene_, "waste", outline.boundingRect().center(), QColor(30, 50, 140), 9, true)
+      label(&scene_, "waste zone", mm(s.waste->min.x + 0.025, s.waste->max.y - 0.008),
+            QColor(30, 50, 140), 8, true)
           ->setZValue(0.5);
       break;
     }
@@ -212,7 +213,8 @@ void SceneView::addItemGraphics(const ItemRef& ref) {
     }
     case ItemKind::Object: {
       const auto& o = s.objects[ref.index];
-      QColor fill = qcolor(o.color, 230);
+      // With "Plan after oracle" the circuits belong to the final layout: dim the present one.
+      QColor fill = qcolor(o.color, plan_.planned && plan_.afterOracle ? 70 : 230);
       auto* it = scene_.addPolygon(outline, pen, QBrush(fill));
       tag(it, ref);
       it->setZValue(3 + o.z);
@@ -289,11 +291,15 @@ void SceneView::addPaths() {
     label(&scene_, c == 0 ? "A" : "B", mid + QPointF(0, 9), circuitColor(c), 10, true)
         ->setZValue(10.5);
   }
-  QPen ghost(QColor(80, 80, 80), 0, Qt::DotLine);
+  QPen ghost(QColor(40, 40, 40), 0, Qt::DashLine);
   ghost.setCosmetic(true);
-  for (const auto& g : ghosts_) {
-    auto* it = scene_.addPolygon(polygon(g), ghost);
-    it->setZValue(9);
+  ghost.setWidthF(1.5);
+  for (std::size_t i = 0; i < ghosts_.size(); ++i) {
+    const QColor c = i < plan_.finalScene.objects.size() ? qcolor(plan_.finalScene.objects[i].color, 200)
+                                                          : QColor(150, 150, 150, 200);
+    auto* it = scene_.addPolygon(polygon(ghosts_[i]), ghost, QBrush(c));
+    it->setZValue(7);
+    it->setToolTip("where the oracle leaves this object (the circuits are planned on this layout)");
     it->setData(kRoleKind, -1);
     it->setAcceptedMouseButtons(Qt::NoButton);
   }

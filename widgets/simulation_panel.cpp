@@ -101,11 +101,13 @@ SimulationPanel::SimulationPanel(SceneDocument* doc, QWidget* parent)
   image_ = new QLabel(split);
   image_->setAlignment(Qt::AlignCenter);
   image_->setMinimumSize(330, 250);
+  image_->setToolTip("fused colormap of the latest observation, +y up, 2 screen pixels per heightmap pixel");
   image_->setText("Reset to start an episode of the current scene.\nThe fused colormap of the\nlatest observation is shown here.");
   split->addWidget(table_);
   split->addWidget(image_);
   split->setStretchFactor(0, 3);
   split->setStretchFactor(1, 2);
+  split->setSizes({760, 660});
   l->addWidget(split, 1);
   auto* bottom = new QHBoxLayout;
   status_ = new QLabel("no episode", this);
@@ -268,7 +270,7 @@ void SimulationPanel::apply(const Result& r) {
     hasFinal_ = true;
   }
   if (!r.colormap.isNull())
-    image_->setPixmap(QPixmap::fromImage(r.colormap).scaled(r.colormap.size() * 1, Qt::KeepAspectRatio));
+    image_->setPixmap(QPixmap::fromImage(r.colormap).scaled(r.colormap.size() * 2, Qt::KeepAspectRatio));
   if (r.stepped) {
     const int row = table_->rowCount();
     table_->insertRow(row);

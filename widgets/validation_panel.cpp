@@ -66,6 +66,12 @@ void ValidationPanel::refresh() {
     it->setData(Qt::UserRole + 1, true);
     list_->addItem(it);
   }
+  if (list_->count() == 0) {
+    auto* it = new QListWidgetItem("no problems: every field is within its limits");
+    it->setForeground(QColor(0, 120, 0));
+    it->setFlags(Qt::ItemIsEnabled);
+    list_->addItem(it);
+  }
   QString h;
   if (!loadIssues_.empty())
     h = QString("<b style='color:#c00'>%1 did not load (%2 problems)</b><br>")

@@ -6,6 +6,11 @@
 #include <QFileInfo>
 #include <QTabWidget>
 #include <QTimer>
+#include <cstdio>
+
+#include "widgets/heightmap_view.h"
+#include "widgets/scene_editor.h"
+#include "widgets/simulation_panel.h"
 
 #include "app/inkstudio/main_window.h"
 
@@ -38,20 +43,48 @@ int main(int argc, char** argv) {
   cli.addVersionOption();
   cli.addPositionalArgument("scene", "scene file to open (default: scenes/real-world-all-in-one.json)");
   QCommandLineOption tab("tab", "start on this tab (Scene, Heightmap, Simulation, ...)", "name");
-  cli.addOption(tab);
+  QCommandLineOption afterOracle("plan-after-oracle", "plan the circuits after the oracle's moves");
+  QCommandLineOption heightmap("heightmap",
+                               "heightmap source and layer, e.g. fused:difference (sources: exact, "
+                               "fused, noisy; layers: height, colormap, labels, costa, costb, "
+                               "difference)",
+                               "source:layer");
+  QCommandLineOption simulate("simulate", "run the oracle in the simulation tab at start");
+  QCommandLineOption select("select", "select the object with this id", "id");
+  QCommandLineOption quitAfter("quit-after", "close the window after this many milliseconds (smoke tests)", "ms");
+  cli.addOptions({tab, afterOracle, heightmap, simulate, select, quitAfter});
   cli.process(app);
 
   inkstudio::MainWindow w;
-  w.restoreLayout();
   w.show();
+  w.restoreLayout();  // after show(), so first-start dock sizes apply
   const QStringList args = cli.positionalArguments();
   const QString file = args.isEmpty() ? defaultScene() : args.front();
   if (!file.isEmpty()) w.openFile(file, true);
-  if (cli.isSet(tab)) {
-    if (auto* tabs = w.findChild<QTabWidget*>())
-      for (int i = 0; i < tabs->count(); ++i)
-        if (tabs->tabText(i).compare(cli.value(tab), Qt::CaseInsensitive) == 0) tabs->setCurrentIndex(i);
+  if (cli.isSet(tab) && !w.showTab(cli.value(tab)))
+    std::fprintf(stderr, "inkstudio: --tab: no tab named %s\n", qPrintable(cli.value(tab)));
+  if (cli.isSet(afterOracle)) w.sceneEditor()->setPlanAfterOracle(true);
+  if (cli.isSet(select)) {
+    const int i = w.document()->scene().find_object(cli.value(select).toStdString());
+    if (i >= 0) w.document()->setSelection({{ink::widgets::ItemKind::Object, i}});
   }
-  QTimer::singleShot(0, &w, &inkstudio::MainWindow::offerRecovery);
+  if (cli.isSet(heightmap)) {
+    using HV = ink::widgets::HeightmapView;
+    const QStringList parts = cli.value(heightmap).toLower().split(':');
+    const QStringList sources = {"exact", "fused", "noisy"};
+    const QStringList layers = {"height", "colormap", "labels", "costa", "costb", "difference"};
+    if (parts.size() > 1 && layers.contains(parts[1]))
+      w.heightmapView()->setLayer(static_cast<HV::Layer>(layers.indexOf(parts[1])));
+    if (sources.contains(parts[0]))
+      w.heightmapView()->setSource(static_cast<HV::Source>(sources.indexOf(parts[0])));
+    else
+      std::fprintf(stderr, "inkstudio: --heightmap: unknown source %s\n", qPrintable(parts[0]));
+  }
+  if (cli.isSet(simulate)) QTimer::singleShot(0, w.simulationPanel(), &ink::widgets::SimulationPanel::runAll);
+  if (cli.isSet(quitAfter)) {
+    QTimer::singleShot(cli.value(quitAfter).toInt(), &w, &QWidget::close);
+  } else {
+    QTimer::singleShot(0, &w, &inkstudio::MainWindow::offerRecovery);
+  }
   return app.exec();
 }

@@ -10,8 +10,10 @@
 #include <QMessageBox>
 #include <QSettings>
 #include <QStandardPaths>
+#include <QScreen>
 #include <QStatusBar>
 #include <QTabWidget>
+#include <algorithm>
 #include <exception>
 
 #include "core/util/atomic_file.h"
@@ -83,6 +85,15 @@ int MainWindow::addCentralTab(const QString& name, QWidget* widget) {
   return tabs_->addTab(widget, name);
 }
 
+bool MainWindow::showTab(const QString& name) {
+  for (int i = 0; i < tabs_->count(); ++i)
+    if (tabs_->tabText(i).compare(name, Qt::CaseInsensitive) == 0) {
+      tabs_->setCurrentIndex(i);
+      return true;
+    }
+  return false;
+}
+
 QDockWidget* MainWindow::addDock(const QString& name, QWidget* widget, Qt::DockWidgetArea area) {
   auto* dock = new QDockWidget(name, this);
   dock->setObjectName(name + "Dock");
@@ -99,8 +110,20 @@ QAction* MainWindow::deviceAction(DeviceAction a) const { return device_[static_
 
 void MainWindow::restoreLayout() {
   QSettings s;
-  restoreGeometry(s.value("window/geometry").toByteArray());
-  restoreState(s.value("window/state").toByteArray());
+  if (!restoreGeometry(s.value("window/geometry").toByteArray()) && screen()) {
+    const QRect avail = screen()->availableGeometry();
+    setGeometry(avail.adjusted(0, 0, -std::max(0, avail.width() - 1800), -std::max(0, avail.height() - 1100)));
+  }
+  if (!restoreState(s.value("window/state").toByteArray())) {
+    // First start: a slim log, properties above validation.
+    if (auto* log = findChild<QDockWidget*>("LogDock")) resizeDocks({log}, {150}, Qt::Vertical);
+    auto* props = findChild<QDockWidget*>("PropertiesDock");
+    auto* val = findChild<QDockWidget*>("ValidationDock");
+    if (props && val) {
+      resizeDocks({props, val}, {420, 220}, Qt::Vertical);
+      resizeDocks({props}, {340}, Qt::Horizontal);
+    }
+  }
 }
 
 void MainWindow::buildMenus() {

@@ -57,6 +57,10 @@ class MainWindow : public QMainWindow {
   ink::widgets::SceneEditor* sceneEditor() const { return editor_; }
   ink::widgets::ValidationPanel* validationPanel() const { return validation_; }
   ink::widgets::LogPanel* logPanel() const { return log_; }
+  ink::widgets::HeightmapView* heightmapView() const { return heightmap_; }
+  ink::widgets::SimulationPanel* simulationPanel() const { return simulation_; }
+  /// Shows the central tab named `name` (case-insensitive); false when there is none.
+  bool showTab(const QString& name);
 
   /// Opens a scene file; on failure lists the problems (dialog when `interactive`, always in
   /// the Validation dock and the log) and keeps the current document. Returns success.

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Screenshots of every InkStudio tab for docs/app.md and the README: runs build/app/inkstudio
+# under xvfb-run (1600 x 1000) and captures the whole screen with imagemagick's
+# `import -window root`. Each shot uses a fresh settings folder, so no saved layout or
+# recovery prompt gets in the way.
+#   bash tools/screenshots.sh [BUILD_DIR]      -> docs/screenshots/*.png
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${1:-$root/build}"
+app="$build/app/inkstudio/inkstudio"
+out="$root/docs/screenshots"
+scene="$root/scenes/real-world-all-in-one.json"
+[ -x "$app" ] || { echo "screenshots: $app not built (cmake --build build --target inkstudio)" >&2; exit 1; }
+command -v xvfb-run >/dev/null && command -v import >/dev/null ||
+  { echo "screenshots: needs xvfb-run and imagemagick's import" >&2; exit 1; }
+mkdir -p "$out"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+
+# shot NAME SECONDS ARGS...: start the app with ARGS, wait, capture, quit.
+shot() {
+  local name="$1" wait="$2"
+  shift 2
+  local home="$tmp/$name"
+  mkdir -p "$home"
+  HOME="$home" XDG_CONFIG_HOME="$home/config" XDG_DATA_HOME="$home/data" XDG_RUNTIME_DIR="$home" \
+    xvfb-run -a -s "-screen 0 1600x1000x24" bash -c '
+      "$0" "$@" >"'"$home"'/log" 2>&1 &
+      pid=$!
+      sleep '"$wait"'
+      import -window root "'"$out/$name.png"'"
+      kill $pid
+      wait $pid 2>/dev/null || true' "$app" "$@"
+  echo "screenshots: $out/$name.png"
+}
+
+shot scene 4 "$scene" --select cuboid
+shot scene-after-oracle 4 "$scene" --plan-after-oracle
+shot heightmap 4 "$scene" --tab Heightmap --heightmap exact:height
+shot heightmap-fused-difference 8 "$scene" --tab Heightmap --heightmap fused:difference
+shot heightmap-cost-b 4 "$scene" --tab Heightmap --heightmap exact:costb
+shot simulation 25 "$scene" --tab Simulation --simulate
+printf '{"format": "inkstudio-scene", "version": 1, "objects": [{"id": "a", "kind": "cone"}]}' >"$tmp/bad.json"
+shot load-error 4 "$tmp/bad.json"
