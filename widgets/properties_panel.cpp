@@ -46,8 +46,16 @@ std::vector<PropertyField> fields_of(const ink::Scene& scene, const ItemRef* ite
     f.push_back(field("inverted", "inverted electrodes", U::Bool, 0, 1,
                       [](const ink::Scene& s, const ItemRef&) { return s.electrodes.inverted ? 1.0 : 0.0; },
                       [](ink::Scene& s, const ItemRef&, double v) {
-                        if ((v != 0) != s.electrodes.inverted)
-                          s.electrodes.bars = ink::default_electrodes(s.workspace, v != 0);
+                        // Inverting swaps the places of the two power bars (the rest stays).
+                        if ((v != 0) != s.electrodes.inverted) {
+                          ink::Electrode* p[2] = {nullptr, nullptr};
+                          for (auto& e : s.electrodes.bars)
+                            if (e.side == ink::Side::Power) p[e.polarity == ink::Polarity::Positive ? 0 : 1] = &e;
+                          if (p[0] && p[1]) {
+                            std::swap(p[0]->center, p[1]->center);
+                            std::swap(p[0]->yaw, p[1]->yaw);
+                          }
+                        }
                         s.electrodes.inverted = v != 0;
                       }));
     FIELD_SCENE("ink.width", "ink width", U::Millimetre, 0.5, 20, ink.width);

@@ -51,10 +51,8 @@ void SceneDocument::reset(const ink::Scene& scene, const QString& path) {
   const bool wasModified = isModified();
   stack_.clear();
   selection_.clear();
-  if (path != path_) {
-    path_ = path;
-    emit pathChanged(path_);
-  }
+  path_ = path;
+  emit pathChanged(path_);  // also for the same path: a reload replaces what was shown
   setScene(scene);
   emit selectionChanged();
   if (wasModified) emit modifiedChanged(false);

@@ -1,5 +1,8 @@
 # inkstudio: the desktop app. Wiring only: main.cpp and a MainWindow that composes widgets/.
-add_executable(inkstudio main.cpp main_window.cpp)
-set_target_properties(inkstudio PROPERTIES AUTOMOC ON)
-target_link_libraries(inkstudio PRIVATE ink_widgets)
+# The window is a small library so the GUI tests can drive it (tests/widgets/test_main_window).
+add_library(inkstudio_window STATIC main_window.cpp)
+set_target_properties(inkstudio_window PROPERTIES AUTOMOC ON)
+target_link_libraries(inkstudio_window PUBLIC ink_widgets)
+add_executable(inkstudio main.cpp)
+target_link_libraries(inkstudio PRIVATE inkstudio_window)
 target_compile_definitions(inkstudio PRIVATE INK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

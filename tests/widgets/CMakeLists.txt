@@ -7,6 +7,8 @@ ink_add_widget_test(test_scene_editor test_scene_editor.cpp)
 ink_add_widget_test(test_live_planning test_live_planning.cpp)
 ink_add_widget_test(test_heightmap_view test_heightmap_view.cpp)
 ink_add_widget_test(test_simulation_panel test_simulation_panel.cpp)
+ink_add_widget_test(test_main_window test_main_window.cpp)
+target_link_libraries(test_main_window PRIVATE inkstudio_window)
 
 # The app itself starts on the shipped scene, survives a file that does not load, and closes.
 add_test(NAME inkstudio_smoke

@@ -1,0 +1,173 @@
+// The main window: its tabs, docks and menus; extension points for other panels (3D, Plan,
+// Hardware, Policy, Training); title and modified mark; a file that does not load; the
+// unsaved-changes prompt; autosave and recovery after a crash.
+#include <gtest/gtest.h>
+
+#include <QDockWidget>
+#include <QFile>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QTabWidget>
+#include <QTemporaryDir>
+#include <QTimer>
+
+#include "app/inkstudio/main_window.h"
+#include "core/scene/scene_io.h"
+#include "tests/widgets/widget_test_util.h"
+#include "widgets/properties_panel.h"
+#include "widgets/scene_editor.h"
+#include "widgets/validation_panel.h"
+
+namespace ink::widgets {
+namespace {
+
+using inkstudio::DeviceAction;
+using inkstudio::MainWindow;
+
+/// Clicks `button` on the next modal message box (polls until one opens).
+void answer_next_box(QMessageBox::StandardButton button) {
+  auto* timer = new QTimer;
+  timer->setInterval(20);
+  QObject::connect(timer, &QTimer::timeout, [timer, button] {
+    if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
+      timer->stop();
+      timer->deleteLater();
+      box->button(button)->click();
+    }
+  });
+  timer->start();
+}
+
+QStringList menu_texts(QMenu* m) {
+  QStringList out;
+  for (QAction* a : m->actions())
+    if (!a->isSeparator()) out << a->text().remove('&');
+  return out;
+}
+
+QMenu* menu(MainWindow& w, const QString& title) {
+  for (QAction* a : w.menuBar()->actions())
+    if (a->text().remove('&') == title) return a->menu();
+  return nullptr;
+}
+
+void clearRecovery() { QFile::remove(MainWindow::recoveryPath()); }
+
+TEST(MainWindow, TabsDocksMenusAndExtensionPoints) {
+  clearRecovery();
+  MainWindow w;
+  auto* tabs = w.findChild<QTabWidget*>();
+  ASSERT_NE(tabs, nullptr);
+  ASSERT_EQ(tabs->count(), 3);
+  EXPECT_EQ(tabs->tabText(0), "Scene");
+  EXPECT_EQ(tabs->tabText(1), "Heightmap");
+  EXPECT_EQ(tabs->tabText(2), "Simulation");
+  for (const char* d : {"PropertiesDock", "ValidationDock", "LogDock"})
+    EXPECT_NE(w.findChild<QDockWidget*>(d), nullptr) << d;
+  ASSERT_NE(menu(w, "File"), nullptr);
+  EXPECT_EQ(menu_texts(menu(w, "File")),
+            QStringList({"New", "Open...", "Open Recent", "Save", "Save As...", "Export view as PNG...", "Quit"}));
+  QStringList edit = menu_texts(menu(w, "Edit"));
+  edit.erase(std::remove_if(edit.begin(), edit.end(), [](const QString& s) { return s.startsWith("Undo") || s.startsWith("Redo"); }), edit.end());
+  EXPECT_EQ(edit, QStringList({"Cut", "Copy", "Paste", "Delete", "Duplicate", "Select All"}));
+  EXPECT_EQ(menu_texts(menu(w, "Scene")),
+            QStringList({"Add cuboid", "Add prism", "Add ramp", "Add forbidden zone", "Add waste zone",
+                         "Generate task scene...", "Validate"}));
+  EXPECT_EQ(menu_texts(menu(w, "Run")),
+            QStringList({"Plan circuits", "Run oracle in simulation", "Step", "Reset"}));
+  EXPECT_EQ(menu_texts(menu(w, "Device")),
+            QStringList({"Connect", "Start emulator", "Approve plan...", "Send", "E-STOP"}));
+  // Device actions wait for the Plan and Hardware docks.
+  for (int a = 0; a < 5; ++a) EXPECT_FALSE(w.deviceAction(static_cast<DeviceAction>(a))->isEnabled());
+  w.addDock("Plan", new QLabel("plan"));
+  EXPECT_FALSE(w.deviceAction(DeviceAction::Send)->isEnabled());
+  w.addDock("Hardware", new QLabel("hardware"));
+  for (int a = 0; a < 5; ++a) EXPECT_TRUE(w.deviceAction(static_cast<DeviceAction>(a))->isEnabled());
+  EXPECT_EQ(w.addCentralTab("3D", new QLabel("3d")), 3);
+  EXPECT_TRUE(w.showTab("3d"));
+  EXPECT_EQ(tabs->currentIndex(), 3);
+  // Every dock, the added ones too, can be restored from the View menu.
+  const QStringList view = menu_texts(menu(w, "View"));
+  for (const char* d : {"Properties", "Validation", "Log", "Plan", "Hardware"}) EXPECT_TRUE(view.contains(d)) << d;
+}
+
+TEST(MainWindow, TitleShowsFileAndModifiedMark) {
+  clearRecovery();
+  MainWindow w;
+  ASSERT_TRUE(w.openFile(QString::fromStdString(test::scene_file("real-world-all-in-one.json")), false));
+  EXPECT_TRUE(w.windowTitle().startsWith("real-world-all-in-one.json \u2014")) << w.windowTitle().toStdString();
+  w.document()->setSelection({{ItemKind::Object, 0}});
+  w.sceneEditor()->duplicateSelection();
+  EXPECT_TRUE(w.windowTitle().startsWith("real-world-all-in-one.json*")) << w.windowTitle().toStdString();
+  w.document()->undoStack()->undo();
+  EXPECT_FALSE(w.windowTitle().contains("*"));
+}
+
+TEST(MainWindow, FileThatDoesNotLoadIsListedAndTheAppKeepsRunning) {
+  clearRecovery();
+  MainWindow w;
+  ASSERT_TRUE(w.openFile(QString::fromStdString(test::scene_file("remove-obstacle.json")), false));
+  const std::string before = w.document()->text();
+  QTemporaryDir dir;
+  const QString bad = dir.filePath("bad.json");
+  QFile f(bad);
+  ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+  f.write(R"({"format": "inkstudio-scene", "version": 1, "objects": [{"id": "a", "kind": "cone"}]})");
+  f.close();
+  EXPECT_FALSE(w.openFile(bad, false));
+  EXPECT_EQ(w.document()->text(), before);  // the open document is kept
+  bool listed = false;
+  for (const QString& l : w.validationPanel()->lines()) listed |= l.startsWith(bad + ":objects[0].kind: ");
+  EXPECT_TRUE(listed) << w.validationPanel()->lines().join("\n").toStdString();
+  auto* box = w.findChild<QMessageBox*>();
+  ASSERT_NE(box, nullptr);
+  EXPECT_TRUE(box->detailedText().contains("objects[0].kind"));
+  box->close();
+  EXPECT_FALSE(w.openFile(dir.filePath("missing.json"), false));
+}
+
+TEST(MainWindow, UnsavedChangesPromptCancelKeepsTheWindowDiscardCloses) {
+  clearRecovery();
+  MainWindow w;
+  w.show();
+  w.sceneEditor()->addObject(ink::ObjectKind::Cuboid);
+  ASSERT_TRUE(w.document()->isModified());
+  answer_next_box(QMessageBox::Cancel);
+  EXPECT_FALSE(w.close());
+  EXPECT_TRUE(w.isVisible());
+  answer_next_box(QMessageBox::Discard);
+  EXPECT_TRUE(w.close());
+}
+
+TEST(MainWindow, AutosaveIsOfferedBackAfterACrash) {
+  clearRecovery();
+  const QString original = QString::fromStdString(test::scene_file("remove-obstacle.json"));
+  std::string edited;
+  {
+    MainWindow crashed;
+    ASSERT_TRUE(crashed.openFile(original, false));
+    crashed.autosave();
+    EXPECT_FALSE(QFile::exists(MainWindow::recoveryPath()));  // nothing to save yet
+    crashed.sceneEditor()->addObject(ink::ObjectKind::Prism);
+    crashed.autosave();
+    ASSERT_TRUE(QFile::exists(MainWindow::recoveryPath()));
+    edited = crashed.document()->text();
+    // The process "crashes": the window is destroyed without closeEvent, the file stays.
+  }
+  ASSERT_TRUE(QFile::exists(MainWindow::recoveryPath()));
+  MainWindow next;
+  answer_next_box(QMessageBox::Yes);
+  next.offerRecovery();
+  EXPECT_EQ(next.document()->text(), edited);
+  EXPECT_TRUE(next.document()->isModified());
+  EXPECT_EQ(next.document()->path(), original);
+  EXPECT_FALSE(QFile::exists(MainWindow::recoveryPath()));
+  // Undo goes back to the file as saved.
+  next.document()->undoStack()->undo();
+  EXPECT_EQ(next.document()->text(), ink::serialize_scene(ink::load_scene(original.toStdString())));
+}
+
+}  // namespace
+}  // namespace ink::widgets
