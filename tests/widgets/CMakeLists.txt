@@ -8,6 +8,7 @@ ink_add_widget_test(test_live_planning test_live_planning.cpp)
 ink_add_widget_test(test_heightmap_view test_heightmap_view.cpp)
 ink_add_widget_test(test_simulation_panel test_simulation_panel.cpp)
 ink_add_widget_test(test_main_window test_main_window.cpp)
+ink_add_widget_test(test_generate_task_dialog test_generate_task_dialog.cpp)
 target_link_libraries(test_main_window PRIVATE inkstudio_window)
 
 # The app itself starts on the shipped scene, survives a file that does not load, and closes.

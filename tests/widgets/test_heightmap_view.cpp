@@ -7,7 +7,11 @@
 #include <QTest>
 #include <cmath>
 
+#include <QTemporaryDir>
+
+#include "core/perception/rgbd_capture.h"
 #include "core/scene/scene_io.h"
+#include "core/sim/observer.h"
 #include "tests/widgets/widget_test_util.h"
 #include "widgets/heightmap_view.h"
 
@@ -82,6 +86,28 @@ TEST(HeightmapView, FusedObservationIsWithinTheDocumentedErrorOfTheExactTerrain)
   rig.view.setLayer(HeightmapView::Layer::Difference);
   test::hover(rig.view.canvas(), rig.view.canvas()->widgetPoint(160, 120));
   EXPECT_TRUE(rig.view.readoutText().contains("fused")) << rig.view.readoutText().toStdString();
+}
+
+TEST(HeightmapView, CaptureFolderLoadsThroughCoreAndFusesLikeTheObservation) {
+  Rig rig;
+  const ink::Observer observer;
+  const ink::Observation obs = observer.observe(rig.doc.scene(), 0);
+  QTemporaryDir dir;
+  ink::save_capture(dir.path().toStdString(), ink::RgbdCapture{observer.cameras(), obs.images});
+  ASSERT_TRUE(rig.view.loadCapture(dir.path()));
+  const ink::FusedHeightmap* f = rig.view.fused();
+  ASSERT_NE(f, nullptr);
+  ASSERT_EQ(f->height.size(), obs.heightmap.height.size());
+  int big = 0;
+  for (std::size_t i = 0; i < f->height.size(); ++i)
+    big += std::abs(f->height[i] - obs.heightmap.height[i]) > 0.001f;
+  // As core's Capture.SaveLoadRoundTripFusesTheSame: 0.1 mm depth quantisation moves points by
+  // < 0.1 mm; rarely a point changes pixel (at edges).
+  EXPECT_LT(big, static_cast<int>(f->height.size() / 100));
+  // A folder that is no capture is refused with a message and changes nothing shown.
+  QTemporaryDir empty;
+  EXPECT_FALSE(rig.view.loadCapture(empty.path()));
+  EXPECT_EQ(rig.view.fused(), f);
 }
 
 }  // namespace

@@ -154,6 +154,30 @@ TEST(SceneEditor, MouseSelectsWithClickCtrlClickAndRubberBand) {
   EXPECT_NEAR(rig.doc.scene().electrodes.bars[0].center.y, y0 - 0.010, 1e-12);
 }
 
+TEST(SceneEditor, RotateHandleTurnsTheItemSnappedTo15Degrees) {
+  Rig rig(ink::load_scene(test::scene_file("real-world-all-in-one.json")));
+  const int i = rig.doc.scene().find_object("cuboid");
+  rig.doc.setSelection({{ItemKind::Object, i}});
+  QTest::qWait(10);  // the view draws the handle
+  const ink::Scene& s = rig.doc.scene();
+  const ink::Vec2 c = item_position(s, {ItemKind::Object, i});
+  double extent = 0;
+  for (const auto& p : item_outline(s, {ItemKind::Object, i})) extent = std::max(extent, std::hypot(p.x - c.x, p.y - c.y));
+  const double yaw0 = s.objects[i].pose.yaw, r = extent + 0.012;
+  // The handle sits on the item's local +y axis; drag it a quarter turn counter-clockwise.
+  auto at = [&](double a) { return rig.view()->viewportPoint(c.x + r * std::cos(a), c.y + r * std::sin(a)); };
+  const double a0 = yaw0 + M_PI / 2;
+  const int commands = rig.doc.undoStack()->count();
+  QTest::mousePress(rig.port(), Qt::LeftButton, Qt::NoModifier, at(a0));
+  for (int k = 1; k <= 9; ++k) test::drag_move(rig.port(), at(a0 + M_PI / 2 * k / 9));
+  QTest::mouseRelease(rig.port(), Qt::LeftButton, Qt::NoModifier, at(a0 + M_PI / 2));
+  EXPECT_EQ(rig.doc.undoStack()->count(), commands + 1);
+  const double yaw1 = rig.doc.scene().objects[i].pose.yaw;
+  const double step = M_PI / 12;
+  EXPECT_NEAR(std::remainder(yaw1, step), 0, 1e-9);                       // on the 15 degree grid
+  EXPECT_LT(std::abs(std::remainder(yaw1 - yaw0 - M_PI / 2, 2 * M_PI)), step / 2 + 0.02);  // a quarter turn
+}
+
 TEST(SceneEditor, InvalidEditIsListedWithItsPathAndNeverPlanned) {
   SceneDocument doc;
   doc.reset(ink::load_scene(test::scene_file("real-world-all-in-one.json")), QString());
