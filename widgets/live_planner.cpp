@@ -4,6 +4,12 @@
 #include <QMetaObject>
 #include <exception>
 
+#ifdef __linux__
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
+
 namespace ink::widgets {
 
 LivePlanner::LivePlanner(QObject* parent) : QObject(parent) {
@@ -103,6 +109,10 @@ quint64 LivePlanner::cancelledJobs() const {
 }
 
 void LivePlanner::loop() {
+#ifdef __linux__
+  // Planning yields to the GUI thread when they share a core (nice +5 for this thread only).
+  setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 5);
+#endif
   for (;;) {
     std::unique_ptr<Job> job;
     std::shared_ptr<ink::CancelToken> token = std::make_shared<ink::CancelToken>();

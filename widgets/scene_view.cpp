@@ -9,7 +9,9 @@
 #include <QScreen>
 #include <QScrollBar>
 #include <QWheelEvent>
+#include <QSet>
 #include <cmath>
+#include <cstdio>
 
 namespace ink::widgets {
 namespace {
@@ -82,8 +84,9 @@ Vec2 local(const Pose2& pose, double u, double v) {
 
 SceneView::SceneView(SceneDocument* doc, QWidget* parent) : QGraphicsView(parent), doc_(doc) {
   setScene(&scene_);
+  scene_.setItemIndexMethod(QGraphicsScene::NoIndex);  // items change on every edit
   setRenderHint(QPainter::Antialiasing);
-  setViewportUpdateMode(QGraphicsView::FullViewportUpdate);
+  setViewportUpdateMode(QGraphicsView::SmartViewportUpdate);  // only what changed is repainted
   setCacheMode(QGraphicsView::CacheBackground);  // table and grid change only with zoom or size
   setOptimizationFlag(QGraphicsView::DontSavePainterState);
   setTransformationAnchor(QGraphicsView::AnchorUnderMouse);
@@ -146,17 +149,130 @@ void SceneView::scheduleRebuild() {
   QMetaObject::invokeMethod(this, &SceneView::rebuild, Qt::QueuedConnection);
 }
 
+namespace {
+
+/// Builds an exact text signature of what a layer draws (doubles in hex, so any change shows).
+struct Sig {
+  std::string s;
+  Sig& operator<<(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%a,", v);
+    s += b;
+    return *this;
+  }
+  Sig& operator<<(const std::string& t) {
+    s += t;
+    s += ',';
+    return *this;
+  }
+  Sig& operator<<(const ink::Color& c) { return *this << double(c.r) << double(c.g) << double(c.b); }
+  Sig& operator<<(const std::vector<Vec2>& pts) {
+    for (const auto& p : pts) *this << p.x << p.y;
+    return *this;
+  }
+};
+
+}  // namespace
+
+void SceneView::layer(const std::string& key, const std::string& sig, const std::function<void()>& build) {
+  seen_.insert(key);
+  auto it = layers_.find(key);
+  if (it != layers_.end() && it->second.sig == sig) return;  // unchanged: keep items and caches
+  if (it != layers_.end()) {
+    for (QGraphicsItem* i : it->second.items) delete i;
+    layers_.erase(it);
+  }
+  const QList<QGraphicsItem*> old = scene_.items();
+  const QSet<QGraphicsItem*> before(old.begin(), old.end());
+  build();
+  Layer l;
+  l.sig = sig;
+  for (QGraphicsItem* i : scene_.items()) {
+    if (before.contains(i)) continue;
+    i->setCacheMode(QGraphicsItem::DeviceCoordinateCache);
+    if (!i->parentItem()) l.items.push_back(i);
+  }
+  layers_[key] = std::move(l);
+}
+
 void SceneView::rebuild() {
   rebuildQueued_ = false;
-  scene_.clear();
   const auto& s = doc_->scene();
   const double w = s.workspace.size_x * kMm, h = s.workspace.size_y * kMm;
   scene_.setSceneRect(QRectF(-60, -60, w + 120, h + 120));
-  for (const auto& ref : all_items(s)) addItemGraphics(ref);
-  for (std::size_t i = 0; i < s.strokes.size(); ++i) addItemGraphics({ItemKind::Stroke, int(i)});
-  addPaths();
-  if (showOracle_) addOracle();
-  addHandle();
+  seen_.clear();
+  // Each item, the paths, the oracle and the handle are layers: only those whose signature
+  // changed are rebuilt; the rest keep their items and cached pixmaps (fast drags).
+  auto itemSig = [&](const ItemRef& ref) {
+    Sig g;
+    g << double(int(ref.kind)) << double(ref.index) << item_outline(s, ref)
+      << (doc_->isSelected(ref) ? 1.0 : 0.0) << (doc_->issuesOf(ref).empty() ? 0.0 : 1.0);
+    switch (ref.kind) {
+      case ItemKind::Object: {
+        const auto& o = s.objects[ref.index];
+        g << o.id << o.color << double(int(o.kind)) << o.z << o.deck_length << o.slope_length
+          << (o.movable ? 1.0 : 0.0) << (plan_.planned && plan_.afterOracle ? 1.0 : 0.0);
+        break;
+      }
+      case ItemKind::Zone:
+        g << s.zones[ref.index].id << s.zones[ref.index].color;
+        break;
+      case ItemKind::Electrode: {
+        const auto& e = s.electrodes.bars[ref.index];
+        g << e.color << double(int(e.side)) << double(int(e.polarity)) << e.width << e.length;
+        const Vec2 tip = ink::electrode_tip(e, s.workspace);
+        g << tip.x << tip.y;
+        break;
+      }
+      case ItemKind::Waste:
+        g << s.waste->color;
+        break;
+      case ItemKind::Stroke: {
+        const auto& st = s.strokes[ref.index];
+        g << st.width << double(int(st.circuit));
+        for (const auto& p : st.points) g << p.z;
+        break;
+      }
+    }
+    return g.s;
+  };
+  std::vector<ItemRef> refs = all_items(s);
+  for (std::size_t i = 0; i < s.strokes.size(); ++i) refs.push_back({ItemKind::Stroke, int(i)});
+  for (const auto& ref : refs)
+    layer(field_of_item(ref), itemSig(ref), [&] { addItemGraphics(ref); });
+  Sig paths;
+  paths << s.ink.width;
+  for (const auto& p : paths_) {
+    paths << double(p.size());
+    for (const auto& q : p) paths << q.x << q.y;
+  }
+  for (const auto& g : ghosts_) paths << g;
+  for (const auto& o : plan_.finalScene.objects) paths << o.color;
+  layer("paths", paths.s, [&] { addPaths(); });
+  if (showOracle_) {
+    Sig o;
+    for (const auto& a : s.task.oracle) {
+      o << a.object << a.place.x << a.place.y << a.place.yaw;
+      const int i = s.find_object(a.object);
+      if (i >= 0) o << item_outline(s, {ItemKind::Object, i});
+    }
+    layer("oracle", o.s, [&] { addOracle(); });
+  }
+  Sig hs;
+  for (const auto& r : doc_->selection()) hs << double(int(r.kind)) << double(r.index);
+  if (doc_->selection().size() == 1) {
+    const ItemRef r = doc_->selection().front();
+    hs << item_outline(s, r) << item_yaw(s, r);
+  }
+  layer("handle", hs.s, [&] { addHandle(); });
+  for (auto it = layers_.begin(); it != layers_.end();) {
+    if (seen_.count(it->first)) {
+      ++it;
+      continue;
+    }
+    for (QGraphicsItem* i : it->second.items) delete i;
+    it = layers_.erase(it);
+  }
 }
 
 void SceneView::addItemGraphics(const ItemRef& ref) {
@@ -487,6 +603,7 @@ void SceneView::wheelEvent(QWheelEvent* e) {
   if ((current < 0.2 && f < 1) || (current > 40 && f > 1)) return;
   scale(f, f);
   fitted_ = true;
+  viewport()->update();
 }
 
 void SceneView::nudge(double dx, double dy, bool repeat) {
@@ -525,6 +642,11 @@ void SceneView::keyPressEvent(QKeyEvent* e) {
     default:
       QGraphicsView::keyPressEvent(e);
   }
+}
+
+void SceneView::scrollContentsBy(int dx, int dy) {
+  QGraphicsView::scrollContentsBy(dx, dy);
+  viewport()->update();  // the rulers stay put while the content scrolls
 }
 
 void SceneView::resizeEvent(QResizeEvent* e) {

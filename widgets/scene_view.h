@@ -8,6 +8,10 @@
 #include <QGraphicsView>
 #include <QPointer>
 #include <QRubberBand>
+#include <functional>
+#include <map>
+#include <set>
+#include <string>
 
 #include "widgets/live_planner.h"
 #include "widgets/scene_document.h"
@@ -61,11 +65,14 @@ class SceneView : public QGraphicsView {
   void wheelEvent(QWheelEvent* e) override;
   void keyPressEvent(QKeyEvent* e) override;
   void resizeEvent(QResizeEvent* e) override;
+  void scrollContentsBy(int dx, int dy) override;
   void showEvent(QShowEvent* e) override;
 
  private:
   enum class Gesture { None, Move, Rotate, Band, Pan };
   void rebuild();
+  /// Rebuilds the items of layer `key` with `build` when `sig` differs from last time.
+  void layer(const std::string& key, const std::string& sig, const std::function<void()>& build);
   void scheduleRebuild();
   void addItemGraphics(const ItemRef& ref);
   void addPaths();
@@ -95,6 +102,12 @@ class SceneView : public QGraphicsView {
   int keyMergeKey_ = 0;
   QRubberBand* band_ = nullptr;
   bool rebuildQueued_ = false;
+  struct Layer {
+    std::string sig;
+    QList<QGraphicsItem*> items;  ///< top-level items (children go with them)
+  };
+  std::map<std::string, Layer> layers_;
+  std::set<std::string> seen_;
   QList<ItemRef> bandBase_;
 };
 

@@ -107,7 +107,7 @@ SimulationPanel::SimulationPanel(SceneDocument* doc, QWidget* parent)
   split->addWidget(image_);
   split->setStretchFactor(0, 3);
   split->setStretchFactor(1, 2);
-  split->setSizes({760, 660});
+  split->setSizes({900, 520});
   l->addWidget(split, 1);
   auto* bottom = new QHBoxLayout;
   status_ = new QLabel("no episode", this);
@@ -276,11 +276,11 @@ void SimulationPanel::apply(const Result& r) {
     table_->insertRow(row);
     QStringList drawn;
     for (const auto& c : r.info.drawn)
-      drawn << QString("%1 %2, %3 mm, r=%4")
-                   .arg(ink::to_string(c.circuit))
-                   .arg(c.feasible ? "drawn" : "infeasible")
-                   .arg(c.length * 1000, 0, 'f', 1)
-                   .arg(c.reward, 0, 'f', 3);
+      drawn << (c.feasible ? QString("%1: %2 mm, r %3")
+                                 .arg(ink::to_string(c.circuit))
+                                 .arg(c.length * 1000, 0, 'f', 1)
+                                 .arg(c.reward, 0, 'f', 3)
+                           : QString("%1: infeasible (%2)").arg(ink::to_string(c.circuit), QString::fromStdString(c.reason)));
     const QString cells[6] = {QString::number(r.info.step + 1), pose(r.action.pick),
                               ink::to_string(r.info.pick), pose(r.action.place),
                               ink::to_string(r.info.place), drawn.join("; ")};
@@ -289,6 +289,7 @@ void SimulationPanel::apply(const Result& r) {
       if ((c == 2 && r.info.pick != ink::PrimitiveStatus::Ok) ||
           (c == 4 && r.info.place != ink::PrimitiveStatus::Ok))
         it->setForeground(QColor(200, 0, 0));
+      it->setToolTip(cells[c]);
       table_->setItem(row, c, it);
     }
   }

@@ -104,6 +104,7 @@ int main(int argc, char** argv) {
                     Qt::LeftButton, Qt::NoModifier);
   QApplication::sendEvent(port, &press);
   int moves = 0;
+  std::vector<double> moveMs;  // handling one mouse move: edit, validation, panels (not the paint)
   const qint64 t0 = clock.nsecsElapsed();
   QTimer mover;
   mover.setTimerType(Qt::PreciseTimer);
@@ -114,7 +115,10 @@ int main(int argc, char** argv) {
                                                    start.pose.y - 0.09 * std::sin(t * 4.7));
     QMouseEvent move(QEvent::MouseMove, QPointF(p), QPointF(port->mapToGlobal(p)), Qt::NoButton, Qt::LeftButton,
                      Qt::NoModifier);
+    QElapsedTimer handling;
+    handling.start();
     QApplication::sendEvent(port, &move);
+    moveMs.push_back(handling.nsecsElapsed() / 1e6);
     ++moves;
   });
   last = clock.nsecsElapsed();
@@ -147,6 +151,8 @@ int main(int argc, char** argv) {
   std::printf("  re-plan latency (change -> drawn, results not superseded): median %.1f ms, p90 %.1f ms, max %.1f ms, %zu drawn\n",
               percentile(latency, 0.5), percentile(latency, 0.9),
               latency.empty() ? 0 : *std::max_element(latency.begin(), latency.end()), latency.size());
+  std::printf("  handling one mouse move (edit, validation, properties): median %.2f ms, max %.1f ms\n",
+              percentile(moveMs, 0.5), moveMs.empty() ? 0 : *std::max_element(moveMs.begin(), moveMs.end()));
   std::printf("  scene view repaint %.1f ms (%dx%d px)\n", paintMs, port->width(), port->height());
   std::printf("  after release: last change drawn %.1f ms later; jobs cancelled %llu\n", finalLatency,
               static_cast<unsigned long long>(planner.cancelledJobs()));
