@@ -35,7 +35,9 @@ GenerateTaskDialog::GenerateTaskDialog(QWidget* parent)
   count_ = new QSpinBox(this);
   count_->setRange(1, 200);
   auto* folderRow = new QHBoxLayout;
-  folder_ = new QLineEdit(QStandardPaths::writableLocation(QStandardPaths::TempLocation) + "/inkstudio-generated", this);
+  folder_ = new QLineEdit(
+      QStandardPaths::writableLocation(QStandardPaths::TempLocation) + "/inkstudio-generated",
+      this);
   auto* browse = new QPushButton("...", this);
   folderRow->addWidget(folder_, 1);
   folderRow->addWidget(browse);
@@ -50,7 +52,8 @@ GenerateTaskDialog::GenerateTaskDialog(QWidget* parent)
   progress_->setRange(0, 1);
   progress_->setValue(0);
   l->addWidget(progress_);
-  status_ = new QLabel("Each scene is accepted only when its oracle solves it (core's generator).", this);
+  status_ =
+      new QLabel("Each scene is accepted only when its oracle solves it (core's generator).", this);
   status_->setWordWrap(true);
   l->addWidget(status_);
   list_ = new QListWidget(this);
@@ -61,11 +64,13 @@ GenerateTaskDialog::GenerateTaskDialog(QWidget* parent)
   open_->setEnabled(false);
   l->addWidget(buttons);
   connect(browse, &QPushButton::clicked, this, [this] {
-    const QString d = QFileDialog::getExistingDirectory(this, "Folder for generated scenes", folder_->text());
+    const QString d =
+        QFileDialog::getExistingDirectory(this, "Folder for generated scenes", folder_->text());
     if (!d.isEmpty()) folder_->setText(d);
   });
   connect(go_, &QPushButton::clicked, this, &GenerateTaskDialog::generate);
-  connect(list_, &QListWidget::currentRowChanged, this, [this](int r) { open_->setEnabled(r >= 0); });
+  connect(list_, &QListWidget::currentRowChanged, this,
+          [this](int r) { open_->setEnabled(r >= 0); });
   connect(list_, &QListWidget::itemDoubleClicked, this, [this] { accept(); });
   connect(buttons, &QDialogButtonBox::accepted, this, [this] {
     if (list_->currentRow() >= 0) chosen_ = written_.value(list_->currentRow());
@@ -76,12 +81,15 @@ GenerateTaskDialog::GenerateTaskDialog(QWidget* parent)
     reject();
   });
   connect(this, &QDialog::accepted, this, [this] {
-    if (chosen_.isEmpty() && list_->currentRow() >= 0) chosen_ = written_.value(list_->currentRow());
+    if (chosen_.isEmpty() && list_->currentRow() >= 0)
+      chosen_ = written_.value(list_->currentRow());
   });
   resize(520, 480);
 }
 
-GenerateTaskDialog::~GenerateTaskDialog() { cancel(); }
+GenerateTaskDialog::~GenerateTaskDialog() {
+  cancel();
+}
 
 void GenerateTaskDialog::cancel() {
   cancel_->store(true);
@@ -89,7 +97,8 @@ void GenerateTaskDialog::cancel() {
   pool_.waitForDone();
 }
 
-void GenerateTaskDialog::setInputs(const QString& task, int seed, int count, const QString& folder) {
+void GenerateTaskDialog::setInputs(const QString& task, int seed, int count,
+                                   const QString& folder) {
   task_->setCurrentText(task);
   seed_->setValue(seed);
   count_->setValue(count);
@@ -114,7 +123,8 @@ void GenerateTaskDialog::generate() {
   cancel_->store(false);
   auto stop = cancel_;
   pool_.start([this, stop, task, seed0, count, folder] {
-    const ink::EpisodeScorer scorer = [](const ink::Scene& s, const std::vector<ink::OracleAction>& a) {
+    const ink::EpisodeScorer scorer = [](const ink::Scene& s,
+                                         const std::vector<ink::OracleAction>& a) {
       return ink::run_episode(s, a, ink::PlannerKind::AnyAngle).total_reward;
     };
     for (int i = 0; i < count && !stop->load(); ++i) {
@@ -125,35 +135,49 @@ void GenerateTaskDialog::generate() {
         path = QString("%1/%2_%3.json").arg(folder, QString::fromStdString(task)).arg(seed);
         ink::save_scene(g.scene, path.toStdString());
         line = QString("%1 seed %2: reward %3 -> %4 (%5 attempts)")
-                   .arg(QString::fromStdString(task)).arg(seed)
-                   .arg(g.reward_before, 0, 'f', 3).arg(g.reward_after, 0, 'f', 3).arg(g.attempts);
+                   .arg(QString::fromStdString(task))
+                   .arg(seed)
+                   .arg(g.reward_before, 0, 'f', 3)
+                   .arg(g.reward_after, 0, 'f', 3)
+                   .arg(g.attempts);
       } catch (const std::exception& e) {
         error = QString("seed %1: %2").arg(seed).arg(e.what());
       }
-      QMetaObject::invokeMethod(this, [this, line, path, error, i] {
-        if (!path.isEmpty()) {
-          written_ << path;
-          list_->addItem(line);
-          if (list_->currentRow() < 0) list_->setCurrentRow(0);
-        } else {
-          list_->addItem(error);
-          written_ << QString();
-        }
-        progress_->setValue(i + 1);
-      }, Qt::QueuedConnection);
+      QMetaObject::invokeMethod(
+          this,
+          [this, line, path, error, i] {
+            if (!path.isEmpty()) {
+              written_ << path;
+              list_->addItem(line);
+              if (list_->currentRow() < 0) list_->setCurrentRow(0);
+            } else {
+              list_->addItem(error);
+              written_ << QString();
+            }
+            progress_->setValue(i + 1);
+          },
+          Qt::QueuedConnection);
     }
-    QMetaObject::invokeMethod(this, [this, count] {
-      running_ = false;
-      go_->setEnabled(true);
-      status_->setText(QString("%1 of %2 generated in %3").arg(written_.count(QString()) ? written_.size() - written_.count(QString()) : written_.size()).arg(count).arg(folder_->text()));
-      if (count == 1 && !written_.isEmpty() && !written_.front().isEmpty()) {
-        chosen_ = written_.front();
-        emit finished();
-        accept();
-        return;
-      }
-      emit finished();
-    }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        this,
+        [this, count] {
+          running_ = false;
+          go_->setEnabled(true);
+          status_->setText(QString("%1 of %2 generated in %3")
+                               .arg(written_.count(QString())
+                                        ? written_.size() - written_.count(QString())
+                                        : written_.size())
+                               .arg(count)
+                               .arg(folder_->text()));
+          if (count == 1 && !written_.isEmpty() && !written_.front().isEmpty()) {
+            chosen_ = written_.front();
+            emit finished();
+            accept();
+            return;
+          }
+          emit finished();
+        },
+        Qt::QueuedConnection);
   });
 }
 

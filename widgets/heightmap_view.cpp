@@ -25,9 +25,17 @@ namespace {
 /// Turbo-like colormap, t in [0, 1].
 QRgb turbo(double t) {
   t = std::clamp(t, 0.0, 1.0);
-  const double r = 0.13572138 + t * (4.61539260 + t * (-42.66032258 + t * (132.13108234 + t * (-152.94239396 + t * 59.28637943))));
-  const double g = 0.09140261 + t * (2.19418839 + t * (4.84296658 + t * (-14.18503333 + t * (4.27729857 + t * 2.82956604))));
-  const double b = 0.10667330 + t * (12.64194608 + t * (-60.58204836 + t * (110.36276771 + t * (-89.90310912 + t * 27.34824973))));
+  const double r =
+      0.13572138 +
+      t * (4.61539260 +
+           t * (-42.66032258 + t * (132.13108234 + t * (-152.94239396 + t * 59.28637943))));
+  const double g =
+      0.09140261 +
+      t * (2.19418839 + t * (4.84296658 + t * (-14.18503333 + t * (4.27729857 + t * 2.82956604))));
+  const double b =
+      0.10667330 +
+      t * (12.64194608 +
+           t * (-60.58204836 + t * (110.36276771 + t * (-89.90310912 + t * 27.34824973))));
   auto c = [](double v) { return std::clamp(int(std::lround(v * 255)), 0, 255); };
   return qRgb(c(r), c(g), c(b));
 }
@@ -51,13 +59,20 @@ QRgb diverging(double t) {
 
 QRgb labelColor(ink::Label l) {
   switch (l) {
-    case ink::Label::Table: return qRgb(235, 235, 225);
-    case ink::Label::Obstacle: return qRgb(200, 60, 60);
-    case ink::Label::Ramp: return qRgb(90, 170, 90);
-    case ink::Label::Forbidden: return qRgb(140, 90, 50);
-    case ink::Label::Ink: return qRgb(20, 20, 20);
-    case ink::Label::Electrode: return qRgb(190, 190, 30);
-    case ink::Label::Waste: return qRgb(70, 110, 220);
+    case ink::Label::Table:
+      return qRgb(235, 235, 225);
+    case ink::Label::Obstacle:
+      return qRgb(200, 60, 60);
+    case ink::Label::Ramp:
+      return qRgb(90, 170, 90);
+    case ink::Label::Forbidden:
+      return qRgb(140, 90, 50);
+    case ink::Label::Ink:
+      return qRgb(20, 20, 20);
+    case ink::Label::Electrode:
+      return qRgb(190, 190, 30);
+    case ink::Label::Waste:
+      return qRgb(70, 110, 220);
   }
   return qRgb(255, 0, 255);
 }
@@ -111,13 +126,15 @@ void HeightmapCanvas::setZoom(double z) {
 
 QPointF HeightmapCanvas::origin() const {
   const double w = image_.width() * zoom_, h = image_.height() * zoom_;
-  return QPointF(std::floor((width() - 90 - w) / 2 + pan_.x()), std::floor((height() - h) / 2 + pan_.y()));
+  return QPointF(std::floor((width() - 90 - w) / 2 + pan_.x()),
+                 std::floor((height() - h) / 2 + pan_.y()));
 }
 
 QPoint HeightmapCanvas::widgetPoint(int col, int row) const {
   const QPointF o = origin();
   const int flippedRow = image_.height() - 1 - row;
-  return QPoint(int(std::floor(o.x() + (col + 0.5) * zoom_)), int(std::floor(o.y() + (flippedRow + 0.5) * zoom_)));
+  return QPoint(int(std::floor(o.x() + (col + 0.5) * zoom_)),
+                int(std::floor(o.y() + (flippedRow + 0.5) * zoom_)));
 }
 
 void HeightmapCanvas::paintEvent(QPaintEvent*) {
@@ -157,7 +174,8 @@ void HeightmapCanvas::paintEvent(QPaintEvent*) {
       const double v = barMax_ - (barMax_ - barMin_) * i / 4.0;
       const int y = br.top() + br.height() * i / 4;
       p.drawLine(br.right(), y, br.right() + 4, y);
-      p.drawText(br.right() + 6, y + 4, QString::number(v, 'f', std::abs(barMax_ - barMin_) < 10 ? 1 : 0));
+      p.drawText(br.right() + 6, y + 4,
+                 QString::number(v, 'f', std::abs(barMax_ - barMin_) < 10 ? 1 : 0));
     }
   }
 }
@@ -190,7 +208,9 @@ void HeightmapCanvas::mouseMoveEvent(QMouseEvent* e) {
     emit hovered(col, row);
 }
 
-void HeightmapCanvas::leaveEvent(QEvent*) { emit hovered(-1, -1); }
+void HeightmapCanvas::leaveEvent(QEvent*) {
+  emit hovered(-1, -1);
+}
 
 HeightmapView::HeightmapView(SceneDocument* doc, LivePlanner* planner, QWidget* parent)
     : QWidget(parent), doc_(doc), planner_(planner), alive_(std::make_shared<bool>(true)) {
@@ -217,7 +237,8 @@ HeightmapView::HeightmapView(SceneDocument* doc, LivePlanner* planner, QWidget* 
   bar->addWidget(one);
   bar->addWidget(fit);
   status_ = new QLabel(this);
-  status_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);  // long messages never widen the tab
+  status_->setSizePolicy(QSizePolicy::Ignored,
+                         QSizePolicy::Preferred);  // long messages never widen the tab
   bar->addWidget(status_, 1);
   l->addLayout(bar);
   canvas_ = new HeightmapCanvas(this);
@@ -237,13 +258,15 @@ HeightmapView::HeightmapView(SceneDocument* doc, LivePlanner* planner, QWidget* 
 
   connect(source_, &QComboBox::activated, this, [this](int i) {
     if (i == 3) {
-      const QString dir = QFileDialog::getExistingDirectory(this, "Capture folder (NAME.json, NAME_color.png, NAME_depth.png)");
+      const QString dir = QFileDialog::getExistingDirectory(
+          this, "Capture folder (NAME.json, NAME_color.png, NAME_depth.png)");
       if (dir.isEmpty() || !loadCapture(dir)) source_->setCurrentIndex(0), setSource(Source::Exact);
       return;
     }
     setSource(static_cast<Source>(i));
   });
-  connect(layer_, &QComboBox::currentIndexChanged, this, [this](int i) { setLayer(static_cast<Layer>(i)); });
+  connect(layer_, &QComboBox::currentIndexChanged, this,
+          [this](int i) { setLayer(static_cast<Layer>(i)); });
   connect(paths_, &QCheckBox::toggled, this, &HeightmapView::render);
   connect(one, &QPushButton::clicked, this, [this] { canvas_->setZoom(1); });
   connect(fit, &QPushButton::clicked, this, [this] { canvas_->setZoom(2); });
@@ -253,8 +276,10 @@ HeightmapView::HeightmapView(SceneDocument* doc, LivePlanner* planner, QWidget* 
   connect(doc_, &SceneDocument::changed, this, &HeightmapView::sceneChanged);
   if (planner_)
     connect(planner_, &LivePlanner::planned, this, [this] {
-      if (isVisible()) render();
-      else dirty_ = true;
+      if (isVisible())
+        render();
+      else
+        dirty_ = true;
     });
   debounce_.setSingleShot(true);
   debounce_.setInterval(400);
@@ -295,7 +320,8 @@ bool HeightmapView::loadCapture(const QString& dir) {
     images_ = cap.images;
     captureDir_ = dir;
   } catch (const std::exception& e) {
-    status_->setText(QString("<span style='color:#c00'>%1</span>").arg(QString::fromStdString(e.what()).toHtmlEscaped()));
+    status_->setText(QString("<span style='color:#c00'>%1</span>")
+                         .arg(QString::fromStdString(e.what()).toHtmlEscaped()));
     return false;
   }
   source_->setCurrentIndex(int(Source::Capture));
@@ -345,21 +371,26 @@ void HeightmapView::observe() {
       error = QString::fromStdString(e.what());
     }
     if (!*alive) return;
-    QMetaObject::invokeMethod(this, [this, obs = std::move(obs), error, n]() mutable {
-      if (n != observeRequest_) return;
-      observing_ = false;
-      if (!error.isEmpty()) {
-        status_->setText("observation failed: " + error);
-      } else {
-        fused_ = std::move(obs.heightmap);
-        images_ = std::move(obs.images);
-        status_->setText(QString("fused from %1 cameras, %2 pixels hole-filled, %3 empty")
-                             .arg(images_.size()).arg(fused_->filled).arg(fused_->empty));
-      }
-      showCameras();
-      render();
-      emit observationReady();
-    }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        this,
+        [this, obs = std::move(obs), error, n]() mutable {
+          if (n != observeRequest_) return;
+          observing_ = false;
+          if (!error.isEmpty()) {
+            status_->setText("observation failed: " + error);
+          } else {
+            fused_ = std::move(obs.heightmap);
+            images_ = std::move(obs.images);
+            status_->setText(QString("fused from %1 cameras, %2 pixels hole-filled, %3 empty")
+                                 .arg(images_.size())
+                                 .arg(fused_->filled)
+                                 .arg(fused_->empty));
+          }
+          showCameras();
+          render();
+          emit observationReady();
+        },
+        Qt::QueuedConnection);
   });
 }
 
@@ -368,12 +399,18 @@ QString HeightmapView::readout(int col, int row) const {
   const ink::Vec2 c = terrain_.center(col, row);
   const int i = terrain_.index(col, row);
   QString s = QString("col %1, row %2 | x %3 mm, y %4 mm | ")
-                  .arg(col).arg(row).arg(c.x * 1000, 0, 'f', 2).arg(c.y * 1000, 0, 'f', 2);
+                  .arg(col)
+                  .arg(row)
+                  .arg(c.x * 1000, 0, 'f', 2)
+                  .arg(c.y * 1000, 0, 'f', 2);
   const auto src = static_cast<Source>(source_->currentIndex());
   const double exact = terrain_.height[i] * 1000;
   if (src != Source::Exact && fused_ && col < fused_->cols && row < fused_->rows) {
     const double f = fused_->at(col, row) * 1000;
-    s += QString("height %1 mm (fused; exact %2 mm, diff %3 mm)").arg(f, 0, 'f', 2).arg(exact, 0, 'f', 2).arg(f - exact, 0, 'f', 2);
+    s += QString("height %1 mm (fused; exact %2 mm, diff %3 mm)")
+             .arg(f, 0, 'f', 2)
+             .arg(exact, 0, 'f', 2)
+             .arg(f - exact, 0, 'f', 2);
   } else {
     s += QString("height %1 mm").arg(exact, 0, 'f', 2);
   }
@@ -381,7 +418,9 @@ QString HeightmapView::readout(int col, int row) const {
   return s;
 }
 
-QString HeightmapView::readoutText() const { return readout_->text(); }
+QString HeightmapView::readoutText() const {
+  return readout_->text();
+}
 
 void HeightmapView::render() {
   const int W = terrain_.cols(), H = terrain_.rows();
@@ -398,7 +437,8 @@ void HeightmapView::render() {
     double mx = 0.01;
     for (int i = 0; i < W * H; ++i) mx = std::max(mx, double(height[i]));
     for (int r = 0; r < H; ++r)
-      for (int c = 0; c < W; ++c) reinterpret_cast<QRgb*>(img.scanLine(H - 1 - r))[c] = turboFast(height[r * W + c] / mx);
+      for (int c = 0; c < W; ++c)
+        reinterpret_cast<QRgb*>(img.scanLine(H - 1 - r))[c] = turboFast(height[r * W + c] / mx);
     title = "height mm";
     hi = mx * 1000;
     bar = colourBar(false);
@@ -408,12 +448,15 @@ void HeightmapView::render() {
     } else {
       // The exact terrain has no colours: show labels coloured like the scene items.
       for (int r = 0; r < H; ++r)
-        for (int c = 0; c < W; ++c) reinterpret_cast<QRgb*>(img.scanLine(H - 1 - r))[c] = labelColor(terrain_.label[r * W + c]);
+        for (int c = 0; c < W; ++c)
+          reinterpret_cast<QRgb*>(img.scanLine(H - 1 - r))[c] =
+              labelColor(terrain_.label[r * W + c]);
       title = "no colormap";
     }
   } else if (layer == Layer::Labels) {
     for (int r = 0; r < H; ++r)
-      for (int c = 0; c < W; ++c) reinterpret_cast<QRgb*>(img.scanLine(H - 1 - r))[c] = labelColor(terrain_.label[r * W + c]);
+      for (int c = 0; c < W; ++c)
+        reinterpret_cast<QRgb*>(img.scanLine(H - 1 - r))[c] = labelColor(terrain_.label[r * W + c]);
     title = "labels";
   } else if (layer == Layer::CostA || layer == Layer::CostB) {
     const ink::CircuitId cid = layer == Layer::CostA ? ink::CircuitId::A : ink::CircuitId::B;
@@ -430,14 +473,18 @@ void HeightmapView::render() {
       for (int r = 0; r < H; ++r)
         for (int c = 0; c < W; ++c) {
           const int i = r * W + c;
-          QRgb px = !map.free(i) ? qRgb(70, 20, 20) : map.flat(i) ? qRgb(235, 245, 235) : qRgb(240, 200, 60);
+          QRgb px = !map.free(i)  ? qRgb(70, 20, 20)
+                    : map.flat(i) ? qRgb(235, 245, 235)
+                                  : qRgb(240, 200, 60);
           reinterpret_cast<QRgb*>(img.scanLine(H - 1 - r))[c] = px;
         }
       title = QString("cost %1").arg(cid == ink::CircuitId::A ? "A" : "B");
       status_->setText(QString("cost map %1%2: white free, yellow slope, dark blocked%3")
                            .arg(cid == ink::CircuitId::A ? "A" : "B")
                            .arg(withA ? " (with A's planned ink)" : "")
-                           .arg(map.problem().empty() ? "" : " \u2014 " + QString::fromStdString(map.problem())));
+                           .arg(map.problem().empty()
+                                    ? ""
+                                    : " \u2014 " + QString::fromStdString(map.problem())));
     } catch (const std::exception& e) {
       img.fill(Qt::black);
       status_->setText(QString("cost map: %1").arg(e.what()));
@@ -451,7 +498,8 @@ void HeightmapView::render() {
       for (int r = 0; r < H; ++r)
         for (int c = 0; c < W; ++c) {
           const int i = r * W + c;
-          img.setPixel(c, H - 1 - r, diverging((fused_->height[i] - terrain_.height[i]) * 1000 / range));
+          img.setPixel(c, H - 1 - r,
+                       diverging((fused_->height[i] - terrain_.height[i]) * 1000 / range));
         }
       title = "\u0394z mm";
       lo = -range;
@@ -481,7 +529,8 @@ void HeightmapView::showCameras() {
   for (const auto& im : images_) {
     if (im.width <= 0 || im.height <= 0) continue;
     auto* colour = new QLabel;
-    colour->setPixmap(QPixmap::fromImage(fromRgb(im.rgb, im.width, im.height, false)).scaledToHeight(128, Qt::SmoothTransformation));
+    colour->setPixmap(QPixmap::fromImage(fromRgb(im.rgb, im.width, im.height, false))
+                          .scaledToHeight(128, Qt::SmoothTransformation));
     colour->setToolTip("colour");
     strip_->addWidget(colour);
     float mx = 0, mn = 1e9;
@@ -498,9 +547,12 @@ void HeightmapView::showCameras() {
     dl->setToolTip(QString("depth %1..%2 m (near = red)").arg(mn, 0, 'f', 2).arg(mx, 0, 'f', 2));
     strip_->addWidget(dl);
   }
-  if (auto* strip = findChild<QWidget*>("cameraStrip")) strip->setFixedHeight(images_.empty() ? 34 : 150);
+  if (auto* strip = findChild<QWidget*>("cameraStrip"))
+    strip->setFixedHeight(images_.empty() ? 34 : 150);
   if (images_.empty())
-    strip_->addWidget(new QLabel("camera images (colour and depth of the three rig cameras) appear here for a fused observation or a capture"));
+    strip_->addWidget(
+        new QLabel("camera images (colour and depth of the three rig cameras) appear here for a "
+                   "fused observation or a capture"));
   strip_->addStretch(1);
 }
 

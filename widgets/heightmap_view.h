@@ -8,11 +8,11 @@
 
 #include <QImage>
 #include <QPointer>
+#include <QThreadPool>
 #include <QTimer>
 #include <QWidget>
 #include <memory>
 #include <optional>
-#include <QThreadPool>
 
 #include "core/perception/heightmap_fusion.h"
 #include "core/perception/rgbd_image.h"

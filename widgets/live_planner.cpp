@@ -176,14 +176,17 @@ QString plan_summary(const PlanOutcome& o) {
   double length = 0, ohm = 0, volume = 0;
   for (int c = 0; c < 2; ++c) {
     const auto& cp = o.plan.circuits[c];
-    s += QString("%1: %2  ").arg(c == 0 ? "A" : "B").arg(cp.feasible ? QString::number(cp.reward, 'f', 3) : QString("\u2014"));
+    s += QString("%1: %2  ")
+             .arg(c == 0 ? "A" : "B")
+             .arg(cp.feasible ? QString::number(cp.reward, 'f', 3) : QString("\u2014"));
     if (cp.feasible) length += cp.length, ohm += cp.resistance, volume += cp.ink_volume;
   }
   auto ohms = [&](int c) {
     const auto& cp = o.plan.circuits[c];
     return cp.feasible ? QString::number(cp.resistance, 'f', 1) + " \u03a9" : QString("\u2014");
   };
-  s += QString("| total reward %1 | length %2 mm | resistance A %3, B %4 | ink %5 \u00b5l | %6 %7 ms%8")
+  s += QString(
+           "| total reward %1 | length %2 mm | resistance A %3, B %4 | ink %5 \u00b5l | %6 %7 ms%8")
            .arg(o.plan.total_reward, 0, 'f', 3)
            .arg(length * 1000, 0, 'f', 1)
            .arg(ohms(0), ohms(1))
@@ -201,7 +204,8 @@ QString plan_problems(const PlanOutcome& o) {
   for (int c = 0; c < 2; ++c) {
     const auto& cp = o.plan.circuits[c];
     if (!cp.feasible)
-      p << QString("circuit %1 infeasible: %2").arg(c == 0 ? "A" : "B", QString::fromStdString(cp.reason));
+      p << QString("circuit %1 infeasible: %2")
+               .arg(c == 0 ? "A" : "B", QString::fromStdString(cp.reason));
   }
   return p.join("; ");
 }

@@ -25,10 +25,10 @@ struct PlanOutcome {
   bool planned = false;      ///< false: the scene was invalid or planning failed (see error)
   bool afterOracle = false;  ///< circuits of the paper's episode after the oracle's moves
   ink::PlannerKind planner = ink::PlannerKind::AnyAngle;
-  ink::ScenePlan plan;     ///< circuits and total reward
-  ink::Scene finalScene;   ///< afterOracle: the scene after the moves (with both circuits as ink)
-  QString error;           ///< why nothing was planned
-  double milliseconds = 0; ///< wall time of the job
+  ink::ScenePlan plan;      ///< circuits and total reward
+  ink::Scene finalScene;    ///< afterOracle: the scene after the moves (with both circuits as ink)
+  QString error;            ///< why nothing was planned
+  double milliseconds = 0;  ///< wall time of the job
 };
 
 class LivePlanner : public QObject {

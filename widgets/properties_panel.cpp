@@ -14,7 +14,9 @@ namespace {
 using U = PropertyField::Unit;
 constexpr double kDeg = M_PI / 180;
 
-double scaleOf(U u) { return u == U::Millimetre ? 1000.0 : u == U::Degree ? 1 / kDeg : 1.0; }
+double scaleOf(U u) {
+  return u == U::Millimetre ? 1000.0 : u == U::Degree ? 1 / kDeg : 1.0;
+}
 
 template <class Get, class Set>
 PropertyField field(QString key, QString label, U unit, double lo, double hi, Get g, Set s) {
@@ -29,35 +31,38 @@ PropertyField field(QString key, QString label, U unit, double lo, double hi, Ge
   return f;
 }
 
-#define FIELD_OBJ(key, label, unit, lo, hi, expr)                                          \
-  field(key, label, unit, lo, hi,                                                          \
-        [](const ink::Scene& s, const ItemRef& r) { return double(s.objects[r.index].expr); }, \
-        [](ink::Scene& s, const ItemRef& r, double v) { s.objects[r.index].expr = v; })
+#define FIELD_OBJ(key, label, unit, lo, hi, expr)                                            \
+  field(                                                                                     \
+      key, label, unit, lo, hi,                                                              \
+      [](const ink::Scene& s, const ItemRef& r) { return double(s.objects[r.index].expr); }, \
+      [](ink::Scene& s, const ItemRef& r, double v) { s.objects[r.index].expr = v; })
 
 }  // namespace
 
 std::vector<PropertyField> fields_of(const ink::Scene& scene, const ItemRef* item) {
   std::vector<PropertyField> f;
   if (!item) {
-#define FIELD_SCENE(key, label, unit, lo, hi, expr)                                        \
-  f.push_back(field(key, label, unit, lo, hi,                                              \
-                    [](const ink::Scene& s, const ItemRef&) { return double(s.expr); },    \
-                    [](ink::Scene& s, const ItemRef&, double v) { s.expr = v; }))
-    f.push_back(field("inverted", "inverted electrodes", U::Bool, 0, 1,
-                      [](const ink::Scene& s, const ItemRef&) { return s.electrodes.inverted ? 1.0 : 0.0; },
-                      [](ink::Scene& s, const ItemRef&, double v) {
-                        // Inverting swaps the places of the two power bars (the rest stays).
-                        if ((v != 0) != s.electrodes.inverted) {
-                          ink::Electrode* p[2] = {nullptr, nullptr};
-                          for (auto& e : s.electrodes.bars)
-                            if (e.side == ink::Side::Power) p[e.polarity == ink::Polarity::Positive ? 0 : 1] = &e;
-                          if (p[0] && p[1]) {
-                            std::swap(p[0]->center, p[1]->center);
-                            std::swap(p[0]->yaw, p[1]->yaw);
-                          }
-                        }
-                        s.electrodes.inverted = v != 0;
-                      }));
+#define FIELD_SCENE(key, label, unit, lo, hi, expr)                       \
+  f.push_back(field(                                                      \
+      key, label, unit, lo, hi,                                           \
+      [](const ink::Scene& s, const ItemRef&) { return double(s.expr); }, \
+      [](ink::Scene& s, const ItemRef&, double v) { s.expr = v; }))
+    f.push_back(field(
+        "inverted", "inverted electrodes", U::Bool, 0, 1,
+        [](const ink::Scene& s, const ItemRef&) { return s.electrodes.inverted ? 1.0 : 0.0; },
+        [](ink::Scene& s, const ItemRef&, double v) {
+          // Inverting swaps the places of the two power bars (the rest stays).
+          if ((v != 0) != s.electrodes.inverted) {
+            ink::Electrode* p[2] = {nullptr, nullptr};
+            for (auto& e : s.electrodes.bars)
+              if (e.side == ink::Side::Power) p[e.polarity == ink::Polarity::Positive ? 0 : 1] = &e;
+            if (p[0] && p[1]) {
+              std::swap(p[0]->center, p[1]->center);
+              std::swap(p[0]->yaw, p[1]->yaw);
+            }
+          }
+          s.electrodes.inverted = v != 0;
+        }));
     FIELD_SCENE("ink.width", "ink width", U::Millimetre, 0.5, 20, ink.width);
     FIELD_SCENE("ink.sheet_resistance", "sheet resistance (ohm/sq)", U::Plain, 0, 1000,
                 ink.sheet_resistance);
@@ -80,42 +85,57 @@ std::vector<PropertyField> fields_of(const ink::Scene& scene, const ItemRef* ite
     case ItemKind::Object: {
       f.push_back(FIELD_OBJ("x", "x", U::Millimetre, -100, 2000, pose.x));
       f.push_back(FIELD_OBJ("y", "y", U::Millimetre, -100, 2000, pose.y));
-      f.push_back(field("yaw", "yaw", U::Degree, -180, 180,
-                        [](const ink::Scene& s, const ItemRef& r) { return s.objects[r.index].pose.yaw; },
-                        [](ink::Scene& s, const ItemRef& r, double v) { s.objects[r.index].pose.yaw = v; }));
+      f.push_back(field(
+          "yaw", "yaw", U::Degree, -180, 180,
+          [](const ink::Scene& s, const ItemRef& r) { return s.objects[r.index].pose.yaw; },
+          [](ink::Scene& s, const ItemRef& r, double v) { s.objects[r.index].pose.yaw = v; }));
       f.push_back(FIELD_OBJ("z", "base height z", U::Millimetre, 0, 500, z));
       const bool ramp = scene.objects[r.index].kind == ObjectKind::Ramp;
-      if (!ramp) f.push_back(FIELD_OBJ("size.x", scene.objects[r.index].kind == ObjectKind::Prism ? "ridge length" : "size x", U::Millimetre, 1, 1000, size.x));
-      f.push_back(FIELD_OBJ("size.y", ramp ? "width" : scene.objects[r.index].kind == ObjectKind::Prism ? "base width" : "size y", U::Millimetre, 1, 1000, size.y));
-      f.push_back(FIELD_OBJ("size.z", ramp ? "deck height" : "height", U::Millimetre, 1, 500, size.z));
+      if (!ramp)
+        f.push_back(FIELD_OBJ(
+            "size.x", scene.objects[r.index].kind == ObjectKind::Prism ? "ridge length" : "size x",
+            U::Millimetre, 1, 1000, size.x));
+      f.push_back(FIELD_OBJ("size.y",
+                            ramp                                               ? "width"
+                            : scene.objects[r.index].kind == ObjectKind::Prism ? "base width"
+                                                                               : "size y",
+                            U::Millimetre, 1, 1000, size.y));
+      f.push_back(
+          FIELD_OBJ("size.z", ramp ? "deck height" : "height", U::Millimetre, 1, 500, size.z));
       if (ramp) {
-        f.push_back(field("deck_length", "deck length", U::Millimetre, 1, 1000,
-                          [](const ink::Scene& s, const ItemRef& r) { return s.objects[r.index].deck_length; },
-                          [](ink::Scene& s, const ItemRef& r, double v) {
-                            auto& o = s.objects[r.index];
-                            o.deck_length = v;
-                            o.size.x = o.deck_length + 2 * o.slope_length;
-                          }));
-        f.push_back(field("slope_length", "slope length", U::Millimetre, 1, 1000,
-                          [](const ink::Scene& s, const ItemRef& r) { return s.objects[r.index].slope_length; },
-                          [](ink::Scene& s, const ItemRef& r, double v) {
-                            auto& o = s.objects[r.index];
-                            o.slope_length = v;
-                            o.size.x = o.deck_length + 2 * o.slope_length;
-                          }));
+        f.push_back(field(
+            "deck_length", "deck length", U::Millimetre, 1, 1000,
+            [](const ink::Scene& s, const ItemRef& r) { return s.objects[r.index].deck_length; },
+            [](ink::Scene& s, const ItemRef& r, double v) {
+              auto& o = s.objects[r.index];
+              o.deck_length = v;
+              o.size.x = o.deck_length + 2 * o.slope_length;
+            }));
+        f.push_back(field(
+            "slope_length", "slope length", U::Millimetre, 1, 1000,
+            [](const ink::Scene& s, const ItemRef& r) { return s.objects[r.index].slope_length; },
+            [](ink::Scene& s, const ItemRef& r, double v) {
+              auto& o = s.objects[r.index];
+              o.slope_length = v;
+              o.size.x = o.deck_length + 2 * o.slope_length;
+            }));
       }
-      f.push_back(field("movable", "movable", U::Bool, 0, 1,
-                        [](const ink::Scene& s, const ItemRef& r) { return s.objects[r.index].movable ? 1.0 : 0.0; },
-                        [](ink::Scene& s, const ItemRef& r, double v) { s.objects[r.index].movable = v != 0; }));
+      f.push_back(field(
+          "movable", "movable", U::Bool, 0, 1,
+          [](const ink::Scene& s, const ItemRef& r) {
+            return s.objects[r.index].movable ? 1.0 : 0.0;
+          },
+          [](ink::Scene& s, const ItemRef& r, double v) { s.objects[r.index].movable = v != 0; }));
       break;
     }
     case ItemKind::Zone: {
       const bool rect = scene.zones[r.index].shape == ZoneShape::Rect;
       if (rect) {
-#define FIELD_ZONE(key, label, unit, lo, hi, expr)                                              \
-  f.push_back(field(key, label, unit, lo, hi,                                                   \
-                    [](const ink::Scene& s, const ItemRef& r) { return s.zones[r.index].expr; }, \
-                    [](ink::Scene& s, const ItemRef& r, double v) { s.zones[r.index].expr = v; }))
+#define FIELD_ZONE(key, label, unit, lo, hi, expr)                                 \
+  f.push_back(field(                                                               \
+      key, label, unit, lo, hi,                                                    \
+      [](const ink::Scene& s, const ItemRef& r) { return s.zones[r.index].expr; }, \
+      [](ink::Scene& s, const ItemRef& r, double v) { s.zones[r.index].expr = v; }))
         FIELD_ZONE("x", "x", U::Millimetre, -100, 2000, center.x);
         FIELD_ZONE("y", "y", U::Millimetre, -100, 2000, center.y);
         FIELD_ZONE("yaw", "yaw", U::Degree, -180, 180, center.yaw);
@@ -125,24 +145,26 @@ std::vector<PropertyField> fields_of(const ink::Scene& scene, const ItemRef* ite
       } else {
         for (const char* axis : {"x", "y"}) {
           const bool isX = axis[0] == 'x';
-          f.push_back(field(axis, QString("centroid ") + axis, U::Millimetre, -100, 2000,
-                            [isX](const ink::Scene& s, const ItemRef& r) {
-                              const Vec2 c = item_position(s, r);
-                              return isX ? c.x : c.y;
-                            },
-                            [isX](ink::Scene& s, const ItemRef& r, double v) {
-                              const Vec2 c = item_position(s, r);
-                              s = move_items(s, {r}, isX ? v - c.x : 0, isX ? 0 : v - c.y);
-                            }));
+          f.push_back(field(
+              axis, QString("centroid ") + axis, U::Millimetre, -100, 2000,
+              [isX](const ink::Scene& s, const ItemRef& r) {
+                const Vec2 c = item_position(s, r);
+                return isX ? c.x : c.y;
+              },
+              [isX](ink::Scene& s, const ItemRef& r, double v) {
+                const Vec2 c = item_position(s, r);
+                s = move_items(s, {r}, isX ? v - c.x : 0, isX ? 0 : v - c.y);
+              }));
         }
       }
       break;
     }
     case ItemKind::Electrode: {
-#define FIELD_EL(key, label, unit, lo, hi, expr)                                                          \
-  f.push_back(field(key, label, unit, lo, hi,                                                             \
-                    [](const ink::Scene& s, const ItemRef& r) { return s.electrodes.bars[r.index].expr; }, \
-                    [](ink::Scene& s, const ItemRef& r, double v) { s.electrodes.bars[r.index].expr = v; }))
+#define FIELD_EL(key, label, unit, lo, hi, expr)                                             \
+  f.push_back(field(                                                                         \
+      key, label, unit, lo, hi,                                                              \
+      [](const ink::Scene& s, const ItemRef& r) { return s.electrodes.bars[r.index].expr; }, \
+      [](ink::Scene& s, const ItemRef& r, double v) { s.electrodes.bars[r.index].expr = v; }))
       FIELD_EL("x", "x", U::Millimetre, -100, 2000, center.x);
       FIELD_EL("y", "y", U::Millimetre, -100, 2000, center.y);
       FIELD_EL("yaw", "yaw", U::Degree, -180, 180, yaw);
@@ -153,10 +175,11 @@ std::vector<PropertyField> fields_of(const ink::Scene& scene, const ItemRef* ite
       break;
     }
     case ItemKind::Waste: {
-#define FIELD_W(key, label, expr)                                                           \
-  f.push_back(field(key, label, U::Millimetre, -100, 2000,                                  \
-                    [](const ink::Scene& s, const ItemRef&) { return s.waste->expr; },      \
-                    [](ink::Scene& s, const ItemRef&, double v) { s.waste->expr = v; }))
+#define FIELD_W(key, label, expr)                                        \
+  f.push_back(field(                                                     \
+      key, label, U::Millimetre, -100, 2000,                             \
+      [](const ink::Scene& s, const ItemRef&) { return s.waste->expr; }, \
+      [](ink::Scene& s, const ItemRef&, double v) { s.waste->expr = v; }))
       FIELD_W("min.x", "min x", min.x);
       FIELD_W("min.y", "min y", min.y);
       FIELD_W("max.x", "max x", max.x);
@@ -165,9 +188,10 @@ std::vector<PropertyField> fields_of(const ink::Scene& scene, const ItemRef* ite
       break;
     }
     case ItemKind::Stroke:
-      f.push_back(field("width", "ink width", U::Millimetre, 0.5, 20,
-                        [](const ink::Scene& s, const ItemRef& r) { return s.strokes[r.index].width; },
-                        [](ink::Scene& s, const ItemRef& r, double v) { s.strokes[r.index].width = v; }));
+      f.push_back(field(
+          "width", "ink width", U::Millimetre, 0.5, 20,
+          [](const ink::Scene& s, const ItemRef& r) { return s.strokes[r.index].width; },
+          [](ink::Scene& s, const ItemRef& r, double v) { s.strokes[r.index].width = v; }));
       break;
   }
   return f;
@@ -236,16 +260,14 @@ void PropertiesPanel::rebuild() {
       const auto other = fields_of(s, &sel[i]);
       common.erase(std::remove_if(common.begin(), common.end(),
                                   [&](const PropertyField& f) {
-                                    return std::none_of(other.begin(), other.end(),
-                                                        [&](const PropertyField& g) {
-                                                          return g.key == f.key;
-                                                        });
+                                    return std::none_of(
+                                        other.begin(), other.end(),
+                                        [&](const PropertyField& g) { return g.key == f.key; });
                                   }),
                    common.end());
     }
-    title_->setText(sel.size() == 1
-                        ? QString::fromStdString(item_name(s, sel.front()))
-                        : QString("%1 items selected: common fields").arg(sel.size()));
+    title_->setText(sel.size() == 1 ? QString::fromStdString(item_name(s, sel.front()))
+                                    : QString("%1 items selected: common fields").arg(sel.size()));
   }
   QString key;
   for (const auto& f : common) key += f.key + "|";

@@ -72,7 +72,9 @@ void SceneDocument::save(const QString& path) {
   }
 }
 
-std::string SceneDocument::text() const { return ink::serialize_scene(scene_); }
+std::string SceneDocument::text() const {
+  return ink::serialize_scene(scene_);
+}
 
 void SceneDocument::edit(const QString& what, const ink::Scene& after, int mergeKey) {
   if (ink::serialize_scene(after) == ink::serialize_scene(scene_)) return;

@@ -1,8 +1,8 @@
 #include "widgets/scene_edit.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <set>
 
@@ -179,9 +179,10 @@ std::string item_name(const Scene& s, const ItemRef& it) {
   if (!item_exists(s, it)) return "(none)";
   switch (it.kind) {
     case ItemKind::Object:
-      return std::string(to_string(s.objects[it.index].kind)) + " " + s.objects[it.index].id;
+      return std::string(to_string(s.objects[it.index].kind)) + " \"" + s.objects[it.index].id +
+             "\"";
     case ItemKind::Zone:
-      return "forbidden zone " + s.zones[it.index].id;
+      return "forbidden zone \"" + s.zones[it.index].id + "\"";
     case ItemKind::Electrode: {
       const auto& e = s.electrodes.bars[it.index];
       return std::string(e.side == Side::Robot ? "robot " : "power ") +
@@ -276,8 +277,7 @@ Scene delete_items(const Scene& scene, const std::vector<ItemRef>& items) {
     s.objects.erase(s.objects.begin() + *i);
   }
   for (auto i = zones.rbegin(); i != zones.rend(); ++i) s.zones.erase(s.zones.begin() + *i);
-  for (auto i = strokes.rbegin(); i != strokes.rend(); ++i)
-    s.strokes.erase(s.strokes.begin() + *i);
+  for (auto i = strokes.rbegin(); i != strokes.rend(); ++i) s.strokes.erase(s.strokes.begin() + *i);
   auto& oracle = s.task.oracle;
   oracle.erase(std::remove_if(oracle.begin(), oracle.end(),
                               [&](const OracleAction& a) { return gone.count(a.object) > 0; }),

@@ -49,10 +49,12 @@ SceneEditor::SceneEditor(SceneDocument* doc, LivePlanner* planner, QWidget* pare
   plannerBox_->addItem("anyangle", int(ink::PlannerKind::AnyAngle));
   plannerBox_->addItem("paper", int(ink::PlannerKind::Paper));
   plannerBox_->addItem("reference", int(ink::PlannerKind::Reference));
-  plannerBox_->setToolTip("anyangle: fast, taut paths; paper: double-layer A*; reference: slow, near-optimal");
+  plannerBox_->setToolTip(
+      "anyangle: fast, taut paths; paper: double-layer A*; reference: slow, near-optimal");
   bar->addWidget(plannerBox_);
   afterOracle_ = new QCheckBox("Plan after oracle", this);
-  afterOracle_->setToolTip("Show the circuits the paper's episode rule draws after the oracle's moves");
+  afterOracle_->setToolTip(
+      "Show the circuits the paper's episode rule draws after the oracle's moves");
   bar->addWidget(afterOracle_);
   bar->addSeparator();
   bar->addAction("Fit", view_, &SceneView::fitWorkspace);
@@ -61,7 +63,8 @@ SceneEditor::SceneEditor(SceneDocument* doc, LivePlanner* planner, QWidget* pare
   l->addWidget(view_, 1);
   summary_ = new QLabel(this);
   summary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  summary_->setStyleSheet("QLabel { background: #f4f4f0; padding: 3px; border-top: 1px solid #ccc; }");
+  summary_->setStyleSheet(
+      "QLabel { background: #f4f4f0; padding: 3px; border-top: 1px solid #ccc; }");
   summary_->setWordWrap(true);
   l->addWidget(summary_);
   if (planner_) {
@@ -77,12 +80,15 @@ SceneEditor::SceneEditor(SceneDocument* doc, LivePlanner* planner, QWidget* pare
   }
 }
 
-QString SceneEditor::summary() const { return summary_->text(); }
+QString SceneEditor::summary() const {
+  return summary_->text();
+}
 
 void SceneEditor::onPlanned(const PlanOutcome& o) {
   view_->setPlan(o);
   QString html = plan_summary(o).toHtmlEscaped();
-  html.replace("A: ", "<b style='color:#d00'>A</b>: ").replace("B: ", "<b style='color:#14e'>B</b>: ");
+  html.replace("A: ", "<b style='color:#d00'>A</b>: ")
+      .replace("B: ", "<b style='color:#14e'>B</b>: ");
   summary_->setText(html);
   const QString p = plan_problems(o);
   emit message(p.isEmpty() ? QString("planned in %1 ms").arg(o.milliseconds, 0, 'f', 0) : p);
@@ -114,7 +120,8 @@ void SceneEditor::addWaste() {
 void SceneEditor::deleteSelection() {
   const auto sel = doc_->selectedItems();
   if (!deletable(sel)) {
-    if (!sel.empty()) emit message("electrodes cannot be deleted (a scene has four); move them instead");
+    if (!sel.empty())
+      emit message("electrodes cannot be deleted (a scene has four); move them instead");
     return;
   }
   doc_->setSelection({});
@@ -156,16 +163,20 @@ void SceneEditor::paste() {
   if (text.isEmpty()) return;
   std::vector<ItemRef> added;
   try {
-    const ink::Scene s = paste_fragment(doc_->scene(), text.toStdString(), kOffset, -kOffset, &added);
+    const ink::Scene s =
+        paste_fragment(doc_->scene(), text.toStdString(), kOffset, -kOffset, &added);
     if (added.empty()) return;
     doc_->edit("Paste", s);
     doc_->setSelection(QList<ItemRef>(added.begin(), added.end()));
   } catch (const std::exception& e) {
-    emit message(QString("clipboard holds no scene objects: %1").arg(QString::fromStdString(e.what()).left(200)));
+    emit message(QString("clipboard holds no scene objects: %1")
+                     .arg(QString::fromStdString(e.what()).left(200)));
   }
 }
 
-void SceneEditor::setPlanAfterOracle(bool on) { afterOracle_->setChecked(on); }
+void SceneEditor::setPlanAfterOracle(bool on) {
+  afterOracle_->setChecked(on);
+}
 
 void SceneEditor::selectAll() {
   const auto all = all_items(doc_->scene());

@@ -8,21 +8,25 @@
 #include <QMouseEvent>
 #include <QScreen>
 #include <QScrollBar>
-#include <QWheelEvent>
 #include <QSet>
+#include <QWheelEvent>
 #include <cmath>
 #include <cstdio>
 
 namespace ink::widgets {
 namespace {
 
-constexpr int kRoleKind = 0;   ///< ItemKind as int, or -1 for decoration
-constexpr int kRoleIndex = 1;  ///< item index
-constexpr int kRoleHandle = 2; ///< true for the rotate handle
-constexpr double kMm = 1000.0; ///< scene units are millimetres
+constexpr int kRoleKind = 0;    ///< ItemKind as int, or -1 for decoration
+constexpr int kRoleIndex = 1;   ///< item index
+constexpr int kRoleHandle = 2;  ///< true for the rotate handle
+constexpr double kMm = 1000.0;  ///< scene units are millimetres
 
-QPointF mm(Vec2 p) { return {p.x * kMm, p.y * kMm}; }
-QPointF mm(double x, double y) { return {x * kMm, y * kMm}; }
+QPointF mm(Vec2 p) {
+  return {p.x * kMm, p.y * kMm};
+}
+QPointF mm(double x, double y) {
+  return {x * kMm, y * kMm};
+}
 
 QPolygonF polygon(const std::vector<Vec2>& pts) {
   QPolygonF poly;
@@ -30,7 +34,9 @@ QPolygonF polygon(const std::vector<Vec2>& pts) {
   return poly;
 }
 
-QColor qcolor(const ink::Color& c, int alpha = 255) { return QColor(c.r, c.g, c.b, alpha); }
+QColor qcolor(const ink::Color& c, int alpha = 255) {
+  return QColor(c.r, c.g, c.b, alpha);
+}
 
 QColor circuitColor(int c, int alpha = 255) {
   return c == 0 ? QColor(220, 30, 30, alpha) : QColor(30, 80, 230, alpha);
@@ -133,14 +139,18 @@ void SceneView::trueScale() {
   setTransform(QTransform::fromScale(pxPerMm, -pxPerMm));
 }
 
-QPoint SceneView::viewportPoint(double x, double y) const { return mapFromScene(mm(x, y)); }
+QPoint SceneView::viewportPoint(double x, double y) const {
+  return mapFromScene(mm(x, y));
+}
 
 Vec2 SceneView::worldPoint(const QPoint& p) const {
   const QPointF s = mapToScene(p);
   return {s.x() / kMm, s.y() / kMm};
 }
 
-Vec2 SceneView::visibleCentre() const { return worldPoint(viewport()->rect().center()); }
+Vec2 SceneView::visibleCentre() const {
+  return worldPoint(viewport()->rect().center());
+}
 
 void SceneView::scheduleRebuild() {
   // Changes, selection and plans arriving in one event-loop pass are drawn once.
@@ -165,7 +175,9 @@ struct Sig {
     s += ',';
     return *this;
   }
-  Sig& operator<<(const ink::Color& c) { return *this << double(c.r) << double(c.g) << double(c.b); }
+  Sig& operator<<(const ink::Color& c) {
+    return *this << double(c.r) << double(c.g) << double(c.b);
+  }
   Sig& operator<<(const std::vector<Vec2>& pts) {
     for (const auto& p : pts) *this << p.x << p.y;
     return *this;
@@ -174,7 +186,8 @@ struct Sig {
 
 }  // namespace
 
-void SceneView::layer(const std::string& key, const std::string& sig, const std::function<void()>& build) {
+void SceneView::layer(const std::string& key, const std::string& sig,
+                      const std::function<void()>& build) {
   seen_.insert(key);
   auto it = layers_.find(key);
   if (it != layers_.end() && it->second.sig == sig) return;  // unchanged: keep items and caches
@@ -303,8 +316,8 @@ void SceneView::addItemGraphics(const ItemRef& ref) {
       auto* it = scene_.addPolygon(outline, pen, QBrush(qcolor(z.color, 200)));
       tag(it, ref);
       it->setZValue(1);
-      auto* hatch = scene_.addPolygon(outline, Qt::NoPen,
-                                      QBrush(QColor(60, 30, 10, 120), Qt::BDiagPattern));
+      auto* hatch =
+          scene_.addPolygon(outline, Qt::NoPen, QBrush(QColor(60, 30, 10, 120), Qt::BDiagPattern));
       hatch->setZValue(1.1);
       hatch->setAcceptedMouseButtons(Qt::NoButton);
       hatch->setData(kRoleKind, -1);
@@ -339,8 +352,8 @@ void SceneView::addItemGraphics(const ItemRef& ref) {
       detail.setWidthF(1.5);
       const double L = ink::object_length(o);
       if (o.kind == ObjectKind::Prism) {
-        auto* ridge = scene_.addLine(QLineF(mm(local(o.pose, -L / 2, 0)), mm(local(o.pose, L / 2, 0))),
-                                     detail);
+        auto* ridge = scene_.addLine(
+            QLineF(mm(local(o.pose, -L / 2, 0)), mm(local(o.pose, L / 2, 0))), detail);
         ridge->setParentItem(it);
       } else if (o.kind == ObjectKind::Ramp) {
         const double d = o.deck_length / 2, hw = o.size.y / 2;
@@ -398,8 +411,8 @@ void SceneView::addPaths() {
       i == 0 ? p.moveTo(q) : p.lineTo(q);
     }
     const double width = doc_->scene().ink.width * kMm;
-    auto* it = scene_.addPath(p, QPen(circuitColor(c, 200), width, Qt::SolidLine, Qt::RoundCap,
-                                      Qt::RoundJoin));
+    auto* it = scene_.addPath(
+        p, QPen(circuitColor(c, 200), width, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
     it->setZValue(10);
     it->setData(kRoleKind, -1);
     it->setAcceptedMouseButtons(Qt::NoButton);
@@ -411,8 +424,9 @@ void SceneView::addPaths() {
   ghost.setCosmetic(true);
   ghost.setWidthF(1.5);
   for (std::size_t i = 0; i < ghosts_.size(); ++i) {
-    const QColor c = i < plan_.finalScene.objects.size() ? qcolor(plan_.finalScene.objects[i].color, 200)
-                                                          : QColor(150, 150, 150, 200);
+    const QColor c = i < plan_.finalScene.objects.size()
+                         ? qcolor(plan_.finalScene.objects[i].color, 200)
+                         : QColor(150, 150, 150, 200);
     auto* it = scene_.addPolygon(polygon(ghosts_[i]), ghost, QBrush(c));
     it->setZValue(7);
     it->setToolTip("where the oracle leaves this object (the circuits are planned on this layout)");
@@ -457,7 +471,8 @@ void SceneView::addHandle() {
   const auto& s = doc_->scene();
   double extent = 0;
   const Vec2 c = item_position(s, r);
-  for (const auto& p : item_outline(s, r)) extent = std::max(extent, std::hypot(p.x - c.x, p.y - c.y));
+  for (const auto& p : item_outline(s, r))
+    extent = std::max(extent, std::hypot(p.x - c.x, p.y - c.y));
   const double yaw = item_yaw(s, r);
   const Vec2 h = local({c.x, c.y, yaw}, 0, extent + 0.012);
   QPen pen(QColor(255, 140, 0), 0);
@@ -555,7 +570,8 @@ void SceneView::mouseMoveEvent(QMouseEvent* e) {
       break;
     }
     case Gesture::Rotate: {
-      const double a0 = std::atan2(pressScene_.y() / kMm - anchor_.y, pressScene_.x() / kMm - anchor_.x);
+      const double a0 =
+          std::atan2(pressScene_.y() / kMm - anchor_.y, pressScene_.x() / kMm - anchor_.x);
       const double a1 = std::atan2(now.y() / kMm - anchor_.y, now.x() / kMm - anchor_.x);
       double d = a1 - a0;
       if (snap_) {
@@ -720,7 +736,8 @@ void SceneView::drawForeground(QPainter* p, const QRectF&) {
     const int py = mapFromScene(QPointF(0, y)).y();
     const bool big = std::fmod(std::abs(y) + 1e-6, major) < 1e-3;
     p->drawLine(kRuler + 8, py, kRuler + 8 - (big ? 8 : 4), py);
-    if (big && py > kRuler) p->drawText(QRect(0, py - 6, kRuler + 6, 12), Qt::AlignLeft, QString::number(y, 'f', 0));
+    if (big && py > kRuler)
+      p->drawText(QRect(0, py - 6, kRuler + 6, 12), Qt::AlignLeft, QString::number(y, 'f', 0));
   }
   p->drawText(QRect(0, 0, kRuler + 8, kRuler - 4), Qt::AlignCenter, "mm");
   p->restore();

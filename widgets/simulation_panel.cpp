@@ -59,7 +59,9 @@ QString pose(const ink::Pose2& p) {
 }  // namespace
 
 SimulationPanel::SimulationPanel(SceneDocument* doc, QWidget* parent)
-    : QWidget(parent), doc_(doc), session_(std::make_shared<Session>()),
+    : QWidget(parent),
+      doc_(doc),
+      session_(std::make_shared<Session>()),
       stop_(std::make_shared<std::atomic<bool>>(false)) {
   pool_.setMaxThreadCount(1);
   auto* l = new QVBoxLayout(this);
@@ -94,15 +96,19 @@ SimulationPanel::SimulationPanel(SceneDocument* doc, QWidget* parent)
 
   auto* split = new QSplitter(Qt::Horizontal, this);
   table_ = new QTableWidget(0, 6, split);
-  table_->setHorizontalHeaderLabels({"step", "pick", "pick status", "place", "place status", "circuits drawn"});
+  table_->setHorizontalHeaderLabels(
+      {"step", "pick", "pick status", "place", "place status", "circuits drawn"});
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->horizontalHeader()->setStretchLastSection(true);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   image_ = new QLabel(split);
   image_->setAlignment(Qt::AlignCenter);
   image_->setMinimumSize(330, 250);
-  image_->setToolTip("fused colormap of the latest observation, +y up, 2 screen pixels per heightmap pixel");
-  image_->setText("Reset to start an episode of the current scene.\nThe fused colormap of the\nlatest observation is shown here.");
+  image_->setToolTip(
+      "fused colormap of the latest observation, +y up, 2 screen pixels per heightmap pixel");
+  image_->setText(
+      "Reset to start an episode of the current scene.\nThe fused colormap of the\nlatest "
+      "observation is shown here.");
   split->addWidget(table_);
   split->addWidget(image_);
   split->setStretchFactor(0, 3);
@@ -142,12 +148,14 @@ bool SimulationPanel::loadActions(const QString& path) {
   try {
     actions_ = ink::load_actions(path.toStdString());
   } catch (const std::exception& e) {
-    status_->setText(QString("<span style='color:#c00'>%1</span>").arg(QString::fromStdString(e.what()).toHtmlEscaped()));
+    status_->setText(QString("<span style='color:#c00'>%1</span>")
+                         .arg(QString::fromStdString(e.what()).toHtmlEscaped()));
     emit message(QString::fromStdString(e.what()));
     return false;
   }
   fromFile_ = true;
-  actionsLabel_->setText(QString("actions: %1 (%2)").arg(QFileInfo(path).fileName()).arg(actions_.size()));
+  actionsLabel_->setText(
+      QString("actions: %1 (%2)").arg(QFileInfo(path).fileName()).arg(actions_.size()));
   return true;
 }
 
@@ -162,11 +170,17 @@ QString SimulationPanel::stepStatus(int k) const {
   return table_->item(k, 2)->text() + " / " + table_->item(k, 4)->text();
 }
 
-void SimulationPanel::resetEpisode() { submit(true, false); }
+void SimulationPanel::resetEpisode() {
+  submit(true, false);
+}
 
-void SimulationPanel::step() { submit(!started_ || done_, false); }
+void SimulationPanel::step() {
+  submit(!started_ || done_, false);
+}
 
-void SimulationPanel::runAll() { submit(!started_ || done_, true); }
+void SimulationPanel::runAll() {
+  submit(!started_ || done_, true);
+}
 
 void SimulationPanel::stop() {
   stop_->store(true);
@@ -221,7 +235,8 @@ void SimulationPanel::submit(bool reset, bool all) {
             have = env.oracle_action(&r.action);
           }
           if (!have) {
-            r.error = fromFile ? "the action list has no action left" : "the oracle has no step left";
+            r.error =
+                fromFile ? "the action list has no action left" : "the oracle has no step left";
           } else {
             const ink::StepResult s = env.step(r.action);
             r.stepped = true;
@@ -243,14 +258,17 @@ void SimulationPanel::submit(bool reset, bool all) {
         r.error = QString::fromStdString(e.what());
       }
       const bool more = all && r.error.isEmpty() && !r.done && !stop->load();
-      QMetaObject::invokeMethod(this, [this, r, more] {
-        apply(r);
-        if (!more) {
-          busy_ = false;
-          updateButtons();
-        }
-        emit progressed();
-      }, Qt::QueuedConnection);
+      QMetaObject::invokeMethod(
+          this,
+          [this, r, more] {
+            apply(r);
+            if (!more) {
+              busy_ = false;
+              updateButtons();
+            }
+            emit progressed();
+          },
+          Qt::QueuedConnection);
       if (!more) return;
       first = false;
     }
@@ -270,7 +288,8 @@ void SimulationPanel::apply(const Result& r) {
     hasFinal_ = true;
   }
   if (!r.colormap.isNull())
-    image_->setPixmap(QPixmap::fromImage(r.colormap).scaled(r.colormap.size() * 2, Qt::KeepAspectRatio));
+    image_->setPixmap(
+        QPixmap::fromImage(r.colormap).scaled(r.colormap.size() * 2, Qt::KeepAspectRatio));
   if (r.stepped) {
     const int row = table_->rowCount();
     table_->insertRow(row);
@@ -280,10 +299,11 @@ void SimulationPanel::apply(const Result& r) {
                                  .arg(ink::to_string(c.circuit))
                                  .arg(c.length * 1000, 0, 'f', 1)
                                  .arg(c.reward, 0, 'f', 3)
-                           : QString("%1: infeasible (%2)").arg(ink::to_string(c.circuit), QString::fromStdString(c.reason)));
+                           : QString("%1: infeasible (%2)")
+                                 .arg(ink::to_string(c.circuit), QString::fromStdString(c.reason)));
     const QString cells[6] = {QString::number(r.info.step + 1), pose(r.action.pick),
-                              ink::to_string(r.info.pick), pose(r.action.place),
-                              ink::to_string(r.info.place), drawn.join("; ")};
+                              ink::to_string(r.info.pick),      pose(r.action.place),
+                              ink::to_string(r.info.place),     drawn.join("; ")};
     for (int c = 0; c < 6; ++c) {
       auto* it = new QTableWidgetItem(cells[c]);
       if ((c == 2 && r.info.pick != ink::PrimitiveStatus::Ok) ||
@@ -301,7 +321,10 @@ void SimulationPanel::apply(const Result& r) {
     status_->setText(QString("<span style='color:#c00'>%1</span>").arg(r.error.toHtmlEscaped()));
     emit message(r.error);
   } else if (done_) {
-    status_->setText(QString("<b>episode done</b>: %1 of %2 steps, total reward %3").arg(steps_).arg(total_).arg(reward_, 0, 'f', 3));
+    status_->setText(QString("<b>episode done</b>: %1 of %2 steps, total reward %3")
+                         .arg(steps_)
+                         .arg(total_)
+                         .arg(reward_, 0, 'f', 3));
   } else {
     status_->setText(QString("%1 of %2 steps taken").arg(steps_).arg(total_));
   }

@@ -15,7 +15,8 @@ ValidationPanel::ValidationPanel(SceneDocument* doc, QWidget* parent) : QWidget(
   list_->setWordWrap(true);
   l->addWidget(header_);
   l->addWidget(list_, 1);
-  connect(list_, &QListWidget::itemClicked, this, [this](QListWidgetItem* it) { activate(list_->row(it)); });
+  connect(list_, &QListWidget::itemClicked, this,
+          [this](QListWidgetItem* it) { activate(list_->row(it)); });
   connect(doc_, &SceneDocument::changed, this, &ValidationPanel::refresh);
   connect(doc_, &SceneDocument::pathChanged, this, [this] {
     loadIssues_.clear();
@@ -24,7 +25,8 @@ ValidationPanel::ValidationPanel(SceneDocument* doc, QWidget* parent) : QWidget(
   refresh();
 }
 
-void ValidationPanel::showLoadErrors(const QString& file, const std::vector<ink::SceneIssue>& issues) {
+void ValidationPanel::showLoadErrors(const QString& file,
+                                     const std::vector<ink::SceneIssue>& issues) {
   loadFile_ = file;
   loadIssues_ = issues;
   refresh();
@@ -48,8 +50,9 @@ void ValidationPanel::refresh() {
   list_->clear();
   int errors = 0, warnings = 0;
   for (const auto& is : loadIssues_) {
-    auto* it = new QListWidgetItem(QString("%1:%2: %3").arg(loadFile_, QString::fromStdString(is.field),
-                                                           QString::fromStdString(is.reason)));
+    auto* it = new QListWidgetItem(
+        QString("%1:%2: %3")
+            .arg(loadFile_, QString::fromStdString(is.field), QString::fromStdString(is.reason)));
     it->setForeground(QColor(200, 0, 0));
     it->setData(Qt::UserRole, QString::fromStdString(is.field));
     it->setData(Qt::UserRole + 1, false);
@@ -58,9 +61,10 @@ void ValidationPanel::refresh() {
   for (const auto& is : doc_->issues()) {
     const bool err = is.severity == ink::SceneIssue::Severity::Error;
     (err ? errors : warnings)++;
-    auto* it = new QListWidgetItem(QString("%1 %2: %3")
-                                       .arg(err ? "error" : "warning", QString::fromStdString(is.field),
-                                            QString::fromStdString(is.reason)));
+    auto* it =
+        new QListWidgetItem(QString("%1 %2: %3")
+                                .arg(err ? "error" : "warning", QString::fromStdString(is.field),
+                                     QString::fromStdString(is.reason)));
     it->setForeground(err ? QColor(200, 0, 0) : QColor(150, 100, 0));
     it->setData(Qt::UserRole, QString::fromStdString(is.field));
     it->setData(Qt::UserRole + 1, true);
@@ -77,8 +81,12 @@ void ValidationPanel::refresh() {
     h = QString("<b style='color:#c00'>%1 did not load (%2 problems)</b><br>")
             .arg(loadFile_.toHtmlEscaped())
             .arg(loadIssues_.size());
-  h += errors == 0 ? QString("Scene valid%1").arg(warnings ? QString(" (%1 warnings)").arg(warnings) : "")
-                   : QString("<b style='color:#c00'>%1 errors</b>: the scene is not planned until they are fixed").arg(errors);
+  h += errors == 0
+           ? QString("Scene valid%1").arg(warnings ? QString(" (%1 warnings)").arg(warnings) : "")
+           : QString(
+                 "<b style='color:#c00'>%1 errors</b>: the scene is not planned until they are "
+                 "fixed")
+                 .arg(errors);
   header_->setText(h);
   emit errorCountChanged(errors);
 }

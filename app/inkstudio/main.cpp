@@ -41,7 +41,8 @@ int main(int argc, char** argv) {
       "robot sees and simulate the episode.");
   cli.addHelpOption();
   cli.addVersionOption();
-  cli.addPositionalArgument("scene", "scene file to open (default: scenes/real-world-all-in-one.json)");
+  cli.addPositionalArgument("scene",
+                            "scene file to open (default: scenes/real-world-all-in-one.json)");
   QCommandLineOption tab("tab", "start on this tab (Scene, Heightmap, Simulation, ...)", "name");
   QCommandLineOption afterOracle("plan-after-oracle", "plan the circuits after the oracle's moves");
   QCommandLineOption heightmap("heightmap",
@@ -51,7 +52,8 @@ int main(int argc, char** argv) {
                                "source:layer");
   QCommandLineOption simulate("simulate", "run the oracle in the simulation tab at start");
   QCommandLineOption select("select", "select the object with this id", "id");
-  QCommandLineOption quitAfter("quit-after", "close the window after this many milliseconds (smoke tests)", "ms");
+  QCommandLineOption quitAfter("quit-after",
+                               "close the window after this many milliseconds (smoke tests)", "ms");
   cli.addOptions({tab, afterOracle, heightmap, simulate, select, quitAfter});
   cli.process(app);
 
@@ -80,7 +82,8 @@ int main(int argc, char** argv) {
     else
       std::fprintf(stderr, "inkstudio: --heightmap: unknown source %s\n", qPrintable(parts[0]));
   }
-  if (cli.isSet(simulate)) QTimer::singleShot(0, w.simulationPanel(), &ink::widgets::SimulationPanel::runAll);
+  if (cli.isSet(simulate))
+    QTimer::singleShot(0, w.simulationPanel(), &ink::widgets::SimulationPanel::runAll);
   if (cli.isSet(quitAfter)) {
     QTimer::singleShot(cli.value(quitAfter).toInt(), &w, &QWidget::close);
   } else {

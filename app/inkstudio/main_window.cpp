@@ -8,9 +8,9 @@
 #include <QFileInfo>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QScreen>
 #include <QSettings>
 #include <QStandardPaths>
-#include <QScreen>
 #include <QStatusBar>
 #include <QTabWidget>
 #include <algorithm>
@@ -106,13 +106,16 @@ QDockWidget* MainWindow::addDock(const QString& name, QWidget* widget, Qt::DockW
   return dock;
 }
 
-QAction* MainWindow::deviceAction(DeviceAction a) const { return device_[static_cast<int>(a)]; }
+QAction* MainWindow::deviceAction(DeviceAction a) const {
+  return device_[static_cast<int>(a)];
+}
 
 void MainWindow::restoreLayout() {
   QSettings s;
   if (!restoreGeometry(s.value("window/geometry").toByteArray()) && screen()) {
     const QRect avail = screen()->availableGeometry();
-    setGeometry(avail.adjusted(0, 0, -std::max(0, avail.width() - 1800), -std::max(0, avail.height() - 1100)));
+    setGeometry(avail.adjusted(0, 0, -std::max(0, avail.width() - 1800),
+                               -std::max(0, avail.height() - 1100)));
   }
   if (!restoreState(s.value("window/state").toByteArray())) {
     // First start: a slim log, properties above validation.
@@ -213,8 +216,8 @@ bool MainWindow::openFile(const QString& path, bool interactive) {
   } catch (const ink::SceneError& e) {
     QStringList lines;
     for (const auto& is : e.issues())
-      lines << QString("%1:%2: %3").arg(path, QString::fromStdString(is.field),
-                                        QString::fromStdString(is.reason));
+      lines << QString("%1:%2: %3")
+                   .arg(path, QString::fromStdString(is.field), QString::fromStdString(is.reason));
     validation_->showLoadErrors(path, e.issues());
     for (const auto& l : lines) log_->append(ink::LogLevel::Error, l);
     if (auto* d = findChild<QDockWidget*>("ValidationDock")) d->show(), d->raise();
@@ -232,7 +235,8 @@ bool MainWindow::openFile(const QString& path, bool interactive) {
     const QString m = QString::fromStdString(e.what());
     validation_->showLoadErrors(path, {{ink::SceneIssue::Severity::Error, "", m.toStdString()}});
     log_->append(ink::LogLevel::Error, m);
-    auto* box = new QMessageBox(QMessageBox::Warning, "Scene did not load", m, QMessageBox::Ok, this);
+    auto* box =
+        new QMessageBox(QMessageBox::Warning, "Scene did not load", m, QMessageBox::Ok, this);
     box->setAttribute(Qt::WA_DeleteOnClose);
     box->open();
     return false;
@@ -330,9 +334,12 @@ void MainWindow::rebuildRecentMenu() {
   recentMenu_->clear();
   const QStringList r = QSettings().value("recentFiles").toStringList();
   for (const QString& p : r)
-    recentMenu_->addAction(QFileInfo(p).fileName(), this, [this, p] {
-      if (maybeSave()) openFile(p);
-    })->setToolTip(p);
+    recentMenu_
+        ->addAction(QFileInfo(p).fileName(), this,
+                    [this, p] {
+                      if (maybeSave()) openFile(p);
+                    })
+        ->setToolTip(p);
   recentMenu_->setEnabled(!r.isEmpty());
 }
 

@@ -11,7 +11,8 @@ namespace {
 Pose2 parse_pose(const nlohmann::json& j, const std::string& file, const std::string& field) {
   if (!j.is_object()) throw Error(file, field, "expected an object {x, y, yaw}");
   Pose2 p;
-  for (auto [key, dst] : {std::pair<const char*, double*>{"x", &p.x}, {"y", &p.y}, {"yaw", &p.yaw}}) {
+  for (auto [key, dst] :
+       {std::pair<const char*, double*>{"x", &p.x}, {"y", &p.y}, {"yaw", &p.yaw}}) {
     if (!j.contains(key) || !j[key].is_number())
       throw Error(file, field + "." + key, "missing or not a number");
     *dst = j[key].get<double>();

@@ -45,8 +45,10 @@ int main(int argc, char** argv) {
   ink::PlannerKind kind = ink::PlannerKind::AnyAngle;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--seconds") seconds = std::atof(argv[i + 1]);
-    else if (a == "--scene") scene = argv[i + 1];
+    if (a == "--seconds")
+      seconds = std::atof(argv[i + 1]);
+    else if (a == "--scene")
+      scene = argv[i + 1];
     else if (a == "--planner" && !ink::parse_planner(argv[i + 1], &kind))
       return std::fprintf(stderr, "unknown planner %s\n", argv[i + 1]), 2;
   }
@@ -67,7 +69,7 @@ int main(int argc, char** argv) {
   props->setGeometry(1000, 0, 400, 450);
   validation->setGeometry(1000, 450, 400, 450);
   window.show();
-  QTest::qWaitForWindowExposed(&window);
+  if (!QTest::qWaitForWindowExposed(&window)) return std::fprintf(stderr, "window not exposed\n"), 1;
   editor->view()->fitWorkspace();
   planner.setDocument(&doc);
   QElapsedTimer clock;
@@ -78,7 +80,8 @@ int main(int argc, char** argv) {
   const ink::Object start = doc.scene().objects[std::max(cuboid, 0)];
   // Change times by revision, and the latency of each result drawn.
   std::map<quint64, qint64> changedAt;
-  QObject::connect(&doc, &SceneDocument::changed, [&] { changedAt[doc.revision()] = clock.nsecsElapsed(); });
+  QObject::connect(&doc, &SceneDocument::changed,
+                   [&] { changedAt[doc.revision()] = clock.nsecsElapsed(); });
   std::vector<double> latency;
   QObject::connect(&planner, &LivePlanner::planned, [&](const PlanOutcome& o) {
     auto it = changedAt.find(o.revision);
@@ -100,8 +103,8 @@ int main(int argc, char** argv) {
   // The drag: press on the cuboid, move across A (y swings by +-90 mm), release.
   QWidget* port = editor->view()->viewport();
   const QPoint p0 = editor->view()->viewportPoint(start.pose.x, start.pose.y);
-  QMouseEvent press(QEvent::MouseButtonPress, QPointF(p0), QPointF(port->mapToGlobal(p0)), Qt::LeftButton,
-                    Qt::LeftButton, Qt::NoModifier);
+  QMouseEvent press(QEvent::MouseButtonPress, QPointF(p0), QPointF(port->mapToGlobal(p0)),
+                    Qt::LeftButton, Qt::LeftButton, Qt::NoModifier);
   QApplication::sendEvent(port, &press);
   int moves = 0;
   std::vector<double> moveMs;  // handling one mouse move: edit, validation, panels (not the paint)
@@ -113,8 +116,8 @@ int main(int argc, char** argv) {
     const double t = (clock.nsecsElapsed() - t0) / 1e9;
     const QPoint p = editor->view()->viewportPoint(start.pose.x - 0.05 * std::sin(t * 3.1),
                                                    start.pose.y - 0.09 * std::sin(t * 4.7));
-    QMouseEvent move(QEvent::MouseMove, QPointF(p), QPointF(port->mapToGlobal(p)), Qt::NoButton, Qt::LeftButton,
-                     Qt::NoModifier);
+    QMouseEvent move(QEvent::MouseMove, QPointF(p), QPointF(port->mapToGlobal(p)), Qt::NoButton,
+                     Qt::LeftButton, Qt::NoModifier);
     QElapsedTimer handling;
     handling.start();
     QApplication::sendEvent(port, &move);
@@ -124,11 +127,13 @@ int main(int argc, char** argv) {
   last = clock.nsecsElapsed();
   beat.start();
   mover.start();
-  while ((clock.nsecsElapsed() - t0) / 1e9 < seconds) QApplication::processEvents(QEventLoop::WaitForMoreEvents, 5);
+  while ((clock.nsecsElapsed() - t0) / 1e9 < seconds)
+    QApplication::processEvents(QEventLoop::WaitForMoreEvents, 5);
   mover.stop();
-  const QPoint pe = editor->view()->viewportPoint(doc.scene().objects[cuboid].pose.x, doc.scene().objects[cuboid].pose.y);
-  QMouseEvent release(QEvent::MouseButtonRelease, QPointF(pe), QPointF(port->mapToGlobal(pe)), Qt::LeftButton,
-                      Qt::NoButton, Qt::NoModifier);
+  const QPoint pe = editor->view()->viewportPoint(doc.scene().objects[cuboid].pose.x,
+                                                  doc.scene().objects[cuboid].pose.y);
+  QMouseEvent release(QEvent::MouseButtonRelease, QPointF(pe), QPointF(port->mapToGlobal(pe)),
+                      Qt::LeftButton, Qt::NoButton, Qt::NoModifier);
   QApplication::sendEvent(port, &release);
   const quint64 finalRevision = doc.revision();
   const qint64 releasedAt = clock.nsecsElapsed();
@@ -143,18 +148,26 @@ int main(int argc, char** argv) {
   paint.start();
   for (int i = 0; i < 20; ++i) port->repaint();
   const double paintMs = paint.nsecsElapsed() / 1e6 / 20;
-  std::printf("bench_live_planning: scene %s, planner %s, %.1f s drag, %d mouse moves, %d document changes\n",
-              scene.c_str(), ink::to_string(kind), seconds, moves, static_cast<int>(changedAt.size()));
-  std::printf("  GUI-thread stall (heartbeat gap): max %.1f ms, p99 %.1f ms, median %.2f ms over %zu beats (target <= 16 ms)\n",
-              gaps.empty() ? 0 : *std::max_element(gaps.begin(), gaps.end()), percentile(gaps, 0.99),
-              percentile(gaps, 0.5), gaps.size());
-  std::printf("  re-plan latency (change -> drawn, results not superseded): median %.1f ms, p90 %.1f ms, max %.1f ms, %zu drawn\n",
-              percentile(latency, 0.5), percentile(latency, 0.9),
-              latency.empty() ? 0 : *std::max_element(latency.begin(), latency.end()), latency.size());
-  std::printf("  handling one mouse move (edit, validation, properties): median %.2f ms, max %.1f ms\n",
-              percentile(moveMs, 0.5), moveMs.empty() ? 0 : *std::max_element(moveMs.begin(), moveMs.end()));
+  std::printf(
+      "bench_live_planning: scene %s, planner %s, %.1f s drag, %d mouse moves, %d document "
+      "changes\n",
+      scene.c_str(), ink::to_string(kind), seconds, moves, static_cast<int>(changedAt.size()));
+  std::printf(
+      "  GUI-thread stall (heartbeat gap): max %.1f ms, p99 %.1f ms, median %.2f ms over %zu beats "
+      "(target <= 16 ms)\n",
+      gaps.empty() ? 0 : *std::max_element(gaps.begin(), gaps.end()), percentile(gaps, 0.99),
+      percentile(gaps, 0.5), gaps.size());
+  std::printf(
+      "  re-plan latency (change -> drawn, results not superseded): median %.1f ms, p90 %.1f ms, "
+      "max %.1f ms, %zu drawn\n",
+      percentile(latency, 0.5), percentile(latency, 0.9),
+      latency.empty() ? 0 : *std::max_element(latency.begin(), latency.end()), latency.size());
+  std::printf(
+      "  handling one mouse move (edit, validation, properties): median %.2f ms, max %.1f ms\n",
+      percentile(moveMs, 0.5),
+      moveMs.empty() ? 0 : *std::max_element(moveMs.begin(), moveMs.end()));
   std::printf("  scene view repaint %.1f ms (%dx%d px)\n", paintMs, port->width(), port->height());
-  std::printf("  after release: last change drawn %.1f ms later; jobs cancelled %llu\n", finalLatency,
-              static_cast<unsigned long long>(planner.cancelledJobs()));
+  std::printf("  after release: last change drawn %.1f ms later; jobs cancelled %llu\n",
+              finalLatency, static_cast<unsigned long long>(planner.cancelledJobs()));
   return 0;
 }

@@ -43,14 +43,16 @@ TEST(HeightmapView, HoverReadoutGivesTheExactTerrainHeight) {
     test::hover(rig.view.canvas(), rig.view.canvas()->widgetPoint(col, row));
     const QString text = rig.view.readoutText();
     EXPECT_TRUE(text.contains(QString("col %1, row %2").arg(col).arg(row))) << text.toStdString();
-    EXPECT_TRUE(text.contains(QString("height %1 mm").arg(h * 1000, 0, 'f', 2))) << text.toStdString();
+    EXPECT_TRUE(text.contains(QString("height %1 mm").arg(h * 1000, 0, 'f', 2)))
+        << text.toStdString();
     EXPECT_TRUE(text.contains("label obstacle")) << text.toStdString();
     const ink::Vec2 c = exact.center(col, row);
     EXPECT_TRUE(text.contains(QString("x %1 mm").arg(c.x * 1000, 0, 'f', 2))) << text.toStdString();
   }
   // A table pixel near the corner.
   test::hover(rig.view.canvas(), rig.view.canvas()->widgetPoint(100, 10));
-  EXPECT_TRUE(rig.view.readoutText().contains("height 0.00 mm")) << rig.view.readoutText().toStdString();
+  EXPECT_TRUE(rig.view.readoutText().contains("height 0.00 mm"))
+      << rig.view.readoutText().toStdString();
   // Every layer renders without a fused source (difference says what it needs).
   for (int l = 0; l <= 5; ++l) rig.view.setLayer(static_cast<HeightmapView::Layer>(l));
 }

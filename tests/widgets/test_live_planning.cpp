@@ -42,8 +42,10 @@ TEST(LivePlanning, DraggingAnObstacleAcrossCircuitAChangesPathAndReward) {
   const std::vector<ink::Vec3> drawn0 = editor.view()->drawnPath(ink::CircuitId::A);
   ASSERT_GE(drawn0.size(), 2u);
   // A runs straight between robot+ and power+ when nothing is in the way.
-  const ink::Vec2 ta = ink::electrode_tip(doc.scene().electrode(ink::Side::Robot, ink::Polarity::Positive), doc.scene().workspace);
-  const ink::Vec2 tb = ink::electrode_tip(doc.scene().electrode(ink::Side::Power, ink::Polarity::Positive), doc.scene().workspace);
+  const ink::Vec2 ta = ink::electrode_tip(
+      doc.scene().electrode(ink::Side::Robot, ink::Polarity::Positive), doc.scene().workspace);
+  const ink::Vec2 tb = ink::electrode_tip(
+      doc.scene().electrode(ink::Side::Power, ink::Polarity::Positive), doc.scene().workspace);
   EXPECT_GT(a0.reward, 0.99);
   const double lineY = (ta.y + tb.y) / 2;
 
@@ -73,10 +75,12 @@ TEST(LivePlanning, DraggingAnObstacleAcrossCircuitAChangesPathAndReward) {
   ASSERT_EQ(drawn1.size(), a1.path.size());
   bool differs = drawn1.size() != drawn0.size();
   for (std::size_t i = 0; !differs && i < drawn1.size(); ++i)
-    differs = std::abs(drawn1[i].y - drawn0[i].y) > 1e-6 || std::abs(drawn1[i].x - drawn0[i].x) > 1e-6;
+    differs =
+        std::abs(drawn1[i].y - drawn0[i].y) > 1e-6 || std::abs(drawn1[i].x - drawn0[i].x) > 1e-6;
   EXPECT_TRUE(differs);
   // The path keeps out of the box's footprint.
-  for (const auto& p : a1.path) EXPECT_LT(ink::object_height_at(doc.scene().objects[0], {p.x, p.y}), 0);
+  for (const auto& p : a1.path)
+    EXPECT_LT(ink::object_height_at(doc.scene().objects[0], {p.x, p.y}), 0);
   EXPECT_TRUE(editor.summary().contains("total reward"));
 }
 
@@ -110,9 +114,11 @@ TEST(LivePlanning, PlanAfterOracleFollowsThePaperEpisodeRule) {
   ASSERT_TRUE(test::wait_until([&] { return planner.latest().planned; }));
   const double before = planner.latest().plan.total_reward;
   planner.setAfterOracle(true);
-  ASSERT_TRUE(test::wait_until([&] { return planner.latest().planned && planner.latest().afterOracle; }));
+  ASSERT_TRUE(
+      test::wait_until([&] { return planner.latest().planned && planner.latest().afterOracle; }));
   const PlanOutcome o = planner.latest();
-  const ink::EpisodeOutcome direct = ink::run_episode(doc.scene(), doc.scene().task.oracle, ink::PlannerKind::AnyAngle);
+  const ink::EpisodeOutcome direct =
+      ink::run_episode(doc.scene(), doc.scene().task.oracle, ink::PlannerKind::AnyAngle);
   EXPECT_DOUBLE_EQ(o.plan.total_reward, direct.total_reward);
   EXPECT_GT(o.plan.total_reward, before);
   EXPECT_TRUE(o.plan.circuits[0].feasible && o.plan.circuits[1].feasible);

@@ -53,7 +53,9 @@ QMenu* menu(MainWindow& w, const QString& title) {
   return nullptr;
 }
 
-void clearRecovery() { QFile::remove(MainWindow::recoveryPath()); }
+void clearRecovery() {
+  QFile::remove(MainWindow::recoveryPath());
+}
 
 TEST(MainWindow, TabsDocksMenusAndExtensionPoints) {
   clearRecovery();
@@ -68,39 +70,49 @@ TEST(MainWindow, TabsDocksMenusAndExtensionPoints) {
     EXPECT_NE(w.findChild<QDockWidget*>(d), nullptr) << d;
   ASSERT_NE(menu(w, "File"), nullptr);
   EXPECT_EQ(menu_texts(menu(w, "File")),
-            QStringList({"New", "Open...", "Open Recent", "Save", "Save As...", "Export view as PNG...", "Quit"}));
+            QStringList({"New", "Open...", "Open Recent", "Save", "Save As...",
+                         "Export view as PNG...", "Quit"}));
   QStringList edit = menu_texts(menu(w, "Edit"));
-  edit.erase(std::remove_if(edit.begin(), edit.end(), [](const QString& s) { return s.startsWith("Undo") || s.startsWith("Redo"); }), edit.end());
+  edit.erase(
+      std::remove_if(edit.begin(), edit.end(),
+                     [](const QString& s) { return s.startsWith("Undo") || s.startsWith("Redo"); }),
+      edit.end());
   EXPECT_EQ(edit, QStringList({"Cut", "Copy", "Paste", "Delete", "Duplicate", "Select All"}));
   EXPECT_EQ(menu_texts(menu(w, "Scene")),
-            QStringList({"Add cuboid", "Add prism", "Add ramp", "Add forbidden zone", "Add waste zone",
-                         "Generate task scene...", "Validate"}));
+            QStringList({"Add cuboid", "Add prism", "Add ramp", "Add forbidden zone",
+                         "Add waste zone", "Generate task scene...", "Validate"}));
   EXPECT_EQ(menu_texts(menu(w, "Run")),
             QStringList({"Plan circuits", "Run oracle in simulation", "Step", "Reset"}));
   EXPECT_EQ(menu_texts(menu(w, "Device")),
             QStringList({"Connect", "Start emulator", "Approve plan...", "Send", "E-STOP"}));
   // Device actions wait for the Plan and Hardware docks.
-  for (int a = 0; a < 5; ++a) EXPECT_FALSE(w.deviceAction(static_cast<DeviceAction>(a))->isEnabled());
+  for (int a = 0; a < 5; ++a)
+    EXPECT_FALSE(w.deviceAction(static_cast<DeviceAction>(a))->isEnabled());
   w.addDock("Plan", new QLabel("plan"));
   EXPECT_FALSE(w.deviceAction(DeviceAction::Send)->isEnabled());
   w.addDock("Hardware", new QLabel("hardware"));
-  for (int a = 0; a < 5; ++a) EXPECT_TRUE(w.deviceAction(static_cast<DeviceAction>(a))->isEnabled());
+  for (int a = 0; a < 5; ++a)
+    EXPECT_TRUE(w.deviceAction(static_cast<DeviceAction>(a))->isEnabled());
   EXPECT_EQ(w.addCentralTab("3D", new QLabel("3d")), 3);
   EXPECT_TRUE(w.showTab("3d"));
   EXPECT_EQ(tabs->currentIndex(), 3);
   // Every dock, the added ones too, can be restored from the View menu.
   const QStringList view = menu_texts(menu(w, "View"));
-  for (const char* d : {"Properties", "Validation", "Log", "Plan", "Hardware"}) EXPECT_TRUE(view.contains(d)) << d;
+  for (const char* d : {"Properties", "Validation", "Log", "Plan", "Hardware"})
+    EXPECT_TRUE(view.contains(d)) << d;
 }
 
 TEST(MainWindow, TitleShowsFileAndModifiedMark) {
   clearRecovery();
   MainWindow w;
-  ASSERT_TRUE(w.openFile(QString::fromStdString(test::scene_file("real-world-all-in-one.json")), false));
-  EXPECT_TRUE(w.windowTitle().startsWith("real-world-all-in-one.json \u2014")) << w.windowTitle().toStdString();
+  ASSERT_TRUE(
+      w.openFile(QString::fromStdString(test::scene_file("real-world-all-in-one.json")), false));
+  EXPECT_TRUE(w.windowTitle().startsWith("real-world-all-in-one.json \u2014"))
+      << w.windowTitle().toStdString();
   w.document()->setSelection({{ItemKind::Object, 0}});
   w.sceneEditor()->duplicateSelection();
-  EXPECT_TRUE(w.windowTitle().startsWith("real-world-all-in-one.json*")) << w.windowTitle().toStdString();
+  EXPECT_TRUE(w.windowTitle().startsWith("real-world-all-in-one.json*"))
+      << w.windowTitle().toStdString();
   w.document()->undoStack()->undo();
   EXPECT_FALSE(w.windowTitle().contains("*"));
 }
@@ -114,12 +126,14 @@ TEST(MainWindow, FileThatDoesNotLoadIsListedAndTheAppKeepsRunning) {
   const QString bad = dir.filePath("bad.json");
   QFile f(bad);
   ASSERT_TRUE(f.open(QIODevice::WriteOnly));
-  f.write(R"({"format": "inkstudio-scene", "version": 1, "objects": [{"id": "a", "kind": "cone"}]})");
+  f.write(
+      R"({"format": "inkstudio-scene", "version": 1, "objects": [{"id": "a", "kind": "cone"}]})");
   f.close();
   EXPECT_FALSE(w.openFile(bad, false));
   EXPECT_EQ(w.document()->text(), before);  // the open document is kept
   bool listed = false;
-  for (const QString& l : w.validationPanel()->lines()) listed |= l.startsWith(bad + ":objects[0].kind: ");
+  for (const QString& l : w.validationPanel()->lines())
+    listed |= l.startsWith(bad + ":objects[0].kind: ");
   EXPECT_TRUE(listed) << w.validationPanel()->lines().join("\n").toStdString();
   auto* box = w.findChild<QMessageBox*>();
   ASSERT_NE(box, nullptr);

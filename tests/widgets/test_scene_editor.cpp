@@ -131,7 +131,9 @@ TEST(SceneEditor, MouseSelectsWithClickCtrlClickAndRubberBand) {
   const int prism = s.find_object("prism"), cuboid = s.find_object("cuboid");
   ASSERT_GE(prism, 0);
   ASSERT_GE(cuboid, 0);
-  auto at = [&](int i) { return rig.view()->viewportPoint(s.objects[i].pose.x, s.objects[i].pose.y); };
+  auto at = [&](int i) {
+    return rig.view()->viewportPoint(s.objects[i].pose.x, s.objects[i].pose.y);
+  };
   QTest::mouseClick(rig.port(), Qt::LeftButton, Qt::NoModifier, at(prism));
   ASSERT_EQ(rig.doc.selection().size(), 1);
   EXPECT_EQ(rig.doc.selection().front(), (ItemRef{ItemKind::Object, prism}));
@@ -141,7 +143,8 @@ TEST(SceneEditor, MouseSelectsWithClickCtrlClickAndRubberBand) {
   ASSERT_EQ(rig.doc.selection().size(), 1);
   EXPECT_EQ(rig.doc.selection().front(), (ItemRef{ItemKind::Object, cuboid}));
   // Rubber band from outside the table's corner over the whole workspace: everything.
-  const QPoint a = rig.view()->viewportPoint(-0.02, 0.62), b = rig.view()->viewportPoint(0.82, -0.02);
+  const QPoint a = rig.view()->viewportPoint(-0.02, 0.62),
+               b = rig.view()->viewportPoint(0.82, -0.02);
   QTest::mousePress(rig.port(), Qt::LeftButton, Qt::NoModifier, a);
   test::drag_move(rig.port(), (a + b) / 2);
   test::drag_move(rig.port(), b);
@@ -162,10 +165,13 @@ TEST(SceneEditor, RotateHandleTurnsTheItemSnappedTo15Degrees) {
   const ink::Scene& s = rig.doc.scene();
   const ink::Vec2 c = item_position(s, {ItemKind::Object, i});
   double extent = 0;
-  for (const auto& p : item_outline(s, {ItemKind::Object, i})) extent = std::max(extent, std::hypot(p.x - c.x, p.y - c.y));
+  for (const auto& p : item_outline(s, {ItemKind::Object, i}))
+    extent = std::max(extent, std::hypot(p.x - c.x, p.y - c.y));
   const double yaw0 = s.objects[i].pose.yaw, r = extent + 0.012;
   // The handle sits on the item's local +y axis; drag it a quarter turn counter-clockwise.
-  auto at = [&](double a) { return rig.view()->viewportPoint(c.x + r * std::cos(a), c.y + r * std::sin(a)); };
+  auto at = [&](double a) {
+    return rig.view()->viewportPoint(c.x + r * std::cos(a), c.y + r * std::sin(a));
+  };
   const double a0 = yaw0 + M_PI / 2;
   const int commands = rig.doc.undoStack()->count();
   QTest::mousePress(rig.port(), Qt::LeftButton, Qt::NoModifier, at(a0));
@@ -174,8 +180,9 @@ TEST(SceneEditor, RotateHandleTurnsTheItemSnappedTo15Degrees) {
   EXPECT_EQ(rig.doc.undoStack()->count(), commands + 1);
   const double yaw1 = rig.doc.scene().objects[i].pose.yaw;
   const double step = M_PI / 12;
-  EXPECT_NEAR(std::remainder(yaw1, step), 0, 1e-9);                       // on the 15 degree grid
-  EXPECT_LT(std::abs(std::remainder(yaw1 - yaw0 - M_PI / 2, 2 * M_PI)), step / 2 + 0.02);  // a quarter turn
+  EXPECT_NEAR(std::remainder(yaw1, step), 0, 1e-9);  // on the 15 degree grid
+  EXPECT_LT(std::abs(std::remainder(yaw1 - yaw0 - M_PI / 2, 2 * M_PI)),
+            step / 2 + 0.02);  // a quarter turn
 }
 
 TEST(SceneEditor, InvalidEditIsListedWithItsPathAndNeverPlanned) {
@@ -273,7 +280,8 @@ TEST(SceneEdit, DeletingAnObjectDropsItsOracleMoves) {
   const ink::Scene d = delete_items(s, {{ItemKind::Object, i}});
   EXPECT_EQ(d.objects.size(), s.objects.size() - 1);
   for (const auto& a : d.task.oracle) EXPECT_NE(a.object, s.task.oracle.front().object);
-  for (const auto& is : ink::validate_scene(d)) EXPECT_NE(is.field.rfind("task", 0), 0u) << is.field;
+  for (const auto& is : ink::validate_scene(d))
+    EXPECT_NE(is.field.rfind("task", 0), 0u) << is.field;
 }
 
 }  // namespace
