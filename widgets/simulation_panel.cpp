@@ -286,6 +286,7 @@ void SimulationPanel::apply(const Result& r) {
   if (!r.scene.electrodes.bars.empty()) {
     final_ = r.scene;
     hasFinal_ = true;
+    if (r.reset || r.stepped) emit worldUpdated(final_, r.info);
   }
   if (!r.colormap.isNull())
     image_->setPixmap(

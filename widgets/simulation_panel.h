@@ -62,6 +62,9 @@ class SimulationPanel : public QWidget {
   void openScene(const ink::Scene& scene);
   /// Reset or a step finished (UI updated).
   void progressed();
+  /// The simulated world after a reset or a step, read back into a scene (for other views,
+  /// e.g. a 3D preview), with the step's info (default-constructed after a reset).
+  void worldUpdated(const ink::Scene& world, const ink::StepInfo& info);
 
  private:
   struct Session;

@@ -17,6 +17,13 @@ TEST(SimulationPanel, OracleRunsStepByStepToTheReward) {
   SceneDocument doc;
   doc.reset(ink::load_scene(test::scene_file("remove-obstacle.json")), QString());
   SimulationPanel panel(&doc);
+  int worlds = 0;
+  std::size_t lastObjects = 0;
+  QObject::connect(&panel, &SimulationPanel::worldUpdated,
+                   [&](const ink::Scene& w, const ink::StepInfo&) {
+                     ++worlds;
+                     lastObjects = w.objects.size();
+                   });
   panel.show();
   panel.resetEpisode();
   ASSERT_TRUE(test::wait_until([&] { return !panel.busy(); }, 120000));
@@ -26,6 +33,7 @@ TEST(SimulationPanel, OracleRunsStepByStepToTheReward) {
   ASSERT_TRUE(test::wait_until([&] { return !panel.busy(); }, 120000));
   EXPECT_EQ(panel.stepsTaken(), 1);
   EXPECT_EQ(panel.stepStatus(0), "ok / ok");
+  EXPECT_EQ(worlds, 2);  // the world after the reset and after the step
   panel.runAll();
   ASSERT_TRUE(test::wait_until([&] { return !panel.busy(); }, 120000));
   EXPECT_TRUE(panel.done());
@@ -33,6 +41,7 @@ TEST(SimulationPanel, OracleRunsStepByStepToTheReward) {
   EXPECT_GT(panel.reward(), 0.5);
   ASSERT_NE(panel.finalScene(), nullptr);
   EXPECT_EQ(panel.finalScene()->objects.size(), doc.scene().objects.size());
+  EXPECT_EQ(lastObjects, doc.scene().objects.size());
 }
 
 TEST(SimulationPanel, BadActionsFileIsReportedAndKeepsTheOracle) {
