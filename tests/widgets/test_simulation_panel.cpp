@@ -5,6 +5,7 @@
 #include <QFile>
 #include <QTemporaryDir>
 #include <QTest>
+#include <cmath>
 
 #include "core/scene/scene_io.h"
 #include "tests/widgets/widget_test_util.h"
@@ -42,6 +43,40 @@ TEST(SimulationPanel, OracleRunsStepByStepToTheReward) {
   ASSERT_NE(panel.finalScene(), nullptr);
   EXPECT_EQ(panel.finalScene()->objects.size(), doc.scene().objects.size());
   EXPECT_EQ(lastObjects, doc.scene().objects.size());
+}
+
+TEST(SimulationPanel, ActionsFromAFileRunInsteadOfTheOracle) {
+  SceneDocument doc;
+  const ink::Scene s = ink::load_scene(test::scene_file("remove-obstacle.json"));
+  doc.reset(s, QString());
+  ASSERT_EQ(s.task.oracle.size(), 1u);
+  const ink::Object& o = s.objects[s.find_object(s.task.oracle[0].object)];
+  // Pick the obstacle where it stands (fingers close across the yaw axis, so the yaw turns by
+  // 90 degrees when the object is narrower along its x), place it where the oracle would; written
+  // in the `inkctl sim --actions` format.
+  const double yaw = ink::object_length(o) < o.size.y ? o.pose.yaw + M_PI / 2 : o.pose.yaw;
+  QTemporaryDir dir;
+  const QString p = dir.filePath("actions.json");
+  QFile f(p);
+  ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+  f.write(
+      QString(
+          R"({"actions": [{"pick": {"x": %1, "y": %2, "yaw": %3}, "place": {"x": %4, "y": %5, "yaw": %6}}]})")
+          .arg(o.pose.x, 0, 'g', 17)
+          .arg(o.pose.y, 0, 'g', 17)
+          .arg(yaw, 0, 'g', 17)
+          .arg(s.task.oracle[0].place.x, 0, 'g', 17)
+          .arg(s.task.oracle[0].place.y, 0, 'g', 17)
+          .arg(s.task.oracle[0].place.yaw + (yaw - o.pose.yaw), 0, 'g', 17)
+          .toUtf8());
+  f.close();
+  SimulationPanel panel(&doc);
+  ASSERT_TRUE(panel.loadActions(p));
+  panel.runAll();
+  ASSERT_TRUE(test::wait_until([&] { return !panel.busy(); }, 120000));
+  EXPECT_EQ(panel.stepsTaken(), 1);
+  EXPECT_TRUE(panel.stepStatus(0).startsWith("ok")) << panel.stepStatus(0).toStdString();
+  EXPECT_TRUE(panel.done());
 }
 
 TEST(SimulationPanel, BadActionsFileIsReportedAndKeepsTheOracle) {
