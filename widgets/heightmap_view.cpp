@@ -318,6 +318,8 @@ bool HeightmapView::loadCapture(const QString& dir) {
     ink::HeightmapFusion fusion(cap.cameras, doc_->scene().workspace);
     fused_ = fusion.fuse(cap.images);
     images_ = cap.images;
+    cameraNames_.clear();
+    for (const auto& c : cap.cameras) cameraNames_.push_back(QString::fromStdString(c.name()));
     captureDir_ = dir;
   } catch (const std::exception& e) {
     status_->setText(QString("<span style='color:#c00'>%1</span>")
@@ -381,6 +383,9 @@ void HeightmapView::observe() {
           } else {
             fused_ = std::move(obs.heightmap);
             images_ = std::move(obs.images);
+            cameraNames_.clear();
+            for (const auto& c : ink::default_rig_cameras())
+              cameraNames_.push_back(QString::fromStdString(c.name()));
             status_->setText(QString("fused from %1 cameras, %2 pixels hole-filled, %3 empty")
                                  .arg(images_.size())
                                  .arg(fused_->filled)
@@ -526,13 +531,26 @@ void HeightmapView::showCameras() {
     delete it->widget();
     delete it;
   }
-  for (const auto& im : images_) {
+  // One captioned thumbnail.
+  auto thumb = [this](const QImage& img, const QString& caption, const QString& tip) {
+    auto* box = new QWidget;
+    auto* v = new QVBoxLayout(box);
+    v->setContentsMargins(0, 0, 0, 0);
+    v->setSpacing(1);
+    auto* pic = new QLabel;
+    pic->setPixmap(QPixmap::fromImage(img).scaledToHeight(112, Qt::SmoothTransformation));
+    pic->setToolTip(tip);
+    auto* cap = new QLabel(caption);
+    cap->setAlignment(Qt::AlignCenter);
+    v->addWidget(pic);
+    v->addWidget(cap);
+    strip_->addWidget(box);
+  };
+  for (std::size_t k = 0; k < images_.size(); ++k) {
+    const auto& im = images_[k];
     if (im.width <= 0 || im.height <= 0) continue;
-    auto* colour = new QLabel;
-    colour->setPixmap(QPixmap::fromImage(fromRgb(im.rgb, im.width, im.height, false))
-                          .scaledToHeight(128, Qt::SmoothTransformation));
-    colour->setToolTip("colour");
-    strip_->addWidget(colour);
+    const QString name = k < cameraNames_.size() ? cameraNames_[k] : QString("camera %1").arg(k);
+    thumb(fromRgb(im.rgb, im.width, im.height, false), name + " colour", name + ": colour image");
     float mx = 0, mn = 1e9;
     for (float d : im.depth)
       if (d > 0) mx = std::max(mx, d), mn = std::min(mn, d);
@@ -540,12 +558,11 @@ void HeightmapView::showCameras() {
     for (int r = 0; r < im.height; ++r)
       for (int c = 0; c < im.width; ++c) {
         const float d = im.depth[static_cast<std::size_t>(r) * im.width + c];
-        depth.setPixel(c, r, d <= 0 ? qRgb(0, 0, 0) : turbo(mx > mn ? (mx - d) / (mx - mn) : 0.5));
+        reinterpret_cast<QRgb*>(depth.scanLine(r))[c] =
+            d <= 0 ? qRgb(0, 0, 0) : turboFast(mx > mn ? (mx - d) / (mx - mn) : 0.5);
       }
-    auto* dl = new QLabel;
-    dl->setPixmap(QPixmap::fromImage(depth).scaledToHeight(128, Qt::SmoothTransformation));
-    dl->setToolTip(QString("depth %1..%2 m (near = red)").arg(mn, 0, 'f', 2).arg(mx, 0, 'f', 2));
-    strip_->addWidget(dl);
+    thumb(depth, QString("%1 depth %2\u2013%3 m").arg(name).arg(mn, 0, 'f', 2).arg(mx, 0, 'f', 2),
+          name + ": depth, near = red, no return = black");
   }
   if (auto* strip = findChild<QWidget*>("cameraStrip"))
     strip->setFixedHeight(images_.empty() ? 34 : 150);

@@ -119,6 +119,7 @@ class HeightmapView : public QWidget {
   ink::Terrain terrain_;
   std::optional<ink::FusedHeightmap> fused_;
   std::vector<ink::RgbdImage> images_;
+  std::vector<QString> cameraNames_;
   QString captureDir_;
   bool observing_ = false;
   quint64 observeRequest_ = 0;
