@@ -54,6 +54,10 @@ MainWindow::MainWindow() {
 
   buildMenus();
   planner_->setDocument(doc_);
+  // Panels of other issues are added here, one line each, with addCentralTab("3D", ...),
+  // addDock("Plan", ...), addDock("Hardware", ...) (which enables the Device menu; connect
+  // deviceAction(...) to them), later addCentralTab("Policy", ...) and addDock("Training", ...).
+  // They read document() (changed) and planner() (planned); see docs/app.md.
 
   connect(editor_, &SceneEditor::message, this,
           [this](const QString& m) { statusBar()->showMessage(m, 8000); });
@@ -100,10 +104,17 @@ QDockWidget* MainWindow::addDock(const QString& name, QWidget* widget, Qt::DockW
   dock->setWidget(widget);
   addDockWidget(area, dock);
   if (viewMenu_) viewMenu_->addAction(dock->toggleViewAction());
-  if (findChild<QDockWidget*>("PlanDock") && findChild<QDockWidget*>("HardwareDock"))
-    for (QAction* a : device_)
-      if (a) a->setEnabled(true);
+  updateDeviceActions();
   return dock;
+}
+
+void MainWindow::updateDeviceActions() {
+  const bool ready = findChild<QDockWidget*>("PlanDock") && findChild<QDockWidget*>("HardwareDock");
+  for (QAction* a : device_)
+    if (a) {
+      a->setEnabled(ready);
+      a->setToolTip(ready ? QString() : "needs the Plan and Hardware docks");
+    }
 }
 
 QAction* MainWindow::deviceAction(DeviceAction a) const {
@@ -195,9 +206,8 @@ void MainWindow::buildMenus() {
   const char* names[5] = {"&Connect", "Start &emulator", "&Approve plan...", "&Send", "E-&STOP"};
   for (int i = 0; i < 5; ++i) {
     device_[i] = device->addAction(names[i]);
-    device_[i]->setEnabled(false);
-    device_[i]->setToolTip("needs the Plan and Hardware docks");
   }
+  updateDeviceActions();
   device_[int(DeviceAction::EStop)]->setShortcut(QKeySequence(Qt::Key_Escape));
   device_[int(DeviceAction::EStop)]->setShortcutContext(Qt::ApplicationShortcut);
 

@@ -45,7 +45,8 @@ class MainWindow : public QMainWindow {
   /// Device menu.
   QDockWidget* addDock(const QString& name, QWidget* widget,
                        Qt::DockWidgetArea area = Qt::RightDockWidgetArea);
-  /// The Device menu action `a` (for the code that wires the Hardware and Plan docks).
+  /// The Device menu action `a` (for the code that wires the Hardware and Plan docks). The
+  /// actions exist from construction on.
   QAction* deviceAction(DeviceAction a) const;
   /// Restores dock layout and geometry from QSettings (call after every dock was added).
   void restoreLayout();
@@ -77,6 +78,7 @@ class MainWindow : public QMainWindow {
 
  private:
   void buildMenus();
+  void updateDeviceActions();
   bool maybeSave();
   bool save();
   bool saveAs();
