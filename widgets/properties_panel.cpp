@@ -226,6 +226,10 @@ QStringList PropertiesPanel::shownKeys() const {
 }
 
 bool PropertiesPanel::applyValue(const QString& key, double displayValue) {
+  // Only the fields shown (those every selected item has) can be edited.
+  if (std::none_of(fields_.begin(), fields_.end(),
+                   [&](const PropertyField& f) { return f.key == key; }))
+    return false;
   ink::Scene s = doc_->scene();
   bool any = false;
   const auto sel = doc_->selectedItems();

@@ -34,7 +34,8 @@ class PropertiesPanel : public QWidget {
  public:
   explicit PropertiesPanel(SceneDocument* doc, QWidget* parent = nullptr);
   /// Sets field `key` of every selected item (or the scene) to `value` in display units
-  /// (mm, degrees) as one command; false when no selected item has the field.
+  /// (mm, degrees) as one command; false when the field is not shown (not common to the
+  /// whole selection).
   bool applyValue(const QString& key, double displayValue);
   /// The keys of the fields now shown.
   QStringList shownKeys() const;

@@ -257,6 +257,35 @@ TEST(SceneEditor, CopyPasteBetweenScenesDuplicateDelete) {
   EXPECT_EQ(b.doc.scene().electrodes.bars.size(), 4u);  // bars are never deleted
 }
 
+TEST(SceneEditor, PropertiesOfSeveralItemsEditTheirCommonFieldsAsOneCommand) {
+  SceneDocument doc;
+  doc.reset(ink::load_scene(test::scene_file("real-world-all-in-one.json")), QString());
+  PropertiesPanel props(&doc);
+  const int cuboid = doc.scene().find_object("cuboid"), ramp = doc.scene().find_object("ramp");
+  doc.setSelection({{ItemKind::Object, cuboid}, {ItemKind::Object, ramp}});
+  QStringList keys = props.shownKeys();
+  EXPECT_TRUE(keys.contains("size.z"));
+  EXPECT_TRUE(keys.contains("yaw"));
+  EXPECT_FALSE(keys.contains("size.x"));       // a ramp's length follows from deck and slopes
+  EXPECT_FALSE(keys.contains("deck_length"));  // the cuboid has none
+  const int commands = doc.undoStack()->count();
+  ASSERT_TRUE(props.applyValue("size.z", 40));  // mm
+  EXPECT_EQ(doc.undoStack()->count(), commands + 1);
+  EXPECT_DOUBLE_EQ(doc.scene().objects[cuboid].size.z, 0.04);
+  EXPECT_DOUBLE_EQ(doc.scene().objects[ramp].size.z, 0.04);
+  ASSERT_TRUE(props.applyValue("yaw", 90));  // degrees shown, radians stored
+  EXPECT_DOUBLE_EQ(doc.scene().objects[ramp].pose.yaw, M_PI / 2);
+  // An object and an electrode bar share only the pose.
+  doc.setSelection({{ItemKind::Object, cuboid}, {ItemKind::Electrode, 0}});
+  keys = props.shownKeys();
+  EXPECT_EQ(keys, QStringList({"x", "y", "yaw"}));
+  EXPECT_FALSE(props.applyValue("size.z", 10));
+  // Nothing selected: the scene's parameters.
+  doc.setSelection({});
+  ASSERT_TRUE(props.applyValue("ink.width", 3));
+  EXPECT_DOUBLE_EQ(doc.scene().ink.width, 0.003);
+}
+
 TEST(SceneEdit, FieldPathsNameTheirItems) {
   ItemRef r;
   ASSERT_TRUE(item_for_field("objects[12].size.x", &r));
