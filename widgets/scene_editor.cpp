@@ -4,6 +4,7 @@
 #include <QCheckBox>
 #include <QClipboard>
 #include <QComboBox>
+#include <QHBoxLayout>
 #include <QLabel>
 #include <QMimeData>
 #include <QToolBar>
@@ -61,22 +62,27 @@ SceneEditor::SceneEditor(SceneDocument* doc, LivePlanner* planner, QWidget* pare
   bar->addAction("1:1", view_, &SceneView::trueScale)->setToolTip("True scale on this screen");
   l->addWidget(bar);
   l->addWidget(view_, 1);
-  summary_ = new QLabel(this);
+  // The strip never changes its size with its text: no relayout of the view while dragging.
+  auto* strip = new QWidget(this);
+  strip->setStyleSheet("QWidget { background: #f4f4f0; } QLabel { padding: 3px; }");
+  auto* row = new QHBoxLayout(strip);
+  row->setContentsMargins(0, 0, 0, 0);
+  busy_ = new QLabel(strip);
+  busy_->setFixedWidth(busy_->fontMetrics().horizontalAdvance("planning\u2026") + 12);
+  summary_ = new QLabel(strip);
   summary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  summary_->setStyleSheet(
-      "QLabel { background: #f4f4f0; padding: 3px; border-top: 1px solid #ccc; }");
-  summary_->setWordWrap(true);
-  l->addWidget(summary_);
+  summary_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+  summary_->setFixedHeight(summary_->fontMetrics().height() + 8);
+  row->addWidget(summary_, 1);
+  row->addWidget(busy_);
+  l->addWidget(strip);
   if (planner_) {
     connect(plannerBox_, &QComboBox::currentIndexChanged, this, [this] {
       planner_->setPlanner(static_cast<ink::PlannerKind>(plannerBox_->currentData().toInt()));
     });
     connect(afterOracle_, &QCheckBox::toggled, planner_, &LivePlanner::setAfterOracle);
     connect(planner_, &LivePlanner::planned, this, &SceneEditor::onPlanned);
-    connect(planner_, &LivePlanner::started, this, [this] {
-      if (!summary_->text().startsWith("planning"))
-        summary_->setText("planning\u2026 " + summary_->text());
-    });
+    connect(planner_, &LivePlanner::started, this, [this] { busy_->setText("planning\u2026"); });
   }
 }
 
@@ -90,6 +96,8 @@ void SceneEditor::onPlanned(const PlanOutcome& o) {
   html.replace("A: ", "<b style='color:#d00'>A</b>: ")
       .replace("B: ", "<b style='color:#14e'>B</b>: ");
   summary_->setText(html);
+  summary_->setToolTip(plan_summary(o));
+  busy_->setText(planner_ && planner_->busy() ? "planning\u2026" : "");
   const QString p = plan_problems(o);
   emit message(p.isEmpty() ? QString("planned in %1 ms").arg(o.milliseconds, 0, 'f', 0) : p);
 }

@@ -58,6 +58,7 @@ class SceneEditor : public QWidget {
   QPointer<LivePlanner> planner_;
   SceneView* view_ = nullptr;
   QLabel* summary_ = nullptr;
+  QLabel* busy_ = nullptr;
   QComboBox* plannerBox_ = nullptr;
   QCheckBox* afterOracle_ = nullptr;
 };

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <map>
 #include <vector>
 
@@ -69,7 +70,8 @@ int main(int argc, char** argv) {
   props->setGeometry(1000, 0, 400, 450);
   validation->setGeometry(1000, 450, 400, 450);
   window.show();
-  if (!QTest::qWaitForWindowExposed(&window)) return std::fprintf(stderr, "window not exposed\n"), 1;
+  if (!QTest::qWaitForWindowExposed(&window))
+    return std::fprintf(stderr, "window not exposed\n"), 1;
   editor->view()->fitWorkspace();
   planner.setDocument(&doc);
   QElapsedTimer clock;
@@ -88,16 +90,26 @@ int main(int argc, char** argv) {
     if (it != changedAt.end()) latency.push_back((clock.nsecsElapsed() - it->second) / 1e6);
   });
 
-  // Heartbeat.
-  std::vector<double> gaps;
+  // Heartbeat: wall-clock gap between beats, and the GUI thread's own CPU time in that gap (the
+  // rest of a long gap is time the OS gave to other processes).
+  auto threadCpu = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+  };
+  std::vector<double> gaps, gapCpu;
+  double lastCpu = threadCpu();
   qint64 last = clock.nsecsElapsed();
   QTimer beat;
   beat.setTimerType(Qt::PreciseTimer);
   beat.setInterval(1);
   QObject::connect(&beat, &QTimer::timeout, [&] {
     const qint64 now = clock.nsecsElapsed();
+    const double cpu = threadCpu();
     gaps.push_back((now - last) / 1e6);
+    gapCpu.push_back(cpu - lastCpu);
     last = now;
+    lastCpu = cpu;
   });
 
   // The drag: press on the cuboid, move across A (y swings by +-90 mm), release.
@@ -125,6 +137,7 @@ int main(int argc, char** argv) {
     ++moves;
   });
   last = clock.nsecsElapsed();
+  lastCpu = threadCpu();
   beat.start();
   mover.start();
   while ((clock.nsecsElapsed() - t0) / 1e9 < seconds)
@@ -157,6 +170,13 @@ int main(int argc, char** argv) {
       "(target <= 16 ms)\n",
       gaps.empty() ? 0 : *std::max_element(gaps.begin(), gaps.end()), percentile(gaps, 0.99),
       percentile(gaps, 0.5), gaps.size());
+  const std::size_t worst =
+      gaps.empty() ? 0 : std::max_element(gaps.begin(), gaps.end()) - gaps.begin();
+  std::printf(
+      "  longest gap: %.1f ms wall, of which %.1f ms GUI-thread CPU (the rest: other processes "
+      "had the core); most GUI-thread CPU in one gap %.1f ms\n",
+      gaps.empty() ? 0 : gaps[worst], gapCpu.empty() ? 0 : gapCpu[worst],
+      gapCpu.empty() ? 0 : *std::max_element(gapCpu.begin(), gapCpu.end()));
   std::printf(
       "  re-plan latency (change -> drawn, results not superseded): median %.1f ms, p90 %.1f ms, "
       "max %.1f ms, %zu drawn\n",
