@@ -21,10 +21,12 @@ double since(Clock::time_point t) {
 }
 
 /// Why a controller state reported while streaming is a fault, or "" for Idle, Run, Jog and
-/// Home (the states a stream drives the controller through; this host asks for no hold).
-std::string state_fault(const std::string& state) {
+/// Home (the states a stream drives the controller through) and, while the operator holds the
+/// feed (`hold_asked`), Hold.
+std::string state_fault(const std::string& state, bool hold_asked = false) {
   auto is = [&](const char* s) { return state.rfind(s, 0) == 0; };
   if (state == "Idle" || state == "Run" || state == "Jog" || state == "Home") return "";
+  if (hold_asked && is("Hold")) return "";
   if (is("Door"))
     return "safety door open (state " + state +
            "): motion held and spindle off; close it, "
@@ -246,6 +248,7 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
                                   long from, const CancelToken* cancel,
                                   const ProgressFn& progress) {
   StreamReport rep;
+  operator_hold_.store(false);  // a hold of an earlier run does not carry over
   const auto t0 = Clock::now();
   rep.last_acked = from - 1;
   if (alarmed()) {
@@ -447,7 +450,7 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
             return fault(FaultKind::UnexpectedReset, ch->name(),
                          ch->name() + ": device reset itself (\"" + r.text + "\")");
           case GrblReply::Kind::Status: {
-            const std::string why = state_fault(r.state);
+            const std::string why = state_fault(r.state, operator_hold_.load());
             if (!why.empty()) return fault(FaultKind::State, ch->name(), ch->name() + ": " + why);
             if (ch == &arm_) {
               if (!r.idle()) arm_alive = Clock::now();

@@ -101,6 +101,9 @@ class ProgramStreamer {
                    const CancelToken* cancel = nullptr, const ProgressFn& progress = {});
   /// Asks a running (or the next) run() to E-STOP. Thread-safe.
   void request_estop();
+  /// The operator holds the feed (a GUI's Pause sends '!'; Resume sends '~' and clears it):
+  /// while set, a Hold state is expected rather than a fault. Thread-safe.
+  void set_operator_hold(bool held) { operator_hold_.store(held); }
   /// E-STOP now, from the owning thread.
   void estop();
 
@@ -115,6 +118,7 @@ class ProgramStreamer {
   StreamerOptions o_;
   SessionLog* log_;
   std::atomic<bool> estop_{false};
+  std::atomic<bool> operator_hold_{false};
   bool needs_restore_ = false;  ///< the devices were stopped by a reset: restore before streaming
   std::vector<GrblChannel*> alarmed_;  ///< devices connect() found in alarm
 };

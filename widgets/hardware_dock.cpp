@@ -169,8 +169,13 @@ class DeviceLink : public QObject {
     }
     QMetaObject::invokeMethod(this, &DeviceLink::estopNow, Qt::QueuedConnection);
   }
-  /// A real-time byte to every open device (feed hold '!', resume '~').
+  /// A real-time byte to every open device (feed hold '!', resume '~'). The running stream
+  /// is told of the operator's hold first, so the Hold it causes is not taken for a fault.
   void requestRealtime(char c) {
+    if (c == '!' || c == '~') {
+      std::lock_guard<std::mutex> lock(streamer_mutex_);
+      if (streamer_) streamer_->set_operator_hold(c == '!');
+    }
     {
       std::lock_guard<std::mutex> lock(taps_mutex_);
       for (auto& p : ports_)

@@ -143,7 +143,7 @@ void PlanDock::setScene(const ink::Scene& scene) {
   }
 }
 
-void PlanDock::setActions(const std::vector<ink::PickPlace>& actions, const QString& source) {
+void PlanDock::setActions(const std::vector<ink::Action>& actions, const QString& source) {
   actions_ = actions;
   actions_source_ = source;
   refresh();
@@ -196,7 +196,7 @@ void PlanDock::makePlan() {
   cancel_ = std::make_shared<ink::CancelToken>();
   const int gen = ++generation_;
   const ink::Scene scene = scene_;
-  const std::vector<ink::PickPlace> actions = actions_;
+  const std::vector<ink::Action> actions = actions_;
   const ink::PlanBuilderOptions options = options_;
   ink::ProgramOptions po;
   po.rig = rig_;

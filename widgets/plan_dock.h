@@ -40,7 +40,7 @@ class PlanDock : public QDockWidget {
   void setScene(const ink::Scene& scene);
   /// A loaded action list (`inkctl sim --actions` format, parsed by core); empty = the scene's
   /// oracle. Takes effect at the next "Make plan".
-  void setActions(const std::vector<ink::PickPlace>& actions, const QString& source = {});
+  void setActions(const std::vector<ink::Action>& actions, const QString& source = {});
   /// Planner and stroke parameters of the next "Make plan".
   void setBuilderOptions(const ink::PlanBuilderOptions& options);
   /// The rig the G-code listing and validation are for (the hardware dock's rig).
@@ -98,7 +98,7 @@ class PlanDock : public QDockWidget {
 
   ink::Scene scene_;
   bool has_scene_ = false;
-  std::vector<ink::PickPlace> actions_;
+  std::vector<ink::Action> actions_;
   QString actions_source_;
   ink::PlanBuilderOptions options_;
   ink::RigProfile rig_ = ink::RigProfile::ArmAndPump;

@@ -17,6 +17,7 @@
 #include "core/scene/scene_io.h"
 #include "core/sim/arm_controller.h"
 #include "core/sim/arm_kinematics.h"
+#include "core/sim/environment.h"
 #include "core/sim/robot_model.h"
 #include "core/terrain/terrain.h"
 #include "core/util/error.h"
@@ -58,14 +59,6 @@ constexpr const char* kBaseLink = "j2n6s200_link_base";
 constexpr const char* kToolLink = "j2n6s200_end_effector";
 constexpr double kFingersClosed = 1.2;
 
-/// The bundled robot, by the rule of ink::Environment::default_urdf() ($INK_RESOURCE_DIR, else
-/// the source tree's resources/). environment.h cannot be included here: its ink::PickPlace
-/// (core/sim) clashes with ink::PickPlace of core/program/drawing_plan.h.
-std::string default_urdf() {
-  const char* dir = std::getenv("INK_RESOURCE_DIR");
-  return std::string(dir && *dir ? dir : INK_RESOURCE_DIR) + "/robots/j2n6s200/j2n6s200.urdf";
-}
-
 QMatrix4x4 qmat(const Eigen::Isometry3d& T) {
   QMatrix4x4 m;
   for (int r = 0; r < 4; ++r)
@@ -104,7 +97,7 @@ View3D::View3D(QWidget* parent) : QOpenGLWidget(parent) {
   setMinimumSize(320, 240);
   setFocusPolicy(Qt::StrongFocus);
   try {
-    robot_ = std::make_shared<RobotModel>(RobotModel::load(default_urdf()));
+    robot_ = std::make_shared<RobotModel>(RobotModel::load(ink::Environment::default_urdf()));
     kin_ = std::make_unique<ArmKinematics>(*robot_, kBaseLink, kToolLink);
     home_ = ArmController::home();
     for (const char* name : {"j2n6s200_joint_finger_1", "j2n6s200_joint_finger_2"}) {

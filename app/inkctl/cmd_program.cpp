@@ -109,7 +109,7 @@ int cmd_program(int argc, char** argv) {
       }
       moves = scene.task.oracle;
     } else {
-      const std::vector<ink::PickPlace> actions = ink::load_actions(actions_path);
+      const std::vector<ink::Action> actions = ink::load_actions(actions_path);
       try {
         moves = ink::moves_from_actions(scene, actions);
       } catch (const ink::Error& e) {  // a pick that grasps nothing: the file's fault

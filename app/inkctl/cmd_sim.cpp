@@ -43,39 +43,6 @@ void write_observation(const std::string& dir, const ink::Observation& o,
   ink::save_capture(dir + "/cameras", ink::RgbdCapture{cams, o.images});
 }
 
-ink::Pose2 parse_pose(const nlohmann::json& j, const std::string& file, const std::string& field) {
-  if (!j.is_object()) throw ink::Error(file, field, "expected an object {x, y, yaw}");
-  ink::Pose2 p;
-  for (auto [key, dst] :
-       {std::pair<const char*, double*>{"x", &p.x}, {"y", &p.y}, {"yaw", &p.yaw}}) {
-    if (!j.contains(key) || !j[key].is_number())
-      throw ink::Error(file, field + "." + key, "missing or not a number");
-    *dst = j[key].get<double>();
-  }
-  return p;
-}
-
-/// Actions file: {"actions": [{"pick": {x, y, yaw}, "place": {x, y, yaw}}, ...]} or the array.
-std::vector<ink::Action> load_actions(const std::string& file) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(ink::read_file(file, 1 << 20));
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ink::Error(file, "", std::string("not JSON: ") + e.what());
-  }
-  const nlohmann::json& arr = j.is_object() && j.contains("actions") ? j["actions"] : j;
-  if (!arr.is_array()) throw ink::Error(file, "actions", "expected an array of {pick, place}");
-  std::vector<ink::Action> out;
-  for (std::size_t i = 0; i < arr.size(); ++i) {
-    const std::string f = "actions[" + std::to_string(i) + "]";
-    if (!arr[i].is_object() || !arr[i].contains("pick") || !arr[i].contains("place"))
-      throw ink::Error(file, f, "expected {\"pick\": {...}, \"place\": {...}}");
-    out.push_back({parse_pose(arr[i]["pick"], file, f + ".pick"),
-                   parse_pose(arr[i]["place"], file, f + ".place")});
-  }
-  return out;
-}
-
 }  // namespace
 
 int cmd_sim(int argc, char** argv) {
@@ -156,7 +123,7 @@ int cmd_sim(int argc, char** argv) {
   std::vector<ink::Action> actions;
   try {
     scene = ink::load_scene(scene_file);
-    if (!actions_file.empty()) actions = load_actions(actions_file);
+    if (!actions_file.empty()) actions = ink::load_actions(actions_file);
   } catch (const ink::SceneError& e) {
     for (const auto& is : e.issues())
       std::fprintf(stderr, "%s:%s: %s\n", scene_file.c_str(), is.field.c_str(), is.reason.c_str());

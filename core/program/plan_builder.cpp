@@ -58,19 +58,6 @@ std::string pose_text(const Pose2& p) {
   return fmt("(%.1f, %.1f) mm %.1f deg", p.x * 1000, p.y * 1000, wrap(p.yaw) * 180 / kPi);
 }
 
-Pose2 parse_pose(const nlohmann::json& j, const std::string& file, const std::string& field) {
-  if (!j.is_object()) throw Error(file, field, "expected an object {x, y, yaw}");
-  Pose2 p;
-  for (auto [key, dst] :
-       {std::pair<const char*, double*>{"x", &p.x}, {"y", &p.y}, {"yaw", &p.yaw}}) {
-    if (!j.contains(key) || !j[key].is_number())
-      throw Error(file, field + "." + key, "missing or not a number");
-    *dst = j[key].get<double>();
-    if (!std::isfinite(*dst)) throw Error(file, field + "." + key, "not finite");
-  }
-  return p;
-}
-
 }  // namespace
 
 const char* to_string(PlanBuildStatus s) {
@@ -106,11 +93,11 @@ int object_at_pick(const Scene& scene, const Pose2& pick) {
 }
 
 std::vector<OracleAction> moves_from_actions(const Scene& scene,
-                                             const std::vector<PickPlace>& actions) {
+                                             const std::vector<Action>& actions) {
   std::vector<OracleAction> out;
   Scene s = scene;
   for (std::size_t i = 0; i < actions.size(); ++i) {
-    const PickPlace& a = actions[i];
+    const Action& a = actions[i];
     const std::string f = "actions[" + std::to_string(i) + "]";
     int idx = a.object.empty() ? object_at_pick(s, a.pick) : s.find_object(a.object);
     if (idx < 0)
@@ -128,37 +115,6 @@ std::vector<OracleAction> moves_from_actions(const Scene& scene,
     s = apply_action(s, m);
   }
   return out;
-}
-
-std::vector<PickPlace> parse_actions(const std::string& text, const std::string& file) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw Error(file, "", std::string("not JSON: ") + e.what());
-  }
-  const nlohmann::json& arr = j.is_object() && j.contains("actions") ? j["actions"] : j;
-  if (!arr.is_array()) throw Error(file, "actions", "expected an array of {pick, place}");
-  if (arr.size() > kMaxPlanSteps) throw Error(file, "actions", "too many actions");
-  std::vector<PickPlace> out;
-  for (std::size_t i = 0; i < arr.size(); ++i) {
-    const std::string f = "actions[" + std::to_string(i) + "]";
-    if (!arr[i].is_object() || !arr[i].contains("pick") || !arr[i].contains("place"))
-      throw Error(file, f, "expected {\"pick\": {...}, \"place\": {...}}");
-    PickPlace p;
-    p.pick = parse_pose(arr[i]["pick"], file, f + ".pick");
-    p.place = parse_pose(arr[i]["place"], file, f + ".place");
-    if (arr[i].contains("object")) {
-      if (!arr[i]["object"].is_string()) throw Error(file, f + ".object", "not a string");
-      p.object = arr[i]["object"].get<std::string>();
-    }
-    out.push_back(p);
-  }
-  return out;
-}
-
-std::vector<PickPlace> load_actions(const std::string& path) {
-  return parse_actions(read_file(path, 1u << 20), path);
 }
 
 PlanBuildResult build_plan(const Scene& scene, const std::vector<OracleAction>& moves,

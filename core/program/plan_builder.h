@@ -11,6 +11,7 @@
 
 #include "core/planning/circuit_planner.h"
 #include "core/program/drawing_plan.h"
+#include "core/scene/action_list.h"
 #include "core/program/gcode_writer.h"
 #include "core/program/plan_validation.h"
 #include "core/util/progress.h"
@@ -55,15 +56,10 @@ int object_at_pick(const Scene& scene, const Pose2& pick);
 /// applied in order from `scene`: the object under each pick, moved rigidly with the gripper
 /// (its new pose = place * pick^-1 * old pose). Throws ink::Error("actions", "actions[i].pick",
 /// reason) when a pick grasps nothing.
+/// An action naming its object (Action::object) moves that object; an empty one moves the
+/// object under the pick. Action lists are read by core/scene/action_list.h.
 std::vector<OracleAction> moves_from_actions(const Scene& scene,
-                                             const std::vector<PickPlace>& actions);
-
-/// Parses an actions file ({"actions": [{"pick": {x, y, yaw}, "place": {x, y, yaw}}]} or the
-/// bare array, the `inkctl sim --actions` format) into PickPlace records with an empty object.
-/// Throws ink::Error ("file:actions[i].pick.x: reason").
-std::vector<PickPlace> parse_actions(const std::string& text, const std::string& file);
-/// Reads and parses an actions file (at most 1 MiB).
-std::vector<PickPlace> load_actions(const std::string& path);
+                                             const std::vector<Action>& actions);
 
 /// Builds the plan of `scene` with object moves `moves` (the scene's task.oracle, or
 /// moves_from_actions()). The plan's scene is `scene` itself (before the first step); each

@@ -3,6 +3,7 @@ add_library(ink_scene
   scene_io.cpp
   geometry2d.cpp
   task_generator.cpp
+  action_list.cpp
 
 )
 add_library(ink::scene ALIAS ink_scene)

@@ -42,7 +42,7 @@ Observation Environment::reset(const Scene& scene, std::uint64_t seed) {
   world_ = std::make_unique<SimWorld>(scene, robot_, sim);
   arm_ = std::make_unique<ArmController>(*world_);
   arm_->reset_home();
-  pick_place_ = std::make_unique<PickPlace>(*world_, *arm_, options_.pick_place);
+  pick_place_ = std::make_unique<PickPlaceRunner>(*world_, *arm_, options_.pick_place);
   world_->step(60);  // let objects settle on their supports
   return observe();
 }

@@ -11,17 +11,12 @@
 #include <vector>
 
 #include "core/planning/circuit_planner.h"
+#include "core/scene/action_list.h"
 #include "core/sim/observer.h"
 #include "core/sim/pick_place.h"
 #include "core/sim/sim_world.h"
 
 namespace ink {
-
-/// One pick-and-place action: pick pose and place pose (x, y, yaw in the world frame).
-struct Action {
-  Pose2 pick;   ///< where the gripper picks (fingers close across yaw)
-  Pose2 place;  ///< where the gripper releases
-};
 
 /// What a step reports besides observation and reward.
 struct StepInfo {
@@ -100,7 +95,7 @@ class Environment {
   std::unique_ptr<Observer> observer_;
   std::unique_ptr<SimWorld> world_;
   std::unique_ptr<ArmController> arm_;
-  std::unique_ptr<PickPlace> pick_place_;
+  std::unique_ptr<PickPlaceRunner> pick_place_;
   Scene initial_;
   std::uint64_t seed_ = 0;
   int steps_total_ = 0, steps_taken_ = 0;

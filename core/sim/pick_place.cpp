@@ -35,7 +35,7 @@ bool parse_grasp_mode(const std::string& s, GraspMode* out) {
   return true;
 }
 
-PickPlace::PickPlace(SimWorld& world, ArmController& arm, PickPlaceParams params)
+PickPlaceRunner::PickPlaceRunner(SimWorld& world, ArmController& arm, PickPlaceParams params)
     : world_(world), arm_(arm), p_(params) {}
 
 namespace {
@@ -97,7 +97,7 @@ PickEstimate estimate_pick(const FusedHeightmap& hm, double x, double y, double 
   return e;
 }
 
-double PickPlace::tip_clearance(const Eigen::Vector3d& tip) const {
+double PickPlaceRunner::tip_clearance(const Eigen::Vector3d& tip) const {
   double below = 0;  // the table
   for (int i = 0; i < world_.object_count(); ++i) {
     const Eigen::Isometry3d T = world_.object_pose(i);
@@ -112,7 +112,7 @@ double PickPlace::tip_clearance(const Eigen::Vector3d& tip) const {
   return tip.z() - below;
 }
 
-PrimitiveStatus PickPlace::from_motion(MotionStatus s) const {
+PrimitiveStatus PickPlaceRunner::from_motion(MotionStatus s) const {
   switch (s) {
     case MotionStatus::Ok:
       return PrimitiveStatus::Ok;
@@ -126,7 +126,7 @@ PrimitiveStatus PickPlace::from_motion(MotionStatus s) const {
   return PrimitiveStatus::Collision;
 }
 
-PrimitiveStatus PickPlace::pick(const FusedHeightmap& hm, double x, double y, double yaw) {
+PrimitiveStatus PickPlaceRunner::pick(const FusedHeightmap& hm, double x, double y, double yaw) {
   if (world_.held() >= 0) return PrimitiveStatus::Ok;
   // Heights the robot believes: object top under the gripper, surface where the fingertips land.
   last_estimate_ = estimate_pick(hm, x, y, yaw, p_);
@@ -209,7 +209,7 @@ PrimitiveStatus PickPlace::pick(const FusedHeightmap& hm, double x, double y, do
   return PrimitiveStatus::Ok;
 }
 
-PrimitiveStatus PickPlace::place(const FusedHeightmap& hm, double x, double y, double yaw) {
+PrimitiveStatus PickPlaceRunner::place(const FusedHeightmap& hm, double x, double y, double yaw) {
   const int obj = world_.held();
   if (obj < 0) return PrimitiveStatus::NothingGrasped;
   const Eigen::Vector3d e = p_.calibration_error;
@@ -273,7 +273,7 @@ PrimitiveStatus PickPlace::place(const FusedHeightmap& hm, double x, double y, d
   return from_motion(ms);
 }
 
-PrimitiveStatus PickPlace::go_home() {
+PrimitiveStatus PickPlaceRunner::go_home() {
   return from_motion(arm_.move_joints(ArmController::home()));
 }
 

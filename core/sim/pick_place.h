@@ -85,10 +85,10 @@ PickEstimate estimate_pick(const FusedHeightmap& hm, double x, double y, double 
                            const PickPlaceParams& p);
 
 /// Executes pick / place on a SimWorld with heightmap-derived heights.
-class PickPlace {
+class PickPlaceRunner {
  public:
   /// Primitives on `world` driven by `arm`.
-  PickPlace(SimWorld& world, ArmController& arm, PickPlaceParams params = {});
+  PickPlaceRunner(SimWorld& world, ArmController& arm, PickPlaceParams params = {});
   /// Picks at (x, y) with the fingers closing across `yaw`. Returns home-ready at safe height.
   PrimitiveStatus pick(const FusedHeightmap& heightmap, double x, double y, double yaw);
   /// Places the held object with the gripper at (x, y, yaw); the drop height comes from the

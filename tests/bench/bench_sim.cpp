@@ -30,7 +30,7 @@ void BM_PickAndPlace(benchmark::State& state) {
     ink::SimWorld w(s, jaco());
     ink::ArmController arm(w);
     arm.reset_home();
-    ink::PickPlace pp(w, arm);
+    ink::PickPlaceRunner pp(w, arm);
     state.ResumeTiming();
     pp.pick(obs.observe(w).heightmap, 0.30, 0.25, 0.3);
     pp.place(obs.observe(w).heightmap, 0.55, 0.40, -0.5);

@@ -99,7 +99,7 @@ TEST(PlanBuilder, ActionListMovesTheObjectUnderThePickRigidly) {
   const ink::Object& o = scene.objects[0];
   // Pick 1 cm off the object's centre along its local x, turn by 90 degrees.
   const double c = std::cos(o.pose.yaw), s = std::sin(o.pose.yaw);
-  ink::PickPlace a;
+  ink::Action a;
   a.pick = {o.pose.x + 0.01 * c, o.pose.y + 0.01 * s, o.pose.yaw};
   a.place = {0.20, 0.50, o.pose.yaw + M_PI / 2};
   const auto moves = ink::moves_from_actions(scene, {a});
@@ -115,7 +115,7 @@ TEST(PlanBuilder, ActionListMovesTheObjectUnderThePickRigidly) {
 
 TEST(PlanBuilder, PickWhereNothingIsThrowsWithTheField) {
   const ink::Scene scene = load("remove-obstacle.json");
-  ink::PickPlace a;
+  ink::Action a;
   a.pick = {0.05, 0.05, 0};  // an empty table corner
   a.place = {0.2, 0.5, 0};
   try {

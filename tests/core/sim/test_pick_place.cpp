@@ -136,7 +136,7 @@ TrialResult pick_place_trial(ObjectKind kind, std::uint64_t seed, const Observer
   SimWorld w(s, jaco());
   ArmController arm(w);
   arm.reset_home();
-  PickPlace pp(w, arm, params);
+  PickPlaceRunner pp(w, arm, params);
   TrialResult r;
   const auto t0 = std::chrono::steady_clock::now();
   r.pick = pp.pick(obs.observe(w).heightmap, o.pose.x, o.pose.y, o.pose.yaw);
@@ -211,7 +211,7 @@ int calibrated_picks(ObjectKind kind, bool heightmap_z, int trials, const Observ
     SimWorld w(s, jaco());
     ArmController arm(w);
     arm.reset_home();
-    PickPlace pp(w, arm, p);
+    PickPlaceRunner pp(w, arm, p);
     const PrimitiveStatus st = pp.pick(obs.observe(w).heightmap, o.pose.x, o.pose.y, o.pose.yaw);
     ok += st == PrimitiveStatus::Ok && w.held() == 0;
     if (std::getenv("INK_TEST_VERBOSE"))
@@ -281,7 +281,7 @@ PickTally seeded_picks(const Object& proto, PickCondition cond, int trials,
     ArmController arm(w);
     arm.reset_home();
     w.step(60);  // settle, as Environment::reset does
-    PickPlace pp(w, arm, p);
+    PickPlaceRunner pp(w, arm, p);
     const double turn = object_length(o) < o.size.y ? M_PI / 2 : 0.0;
     const PrimitiveStatus st =
         pp.pick(obs.observe(w, 31 * t + 7).heightmap, o.pose.x, o.pose.y, o.pose.yaw + turn);
@@ -395,7 +395,7 @@ TEST(PickPlace, DISABLED_ContactGraspHoldsByFriction) {
   ArmController arm(w);
   arm.reset_home();
   w.step(60);
-  PickPlace pp(w, arm);
+  PickPlaceRunner pp(w, arm);
   ASSERT_EQ(pp.pick(obs.observe(w).heightmap, 0.4, 0.3, 0.0), PrimitiveStatus::Ok);
   ASSERT_EQ(w.held(), 0);
   EXPECT_GT(w.object_pose(0).translation().z(), 0.10);  // lifted with the gripper
@@ -410,7 +410,7 @@ TEST(PickPlace, StatusesOfFailedPrimitives) {
   SimWorld w(s, jaco());
   ArmController arm(w);
   arm.reset_home();
-  PickPlace pp(w, arm);
+  PickPlaceRunner pp(w, arm);
   const FusedHeightmap hm = obs.observe(w).heightmap;
   EXPECT_EQ(pp.place(hm, 0.3, 0.3, 0), PrimitiveStatus::NothingGrasped);  // nothing held
   EXPECT_EQ(pp.pick(hm, 0.2, 0.45, 0), PrimitiveStatus::NothingGrasped);  // empty table
@@ -494,7 +494,7 @@ TEST(SimWorld, InkOnADeckMovesWithTheRamp) {
   EXPECT_LT(before.strokes[0].points.front().z, 0.001);
   EXPECT_GT(before.strokes[1].points.front().z, 0.019);
   // Move the ramp 10 cm in +y: the ramp's ink moves along, the table's ink stays.
-  PickPlace pp(w, arm);
+  PickPlaceRunner pp(w, arm);
   Observer obs;
   ASSERT_EQ(pp.pick(obs.observe(w).heightmap, 0.35, 0.30, 0.0), PrimitiveStatus::Ok);
   ASSERT_EQ(pp.place(obs.observe(w).heightmap, 0.35, 0.40, 0.0), PrimitiveStatus::Ok);
@@ -523,7 +523,7 @@ TEST(PickPlace, HeldObjectPushedIntoTheTableIsACollision) {
   SimWorld w(s, jaco());
   ArmController arm(w);
   arm.reset_home();
-  PickPlace pp(w, arm);
+  PickPlaceRunner pp(w, arm);
   ASSERT_EQ(pp.pick(obs.observe(w).heightmap, 0.4, 0.3, 0.0), PrimitiveStatus::Ok);
   ASSERT_EQ(w.held(), 0);
   EXPECT_EQ(arm.move_line({0.4, 0.3, -0.01}, 0.0), MotionStatus::Collision);
@@ -540,7 +540,7 @@ TEST(PickPlace, TooHeavyObjectIsDropped) {
   SimWorld w(s, jaco(), heavy);
   ArmController arm(w);
   arm.reset_home();
-  PickPlace pp(w, arm);
+  PickPlaceRunner pp(w, arm);
   EXPECT_EQ(pp.pick(obs.observe(w).heightmap, 0.4, 0.3, 0.0), PrimitiveStatus::Dropped);
   EXPECT_EQ(w.held(), -1);
 }

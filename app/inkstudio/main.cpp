@@ -1,0 +1,93 @@
+// inkstudio [SCENE.json]: the desktop app. Opens the scene (planned live), or the shipped
+// real-world all-in-one scene when no file is given.
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QDir>
+#include <QFileInfo>
+#include <QTabWidget>
+#include <QTimer>
+#include <cstdio>
+
+#include "widgets/heightmap_view.h"
+#include "widgets/scene_editor.h"
+#include "widgets/simulation_panel.h"
+
+#include "app/inkstudio/main_window.h"
+
+namespace {
+
+/// The shipped default scene: $INK_SCENE_DIR, ./scenes, next to the executable's source tree.
+QString defaultScene() {
+  QStringList dirs;
+  if (qEnvironmentVariableIsSet("INK_SCENE_DIR")) dirs << qEnvironmentVariable("INK_SCENE_DIR");
+  dirs << "scenes" << QStringLiteral(INK_SOURCE_DIR) + "/scenes";
+  for (const QString& d : dirs) {
+    const QString p = d + "/real-world-all-in-one.json";
+    if (QFileInfo::exists(p)) return QFileInfo(p).absoluteFilePath();
+  }
+  return {};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("InkStudio");
+  QApplication::setApplicationName("inkstudio");
+  QApplication::setApplicationVersion("0.1");
+  QCommandLineParser cli;
+  cli.setApplicationDescription(
+      "InkStudio: author robot workspaces, watch the ink circuits re-plan live, debug what the\n"
+      "robot sees and simulate the episode.");
+  cli.addHelpOption();
+  cli.addVersionOption();
+  cli.addPositionalArgument("scene",
+                            "scene file to open (default: scenes/real-world-all-in-one.json)");
+  QCommandLineOption tab("tab", "start on this tab (Scene, Heightmap, Simulation, ...)", "name");
+  QCommandLineOption afterOracle("plan-after-oracle", "plan the circuits after the oracle's moves");
+  QCommandLineOption heightmap("heightmap",
+                               "heightmap source and layer, e.g. fused:difference (sources: exact, "
+                               "fused, noisy; layers: height, colormap, labels, costa, costb, "
+                               "difference)",
+                               "source:layer");
+  QCommandLineOption simulate("simulate", "run the oracle in the simulation tab at start");
+  QCommandLineOption select("select", "select the object with this id", "id");
+  QCommandLineOption quitAfter("quit-after",
+                               "close the window after this many milliseconds (smoke tests)", "ms");
+  cli.addOptions({tab, afterOracle, heightmap, simulate, select, quitAfter});
+  cli.process(app);
+
+  inkstudio::MainWindow w;
+  w.show();
+  w.restoreLayout();  // after show(), so first-start dock sizes apply
+  const QStringList args = cli.positionalArguments();
+  const QString file = args.isEmpty() ? defaultScene() : args.front();
+  if (!file.isEmpty()) w.openFile(file, true);
+  if (cli.isSet(tab) && !w.showTab(cli.value(tab)))
+    std::fprintf(stderr, "inkstudio: --tab: no tab named %s\n", qPrintable(cli.value(tab)));
+  if (cli.isSet(afterOracle)) w.sceneEditor()->setPlanAfterOracle(true);
+  if (cli.isSet(select)) {
+    const int i = w.document()->scene().find_object(cli.value(select).toStdString());
+    if (i >= 0) w.document()->setSelection({{ink::widgets::ItemKind::Object, i}});
+  }
+  if (cli.isSet(heightmap)) {
+    using HV = ink::widgets::HeightmapView;
+    const QStringList parts = cli.value(heightmap).toLower().split(':');
+    const QStringList sources = {"exact", "fused", "noisy"};
+    const QStringList layers = {"height", "colormap", "labels", "costa", "costb", "difference"};
+    if (parts.size() > 1 && layers.contains(parts[1]))
+      w.heightmapView()->setLayer(static_cast<HV::Layer>(layers.indexOf(parts[1])));
+    if (sources.contains(parts[0]))
+      w.heightmapView()->setSource(static_cast<HV::Source>(sources.indexOf(parts[0])));
+    else
+      std::fprintf(stderr, "inkstudio: --heightmap: unknown source %s\n", qPrintable(parts[0]));
+  }
+  if (cli.isSet(simulate))
+    QTimer::singleShot(0, w.simulationPanel(), &ink::widgets::SimulationPanel::runAll);
+  if (cli.isSet(quitAfter)) {
+    QTimer::singleShot(cli.value(quitAfter).toInt(), &w, &QWidget::close);
+  } else {
+    QTimer::singleShot(0, &w, &inkstudio::MainWindow::offerRecovery);
+  }
+  return app.exec();
+}

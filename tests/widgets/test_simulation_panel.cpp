@@ -1,0 +1,96 @@
+// Simulation tab: the oracle of a shipped scene runs step by step in the Bullet environment on
+// the worker thread; each primitive's status is listed and the reward appears at the end.
+#include <gtest/gtest.h>
+
+#include <QFile>
+#include <QTemporaryDir>
+#include <QTest>
+#include <cmath>
+
+#include "core/scene/scene_io.h"
+#include "tests/widgets/widget_test_util.h"
+#include "widgets/simulation_panel.h"
+
+namespace ink::widgets {
+namespace {
+
+TEST(SimulationPanel, OracleRunsStepByStepToTheReward) {
+  SceneDocument doc;
+  doc.reset(ink::load_scene(test::scene_file("remove-obstacle.json")), QString());
+  SimulationPanel panel(&doc);
+  int worlds = 0;
+  std::size_t lastObjects = 0;
+  QObject::connect(&panel, &SimulationPanel::worldUpdated,
+                   [&](const ink::Scene& w, const ink::StepInfo&) {
+                     ++worlds;
+                     lastObjects = w.objects.size();
+                   });
+  panel.show();
+  panel.resetEpisode();
+  ASSERT_TRUE(test::wait_until([&] { return !panel.busy(); }, 120000));
+  ASSERT_GT(panel.episodeSteps(), 0);
+  EXPECT_EQ(panel.stepsTaken(), 0);
+  panel.step();
+  ASSERT_TRUE(test::wait_until([&] { return !panel.busy(); }, 120000));
+  EXPECT_EQ(panel.stepsTaken(), 1);
+  EXPECT_EQ(panel.stepStatus(0), "ok / ok");
+  EXPECT_EQ(worlds, 2);  // the world after the reset and after the step
+  panel.runAll();
+  ASSERT_TRUE(test::wait_until([&] { return !panel.busy(); }, 120000));
+  EXPECT_TRUE(panel.done());
+  EXPECT_EQ(panel.stepsTaken(), panel.episodeSteps());
+  EXPECT_GT(panel.reward(), 0.5);
+  ASSERT_NE(panel.finalScene(), nullptr);
+  EXPECT_EQ(panel.finalScene()->objects.size(), doc.scene().objects.size());
+  EXPECT_EQ(lastObjects, doc.scene().objects.size());
+}
+
+TEST(SimulationPanel, ActionsFromAFileRunInsteadOfTheOracle) {
+  SceneDocument doc;
+  const ink::Scene s = ink::load_scene(test::scene_file("remove-obstacle.json"));
+  doc.reset(s, QString());
+  ASSERT_EQ(s.task.oracle.size(), 1u);
+  const ink::Object& o = s.objects[s.find_object(s.task.oracle[0].object)];
+  // Pick the obstacle where it stands (fingers close across the yaw axis, so the yaw turns by
+  // 90 degrees when the object is narrower along its x), place it where the oracle would; written
+  // in the `inkctl sim --actions` format.
+  const double yaw = ink::object_length(o) < o.size.y ? o.pose.yaw + M_PI / 2 : o.pose.yaw;
+  QTemporaryDir dir;
+  const QString p = dir.filePath("actions.json");
+  QFile f(p);
+  ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+  f.write(
+      QString(
+          R"({"actions": [{"pick": {"x": %1, "y": %2, "yaw": %3}, "place": {"x": %4, "y": %5, "yaw": %6}}]})")
+          .arg(o.pose.x, 0, 'g', 17)
+          .arg(o.pose.y, 0, 'g', 17)
+          .arg(yaw, 0, 'g', 17)
+          .arg(s.task.oracle[0].place.x, 0, 'g', 17)
+          .arg(s.task.oracle[0].place.y, 0, 'g', 17)
+          .arg(s.task.oracle[0].place.yaw + (yaw - o.pose.yaw), 0, 'g', 17)
+          .toUtf8());
+  f.close();
+  SimulationPanel panel(&doc);
+  ASSERT_TRUE(panel.loadActions(p));
+  panel.runAll();
+  ASSERT_TRUE(test::wait_until([&] { return !panel.busy(); }, 120000));
+  EXPECT_EQ(panel.stepsTaken(), 1);
+  EXPECT_TRUE(panel.stepStatus(0).startsWith("ok")) << panel.stepStatus(0).toStdString();
+  EXPECT_TRUE(panel.done());
+}
+
+TEST(SimulationPanel, BadActionsFileIsReportedAndKeepsTheOracle) {
+  SceneDocument doc;
+  SimulationPanel panel(&doc);
+  QTemporaryDir dir;
+  const QString p = dir.filePath("bad.json");
+  QFile f(p);
+  ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+  f.write("{\"actions\": [{\"pick\": {\"x\": 0.1, \"y\": \"no\"}, \"place\": {}}]}");
+  f.close();
+  EXPECT_FALSE(panel.loadActions(p));
+  EXPECT_FALSE(panel.loadActions(dir.filePath("missing.json")));
+}
+
+}  // namespace
+}  // namespace ink::widgets
