@@ -35,6 +35,130 @@ bool four_connected(const std::uint8_t* open, int cols, int rows, int a, int b) 
   return false;
 }
 
+namespace {
+
+/// Lower envelope of the parabolas (k - q)^2 + f[k] over k (Felzenszwalb and Huttenlocher): per
+/// q the smallest value, in O(n). f holds squared distances, infinity where unknown.
+void envelope_1d(const double* f, int n, double* out, std::vector<int>& v, std::vector<double>& z) {
+  v.resize(n + 1);
+  z.resize(n + 2);
+  int k = -1;
+  for (int q = 0; q < n; ++q) {
+    if (!std::isfinite(f[q])) continue;
+    double s = 0;
+    while (k >= 0) {
+      s = ((f[q] + double(q) * q) - (f[v[k]] + double(v[k]) * v[k])) / (2.0 * q - 2.0 * v[k]);
+      if (s > z[k]) break;
+      --k;
+    }
+    ++k;
+    v[k] = q;
+    z[k] = k == 0 ? -std::numeric_limits<double>::infinity() : s;
+    z[k + 1] = std::numeric_limits<double>::infinity();
+  }
+  if (k < 0) {
+    std::fill(out, out + n, std::numeric_limits<double>::infinity());
+    return;
+  }
+  int j = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[j + 1] < q) ++j;
+    const double d = q - v[j];
+    out[q] = d * d + f[v[j]];
+  }
+}
+
+}  // namespace
+
+void squared_distance_to_blocked(const std::uint8_t* blocked, int cols, int rows,
+                                 std::vector<double>* out) {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double>& d = *out;
+  d.assign(static_cast<std::size_t>(cols) * rows, inf);
+  // Columns: distance to the nearest blocked pixel in the same column (two sweeps), squared.
+  std::vector<double> up(rows);
+  for (int c = 0; c < cols; ++c) {
+    double last = -inf;
+    for (int r = 0; r < rows; ++r) {
+      if (blocked[static_cast<std::size_t>(r) * cols + c]) last = r;
+      up[r] = r - last;
+    }
+    last = inf;
+    for (int r = rows - 1; r >= 0; --r) {
+      if (blocked[static_cast<std::size_t>(r) * cols + c]) last = r;
+      const double e = std::min(up[r], last - r);
+      d[static_cast<std::size_t>(r) * cols + c] = std::isfinite(e) ? e * e : inf;
+    }
+  }
+  // Rows: lower envelope over the column distances.
+  std::vector<double> row(cols);
+  std::vector<int> v;
+  std::vector<double> z;
+  for (int r = 0; r < rows; ++r) {
+    double* dr = d.data() + static_cast<std::size_t>(r) * cols;
+    std::copy(dr, dr + cols, row.begin());
+    envelope_1d(row.data(), cols, dr, v, z);
+  }
+}
+
+void keep_clear(const std::uint8_t* bl, int cols, int rows, double need, ClearanceMethod method,
+                std::uint8_t* fr) {
+  const int n = cols * rows;
+  const int R = static_cast<int>(std::ceil(std::sqrt(std::max(need, 0.0))));
+  for (int i = 0; i < n; ++i) fr[i] = bl[i] ^ 1;
+  // The nearest blocked pixel of any unblocked pixel is a boundary pixel, so stamping a disc
+  // around each boundary pixel is exact; it costs the boundary length times the disc's rows.
+  // When that exceeds a few passes over the map (a large radius in pixels, long boundaries), the
+  // exact squared distance transform does the same in linear time.
+  thread_local std::vector<int> boundary;
+  boundary.clear();
+  for (int r = 0; r < rows; ++r) {
+    const std::uint8_t* b = bl + static_cast<std::size_t>(r) * cols;
+    const std::uint8_t* bu = r + 1 < rows ? b + cols : b;
+    const std::uint8_t* bd = r > 0 ? b - cols : b;
+    for (int c = 0; c < cols; ++c) {
+      if (c + 8 <= cols && (c & 7) == 0) {  // skip 8 unblocked pixels at a time
+        std::uint64_t w;
+        std::memcpy(&w, b + c, 8);
+        if (w == 0) {
+          c += 7;
+          continue;
+        }
+      }
+      if (!b[c]) continue;
+      // A 4-neighbour test is enough: the blocked pixel nearest to an unblocked one has a
+      // 4-neighbour nearer still (one step towards it), which is therefore unblocked.
+      if ((c > 0 && !b[c - 1]) || (c + 1 < cols && !b[c + 1]) || !bu[c] || !bd[c])
+        boundary.push_back(r * cols + c);
+    }
+  }
+  if (method == ClearanceMethod::Auto)
+    method = static_cast<double>(boundary.size()) * (2 * R + 1) <= 4.0 * n
+                 ? ClearanceMethod::Discs
+                 : ClearanceMethod::DistanceTransform;
+  if (method == ClearanceMethod::Discs) {
+    std::vector<int> span(2 * R + 1, -1);  // per dr + R: largest dc with dc^2 + dr^2 < need
+    for (int dr = -R; dr <= R; ++dr)
+      for (int dc = 0; dc <= R; ++dc)
+        if (dc * dc + dr * dr < need) span[dr + R] = dc;
+    for (int p : boundary) {
+      const int c = p % cols, r = p / cols;
+      for (int dr = -R; dr <= R; ++dr) {
+        const int r2 = r + dr, w = span[dr + R];
+        if (w < 0 || r2 < 0 || r2 >= rows) continue;
+        const int lo = std::max(0, c - w), hi = std::min(cols - 1, c + w);
+        std::fill(fr + static_cast<std::size_t>(r2) * cols + lo,
+                  fr + static_cast<std::size_t>(r2) * cols + hi + 1, 0);
+      }
+    }
+  } else {
+    thread_local std::vector<double> d2;
+    squared_distance_to_blocked(bl, cols, rows, &d2);
+    for (int i = 0; i < n; ++i)
+      if (d2[i] < need) fr[i] = 0;
+  }
+}
+
 Vec3 CostMap::point(int i) const {
   const int c = i % cols_, r = i / cols_;
   const Vec2 p = terrain_->center(c, r);
@@ -132,46 +256,14 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   }
   // Clearance: a pixel is free when no blocked pixel centre (and no point outside the map) lies
   // closer than the clearance radius. The nearest blocked pixel of any unblocked pixel is a
-  // boundary pixel, so stamping a disc around each boundary pixel is exact. The disc is kept as
-  // a half-width per row offset.
+  // boundary pixel, so stamping a disc around each boundary pixel is exact; it costs the boundary
+  // length times the disc's rows. When that exceeds a few passes over the map (large radius in
+  // pixels, long boundaries), an exact squared distance transform does the same in linear time.
   const double rad_px = clearance_ / res_;
   const double need = rad_px * rad_px - 1e-6;
   const int R = static_cast<int>(std::ceil(rad_px));
-  std::vector<int> span(2 * R + 1, -1);  // per dr + R: largest dc with dc^2 + dr^2 < need
-  for (int dr = -R; dr <= R; ++dr)
-    for (int dc = 0; dc <= R; ++dc)
-      if (dc * dc + dr * dr < need) span[dr + R] = dc;
   free_.resize(n);
-  std::uint8_t* fr = free_.data();
-  for (int i = 0; i < n; ++i) fr[i] = bl[i] ^ 1;
-  for (int r = 0; r < rows_; ++r) {
-    const std::uint8_t* b = &blocked[static_cast<std::size_t>(r) * cols_];
-    const std::uint8_t* bu = r + 1 < rows_ ? b + cols_ : b;
-    const std::uint8_t* bd = r > 0 ? b - cols_ : b;
-    for (int c = 0; c < cols_; ++c) {
-      if (c + 8 <= cols_ && (c & 7) == 0) {  // skip 8 unblocked pixels at a time
-        std::uint64_t w;
-        std::memcpy(&w, b + c, 8);
-        if (w == 0) {
-          c += 7;
-          continue;
-        }
-      }
-      if (!b[c]) continue;
-      // A 4-neighbour test is enough: the blocked pixel nearest to an unblocked one has a
-      // 4-neighbour nearer still (one step towards it), which is therefore unblocked.
-      const bool boundary =
-          (c > 0 && !b[c - 1]) || (c + 1 < cols_ && !b[c + 1]) || !bu[c] || !bd[c];
-      if (!boundary) continue;
-      for (int dr = -R; dr <= R; ++dr) {
-        const int r2 = r + dr, w = span[dr + R];
-        if (w < 0 || r2 < 0 || r2 >= rows_) continue;
-        const int lo = std::max(0, c - w), hi = std::min(cols_ - 1, c + w);
-        std::fill(&free_[static_cast<std::size_t>(r2) * cols_ + lo],
-                  &free_[static_cast<std::size_t>(r2) * cols_ + hi] + 1, 0);
-      }
-    }
-  }
+  keep_clear(bl, cols_, rows_, need, ClearanceMethod::Auto, free_.data());
   // The workspace edge: pixels closer than the radius to the outside ring of centres.
   for (int r = 0; r < rows_; ++r)
     for (int c = 0; c < cols_; ++c) {

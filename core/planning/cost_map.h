@@ -76,6 +76,24 @@ class CostMap {
   std::string problem_;
 };
 
+/// Squared distance (in pixels^2) from each pixel centre to the nearest centre of a pixel whose
+/// `blocked` flag is set (cols x rows, row-major), exact, in linear time; infinity when no pixel
+/// is blocked.
+void squared_distance_to_blocked(const std::uint8_t* blocked, int cols, int rows,
+                                 std::vector<double>* out);
+
+/// How keep_clear() finds the pixels near blocked ones (the result is the same).
+enum class ClearanceMethod {
+  Auto,               ///< the cheaper of the two for this map
+  Discs,              ///< a disc stamped round every boundary pixel: cost boundary x radius
+  DistanceTransform,  ///< squared_distance_to_blocked(): linear in the pixels
+};
+
+/// Free flags (1 free) of a cols x rows map: a pixel is free when it is not blocked and no blocked
+/// pixel centre lies at a squared distance (pixels^2) below `need`.
+void keep_clear(const std::uint8_t* blocked, int cols, int rows, double need,
+                ClearanceMethod method, std::uint8_t* free);
+
 /// True when pixel b is reachable from pixel a through 4-connected pixels whose `open` flag is
 /// set (cols x rows, row-major; a must be open).
 bool four_connected(const std::uint8_t* open, int cols, int rows, int a, int b);

@@ -52,10 +52,62 @@ Scene random_scene(int cols, int rows, std::uint64_t seed) {
 
 const int kSizes[][2] = {{1, 9}, {9, 1}, {7, 5}, {37, 23}, {64, 48}, {321, 239}};
 
+TEST(Definitions, SquaredDistanceTransformIsTheNearestBlockedCentre) {
+  SeededRng rng(3);
+  for (const auto& size : kSizes)
+    for (double density : {0.0, 0.002, 0.05, 0.5}) {
+      const int cols = size[0], rows = size[1], n = cols * rows;
+      if (n > 4000) continue;  // (the brute force is quadratic)
+      std::vector<std::uint8_t> blocked(n);
+      for (auto& b : blocked) b = rng.uniform(0, 1) < density;
+      std::vector<double> d2;
+      squared_distance_to_blocked(blocked.data(), cols, rows, &d2);
+      int mismatches = 0;
+      for (int i = 0; i < n; ++i) {
+        double best = std::numeric_limits<double>::infinity();
+        for (int j = 0; j < n; ++j)
+          if (blocked[j]) {
+            const double dc = i % cols - j % cols, dr = i / cols - j / cols;
+            best = std::min(best, dc * dc + dr * dr);
+          }
+        mismatches += d2[i] != best;
+      }
+      EXPECT_EQ(mismatches, 0) << cols << "x" << rows << " density " << density;
+    }
+}
+
+TEST(Definitions, BothClearanceMethodsKeepEveryFreePixelClearOfEveryBlockedOne) {
+  SeededRng rng(4);
+  for (const auto& size : kSizes)
+    for (double density : {0.0, 0.01, 0.2})
+      for (double rad : {0.0, 1.0, 2.0, 2.7071, 6.5}) {
+        const int cols = size[0], rows = size[1], n = cols * rows;
+        if (n > 4000) continue;  // (the brute force is quadratic)
+        std::vector<std::uint8_t> blocked(n), discs(n), edt(n);
+        for (auto& b : blocked) b = rng.uniform(0, 1) < density;
+        const double need = rad * rad - 1e-6;
+        keep_clear(blocked.data(), cols, rows, need, ClearanceMethod::Discs, discs.data());
+        keep_clear(blocked.data(), cols, rows, need, ClearanceMethod::DistanceTransform,
+                   edt.data());
+        int mismatches = 0;
+        for (int i = 0; i < n; ++i) {
+          bool free = !blocked[i];
+          for (int j = 0; j < n && free; ++j) {
+            const double dc = i % cols - j % cols, dr = i / cols - j / cols;
+            if (blocked[j] && dc * dc + dr * dr < need) free = false;
+          }
+          mismatches += (discs[i] != 0) != free;
+          mismatches += (edt[i] != 0) != free;
+        }
+        EXPECT_EQ(mismatches, 0) << cols << "x" << rows << " radius " << rad;
+      }
+}
+
 TEST(Definitions, CostMapFreeAndFlatMatchTheRules) {
   for (const auto& size : kSizes)
-    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-      const Scene s = random_scene(size[0], size[1], seed);
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      Scene s = random_scene(size[0], size[1], seed);
+      if (seed == 4) s.planner.clearance_margin = 0.03;  // 13 px: the distance transform
       const Terrain t = build_terrain(s);
       const int cols = t.cols(), rows = t.rows();
       ASSERT_EQ(cols, size[0]);
@@ -103,7 +155,7 @@ TEST(Definitions, CostMapFreeAndFlatMatchTheRules) {
             free_count += free;
           }
         EXPECT_EQ(mismatches, 0) << cols << "x" << rows << " seed " << seed;
-        if (cols > 30) {
+        if (cols > (seed == 4 ? 100 : 30)) {
           EXPECT_GT(free_count, 0);
         }
       }
