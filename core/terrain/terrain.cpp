@@ -119,17 +119,62 @@ void build_terrain(const Scene& s, Terrain* out, double resolution) {
           t.label[t.index(c, r)] = Label::Waste;
       }
   }
+  // Forbidden zones, row by row: the even-odd rule of point_in_polygon() from the crossings of
+  // the edges that span the row (the same expression, so the same pixels), edges sorted by their
+  // lowest y so each row visits only its own: cost edges x rows spanned + pixels inside the box.
+  std::vector<int> order;
+  std::vector<double> xs;
   for (const auto& z : s.zones) {
     const auto poly = z.polygon();
-    if (poly.size() < 3) continue;
+    const std::size_t m = poly.size();
+    if (m < 3) continue;
     PixelBox b = pixel_box(t, poly, 0);
-    for (int r = b.r0; r <= b.r1; ++r)
-      for (int c = b.c0; c <= b.c1; ++c)
-        if (point_in_polygon(poly, t.center(c, r))) {
-          const int i = t.index(c, r);
-          t.forbidden[i] = 1;
-          t.label[i] = Label::Forbidden;
+    order.resize(m);
+    for (std::size_t i = 0; i < m; ++i) order[i] = static_cast<int>(i);
+    auto lo = [&](int i) { return std::min(poly[i].y, poly[i == 0 ? m - 1 : i - 1].y); };
+    auto hi = [&](int i) { return std::max(poly[i].y, poly[i == 0 ? m - 1 : i - 1].y); };
+    std::sort(order.begin(), order.end(), [&](int p, int q) { return lo(p) < lo(q); });
+    std::vector<int> active;
+    std::size_t next = 0;
+    for (int r = b.r0; r <= b.r1; ++r) {
+      const double y = t.center(0, r).y;
+      while (next < m && lo(order[next]) <= y) active.push_back(order[next++]);
+      xs.clear();
+      for (std::size_t k = 0; k < active.size();) {
+        const int i = active[k];
+        if (hi(i) <= y) {  // spent: below this row for good
+          active[k] = active.back();
+          active.pop_back();
+          continue;
         }
+        ++k;
+        const Vec2 pa = poly[i], pb = poly[i == 0 ? m - 1 : i - 1];
+        if ((pa.y > y) != (pb.y > y))
+          xs.push_back((pb.x - pa.x) * (y - pa.y) / (pb.y - pa.y) + pa.x);
+      }
+      if (xs.empty()) continue;
+      std::sort(xs.begin(), xs.end());
+      // A centre x is inside when an odd number of crossings lie right of it (x < xk); the
+      // count is even, so those are the x with xs[2j] <= x < xs[2j + 1]: runs of pixels, whose
+      // ends are estimated and then settled by that comparison.
+      const int row = r * t.cols();
+      for (std::size_t j = 0; j + 1 < xs.size(); j += 2) {
+        const double xa = xs[j], xb = xs[j + 1];
+        auto cx = [&](int c) { return t.center(c, r).x; };
+        int c0 = std::max(b.c0, static_cast<int>(std::floor(xa / t.resolution() - 0.5)) - 1);
+        int c1 = std::min(b.c1, static_cast<int>(std::ceil(xb / t.resolution() - 0.5)) + 1);
+        while (c0 <= c1 && !(xa <= cx(c0) && cx(c0) < xb)) {
+          if (cx(c0) >= xb)
+            c0 = c1 + 1;
+          else
+            ++c0;
+        }
+        while (c1 >= c0 && !(xa <= cx(c1) && cx(c1) < xb)) --c1;
+        if (c0 > c1) continue;
+        std::fill(t.forbidden.begin() + row + c0, t.forbidden.begin() + row + c1 + 1, 1);
+        std::fill(t.label.begin() + row + c0, t.label.begin() + row + c1 + 1, Label::Forbidden);
+      }
+    }
   }
   for (std::size_t k = 0; k < s.electrodes.bars.size(); ++k) {
     const Electrode& e = s.electrodes.bars[k];
@@ -147,21 +192,79 @@ void build_terrain(const Scene& s, Terrain* out, double resolution) {
           }
         }
   }
+  // Objects, row by row over the pixels whose centres lie in the footprint, with the yaw's cosine
+  // and sine computed once and each pixel's height as object_height_at() computes it. In one row
+  // those pixels are one run (the inside tests are monotone in the column, rounding included):
+  // its ends are found from the footprint's two slabs (one pixel wider for rounding) and then
+  // tested exactly, and the pixels between need no test.
+  const double res_px = t.resolution();
   for (std::size_t k = 0; k < s.objects.size(); ++k) {
     const Object& o = s.objects[k];
     const auto corners = object_corners(o);
     PixelBox b = pixel_box(t, corners, 0);
-    for (int r = b.r0; r <= b.r1; ++r)
-      for (int c = b.c0; c <= b.c1; ++c) {
-        const double h = object_height_at(o, t.center(c, r));
-        if (h < 0) continue;
-        const int i = t.index(c, r);
+    const double cy = std::cos(o.pose.yaw), sy = std::sin(o.pose.yaw);
+    const double hl = object_length(o) / 2, hw = o.size.y / 2, hd = o.deck_length / 2;
+    const Label lab = o.kind == ObjectKind::Ramp ? Label::Ramp : Label::Obstacle;
+    const auto id = static_cast<std::int32_t>(k);
+    for (int r = b.r0; r <= b.r1; ++r) {
+      const double dy = t.center(0, r).y - o.pose.y;
+      auto inside = [&](int c) {
+        const double dx = t.center(c, r).x - o.pose.x;
+        return !(std::abs(cy * dx + sy * dy) > hl || std::abs(-sy * dx + cy * dy) > hw);
+      };
+      double x0 = -1e300, x1 = 1e300;
+      auto slab = [&](double a, double off, double half) {  // |a dx + off| <= half
+        if (std::abs(a) < 1e-12) {
+          if (std::abs(off) > half + 1e-9) x1 = -1e300;
+          return;
+        }
+        double l = (-half - off) / a, h = (half - off) / a;
+        if (l > h) std::swap(l, h);
+        x0 = std::max(x0, l);
+        x1 = std::min(x1, h);
+      };
+      slab(cy, sy * dy, hl);
+      slab(-sy, cy * dy, hw);
+      if (!(x0 <= x1)) continue;
+      int c0 = std::max(b.c0, static_cast<int>(std::floor((o.pose.x + x0) / res_px)) - 1);
+      int c1 = std::min(b.c1, static_cast<int>(std::ceil((o.pose.x + x1) / res_px)) + 1);
+      while (c0 <= c1 && !inside(c0)) ++c0;
+      while (c1 >= c0 && !inside(c1)) --c1;
+      if (c0 > c1) continue;
+      const int row = r * t.cols();
+      float* H = t.height.data() + row;
+      Label* L = t.label.data() + row;
+      std::int32_t* O = t.object.data() + row;
+      auto put = [&](int c, double h) {
+        if (h < 0) return;
         const double top = o.z + h;
-        if (top < t.height[i]) continue;
-        t.height[i] = static_cast<float>(top);
-        t.label[i] = o.kind == ObjectKind::Ramp ? Label::Ramp : Label::Obstacle;
-        t.object[i] = static_cast<std::int32_t>(k);
+        if (top < H[c]) return;
+        H[c] = static_cast<float>(top);
+        L[c] = lab;
+        O[c] = id;
+      };
+      if (o.kind == ObjectKind::Cuboid) {
+        const double top = o.z + o.size.z;
+        const float topf = static_cast<float>(top);
+        for (int c = c0; c <= c1; ++c) {
+          const bool up = !(top < H[c]);
+          H[c] = up ? topf : H[c];
+          L[c] = up ? lab : L[c];
+          O[c] = up ? id : O[c];
+        }
+      } else if (o.kind == ObjectKind::Prism) {
+        for (int c = c0; c <= c1; ++c) {
+          const double dx = t.center(c, r).x - o.pose.x;
+          put(c, o.size.z * (1.0 - std::abs(-sy * dx + cy * dy) / hw));
+        }
+      } else {
+        for (int c = c0; c <= c1; ++c) {
+          const double dx = t.center(c, r).x - o.pose.x;
+          const double u = std::abs(cy * dx + sy * dy);
+          put(c, u <= hd ? o.size.z : o.size.z * (1.0 - (u - hd) / o.slope_length));
+        }
       }
+    }
   }
   for (const auto& st : s.strokes) paint_ink(t, st);
 }

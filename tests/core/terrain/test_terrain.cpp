@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "core/scene/geometry2d.h"
+#include "core/scene/task_generator.h"
 #include "core/terrain/terrain.h"
 
 namespace ink {
@@ -20,6 +22,114 @@ Label label_at(const Terrain& t, double x, double y) {
   int c, r;
   EXPECT_TRUE(t.to_pixel({x, y}, &c, &r));
   return t.label[t.index(c, r)];
+}
+
+/// The pixel centre nearest to p.
+Vec2 t_center_grid(Vec2 p, double res) {
+  return {(std::floor(p.x / res) + 0.5) * res, (std::floor(p.y / res) + 0.5) * res};
+}
+
+/// The rasterization by its definition: every pixel centre in the bounding box of every zone and
+/// object tested with point_in_polygon() and object_height_at() (what build_terrain did before
+/// it went row by row over runs of pixels).
+Terrain terrain_by_definition(const Scene& s) {
+  Terrain t(static_cast<int>(std::lround(s.workspace.size_x / s.workspace.resolution)),
+            static_cast<int>(std::lround(s.workspace.size_y / s.workspace.resolution)),
+            s.workspace.resolution);
+  for (const auto& z : s.zones) {
+    const auto poly = z.polygon();
+    for (int r = 0; r < t.rows(); ++r)
+      for (int c = 0; c < t.cols(); ++c)
+        if (point_in_polygon(poly, t.center(c, r))) {
+          t.forbidden[t.index(c, r)] = 1;
+          t.label[t.index(c, r)] = Label::Forbidden;
+        }
+  }
+  for (std::size_t k = 0; k < s.electrodes.bars.size(); ++k) {
+    const auto corners = electrode_corners(s.electrodes.bars[k]);
+    const std::vector<Vec2> poly(corners.begin(), corners.end());
+    for (int r = 0; r < t.rows(); ++r)
+      for (int c = 0; c < t.cols(); ++c) {
+        const int i = t.index(c, r);
+        if (point_in_polygon(poly, t.center(c, r)) &&
+            s.electrodes.bars[k].thickness >= t.height[i]) {
+          t.height[i] = static_cast<float>(s.electrodes.bars[k].thickness);
+          t.label[i] = Label::Electrode;
+          t.electrode[i] = static_cast<std::int8_t>(k);
+        }
+      }
+  }
+  for (std::size_t k = 0; k < s.objects.size(); ++k) {
+    const Object& o = s.objects[k];
+    for (int r = 0; r < t.rows(); ++r)
+      for (int c = 0; c < t.cols(); ++c) {
+        const double h = object_height_at(o, t.center(c, r));
+        const int i = t.index(c, r);
+        if (h < 0 || o.z + h < t.height[i]) continue;
+        t.height[i] = static_cast<float>(o.z + h);
+        t.label[i] = o.kind == ObjectKind::Ramp ? Label::Ramp : Label::Obstacle;
+        t.object[i] = static_cast<std::int32_t>(k);
+      }
+  }
+  return t;
+}
+
+TEST(Terrain, RowRunsMatchTheDefinitionOnRandomScenes) {
+  const int sizes[][2] = {{16, 16}, {37, 23}, {101, 77}, {320, 240}};
+  for (const auto& size : sizes)
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      SeededRng rng(seed);
+      Scene s = make_empty_scene(false);
+      s.workspace.size_x = size[0] * s.workspace.resolution;
+      s.workspace.size_y = size[1] * s.workspace.resolution;
+      s.electrodes.bars.clear();
+      const double w = s.workspace.size_x, h = s.workspace.size_y;
+      // Yaws include the axis-aligned ones, where a slab's direction has no x component.
+      const double yaws[] = {0, kPi / 2, kPi, kPi / 4};
+      for (int k = 0; k < 12; ++k) {
+        Object o;
+        o.id = "o" + std::to_string(k);
+        const double yaw = k < 4 ? yaws[k] : rng.uniform(-4, 4);
+        if (k % 3 == 2) {
+          o = make_ramp(o.id, {rng.uniform(0, w), rng.uniform(0, h), yaw}, rng.uniform(0.005, 0.1),
+                        rng.uniform(0.001, 0.03), rng.uniform(0.005, 0.1),
+                        rng.uniform(0.005, 0.06));
+        } else {
+          o.kind = k % 3 == 0 ? ObjectKind::Cuboid : ObjectKind::Prism;
+          o.pose = {rng.uniform(0, w), rng.uniform(0, h), yaw};
+          o.size = {rng.uniform(0.002, 0.2), rng.uniform(0.002, 0.2), rng.uniform(0.001, 0.05)};
+        }
+        o.z = k % 4 == 3 ? rng.uniform(0, 0.03) : 0;
+        s.objects.push_back(o);
+      }
+      for (int k = 0; k < 6; ++k) {
+        ForbiddenZone z;
+        if (k % 2) {  // a random, possibly self-crossing polygon (even-odd rule)
+          z.shape = ZoneShape::Polygon;
+          const int n = 3 + rng.index(12);
+          for (int p = 0; p < n; ++p) z.points.push_back({rng.uniform(0, w), rng.uniform(0, h)});
+          if (k == 5)  // vertices exactly on pixel-centre rows and columns
+            for (Vec2& p : z.points) p = t_center_grid(p, s.workspace.resolution);
+        } else {
+          z.center = {rng.uniform(0, w), rng.uniform(0, h), k == 0 ? 0 : rng.uniform(-4, 4)};
+          z.size = {rng.uniform(0.002, 0.2), rng.uniform(0.002, 0.2)};
+        }
+        s.zones.push_back(z);
+      }
+      const Terrain fast = build_terrain(s), def = terrain_by_definition(s);
+      int mismatches = 0, covered = 0, zoned = 0;
+      for (int i = 0; i < fast.size(); ++i) {
+        mismatches += fast.height[i] != def.height[i] || fast.label[i] != def.label[i] ||
+                      fast.forbidden[i] != def.forbidden[i] || fast.object[i] != def.object[i];
+        covered += def.object[i] >= 0;
+        zoned += def.forbidden[i];
+      }
+      EXPECT_EQ(mismatches, 0) << size[0] << "x" << size[1] << " seed " << seed;
+      EXPECT_GT(covered, 0);
+      if (size[0] > 16) {
+        EXPECT_GT(zoned, 0);
+      }
+    }
 }
 
 TEST(Terrain, GridFollowsDesignConvention) {
