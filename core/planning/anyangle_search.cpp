@@ -512,6 +512,102 @@ std::vector<int> taut(const CostMap& m, const Route& r, double* length) {
   return v;
 }
 
+/// Most corner pixels the visibility graph takes (beyond it the walled-off second search runs).
+constexpr std::size_t kMaxGraphCorners = 400;
+
+/// The shortest path over a visibility graph whose nodes are the contacts, the bends of a known
+/// path and the convex corners of the blocked pixels (a free pixel with a blocked diagonal
+/// neighbour whose two side pixels are free: where taut paths bend round obstacles), with edges
+/// the free straight segments at their 3D surface length. Only corners that can lie on a path
+/// shorter than `bound` are taken (3D distance from the start plus to the goal below it). The
+/// graph holds every route round every obstacle, so the shortest path over it picks the side of
+/// each obstacle by true length, not by the lattice's. Returns false (and leaves `out`) when
+/// there are more than kMaxGraphCorners such corners.
+bool corner_graph_path(const CostMap& m, const std::vector<int>& known, double bound,
+                       std::vector<int>* out, double* length) {
+  const int cols = m.cols(), rows = m.rows();
+  const int start = m.start(), goal = m.goal();
+  const std::uint8_t* fr = m.free_mask().data();
+  auto is_free = [&](int c, int r) {
+    return c >= 0 && r >= 0 && c < cols && r < rows && fr[r * cols + c] != 0;
+  };
+  std::vector<int> nodes{start};
+  for (std::size_t k = 1; k + 1 < known.size(); ++k) nodes.push_back(known[k]);
+  const std::size_t fixed = nodes.size();
+  for (int r = 0; r < rows; ++r) {
+    const std::uint8_t* row = fr + static_cast<std::ptrdiff_t>(r) * cols;
+    const std::uint8_t* up = r + 1 < rows ? row + cols : nullptr;
+    const std::uint8_t* dn = r > 0 ? row - cols : nullptr;
+    for (int c = 0; c < cols; ++c) {
+      // Skip runs where this row and both neighbours are free (no blocked diagonal) or this row
+      // is blocked, 8 pixels at a time.
+      if ((c & 7) == 0 && c + 9 <= cols && c > 0 && up && dn) {
+        std::uint64_t a, b, d;
+        std::memcpy(&a, row + c, 8);
+        if (a == 0) {
+          c += 7;
+          continue;
+        }
+        std::memcpy(&b, up + c - 1, 8);
+        std::uint64_t b2, d2;
+        std::memcpy(&b2, up + c + 1, 8);
+        std::memcpy(&d, dn + c - 1, 8);
+        std::memcpy(&d2, dn + c + 1, 8);
+        const std::uint64_t ones = 0x0101010101010101ull;
+        if (b == ones && b2 == ones && d == ones && d2 == ones) {
+          c += 7;
+          continue;
+        }
+      }
+      if (!row[c]) continue;
+      bool corner = false;
+      for (int sy = -1; sy <= 1 && !corner; sy += 2)
+        for (int sx = -1; sx <= 1 && !corner; sx += 2)
+          corner = !is_free(c + sx, r + sy) && is_free(c + sx, r) && is_free(c, r + sy);
+      if (!corner) continue;
+      const int p = r * cols + c;
+      if (euclid3(m, start, p) + euclid3(m, p, goal) >= bound) continue;
+      if (nodes.size() - fixed >= kMaxGraphCorners) return false;
+      nodes.push_back(p);
+    }
+  }
+  nodes.push_back(goal);
+  // A* from the start over the graph, edges tested when first needed; the heuristic (3D distance
+  // to the goal) is consistent, so each node is final when popped.
+  const int n = static_cast<int>(nodes.size()), gi = n - 1;
+  std::vector<double> g(n, kInf), h(n);
+  std::vector<int> parent(n, -1);
+  std::vector<char> closed(n, 0);
+  for (int i = 0; i < n; ++i) h[i] = euclid3(m, nodes[i], goal);
+  GridQueue open;
+  g[0] = 0;
+  open.push(h[0], 0);
+  while (!open.empty()) {
+    const int u = open.pop();
+    if (closed[u]) continue;
+    closed[u] = 1;
+    if (u == gi) break;
+    for (int v = 1; v < n; ++v) {
+      if (closed[v]) continue;
+      const double lb = g[u] + euclid3(m, nodes[u], nodes[v]);
+      if (lb + h[v] >= std::min(bound, g[gi]) || lb >= g[v]) continue;
+      double len = 0;
+      if (!segment_free(m, nodes[u], nodes[v], &len)) continue;
+      if (g[u] + len < g[v]) {
+        g[v] = g[u] + len;
+        parent[v] = u;
+        open.push(g[v] + h[v], v);
+      }
+    }
+  }
+  out->clear();
+  if (!closed[gi]) return true;
+  for (int v = gi; v != -1; v = parent[v]) out->push_back(nodes[v]);
+  std::reverse(out->begin(), out->end());
+  *length = g[gi];
+  return true;
+}
+
 }  // namespace
 
 PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
@@ -560,7 +656,26 @@ PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
   // side of an obstacle when both sides are close. When the taut path bends, search once more
   // with that path walled off (except near the contacts) and keep the shorter taut result.
   // The veto is 3 px wide so that it also walls off the 2x coarser grid.
-  if (res.vertices.size() > 2) {
+  // The lattice overrates some directions by up to 2.7 %, which can pick the wrong side of an
+  // obstacle. When the path bends, the visibility graph over the obstacles' corners settles the
+  // sides by true length; its path is pulled taut like the first and the shorter one wins.
+  std::vector<int> graph;
+  double graph_len = kInf;
+  const bool graph_ok = res.vertices.size() > 2 &&
+                        corner_graph_path(m, res.vertices, res.cost + 1e-9, &graph, &graph_len);
+  if (graph_ok && graph.size() >= 2) {
+    Route dense = densify(m, graph);
+    if (dense.g.back() < kInf) {
+      double len2 = 0;
+      std::vector<int> v2 = taut(m, dense, &len2);
+      if (len2 < res.cost) {
+        res.vertices = std::move(v2);
+        res.cost = len2;
+      }
+    }
+  }
+  if (cancelled()) return res;
+  if (res.vertices.size() > 2 && !graph_ok) {
     const int cols = m.cols();
     std::vector<char>& veto = sc.veto;
     veto.assign(static_cast<std::size_t>(cols) * m.rows(), 0);

@@ -4,10 +4,12 @@
 // The reference searches every lattice move up to 8 px; its excess over the continuous optimum
 // in free space is bounded by the lattice error (about 0.2 %), so the true optimum lies in
 // [ref / (1 + err), ref]. Any-angle <= 1.01 * optimum is then guaranteed by
-// any <= 1.01 * ref / (1 + err).
+// any <= 1.005 * ref / (1 + err).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,13 +20,24 @@
 #include "core/planning/surface_path.h"
 #include "core/scene/scene_io.h"
 #include "core/scene/task_generator.h"
+#include "tests/core/planning/random_scenes.h"
 
 namespace ink {
 namespace {
 
+/// The largest any-angle length over ref / (1 + err) seen, and where.
+struct Worst {
+  double ratio = 0;
+  std::string where;
+};
+
+/// Any-angle may be this much over the optimum's upper bound ref / (1 + err).
+constexpr double kTolerance = 1.005;
+
 /// Plans A then B (A painted as ink) with all three planners and checks any-angle against the
 /// reference; returns how many circuits were compared.
-int compare_with_reference(const Scene& s, const std::string& what) {
+int compare_with_reference(const Scene& s, const std::string& what, Worst* worst = nullptr,
+                           bool with_paper = true) {
   const double err = reference_lattice_error();
   int compared = 0;
   Terrain t = build_terrain(s);
@@ -32,16 +45,25 @@ int compare_with_reference(const Scene& s, const std::string& what) {
     const CostMap m(s, t, c);
     const PathSearch any = find_path(m, PlannerKind::AnyAngle);
     const PathSearch ref = find_path(m, PlannerKind::Reference);
-    const PathSearch paper = find_path(m, PlannerKind::Paper);
     const bool found = ref.status == PathSearch::Status::Found;
     EXPECT_EQ(any.status == PathSearch::Status::Found, found) << what;
-    EXPECT_EQ(paper.status == PathSearch::Status::Found, found) << what;
+    if (with_paper) {
+      const PathSearch paper = find_path(m, PlannerKind::Paper);
+      EXPECT_EQ(paper.status == PathSearch::Status::Found, found) << what;
+      if (found && any.status == PathSearch::Status::Found)
+        EXPECT_GE(polyline_length(surface_polyline(m, paper.vertices)),
+                  polyline_length(surface_polyline(m, any.vertices)) * 0.999)
+            << what;
+    }
     if (!found || any.status != PathSearch::Status::Found) continue;
     const double la = polyline_length(surface_polyline(m, any.vertices));
     const double lr = polyline_length(surface_polyline(m, ref.vertices));
-    const double lp = polyline_length(surface_polyline(m, paper.vertices));
-    EXPECT_LE(la, 1.01 * lr / (1 + err)) << what << " circuit " << to_string(c);
-    EXPECT_GE(lp, la * 0.999) << what;
+    EXPECT_LE(la, kTolerance * lr / (1 + err)) << what << " circuit " << to_string(c);
+    if (worst && la / (lr / (1 + err)) > worst->ratio) {
+      worst->ratio = la / (lr / (1 + err));
+      worst->where = what + " circuit " + to_string(c) + ": any-angle " + std::to_string(la) +
+                     " m, reference " + std::to_string(lr) + " m";
+    }
     ++compared;
     paint_ink(t, InkStroke{c, s.ink.width, surface_polyline(m, any.vertices), ""});
   }
@@ -80,6 +102,24 @@ TEST(PlannerQuality, AnyAngleIsWithinOnePercentOfTheReferenceOnGeneratedScenes) 
     compared += compare_with_reference(after, what + " after");
   }
   EXPECT_GE(compared, 66);
+}
+
+// Random boxes, prisms, ramps and zones (tests/core/planning/random_scenes.h). The CI runs 60
+// scenes; the full set is
+//   INK_RANDOM_SCENES=1000 build/tests/core/test_planner_quality --gtest_filter='*Random*'
+// which prints the worst circuit.
+TEST(PlannerQuality, AnyAngleIsWithinHalfAPercentOfTheOptimumOnRandomScenes) {
+  const char* env = std::getenv("INK_RANDOM_SCENES");
+  const int count = env ? std::atoi(env) : 60;
+  Worst worst;
+  int compared = 0;
+  for (int k = 0; k < count; ++k)
+    compared += compare_with_reference(testing::random_scene(1, k),
+                                       "random scene " + std::to_string(k), &worst, false);
+  std::cout << "random scenes: " << count << ", circuits compared: " << compared
+            << ", worst any-angle / (ref / (1 + err)): " << worst.ratio << " (" << worst.where
+            << ")\n";
+  EXPECT_GE(compared, count / 2);
 }
 
 }  // namespace
