@@ -259,20 +259,26 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   // boundary pixel, so stamping a disc around each boundary pixel is exact; it costs the boundary
   // length times the disc's rows. When that exceeds a few passes over the map (large radius in
   // pixels, long boundaries), an exact squared distance transform does the same in linear time.
-  const double rad_px = clearance_ / res_;
+  // Clearance between pixel centres, grown by half a pixel diagonal: ink runs anywhere within its
+  // free pixels' squares (up to half a diagonal from their centres), and every point of a
+  // blocked region's edge lies in a square of four blocked centres (a wall edge blocks both
+  // ends), whose nearest point to a pixel centre is one of its corners.
+  const double rad_px = clearance_ / res_ + std::sqrt(0.5);
   const double need = rad_px * rad_px - 1e-6;
-  const int R = static_cast<int>(std::ceil(rad_px));
   free_.resize(n);
   keep_clear(bl, cols_, rows_, need, ClearanceMethod::Auto, free_.data());
-  // The workspace edge: pixels closer than the radius to the outside ring of centres.
+  // The table's edge is a straight line, so a segment between two centres that keep the
+  // clearance from it keeps it all along: a pixel is free when its centre is at least the
+  // clearance from the edge (rows and columns d < edge_px from the outermost are too close).
+  const int edge_px = static_cast<int>(std::ceil(clearance_ / res_ - 0.5 - 1e-9));
   for (int r = 0; r < rows_; ++r)
     for (int c = 0; c < cols_; ++c) {
-      const int d = std::min(std::min(c + 1, cols_ - c), std::min(r + 1, rows_ - r));
-      if (d > R) {
-        c = std::max(c, cols_ - R - 2);  // skip the interior of this row
+      const int d = std::min(std::min(c, cols_ - 1 - c), std::min(r, rows_ - 1 - r));
+      if (d >= edge_px) {
+        c = std::max(c, cols_ - edge_px - 1);  // skip the interior of this row
         continue;
       }
-      if (double(d) * d < need) free_[r * cols_ + c] = 0;
+      free_[r * cols_ + c] = 0;
     }
 
   // Contacts: one pixel inside each bar's inner tip.

@@ -5,9 +5,11 @@
 // uncovered forbidden zone (covered = an object's surface at least planner.insulation_height
 // above the table), (3) over ink of the other circuit with less than insulation_height between
 // that ink and the surface, or (4) next to a wall: an 8-neighbour whose height differs by more
-// than max_slope * distance. Pixels outside the workspace count as blocked. A pixel is free when
-// it is not blocked and its centre is at least ink.width / 2 + planner.clearance_margin from the
-// centre of every blocked pixel (and from the ring of centres just outside the map).
+// than max_slope * distance. A pixel is free when it is not blocked, its centre is at least
+// clearance() + half a pixel diagonal from the centre of every blocked pixel, and its square is
+// at least clearance() from the table's edge. Then every point of a path over free pixels keeps
+// clearance() (ink half-width + margin) from every blocked region's real edge, at any angle
+// (docs/planning.md).
 
 #include <cstdint>
 #include <string>

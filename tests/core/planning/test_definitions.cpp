@@ -137,7 +137,9 @@ TEST(Definitions, CostMapFreeAndFlatMatchTheRules) {
             const float iz = t.ink_z[0][i];
             if (!std::isnan(iz) && t.height[i] - iz < insul) blocked[i] = 1;
           }
-        const double rad = m.clearance() / res, need = rad * rad - 1e-6;
+        // Between centres: the clearance plus half a pixel diagonal; from the table's edge: the
+        // clearance.
+        const double rad = m.clearance() / res + std::sqrt(0.5), need = rad * rad - 1e-6;
         const int R = static_cast<int>(std::ceil(rad));
         int mismatches = 0, free_count = 0;
         for (int r = 0; r < rows; ++r)
@@ -149,8 +151,9 @@ TEST(Definitions, CostMapFreeAndFlatMatchTheRules) {
                 if (t.contains(c + dc, r + dr) && blocked[t.index(c + dc, r + dr)] &&
                     dc * dc + dr * dr < need)
                   free = false;
-            const int d = std::min(std::min(c + 1, cols - c), std::min(r + 1, rows - r));
-            if (double(d) * d < need) free = false;
+            const double edge =
+                (std::min(std::min(c, cols - 1 - c), std::min(r, rows - 1 - r)) + 0.5) * res;
+            if (edge < m.clearance() - 1e-9) free = false;
             mismatches += (free != m.free(i)) + ((flat[i] != 0) != m.flat(i));
             free_count += free;
           }

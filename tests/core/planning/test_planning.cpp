@@ -3,11 +3,14 @@
 
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 
 #include "core/planning/circuit_planner.h"
 #include "core/planning/cost_map.h"
 #include "core/planning/surface_path.h"
+#include "core/scene/geometry2d.h"
 #include "core/scene/scene_io.h"
+#include "tests/core/planning/random_scenes.h"
 
 namespace ink {
 namespace {
@@ -286,6 +289,69 @@ TEST(Planning, CrossingKeepsClearanceAlongTheWholePath) {
     }
   }
   EXPECT_GT(over, 0);  // B really passes over A
+}
+
+/// Distance between segments p0-p1 and q0-q1 (0 when they cross).
+double segment_distance(Vec2 p0, Vec2 p1, Vec2 q0, Vec2 q1) {
+  if (segments_intersect(p0, p1, q0, q1)) return 0;
+  return std::min(std::min(distance_to_segment(p0, q0, q1), distance_to_segment(p1, q0, q1)),
+                  std::min(distance_to_segment(q0, p0, p1), distance_to_segment(q1, p0, p1)));
+}
+
+/// Smallest distance from a path (its 2D centreline) to a convex polygon (0 when it enters).
+double distance_to_polygon(const std::vector<Vec3>& path, const std::vector<Vec2>& poly) {
+  double best = 1e9;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const Vec2 a{path[k - 1].x, path[k - 1].y}, b{path[k].x, path[k].y};
+    if (point_in_polygon(poly, a)) return 0;
+    for (std::size_t i = 0; i < poly.size(); ++i)
+      best = std::min(best, segment_distance(a, b, poly[i], poly[(i + 1) % poly.size()]));
+  }
+  return best;
+}
+
+TEST(Planning, InkKeepsTheClearanceFromEveryFootprintAtAnyAngle) {
+  // The real distance, not between pixel centres: every point of every path is at least the ink
+  // half-width plus the margin from every box's footprint (rotated any way), from the other
+  // circuit's bars and from the table's edge, for the fast planners, on random box scenes.
+  int paths = 0;
+  double worst = 1e9;
+  for (int k = 0; k < 80; ++k) {
+    if (k % 4 == 1 || k % 4 == 2) continue;  // boxes only: every footprint is a wall
+    const Scene s = testing::random_scene(2, k);
+    for (PlannerKind kind : kFast) {
+      const ScenePlan p = plan_scene(s, kind);
+      for (const CircuitPlan& c : p.circuits) {
+        if (!c.feasible) continue;
+        ++paths;
+        const double need = s.ink.width / 2 + s.planner.clearance_margin;
+        std::vector<std::vector<Vec2>> footprints;
+        for (const Object& o : s.objects) {
+          const auto q = object_corners(o);
+          footprints.emplace_back(q.begin(), q.end());
+        }
+        for (const Electrode& e : s.electrodes.bars)
+          if (e.polarity != circuit_polarity(c.circuit)) {
+            const auto q = electrode_corners(e);
+            footprints.emplace_back(q.begin(), q.end());
+          }
+        for (const auto& f : footprints) {
+          const double d = distance_to_polygon(c.path, f);
+          worst = std::min(worst, d - need);
+          EXPECT_GE(d, need - 1e-9)
+              << s.name << " " << to_string(kind) << " circuit " << to_string(c.circuit);
+        }
+        for (const Vec3& q : c.path) {
+          const double edge = std::min(std::min(q.x, s.workspace.size_x - q.x),
+                                       std::min(q.y, s.workspace.size_y - q.y));
+          EXPECT_GE(edge, need - 1e-9) << s.name;
+        }
+      }
+    }
+  }
+  std::cout << "paths " << paths << ", smallest distance less the clearance " << worst * 1e3
+            << " mm\n";
+  EXPECT_GT(paths, 40);
 }
 
 TEST(Planning, OddRasterWithContactInTheLastRow) {
