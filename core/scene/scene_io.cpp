@@ -598,8 +598,10 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
   c.range(ws.size_x, 0, 10, "workspace.size[0]");
   c.range(ws.size_y, 0, 10, "workspace.size[1]");
   c.positive(ws.resolution, "workspace.resolution");
-  if (ws.resolution > 0 && (ws.size_x / ws.resolution > 4096 || ws.size_y / ws.resolution > 4096))
-    c.error("workspace.resolution", "raster would exceed 4096 pixels per side");
+  if (ws.resolution > 0 &&
+      (ws.size_x / ws.resolution > kMaxRasterSide || ws.size_y / ws.resolution > kMaxRasterSide))
+    c.error("workspace.resolution",
+            "raster would exceed " + std::to_string(kMaxRasterSide) + " pixels per side");
   if (ws.resolution > 0 && (ws.size_x / ws.resolution < 16 || ws.size_y / ws.resolution < 16))
     c.error("workspace.resolution", "raster would have fewer than 16 pixels per side");
   if (!c.out.empty()) return c.out;

@@ -36,8 +36,9 @@ constexpr std::size_t kMaxSceneBytes = 16u << 20;
 constexpr int kMaxJsonDepth = 32;
 constexpr std::size_t kMaxJsonKeys = 1000;
 constexpr std::size_t kMaxItems = 1000;  ///< objects, zones, strokes, oracle actions
-constexpr std::size_t kMaxPolygonPoints = 1000;
-constexpr std::size_t kMaxStrokePoints = 100000;  ///< all strokes together
+constexpr std::size_t kMaxPolygonPoints = 100;
+constexpr std::size_t kMaxStrokePoints = 2000;  ///< all strokes together
+constexpr int kMaxRasterSide = 1024;  ///< workspace pixels per side (size / resolution)
 
 /// Parses scene JSON text (`file` names it in messages). Throws SceneError on any error;
 /// warnings are returned through `warnings` when given.

@@ -272,6 +272,7 @@ void build_terrain(const Scene& s, Terrain* out, double resolution) {
 void paint_ink(Terrain& t, const InkStroke& st) {
   if (st.points.size() < 2) return;
   const double hw = st.width / 2;
+  const double hw2_lo = hw * hw * (1 - 1e-9), hw2_hi = hw * hw * (1 + 1e-9);
   auto& zmap = t.ink_z[static_cast<int>(st.circuit)];
   for (std::size_t k = 0; k + 1 < st.points.size(); ++k) {
     const Vec3 a = st.points[k], b = st.points[k + 1];
@@ -299,7 +300,9 @@ void paint_ink(Terrain& t, const InkStroke& st) {
         const Vec2 p = t.center(c, r);
         double u = l2 > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / l2 : 0;
         u = std::clamp(u, 0.0, 1.0);
-        if (std::hypot(p.x - (a.x + u * dx), p.y - (a.y + u * dy)) > hw) continue;
+        // hypot() decides only where the squared distance is within rounding of the limit.
+        const double ex = p.x - (a.x + u * dx), ey = p.y - (a.y + u * dy), e2 = ex * ex + ey * ey;
+        if (e2 > hw2_hi || (e2 >= hw2_lo && std::hypot(ex, ey) > hw)) continue;
         const int i = t.index(c, r);
         const float z = static_cast<float>(a.z + u * (b.z - a.z));
         if (std::isnan(zmap[i]) || z > zmap[i]) zmap[i] = z;

@@ -3,6 +3,10 @@
 // dense-lattice A*, within reference_lattice_error() of the optimum), reward.
 //   build/tests/bench/bench_planning --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only=true
+// large/<kind>: the most expensive scene within the documented limits of each kind
+// (tests/core/planning/large_scenes.h) from its file text: parse, validate, terrain and both
+// circuits, as `inkctl plan` does.
+//   build/tests/bench/bench_planning --benchmark_filter=large --benchmark_repetitions=3
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -10,6 +14,7 @@
 
 #include "core/planning/circuit_planner.h"
 #include "core/scene/scene_io.h"
+#include "tests/core/planning/large_scenes.h"
 
 namespace {
 
@@ -29,6 +34,18 @@ void plan(benchmark::State& state, const ink::Scene& scene, ink::PlannerKind kin
   state.counters["total_reward"] = p.total_reward;
 }
 
+void large(benchmark::State& state, const std::string& text) {
+  ink::ScenePlan p;
+  for (auto _ : state) {
+    const ink::Scene s = ink::parse_scene(text, "large.json");
+    p = ink::plan_scene(s, ink::PlannerKind::AnyAngle);
+    benchmark::DoNotOptimize(&p);
+    benchmark::ClobberMemory();
+  }
+  state.counters["length_mm"] = total_length(p) * 1e3;
+  state.counters["file_MB"] = static_cast<double>(text.size()) / 1e6;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -46,6 +63,15 @@ int main(int argc, char** argv) {
                                    [s, k, ref](benchmark::State& st) { plan(st, *s, k, ref); })
           ->Unit(benchmark::kMillisecond);
     }
+  }
+  namespace t = ink::testing;
+  for (t::LargeKind k : {t::LargeKind::Objects, t::LargeKind::RectZones, t::LargeKind::PolygonZones,
+                         t::LargeKind::Strokes, t::LargeKind::Maze}) {
+    const std::string text = ink::serialize_scene(t::large_scene(k));
+    benchmark::RegisterBenchmark((std::string("large/") + t::to_string(k)).c_str(),
+                                 [text](benchmark::State& st) { large(st, text); })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
   }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
