@@ -15,7 +15,7 @@ enum class LargeKind {
   Objects,       ///< kMaxItems cuboids, prisms and ramps, each covering the whole table
   RectZones,     ///< kMaxItems rectangular zones, each covering most of the table
   PolygonZones,  ///< kMaxItems zigzag polygons of kMaxPolygonPoints points across all rows
-  Strokes,       ///< kMaxStrokePoints stroke points in kMaxItems strokes, 5 cm wide, table-long
+  Strokes,       ///< one stroke of kMaxStrokePoints points, 5 cm wide, corner to corner
   Maze,          ///< walls forcing a serpentine path over the whole table
 };
 
@@ -87,17 +87,13 @@ inline Scene large_scene(LargeKind kind, int side_px = kMaxRasterSide) {
       }
       break;
     case LargeKind::Strokes: {
-      const std::size_t per = kMaxStrokePoints / kMaxItems;
-      for (std::size_t i = 0; i < kMaxItems; ++i) {
-        InkStroke st;
-        st.circuit = i % 2 ? CircuitId::A : CircuitId::B;
-        st.width = 0.05;
-        for (std::size_t k = 0; k < per; ++k) {  // corner to corner and back
-          const double x = k % 2 ? size - eps : eps;
-          st.points.push_back({x, k % 2 ? eps : size - eps, 0});
-        }
-        s.strokes.push_back(st);
-      }
+      // One stroke (the most segments: points less strokes), corner to corner and back.
+      InkStroke st;
+      st.circuit = CircuitId::B;
+      st.width = 0.05;
+      for (std::size_t k = 0; k < kMaxStrokePoints; ++k)
+        st.points.push_back({k % 2 ? size - eps : eps, k % 2 ? eps : size - eps, 0});
+      s.strokes.push_back(st);
       break;
     }
     case LargeKind::Maze: {
