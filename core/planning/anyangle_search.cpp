@@ -7,9 +7,11 @@
 //     relaxation (each bend moves to the neighbouring pixel that shortens the path, or is
 //     dropped), and pulling again over the pixels under the result, from both ends.
 //  4. The 16-move lattice overrates some directions by up to 2.7 %, which can pick the wrong
-//     side of an obstacle: a second search with the path walled off looks for the other side,
-//     within that bound, and the shorter taut path wins. Walled off, it can only find routes
-//     that do not cross the first path.
+//     side of an obstacle: when the path bends, a visibility graph over the convex corners of the
+//     blocked pixels (3D segment lengths) settles each side by true length, its path is pulled
+//     taut too, and the shorter wins. With more corners than the graph takes, a second search
+//     with the first path walled off looks for the other side instead (it finds only routes that
+//     do not cross the first path).
 // Segment costs are 3D surface lengths, so a straight run over a ramp costs what the ink will
 // really cover. Search buffers are kept per thread between calls.
 #include <algorithm>
@@ -521,10 +523,10 @@ constexpr std::size_t kMaxGraphCorners = 400;
 /// the free straight segments at their 3D surface length. Only corners that can lie on a path
 /// shorter than `bound` are taken (3D distance from the start plus to the goal below it). The
 /// graph holds every route round every obstacle, so the shortest path over it picks the side of
-/// each obstacle by true length, not by the lattice's. Returns false (and leaves `out`) when
-/// there are more than kMaxGraphCorners such corners.
+/// each obstacle by true length, not by the lattice's. Returns false when there are more than
+/// kMaxGraphCorners such corners; `out` is empty when no path was found (or `cancel` fired).
 bool corner_graph_path(const CostMap& m, const std::vector<int>& known, double bound,
-                       std::vector<int>* out, double* length) {
+                       const CancelToken* cancel, std::vector<int>* out, double* length) {
   const int cols = m.cols(), rows = m.rows();
   const int start = m.start(), goal = m.goal();
   const std::uint8_t* fr = m.free_mask().data();
@@ -582,11 +584,13 @@ bool corner_graph_path(const CostMap& m, const std::vector<int>& known, double b
   GridQueue open;
   g[0] = 0;
   open.push(h[0], 0);
-  while (!open.empty()) {
+  out->clear();
+  for (int pops = 1; !open.empty(); ++pops) {
     const int u = open.pop();
     if (closed[u]) continue;
     closed[u] = 1;
     if (u == gi) break;
+    if (cancel && (pops & 63) == 0 && cancel->cancelled()) return true;  // (no path)
     for (int v = 1; v < n; ++v) {
       if (closed[v]) continue;
       const double lb = g[u] + euclid3(m, nodes[u], nodes[v]);
@@ -600,7 +604,6 @@ bool corner_graph_path(const CostMap& m, const std::vector<int>& known, double b
       }
     }
   }
-  out->clear();
   if (!closed[gi]) return true;
   for (int v = gi; v != -1; v = parent[v]) out->push_back(nodes[v]);
   std::reverse(out->begin(), out->end());
@@ -661,8 +664,9 @@ PathSearch find_path_anyangle(const CostMap& m, const CancelToken* cancel) {
   // sides by true length; its path is pulled taut like the first and the shorter one wins.
   std::vector<int> graph;
   double graph_len = kInf;
-  const bool graph_ok = res.vertices.size() > 2 &&
-                        corner_graph_path(m, res.vertices, res.cost + 1e-9, &graph, &graph_len);
+  const bool graph_ok =
+      res.vertices.size() > 2 &&
+      corner_graph_path(m, res.vertices, res.cost + 1e-9, cancel, &graph, &graph_len);
   if (graph_ok && graph.size() >= 2) {
     Route dense = densify(m, graph);
     if (dense.g.back() < kInf) {
