@@ -354,6 +354,39 @@ TEST(Planning, InkKeepsTheClearanceFromEveryFootprintAtAnyAngle) {
   EXPECT_GT(paths, 40);
 }
 
+TEST(Planning, InkKeepsTheClearanceLessHalfAPixelDiagonalFromZones) {
+  // A zone blocks only the pixels whose centres it covers (no wall beside it blocks the pixels
+  // just outside), so its real edge can lie up to half a pixel diagonal nearer than those
+  // centres: the guarantee there is the clearance less half a pixel diagonal.
+  int zones = 0;
+  double worst = 1e9;
+  for (int k = 2; k < 200; k += 4) {  // the family with zones
+    const Scene s = testing::random_scene(3, k);
+    const ScenePlan p = plan_scene(s, PlannerKind::AnyAngle);
+    const double need = s.ink.width / 2 + s.planner.clearance_margin;
+    for (const ForbiddenZone& z : s.zones) {
+      bool bridged = false;  // a ramp or box over it may make it crossable
+      for (const Object& o : s.objects) {
+        const auto q = object_corners(o);
+        for (const Vec2& v : z.polygon())
+          bridged = bridged || point_in_polygon({q.begin(), q.end()}, v);
+        for (const Vec2& v : q) bridged = bridged || point_in_polygon(z.polygon(), v);
+      }
+      if (bridged) continue;
+      for (const CircuitPlan& c : p.circuits) {
+        if (!c.feasible) continue;
+        ++zones;
+        const double d = distance_to_polygon(c.path, z.polygon());
+        worst = std::min(worst, d - need);
+        EXPECT_GE(d, need - s.workspace.resolution * std::sqrt(0.5) - 1e-9) << s.name;
+      }
+    }
+  }
+  std::cout << "zone distances " << zones << ", smallest less the clearance " << worst * 1e3
+            << " mm\n";
+  EXPECT_GT(zones, 20);
+}
+
 TEST(Planning, OddRasterWithContactInTheLastRow) {
   // 321 x 241 pixels, the + bars in the top row, a box that makes A bend (exercises the coarse
   // second-side check at the raster's edge).
