@@ -5,9 +5,11 @@
 // uncovered forbidden zone (covered = an object's surface at least planner.insulation_height
 // above the table), (3) over ink of the other circuit with less than insulation_height between
 // that ink and the surface, or (4) next to a wall: an 8-neighbour whose height differs by more
-// than max_slope * distance. Pixels outside the workspace count as blocked. A pixel is free when
-// it is not blocked and its centre is at least ink.width / 2 + planner.clearance_margin from the
-// centre of every blocked pixel (and from the ring of centres just outside the map).
+// than max_slope * distance. A pixel is free when it is not blocked, its centre is at least
+// clearance() + half a pixel diagonal from the centre of every blocked pixel, and its square is
+// at least clearance() from the table's edge. Then every point of a path over free pixels keeps
+// clearance() (ink half-width + margin) from every blocked region's real edge, at any angle
+// (docs/planning.md).
 
 #include <cstdint>
 #include <string>
@@ -75,6 +77,24 @@ class CostMap {
   bool connected_ = false;
   std::string problem_;
 };
+
+/// Squared distance (in pixels^2) from each pixel centre to the nearest centre of a pixel whose
+/// `blocked` flag is set (cols x rows, row-major), exact, in linear time; infinity when no pixel
+/// is blocked.
+void squared_distance_to_blocked(const std::uint8_t* blocked, int cols, int rows,
+                                 std::vector<double>* out);
+
+/// How keep_clear() finds the pixels near blocked ones (the result is the same).
+enum class ClearanceMethod {
+  Auto,               ///< the cheaper of the two for this map
+  Discs,              ///< a disc stamped round every boundary pixel: cost boundary x radius
+  DistanceTransform,  ///< squared_distance_to_blocked(): linear in the pixels
+};
+
+/// Free flags (1 free) of a cols x rows map: a pixel is free when it is not blocked and no blocked
+/// pixel centre lies at a squared distance (pixels^2) below `need`.
+void keep_clear(const std::uint8_t* blocked, int cols, int rows, double need,
+                ClearanceMethod method, std::uint8_t* free);
 
 /// True when pixel b is reachable from pixel a through 4-connected pixels whose `open` flag is
 /// set (cols x rows, row-major; a must be open).
