@@ -8,3 +8,4 @@ ink_add_test(test_program SOURCES program/test_sha256.cpp program/test_plan.cpp
   LIBS ink_program nlohmann_json::nlohmann_json)
 add_subdirectory(perception)
 add_subdirectory(sim)
+add_subdirectory(learning)

@@ -1,0 +1,15 @@
+# Learning: Transporter networks (LibTorch, only inside policy.cpp), demonstrations, training,
+# evaluation, the paper's results table. Public headers are plain C++.
+find_package(Torch REQUIRED)
+add_library(ink_learning
+  learning_image.cpp
+  grasp_yaw.cpp
+  policy.cpp
+)
+add_library(ink::learning ALIAS ink_learning)
+target_include_directories(ink_learning PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ink_learning
+  PUBLIC ink_sim ink_perception ink_scene ink_util
+  PRIVATE ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json ZLIB::ZLIB)
+# Torch's exported flags carry -D_GLIBCXX_USE_CXX11_ABI; keep them off our public interface.
+target_compile_options(ink_learning PRIVATE ${TORCH_CXX_FLAGS})

@@ -1,0 +1,70 @@
+#pragma once
+// The Transporter input: a fused observation as normalised float channels R, G, B, height,
+// optionally downsampled, plus the pixel <-> world conversions and the seeded rigid-transform
+// augmentation used in training. Plain C++ (no torch): the CLI, the app and tests include it.
+
+#include <cstdint>
+#include <vector>
+
+#include "core/perception/heightmap_fusion.h"
+
+namespace ink {
+
+/// Input normalisation (DESIGN.md "Transporter tensors"): colour channel c in 0..255 becomes
+/// (c / 255 - kColorMean) / kColorStd, height h in meters becomes (h - kHeightMean) / kHeightStd.
+/// Measured over the oracle demonstrations of all seven tasks (`inkctl demos --stats`, see
+/// docs/learning.md); kept fixed so checkpoints stay comparable.
+constexpr float kColorMean = 0.5282f;
+constexpr float kColorStd = 0.2127f;
+constexpr float kHeightMean = 0.0051f;
+constexpr float kHeightStd = 0.0123f;
+
+/// A pixel of a learning image (col = x, row = y, row 0 at y = 0).
+struct Pixel {
+  int col = 0, row = 0;
+};
+
+/// Planar float image, 4 channels (R, G, B, height), normalised; `resolution` meters per pixel.
+struct LearnImage {
+  int cols = 0, rows = 0;
+  double resolution = 0;
+  std::vector<float> data;  ///< channel-major: data[(ch * rows + row) * cols + col]
+
+  float& at(int ch, int col, int row) {
+    return data[(static_cast<std::size_t>(ch) * rows + row) * cols + col];
+  }
+  float at(int ch, int col, int row) const {
+    return data[(static_cast<std::size_t>(ch) * rows + row) * cols + col];
+  }
+  bool contains(Pixel p) const { return p.col >= 0 && p.row >= 0 && p.col < cols && p.row < rows; }
+  /// The pixel containing world point (x, y) (may lie outside the image).
+  Pixel pixel_of(double x, double y) const;
+  /// World (x, y) of a pixel's centre.
+  void world_of(Pixel p, double* x, double* y) const;
+};
+
+/// Normalises a fused heightmap; `downsample` >= 1 averages downsample x downsample blocks
+/// (the quick profile uses 2: 160 x 120 at 5 mm).
+LearnImage make_learn_image(const FusedHeightmap& m, int downsample = 1);
+
+/// One training label set in image pixels: pick pixel, place pixel, rotation bin.
+struct PlaceLabel {
+  Pixel pick, place;
+  int bin = 0;
+};
+
+/// Seeded random rigid transform (rotation about the image centre, then translation) of an
+/// image and its labels, as in Ravens: angle uniform in [0, 2 pi), translation uniform in
+/// +-max_shift_px per axis; resampled (at most 20 times, then the identity) until both label
+/// pixels stay inside the image. Nearest-neighbour resampling (heights are not blurred);
+/// pixels from outside the image take the values of an empty black table at height 0. The
+/// rotation bin is kept: the transform turns the object at pick and at place alike.
+/// `rng_state` is a splitmix64 state advanced by the call.
+void augment(LearnImage* image, PlaceLabel* label, std::uint64_t* rng_state, int max_shift_px = 20);
+
+/// splitmix64 step (the learning code's seeded generator; its state is checkpointed).
+std::uint64_t splitmix64(std::uint64_t* state);
+/// Uniform double in [0, 1) from splitmix64.
+double uniform01(std::uint64_t* state);
+
+}  // namespace ink

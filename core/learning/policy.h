@@ -1,0 +1,132 @@
+#pragma once
+// Transporter-network policy (Zeng et al.; architecture from the paper and the public Ravens /
+// CLIPort descriptions): an attention FCN gives the pick heatmap over H x W, a transport
+// module (key and query FCNs, the crop around the pick rotated into k bins,
+// cross-correlation) gives the place heatmaps over H x W x k. LibTorch lives only in
+// policy.cpp: this header is plain C++.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/learning/learning_image.h"
+#include "core/sim/environment.h"
+
+namespace ink {
+
+/// Network size: the paper's ResNet43_8s or a light variant with half the filters everywhere
+/// (about a quarter of the parameters and FLOPs) for the quick profile.
+enum class NetSize { ResNet43, Light };
+
+/// How the transport cross-correlates the rotated query features with the key features.
+/// Both give the same logits (tested); Fft is the default because it is the fastest
+/// (bench_learning, docs/learning.md).
+enum class Correlation {
+  Fft,    ///< rfft2 of key and query, product with the conjugate, summed over channels, irfft2
+  Valid,  ///< explicit padding by crop/2 then conv2d with a VALID crop x crop kernel
+};
+
+/// Policy settings (part of every checkpoint).
+struct PolicyConfig {
+  NetSize net = NetSize::ResNet43;
+  Correlation correlation = Correlation::Fft;
+  int rotations = 8;            ///< k, the paper's rotation bins
+  int crop = 64;                ///< transport crop side in (learning-image) pixels, a multiple of 8
+  int downsample = 1;           ///< observation downsampling before the nets (quick profile: 2)
+  int threads = 2;              ///< at::set_num_threads (OpenMP starts with 1 thread here)
+  double learning_rate = 1e-4;  ///< Adam, both modules
+  std::uint64_t seed = 0;       ///< weight initialisation
+};
+
+/// A probability map over the image (row-major, row 0 at y = 0), sums to 1 over its support.
+struct Heatmap {
+  int cols = 0, rows = 0;
+  std::vector<float> p;
+  float at(int col, int row) const { return p[static_cast<std::size_t>(row) * cols + col]; }
+};
+
+/// What the policy decides for one observation.
+struct PolicyOutput {
+  Heatmap pick;                ///< attention softmax over H x W
+  std::vector<Heatmap> place;  ///< transport softmax over H x W x k, one map per bin (joint)
+  Pixel pick_pixel, place_pixel;
+  int place_bin = 0;
+  Action action;  ///< pick (x, y, yaw from the heightmap), place (x, y, pick yaw + bin angle)
+};
+
+/// Losses of one training step (cross-entropy, nats).
+struct StepLosses {
+  double attention = 0, transport = 0;
+};
+
+/// The two Transporter modules with their Adam optimisers.
+class Policy {
+ public:
+  /// Builds both modules (weights seeded by config.seed); sets the torch thread count.
+  explicit Policy(PolicyConfig config = {});
+  ~Policy();
+  Policy(Policy&&) noexcept;
+  Policy& operator=(Policy&&) noexcept;
+
+  const PolicyConfig& config() const { return config_; }
+
+  /// Full decision on a fused observation (pick yaw from its heightmap, see grasp_yaw.h).
+  PolicyOutput act(const FusedHeightmap& observation) const;
+  /// Attention softmax of a prepared image.
+  Heatmap pick_heatmap(const LearnImage& image) const;
+  /// Transport logits for a pick pixel: k * rows * cols values, bin-major.
+  std::vector<float> place_logits(const LearnImage& image, Pixel pick) const;
+  /// Same with an explicit correlation method (the test that the variants agree).
+  std::vector<float> place_logits(const LearnImage& image, Pixel pick, Correlation method) const;
+
+  /// One Adam step of the attention on (image, pick pixel); returns the loss before the step.
+  double train_attention(const LearnImage& image, Pixel pick);
+  /// One Adam step of the transport on (image, pick, place, bin); returns the loss.
+  double train_transport(const LearnImage& image, const PlaceLabel& label);
+  /// Both, as one training iteration (batch 1).
+  StepLosses train_step(const LearnImage& image, const PlaceLabel& label);
+
+  /// Parameter counts.
+  std::int64_t attention_parameters() const;
+  std::int64_t transport_parameters() const;
+
+  /// Weights and optimiser state as bytes (torch archive), and back. load_state throws
+  /// ink::Error(file, "weights", reason) if the bytes do not fit this configuration.
+  std::string save_state() const;
+  void load_state(const std::string& bytes, const std::string& file = "");
+
+  /// Parameter count of a bare ResNet43_8s (or light) FCN with the given channels.
+  static std::int64_t fcn_parameters(NetSize size, int in_channels, int out_channels);
+  /// Output shape {channels, rows, cols} of that FCN on a rows x cols input (rows and cols
+  /// multiples of 8).
+  static std::vector<std::int64_t> fcn_output_shape(NetSize size, int in_channels, int out_channels,
+                                                    int rows, int cols);
+
+  /// Correlation alone on given features (the rotation test on constructed features):
+  /// key is channels x (rows + crop) x (cols + crop) (padded by crop/2, channel-major), the
+  /// query source has the same layout; the crop around `pick` of the source is rotated into
+  /// k bins and correlated with the key. Returns k * rows * cols logits.
+  static std::vector<float> correlate(const std::vector<float>& key,
+                                      const std::vector<float>& query_source, int channels,
+                                      int rows, int cols, Pixel pick, int crop, int rotations,
+                                      Correlation method);
+
+ private:
+  struct Impl;
+  PolicyConfig config_;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Angle of rotation bin `bin` (radians, counter-clockwise seen from above).
+double bin_angle(int bin, int rotations);
+/// The bin nearest to an angle (wrapped into [0, k)).
+int angle_bin(double angle, int rotations);
+
+/// Names for configs and files.
+const char* to_string(NetSize s);
+const char* to_string(Correlation c);
+bool parse_net_size(const std::string& s, NetSize* out);
+bool parse_correlation(const std::string& s, Correlation* out);
+
+}  // namespace ink

@@ -1,0 +1,1 @@
+ink_add_test(test_learning_networks SOURCES test_networks.cpp LIBS ink_learning)

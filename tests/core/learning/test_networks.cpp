@@ -1,0 +1,125 @@
+// Transporter networks: parameter count and shapes of ResNet43_8s, the correlation variants
+// agree, rotation bins turn the right way.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/learning/policy.h"
+
+namespace ink {
+namespace {
+
+TEST(Networks, ResNet43HasAbout9_8MParametersFor4In1Out) {
+  const std::int64_t n = Policy::fcn_parameters(NetSize::ResNet43, 4, 1);
+  std::printf("ResNet43_8s 4 -> 1: %lld parameters\n", static_cast<long long>(n));
+  EXPECT_GT(n, 9'700'000);
+  EXPECT_LT(n, 9'900'000);
+  const std::int64_t light = Policy::fcn_parameters(NetSize::Light, 4, 1);
+  std::printf("light 4 -> 1: %lld parameters\n", static_cast<long long>(light));
+  EXPECT_LT(light, n / 3);
+}
+
+TEST(Networks, OutputKeepsTheInputSize) {
+  for (NetSize s : {NetSize::ResNet43, NetSize::Light}) {
+    const auto shape = Policy::fcn_output_shape(s, 4, 3, 24, 40);
+    ASSERT_EQ(shape.size(), 3u);
+    EXPECT_EQ(shape[0], 3);
+    EXPECT_EQ(shape[1], 24);
+    EXPECT_EQ(shape[2], 40);
+  }
+}
+
+LearnImage noise_image(int cols, int rows, std::uint64_t seed) {
+  LearnImage im;
+  im.cols = cols, im.rows = rows, im.resolution = 0.01;
+  im.data.resize(4u * cols * rows);
+  for (float& v : im.data) v = static_cast<float>(uniform01(&seed) * 2 - 1);
+  return im;
+}
+
+TEST(Networks, PolicyHeatmapsCoverTheImageWithoutSquarePadding) {
+  PolicyConfig c;
+  c.net = NetSize::Light;
+  c.crop = 16;
+  c.seed = 3;
+  c.threads = 1;
+  Policy p(c);
+  const LearnImage im = noise_image(36, 20, 1);  // not multiples of the stride
+  const Heatmap h = p.pick_heatmap(im);
+  EXPECT_EQ(h.cols, 36);
+  EXPECT_EQ(h.rows, 20);
+  double sum = 0;
+  for (float v : h.p) sum += v;
+  EXPECT_NEAR(sum, 1.0, 1e-4);
+  EXPECT_EQ(p.place_logits(im, {5, 7}).size(), 8u * 36 * 20);
+}
+
+TEST(Networks, FftAndValidCorrelationGiveTheSameLogits) {
+  PolicyConfig c;
+  c.net = NetSize::Light;
+  c.crop = 16;
+  c.seed = 5;
+  c.threads = 1;
+  Policy p(c);
+  const LearnImage im = noise_image(40, 24, 2);
+  for (Pixel pick : {Pixel{0, 0}, Pixel{20, 11}, Pixel{39, 23}}) {
+    const auto a = p.place_logits(im, pick, Correlation::Fft);
+    const auto b = p.place_logits(im, pick, Correlation::Valid);
+    ASSERT_EQ(a.size(), b.size());
+    double scale = 0, worst = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      scale = std::max(scale, std::fabs(double(b[i])));
+      worst = std::max(worst, std::fabs(double(a[i]) - b[i]));
+    }
+    EXPECT_LT(worst, 1e-4 * std::max(1.0, scale)) << "pick " << pick.col << "," << pick.row;
+  }
+}
+
+/// Features of an L-shaped mark (one channel) drawn at `at`, turned by `angle`, into an image
+/// padded by crop/2 on every side.
+std::vector<float> l_mark(int rows, int cols, int crop, Pixel at, double angle) {
+  const int h = crop / 2, w = cols + crop;
+  std::vector<float> f(static_cast<std::size_t>(rows + crop) * w, 0.f);
+  const double ca = std::cos(angle), sa = std::sin(angle);
+  // The L: a long arm along +x (0..5 px), a short arm along +y (0..2 px), sampled finely.
+  auto put = [&](double dx, double dy) {
+    const int c = static_cast<int>(std::lround(at.col + h + ca * dx - sa * dy));
+    const int r = static_cast<int>(std::lround(at.row + h + sa * dx + ca * dy));
+    f[static_cast<std::size_t>(r) * w + c] = 1.f;
+  };
+  for (double t = 0; t <= 5; t += 0.25) put(t, 0);
+  for (double t = 0; t <= 2.5; t += 0.25) put(0, t);
+  return f;
+}
+
+TEST(Networks, TurningThePlaceByOneBinMovesTheArgmaxByOneBin) {
+  const int rows = 32, cols = 40, crop = 16, k = 8;
+  const Pixel pick{10, 12}, place{28, 18};
+  const auto query = l_mark(rows, cols, crop, pick, 0);
+  for (int turn = 0; turn < k; ++turn) {
+    const auto key = l_mark(rows, cols, crop, place, bin_angle(turn, k));
+    for (Correlation m : {Correlation::Fft, Correlation::Valid}) {
+      const auto l = Policy::correlate(key, query, 1, rows, cols, pick, crop, k, m);
+      std::size_t arg = 0;
+      for (std::size_t i = 1; i < l.size(); ++i)
+        if (l[i] > l[arg]) arg = i;
+      const int bin = static_cast<int>(arg / (rows * cols));
+      const int r = static_cast<int>(arg % (rows * cols) / cols), c = static_cast<int>(arg % cols);
+      EXPECT_EQ(bin, turn) << to_string(m);
+      EXPECT_EQ(r, place.row) << to_string(m) << " turn " << turn;
+      EXPECT_EQ(c, place.col) << to_string(m) << " turn " << turn;
+    }
+  }
+}
+
+TEST(Networks, BinAnglesWrap) {
+  EXPECT_EQ(angle_bin(0, 8), 0);
+  EXPECT_EQ(angle_bin(M_PI / 4, 8), 1);
+  EXPECT_EQ(angle_bin(-M_PI / 4, 8), 7);
+  EXPECT_EQ(angle_bin(2 * M_PI + 0.1, 8), 0);
+  EXPECT_NEAR(bin_angle(3, 8), 3 * M_PI / 4, 1e-12);
+}
+
+}  // namespace
+}  // namespace ink
