@@ -17,6 +17,12 @@ int cmd_generate(int argc, char** argv);
 int cmd_plan(int argc, char** argv);
 /// inkctl sim: pick-and-place actions in the Bullet simulation, observations as PNG.
 int cmd_sim(int argc, char** argv);
+/// inkctl demos / train / infer / eval / table: Transporter learning (cmd_learn.cpp).
+int cmd_demos(int argc, char** argv);
+int cmd_train(int argc, char** argv);
+int cmd_infer(int argc, char** argv);
+int cmd_eval(int argc, char** argv);
+int cmd_table(int argc, char** argv);
 int cmd_emulate(int argc, char** argv);
 int cmd_send(int argc, char** argv);
 

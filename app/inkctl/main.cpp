@@ -22,6 +22,11 @@ const Command kCommands[] = {
     {"generate", "generate seeded scenes of a paper task", inkctl::cmd_generate},
     {"plan", "plan both ink circuits of a scene and score them", inkctl::cmd_plan},
     {"sim", "run pick-and-place actions in simulation, write observations", inkctl::cmd_sim},
+    {"demos", "record reward-filtered oracle demonstrations of a task", inkctl::cmd_demos},
+    {"train", "train the Transporter policy on demonstrations", inkctl::cmd_train},
+    {"infer", "policy heatmaps (PNG) and action (JSON) for a scene", inkctl::cmd_infer},
+    {"eval", "average reward of a policy on unseen test episodes", inkctl::cmd_eval},
+    {"table", "the paper's results table: demos, training, evaluation", inkctl::cmd_table},
     {"emulate", "play a GRBL device (arm, pump, grbl) on a pseudo-terminal", inkctl::cmd_emulate},
     {"send", "stream an approved plan to the arm and the pump", inkctl::cmd_send},
 };

@@ -4,6 +4,10 @@ find_package(Torch REQUIRED)
 add_library(ink_learning
   learning_image.cpp
   grasp_yaw.cpp
+  demo_dataset.cpp
+  trainer.cpp
+  evaluator.cpp
+  paper_table.cpp
   policy.cpp
 )
 add_library(ink::learning ALIAS ink_learning)

@@ -22,6 +22,15 @@ nn::Conv2d conv(int in, int out, int kernel, int stride = 1) {
   return nn::Conv2d(nn::Conv2dOptions(in, out, kernel).stride(stride).padding(kernel / 2));
 }
 
+/// Runs a conv layer through oneDNN (mkldnn) whatever the thread count and kernel size:
+/// LibTorch 1.13 otherwise sends 1x1 convolutions on one thread, and small inputs, to its
+/// im2col path, which on Debian runs on the reference BLAS and is several times slower.
+torch::Tensor run_conv(const nn::Conv2d& c, const torch::Tensor& x) {
+  const auto& o = c->options;
+  const std::vector<std::int64_t> pad{(*o.kernel_size())[0] / 2, (*o.kernel_size())[1] / 2};
+  return torch::mkldnn_convolution(x, c->weight, c->bias, pad, *o.stride(), *o.dilation(), 1);
+}
+
 /// Ravens' bottleneck block: 1x1 (f1, stride s) -> ReLU -> 3x3 (f2) -> ReLU -> 1x1 (f3), plus
 /// the shortcut (a 1x1 conv with stride s in the conv block, the input in the identity block),
 /// then ReLU unless it is one of the two head blocks.
@@ -34,10 +43,10 @@ struct BlockImpl : nn::Module {
     if (conv_shortcut) shortcut_ = register_module("shortcut", conv(in, f3, 1, stride));
   }
   torch::Tensor forward(const torch::Tensor& x) {
-    torch::Tensor y = torch::relu(c1_->forward(x));
-    y = torch::relu(c2_->forward(y));
-    y = c3_->forward(y);
-    y = y + (shortcut_.is_empty() ? x : shortcut_->forward(x));
+    torch::Tensor y = torch::relu(run_conv(c1_, x));
+    y = torch::relu(run_conv(c2_, y));
+    y = run_conv(c3_, y);
+    y = y + (shortcut_.is_empty() ? x : run_conv(shortcut_, x));
     return relu_out_ ? torch::relu(y) : y;
   }
   bool relu_out_;
@@ -50,7 +59,7 @@ TORCH_MODULE(Block);
 /// without the last ReLU. No batchnorm. Light: half the filters in every layer.
 struct FcnImpl : nn::Module {
   FcnImpl(NetSize size, int in, int out) {
-    const int d = size == NetSize::Light ? 2 : 1;
+    const int d = size == NetSize::Tiny ? 4 : size == NetSize::Light ? 2 : 1;
     stem_ = register_module("stem", conv(in, 64 / d, 3));
     int ch = 64 / d;
     int index = 0;
@@ -74,7 +83,7 @@ struct FcnImpl : nn::Module {
     upsample_.push_back(false);
   }
   torch::Tensor forward(torch::Tensor x) {
-    x = torch::relu(stem_->forward(x));
+    x = torch::relu(run_conv(stem_, x));
     for (std::size_t s = 0; s < upsample_.size(); ++s) {
       x = blocks_[2 * s]->forward(x);
       x = blocks_[2 * s + 1]->forward(x);
@@ -179,7 +188,7 @@ int angle_bin(double angle, int rotations) {
 }
 
 const char* to_string(NetSize s) {
-  return s == NetSize::Light ? "light" : "resnet43";
+  return s == NetSize::Tiny ? "tiny" : s == NetSize::Light ? "light" : "resnet43";
 }
 const char* to_string(Correlation c) {
   return c == Correlation::Valid ? "valid" : "fft";
@@ -187,6 +196,7 @@ const char* to_string(Correlation c) {
 bool parse_net_size(const std::string& s, NetSize* out) {
   if (s == "resnet43") return *out = NetSize::ResNet43, true;
   if (s == "light") return *out = NetSize::Light, true;
+  if (s == "tiny") return *out = NetSize::Tiny, true;
   return false;
 }
 bool parse_correlation(const std::string& s, Correlation* out) {
@@ -356,6 +366,17 @@ std::string Policy::save_state() const {
 }
 
 void Policy::load_state(const std::string& bytes, const std::string& file) {
+  // torch's Module::load replaces parameters whatever their shape: load into fresh modules,
+  // compare every shape with this configuration's, and only then take them.
+  auto fresh = std::make_unique<Impl>(config_);
+  auto shapes = [](Impl& m) {
+    std::vector<std::vector<std::int64_t>> s;
+    for (Fcn* f : {&m.attention, &m.key, &m.query})
+      for (const auto& p : (*f)->parameters()) s.push_back(p.sizes().vec());
+    return s;
+  };
+  const auto expect = shapes(*impl_);
+  Impl* target = fresh.get();
   try {
     std::istringstream is(bytes);
     torch::serialize::InputArchive root;
@@ -365,15 +386,18 @@ void Policy::load_state(const std::string& bytes, const std::string& file) {
       root.read(name, a);
       loader(a);
     };
-    get("attention", [&](auto& a) { impl_->attention->load(a); });
-    get("key", [&](auto& a) { impl_->key->load(a); });
-    get("query", [&](auto& a) { impl_->query->load(a); });
-    get("adam_attention", [&](auto& a) { impl_->opt_attention.load(a); });
-    get("adam_transport", [&](auto& a) { impl_->opt_transport.load(a); });
+    get("attention", [&](auto& a) { target->attention->load(a); });
+    get("key", [&](auto& a) { target->key->load(a); });
+    get("query", [&](auto& a) { target->query->load(a); });
+    if (shapes(*target) != expect)
+      throw Error(file, "weights", "do not fit this network configuration (other layer shapes)");
+    get("adam_attention", [&](auto& a) { target->opt_attention.load(a); });
+    get("adam_transport", [&](auto& a) { target->opt_transport.load(a); });
   } catch (const c10::Error& e) {
     std::string msg = e.what_without_backtrace();
-    throw Error(file, "weights", "does not fit this network configuration: " + msg.substr(0, 200));
+    throw Error(file, "weights", "do not fit this network configuration: " + msg.substr(0, 200));
   }
+  impl_ = std::move(fresh);
 }
 
 std::int64_t Policy::fcn_parameters(NetSize size, int in_channels, int out_channels) {

@@ -15,9 +15,10 @@
 
 namespace ink {
 
-/// Network size: the paper's ResNet43_8s or a light variant with half the filters everywhere
-/// (about a quarter of the parameters and FLOPs) for the quick profile.
-enum class NetSize { ResNet43, Light };
+/// Network size: the paper's ResNet43_8s, a light variant with half the filters everywhere
+/// (a quarter of the parameters and FLOPs) for the quick profile, and a tiny one with a
+/// quarter of the filters for the unit tests (seconds on a busy machine).
+enum class NetSize { ResNet43, Light, Tiny };
 
 /// How the transport cross-correlates the rotated query features with the key features.
 /// Both give the same logits (tested); Fft is the default because it is the fastest

@@ -22,3 +22,9 @@ if(NOT INK_CORE_ONLY)
   add_test(NAME bench_streaming_smoke
            COMMAND bench_streaming --benchmark_filter=CharacterCounting/5000/0 --benchmark_min_time=0.001)
 endif()
+# Transporter timings (docs/learning.md); the smoke run is the quick-profile inference.
+add_executable(bench_learning bench_learning.cpp)
+target_link_libraries(bench_learning PRIVATE ink_learning benchmark::benchmark)
+add_test(NAME bench_learning_smoke
+         COMMAND bench_learning --benchmark_filter=BM_Inference/quick:1 --benchmark_min_time=0.001)
+set_tests_properties(bench_learning_smoke PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")

@@ -21,7 +21,7 @@ TEST(Networks, ResNet43HasAbout9_8MParametersFor4In1Out) {
 }
 
 TEST(Networks, OutputKeepsTheInputSize) {
-  for (NetSize s : {NetSize::ResNet43, NetSize::Light}) {
+  for (NetSize s : {NetSize::ResNet43, NetSize::Light, NetSize::Tiny}) {
     const auto shape = Policy::fcn_output_shape(s, 4, 3, 24, 40);
     ASSERT_EQ(shape.size(), 3u);
     EXPECT_EQ(shape[0], 3);
@@ -40,10 +40,10 @@ LearnImage noise_image(int cols, int rows, std::uint64_t seed) {
 
 TEST(Networks, PolicyHeatmapsCoverTheImageWithoutSquarePadding) {
   PolicyConfig c;
-  c.net = NetSize::Light;
+  c.net = NetSize::Tiny;
   c.crop = 16;
   c.seed = 3;
-  c.threads = 1;
+  c.threads = 2;
   Policy p(c);
   const LearnImage im = noise_image(36, 20, 1);  // not multiples of the stride
   const Heatmap h = p.pick_heatmap(im);
@@ -57,10 +57,10 @@ TEST(Networks, PolicyHeatmapsCoverTheImageWithoutSquarePadding) {
 
 TEST(Networks, FftAndValidCorrelationGiveTheSameLogits) {
   PolicyConfig c;
-  c.net = NetSize::Light;
+  c.net = NetSize::Tiny;
   c.crop = 16;
   c.seed = 5;
-  c.threads = 1;
+  c.threads = 2;
   Policy p(c);
   const LearnImage im = noise_image(40, 24, 2);
   for (Pixel pick : {Pixel{0, 0}, Pixel{20, 11}, Pixel{39, 23}}) {

@@ -1,0 +1,453 @@
+// inkctl demos / train / infer / eval / table: Transporter learning on the simulated rig.
+// Wiring only: the work is in core/learning.
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "app/inkctl/cli_args.h"
+#include "app/inkctl/commands.h"
+#include "core/learning/evaluator.h"
+#include "core/learning/paper_table.h"
+#include "core/learning/trainer.h"
+#include "core/scene/scene_io.h"
+#include "core/sim/environment.h"
+#include "core/util/atomic_file.h"
+#include "core/util/error.h"
+#include "core/util/png.h"
+
+namespace inkctl {
+namespace {
+
+/// --name value options of one command; flags are options whose value is "1".
+struct Args {
+  std::map<std::string, std::string> v;
+  bool has(const std::string& k) const { return v.count(k) > 0; }
+  std::string str(const std::string& k, const std::string& d = "") const {
+    auto it = v.find(k);
+    return it == v.end() ? d : it->second;
+  }
+};
+
+/// Parses argv against the allowed options (`flags` take no value). Prints and returns false
+/// on an unknown option or a missing value.
+bool parse(const char* cmd, int argc, char** argv, const std::vector<std::string>& options,
+           const std::vector<std::string>& flags, Args* out) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (std::find(flags.begin(), flags.end(), a) != flags.end()) {
+      out->v[a] = "1";
+    } else if (std::find(options.begin(), options.end(), a) != options.end()) {
+      if (i + 1 >= argc)
+        return std::fprintf(stderr, "inkctl %s: %s needs a value\n", cmd, a.c_str()), false;
+      out->v[a] = argv[++i];
+    } else {
+      return std::fprintf(stderr, "inkctl %s: unexpected argument %s (see --help)\n", cmd,
+                          a.c_str()),
+             false;
+    }
+  }
+  return true;
+}
+
+/// Unsigned integer option; false (after a message) when it is not one.
+bool number(const char* cmd, const Args& a, const std::string& k, std::uint64_t* out) {
+  if (!a.has(k)) return true;
+  const std::string s = a.str(k);
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
+  if (errno || !end || *end || s.empty() || s[0] == '-')
+    return std::fprintf(stderr, "inkctl %s: %s: not a number: %s\n", cmd, k.c_str(), s.c_str()),
+           false;
+  *out = v;
+  return true;
+}
+
+bool known_task(const char* cmd, const std::string& t) {
+  for (const auto& n : ink::paper_task_names())
+    if (n == t) return true;
+  std::fprintf(stderr, "inkctl %s: --task: unknown task %s (one of:", cmd, t.c_str());
+  for (const auto& n : ink::paper_task_names()) std::fprintf(stderr, " %s", n.c_str());
+  std::fprintf(stderr, ")\n");
+  return false;
+}
+
+void print_progress(double, const std::string& what) {
+  std::fprintf(stderr, "\r%-100s", what.c_str());
+  std::fflush(stderr);
+}
+
+/// Runs `body`, mapping file errors to exit 3 and other exceptions to exit 1.
+template <typename F>
+int guarded(const char* cmd, F body) {
+  try {
+    return body();
+  } catch (const ink::Error& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kInputError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "inkctl %s: %s\n", cmd, e.what());
+    return kFailed;
+  }
+}
+
+}  // namespace
+
+int cmd_demos(int argc, char** argv) {
+  if (wants_help(argc, argv) || argc < 2) {
+    std::fprintf(argc < 2 ? stderr : stdout,
+                 "usage: inkctl demos --task T --n N --out DIR [--seed S] [--threshold R]\n"
+                 "Runs oracle episodes of task T (train seeds 2 (S + i), i = 0, 1, ...) in the\n"
+                 "simulation and keeps those whose final reward reaches R (default 0.9) until N\n"
+                 "are kept: DIR/T/episode_<seed>.inkdemo (format: docs/learning.md) and\n"
+                 "DIR/T/demos.json (accepted and rejected seeds). Rerunning resumes.\n"
+                 "exit: 0 N episodes kept, 1 fewer (too many rejected), 2 usage, 3 bad file\n");
+    return argc < 2 ? kUsage : kOk;
+  }
+  Args a;
+  if (!parse("demos", argc, argv, {"--task", "--n", "--out", "--seed", "--threshold"}, {}, &a))
+    return kUsage;
+  std::uint64_t n = 0, seed = 0;
+  if (!number("demos", a, "--n", &n) || !number("demos", a, "--seed", &seed)) return kUsage;
+  if (!a.has("--task") || !a.has("--n") || !a.has("--out") || n == 0)
+    return std::fprintf(stderr, "inkctl demos: --task, --n (>= 1) and --out are required\n"),
+           kUsage;
+  if (!known_task("demos", a.str("--task"))) return kUsage;
+  ink::DemoOptions o;
+  o.task = a.str("--task");
+  o.episodes = static_cast<int>(n);
+  o.seed = seed;
+  if (a.has("--threshold")) {
+    char* end = nullptr;
+    o.threshold = std::strtod(a.str("--threshold").c_str(), &end);
+    if (!end || *end)
+      return std::fprintf(stderr, "inkctl demos: --threshold: not a number\n"), kUsage;
+  }
+  return guarded("demos", [&] {
+    ink::Environment env;
+    const auto t0 = std::chrono::steady_clock::now();
+    const ink::DemoReport r = ink::generate_demos(env, o, a.str("--out"), print_progress);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::fprintf(stderr, "\n");
+    std::printf(
+        "%s: %d accepted, %d rejected (reward < %.2f), %d seeds without a scene, %d tried, "
+        "%.1f s\n",
+        o.task.c_str(), r.accepted, r.rejected, o.threshold, r.no_scene, r.tries, s);
+    for (auto [sd, rew] : r.rejected_seeds)
+      if (rew >= 0)
+        std::printf("  rejected seed %llu: reward %.4f\n", static_cast<unsigned long long>(sd),
+                    rew);
+    return r.accepted >= o.episodes ? kOk : kFailed;
+  });
+}
+
+int cmd_train(int argc, char** argv) {
+  if (wants_help(argc, argv) || argc < 2) {
+    std::fprintf(argc < 2 ? stderr : stdout,
+                 "usage: inkctl train --data DIR --out CKPT_DIR [--demos N] [--iters I]\n"
+                 "                    [--profile paper|quick] [--seed S] [--threads T]\n"
+                 "                    [--checkpoint-every K] [--no-augment] [--resume]\n"
+                 "Trains the Transporter policy on the first N (default all) demonstrations of\n"
+                 "DIR (a task folder written by inkctl demos): cross-entropy, Adam 1e-4,\n"
+                 "batch 1, I iterations (default: the profile's, paper 1000). Writes\n"
+                 "CKPT_DIR/checkpoint.inkckpt every K iterations (default 100) and at the end,\n"
+                 "and CKPT_DIR/loss.csv. --resume continues the run in CKPT_DIR.\n"
+                 "exit: 0 trained, 2 usage, 3 bad demonstration or checkpoint file\n");
+    return argc < 2 ? kUsage : kOk;
+  }
+  Args a;
+  if (!parse("train", argc, argv,
+             {"--data", "--out", "--demos", "--iters", "--profile", "--seed", "--threads",
+              "--checkpoint-every"},
+             {"--resume", "--no-augment"}, &a))
+    return kUsage;
+  std::uint64_t demos = 0, iters = 0, seed = 0, threads = 2, every = 100;
+  if (!number("train", a, "--demos", &demos) || !number("train", a, "--iters", &iters) ||
+      !number("train", a, "--seed", &seed) || !number("train", a, "--threads", &threads) ||
+      !number("train", a, "--checkpoint-every", &every))
+    return kUsage;
+  if (!a.has("--data") || !a.has("--out"))
+    return std::fprintf(stderr, "inkctl train: --data and --out are required\n"), kUsage;
+  const std::string profile = a.str("--profile", "paper");
+  if (!ink::is_learning_profile(profile))
+    return std::fprintf(stderr, "inkctl train: --profile: expected paper or quick\n"), kUsage;
+  if (threads < 1) return std::fprintf(stderr, "inkctl train: --threads must be >= 1\n"), kUsage;
+  return guarded("train", [&] {
+    const ink::DemoDataset ds = ink::DemoDataset::load(a.str("--data"), static_cast<int>(demos));
+    if (ds.size() == 0) throw ink::Error(a.str("--data"), "", "no demonstrations");
+    const std::string out = a.str("--out");
+    if (!a.has("--resume") && ink::Trainer::has_checkpoint(out))
+      return std::fprintf(stderr,
+                          "inkctl train: %s already holds a run (use --resume or another --out)\n",
+                          out.c_str()),
+             static_cast<int>(kUsage);
+    const ink::LearningProfile p = ink::learning_profile(profile);
+    ink::TrainConfig tc;
+    tc.policy = p.policy;
+    tc.policy.threads = static_cast<int>(threads);
+    tc.policy.seed = seed;
+    tc.iterations = iters ? static_cast<int>(iters) : p.iterations;
+    tc.checkpoint_every = static_cast<int>(every);
+    tc.seed = seed;
+    tc.augment = !a.has("--no-augment");
+    tc.profile = profile;
+    ink::Trainer t = a.has("--resume") ? ink::Trainer::resume(ds, out, static_cast<int>(threads))
+                                       : ink::Trainer(tc, ds, out);
+    std::printf("training on %d demonstrations of %s, %s profile, from iteration %d\n", ds.size(),
+                a.str("--data").c_str(), profile.c_str(), t.iteration());
+    t.run(print_progress);
+    std::fprintf(stderr, "\n");
+    const auto& l = t.losses();
+    if (!l.empty())
+      std::printf("iteration %d: attention loss %.4f, transport loss %.4f, %.1f s\n",
+                  l.back().iteration, l.back().attention, l.back().transport, l.back().seconds);
+    std::printf("checkpoint %s\n", ink::Trainer::checkpoint_file(out).c_str());
+    return static_cast<int>(kOk);
+  });
+}
+
+namespace {
+
+/// Heat colour (black -> red -> yellow -> white) of a value in [0, 1].
+void heat(double v, std::uint8_t* rgb) {
+  v = std::clamp(v, 0.0, 1.0);
+  rgb[0] = static_cast<std::uint8_t>(std::lround(255 * std::min(1.0, 3 * v)));
+  rgb[1] = static_cast<std::uint8_t>(std::lround(255 * std::clamp(3 * v - 1, 0.0, 1.0)));
+  rgb[2] = static_cast<std::uint8_t>(std::lround(255 * std::clamp(3 * v - 2, 0.0, 1.0)));
+}
+
+/// The colormap (dimmed) with the pick heatmap over it and the k place maps as small
+/// multiples below, argmax marked with a cyan cross; +y up like every InkStudio picture.
+void write_heatmaps(const std::string& file, const ink::FusedHeightmap& obs,
+                    const ink::PolicyOutput& out) {
+  const int w = out.pick.cols, h = out.pick.rows, k = static_cast<int>(out.place.size());
+  const int per_row = 4, small_rows = (k + per_row - 1) / per_row;
+  const int W = w * per_row, H = h * per_row + small_rows * h;  // big pick map on top
+  std::vector<std::uint8_t> img(static_cast<std::size_t>(W) * H * 3, 0);
+  const int scale = obs.cols / w;
+  auto px = [&](int x, int y) { return &img[(static_cast<std::size_t>(y) * W + x) * 3]; };
+  auto draw_map = [&](const ink::Heatmap& m, int ox, int oy, int zoom, ink::Pixel mark,
+                      bool colour) {
+    float mx = 1e-12f;
+    for (float v : m.p) mx = std::max(mx, v);
+    for (int r = 0; r < m.rows * zoom; ++r)
+      for (int c = 0; c < m.cols * zoom; ++c) {
+        const int mr = r / zoom, mc = c / zoom;
+        std::uint8_t* d = px(ox + c, oy + (m.rows * zoom - 1 - r));
+        heat(std::sqrt(m.at(mc, mr) / mx), d);
+        if (colour) {
+          const std::size_t i = static_cast<std::size_t>(mr * scale) * obs.cols + mc * scale;
+          for (int q = 0; q < 3; ++q)
+            d[q] = static_cast<std::uint8_t>(std::min(255, d[q] + obs.rgb[3 * i + q] / 3));
+        }
+        if ((mr == mark.row && std::abs(mc - mark.col) <= 3) ||
+            (mc == mark.col && std::abs(mr - mark.row) <= 3))
+          d[0] = 0, d[1] = 255, d[2] = 255;
+      }
+  };
+  draw_map(out.pick, 0, 0, per_row, out.pick_pixel, true);
+  for (int b = 0; b < k; ++b)
+    draw_map(out.place[b], (b % per_row) * w, h * per_row + (b / per_row) * h, 1,
+             b == out.place_bin ? out.place_pixel : ink::Pixel{-100, -100}, false);
+  ink::write_png_rgb8(file, W, H, img);
+}
+
+nlohmann::json action_json(const ink::Action& a) {
+  auto pose = [](const ink::Pose2& p) {
+    return nlohmann::json{{"x", p.x}, {"y", p.y}, {"yaw", p.yaw}};
+  };
+  return {{"pick", pose(a.pick)}, {"place", pose(a.place)}};
+}
+
+}  // namespace
+
+int cmd_infer(int argc, char** argv) {
+  if (wants_help(argc, argv) || argc < 2) {
+    std::fprintf(argc < 2 ? stderr : stdout,
+                 "usage: inkctl infer --checkpoint FILE (--scene FILE | --demo FILE) --png OUT\n"
+                 "                    [--actions OUT.json] [--seed S] [--threads T]\n"
+                 "Runs the policy on the observation of a scene (rendered and fused like the\n"
+                 "simulation's first observation) or on the first step of a demonstration file.\n"
+                 "OUT: pick heatmap over the colormap (argmax marked), the k place heatmaps below\n"
+                 "as small multiples (+y up). The action goes to stdout and to --actions in the\n"
+                 "`inkctl sim --actions` format.\n"
+                 "exit: 0 ok, 2 usage, 3 bad checkpoint, scene or demonstration file\n");
+    return argc < 2 ? kUsage : kOk;
+  }
+  Args a;
+  if (!parse("infer", argc, argv,
+             {"--checkpoint", "--scene", "--demo", "--png", "--actions", "--seed", "--threads"}, {},
+             &a))
+    return kUsage;
+  std::uint64_t seed = 0, threads = 2;
+  if (!number("infer", a, "--seed", &seed) || !number("infer", a, "--threads", &threads))
+    return kUsage;
+  if (!a.has("--checkpoint") || !a.has("--png") || a.has("--scene") == a.has("--demo"))
+    return std::fprintf(
+               stderr,
+               "inkctl infer: --checkpoint, --png and one of --scene, --demo are required\n"),
+           kUsage;
+  return guarded("infer", [&] {
+    const ink::Policy policy = ink::load_policy(
+        a.str("--checkpoint"), static_cast<int>(std::max<std::uint64_t>(1, threads)));
+    ink::FusedHeightmap obs;
+    if (a.has("--demo")) {
+      obs = ink::load_demo(a.str("--demo")).steps.at(0).observation;
+    } else {
+      ink::Scene scene;
+      try {
+        scene = ink::load_scene(a.str("--scene"));
+      } catch (const ink::SceneError& e) {
+        for (const auto& is : e.issues())
+          std::fprintf(stderr, "%s:%s: %s\n", a.str("--scene").c_str(), is.field.c_str(),
+                       is.reason.c_str());
+        return static_cast<int>(kInputError);
+      }
+      ink::Environment env;
+      obs = env.reset(scene, seed).heightmap;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const ink::PolicyOutput out = policy.act(obs);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    write_heatmaps(a.str("--png"), obs, out);
+    nlohmann::json j = {{"actions", nlohmann::json::array({action_json(out.action)})},
+                        {"pick_pixel", {out.pick_pixel.col, out.pick_pixel.row}},
+                        {"place_pixel", {out.place_pixel.col, out.place_pixel.row}},
+                        {"place_bin", out.place_bin},
+                        {"seconds", s}};
+    if (a.has("--actions")) ink::write_file_atomic(a.str("--actions"), j.dump(2) + "\n");
+    std::printf("%s\n", j.dump(2).c_str());
+    return static_cast<int>(kOk);
+  });
+}
+
+int cmd_eval(int argc, char** argv) {
+  if (wants_help(argc, argv) || argc < 2) {
+    std::fprintf(argc < 2 ? stderr : stdout,
+                 "usage: inkctl eval --task T (--checkpoint FILE | --agent oracle|random)\n"
+                 "                   [--episodes M] [--seed S] [--threads T] [--out FILE.json]\n"
+                 "Runs M (default 50) unseen test episodes (test seeds 2 (S + i) + 1) of task T\n"
+                 "with the policy's actions executed by pick-and-place and circuits drawn by the\n"
+                 "paper's rule. Prints the average total reward, its standard error and the\n"
+                 "primitive failures; --out writes them with the per-episode rewards as JSON.\n"
+                 "exit: 0 ok, 2 usage, 3 bad checkpoint file\n");
+    return argc < 2 ? kUsage : kOk;
+  }
+  Args a;
+  if (!parse("eval", argc, argv,
+             {"--task", "--checkpoint", "--agent", "--episodes", "--seed", "--threads", "--out"},
+             {}, &a))
+    return kUsage;
+  std::uint64_t episodes = 50, seed = 0, threads = 2;
+  if (!number("eval", a, "--episodes", &episodes) || !number("eval", a, "--seed", &seed) ||
+      !number("eval", a, "--threads", &threads))
+    return kUsage;
+  if (!a.has("--task") || a.has("--checkpoint") == a.has("--agent") || episodes == 0)
+    return std::fprintf(stderr,
+                        "inkctl eval: --task and one of --checkpoint, --agent are required\n"),
+           kUsage;
+  if (!known_task("eval", a.str("--task"))) return kUsage;
+  const std::string agent = a.str("--agent", "policy");
+  if (a.has("--agent") && agent != "oracle" && agent != "random")
+    return std::fprintf(stderr, "inkctl eval: --agent: expected oracle or random\n"), kUsage;
+  return guarded("eval", [&] {
+    std::unique_ptr<ink::Policy> policy;
+    ink::Agent ag;
+    if (a.has("--checkpoint")) {
+      policy = std::make_unique<ink::Policy>(ink::load_policy(
+          a.str("--checkpoint"), static_cast<int>(std::max<std::uint64_t>(1, threads))));
+      ag = ink::policy_agent(*policy);
+    } else {
+      ag = agent == "oracle" ? ink::oracle_agent() : ink::random_agent(seed);
+    }
+    ink::Environment env;
+    const ink::EvalReport r = ink::evaluate(env, a.str("--task"), static_cast<int>(episodes), seed,
+                                            ag, agent, print_progress);
+    std::fprintf(stderr, "\n");
+    for (const auto& e : r.episodes)
+      std::printf("seed %llu: reward %.4f, %d pick and %d place failures\n",
+                  static_cast<unsigned long long>(e.seed), e.reward, e.pick_failures,
+                  e.place_failures);
+    std::printf(
+        "%s %s: mean reward %.4f +- %.4f (standard error) over %zu episodes, %d pick and %d place "
+        "failures\n",
+        r.task.c_str(), agent.c_str(), r.mean, r.std_error, r.episodes.size(), r.pick_failures,
+        r.place_failures);
+    if (a.has("--out")) ink::write_file_atomic(a.str("--out"), r.to_json().dump(2) + "\n");
+    return static_cast<int>(kOk);
+  });
+}
+
+int cmd_table(int argc, char** argv) {
+  if (wants_help(argc, argv) || argc < 2) {
+    std::fprintf(
+        argc < 2 ? stderr : stdout,
+        "usage: inkctl table --out DIR [--profile paper|quick] [--tasks T1,T2,..]\n"
+        "                    [--demos 1,10,100] [--seed S] [--threads T] [--no-references]\n"
+        "For every task and number of demonstrations: generates demonstrations, trains,\n"
+        "evaluates; adds oracle and random-policy rows; writes DIR/table.md and\n"
+        "DIR/table.csv beside the paper's numbers. Resumable: finished cells\n"
+        "(DIR/cells/*.json) are skipped, interrupted training resumes from\n"
+        "DIR/runs/*/checkpoint.inkckpt, demonstrations from DIR/demos/.\n"
+        "exit: 0 table complete, 1 interrupted, 2 usage, 3 bad file\n");
+    return argc < 2 ? kUsage : kOk;
+  }
+  Args a;
+  if (!parse("table", argc, argv,
+             {"--out", "--profile", "--tasks", "--demos", "--seed", "--threads"},
+             {"--no-references"}, &a))
+    return kUsage;
+  std::uint64_t seed = 0, threads = 2;
+  if (!number("table", a, "--seed", &seed) || !number("table", a, "--threads", &threads))
+    return kUsage;
+  if (!a.has("--out")) return std::fprintf(stderr, "inkctl table: --out is required\n"), kUsage;
+  if (!ink::is_learning_profile(a.str("--profile", "quick")))
+    return std::fprintf(stderr, "inkctl table: --profile: expected paper or quick\n"), kUsage;
+  ink::TableOptions o;
+  o.profile = ink::learning_profile(a.str("--profile", "quick"));
+  o.out_dir = a.str("--out");
+  o.seed = seed;
+  o.threads = static_cast<int>(std::max<std::uint64_t>(1, threads));
+  o.references = !a.has("--no-references");
+  auto split = [](const std::string& s) {
+    std::vector<std::string> out;
+    std::size_t p = 0;
+    while (p <= s.size()) {
+      const std::size_t q = s.find(',', p);
+      out.push_back(s.substr(p, q == std::string::npos ? std::string::npos : q - p));
+      if (q == std::string::npos) break;
+      p = q + 1;
+    }
+    return out;
+  };
+  if (a.has("--tasks"))
+    for (const auto& t : split(a.str("--tasks"))) {
+      if (!known_task("table", t)) return kUsage;
+      o.tasks.push_back(t);
+    }
+  if (a.has("--demos"))
+    for (const auto& d : split(a.str("--demos"))) {
+      char* end = nullptr;
+      const long n = std::strtol(d.c_str(), &end, 10);
+      if (d.empty() || !end || *end || n < 1)
+        return std::fprintf(stderr, "inkctl table: --demos: expected numbers like 1,10,100\n"),
+               kUsage;
+      o.demos.push_back(static_cast<int>(n));
+    }
+  return guarded("table", [&] {
+    const bool done = ink::run_paper_table(o, print_progress);
+    std::fprintf(stderr, "\n");
+    ink::write_paper_table(o);
+    std::printf("%s", ink::read_file(o.out_dir + "/table.md", 1 << 20).c_str());
+    return static_cast<int>(done ? kOk : kFailed);
+  });
+}
+
+}  // namespace inkctl

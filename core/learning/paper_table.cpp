@@ -1,0 +1,207 @@
+#include "core/learning/paper_table.h"
+
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "core/learning/evaluator.h"
+#include "core/scene/scene_io.h"
+#include "core/util/atomic_file.h"
+#include "core/util/error.h"
+
+namespace ink {
+namespace {
+
+std::string cell_file(const TableOptions& o, const std::string& task, const std::string& row) {
+  return o.out_dir + "/cells/" + task + "_" + row + ".json";
+}
+
+std::vector<std::string> tasks_of(const TableOptions& o) {
+  return o.tasks.empty() ? paper_task_names() : o.tasks;
+}
+std::vector<int> demos_of(const TableOptions& o) {
+  return o.demos.empty() ? o.profile.demos : o.demos;
+}
+
+bool read_cell(const std::string& file, nlohmann::json* j) {
+  if (!std::filesystem::exists(file)) return false;
+  try {
+    *j = nlohmann::json::parse(read_file(file, 1 << 24));
+    return j->contains("mean_reward");
+  } catch (const std::exception&) {
+    return false;  // damaged cell: recomputed
+  }
+}
+
+}  // namespace
+
+LearningProfile learning_profile(const std::string& name) {
+  LearningProfile p;
+  p.name = name;
+  if (name == "quick") {
+    p.policy.net = NetSize::Light;
+    p.policy.downsample = 2;
+    p.policy.crop = 32;  // the same 16 cm as the paper's 64 px at 2.5 mm
+    p.iterations = 400;
+    p.eval_episodes = 10;
+    p.checkpoint_every = 100;
+  } else if (name != "paper") {
+    throw std::invalid_argument("unknown learning profile " + name + " (paper or quick)");
+  }
+  return p;
+}
+
+bool is_learning_profile(const std::string& name) {
+  return name == "paper" || name == "quick";
+}
+
+double paper_reward(const std::string& task, int demos) {
+  static const std::map<std::string, std::vector<double>> t = {
+      {"remove-obstacle", {1.00, 1.00, 1.00}},
+      {"remove-obstacles", {0.94, 0.79, 0.97}},
+      {"bridge-forbidden-zone", {0.98, 0.98, 0.94}},
+      {"bridge-forbidden-zones", {0.86, 0.90, 0.95}},
+      {"draw-above-circuit", {0.71, 0.87, 0.92}},
+      {"remove-obstacle+bridge-forbidden-zone", {0.74, 0.81, 0.88}},
+      {"all-in-one", {0.30, 0.42, 0.77}}};
+  const auto it = t.find(task);
+  if (it == t.end()) return -1;
+  return demos == 1     ? it->second[0]
+         : demos == 10  ? it->second[1]
+         : demos == 100 ? it->second[2]
+                        : -1;
+}
+
+bool run_paper_table(const TableOptions& o, const ProgressFn& progress, const CancelToken* cancel) {
+  std::filesystem::create_directories(o.out_dir + "/cells");
+  Environment env;
+  const auto tasks = tasks_of(o);
+  const auto demos = demos_of(o);
+  int max_demos = 0;
+  for (int n : demos) max_demos = std::max(max_demos, n);
+  const int cells = static_cast<int>(tasks.size() * (demos.size() + (o.references ? 2 : 0)));
+  int done = 0;
+  auto say = [&](const std::string& s) {
+    if (progress) progress(static_cast<double>(done) / std::max(cells, 1), s);
+  };
+  for (const std::string& task : tasks) {
+    if (o.references) {
+      for (const std::string row : {"oracle", "random"}) {
+        const std::string f = cell_file(o, task, row);
+        nlohmann::json j;
+        if (!read_cell(f, &j)) {
+          say(task + " " + row + ": evaluating");
+          const Agent a = row == "oracle" ? oracle_agent() : random_agent(o.seed);
+          const EvalReport r =
+              evaluate(env, task, o.profile.eval_episodes, o.seed, a, row, {}, cancel);
+          if (r.cancelled) return false;
+          write_file_atomic(f, r.to_json().dump(2) + "\n");
+        }
+        ++done;
+      }
+    }
+    bool have_all = true;
+    nlohmann::json tmp;
+    for (int n : demos) have_all &= read_cell(cell_file(o, task, "n" + std::to_string(n)), &tmp);
+    if (have_all) {
+      done += static_cast<int>(demos.size());
+      continue;
+    }
+    DemoOptions d;
+    d.task = task;
+    d.episodes = max_demos;
+    d.seed = o.seed;
+    say(task + ": demonstrations");
+    const DemoReport dr = generate_demos(env, d, o.out_dir + "/demos", {}, cancel);
+    if (dr.cancelled) return false;
+    for (int n : demos) {
+      const std::string row = "n" + std::to_string(n);
+      const std::string f = cell_file(o, task, row);
+      nlohmann::json j;
+      if (read_cell(f, &j)) {
+        ++done;
+        continue;
+      }
+      const DemoDataset ds = DemoDataset::load(o.out_dir + "/demos/" + task, n);
+      if (ds.size() == 0)
+        throw Error(o.out_dir + "/demos/" + task, "", "no demonstrations accepted");
+      const std::string run = o.out_dir + "/runs/" + task + "_" + row;
+      TrainConfig tc;
+      tc.policy = o.profile.policy;
+      tc.policy.threads = o.threads;
+      tc.policy.seed = o.seed;
+      tc.iterations = o.profile.iterations;
+      tc.checkpoint_every = o.profile.checkpoint_every;
+      tc.seed = o.seed;
+      tc.profile = o.profile.name;
+      Trainer t =
+          Trainer::has_checkpoint(run) ? Trainer::resume(ds, run, o.threads) : Trainer(tc, ds, run);
+      const TrainStatus st =
+          t.run([&](double, const std::string& s) { say(task + " " + row + ": " + s); }, cancel);
+      if (st != TrainStatus::Finished) return false;
+      say(task + " " + row + ": evaluating");
+      const EvalReport r = evaluate(env, task, o.profile.eval_episodes, o.seed,
+                                    policy_agent(t.policy()), row, {}, cancel);
+      if (r.cancelled) return false;
+      nlohmann::json out = r.to_json();
+      out["demos"] = ds.size();
+      out["demos_wanted"] = n;
+      out["iterations"] = t.iteration();
+      out["train_seconds"] = t.losses().empty() ? 0.0 : t.losses().back().seconds;
+      out["profile"] = o.profile.name;
+      write_file_atomic(f, out.dump(2) + "\n");
+      ++done;
+    }
+  }
+  write_paper_table(o);
+  return true;
+}
+
+void write_paper_table(const TableOptions& o) {
+  const auto demos = demos_of(o);
+  std::ostringstream md, csv;
+  md.precision(2);
+  md << std::fixed;
+  md << "| task | row |";
+  for (int n : demos) md << " n=" << n << " (paper) |";
+  md << "\n|---|---|";
+  for (std::size_t i = 0; i < demos.size(); ++i) md << "---|";
+  md << "\n";
+  csv << "task,row,demos,mean_reward,std_error,episodes,paper\n";
+  for (const std::string& task : tasks_of(o)) {
+    md << "| " << task << " | learned (" << o.profile.name << ") |";
+    for (int n : demos) {
+      nlohmann::json j;
+      const double paper = paper_reward(task, n);
+      std::ostringstream p;
+      p.precision(2);
+      p << std::fixed << paper;
+      if (read_cell(cell_file(o, task, "n" + std::to_string(n)), &j)) {
+        md << " " << j["mean_reward"].get<double>() << " +- " << j["std_error"].get<double>()
+           << " (" << (paper >= 0 ? p.str() : "-") << ") |";
+        csv << task << ",learned," << n << "," << j["mean_reward"].get<double>() << ","
+            << j["std_error"].get<double>() << "," << j["episodes"].get<int>() << "," << paper
+            << "\n";
+      } else {
+        md << " - (" << (paper >= 0 ? p.str() : "-") << ") |";
+      }
+    }
+    md << "\n";
+    for (const std::string row : {"oracle", "random"}) {
+      nlohmann::json j;
+      if (!read_cell(cell_file(o, task, row), &j)) continue;
+      md << "| " << task << " | " << row << " |";
+      for (std::size_t i = 0; i < demos.size(); ++i)
+        md << " " << j["mean_reward"].get<double>() << " +- " << j["std_error"].get<double>()
+           << " |";
+      md << "\n";
+      csv << task << "," << row << ",," << j["mean_reward"].get<double>() << ","
+          << j["std_error"].get<double>() << "," << j["episodes"].get<int>() << ",\n";
+    }
+  }
+  std::filesystem::create_directories(o.out_dir);
+  write_file_atomic(o.out_dir + "/table.md", md.str());
+  write_file_atomic(o.out_dir + "/table.csv", csv.str());
+}
+
+}  // namespace ink

@@ -1,0 +1,56 @@
+#pragma once
+// The paper's results table (average total reward per task and number of demonstrations)
+// reproduced end to end: demonstrations, training, evaluation, for the `paper` or the
+// `quick` profile, with two reference rows per task (oracle, random policy) and the paper's
+// numbers beside. Resumable: every finished cell is a JSON file that is skipped on a rerun,
+// an interrupted training resumes from its checkpoint, demo generation from its files.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/learning/trainer.h"
+#include "core/util/progress.h"
+
+namespace ink {
+
+/// Settings of one table profile.
+struct LearningProfile {
+  std::string name;        ///< "paper" or "quick"
+  PolicyConfig policy;     ///< networks
+  int iterations = 1000;   ///< training iterations per cell
+  int eval_episodes = 50;  ///< test episodes per cell (and per reference row)
+  std::vector<int> demos{1, 10, 100};
+  int checkpoint_every = 100;
+};
+
+/// paper: 320 x 240, ResNet43_8s, k = 8, crop 64, 1,000 iterations, 50 test episodes.
+/// quick: see docs/learning.md (light nets on the 2x-downsampled image, fewer iterations
+/// and episodes) so the 21 cells finish in about 4 hours on 2 cores.
+LearningProfile learning_profile(const std::string& name);
+/// True for "paper" and "quick".
+bool is_learning_profile(const std::string& name);
+
+/// The paper's Table numbers for (task, demos), or a negative value if it has none.
+double paper_reward(const std::string& task, int demos);
+
+/// Options of a table run.
+struct TableOptions {
+  LearningProfile profile;
+  std::string out_dir;
+  std::vector<std::string> tasks;  ///< empty = all seven
+  std::vector<int> demos;          ///< empty = the profile's
+  std::uint64_t seed = 0;
+  int threads = 2;
+  bool references = true;  ///< oracle and random rows
+};
+
+/// Runs (or resumes) every missing cell, then writes out_dir/table.md and table.csv.
+/// Returns false when cancelled (finished cells stay).
+bool run_paper_table(const TableOptions& options, const ProgressFn& progress = {},
+                     const CancelToken* cancel = nullptr);
+
+/// Writes table.md / table.csv from the cell files present (missing cells shown as "-").
+void write_paper_table(const TableOptions& options);
+
+}  // namespace ink

@@ -1,0 +1,297 @@
+#include "core/learning/trainer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include "core/util/atomic_file.h"
+#include "core/util/error.h"
+
+namespace ink {
+namespace {
+
+constexpr char kMagic[8] = {'I', 'N', 'K', 'C', 'K', 'P', 'T', '\n'};
+
+template <typename T>
+void put(std::string* s, T v) {
+  char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  s->append(b, sizeof(T));
+}
+template <typename T>
+bool get(const std::string& s, std::size_t* pos, T* v) {
+  if (*pos + sizeof(T) > s.size()) return false;
+  std::memcpy(v, s.data() + *pos, sizeof(T));
+  *pos += sizeof(T);
+  return true;
+}
+
+const std::set<std::string> kKnown = {"format",    "version", "iteration", "iterations",
+                                      "rng_state", "seed",    "augment",   "checkpoint_every",
+                                      "policy",    "demos",   "profile"};
+
+std::string file_name(const std::string& p) {
+  return std::filesystem::path(p).filename().string();
+}
+
+std::string loss_csv(const std::vector<LossRow>& rows) {
+  std::ostringstream os;
+  os << "iteration,attention_loss,transport_loss,seconds\n";
+  os.precision(9);
+  for (const LossRow& r : rows)
+    os << r.iteration << "," << r.attention << "," << r.transport << "," << r.seconds << "\n";
+  return os.str();
+}
+
+std::vector<LossRow> read_loss_csv(const std::string& file, int up_to) {
+  std::vector<LossRow> rows;
+  if (!std::filesystem::exists(file)) return rows;
+  std::istringstream is(read_file(file, std::size_t(1) << 28));
+  std::string line;
+  std::getline(is, line);
+  while (std::getline(is, line)) {
+    LossRow r;
+    if (std::sscanf(line.c_str(), "%d,%lf,%lf,%lf", &r.iteration, &r.attention, &r.transport,
+                    &r.seconds) == 4 &&
+        r.iteration <= up_to)
+      rows.push_back(r);
+  }
+  return rows;
+}
+
+}  // namespace
+
+nlohmann::json to_json(const PolicyConfig& c) {
+  return {{"net", to_string(c.net)},
+          {"correlation", to_string(c.correlation)},
+          {"rotations", c.rotations},
+          {"crop", c.crop},
+          {"downsample", c.downsample},
+          {"learning_rate", c.learning_rate},
+          {"seed", c.seed}};
+}
+
+PolicyConfig policy_config_from_json(const nlohmann::json& j, const std::string& file) {
+  if (!j.is_object()) throw Error(file, "policy", "expected an object");
+  PolicyConfig c;
+  auto need = [&](const char* k) -> const nlohmann::json& {
+    if (!j.contains(k)) throw Error(file, std::string("policy.") + k, "missing");
+    return j[k];
+  };
+  if (!need("net").is_string() || !parse_net_size(j["net"], &c.net))
+    throw Error(file, "policy.net", "expected resnet43, light or tiny");
+  if (!need("correlation").is_string() || !parse_correlation(j["correlation"], &c.correlation))
+    throw Error(file, "policy.correlation", "expected fft or valid");
+  for (auto [k, dst] : {std::pair<const char*, int*>{"rotations", &c.rotations},
+                        {"crop", &c.crop},
+                        {"downsample", &c.downsample}}) {
+    if (!need(k).is_number_integer() || j[k].get<int>() < 1)
+      throw Error(file, std::string("policy.") + k, "expected a positive integer");
+    *dst = j[k].get<int>();
+  }
+  if (c.crop % 8) throw Error(file, "policy.crop", "must be a multiple of 8");
+  if (!need("learning_rate").is_number())
+    throw Error(file, "policy.learning_rate", "expected a number");
+  c.learning_rate = j["learning_rate"].get<double>();
+  if (!need("seed").is_number_unsigned())
+    throw Error(file, "policy.seed", "expected an unsigned integer");
+  c.seed = j["seed"].get<std::uint64_t>();
+  return c;
+}
+
+void save_checkpoint(const std::string& path, const Checkpoint& c) {
+  nlohmann::json h = c.extra.is_object() ? c.extra : nlohmann::json::object();
+  h["format"] = "inkstudio-checkpoint";
+  h["version"] = kCheckpointFormatVersion;
+  h["iteration"] = c.iteration;
+  h["iterations"] = c.config.iterations;
+  h["rng_state"] = c.rng_state;
+  h["seed"] = c.config.seed;
+  h["augment"] = c.config.augment;
+  h["checkpoint_every"] = c.config.checkpoint_every;
+  h["profile"] = c.config.profile;
+  h["policy"] = to_json(c.config.policy);
+  h["demos"] = c.demos;
+  const std::string header = h.dump();
+  std::string out(kMagic, sizeof kMagic);
+  put<std::uint32_t>(&out, kCheckpointFormatVersion);
+  put<std::uint32_t>(&out, static_cast<std::uint32_t>(header.size()));
+  out += header;
+  put<std::uint64_t>(&out, c.weights.size());
+  out += c.weights;
+  write_file_atomic(path, out);
+}
+
+Checkpoint load_checkpoint(const std::string& path) {
+  const std::string s = read_file(path, std::size_t(1) << 31);
+  if (s.size() < sizeof kMagic || std::memcmp(s.data(), kMagic, sizeof kMagic))
+    throw Error(path, "", "not an InkStudio checkpoint (bad magic)");
+  std::size_t pos = sizeof kMagic;
+  std::uint32_t version = 0, hlen = 0;
+  if (!get(s, &pos, &version) || !get(s, &pos, &hlen) || pos + hlen > s.size())
+    throw Error(path, "header", "truncated file (" + std::to_string(s.size()) + " bytes)");
+  if (version < 1 || version > kCheckpointFormatVersion)
+    throw Error(path, "version", "unsupported checkpoint version " + std::to_string(version));
+  nlohmann::json h;
+  try {
+    h = nlohmann::json::parse(s.substr(pos, hlen));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error(path, "header", std::string("not JSON: ") + e.what());
+  }
+  pos += hlen;
+  if (!h.is_object() || h.value("format", "") != "inkstudio-checkpoint")
+    throw Error(path, "format", "expected \"inkstudio-checkpoint\"");
+  Checkpoint c;
+  auto integer = [&](const char* k) {
+    if (!h.contains(k) || !h[k].is_number_unsigned())
+      throw Error(path, k, "expected an unsigned integer");
+    return h[k].get<std::uint64_t>();
+  };
+  c.iteration = static_cast<int>(integer("iteration"));
+  c.config.iterations = static_cast<int>(integer("iterations"));
+  c.rng_state = integer("rng_state");
+  c.config.seed = integer("seed");
+  c.config.checkpoint_every = static_cast<int>(integer("checkpoint_every"));
+  if (!h.contains("augment") || !h["augment"].is_boolean())
+    throw Error(path, "augment", "expected true or false");
+  c.config.augment = h["augment"].get<bool>();
+  c.config.profile = h.value("profile", "");
+  c.config.policy = policy_config_from_json(h.value("policy", nlohmann::json()), path);
+  if (!h.contains("demos") || !h["demos"].is_array())
+    throw Error(path, "demos", "expected an array of file names");
+  for (const auto& d : h["demos"]) {
+    if (!d.is_string()) throw Error(path, "demos", "expected file names");
+    c.demos.push_back(d.get<std::string>());
+  }
+  if (c.iteration > c.config.iterations)
+    throw Error(path, "iteration", "beyond the run's iterations");
+  std::uint64_t wlen = 0;
+  if (!get(s, &pos, &wlen) || pos + wlen != s.size())
+    throw Error(path, "weights",
+                "truncated or trailing bytes (file has " + std::to_string(s.size()) + " bytes)");
+  c.weights = s.substr(pos);
+  for (auto it = h.begin(); it != h.end(); ++it)
+    if (!kKnown.count(it.key())) c.extra[it.key()] = it.value();
+  return c;
+}
+
+Policy load_policy(const std::string& file, int threads) {
+  const Checkpoint c = load_checkpoint(file);
+  PolicyConfig pc = c.config.policy;
+  pc.threads = threads;
+  Policy p(pc);
+  p.load_state(c.weights, file);
+  return p;
+}
+
+PlaceLabel demo_label(const DemoStep& step, const LearnImage& image, int rotations) {
+  PlaceLabel l;
+  l.pick = image.pixel_of(step.action.pick.x, step.action.pick.y);
+  l.place = image.pixel_of(step.action.place.x, step.action.place.y);
+  l.bin = angle_bin(step.action.place.yaw - step.action.pick.yaw, rotations);
+  // A pose on the workspace's far edge maps one pixel outside: clamp onto the image.
+  for (Pixel* p : {&l.pick, &l.place}) {
+    p->col = std::clamp(p->col, 0, image.cols - 1);
+    p->row = std::clamp(p->row, 0, image.rows - 1);
+  }
+  return l;
+}
+
+std::string Trainer::checkpoint_file(const std::string& out_dir) {
+  return out_dir + "/checkpoint.inkckpt";
+}
+
+bool Trainer::has_checkpoint(const std::string& out_dir) {
+  return std::filesystem::exists(checkpoint_file(out_dir));
+}
+
+Trainer::Trainer(TrainConfig config, const DemoDataset& demos, std::string out_dir)
+    : Trainer(config, demos, std::move(out_dir), Policy(config.policy)) {
+  rng_ = config_.seed * 0x9E3779B97F4A7C15ull + 1;
+}
+
+Trainer::Trainer(TrainConfig config, const DemoDataset& demos, std::string out_dir, Policy policy)
+    : config_(std::move(config)),
+      demos_(&demos),
+      out_dir_(std::move(out_dir)),
+      policy_(std::move(policy)) {
+  if (demos.size() == 0) throw std::invalid_argument("Trainer: no demonstrations");
+}
+
+Trainer Trainer::resume(const DemoDataset& demos, const std::string& out_dir, int threads) {
+  const std::string file = checkpoint_file(out_dir);
+  Checkpoint c = load_checkpoint(file);
+  std::vector<std::string> have;
+  for (const auto& f : demos.files()) have.push_back(file_name(f));
+  if (have != c.demos)
+    throw Error(file, "demos",
+                "the checkpoint was trained on " + std::to_string(c.demos.size()) +
+                    " other demonstration files than the " + std::to_string(have.size()) +
+                    " given");
+  c.config.policy.threads = threads;
+  Policy p(c.config.policy);
+  p.load_state(c.weights, file);
+  Trainer t(c.config, demos, out_dir, std::move(p));
+  t.iteration_ = c.iteration;
+  t.rng_ = c.rng_state;
+  t.losses_ = read_loss_csv(out_dir + "/loss.csv", c.iteration);
+  if (!t.losses_.empty()) t.seconds_before_ = t.losses_.back().seconds;
+  return t;
+}
+
+void Trainer::write_checkpoint() {
+  std::filesystem::create_directories(out_dir_);
+  Checkpoint c;
+  c.config = config_;
+  c.iteration = iteration_;
+  c.rng_state = rng_;
+  for (const auto& f : demos_->files()) c.demos.push_back(file_name(f));
+  c.weights = policy_.save_state();
+  save_checkpoint(checkpoint_file(out_dir_), c);
+  write_file_atomic(out_dir_ + "/loss.csv", loss_csv(losses_));
+}
+
+TrainStatus Trainer::run(const ProgressFn& progress, const CancelToken* cancel, int stop_at) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int start = iteration_;
+  const int end = stop_at > 0 ? std::min(stop_at, config_.iterations) : config_.iterations;
+  const int k = config_.policy.rotations;
+  while (iteration_ < end) {
+    if (cancel && cancel->cancelled()) {
+      write_checkpoint();
+      return TrainStatus::Cancelled;
+    }
+    const int e = static_cast<int>(splitmix64(&rng_) % demos_->size());
+    const DemoEpisode& ep = demos_->episode(e);
+    const DemoStep& st = ep.steps[splitmix64(&rng_) % ep.steps.size()];
+    LearnImage im = make_learn_image(st.observation, config_.policy.downsample);
+    PlaceLabel label = demo_label(st, im, k);
+    if (config_.augment) augment(&im, &label, &rng_);
+    if (!im.contains(label.pick) || !im.contains(label.place)) continue;  // label off the image
+    const StepLosses l = policy_.train_step(im, label);
+    ++iteration_;
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    losses_.push_back({iteration_, l.attention, l.transport, seconds_before_ + secs});
+    if (progress) {
+      const double rate = (iteration_ - start) / std::max(secs, 1e-9);
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "iteration %d/%d: attention %.4f, transport %.4f, %.2f it/s, ETA %.0f s",
+                    iteration_, config_.iterations, l.attention, l.transport, rate,
+                    (config_.iterations - iteration_) / std::max(rate, 1e-9));
+      progress(static_cast<double>(iteration_) / config_.iterations, buf);
+    }
+    if (config_.checkpoint_every > 0 && iteration_ % config_.checkpoint_every == 0 &&
+        iteration_ < end)
+      write_checkpoint();
+  }
+  write_checkpoint();
+  return iteration_ >= config_.iterations ? TrainStatus::Finished : TrainStatus::Stopped;
+}
+
+}  // namespace ink

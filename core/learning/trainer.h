@@ -1,0 +1,110 @@
+#pragma once
+// Training of a Policy on demonstrations: batch 1, one random demo step per iteration (a
+// seeded splitmix64 stream picks the episode, the step and the augmentation), both modules
+// one Adam step each. Checkpoints every `checkpoint_every` iterations and at the end; a
+// resumed run reaches the same weights as an uninterrupted one.
+//
+// Checkpoint file OUT/checkpoint.inkckpt (binary, little-endian):
+//   8 bytes  magic "INKCKPT\n", u32 format version (kCheckpointFormatVersion),
+//   u32 header length L, L bytes JSON {"format": "inkstudio-checkpoint", "version",
+//   "iteration", "iterations", "rng_state", "seed", "augment", "checkpoint_every",
+//   "policy": {net, correlation, rotations, crop, downsample, learning_rate, seed},
+//   "demos": [file names], "profile"}, u64 length W, W bytes torch archive (weights of the
+//   attention, key and query nets, both Adam states).
+// Loss log OUT/loss.csv: iteration,attention_loss,transport_loss,seconds (rewritten
+// atomically at every checkpoint; a resumed run keeps the rows up to its checkpoint).
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/learning/demo_dataset.h"
+#include "core/learning/policy.h"
+#include "core/util/progress.h"
+
+namespace ink {
+
+constexpr int kCheckpointFormatVersion = 1;
+
+/// Training settings (all part of the checkpoint).
+struct TrainConfig {
+  PolicyConfig policy;
+  int iterations = 1000;       ///< the paper's 1k
+  int checkpoint_every = 100;  ///< 0 = only at the end
+  std::uint64_t seed = 0;      ///< sampling + augmentation stream
+  bool augment = true;         ///< random rigid transform per sample
+  std::string profile = "paper";
+};
+
+/// JSON form of a policy configuration (checkpoints, results), and back (throws ink::Error).
+nlohmann::json to_json(const PolicyConfig& c);
+PolicyConfig policy_config_from_json(const nlohmann::json& j, const std::string& file);
+
+/// A loaded checkpoint.
+struct Checkpoint {
+  TrainConfig config;
+  int iteration = 0;
+  std::uint64_t rng_state = 0;
+  std::vector<std::string> demos;  ///< demo file names (no folders), in dataset order
+  std::string weights;             ///< Policy::save_state bytes
+  nlohmann::json extra = nlohmann::json::object();  ///< unknown header fields, kept
+};
+
+/// Writes / reads a checkpoint file (atomic write; validated read, errors name the file).
+void save_checkpoint(const std::string& path, const Checkpoint& c);
+Checkpoint load_checkpoint(const std::string& path);
+/// Policy from a checkpoint file (weights loaded).
+Policy load_policy(const std::string& checkpoint_file, int threads = 2);
+
+/// One row of the loss log.
+struct LossRow {
+  int iteration = 0;
+  double attention = 0, transport = 0, seconds = 0;
+};
+
+/// Outcome of Trainer::run.
+enum class TrainStatus { Finished, Cancelled, Stopped };
+
+/// Trains a policy, with checkpoints and a loss log in `out_dir`.
+class Trainer {
+ public:
+  /// A fresh run on `demos` (must be non-empty).
+  Trainer(TrainConfig config, const DemoDataset& demos, std::string out_dir);
+  /// Continues the run in `out_dir` (out_dir/checkpoint.inkckpt); the dataset must hold the
+  /// checkpoint's demo files (ink::Error otherwise).
+  static Trainer resume(const DemoDataset& demos, const std::string& out_dir, int threads = 2);
+  /// True when out_dir holds a checkpoint.
+  static bool has_checkpoint(const std::string& out_dir);
+  /// The checkpoint file of a run folder.
+  static std::string checkpoint_file(const std::string& out_dir);
+
+  /// Runs until config.iterations (or `stop_at` iterations when > 0, leaving a checkpoint
+  /// there: Stopped), the token is cancelled (checkpoint written: Cancelled) or done.
+  /// `progress` receives the fraction and "iteration i/N: attention a, transport t, x it/s,
+  /// ETA s".
+  TrainStatus run(const ProgressFn& progress = {}, const CancelToken* cancel = nullptr,
+                  int stop_at = 0);
+
+  int iteration() const { return iteration_; }
+  const Policy& policy() const { return policy_; }
+  const std::vector<LossRow>& losses() const { return losses_; }
+
+ private:
+  Trainer(TrainConfig config, const DemoDataset& demos, std::string out_dir, Policy policy);
+  void write_checkpoint();
+  TrainConfig config_;
+  const DemoDataset* demos_;
+  std::string out_dir_;
+  Policy policy_;
+  int iteration_ = 0;
+  std::uint64_t rng_ = 0;
+  std::vector<LossRow> losses_;
+  double seconds_before_ = 0;  ///< training time of earlier sessions (resume)
+};
+
+/// Labels of a demo step in the learning image of `image` (pick and place pixels, bin of
+/// place yaw - pick yaw).
+PlaceLabel demo_label(const DemoStep& step, const LearnImage& image, int rotations);
+
+}  // namespace ink

@@ -1,0 +1,306 @@
+// Learning on tiny inputs (seconds, seeded): the attention and the transport overfit one
+// demonstration, checkpoints reload to identical outputs, a resumed run equals an
+// uninterrupted one; demo files round-trip and fail loudly; augmentation keeps its labels;
+// the grasp yaw follows the object's long axis.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "core/learning/demo_dataset.h"
+#include "core/learning/evaluator.h"
+#include "core/learning/grasp_yaw.h"
+#include "core/learning/trainer.h"
+#include "core/util/atomic_file.h"
+#include "core/util/error.h"
+
+namespace ink {
+namespace {
+
+std::string temp_dir(const std::string& name) {
+  const std::string d =
+      (std::filesystem::temp_directory_path() / ("ink_learning_" + name)).string();
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+/// A 40 x 32 heightmap at 1 cm with a 6 x 3 cm block (long side along x, turned by `yaw`) at
+/// (cx, cy), red on a grey table.
+FusedHeightmap toy_map(double cx, double cy, double yaw = 0, double len = 0.06, double wid = 0.03) {
+  FusedHeightmap m;
+  m.cols = 40, m.rows = 32, m.resolution = 0.01;
+  m.height.assign(m.cols * m.rows, 0.f);
+  m.rgb.assign(3 * m.cols * m.rows, 120);
+  for (int r = 0; r < m.rows; ++r)
+    for (int c = 0; c < m.cols; ++c) {
+      const double x = (c + 0.5) * m.resolution - cx, y = (r + 0.5) * m.resolution - cy;
+      const double u = std::cos(yaw) * x + std::sin(yaw) * y,
+                   v = -std::sin(yaw) * x + std::cos(yaw) * y;
+      if (std::fabs(u) <= len / 2 && std::fabs(v) <= wid / 2) {
+        const std::size_t i = static_cast<std::size_t>(r) * m.cols + c;
+        m.height[i] = 0.03f;
+        m.rgb[3 * i] = 220, m.rgb[3 * i + 1] = 40, m.rgb[3 * i + 2] = 30;
+      }
+    }
+  return m;
+}
+
+PolicyConfig tiny_config(std::uint64_t seed = 1) {
+  PolicyConfig c;
+  c.net = NetSize::Tiny;
+  c.crop = 16;
+  c.threads = 2;  // with OMP_WAIT_POLICY=PASSIVE (ctest sets it): oneDNN for every conv
+  c.seed = seed;
+  return c;
+}
+
+DemoEpisode toy_demo(std::uint64_t seed, double px, double py, double qx, double qy, double turn) {
+  DemoEpisode d;
+  d.task = "toy";
+  d.seed = seed;
+  d.reward = 1;
+  d.threshold = 0.9;
+  DemoStep s;
+  s.observation = toy_map(px, py);
+  s.action.pick = {px, py, 0};
+  s.action.place = {qx, qy, turn};
+  d.steps.push_back(s);
+  return d;
+}
+
+std::size_t argmax(const std::vector<float>& v) {
+  std::size_t a = 0;
+  for (std::size_t i = 1; i < v.size(); ++i)
+    if (v[i] > v[a]) a = i;
+  return a;
+}
+
+TEST(Learning, AttentionOverfitsOneDemonstration) {
+  // lr 1e-3 instead of the paper's 1e-4 so that 40 steps suffice on a 40 x 32 image.
+  PolicyConfig c = tiny_config();
+  c.learning_rate = 1e-3;
+  Policy p(c);
+  const LearnImage im = make_learn_image(toy_map(0.12, 0.20));
+  const Pixel label = im.pixel_of(0.12, 0.20);
+  double first = 0, last = 0;
+  for (int i = 0; i < 40; ++i) {
+    last = p.train_attention(im, label);
+    if (i == 0) first = last;
+  }
+  const Heatmap h = p.pick_heatmap(im);
+  const std::size_t a = argmax(h.p);
+  std::printf("attention loss %.3f -> %.3f\n", first, last);
+  EXPECT_LT(last, first * 0.5);
+  EXPECT_EQ(static_cast<int>(a % h.cols), label.col);
+  EXPECT_EQ(static_cast<int>(a / h.cols), label.row);
+}
+
+TEST(Learning, TransportOverfitsOneDemonstration) {
+  PolicyConfig c = tiny_config(2);
+  c.learning_rate = 1e-3;
+  Policy p(c);
+  const LearnImage im = make_learn_image(toy_map(0.12, 0.20));
+  const PlaceLabel label{im.pixel_of(0.12, 0.20), im.pixel_of(0.30, 0.10), 3};
+  double first = 0, last = 0;
+  for (int i = 0; i < 40; ++i) {
+    last = p.train_transport(im, label);
+    if (i == 0) first = last;
+  }
+  const std::vector<float> l = p.place_logits(im, label.pick);
+  const std::size_t a = argmax(l), plane = static_cast<std::size_t>(im.cols) * im.rows;
+  std::printf("transport loss %.3f -> %.3f\n", first, last);
+  EXPECT_LT(last, first * 0.5);
+  EXPECT_EQ(static_cast<int>(a / plane), label.bin);
+  EXPECT_EQ(static_cast<int>(a % plane % im.cols), label.place.col);
+  EXPECT_EQ(static_cast<int>(a % plane / im.cols), label.place.row);
+}
+
+TEST(Learning, CheckpointReloadsToIdenticalOutputs) {
+  const std::string dir = temp_dir("ckpt");
+  DemoDataset ds;
+  const std::string demo_dir = dir + "/toy";
+  std::filesystem::create_directories(demo_dir);
+  save_demo(demo_dir + "/" + demo_file_name(0), toy_demo(0, 0.12, 0.20, 0.30, 0.10, M_PI / 2));
+  ds = DemoDataset::load(demo_dir);
+  TrainConfig tc;
+  tc.policy = tiny_config(4);
+  tc.iterations = 3;
+  tc.checkpoint_every = 0;
+  Trainer t(tc, ds, dir + "/run");
+  EXPECT_EQ(t.run(), TrainStatus::Finished);
+  const Policy q = load_policy(Trainer::checkpoint_file(dir + "/run"), 2);
+  const LearnImage im = make_learn_image(toy_map(0.25, 0.15));
+  EXPECT_EQ(t.policy().pick_heatmap(im).p, q.pick_heatmap(im).p);
+  EXPECT_EQ(t.policy().place_logits(im, {20, 12}), q.place_logits(im, {20, 12}));
+  // A checkpoint of another configuration is refused with the file named.
+  PolicyConfig other = tiny_config();
+  other.net = NetSize::Light;
+  Policy big(other);
+  try {
+    big.load_state(t.policy().save_state(), "x.inkckpt");
+    FAIL() << "loaded tiny weights into the light nets";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("x.inkckpt:weights"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Learning, ResumedRunEqualsUninterruptedRun) {
+  const std::string dir = temp_dir("resume");
+  const std::string demo_dir = dir + "/toy";
+  std::filesystem::create_directories(demo_dir);
+  save_demo(demo_dir + "/" + demo_file_name(0), toy_demo(0, 0.12, 0.20, 0.30, 0.10, M_PI / 2));
+  save_demo(demo_dir + "/" + demo_file_name(2), toy_demo(2, 0.25, 0.08, 0.05, 0.25, M_PI / 4));
+  const DemoDataset ds = DemoDataset::load(demo_dir);
+  TrainConfig tc;
+  tc.policy = tiny_config(7);
+  tc.iterations = 6;
+  tc.checkpoint_every = 2;
+  tc.seed = 11;
+  Trainer whole(tc, ds, dir + "/whole");
+  ASSERT_EQ(whole.run(), TrainStatus::Finished);
+  {
+    Trainer part(tc, ds, dir + "/part");
+    ASSERT_EQ(part.run({}, nullptr, 3), TrainStatus::Stopped);
+  }
+  Trainer resumed = Trainer::resume(ds, dir + "/part", 2);
+  EXPECT_EQ(resumed.iteration(), 3);
+  ASSERT_EQ(resumed.run(), TrainStatus::Finished);
+  const LearnImage im = make_learn_image(toy_map(0.2, 0.2));
+  EXPECT_EQ(whole.policy().pick_heatmap(im).p, resumed.policy().pick_heatmap(im).p);
+  EXPECT_EQ(whole.policy().place_logits(im, {10, 10}), resumed.policy().place_logits(im, {10, 10}));
+  ASSERT_EQ(whole.losses().size(), resumed.losses().size());
+  for (std::size_t i = 0; i < whole.losses().size(); ++i) {
+    EXPECT_NEAR(whole.losses()[i].attention, resumed.losses()[i].attention, 1e-6);
+    EXPECT_NEAR(whole.losses()[i].transport, resumed.losses()[i].transport, 1e-6);
+  }
+  // The resumed run refuses another dataset.
+  const std::string other = dir + "/other/toy";
+  std::filesystem::create_directories(other);
+  save_demo(other + "/" + demo_file_name(4), toy_demo(4, 0.12, 0.20, 0.30, 0.10, 0));
+  const DemoDataset ds2 = DemoDataset::load(other);
+  EXPECT_THROW(Trainer::resume(ds2, dir + "/part", 2), Error);
+}
+
+TEST(Learning, DemoFilesRoundTripAndFailWithTheFileNamed) {
+  const std::string dir = temp_dir("demo") + "/toy";
+  std::filesystem::create_directories(dir);
+  DemoEpisode d = toy_demo(6, 0.12, 0.20, 0.30, 0.10, 1.0);
+  d.extra["note"] = "kept";
+  const std::string f = dir + "/" + demo_file_name(6);
+  save_demo(f, d);
+  const DemoEpisode e = load_demo(f);
+  EXPECT_EQ(e.seed, 6u);
+  EXPECT_EQ(e.steps[0].observation.height, d.steps[0].observation.height);
+  EXPECT_EQ(e.steps[0].observation.rgb, d.steps[0].observation.rgb);
+  EXPECT_EQ(e.steps[0].action.place.yaw, 1.0);
+  EXPECT_EQ(e.extra.value("note", ""), "kept");
+  auto error_of = [](const std::string& file) {
+    try {
+      load_demo(file);
+    } catch (const Error& err) {
+      return std::string(err.what());
+    }
+    return std::string("no error");
+  };
+  const std::string bytes = read_file(f, 1 << 24);
+  const std::string cut_dir = temp_dir("demo_cut");
+  const std::string cut = cut_dir + "/" + demo_file_name(6);
+  write_file_atomic(cut, bytes.substr(0, bytes.size() - 10));
+  EXPECT_NE(error_of(cut).find(cut + ":payload"), std::string::npos) << error_of(cut);
+  write_file_atomic(cut, bytes.substr(0, 20));
+  EXPECT_NE(error_of(cut).find(cut + ":header"), std::string::npos) << error_of(cut);
+  write_file_atomic(cut, "{\"not\": \"a demo\"}");
+  EXPECT_NE(error_of(cut).find("bad magic"), std::string::npos) << error_of(cut);
+  const std::string misnamed = dir + "/" + demo_file_name(10);
+  write_file_atomic(misnamed, bytes);
+  EXPECT_NE(error_of(misnamed).find(misnamed + ":seed"), std::string::npos) << error_of(misnamed);
+  EXPECT_THROW(DemoDataset::load(dir), Error);  // the folder now holds damaged files
+}
+
+TEST(Learning, TrainAndTestSeedsAreDisjoint) {
+  for (std::uint64_t a = 0; a < 50; ++a)
+    for (std::uint64_t b = 0; b < 50; ++b)
+      for (int i = 0; i < 20; ++i)
+        EXPECT_NE(train_seed(a, i), test_seed(b, i + static_cast<int>(a % 3)));
+}
+
+TEST(Learning, AugmentationMovesLabelsWithTheImage) {
+  const LearnImage base = make_learn_image(toy_map(0.12, 0.20));
+  std::uint64_t rng = 5;
+  for (int trial = 0; trial < 20; ++trial) {
+    LearnImage im = base;
+    PlaceLabel l{base.pixel_of(0.12, 0.20), base.pixel_of(0.30, 0.10), 2};
+    augment(&im, &l, &rng, 6);
+    ASSERT_TRUE(im.contains(l.pick));
+    ASSERT_TRUE(im.contains(l.place));
+    EXPECT_EQ(l.bin, 2);
+    // The block's centre carries the block's height after the transform.
+    EXPECT_GT(im.at(3, l.pick.col, l.pick.row), 1.0f) << "trial " << trial;
+  }
+  // Same seed, same transform.
+  LearnImage a = base, b = base;
+  PlaceLabel la{{12, 20}, {30, 10}, 0}, lb = la;
+  std::uint64_t s1 = 9, s2 = 9;
+  augment(&a, &la, &s1);
+  augment(&b, &lb, &s2);
+  EXPECT_EQ(a.data, b.data);
+  EXPECT_EQ(la.pick.col, lb.pick.col);
+}
+
+TEST(Learning, GraspYawFollowsTheLongAxis) {
+  for (double yaw : {0.0, 0.5, 1.2, -0.7}) {
+    const FusedHeightmap m = toy_map(0.2, 0.16, yaw, 0.12, 0.04);
+    const double g = grasp_yaw(m, 0.2, 0.16);
+    EXPECT_NEAR(std::remainder(g - yaw, M_PI), 0.0, 0.08) << "yaw " << yaw;
+  }
+  // A block whose y side is the longer one: the gripper turns by pi/2, like the oracle.
+  const FusedHeightmap m = toy_map(0.2, 0.16, 0, 0.04, 0.12);
+  EXPECT_NEAR(std::fabs(grasp_yaw(m, 0.2, 0.16)), M_PI / 2, 0.08);
+  EXPECT_EQ(grasp_yaw(toy_map(0.2, 0.16), 0.05, 0.05), 0.0);  // nothing raised there
+}
+
+TEST(Learning, OracleDemonstrationOfTheSimulationLoadsWithItsLabels) {
+  const std::string dir = temp_dir("sim");
+  Environment env;
+  DemoOptions o;
+  o.task = "remove-obstacle";
+  o.episodes = 1;
+  o.seed = 3;
+  const DemoReport r = generate_demos(env, o, dir);
+  ASSERT_EQ(r.accepted, 1);
+  const DemoDataset ds = DemoDataset::load(dir + "/remove-obstacle");
+  ASSERT_EQ(ds.size(), 1);
+  const DemoEpisode& e = ds.episode(0);
+  EXPECT_EQ(e.seed % 2, 0u);
+  EXPECT_GE(e.reward, 0.9);
+  ASSERT_EQ(e.steps.size(), 1u);
+  const FusedHeightmap& m = e.steps[0].observation;
+  EXPECT_EQ(m.cols, 320);
+  EXPECT_EQ(m.rows, 240);
+  // The pick is on the raised obstacle, and the grasp yaw from the heightmap agrees with the
+  // oracle's (mod pi).
+  const Pose2& pick = e.steps[0].action.pick;
+  EXPECT_GT(m.at(static_cast<int>(pick.x / m.resolution), static_cast<int>(pick.y / m.resolution)),
+            0.01);
+  EXPECT_NEAR(std::remainder(grasp_yaw(m, pick.x, pick.y) - pick.yaw, M_PI), 0.0, 0.1);
+  // Rerunning finds the file and does not regenerate it.
+  const DemoReport again = generate_demos(env, o, dir);
+  EXPECT_EQ(again.accepted, 1);
+  EXPECT_EQ(again.tries, 1);
+}
+
+TEST(Learning, OracleAgentSolvesTestEpisodesAndRandomDoesWorse) {
+  Environment env;
+  const EvalReport oracle = evaluate(env, "remove-obstacle", 2, 0, oracle_agent(), "oracle");
+  ASSERT_EQ(oracle.episodes.size(), 2u);
+  for (const auto& e : oracle.episodes) EXPECT_EQ(e.seed % 2, 1u);
+  EXPECT_GT(oracle.mean, 0.9);
+  const EvalReport random = evaluate(env, "remove-obstacle", 2, 0, random_agent(1), "random");
+  EXPECT_LT(random.mean, oracle.mean);
+}
+
+}  // namespace
+}  // namespace ink
