@@ -104,6 +104,7 @@ int cmd_demos(int argc, char** argv) {
   if (wants_help(argc, argv) || argc < 2) {
     std::fprintf(argc < 2 ? stderr : stdout,
                  "usage: inkctl demos --task T --n N --out DIR [--seed S] [--threshold R]\n"
+                 "       inkctl demos --stats DIR   (colour and height statistics of DIR/*/)\n"
                  "Runs oracle episodes of task T (train seeds 2 (S + i), i = 0, 1, ...) in the\n"
                  "simulation and keeps those whose final reward reaches R (default 0.9) until N\n"
                  "are kept: DIR/T/episode_<seed>.inkdemo (format: docs/learning.md) and\n"
@@ -112,8 +113,21 @@ int cmd_demos(int argc, char** argv) {
     return argc < 2 ? kUsage : kOk;
   }
   Args a;
-  if (!parse("demos", argc, argv, {"--task", "--n", "--out", "--seed", "--threshold"}, {}, &a))
+  if (!parse("demos", argc, argv, {"--task", "--n", "--out", "--seed", "--threshold", "--stats"},
+             {}, &a))
     return kUsage;
+  if (a.has("--stats"))
+    return guarded("demos", [&] {
+      ink::DemoStatistics sums;
+      for (const auto& e : std::filesystem::directory_iterator(a.str("--stats")))
+        if (e.is_directory())
+          ink::accumulate_statistics(ink::DemoDataset::load(e.path().string()), &sums);
+      const ink::DemoStatistics s = ink::finish_statistics(sums);
+      std::printf(
+          "pixels %lld: colour mean %.4f std %.4f (c / 255), height mean %.5f m std %.5f m\n",
+          s.pixels, s.color_mean, s.color_std, s.height_mean, s.height_std);
+      return static_cast<int>(kOk);
+    });
   std::uint64_t n = 0, seed = 0;
   if (!number("demos", a, "--n", &n) || !number("demos", a, "--seed", &seed)) return kUsage;
   if (!a.has("--task") || !a.has("--n") || !a.has("--out") || n == 0)

@@ -3,6 +3,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <set>
@@ -332,6 +333,37 @@ DemoDataset DemoDataset::load(const std::string& task_dir, int limit) {
     ds.files_.push_back(file);
   }
   return ds;
+}
+
+// Sums in the fields while accumulating: color_mean = sum c, color_std = sum c^2 (per colour
+// sample), height likewise; pixels counts pixels.
+void accumulate_statistics(const DemoDataset& ds, DemoStatistics* s) {
+  for (int i = 0; i < ds.size(); ++i)
+    for (const DemoStep& st : ds.episode(i).steps) {
+      const FusedHeightmap& m = st.observation;
+      for (std::size_t p = 0; p < m.height.size(); ++p) {
+        for (int k = 0; k < 3; ++k) {
+          const double c = m.rgb[3 * p + k] / 255.0;
+          s->color_mean += c;
+          s->color_std += c * c;
+        }
+        s->height_mean += m.height[p];
+        s->height_std += double(m.height[p]) * m.height[p];
+        ++s->pixels;
+      }
+    }
+}
+
+DemoStatistics finish_statistics(const DemoStatistics& s) {
+  DemoStatistics r;
+  r.pixels = s.pixels;
+  if (s.pixels == 0) return r;
+  const double nc = 3.0 * s.pixels, nh = static_cast<double>(s.pixels);
+  r.color_mean = s.color_mean / nc;
+  r.color_std = std::sqrt(std::max(0.0, s.color_std / nc - r.color_mean * r.color_mean));
+  r.height_mean = s.height_mean / nh;
+  r.height_std = std::sqrt(std::max(0.0, s.height_std / nh - r.height_mean * r.height_mean));
+  return r;
 }
 
 }  // namespace ink

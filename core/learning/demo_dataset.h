@@ -100,4 +100,15 @@ class DemoDataset {
   std::vector<std::string> files_;
 };
 
+/// Mean and standard deviation of colour (c / 255 over R, G, B) and height (meters) over every
+/// pixel of every step: how the normalisation constants of learning_image.h were measured.
+struct DemoStatistics {
+  double color_mean = 0, color_std = 0, height_mean = 0, height_std = 0;
+  long long pixels = 0;
+};
+/// Accumulates the statistics of a dataset into `stats` (call once per task folder).
+void accumulate_statistics(const DemoDataset& ds, DemoStatistics* sums);
+/// Turns accumulated sums into means and standard deviations.
+DemoStatistics finish_statistics(const DemoStatistics& sums);
+
 }  // namespace ink

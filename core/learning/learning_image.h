@@ -12,12 +12,13 @@ namespace ink {
 
 /// Input normalisation (DESIGN.md "Transporter tensors"): colour channel c in 0..255 becomes
 /// (c / 255 - kColorMean) / kColorStd, height h in meters becomes (h - kHeightMean) / kHeightStd.
-/// Measured over the oracle demonstrations of all seven tasks (`inkctl demos --stats`, see
-/// docs/learning.md); kept fixed so checkpoints stay comparable.
-constexpr float kColorMean = 0.5282f;
-constexpr float kColorStd = 0.2127f;
-constexpr float kHeightMean = 0.0051f;
-constexpr float kHeightStd = 0.0123f;
+/// Measured with `inkctl demos --stats` over 30 oracle demonstrations of each of the seven
+/// tasks (train seeds 0..~76 of base seed 0, 390 observations, 30.0 M pixels; docs/learning.md)
+/// and kept fixed so checkpoints stay comparable.
+constexpr float kColorMean = 0.7771f;
+constexpr float kColorStd = 0.1576f;
+constexpr float kHeightMean = 0.00065f;
+constexpr float kHeightStd = 0.00433f;
 
 /// A pixel of a learning image (col = x, row = y, row 0 at y = 0).
 struct Pixel {
