@@ -403,13 +403,14 @@ int cmd_table(int argc, char** argv) {
   if (wants_help(argc, argv) || argc < 2) {
     std::fprintf(
         argc < 2 ? stderr : stdout,
-        "usage: inkctl table --out DIR [--profile paper|quick] [--tasks T1,T2,..]\n"
+        "usage: inkctl table --out DIR [--profile quick|paper] [--tasks T1,T2,..]\n"
         "                    [--demos 1,10,100] [--seed S] [--threads T] [--no-references]\n"
         "For every task and number of demonstrations: generates demonstrations, trains,\n"
         "evaluates; adds oracle and random-policy rows; writes DIR/table.md and\n"
         "DIR/table.csv beside the paper's numbers. Resumable: finished cells\n"
         "(DIR/cells/*.json) are skipped, interrupted training resumes from\n"
-        "DIR/runs/*/checkpoint.inkckpt, demonstrations from DIR/demos/.\n"
+        "DIR/runs/*/checkpoint.inkckpt, demonstrations from DIR/demos/. Default profile:\n"
+        "quick (docs/learning.md); set OMP_WAIT_POLICY=PASSIVE on a shared machine.\n"
         "exit: 0 table complete, 1 interrupted, 2 usage, 3 bad file\n");
     return argc < 2 ? kUsage : kOk;
   }

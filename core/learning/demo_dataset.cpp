@@ -322,7 +322,9 @@ DemoDataset DemoDataset::load(const std::string& task_dir, int limit) {
   std::sort(found.begin(), found.end());
   if (limit > 0 && static_cast<int>(found.size()) > limit) found.resize(limit);
   DemoDataset ds;
-  const std::string task = std::filesystem::path(task_dir).filename().string();
+  std::filesystem::path tp = std::filesystem::path(task_dir).lexically_normal();
+  if (tp.filename().empty()) tp = tp.parent_path();  // "DIR/task/"
+  const std::string task = tp.filename().string();
   for (const auto& [seed, file] : found) {
     DemoEpisode d = load_demo(file);
     if (d.task != task)

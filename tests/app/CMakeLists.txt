@@ -2,3 +2,5 @@ add_test(NAME inkctl_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/inkctl_cli_test.sh $<TARGET_FILE:inkctl> ${PROJECT_SOURCE_DIR})
 add_test(NAME inkctl_sim
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/inkctl_sim_test.sh $<TARGET_FILE:inkctl> ${PROJECT_SOURCE_DIR})
+add_test(NAME inkctl_learn
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/inkctl_learn_test.sh $<TARGET_FILE:inkctl> ${PROJECT_SOURCE_DIR})

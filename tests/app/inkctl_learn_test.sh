@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# inkctl demos / train / infer / eval / table end to end on tiny runs (quick profile, a few
+# iterations): exit codes, files written, error messages naming the file.
+# usage: inkctl_learn_test.sh INKCTL SOURCE_DIR
+inkctl="$1"
+. "$(dirname "$0")/cli_test_lib.sh"
+export OMP_WAIT_POLICY=PASSIVE
+
+"$inkctl" demos >/dev/null 2>&1; check "demos without arguments" 2 $?
+"$inkctl" demos --help >"$tmp/h" 2>&1; check "demos --help" 0 $?
+contains "demos --help names the threshold" "$tmp/h" "--threshold"
+"$inkctl" demos --task nope --n 1 --out "$tmp/d" >/dev/null 2>&1; check "unknown task" 2 $?
+"$inkctl" demos --task remove-obstacle --n 1 --out "$tmp/d" >"$tmp/o" 2>&1; check "demos" 0 $?
+contains "demos report" "$tmp/o" "1 accepted"
+[ -f "$tmp/d/remove-obstacle/episode_0.inkdemo" ]; check "episode file" 0 $?
+
+"$inkctl" train --data "$tmp/d/remove-obstacle" --out "$tmp/r" --profile quick --iters 2 \
+  --checkpoint-every 1 >"$tmp/o" 2>&1; check "train" 0 $?
+[ -f "$tmp/r/checkpoint.inkckpt" ] && [ -f "$tmp/r/loss.csv" ]; check "checkpoint and loss log" 0 $?
+contains "loss log header" "$tmp/r/loss.csv" "iteration,attention_loss,transport_loss,seconds"
+"$inkctl" train --data "$tmp/d/remove-obstacle" --out "$tmp/r" --profile quick --iters 2 \
+  >/dev/null 2>&1; check "train refuses to overwrite a run" 2 $?
+
+"$inkctl" infer --checkpoint "$tmp/r/checkpoint.inkckpt" --demo "$tmp/d/remove-obstacle/episode_0.inkdemo" \
+  --png "$tmp/h.png" --actions "$tmp/a.json" >"$tmp/o" 2>&1; check "infer" 0 $?
+[ -s "$tmp/h.png" ]; check "heatmap png" 0 $?
+contains "action in the sim format" "$tmp/a.json" "\"place\""
+
+"$inkctl" eval --task remove-obstacle --agent oracle --episodes 1 --out "$tmp/e.json" >"$tmp/o" 2>&1
+check "eval oracle" 0 $?
+contains "eval summary" "$tmp/o" "mean reward"
+
+head -c 30 "$tmp/d/remove-obstacle/episode_0.inkdemo" >"$tmp/bad.inkdemo"
+mkdir -p "$tmp/bad/remove-obstacle" && cp "$tmp/bad.inkdemo" "$tmp/bad/remove-obstacle/episode_0.inkdemo"
+"$inkctl" train --data "$tmp/bad/remove-obstacle" --out "$tmp/r2" >"$tmp/o" 2>&1; check "truncated demo" 3 $?
+contains "error names the file" "$tmp/o" "episode_0.inkdemo:header"
+printf 'garbage' >"$tmp/bad.inkckpt"
+"$inkctl" eval --task remove-obstacle --checkpoint "$tmp/bad.inkckpt" --episodes 1 >"$tmp/o" 2>&1
+check "bad checkpoint" 3 $?
+contains "checkpoint error names the file" "$tmp/o" "bad.inkckpt"
+"$inkctl" table >/dev/null 2>&1; check "table without arguments" 2 $?
+exit $fail
