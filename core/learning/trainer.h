@@ -69,7 +69,7 @@ enum class TrainStatus { Finished, Cancelled, Stopped };
 /// Trains a policy, with checkpoints and a loss log in `out_dir`.
 class Trainer {
  public:
-  /// A fresh run on `demos` (must be non-empty).
+  /// A fresh run on `demos` (non-empty; it must outlive the trainer, which keeps a pointer).
   Trainer(TrainConfig config, const DemoDataset& demos, std::string out_dir);
   /// Continues the run in `out_dir` (out_dir/checkpoint.inkckpt); the dataset must hold the
   /// checkpoint's demo files (ink::Error otherwise).
