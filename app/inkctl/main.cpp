@@ -24,6 +24,11 @@ const Command kCommands[] = {
     {"sim", "run pick-and-place actions in simulation, write observations", inkctl::cmd_sim},
     {"program", "make a drawing plan from a scene and its actions", inkctl::cmd_program},
     {"approve", "record the operator's approval in a plan file", inkctl::cmd_approve},
+    {"demos", "record reward-filtered oracle demonstrations of a task", inkctl::cmd_demos},
+    {"train", "train the Transporter policy on demonstrations", inkctl::cmd_train},
+    {"infer", "policy heatmaps (PNG) and action (JSON) for a scene", inkctl::cmd_infer},
+    {"eval", "average reward of a policy on unseen test episodes", inkctl::cmd_eval},
+    {"table", "the paper's results table: demos, training, evaluation", inkctl::cmd_table},
     {"emulate", "play a GRBL device (arm, pump, grbl) on a pseudo-terminal", inkctl::cmd_emulate},
     {"send", "stream an approved plan to the arm and the pump", inkctl::cmd_send},
 };

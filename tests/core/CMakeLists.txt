@@ -11,3 +11,4 @@ ink_add_test(test_program SOURCES program/test_sha256.cpp program/test_plan.cpp
 ink_add_test(test_plan_builder SOURCES program/test_plan_builder.cpp LIBS ink_program ink_planning)
 add_subdirectory(perception)
 add_subdirectory(sim)
+add_subdirectory(learning)
