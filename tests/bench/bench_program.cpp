@@ -29,7 +29,7 @@ void send_print(benchmark::State& state, inktest::Worst w) {
 BENCHMARK_CAPTURE(send_print, moves_10000_steps_1000_objects, inktest::Worst::Moves)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
-BENCHMARK_CAPTURE(send_print, strokes_200000_points_200m_10x10m, inktest::Worst::Strokes)
+BENCHMARK_CAPTURE(send_print, strokes_200000_points_200m_2.56m_workspace, inktest::Worst::Strokes)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

@@ -25,8 +25,9 @@ struct Lcg {
 enum class Worst {
   Moves,    ///< 10,000 pick/place steps over 1,000 objects on the default table
   Strokes,  ///< 5,000 moves alternating with 5,000 strokes (all the stroke points and length the
-            ///< limits allow) on the largest workspace (10 x 10 m, 4000 x 4000 pixels) under
-            ///< 1,000 overlapping 2 x 2 m objects
+            ///< limits allow) on the largest workspace the scene limits allow (kMaxRasterSide
+            ///< pixels per side, 2.56 x 2.56 m at 2.5 mm) under 1,000 overlapping objects of a
+            ///< fifth of its side each
 };
 
 /// The plan as file text.
@@ -36,19 +37,21 @@ inline std::string worst_plan_text(Worst w) {
   p.name = w == Worst::Moves ? "worst: moves" : "worst: strokes";
   p.scene = ink::make_empty_scene(false);
   const bool big = w == Worst::Strokes;
+  // The largest workspace: side L (the geometry below is given in units of L).
+  const double L = big ? ink::kMaxRasterSide * p.scene.workspace.resolution : 1.0;
   if (big) {
-    p.scene.workspace.size_x = p.scene.workspace.size_y = 10.0;
+    p.scene.workspace.size_x = p.scene.workspace.size_y = L;
     p.scene.electrodes.bars = ink::default_electrodes(p.scene.workspace, false);
-    p.scene.robot.base = {5.0, 5.0, 0.0};
-    p.scene.robot.reach = 10.0;
+    p.scene.robot.base = {L / 2, L / 2, 0.0};
+    p.scene.robot.reach = L;
   }
   const double wx = p.scene.workspace.size_x, wy = p.scene.workspace.size_y;
-  const double size = big ? 2.0 : 0.01;
+  const double size = big ? 0.2 * L : 0.01;
   for (std::size_t i = 0; i < ink::kMaxItems; ++i) {
     ink::Object o;
     o.id = "o" + std::to_string(i);
     if (big)
-      o.pose = {1.5 + 7.0 * r.next(), 1.5 + 7.0 * r.next(), 6.28 * r.next()};
+      o.pose = {(0.15 + 0.7 * r.next()) * L, (0.15 + 0.7 * r.next()) * L, 6.28 * r.next()};
     else
       o.pose = {0.05 + 0.70 * (i % 40) / 39.0, 0.05 + 0.50 * (i / 40) / 24.0, 0};
     o.size = {size, size, big ? 0.01 + 0.2 * r.next() : 0.01};
@@ -65,7 +68,8 @@ inline std::string worst_plan_text(Worst w) {
       s.stroke.circuit = i % 4 == 1 ? "A" : "B";
       s.stroke.speed = 0.02;
       s.stroke.flow = 0.5;
-      const double x = 1 + 8 * r.next(), y = 1 + 8 * r.next(), a = 6.28 * r.next();
+      const double x = (0.1 + 0.8 * r.next()) * L, y = (0.1 + 0.8 * r.next()) * L,
+                   a = 6.28 * r.next();
       for (std::size_t k = 0; k < per_stroke; ++k) {
         const double u = stroke_len * k / (per_stroke - 1);
         s.stroke.points.push_back({x + u * std::cos(a), y + u * std::sin(a), 2.0});
@@ -75,8 +79,9 @@ inline std::string worst_plan_text(Worst w) {
       const ink::Object& o = p.scene.objects[static_cast<std::size_t>(r.next() * ink::kMaxItems)];
       s.pick_place.object = o.id;
       s.pick_place.pick = o.pose;  // approximate: the check is the cost, not the meaning
-      s.pick_place.place = {(big ? 1.0 : 0.05) + (big ? 8.0 : 0.70) * r.next(),
-                            (big ? 1.0 : 0.05) + (big ? 8.0 : 0.50) * r.next(), 6.28 * r.next()};
+      s.pick_place.place = {big ? (0.1 + 0.8 * r.next()) * L : 0.05 + 0.70 * r.next(),
+                            big ? (0.1 + 0.8 * r.next()) * L : 0.05 + 0.50 * r.next(),
+                            6.28 * r.next()};
     }
     p.steps.push_back(s);
   }
