@@ -2,6 +2,7 @@
 # evaluation, the paper's results table. Public headers are plain C++.
 find_package(Torch REQUIRED)
 add_library(ink_learning
+  binary_file.cpp
   learning_image.cpp
   grasp_yaw.cpp
   demo_dataset.cpp

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <set>
 
+#include "core/learning/binary_file.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
@@ -17,20 +18,8 @@ namespace {
 constexpr char kMagic[8] = {'I', 'N', 'K', 'D', 'E', 'M', 'O', '\n'};
 constexpr std::size_t kMaxDemoBytes = std::size_t(1) << 30;
 
-template <typename T>
-void put(std::string* s, T v) {
-  char b[sizeof(T)];
-  std::memcpy(b, &v, sizeof(T));  // little-endian hosts only (x86-64, aarch64)
-  s->append(b, sizeof(T));
-}
-
-template <typename T>
-bool get(const std::string& s, std::size_t* pos, T* v) {
-  if (*pos + sizeof(T) > s.size()) return false;
-  std::memcpy(v, s.data() + *pos, sizeof(T));
-  *pos += sizeof(T);
-  return true;
-}
+using binfile::get;
+using binfile::put;
 
 nlohmann::json pose_json(const Pose2& p) {
   return {{"x", p.x}, {"y", p.y}, {"yaw", p.yaw}};
@@ -89,11 +78,7 @@ void save_demo(const std::string& path, const DemoEpisode& d) {
                 reinterpret_cast<const Bytef*>(raw.data()), raw.size(), 6) != Z_OK)
     throw Error(path, "", "compression failed");
   z.resize(zlen);
-  const std::string header = h.dump();
-  std::string out(kMagic, sizeof kMagic);
-  put<std::uint32_t>(&out, kDemoFormatVersion);
-  put<std::uint32_t>(&out, static_cast<std::uint32_t>(header.size()));
-  out += header;
+  std::string out = binfile::begin(kMagic, kDemoFormatVersion, h);
   put<std::uint64_t>(&out, z.size());
   put<std::uint64_t>(&out, raw.size());
   put<std::uint32_t>(&out, static_cast<std::uint32_t>(
@@ -104,26 +89,10 @@ void save_demo(const std::string& path, const DemoEpisode& d) {
 
 DemoEpisode load_demo(const std::string& path) {
   const std::string s = read_file(path, kMaxDemoBytes);
-  std::size_t pos = 0;
-  if (s.size() < sizeof kMagic || std::memcmp(s.data(), kMagic, sizeof kMagic))
-    throw Error(path, "", "not an InkStudio demonstration file (bad magic)");
-  pos = sizeof kMagic;
-  std::uint32_t version = 0, hlen = 0;
-  if (!get(s, &pos, &version) || !get(s, &pos, &hlen) || pos + hlen > s.size())
-    throw Error(path, "header", "truncated file (" + std::to_string(s.size()) + " bytes)");
-  if (version < 1 || version > kDemoFormatVersion)
-    throw Error(path, "version",
-                "unsupported format version " + std::to_string(version) + " (this build reads 1.." +
-                    std::to_string(kDemoFormatVersion) + ")");
-  nlohmann::json h;
-  try {
-    h = nlohmann::json::parse(s.substr(pos, hlen));
-  } catch (const nlohmann::json::parse_error& e) {
-    throw Error(path, "header", std::string("not JSON: ") + e.what());
-  }
-  pos += hlen;
-  if (!h.is_object() || h.value("format", "") != "inkstudio-demo")
-    throw Error(path, "format", "expected \"inkstudio-demo\"");
+  binfile::Header bh = binfile::read_header(s, path, kMagic, kDemoFormatVersion,
+                                             "inkstudio-demo", "demonstration file");
+  std::size_t pos = bh.payload;
+  const nlohmann::json& h = bh.json;
   DemoEpisode d;
   auto num = [&](const char* k) {
     if (!h.contains(k) || !h[k].is_number()) throw Error(path, k, "missing or not a number");

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/learning/binary_file.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
@@ -16,19 +17,8 @@ namespace {
 
 constexpr char kMagic[8] = {'I', 'N', 'K', 'C', 'K', 'P', 'T', '\n'};
 
-template <typename T>
-void put(std::string* s, T v) {
-  char b[sizeof(T)];
-  std::memcpy(b, &v, sizeof(T));
-  s->append(b, sizeof(T));
-}
-template <typename T>
-bool get(const std::string& s, std::size_t* pos, T* v) {
-  if (*pos + sizeof(T) > s.size()) return false;
-  std::memcpy(v, s.data() + *pos, sizeof(T));
-  *pos += sizeof(T);
-  return true;
-}
+using binfile::get;
+using binfile::put;
 
 const std::set<std::string> kKnown = {"format",    "version", "iteration", "iterations",
                                       "rng_state", "seed",    "augment",   "checkpoint_every",
@@ -116,11 +106,7 @@ void save_checkpoint(const std::string& path, const Checkpoint& c) {
   h["profile"] = c.config.profile;
   h["policy"] = to_json(c.config.policy);
   h["demos"] = c.demos;
-  const std::string header = h.dump();
-  std::string out(kMagic, sizeof kMagic);
-  put<std::uint32_t>(&out, kCheckpointFormatVersion);
-  put<std::uint32_t>(&out, static_cast<std::uint32_t>(header.size()));
-  out += header;
+  std::string out = binfile::begin(kMagic, kCheckpointFormatVersion, h);
   put<std::uint64_t>(&out, c.weights.size());
   out += c.weights;
   write_file_atomic(path, out);
@@ -128,23 +114,10 @@ void save_checkpoint(const std::string& path, const Checkpoint& c) {
 
 Checkpoint load_checkpoint(const std::string& path) {
   const std::string s = read_file(path, std::size_t(1) << 31);
-  if (s.size() < sizeof kMagic || std::memcmp(s.data(), kMagic, sizeof kMagic))
-    throw Error(path, "", "not an InkStudio checkpoint (bad magic)");
-  std::size_t pos = sizeof kMagic;
-  std::uint32_t version = 0, hlen = 0;
-  if (!get(s, &pos, &version) || !get(s, &pos, &hlen) || pos + hlen > s.size())
-    throw Error(path, "header", "truncated file (" + std::to_string(s.size()) + " bytes)");
-  if (version < 1 || version > kCheckpointFormatVersion)
-    throw Error(path, "version", "unsupported checkpoint version " + std::to_string(version));
-  nlohmann::json h;
-  try {
-    h = nlohmann::json::parse(s.substr(pos, hlen));
-  } catch (const nlohmann::json::parse_error& e) {
-    throw Error(path, "header", std::string("not JSON: ") + e.what());
-  }
-  pos += hlen;
-  if (!h.is_object() || h.value("format", "") != "inkstudio-checkpoint")
-    throw Error(path, "format", "expected \"inkstudio-checkpoint\"");
+  const binfile::Header bh = binfile::read_header(s, path, kMagic, kCheckpointFormatVersion,
+                                                   "inkstudio-checkpoint", "checkpoint");
+  std::size_t pos = bh.payload;
+  const nlohmann::json& h = bh.json;
   Checkpoint c;
   auto integer = [&](const char* k) {
     if (!h.contains(k) || !h[k].is_number_unsigned())
