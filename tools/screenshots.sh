@@ -42,3 +42,4 @@ shot heightmap-cost-b 4 "$scene" --tab Heightmap --heightmap exact:costb
 shot simulation 25 "$scene" --tab Simulation --simulate
 printf '{"format": "inkstudio-scene", "version": 1, "objects": [{"id": "a", "kind": "cone"}]}' >"$tmp/bad.json"
 shot load-error 4 "$tmp/bad.json"
+shot 3d 12 "$scene" --tab 3D
