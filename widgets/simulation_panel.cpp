@@ -2,6 +2,7 @@
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QEvent>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QHBoxLayout>
@@ -12,6 +13,7 @@
 #include <QSplitter>
 #include <QTableWidget>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <exception>
 
 #include "core/scene/action_list.h"
@@ -104,8 +106,10 @@ SimulationPanel::SimulationPanel(SceneDocument* doc, QWidget* parent)
   image_ = new QLabel(split);
   image_->setAlignment(Qt::AlignCenter);
   image_->setMinimumSize(330, 250);
+  image_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Ignored);  // the pixmap follows
+  image_->installEventFilter(this);
   image_->setToolTip(
-      "fused colormap of the latest observation, +y up, 2 screen pixels per heightmap pixel");
+      "fused colormap of the latest observation, +y up, scaled to the area (whole pixels)");
   image_->setText(
       "Reset to start an episode of the current scene.\nThe fused colormap of the\nlatest "
       "observation is shown here.");
@@ -288,9 +292,10 @@ void SimulationPanel::apply(const Result& r) {
     hasFinal_ = true;
     if (r.reset || r.stepped) emit worldUpdated(final_, r.info);
   }
-  if (!r.colormap.isNull())
-    image_->setPixmap(
-        QPixmap::fromImage(r.colormap).scaled(r.colormap.size() * 2, Qt::KeepAspectRatio));
+  if (!r.colormap.isNull()) {
+    colormap_ = r.colormap;
+    showColormap();
+  }
   if (r.stepped) {
     const int row = table_->rowCount();
     table_->insertRow(row);
@@ -337,6 +342,22 @@ void SimulationPanel::updateButtons() {
   run_->setEnabled(!busy_);
   stopButton_->setEnabled(busy_);
   open_->setEnabled(!busy_ && hasFinal_);
+}
+
+void SimulationPanel::showColormap() {
+  if (colormap_.isNull()) return;
+  // The largest whole-pixel scale that fits (at least 1): crisp pixels, nothing clipped.
+  const int k = std::max(
+      1, std::min(image_->width() / colormap_.width(), image_->height() / colormap_.height()));
+  const QSize fit = colormap_.size().scaled(image_->size(), Qt::KeepAspectRatio);
+  const QSize size = k >= 2 ? colormap_.size() * k : fit;
+  image_->setPixmap(QPixmap::fromImage(colormap_).scaled(
+      size, Qt::KeepAspectRatio, k >= 2 ? Qt::FastTransformation : Qt::SmoothTransformation));
+}
+
+bool SimulationPanel::eventFilter(QObject* watched, QEvent* event) {
+  if (watched == image_ && event->type() == QEvent::Resize) showColormap();
+  return QWidget::eventFilter(watched, event);
 }
 
 }  // namespace ink::widgets

@@ -72,6 +72,9 @@ class SimulationPanel : public QWidget {
   void submit(bool reset, bool all);
   void apply(const Result& r);
   void updateButtons();
+  /// Shows colormap_ as large as the image area allows (whole pixels, aspect kept).
+  void showColormap();
+  bool eventFilter(QObject* watched, QEvent* event) override;
 
   QPointer<SceneDocument> doc_;
   std::shared_ptr<Session> session_;
@@ -79,6 +82,7 @@ class SimulationPanel : public QWidget {
   std::shared_ptr<std::atomic<bool>> stop_;
   QTableWidget* table_ = nullptr;
   QLabel* image_ = nullptr;
+  QImage colormap_;  ///< fused colormap of the latest observation
   QLabel* status_ = nullptr;
   QLabel* actionsLabel_ = nullptr;
   QPushButton *reset_ = nullptr, *step_ = nullptr, *run_ = nullptr, *stopButton_ = nullptr,

@@ -42,7 +42,8 @@ bool parse_u64(const char* s, std::uint64_t* out) {
 void print_warnings(const std::string& file, const std::vector<ink::SceneIssue>& issues) {
   for (const auto& i : issues)
     if (i.severity == ink::SceneIssue::Severity::Warning)
-      std::fprintf(stderr, "%s\n", ink::Error::compose(file, i.field, "warning: " + i.reason).c_str());
+      std::fprintf(stderr, "%s\n",
+                   ink::Error::compose(file, i.field, "warning: " + i.reason).c_str());
 }
 
 /// Prints a load failure: the errors (one line each, capped with a count), then the warnings.

@@ -43,8 +43,8 @@ class MainWindow : public QMainWindow {
   /// "Policy"); returns its index. The window takes ownership.
   int addCentralTab(const QString& name, QWidget* widget);
   /// Adds a dock named `name` (its object name, title and View-menu entry; the layout is saved
-  /// under that name); `widget` may itself be a QDockWidget. The window takes ownership. Adding "Plan" and "Hardware" enables the
-  /// Device menu.
+  /// under that name); `widget` may itself be a QDockWidget. The window takes ownership. Adding
+  /// "Plan" and "Hardware" enables the Device menu.
   QDockWidget* addDock(const QString& name, QWidget* widget,
                        Qt::DockWidgetArea area = Qt::RightDockWidgetArea);
   /// The Device menu action `a` (for the code that wires the Hardware and Plan docks). The

@@ -89,8 +89,8 @@ void save_demo(const std::string& path, const DemoEpisode& d) {
 
 DemoEpisode load_demo(const std::string& path) {
   const std::string s = read_file(path, kMaxDemoBytes);
-  binfile::Header bh = binfile::read_header(s, path, kMagic, kDemoFormatVersion,
-                                             "inkstudio-demo", "demonstration file");
+  binfile::Header bh = binfile::read_header(s, path, kMagic, kDemoFormatVersion, "inkstudio-demo",
+                                            "demonstration file");
   std::size_t pos = bh.payload;
   const nlohmann::json& h = bh.json;
   DemoEpisode d;

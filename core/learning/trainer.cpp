@@ -115,7 +115,7 @@ void save_checkpoint(const std::string& path, const Checkpoint& c) {
 Checkpoint load_checkpoint(const std::string& path) {
   const std::string s = read_file(path, std::size_t(1) << 31);
   const binfile::Header bh = binfile::read_header(s, path, kMagic, kCheckpointFormatVersion,
-                                                   "inkstudio-checkpoint", "checkpoint");
+                                                  "inkstudio-checkpoint", "checkpoint");
   std::size_t pos = bh.payload;
   const nlohmann::json& h = bh.json;
   Checkpoint c;

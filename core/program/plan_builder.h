@@ -11,9 +11,9 @@
 
 #include "core/planning/circuit_planner.h"
 #include "core/program/drawing_plan.h"
-#include "core/scene/action_list.h"
 #include "core/program/gcode_writer.h"
 #include "core/program/plan_validation.h"
+#include "core/scene/action_list.h"
 #include "core/util/progress.h"
 
 namespace ink {

@@ -23,7 +23,9 @@ Pose2 parse_pose(const nlohmann::json& j, const std::string& file, const std::st
   return p;
 }
 
-nlohmann::json pose_json(const Pose2& p) { return {{"x", p.x}, {"y", p.y}, {"yaw", p.yaw}}; }
+nlohmann::json pose_json(const Pose2& p) {
+  return {{"x", p.x}, {"y", p.y}, {"yaw", p.yaw}};
+}
 
 }  // namespace
 

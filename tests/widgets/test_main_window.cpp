@@ -83,7 +83,7 @@ TEST(MainWindow, TabsDocksMenusAndExtensionPoints) {
             QStringList({"Add cuboid", "Add prism", "Add ramp", "Add forbidden zone",
                          "Add waste zone", "Generate task scene...", "Validate"}));
   EXPECT_EQ(menu_texts(menu(w, "Run")), QStringList({"Plan circuits", "Run oracle in simulation",
-                                                      "Step", "Reset", "Make plan"}));
+                                                     "Step", "Reset", "Make plan"}));
   EXPECT_EQ(menu_texts(menu(w, "Device")),
             QStringList({"Connect", "Start emulator", "Approve plan...", "Send", "E-STOP\tEsc"}));
   // The Device menu mirrors the docks' actions: nothing to approve, send or stop yet.

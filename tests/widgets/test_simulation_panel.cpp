@@ -2,7 +2,9 @@
 // the worker thread; each primitive's status is listed and the reward appears at the end.
 #include <gtest/gtest.h>
 
+#include <QCoreApplication>
 #include <QFile>
+#include <QLabel>
 #include <QTemporaryDir>
 #include <QTest>
 #include <cmath>
@@ -43,6 +45,18 @@ TEST(SimulationPanel, OracleRunsStepByStepToTheReward) {
   ASSERT_NE(panel.finalScene(), nullptr);
   EXPECT_EQ(panel.finalScene()->objects.size(), doc.scene().objects.size());
   EXPECT_EQ(lastObjects, doc.scene().objects.size());
+  // The observation is shown whole in its area, at any panel size (it was once clipped).
+  for (const QSize size : {QSize(900, 500), QSize(1600, 900)}) {
+    panel.resize(size);
+    QCoreApplication::processEvents();
+    QLabel* image = nullptr;
+    for (QLabel* l : panel.findChildren<QLabel*>())
+      if (!l->pixmap().isNull()) image = l;
+    ASSERT_NE(image, nullptr);
+    EXPECT_LE(image->pixmap().width(), image->width());
+    EXPECT_LE(image->pixmap().height(), image->height());
+    EXPECT_GE(image->pixmap().width(), 320);  // never below one screen pixel per map pixel
+  }
 }
 
 TEST(SimulationPanel, ActionsFromAFileRunInsteadOfTheOracle) {
