@@ -497,10 +497,8 @@ bool SimWorld::fingers_touch(int i) const {
   return std::all_of(touch.begin(), touch.end(), [](bool t) { return t; });
 }
 
-void SimWorld::add_stroke(const InkStroke& stroke) {
-  if (stroke.points.size() < 2) return;
-  // Support of each point: the highest object whose top is within 4 mm of the point.
-  std::vector<int> support(stroke.points.size(), -1);
+void SimWorld::add_stroke(const InkStroke& stroke_in) {
+  if (stroke_in.points.size() < 2) return;
   std::vector<Object> now(objects_.size());
   for (int i = 0; i < object_count(); ++i) {
     now[i] = objects_[i]->spec;
@@ -509,18 +507,61 @@ void SimWorld::add_stroke(const InkStroke& stroke) {
                    std::atan2(T.linear()(1, 0), T.linear()(0, 0))};
     now[i].z = T.translation().z();
   }
-  for (std::size_t k = 0; k < stroke.points.size(); ++k) {
-    const Vec3 p = stroke.points[k];
+  // Support of a point: the highest object whose top is within 4 mm of the point, -1: table.
+  auto support_of = [&](const Vec3& p) {
     double best = -1;
+    int sup = -1;
     for (int i = 0; i < object_count(); ++i) {
       const double h = object_height_at(now[i], {p.x, p.y});
       if (h < 0) continue;
       const double top = now[i].z + h;
       if (std::abs(top - p.z) <= 0.004 && top > best) {
         best = top;
-        support[k] = i;
+        sup = i;
       }
     }
+    return sup;
+  };
+  // A planned path has few points: one segment may run from the table up a whole slope. Split
+  // the stroke where its support changes (checked every kInkDrapeSpacing, the change located
+  // to 10 um), so that each part lies on one surface: the slope part is then draped onto the
+  // slope instead of being drawn as a table chord that cuts through it.
+  InkStroke stroke = stroke_in;
+  stroke.points.clear();
+  std::vector<int> support;
+  auto lerp = [](const Vec3& a, const Vec3& b, double t) {
+    return Vec3{a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t, a.z + (b.z - a.z) * t};
+  };
+  for (std::size_t k = 0; k < stroke_in.points.size(); ++k) {
+    const Vec3 b = stroke_in.points[k];
+    if (k > 0) {
+      const Vec3 a = stroke_in.points[k - 1];
+      const double l = std::hypot(b.x - a.x, b.y - a.y);
+      const int n = std::max(1, static_cast<int>(std::ceil(l / kInkDrapeSpacing)));
+      double t_prev = 0;
+      for (int j = 1; j <= n; ++j) {
+        const double t = static_cast<double>(j) / n;
+        const int s = support_of(lerp(a, b, t));
+        if (s != support.back()) {
+          double lo = t_prev, hi = t;  // support.back() at lo, another at hi
+          while ((hi - lo) * l > 1e-5) {
+            const double mid = (lo + hi) / 2;
+            (support_of(lerp(a, b, mid)) == support.back() ? lo : hi) = mid;
+          }
+          if (lo > 0) {
+            stroke.points.push_back(lerp(a, b, lo));
+            support.push_back(support.back());
+          }
+          if (hi < 1) {
+            stroke.points.push_back(lerp(a, b, hi));
+            support.push_back(support_of(stroke.points.back()));
+          }
+        }
+        t_prev = t;
+      }
+    }
+    stroke.points.push_back(b);
+    support.push_back(support_of(b));
   }
   std::size_t start = 0;
   while (start + 1 < stroke.points.size()) {

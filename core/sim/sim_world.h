@@ -121,7 +121,10 @@ class SimWorld {
   double arm_penetration(std::string* what = nullptr) const;
 
   /// Adds ink drawn along a stroke (world frame, z on the surface). Each part lies on the
-  /// surface below it: on an object it is stored in that object's frame and moves with it.
+  /// surface below it: on an object it is stored in that object's frame and moves with it. The
+  /// stroke is split where its support changes (checked every kInkDrapeSpacing along each
+  /// segment, located to 10 um), so a segment running from the table up a slope becomes a
+  /// table part and a slope part that is draped onto the slope.
   void add_stroke(const InkStroke& stroke);
 
  private:
