@@ -130,6 +130,119 @@ TEST(Observation, InkAcrossSlopesAtEveryAngleStaysVisible) {
   EXPECT_GE(slope_dark, 0.975 * slope);
 }
 
+/// Longest run of samples (every 1/8 of a path step) along `path` without a dark pixel in the
+/// 3 x 3 pixels around it.
+int longest_ink_gap(const FusedHeightmap& m, const std::vector<Vec3>& path) {
+  int worst_gap = 0, gap = 0;
+  for (std::size_t k = 0; k + 1 < path.size(); ++k)
+    for (int q = 0; q < 8; ++q) {
+      const Vec3 p = path[k], n = path[k + 1];
+      const double x = p.x + (n.x - p.x) * q / 8, y = p.y + (n.y - p.y) * q / 8;
+      const int col = static_cast<int>(x / m.resolution), row = static_cast<int>(y / m.resolution);
+      bool seen = false;
+      for (int dr = -1; dr <= 1; ++dr)
+        for (int dc = -1; dc <= 1; ++dc) {
+          const int cc = col + dc, rr = row + dr;
+          if (cc >= 0 && rr >= 0 && cc < m.cols && rr < m.rows) seen |= dark(m, rr * m.cols + cc);
+        }
+      if (!seen && std::getenv("INK_TEST_VERBOSE"))
+        std::printf("    no ink near path sample (%.4f, %.4f) z %.2f mm, segment %zu/%zu\n", x, y,
+                    (p.z + (n.z - p.z) * q / 8) * 1e3, k, path.size());
+      if (!seen && std::getenv("INK_TEST_VERBOSE"))
+        std::printf("    no ink near path sample (%.4f, %.4f) z %.2f mm, segment %zu/%zu\n", x, y,
+                    (p.z + (n.z - p.z) * q / 8) * 1e3, k, path.size());
+      gap = seen ? 0 : gap + 1;
+      worst_gap = std::max(worst_gap, gap);
+    }
+  return worst_gap;
+}
+
+TEST(Observation, InkAcrossSlopesAtEveryAngleAndOffsetStaysVisible) {
+  // Not one path but many: strokes over a shipped-size ramp at 12 headings, each at 5 lateral
+  // offsets (0 to 2 mm, so the strip's edges fall anywhere between pixel centres, plus 0, 4 or
+  // 8 mm across the ramp), with points every 2.5 mm (dense) or, like a planned path, only at
+  // the terrain's kinks, up to 0.6 mm before or after them (sparse: one segment runs from the
+  // table up a whole slope; such a stroke stops at a side wall of the ramp, as a planned path
+  // does). Every ink pixel on a slope must show ink (>= 98 %) and no stroke may show
+  // a gap, wherever it runs; the dense strokes on the bare table for comparison.
+  const Observer obs;
+  int slope = 0, slope_dark = 0, table = 0, table_dark = 0, worst_gap = 0;
+  for (int variant = 0; variant < 3; ++variant)  // dense on the table, dense, sparse on the ramp
+    for (int k = 0; k < 12; ++k)
+      for (int off = 0; off < 5; ++off) {
+        const bool on_ramp = variant > 0, sparse = variant == 2;
+        Scene s = make_empty_scene(false);
+        if (on_ramp)
+          s.objects.push_back(make_ramp("ramp", {0.40, 0.30, 0.3}, 0.06, 0.012, 0.05, 0.045));
+        const Terrain t0 = build_terrain(s);
+        const double a = M_PI * k / 12 + 0.01 * off, o = 0.0005 * off + 0.004 * (k % 3);
+        const Vec2 c{0.40 - o * std::sin(a), 0.30 + o * std::cos(a)};
+        InkStroke st;
+        const double step = 0.0025;
+        // A planned path climbs only by slopes: a sparse stroke ends where it would meet a side
+        // wall of the ramp (a jump of the terrain).
+        double u0 = -0.10, u1 = 0.10;
+        if (sparse) {
+          auto h = [&](double u) {
+            return t0.height_at({c.x + u * std::cos(a), c.y + u * std::sin(a)});
+          };
+          for (double u = 0; u < 0.10; u += 0.0005)
+            if (std::abs(h(u + 0.0005) - h(u)) > 0.0005) {
+              u1 = u;
+              break;
+            }
+          for (double u = 0; u > -0.10; u -= 0.0005)
+            if (std::abs(h(u - 0.0005) - h(u)) > 0.0005) {
+              u0 = u;
+              break;
+            }
+        }
+        std::vector<double> us{u0};
+        if (sparse) {
+          // Points only where the terrain's slope changes (foot, deck edges), up to 0.6 mm
+          // before or after the kink.
+          auto h = [&](double u) {
+            return t0.height_at({c.x + u * std::cos(a), c.y + u * std::sin(a)});
+          };
+          const double d = 0.00025;
+          for (double u = u0 + d; u < u1 - d; u += d)
+            if (std::abs(h(u + d) - 2 * h(u) + h(u - d)) > 1e-5 && u > us.back() + 0.002)
+              us.push_back(u + 0.0003 * (off - 2));
+        } else {
+          for (double u = u0 + step; u < u1 - 1e-9; u += step) us.push_back(u);
+        }
+        us.push_back(u1);
+        for (double u : us) {
+          const Vec2 p{c.x + u * std::cos(a), c.y + u * std::sin(a)};
+          st.points.push_back({p.x, p.y, t0.height_at(p)});
+        }
+        SimWorld w(s, jaco());
+        w.add_stroke(st);
+        const Scene now = w.to_scene();
+        const FusedHeightmap m = obs.observe(w).heightmap;
+        const InkVisibility v = ink_visibility(now, m);
+        slope += v.slope;
+        slope_dark += v.slope_dark;
+        if (!on_ramp) {
+          table += v.all;
+          table_dark += v.all_dark;
+        }
+        const int gap = longest_ink_gap(m, st.points);
+        if (gap > 0)
+          std::printf("  gap of %d samples: variant %d heading %d offset %d\n", gap, variant, k,
+                      off);
+        worst_gap = std::max(worst_gap, gap);
+      }
+  std::printf("ink at 12 headings x 5 offsets, dense and sparse: slopes %d/%d (%.1f %%), table %d/%d (%.1f %%), "
+              "longest gap %d\n",
+              slope_dark, slope, 100.0 * slope_dark / std::max(1, slope), table_dark, table,
+              100.0 * table_dark / std::max(1, table), worst_gap);
+  ASSERT_GT(slope, 2000);
+  EXPECT_GE(slope_dark, 0.98 * slope);
+  EXPECT_GE(table_dark, 0.98 * table);
+  EXPECT_EQ(worst_gap, 0);
+}
+
 TEST(Observation, WithTheArmItsPixelsAppearWhereItsLinksProject) {
   // The gripper 10 cm above the middle of an empty table: in every camera, at each link's
   // visual centroid that projects into the image the arm is seen (something at most as deep as
