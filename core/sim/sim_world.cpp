@@ -507,14 +507,17 @@ void SimWorld::add_stroke(const InkStroke& stroke_in) {
                    std::atan2(T.linear()(1, 0), T.linear()(0, 0))};
     now[i].z = T.translation().z();
   }
-  // Support of a point: the highest object whose top is within 4 mm of the point, -1: table.
+  // Support of a point: the highest object whose top is within 4 mm of the point, else -1
+  // (the table) where the point is within 4 mm of the table and under no object, else -2
+  // (none: hovering, or inside an object).
   auto support_of = [&](const Vec3& p) {
     double best = -1;
-    int sup = -1;
+    int sup = std::abs(p.z) <= 0.004 ? -1 : -2;
     for (int i = 0; i < object_count(); ++i) {
       const double h = object_height_at(now[i], {p.x, p.y});
       if (h < 0) continue;
       const double top = now[i].z + h;
+      if (top > p.z + 0.004 && sup == -1) sup = -2;
       if (std::abs(top - p.z) <= 0.004 && top > best) {
         best = top;
         sup = i;
@@ -542,11 +545,12 @@ void SimWorld::add_stroke(const InkStroke& stroke_in) {
       for (int j = 1; j <= n; ++j) {
         const double t = static_cast<double>(j) / n;
         const int s = support_of(lerp(a, b, t));
-        if (s != support.back()) {
-          double lo = t_prev, hi = t;  // support.back() at lo, another at hi
+        // A sample on no surface (a chord hovering more than 4 mm above it) changes nothing.
+        if (s != -2 && s != support.back()) {
+          double lo = t_prev, hi = t;  // not yet s at lo, s at hi
           while ((hi - lo) * l > 1e-5) {
             const double mid = (lo + hi) / 2;
-            (support_of(lerp(a, b, mid)) == support.back() ? lo : hi) = mid;
+            (support_of(lerp(a, b, mid)) == s ? hi : lo) = mid;
           }
           if (lo > 0) {
             stroke.points.push_back(lerp(a, b, lo));
@@ -554,14 +558,16 @@ void SimWorld::add_stroke(const InkStroke& stroke_in) {
           }
           if (hi < 1) {
             stroke.points.push_back(lerp(a, b, hi));
-            support.push_back(support_of(stroke.points.back()));
+            support.push_back(s);
           }
         }
         t_prev = t;
       }
     }
+    // A path point on no surface continues the current part (the first one: the table).
+    const int sb = support_of(b);
     stroke.points.push_back(b);
-    support.push_back(support_of(b));
+    support.push_back(sb != -2 ? sb : support.empty() ? -1 : support.back());
   }
   std::size_t start = 0;
   while (start + 1 < stroke.points.size()) {

@@ -490,9 +490,13 @@ TEST(SimWorld, InkOnADeckMovesWithTheRamp) {
       {0.25, 0.30, 0.0}, {0.30, 0.30, 0.0}, {0.32, 0.30, ramp.size.z}, {0.38, 0.30, ramp.size.z}};
   w.add_stroke(st);
   Scene before = w.to_scene();
-  ASSERT_EQ(before.strokes.size(), 2u);  // table part and ramp part
+  // Table part and ramp part, split at the ramp's foot (x = 0.28): from there the stroke is
+  // on the slope (its z = 0 at x = 0.30 is inside the slope, the slope's top is what it meets).
+  ASSERT_EQ(before.strokes.size(), 2u);
   EXPECT_LT(before.strokes[0].points.front().z, 0.001);
-  EXPECT_GT(before.strokes[1].points.front().z, 0.019);
+  EXPECT_NEAR(before.strokes[0].points.back().x, 0.28, 0.001);
+  EXPECT_NEAR(before.strokes[1].points.front().x, 0.28, 0.001);
+  EXPECT_GT(before.strokes[1].points.back().z, 0.019);
   // Move the ramp 10 cm in +y: the ramp's ink moves along, the table's ink stays.
   PickPlaceRunner pp(w, arm);
   Observer obs;
@@ -501,7 +505,7 @@ TEST(SimWorld, InkOnADeckMovesWithTheRamp) {
   const Scene after = w.to_scene();
   ASSERT_EQ(after.strokes.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
-    const bool on_ramp = before.strokes[i].points.front().z > 0.01;
+    const bool on_ramp = before.strokes[i].points.back().z > 0.01;
     for (std::size_t k = 0; k < before.strokes[i].points.size(); ++k) {
       const Vec3 a = before.strokes[i].points[k], b = after.strokes[i].points[k];
       EXPECT_NEAR(b.y - a.y, on_ramp ? 0.10 : 0.0, 0.003);
