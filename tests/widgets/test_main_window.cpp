@@ -14,6 +14,7 @@
 #include <QTimer>
 
 #include "app/inkstudio/main_window.h"
+#include "widgets/hardware_dock.h"
 #include "core/scene/scene_io.h"
 #include "tests/widgets/widget_test_util.h"
 #include "widgets/properties_panel.h"
@@ -93,6 +94,12 @@ TEST(MainWindow, TabsDocksMenusAndExtensionPoints) {
   EXPECT_FALSE(w.deviceAction(DeviceAction::EStop)->isEnabled());
   EXPECT_TRUE(w.showTab("3d"));
   EXPECT_EQ(tabs->currentIndex(), 3);
+  // Device > Start emulator reaches the hardware dock: emulated arm and pump come up.
+  w.deviceAction(DeviceAction::StartEmulator)->trigger();
+  ASSERT_NE(w.hardwareDock(), nullptr);
+  EXPECT_NE(w.hardwareDock()->emulator(ink::Device::Arm), nullptr);
+  EXPECT_NE(w.hardwareDock()->emulator(ink::Device::Pump), nullptr);
+  w.hardwareDock()->stopEmulator();
   w.addDock("Extra", new QLabel("extra"));
   EXPECT_EQ(w.addCentralTab("Extra", new QLabel("extra")), 4);
   // Every dock, the added ones too, can be restored from the View menu.
