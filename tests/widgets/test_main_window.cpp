@@ -14,9 +14,9 @@
 #include <QTimer>
 
 #include "app/inkstudio/main_window.h"
-#include "widgets/hardware_dock.h"
 #include "core/scene/scene_io.h"
 #include "tests/widgets/widget_test_util.h"
+#include "widgets/hardware_dock.h"
 #include "widgets/properties_panel.h"
 #include "widgets/scene_editor.h"
 #include "widgets/validation_panel.h"
