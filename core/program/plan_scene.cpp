@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/scene/geometry2d.h"
+#include "core/terrain/terrain.h"
 
 namespace ink {
 PlanScene::PlanScene(const Scene& start) : s_(start) {
@@ -132,17 +133,7 @@ double PlanScene::terrain_height_at(Vec2 p) {
     pixels_.emplace(key, h);
     return h;
   };
-  // Terrain::height_at(), step for step.
-  double fx = p.x / res_ - 0.5, fy = p.y / res_ - 0.5;
-  fx = std::clamp(fx, 0.0, cols_ - 1.0);
-  fy = std::clamp(fy, 0.0, rows_ - 1.0);
-  const int c0 = std::min(static_cast<int>(fx), cols_ - 2 < 0 ? 0 : cols_ - 2);
-  const int r0 = std::min(static_cast<int>(fy), rows_ - 2 < 0 ? 0 : rows_ - 2);
-  const int c1 = std::min(c0 + 1, cols_ - 1), r1 = std::min(r0 + 1, rows_ - 1);
-  const double tx = fx - c0, ty = fy - r0;
-  const double h00 = px(c0, r0), h10 = px(c1, r0);
-  const double h01 = px(c0, r1), h11 = px(c1, r1);
-  return (1 - ty) * ((1 - tx) * h00 + tx * h10) + ty * ((1 - tx) * h01 + tx * h11);
+  return interpolate_pixels(p, res_, cols_, rows_, px);  // Terrain::height_at()'s rule
 }
 
 }  // namespace ink

@@ -54,16 +54,8 @@ bool Terrain::to_pixel(Vec2 p, int* col, int* row) const {
 }
 
 double Terrain::height_at(Vec2 p) const {
-  double fx = p.x / res_ - 0.5, fy = p.y / res_ - 0.5;
-  fx = std::clamp(fx, 0.0, cols_ - 1.0);
-  fy = std::clamp(fy, 0.0, rows_ - 1.0);
-  const int c0 = std::min(static_cast<int>(fx), cols_ - 2 < 0 ? 0 : cols_ - 2);
-  const int r0 = std::min(static_cast<int>(fy), rows_ - 2 < 0 ? 0 : rows_ - 2);
-  const int c1 = std::min(c0 + 1, cols_ - 1), r1 = std::min(r0 + 1, rows_ - 1);
-  const double tx = fx - c0, ty = fy - r0;
-  const double h00 = height[index(c0, r0)], h10 = height[index(c1, r0)];
-  const double h01 = height[index(c0, r1)], h11 = height[index(c1, r1)];
-  return (1 - ty) * ((1 - tx) * h00 + tx * h10) + ty * ((1 - tx) * h01 + tx * h11);
+  return interpolate_pixels(p, res_, cols_, rows_,
+                            [this](int c, int r) -> double { return height[index(c, r)]; });
 }
 
 namespace {

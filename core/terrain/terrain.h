@@ -3,12 +3,30 @@
 // Pixel (col, row) covers x in [col*res, (col+1)*res), y in [row*res, (row+1)*res); its value
 // is the geometry at the pixel centre. Row 0 is y = 0 (views draw +y upward).
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
 #include "core/scene/scene.h"
 
 namespace ink {
+
+/// Bilinear interpolation between pixel centres of a cols x rows grid of `res` m pixels, clamped
+/// at the border: the one rule of Terrain::height_at(), shared with code that computes pixel
+/// heights lazily (`pixel(c, r)` returns the height of pixel (c, r)).
+template <class PixelHeight>
+double interpolate_pixels(Vec2 p, double res, int cols, int rows, PixelHeight&& pixel) {
+  double fx = p.x / res - 0.5, fy = p.y / res - 0.5;
+  fx = std::clamp(fx, 0.0, cols - 1.0);
+  fy = std::clamp(fy, 0.0, rows - 1.0);
+  const int c0 = std::min(static_cast<int>(fx), cols - 2 < 0 ? 0 : cols - 2);
+  const int r0 = std::min(static_cast<int>(fy), rows - 2 < 0 ? 0 : rows - 2);
+  const int c1 = std::min(c0 + 1, cols - 1), r1 = std::min(r0 + 1, rows - 1);
+  const double tx = fx - c0, ty = fy - r0;
+  const double h00 = pixel(c0, r0), h10 = pixel(c1, r0);
+  const double h01 = pixel(c0, r1), h11 = pixel(c1, r1);
+  return (1 - ty) * ((1 - tx) * h00 + tx * h10) + ty * ((1 - tx) * h01 + tx * h11);
+}
 
 /// Topmost thing at a pixel.
 enum class Label : std::uint8_t {
