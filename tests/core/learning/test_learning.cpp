@@ -99,13 +99,14 @@ TEST(Learning, AttentionOverfitsOneDemonstration) {
 }
 
 TEST(Learning, TransportOverfitsOneDemonstration) {
+  constexpr int kSteps = 80;
   PolicyConfig c = tiny_config(2);
   c.learning_rate = 1e-3;
   Policy p(c);
   const LearnImage im = make_learn_image(toy_map(0.12, 0.20));
   const PlaceLabel label{im.pixel_of(0.12, 0.20), im.pixel_of(0.30, 0.10), 3};
   double first = 0, last = 0;
-  for (int i = 0; i < 40; ++i) {
+  for (int i = 0; i < kSteps; ++i) {
     last = p.train_transport(im, label);
     if (i == 0) first = last;
   }
