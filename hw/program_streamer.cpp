@@ -244,11 +244,20 @@ bool ProgramStreamer::restore(const MachineProgram& program, long from, StreamRe
   return true;
 }
 
+void ProgramStreamer::set_operator_hold(bool held) {
+  if (held)
+    operator_hold_.store(kHeld);
+  else {
+    int was = kHeld;
+    operator_hold_.compare_exchange_strong(was, kResuming);
+  }
+}
+
 StreamReport ProgramStreamer::run(const MachineProgram& program, const std::string& approved_hash,
                                   long from, const CancelToken* cancel,
                                   const ProgressFn& progress) {
   StreamReport rep;
-  operator_hold_.store(false);  // a hold of an earlier run does not carry over
+  operator_hold_.store(kNoHold);  // a hold of an earlier run does not carry over
   const auto t0 = Clock::now();
   rep.last_acked = from - 1;
   if (alarmed()) {
@@ -332,6 +341,22 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
   auto wait_idle_since = Clock::now();
   bool waiting_idle = false;
   long last_progress_report = from;
+
+  // Whether a Hold in this status report is the operator's (Pause, or a Resume the
+  // controller has not acted on yet, for at most the ack timeout).
+  auto resuming_since = Clock::now();
+  int hold_seen = kNoHold;
+  auto hold_expected = [&](const std::string& state) {
+    int hold = operator_hold_.load();
+    if (hold == kResuming && hold_seen != kResuming) resuming_since = Clock::now();
+    hold_seen = hold;
+    if (hold != kResuming) return hold == kHeld;
+    if (state.rfind("Hold", 0) != 0) {
+      operator_hold_.compare_exchange_strong(hold, kNoHold);  // resumed
+      return false;
+    }
+    return since(resuming_since) * 1000 < o_.ack_timeout_ms;
+  };
 
   auto need_idle = [&]() {
     if (!waiting_idle) {
@@ -450,7 +475,11 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
             return fault(FaultKind::UnexpectedReset, ch->name(),
                          ch->name() + ": device reset itself (\"" + r.text + "\")");
           case GrblReply::Kind::Status: {
-            const std::string why = state_fault(r.state, operator_hold_.load());
+            std::string why = state_fault(r.state, hold_expected(r.state));
+            if (!why.empty() && operator_hold_.load() == kResuming)
+              why = "still in feed hold (state " + r.state + ") " +
+                    std::to_string(o_.ack_timeout_ms) +
+                    " ms after Resume: the resume did not reach the controller";
             if (!why.empty()) return fault(FaultKind::State, ch->name(), ch->name() + ": " + why);
             if (ch == &arm_) {
               if (!r.idle()) arm_alive = Clock::now();

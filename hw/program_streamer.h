@@ -102,8 +102,11 @@ class ProgramStreamer {
   /// Asks a running (or the next) run() to E-STOP. Thread-safe.
   void request_estop();
   /// The operator holds the feed (a GUI's Pause sends '!'; Resume sends '~' and clears it):
-  /// while set, a Hold state is expected rather than a fault. Thread-safe.
-  void set_operator_hold(bool held) { operator_hold_.store(held); }
+  /// while set, a Hold state is expected rather than a fault. After the clear, Hold stays
+  /// expected until the controller first reports another state (status reports sent before
+  /// it got the '~' still say Hold), for at most ack_timeout_ms: a controller that stays in
+  /// Hold after a resume is a fault. Thread-safe.
+  void set_operator_hold(bool held);
   /// E-STOP now, from the owning thread.
   void estop();
 
@@ -118,7 +121,8 @@ class ProgramStreamer {
   StreamerOptions o_;
   SessionLog* log_;
   std::atomic<bool> estop_{false};
-  std::atomic<bool> operator_hold_{false};
+  enum HoldState : int { kNoHold, kHeld, kResuming };
+  std::atomic<int> operator_hold_{kNoHold};
   bool needs_restore_ = false;  ///< the devices were stopped by a reset: restore before streaming
   std::vector<GrblChannel*> alarmed_;  ///< devices connect() found in alarm
 };

@@ -5,6 +5,10 @@
 #include <QThread>
 #include <atomic>
 #include <cmath>
+#include <thread>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include "core/program/gcode_writer.h"
 #include "core/program/plan_io.h"
@@ -276,13 +280,26 @@ TEST_P(FaultCase, StopsPumpOffResumesFromLastAcknowledgedLine) {
     EXPECT_EQ(rep.last_acked, want_last) << rep.message;
   }
 
-  // The pump is off: M5 was the last line it got, followed by a soft reset.
+  // The pump is off: the host sent M5, then a soft reset. M5 normally runs first (the host
+  // waits up to 40 ms for its ok); on a loaded machine the reset may flush it unexecuted, and
+  // then the reset itself stops the pump, as on GRBL. Either way the rate is 0.
   ASSERT_TRUE(inktest::eventually(
       [&] { return rig.pump_emu.stats().resets == 1 && rig.arm_emu.stats().resets == 1; }));
   const EmulatorStats pump = rig.pump_emu.stats();
   EXPECT_EQ(pump.pump_rate, 0);
   ASSERT_FALSE(pump.lines.empty());
-  EXPECT_EQ(pump.lines.back(), "M5");
+  if (pump.lines.back() != "M5") EXPECT_EQ(pump.lines.back(), "M3 S500");  // flushed by the reset
+  std::string last_pump_line;
+  bool m5_before_reset = false;
+  for (const auto& r : inktest::read_log(rig.log_path)) {
+    if (r.device != "pump" || r.dir != '>') continue;
+    if (r.bytes == "\x18") {
+      m5_before_reset = last_pump_line == "M5\n";
+      break;
+    }
+    if (r.bytes.size() > 1) last_pump_line = r.bytes;
+  }
+  EXPECT_TRUE(m5_before_reset);
   ASSERT_FALSE(pump.realtime.empty());
   EXPECT_EQ(pump.realtime.back().byte, 0x18);
   const EmulatorStats arm = rig.arm_emu.stats();
@@ -314,6 +331,58 @@ INSTANTIATE_TEST_SUITE_P(Faults, FaultCase,
                          ::testing::Values(Case::ErrorOnLine, Case::AlarmOnLine, Case::GarbleReply,
                                            Case::DropReply, Case::Delay, Case::Door, Case::Hold,
                                            Case::Sleep));
+
+// The operator's Pause and Resume (a GUI sends '!' and '~' and tells the streamer). Status
+// reports the controller sent before it got the '~' still say Hold: they must not be taken for a
+// hold nobody asked for; a controller that stays in Hold after the resume is a fault.
+void operator_pause_then_resume(bool resume_arrives) {
+  const ink::DrawingPlan plan = three_strokes();
+  const ink::MachineProgram prog = ink::make_program(plan);
+  Rig rig(resume_arrives ? "operator_resume.log" : "operator_resume_lost.log", 0.02);
+  ASSERT_TRUE(rig.connect());
+  // A real-time byte to the controller, as the GUI's serial tap sends it (a second writer on
+  // the pty slave).
+  auto send_realtime = [&](char c) {
+    const int fd = ::open(rig.arm_emu.slave_path().c_str(), O_WRONLY | O_NOCTTY);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::write(fd, &c, 1), 1);
+    ::close(fd);
+  };
+  std::atomic<bool> quit{false};
+  auto wait_state = [&](const char* prefix) {
+    while (!quit && rig.arm_emu.stats().state.rfind(prefix, 0) != 0) QThread::msleep(2);
+  };
+  std::thread op([&] {
+    wait_state("Run");
+    rig.streamer->set_operator_hold(true);  // Pause: the streamer is told, then '!'
+    send_realtime('!');
+    wait_state("Hold");
+    QThread::msleep(100);
+    rig.streamer->set_operator_hold(false);  // Resume pressed ...
+    QThread::msleep(150);  // ... its '~' is still on the way: Hold reports keep coming
+    if (resume_arrives && !quit) send_realtime('~');
+  });
+  const StreamReport rep = rig.streamer->run(prog, ink::plan_hash(plan));
+  quit = true;
+  op.join();
+  if (resume_arrives) {
+    EXPECT_EQ(rep.status, StreamStatus::Done) << rep.message;
+    EXPECT_EQ(rep.last_acked, static_cast<long>(prog.lines.size()) - 1);
+  } else {
+    ASSERT_EQ(rep.status, StreamStatus::Fault) << rep.message;
+    EXPECT_EQ(rep.fault, FaultKind::State);
+    EXPECT_NE(rep.message.find("after Resume"), std::string::npos) << rep.message;
+    EXPECT_EQ(rig.pump_emu.stats().pump_rate, 0);
+  }
+}
+
+TEST(RigStreaming, HoldReportsBeforeTheResumeTakesEffectAreNotAFault) {
+  operator_pause_then_resume(true);
+}
+
+TEST(RigStreaming, StillHeldAfterTheResumeIsAFaultWithinTheAckTimeout) {
+  operator_pause_then_resume(false);
+}
 
 TEST(RigStreaming, DisconnectStopsPumpAndResumesOnReopenedPorts) {
   const ink::DrawingPlan plan = three_strokes();
