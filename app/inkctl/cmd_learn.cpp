@@ -405,19 +405,22 @@ int cmd_table(int argc, char** argv) {
         argc < 2 ? stderr : stdout,
         "usage: inkctl table --out DIR [--profile quick|paper] [--tasks T1,T2,..]\n"
         "                    [--demos 1,10,100] [--seed S] [--threads T] [--no-references]\n"
+        "                    [--write-only]\n"
         "For every task and number of demonstrations: generates demonstrations, trains,\n"
         "evaluates; adds oracle and random-policy rows; writes DIR/table.md and\n"
         "DIR/table.csv beside the paper's numbers. Resumable: finished cells\n"
         "(DIR/cells/*.json) are skipped, interrupted training resumes from\n"
         "DIR/runs/*/checkpoint.inkckpt, demonstrations from DIR/demos/. Default profile:\n"
         "quick (docs/learning.md); set OMP_WAIT_POLICY=PASSIVE on a shared machine.\n"
+        "--write-only: run nothing, only rewrite the table from the finished cells (the\n"
+        "others shown as -), e.g. while another run fills the table.\n"
         "exit: 0 table complete, 1 interrupted, 2 usage, 3 bad file\n");
     return argc < 2 ? kUsage : kOk;
   }
   Args a;
   if (!parse("table", argc, argv,
              {"--out", "--profile", "--tasks", "--demos", "--seed", "--threads"},
-             {"--no-references"}, &a))
+             {"--no-references", "--write-only"}, &a))
     return kUsage;
   std::uint64_t seed = 0, threads = 2;
   if (!number("table", a, "--seed", &seed) || !number("table", a, "--threads", &threads))
@@ -457,8 +460,8 @@ int cmd_table(int argc, char** argv) {
       o.demos.push_back(static_cast<int>(n));
     }
   return guarded("table", [&] {
-    const bool done = ink::run_paper_table(o, print_progress);
-    std::fprintf(stderr, "\n");
+    const bool done = a.has("--write-only") || ink::run_paper_table(o, print_progress);
+    if (!a.has("--write-only")) std::fprintf(stderr, "\n");
     ink::write_paper_table(o);
     std::printf("%s", ink::read_file(o.out_dir + "/table.md", 1 << 20).c_str());
     return static_cast<int>(done ? kOk : kFailed);

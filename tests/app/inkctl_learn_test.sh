@@ -39,4 +39,8 @@ printf 'garbage' >"$tmp/bad.inkckpt"
 check "bad checkpoint" 3 $?
 contains "checkpoint error names the file" "$tmp/o" "bad.inkckpt"
 "$inkctl" table >/dev/null 2>&1; check "table without arguments" 2 $?
+"$inkctl" table --out "$tmp/t" --tasks remove-obstacle --demos 1,10 --write-only >"$tmp/o" 2>&1
+check "table --write-only" 0 $?
+contains "write-only shows unfinished cells as -" "$tmp/t/table.md" "| remove-obstacle | learned (quick) | - (1.00) | - (1.00) |"
+[ ! -d "$tmp/t/demos" ]; check "write-only runs nothing" 0 $?
 exit $fail
