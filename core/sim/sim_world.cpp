@@ -99,6 +99,12 @@ struct SimWorld::Impl {
   btAlignedObjectArray<btQuaternion> scratch_q;
   btAlignedObjectArray<btVector3> scratch_m;
 
+  /// True when multibody link l is a finger (a motor-driven joint of the contact grasp).
+  bool is_finger_link(int l) const {
+    return std::find(finger_links.begin(), finger_links.end(), l) != finger_links.end();
+  }
+  std::vector<int> finger_links;  ///< multibody link indices of the finger joints
+
   Impl() {
     world = std::make_unique<btMultiBodyDynamicsWorld>(&dispatcher, &broadphase, &solver, &config);
   }
@@ -159,6 +165,8 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
     for (const auto& p : st->hull) st->shape->addPoint(bt(Eigen::Vector3d(p - st->com)), false);
     st->shape->recalcLocalAabb();
     st->shape->setMargin(0.0002f);  // Bullet adds the margin outside the hull: keep it small
+    // Contact grasp: face-against-face contacts between pads and objects (see below).
+    if (options_.contact_fingers) st->shape->initializePolyhedralFeatures();
     const double mass = o.movable ? std::max(0.005, options_.object_density * volume(mesh)) : 0.0;
     btVector3 inertia(0, 0, 0);
     if (mass > 0) st->shape->calculateLocalInertia(btScalar(mass), inertia);
@@ -236,6 +244,7 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
   mb.finalizeMultiDof();
   mb.setHasSelfCollision(false);
   W.addMultiBody(&mb);
+  if (options_.contact_fingers) impl_->finger_colliders.assign(finger_joints_.size(), nullptr);
   for (int l = 0; l <= nlinks; ++l) {
     const RobotLink& link = m.links()[l];
     if (link.collision_hulls.empty()) continue;
@@ -243,20 +252,25 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
                                            link.parent_joint) != finger_joints_.end();
     if (finger && !options_.contact_fingers)
       continue;  // fingers are visual only: grasping is a constraint (see attach())
+    auto hull_shape = [&](const std::vector<Eigen::Vector3d>& points) {
+      auto h = std::make_unique<btConvexHullShape>();
+      for (const auto& p : points) h->addPoint(bt(p), false);
+      h->recalcLocalAabb();
+      if (finger) {
+        // Contact fingers touch what they hold: a thin margin (Bullet's default is 4 cm), and
+        // polyhedral features so that a pad meets an object face against face (see below).
+        h->setMargin(0.0005f);
+        h->initializePolyhedralFeatures();
+      }
+      return h;
+    };
     std::unique_ptr<btCollisionShape> shape;
     if (link.collision_hulls.size() == 1) {
-      auto h = std::make_unique<btConvexHullShape>();
-      for (const auto& p : link.collision_hulls[0]) h->addPoint(bt(p), false);
-      h->recalcLocalAabb();
-      // Contact fingers touch what they hold: a thin margin (Bullet's default is 4 cm).
-      if (finger) h->setMargin(0.0005f);
-      shape = std::move(h);
+      shape = hull_shape(link.collision_hulls[0]);
     } else {
       auto c = std::make_unique<btCompoundShape>();
       for (const auto& hull : link.collision_hulls) {
-        auto h = std::make_unique<btConvexHullShape>();
-        for (const auto& p : hull) h->addPoint(bt(p), false);
-        h->recalcLocalAabb();
+        auto h = hull_shape(hull);
         c->addChildShape(btTransform::getIdentity(), h.get());
         impl_->shapes.push_back(std::move(h));
       }
@@ -264,8 +278,16 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
     }
     auto col = std::make_unique<btMultiBodyLinkCollider>(&mb, l - 1);
     col->setCollisionShape(shape.get());
-    // Contact fingers: rubber-like pads.
     col->setFriction(btScalar(finger ? options_.finger_friction : options_.friction));
+    if (finger) {
+      // Contact fingers: rubber-like pads. Their contact patch resists twisting about the
+      // contact normal (else a held object pivots about one loaded point of the pad's edge),
+      // and static friction anchors the contact points: without anchors the pads crept along
+      // the object while squeezing it on the table (a hinged finger that slides rotates, so
+      // one pad sank 3 mm in and the other wedged the object down with 5 N).
+      col->setSpinningFriction(btScalar(options_.finger_spinning_friction));
+      col->setCollisionFlags(col->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
+    }
     if (l == 0) {
       mb.setBaseCollider(col.get());
       W.addCollisionObject(col.get(), btBroadphaseProxy::StaticFilter,
@@ -274,8 +296,10 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
       mb.getLink(l - 1).m_collider = col.get();
       W.addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter,
                            btBroadphaseProxy::AllFilter);
-      if (finger)
-        impl_->finger_colliders.push_back(col.get());  // expected to touch what they hold
+      if (finger)  // expected to touch what they hold; indexed like finger_joints_
+        impl_->finger_colliders[std::find(finger_joints_.begin(), finger_joints_.end(),
+                                          link.parent_joint) -
+                                finger_joints_.begin()] = col.get();
       else
         impl_->arm_parts[col.get()] = link.name;
     }
@@ -286,6 +310,7 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
     for (int f : finger_joints_) {
       const int i = impl_->mb_index_of_joint[f];
       if (i < 0) continue;
+      impl_->finger_links.push_back(i);
       auto motor = std::make_unique<btMultiBodyJointMotor>(
           &mb, i, btScalar(0), btScalar(options_.finger_torque * options_.time_step));
       motor->setPositionTarget(0, 0.2f);
@@ -293,16 +318,28 @@ SimWorld::SimWorld(const Scene& spec, std::shared_ptr<const RobotModel> robot, S
       W.addMultiBodyConstraint(motor.get());
       impl_->finger_motors.push_back(std::move(motor));
     }
+  // Contact grasp: pads and objects (convex hulls with polyhedral features) collide by
+  // separating-axis test and face clipping, which gives every point of a pad edge or face
+  // against an object face with its true normal and depth. Bullet's default (GJK, one new point
+  // per step) produced pad contacts 2-5 mm deep with normals tilted by 10 degrees; the contact
+  // solver pushed the hinged finger back out along its arc, which rubbed the object down and
+  // wedged it against the table. The table and bars are boxes without polyhedral features, so
+  // their contacts are computed as before.
+  if (options_.contact_fingers) W.getDispatchInfo().m_enableSatConvex = true;
   if (options_.contact_fingers && finger_joints_.size() == 2) {
-    // The two fingers geared to one angle (like a single-motor gripper): two independent
-    // torque-limited hinges pinch unstably, the finger touching nearer its hinge wins.
+    // The two fingers geared to one angle (like a gripper whose fingers are commanded to the
+    // same position): two independent torque-limited hinges pinch unstably, the finger touching
+    // nearer its hinge wins and pushes the object out. Ratio -1 with Bullet's sign convention
+    // (q_a - q_b = 0; ratio +1 would gear them to opposite angles and the motors would fight
+    // it), and a position correction so the angles do not drift apart.
     const int a = impl_->mb_index_of_joint[finger_joints_[0]],
               b = impl_->mb_index_of_joint[finger_joints_[1]];
     if (a >= 0 && b >= 0) {
       impl_->finger_gear = std::make_unique<btMultiBodyGearConstraint>(
           &mb, a, &mb, b, btVector3(0, 0, 0), btVector3(0, 0, 0), btMatrix3x3::getIdentity(),
           btMatrix3x3::getIdentity());
-      impl_->finger_gear->setGearRatio(1);
+      impl_->finger_gear->setGearRatio(-1);
+      impl_->finger_gear->setErp(0.5f);
       impl_->finger_gear->setMaxAppliedImpulse(
           btScalar(10 * options_.finger_torque * options_.time_step));
       W.addMultiBodyConstraint(impl_->finger_gear.get());
@@ -340,7 +377,18 @@ void SimWorld::set_joint_state(const std::vector<double>& q, const std::vector<d
 }
 
 void SimWorld::step(int n) {
+  btMultiBody& mb = *impl_->arm;
   for (int k = 0; k < n; ++k) {
+    if (options_.contact_fingers) {
+      // The kinematically driven arm must not fall during the step: gravity would give its
+      // links a velocity of g * dt (4 cm/s) that the contact solver sees, and the fingers would
+      // rub the object down at that speed (measured: friction pressing a held block into the
+      // table at the friction limit). Cancel gravity on every arm link but the motor-driven
+      // fingers, which are real dynamic bodies.
+      for (int l = 0; l < mb.getNumLinks(); ++l)
+        if (!impl_->is_finger_link(l))
+          mb.addLinkForce(l, btVector3(0, 0, btScalar(options_.gravity)) * mb.getLinkMass(l));
+    }
     impl_->world->stepSimulation(btScalar(options_.time_step), 0, btScalar(options_.time_step));
     // The arm follows its commanded velocity exactly (kinematic drive): contacts and the grasp
     // saw the same velocity during the step, so held objects keep up.
@@ -378,6 +426,11 @@ const std::vector<Eigen::Vector3d>& SimWorld::object_hull(int i) const {
 
 double SimWorld::object_speed(int i) const {
   return eig(objects_[i]->body->getLinearVelocity()).norm();
+}
+
+double SimWorld::object_mass(int i) const {
+  const double inv = objects_[i]->body->getInvMass();
+  return inv > 0 ? 1.0 / inv : 0.0;
 }
 
 int SimWorld::object_near(const Eigen::Vector3d& p, double threshold) const {
@@ -480,21 +533,47 @@ void SimWorld::set_finger_target(double angle) {
 
 bool SimWorld::fingers_touch(int i) const {
   if (impl_->finger_colliders.empty() || i < 0 || i >= object_count()) return false;
-  const btCollisionObject* body = objects_[i]->body.get();
   std::vector<bool> touch(impl_->finger_colliders.size(), false);
+  for (const FingerContact& c : finger_contacts())
+    if (c.object == i && c.distance < 0.001) touch[c.finger] = true;
+  return std::all_of(touch.begin(), touch.end(), [](bool t) { return t; });
+}
+
+std::vector<FingerContact> SimWorld::finger_contacts() const {
+  std::vector<FingerContact> out;
+  const auto& fc = impl_->finger_colliders;
+  const double dt = options_.time_step;
   auto& d = impl_->dispatcher;
   for (int k = 0; k < d.getNumManifolds(); ++k) {
     const btPersistentManifold* mf = d.getManifoldByIndexInternal(k);
-    const btCollisionObject* other = mf->getBody0() == body   ? mf->getBody1()
-                                     : mf->getBody1() == body ? mf->getBody0()
-                                                              : nullptr;
-    if (!other) continue;
-    for (std::size_t f = 0; f < touch.size(); ++f)
-      if (other == impl_->finger_colliders[f])
-        for (int c = 0; c < mf->getNumContacts(); ++c)
-          touch[f] = touch[f] || mf->getContactPoint(c).getDistance() < 0.001f;
+    for (int i = 0; i < object_count(); ++i) {
+      const btCollisionObject* body = objects_[i]->body.get();
+      // Bullet's normal points from body 1 to body 0 (it pushes body 0 away from body 1).
+      const bool obj_is_0 = mf->getBody0() == body;
+      const btCollisionObject* other = obj_is_0                  ? mf->getBody1()
+                                       : mf->getBody1() == body ? mf->getBody0()
+                                                                : nullptr;
+      if (!other) continue;
+      const auto it = std::find(fc.begin(), fc.end(), other);
+      if (it == fc.end()) continue;
+      for (int c = 0; c < mf->getNumContacts(); ++c) {
+        const btManifoldPoint& cp = mf->getContactPoint(c);
+        FingerContact f;
+        f.finger = static_cast<int>(it - fc.begin());
+        f.object = i;
+        const double s = obj_is_0 ? 1.0 : -1.0;
+        f.point = eig(obj_is_0 ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB());
+        f.normal = s * eig(cp.m_normalWorldOnB);
+        f.distance = cp.getDistance();
+        f.normal_force = cp.m_appliedImpulse / dt;
+        f.friction = s * (eig(cp.m_lateralFrictionDir1) * cp.m_appliedImpulseLateral1 +
+                          eig(cp.m_lateralFrictionDir2) * cp.m_appliedImpulseLateral2) /
+                     dt;
+        out.push_back(f);
+      }
+    }
   }
-  return std::all_of(touch.begin(), touch.end(), [](bool t) { return t; });
+  return out;
 }
 
 void SimWorld::add_stroke(const InkStroke& stroke_in) {

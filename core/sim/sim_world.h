@@ -28,6 +28,22 @@ struct SimOptions {
   bool contact_fingers = false;
   double finger_torque = 0.2;    ///< N m per finger motor (0.2 N m = about 3 N at the tips)
   double finger_friction = 1.5;  ///< friction of the finger pads (rubber-like)
+  /// Torsional friction of a pad's contact patch (m): it resists twisting about the contact
+  /// normal with a torque up to this x the object's friction x the normal force (Bullet's
+  /// spinning friction); 5 mm is a patch of about 1 cm across.
+  double finger_spinning_friction = 0.005;
+};
+
+/// A contact point between a finger pad and an object (contact grasp), from the last step.
+struct FingerContact {
+  int finger = -1;  ///< index into SimWorld::finger_joints()
+  int object = -1;  ///< object index
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< on the object's surface (world)
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< unit, pushing the object away from the finger
+  double distance = 0;      ///< signed gap (negative: penetration), meters
+  double normal_force = 0;  ///< N (the solver's normal impulse / time step)
+  /// Friction force on the object, N (the solver's lateral impulses / time step), world.
+  Eigen::Vector3d friction = Eigen::Vector3d::Zero();
 };
 
 /// Names of the arm's links in the j2n6s200 URDF (or any URDF that uses them).
@@ -90,6 +106,8 @@ class SimWorld {
   const std::vector<Eigen::Vector3d>& object_hull(int i) const;
   /// Linear speed of an object (m/s).
   double object_speed(int i) const;
+  /// Mass of an object (kg; 0 for an immovable one).
+  double object_mass(int i) const;
   /// Lowest object whose solid contains `p` or lies within `threshold` of it (distance from a
   /// point to the solid's footprint and height range), nearest first; -1 when none.
   int object_near(const Eigen::Vector3d& p, double threshold) const;
@@ -113,6 +131,9 @@ class SimWorld {
   double finger_target() const { return finger_target_; }
   /// True when both fingers touch object i (contact grasp; false otherwise).
   bool fingers_touch(int i) const;
+  /// Finger-object contact points of the last step with the forces the solver applied
+  /// (contact grasp; empty otherwise).
+  std::vector<FingerContact> finger_contacts() const;
   /// True when the fingers are physical (SimOptions::contact_fingers).
   bool contact_fingers() const { return options_.contact_fingers; }
 

@@ -259,12 +259,12 @@ struct PickTally {
 };
 
 /// Seeded picks of one object (random pose and yaw, picked at its pose across its narrower
-/// side) under a condition: depth noise seeded per trial; calibration error +/-5 mm in z
+/// side, turned by `extra_turn`) under a condition: depth noise seeded per trial; calibration error +/-5 mm in z
 /// (random sign) and up to +/-3 mm in x and y. Success = pick ok, the object held, and the open
 /// fingertips never below the true surface under them.
 PickTally seeded_picks(const Object& proto, PickCondition cond, int trials,
                        PickPlaceParams base = {}, SimOptions sim = {},
-                       std::vector<bool>* outcomes = nullptr) {
+                       std::vector<bool>* outcomes = nullptr, double extra_turn = 0) {
   const Observer obs(default_rig_cameras(), Workspace{}, cond.noise ? kD415Noise : DepthNoise{});
   PickTally tally;
   for (int t = 0; t < trials; ++t) {
@@ -282,7 +282,7 @@ PickTally seeded_picks(const Object& proto, PickCondition cond, int trials,
     arm.reset_home();
     w.step(60);  // settle, as Environment::reset does
     PickPlaceRunner pp(w, arm, p);
-    const double turn = object_length(o) < o.size.y ? M_PI / 2 : 0.0;
+    const double turn = (object_length(o) < o.size.y ? M_PI / 2 : 0.0) + extra_turn;
     const PrimitiveStatus st =
         pp.pick(obs.observe(w, 31 * t + 7).heightmap, o.pose.x, o.pose.y, o.pose.yaw + turn);
     const double clear = pp.last_tip_clearance();
@@ -337,35 +337,97 @@ TEST(PickPlace, PicksSurviveDepthNoiseAndCalibrationError) {
 TEST(PickPlace, ContactAndConstraintGraspsOverTheSameSeededPicks) {
   // The same seeded picks with the paper's constraint grasp and with motor-driven fingers that
   // hold by contact and friction: success of each and how often they disagree (held well above
-  // the table after the lift). One pick per cell on CI; INK_PICK_TRIALS for the report.
+  // the table after the lift). The three kinds picked across their narrower side are the
+  // documented comparison; the prism is also picked on its vertical end faces (across its
+  // length), which the hinged fingers can hold, unlike its 45-degree slopes. One pick per cell
+  // on CI; INK_PICK_TRIALS for the report (the documented table uses 50).
   const int n = std::getenv("INK_PICK_TRIALS") ? pick_trials() : 1;
   SimOptions contact;
   contact.contact_fingers = true;
+  struct Row {
+    const char* name;
+    ObjectKind kind;
+    double extra_turn;
+    bool compared;  ///< part of the documented comparison (the three kinds, narrower side)
+  };
+  const Row rows[] = {{"cuboid", ObjectKind::Cuboid, 0.0, true},
+                      {"prism", ObjectKind::Prism, 0.0, true},
+                      {"ramp", ObjectKind::Ramp, 0.0, true},
+                      {"prism on its end faces", ObjectKind::Prism, M_PI / 2, false}};
   int disagree = 0, total = 0, constraint_ok = 0, contact_ok = 0;
-  for (auto kind : {ObjectKind::Cuboid, ObjectKind::Prism, ObjectKind::Ramp})
+  int holdable = 0, holdable_ok = 0;  // cuboid, ramp, prism on its end faces
+  std::printf("| object | depth noise | calibration | both |\n");
+  for (const Row& r : rows) {
+    std::string line = std::string("| ") + r.name;
     for (const PickCondition& c : kPickConditions) {
       std::vector<bool> a, b;
-      seeded_picks(make_object(kind), c, n, {}, {}, &a);
-      const PickTally t = seeded_picks(make_object(kind), c, n, {}, contact, &b);
+      seeded_picks(make_object(r.kind), c, n, {}, {}, &a, r.extra_turn);
+      const PickTally t = seeded_picks(make_object(r.kind), c, n, {}, contact, &b, r.extra_turn);
       int d = 0;
       for (std::size_t i = 0; i < a.size(); ++i) d += a[i] != b[i];
       const int ca = static_cast<int>(std::count(a.begin(), a.end(), true)),
                 cb = static_cast<int>(std::count(b.begin(), b.end(), true));
-      std::printf("grasp %s %s: constraint %d/%d, contact %d/%d, disagree %d", to_string(kind),
-                  c.name, ca, n, cb, n, d);
-      for (const auto& [k, v] : t.failures) std::printf(", contact %s %d", k.c_str(), v);
-      std::printf("\n");
-      disagree += d;
-      total += n;
-      constraint_ok += ca;
-      contact_ok += cb;
-      EXPECT_EQ(t.into_surface, 0) << to_string(kind) << " " << c.name;
+      char cell[160];
+      std::snprintf(cell, sizeof cell, " | contact %d/%d, constraint %d/%d, disagree %d", cb, n, ca,
+                    n, d);
+      line += cell;
+      for (const auto& [k, v] : t.failures) line += ", " + std::to_string(v) + " " + k;
+      if (r.compared) {
+        disagree += d;
+        total += n;
+        constraint_ok += ca;
+        contact_ok += cb;
+      }
+      if (r.kind != ObjectKind::Prism || !r.compared) {
+        holdable += n;
+        holdable_ok += cb;
+      }
+      EXPECT_GE(ca, 0.98 * n) << r.name << " " << c.name;
+      EXPECT_EQ(t.into_surface, 0) << r.name << " " << c.name;
     }
+    std::printf("%s |\n", line.c_str());
+  }
   std::printf(
       "grasp modes over %d seeded picks: constraint %d ok, contact %d ok, disagree %d "
-      "(%.0f %%)\n",
-      total, constraint_ok, contact_ok, disagree, 100.0 * disagree / total);
-  EXPECT_GE(constraint_ok, 0.98 * total);
+      "(%.0f %%); contact on cuboid, ramp and prism end faces %d/%d\n",
+      total, constraint_ok, contact_ok, disagree, 100.0 * disagree / total, holdable_ok,
+      holdable);
+  EXPECT_GE(holdable_ok, 0.9 * holdable);
+}
+
+TEST(PickPlace, ContactGraspPrismSlipsOnItsSlopes) {
+  // What the constraint grasp cannot show: the hinged fingers closing on a prism's 45-degree
+  // slopes. Closing moves each fingertip in and up, almost along the slope, so the squeeze
+  // drives the pads up the slopes instead of pressing on them, and holding a 45-degree wedge
+  // needs friction > 1 even for flat pads: the pads touch the slopes, then slide up and off
+  // while the gripper lifts and the prism stays on the table (dropped). The constraint grasp
+  // holds the same pick.
+  const Observer obs;
+  Scene s = make_empty_scene(false);
+  Object o = make_object(ObjectKind::Prism);
+  o.pose = {0.4, 0.3, 0.0};
+  s.objects.push_back(o);
+  PickPlaceParams p;
+  p.fixed_pick_z = 0.009;  // low enough that the pads meet the slopes
+  for (bool contact : {false, true}) {
+    SimOptions opt;
+    opt.contact_fingers = contact;
+    SimWorld w(s, jaco(), opt);
+    ArmController arm(w);
+    arm.reset_home();
+    w.step(60);
+    PickPlaceRunner pp(w, arm, p);
+    bool touched = false;
+    pp.set_on_grasp([&] { touched = w.fingers_touch(0); });
+    const PrimitiveStatus st = pp.pick(obs.observe(w).heightmap, 0.4, 0.3, 0.0);
+    if (!contact) {
+      EXPECT_EQ(st, PrimitiveStatus::Ok);
+      continue;
+    }
+    EXPECT_TRUE(touched);  // both pads were on the slopes when the lift began
+    EXPECT_EQ(st, PrimitiveStatus::Dropped);
+    EXPECT_LT(w.object_pose(0).translation().z(), 0.005);  // still on the table
+  }
 }
 
 TEST(PickPlace, ShippedLowRampSurvivesDepthNoise) {
@@ -384,24 +446,70 @@ TEST(PickPlace, ShippedLowRampSurvivesDepthNoise) {
   EXPECT_EQ(t.into_surface, 0);
 }
 
-TEST(PickPlace, DISABLED_ContactGraspHoldsByFriction) {
-  // KNOWN TO FAIL (docs/simulation.md, "Contact grasp"): the motor-driven fingers close on the
-  // cuboid and touch it, but it does not rise with them. The target for the next session.
+/// Sum over the finger-object contacts of finger f (-1: both): normal force and the vertical
+/// component of the friction force on the object (N).
+std::pair<double, double> finger_forces(const std::vector<FingerContact>& contacts, int f) {
+  double n = 0, fz = 0;
+  for (const FingerContact& c : contacts)
+    if (f < 0 || c.finger == f) {
+      n += c.normal_force;
+      fz += c.friction.z();
+    }
+  return {n, fz};
+}
+
+TEST(PickPlace, ContactGraspHoldsByFriction) {
+  // Motor-driven fingers (SimOptions::contact_fingers) hold a cuboid and a ramp across their
+  // vertical sides and a prism on its vertical end faces by friction alone: the object rises
+  // 10 cm with the gripper, the pads' friction carries its weight, the squeeze is what the
+  // finger motors give, both fingers stay at one angle, and the place lands where asked.
   const Observer obs;
-  const Scene s = one_cuboid_at(0.4, 0.3);
   SimOptions contact;
   contact.contact_fingers = true;
-  SimWorld w(s, jaco(), contact);
-  ArmController arm(w);
-  arm.reset_home();
-  w.step(60);
-  PickPlaceRunner pp(w, arm);
-  ASSERT_EQ(pp.pick(obs.observe(w).heightmap, 0.4, 0.3, 0.0), PrimitiveStatus::Ok);
-  ASSERT_EQ(w.held(), 0);
-  EXPECT_GT(w.object_pose(0).translation().z(), 0.10);  // lifted with the gripper
-  ASSERT_EQ(pp.place(obs.observe(w).heightmap, 0.3, 0.4, 0.5), PrimitiveStatus::Ok);
-  const Scene after = w.to_scene();
-  EXPECT_LT(std::hypot(after.objects[0].pose.x - 0.3, after.objects[0].pose.y - 0.4), 0.005);
+  struct Case {
+    ObjectKind kind;
+    double turn;  ///< pick yaw relative to the object's
+  };
+  for (const Case& c : {Case{ObjectKind::Cuboid, 0.0}, Case{ObjectKind::Ramp, 0.0},
+                        Case{ObjectKind::Prism, M_PI / 2}}) {
+    SCOPED_TRACE(to_string(c.kind));
+    Scene s = make_empty_scene(false);
+    Object o = make_object(c.kind);
+    o.pose = {0.4, 0.3, 0.3};
+    s.objects.push_back(o);
+    SimWorld w(s, jaco(), contact);
+    ArmController arm(w);
+    arm.reset_home();
+    w.step(60);
+    PickPlaceRunner pp(w, arm);
+    std::vector<FingerContact> closed;
+    pp.set_on_grasp([&] { closed = w.finger_contacts(); });
+    ASSERT_EQ(pp.pick(obs.observe(w).heightmap, 0.4, 0.3, 0.3 + c.turn), PrimitiveStatus::Ok);
+    ASSERT_EQ(w.held(), 0);
+    const double weight = w.object_mass(0) * 9.81;
+    EXPECT_GT(w.object_pose(0).translation().z(), 0.10);  // lifted with the gripper
+    const auto& q = w.joint_positions();
+    EXPECT_NEAR(q[w.finger_joints()[0]], q[w.finger_joints()[1]], 0.01);  // geared together
+    const auto held = w.finger_contacts();
+    for (int f : {0, 1}) {
+      // Each pad squeezes with about the motor's 0.2 N m over the 6.5 cm finger (3 N).
+      EXPECT_GT(finger_forces(held, f).first, 2.0) << "finger " << f;
+      EXPECT_LT(finger_forces(held, f).first, 4.5) << "finger " << f;
+    }
+    // Held by friction: the pads' friction carries the weight (the object is at rest).
+    EXPECT_NEAR(finger_forces(held, -1).second, weight, 0.1 * weight);
+    // Closing on the table, the pads do not rub the object down into it (before, with the
+    // falling arm and GJK contacts 2-5 mm deep, they pressed it down with 4-8 N).
+    EXPECT_GT(finger_forces(closed, -1).second, -weight);
+    std::printf("contact grasp %s: %.3f kg, squeeze %.2f / %.2f N, friction up %.3f N held, "
+                "%.3f N at the close\n",
+                to_string(c.kind), w.object_mass(0), finger_forces(held, 0).first,
+                finger_forces(held, 1).first, finger_forces(held, -1).second,
+                finger_forces(closed, -1).second);
+    ASSERT_EQ(pp.place(obs.observe(w).heightmap, 0.3, 0.4, 0.5 + c.turn), PrimitiveStatus::Ok);
+    const Scene after = w.to_scene();
+    EXPECT_LT(std::hypot(after.objects[0].pose.x - 0.3, after.objects[0].pose.y - 0.4), 0.005);
+  }
 }
 
 TEST(PickPlace, StatusesOfFailedPrimitives) {
