@@ -149,8 +149,20 @@ void ArmController::set_fingers(double angle, double seconds) {
   if (world_.contact_fingers()) {
     // Motor-driven fingers: the target moves at the fingers' speed limit (1 rad/s, the URDF's)
     // and they follow until something stops them; the motors then squeeze with their torque.
-    const double from = world_.finger_target(), speed = 1.0;
-    for (int k = 1; k <= n; ++k) {
+    // Opening starts from where the fingers are (a squeezing target lies beyond them) and runs
+    // until the target is reached: opening for less time would leave them squeezing.
+    const double speed = 1.0;
+    double from = world_.finger_target();
+    if (angle < from) {
+      double at = 0;
+      for (int f : world_.finger_joints()) at = std::max(at, world_.joint_positions()[f]);
+      from = std::min(from, at);
+    }
+    const int steps =
+        angle < from ? std::max(n, static_cast<int>(std::ceil((from - angle) / speed /
+                                                              world_.time_step())))
+                     : n;
+    for (int k = 1; k <= steps; ++k) {
       const double step = speed * k * world_.time_step();
       world_.set_finger_target(angle > from ? std::min(angle, from + step)
                                             : std::max(angle, from - step));

@@ -48,7 +48,8 @@ class ArmController {
   /// Straight line of the tool to `p` keeping yaw `yaw` (waypoints every `spacing` m).
   MotionStatus move_line(const Eigen::Vector3d& p, double yaw, double spacing = 0.01);
   /// Sets both finger joints (0 open .. 1.4 closed), over `seconds` of simulated time (contact
-  /// fingers: drives their motors towards the angle for that time; they stop on contact).
+  /// fingers: drives their motors towards the angle for that time, at least until they are
+  /// there when opening; closing, they stop on contact and squeeze).
   void set_fingers(double angle, double seconds = 0.25);
   /// Waits (steps the physics with the arm still).
   void wait(double seconds);

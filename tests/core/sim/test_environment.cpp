@@ -160,6 +160,38 @@ TEST(Environment, EveryShippedTaskSceneMatchesTheSpecEpisode) {
 namespace ink {
 namespace {
 
+TEST(Environment, ContactGraspEpisodeMovesWhatTheFingersCanHold) {
+  // The all-in-one scene with the contact grasp: the oracle's cuboid and 12 mm ramp are held by
+  // friction, carried and released where the oracle puts them, and each later pick starts with
+  // open fingers; its 98 mm prism, picked across its 55-degree slopes, is not held (the
+  // hinged fingertips sweep over the ridge) and stays where it was.
+  EnvironmentOptions opt;
+  opt.grasp = GraspMode::Contact;
+  Environment env(opt);
+  const Scene s = shipped("all-in-one");
+  std::vector<StepResult> steps;
+  run_oracle(env, s, 0, &steps);
+  ASSERT_EQ(steps.size(), 3u);
+  const Scene now = env.scene();
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const OracleAction& oa = s.task.oracle[k];
+    const int i = now.find_object(oa.object);
+    const Object& o = now.objects[i];
+    SCOPED_TRACE(oa.object);
+    if (o.kind == ObjectKind::Prism) {
+      EXPECT_EQ(steps[k].info.pick, PrimitiveStatus::NothingGrasped);
+      EXPECT_LT(std::hypot(o.pose.x - s.objects[i].pose.x, o.pose.y - s.objects[i].pose.y),
+                0.002);
+      continue;
+    }
+    EXPECT_EQ(steps[k].info.pick, PrimitiveStatus::Ok);
+    EXPECT_EQ(steps[k].info.place, PrimitiveStatus::Ok);
+    EXPECT_LT(std::hypot(o.pose.x - oa.place.x, o.pose.y - oa.place.y), 0.005);
+    EXPECT_EQ(o.z, 0.0);  // released on the table, not carried home in the fingers
+  }
+  EXPECT_EQ(env.world().held(), -1);
+}
+
 TEST(Environment, ResetFromAGeneratedTask) {
   Environment env;
   const Observation o = env.reset("remove-obstacle", 21);

@@ -507,7 +507,12 @@ TEST(PickPlace, ContactGraspHoldsByFriction) {
                 finger_forces(held, 1).first, finger_forces(held, -1).second,
                 finger_forces(closed, -1).second);
     ASSERT_EQ(pp.place(obs.observe(w).heightmap, 0.3, 0.4, 0.5 + c.turn), PrimitiveStatus::Ok);
+    // Released: the fingers opened and the object stays on the table where it was placed.
+    EXPECT_EQ(w.held(), -1);
+    EXPECT_TRUE(w.finger_contacts().empty());
+    EXPECT_LT(q[w.finger_joints()[0]], 0.01);
     const Scene after = w.to_scene();
+    EXPECT_EQ(after.objects[0].z, 0.0);
     EXPECT_LT(std::hypot(after.objects[0].pose.x - 0.3, after.objects[0].pose.y - 0.4), 0.005);
   }
 }
