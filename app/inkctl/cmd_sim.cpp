@@ -69,8 +69,8 @@ int cmd_sim(int argc, char** argv) {
         "  --with-arm pictures draw the arm, and DIR/step_NN/grasp/ shows the moment the\n"
         "             fingers close (the primitives still decide without the arm)\n"
         "  --grasp    constraint (default, the paper's fixed grasp constraint) or contact\n"
-        "             (motor-driven fingers hold by friction; EXPERIMENTAL: it does not\n"
-        "             hold objects yet, see docs/simulation.md)\n"
+        "             (motor-driven fingers hold by friction and can slip, e.g. off a\n"
+        "             prism's slopes; see docs/simulation.md)\n"
         "exit: 0 all primitives ok, 1 a primitive failed, 2 usage, 3 bad input file\n");
     return help ? kOk : kUsage;
   }
