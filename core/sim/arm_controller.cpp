@@ -159,9 +159,9 @@ void ArmController::set_fingers(double angle, double seconds) {
       from = std::min(from, at);
     }
     const int steps =
-        angle < from ? std::max(n, static_cast<int>(std::ceil((from - angle) / speed /
-                                                              world_.time_step())))
-                     : n;
+        angle < from
+            ? std::max(n, static_cast<int>(std::ceil((from - angle) / speed / world_.time_step())))
+            : n;
     for (int k = 1; k <= steps; ++k) {
       const double step = speed * k * world_.time_step();
       world_.set_finger_target(angle > from ? std::min(angle, from + step)

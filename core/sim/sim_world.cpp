@@ -550,7 +550,7 @@ std::vector<FingerContact> SimWorld::finger_contacts() const {
       const btCollisionObject* body = objects_[i]->body.get();
       // Bullet's normal points from body 1 to body 0 (it pushes body 0 away from body 1).
       const bool obj_is_0 = mf->getBody0() == body;
-      const btCollisionObject* other = obj_is_0                  ? mf->getBody1()
+      const btCollisionObject* other = obj_is_0                 ? mf->getBody1()
                                        : mf->getBody1() == body ? mf->getBody0()
                                                                 : nullptr;
       if (!other) continue;
@@ -566,8 +566,9 @@ std::vector<FingerContact> SimWorld::finger_contacts() const {
         f.normal = s * eig(cp.m_normalWorldOnB);
         f.distance = cp.getDistance();
         f.normal_force = cp.m_appliedImpulse / dt;
-        f.friction = s * (eig(cp.m_lateralFrictionDir1) * cp.m_appliedImpulseLateral1 +
-                          eig(cp.m_lateralFrictionDir2) * cp.m_appliedImpulseLateral2) /
+        f.friction = s *
+                     (eig(cp.m_lateralFrictionDir1) * cp.m_appliedImpulseLateral1 +
+                      eig(cp.m_lateralFrictionDir2) * cp.m_appliedImpulseLateral2) /
                      dt;
         out.push_back(f);
       }

@@ -36,10 +36,11 @@ struct SimOptions {
 
 /// A contact point between a finger pad and an object (contact grasp), from the last step.
 struct FingerContact {
-  int finger = -1;  ///< index into SimWorld::finger_joints()
-  int object = -1;  ///< object index
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< on the object's surface (world)
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< unit, pushing the object away from the finger
+  int finger = -1;                                  ///< index into SimWorld::finger_joints()
+  int object = -1;                                  ///< object index
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< on the object's surface (world)
+  /// Unit normal along which the pad pushes the object (away from the finger), world.
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
   double distance = 0;      ///< signed gap (negative: penetration), meters
   double normal_force = 0;  ///< N (the solver's normal impulse / time step)
   /// Friction force on the object, N (the solver's lateral impulses / time step), world.

@@ -180,8 +180,7 @@ TEST(Environment, ContactGraspEpisodeMovesWhatTheFingersCanHold) {
     SCOPED_TRACE(oa.object);
     if (o.kind == ObjectKind::Prism) {
       EXPECT_EQ(steps[k].info.pick, PrimitiveStatus::NothingGrasped);
-      EXPECT_LT(std::hypot(o.pose.x - s.objects[i].pose.x, o.pose.y - s.objects[i].pose.y),
-                0.002);
+      EXPECT_LT(std::hypot(o.pose.x - s.objects[i].pose.x, o.pose.y - s.objects[i].pose.y), 0.002);
       continue;
     }
     EXPECT_EQ(steps[k].info.pick, PrimitiveStatus::Ok);

@@ -259,9 +259,9 @@ struct PickTally {
 };
 
 /// Seeded picks of one object (random pose and yaw, picked at its pose across its narrower
-/// side, turned by `extra_turn`) under a condition: depth noise seeded per trial; calibration error +/-5 mm in z
-/// (random sign) and up to +/-3 mm in x and y. Success = pick ok, the object held, and the open
-/// fingertips never below the true surface under them.
+/// side, turned by `extra_turn`) under a condition: depth noise seeded per trial; calibration error
+/// +/-5 mm in z (random sign) and up to +/-3 mm in x and y. Success = pick ok, the object held, and
+/// the open fingertips never below the true surface under them.
 PickTally seeded_picks(const Object& proto, PickCondition cond, int trials,
                        PickPlaceParams base = {}, SimOptions sim = {},
                        std::vector<bool>* outcomes = nullptr, double extra_turn = 0) {
@@ -390,8 +390,7 @@ TEST(PickPlace, ContactAndConstraintGraspsOverTheSameSeededPicks) {
   std::printf(
       "grasp modes over %d seeded picks: constraint %d ok, contact %d ok, disagree %d "
       "(%.0f %%); contact on cuboid, ramp and prism end faces %d/%d\n",
-      total, constraint_ok, contact_ok, disagree, 100.0 * disagree / total, holdable_ok,
-      holdable);
+      total, constraint_ok, contact_ok, disagree, 100.0 * disagree / total, holdable_ok, holdable);
   EXPECT_GE(holdable_ok, 0.9 * holdable);
 }
 
@@ -501,11 +500,12 @@ TEST(PickPlace, ContactGraspHoldsByFriction) {
     // Closing on the table, the pads do not rub the object down into it (before, with the
     // falling arm and GJK contacts 2-5 mm deep, they pressed it down with 4-8 N).
     EXPECT_GT(finger_forces(closed, -1).second, -weight);
-    std::printf("contact grasp %s: %.3f kg, squeeze %.2f / %.2f N, friction up %.3f N held, "
-                "%.3f N at the close\n",
-                to_string(c.kind), w.object_mass(0), finger_forces(held, 0).first,
-                finger_forces(held, 1).first, finger_forces(held, -1).second,
-                finger_forces(closed, -1).second);
+    std::printf(
+        "contact grasp %s: %.3f kg, squeeze %.2f / %.2f N, friction up %.3f N held, "
+        "%.3f N at the close\n",
+        to_string(c.kind), w.object_mass(0), finger_forces(held, 0).first,
+        finger_forces(held, 1).first, finger_forces(held, -1).second,
+        finger_forces(closed, -1).second);
     ASSERT_EQ(pp.place(obs.observe(w).heightmap, 0.3, 0.4, 0.5 + c.turn), PrimitiveStatus::Ok);
     // Released: the fingers opened and the object stays on the table where it was placed.
     EXPECT_EQ(w.held(), -1);
