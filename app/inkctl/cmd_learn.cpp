@@ -14,13 +14,13 @@
 #include "app/inkctl/cli_args.h"
 #include "app/inkctl/commands.h"
 #include "core/learning/evaluator.h"
+#include "core/learning/heatmap_image.h"
 #include "core/learning/paper_table.h"
 #include "core/learning/trainer.h"
 #include "core/scene/scene_io.h"
 #include "core/sim/environment.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
-#include "core/util/png.h"
 
 namespace inkctl {
 namespace {
@@ -229,50 +229,6 @@ int cmd_train(int argc, char** argv) {
 
 namespace {
 
-/// Heat colour (black -> red -> yellow -> white) of a value in [0, 1].
-void heat(double v, std::uint8_t* rgb) {
-  v = std::clamp(v, 0.0, 1.0);
-  rgb[0] = static_cast<std::uint8_t>(std::lround(255 * std::min(1.0, 3 * v)));
-  rgb[1] = static_cast<std::uint8_t>(std::lround(255 * std::clamp(3 * v - 1, 0.0, 1.0)));
-  rgb[2] = static_cast<std::uint8_t>(std::lround(255 * std::clamp(3 * v - 2, 0.0, 1.0)));
-}
-
-/// The colormap (dimmed) with the pick heatmap over it and the k place maps as small
-/// multiples below, argmax marked with a cyan cross; +y up like every InkStudio picture.
-void write_heatmaps(const std::string& file, const ink::FusedHeightmap& obs,
-                    const ink::PolicyOutput& out) {
-  const int w = out.pick.cols, h = out.pick.rows, k = static_cast<int>(out.place.size());
-  const int per_row = 4, small_rows = (k + per_row - 1) / per_row;
-  const int W = w * per_row, H = h * per_row + small_rows * h;  // big pick map on top
-  std::vector<std::uint8_t> img(static_cast<std::size_t>(W) * H * 3, 0);
-  const int scale = obs.cols / w;
-  auto px = [&](int x, int y) { return &img[(static_cast<std::size_t>(y) * W + x) * 3]; };
-  auto draw_map = [&](const ink::Heatmap& m, int ox, int oy, int zoom, ink::Pixel mark,
-                      bool colour) {
-    float mx = 1e-12f;
-    for (float v : m.p) mx = std::max(mx, v);
-    for (int r = 0; r < m.rows * zoom; ++r)
-      for (int c = 0; c < m.cols * zoom; ++c) {
-        const int mr = r / zoom, mc = c / zoom;
-        std::uint8_t* d = px(ox + c, oy + (m.rows * zoom - 1 - r));
-        heat(std::sqrt(m.at(mc, mr) / mx), d);
-        if (colour) {
-          const std::size_t i = static_cast<std::size_t>(mr * scale) * obs.cols + mc * scale;
-          for (int q = 0; q < 3; ++q)
-            d[q] = static_cast<std::uint8_t>(std::min(255, d[q] + obs.rgb[3 * i + q] / 3));
-        }
-        if ((mr == mark.row && std::abs(mc - mark.col) <= 3) ||
-            (mc == mark.col && std::abs(mr - mark.row) <= 3))
-          d[0] = 0, d[1] = 255, d[2] = 255;
-      }
-  };
-  draw_map(out.pick, 0, 0, per_row, out.pick_pixel, true);
-  for (int b = 0; b < k; ++b)
-    draw_map(out.place[b], (b % per_row) * w, h * per_row + (b / per_row) * h, 1,
-             b == out.place_bin ? out.place_pixel : ink::Pixel{-100, -100}, false);
-  ink::write_png_rgb8(file, W, H, img);
-}
-
 nlohmann::json action_json(const ink::Action& a) {
   auto pose = [](const ink::Pose2& p) {
     return nlohmann::json{{"x", p.x}, {"y", p.y}, {"yaw", p.yaw}};
@@ -330,7 +286,7 @@ int cmd_infer(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const ink::PolicyOutput out = policy.act(obs);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    write_heatmaps(a.str("--png"), obs, out);
+    ink::write_heatmaps_png(a.str("--png"), obs, out);
     nlohmann::json j = {{"actions", nlohmann::json::array({action_json(out.action)})},
                         {"pick_pixel", {out.pick_pixel.col, out.pick_pixel.row}},
                         {"place_pixel", {out.place_pixel.col, out.place_pixel.row}},

@@ -3,6 +3,7 @@
 find_package(Torch REQUIRED)
 add_library(ink_learning
   binary_file.cpp
+  heatmap_image.cpp
   learning_image.cpp
   grasp_yaw.cpp
   demo_dataset.cpp

@@ -272,12 +272,26 @@ std::vector<float> Policy::place_logits(const LearnImage& image, Pixel pick,
 
 PolicyOutput Policy::act(const FusedHeightmap& observation) const {
   const LearnImage im = make_learn_image(observation, config_.downsample);
-  PolicyOutput out;
-  out.pick = pick_heatmap(im);
+  Heatmap pick = pick_heatmap(im);
   std::size_t best = 0;
-  for (std::size_t i = 1; i < out.pick.p.size(); ++i)
-    if (out.pick.p[i] > out.pick.p[best]) best = i;
-  out.pick_pixel = {static_cast<int>(best % im.cols), static_cast<int>(best / im.cols)};
+  for (std::size_t i = 1; i < pick.p.size(); ++i)
+    if (pick.p[i] > pick.p[best]) best = i;
+  PolicyOutput out =
+      place_for(observation, im, {static_cast<int>(best % im.cols), static_cast<int>(best / im.cols)});
+  out.pick = std::move(pick);
+  return out;
+}
+
+PolicyOutput Policy::act(const FusedHeightmap& observation, Pixel pick) const {
+  const LearnImage im = make_learn_image(observation, config_.downsample);
+  if (!im.contains(pick)) throw std::invalid_argument("Policy::act: pick pixel outside the image");
+  return place_for(observation, im, pick);
+}
+
+PolicyOutput Policy::place_for(const FusedHeightmap& observation, const LearnImage& im,
+                               Pixel pick) const {
+  PolicyOutput out;
+  out.pick_pixel = pick;
   std::vector<float> logits = place_logits(im, out.pick_pixel);
   // Joint softmax over H x W x k.
   float mx = logits[0];

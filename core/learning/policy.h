@@ -74,6 +74,10 @@ class Policy {
 
   /// Full decision on a fused observation (pick yaw from its heightmap, see grasp_yaw.h).
   PolicyOutput act(const FusedHeightmap& observation) const;
+  /// The decision for a given pick pixel of the learning image (e.g. one a user chose): place
+  /// heatmaps, place argmax and action as act() computes them for its own pick; `pick` of the
+  /// output is left empty (the attention is not run).
+  PolicyOutput act(const FusedHeightmap& observation, Pixel pick) const;
   /// Attention softmax of a prepared image.
   Heatmap pick_heatmap(const LearnImage& image) const;
   /// Transport logits for a pick pixel: k * rows * cols values, bin-major.
@@ -115,6 +119,9 @@ class Policy {
 
  private:
   struct Impl;
+  /// act()'s transport half on a prepared image.
+  PolicyOutput place_for(const FusedHeightmap& observation, const LearnImage& image,
+                         Pixel pick) const;
   PolicyConfig config_;
   std::unique_ptr<Impl> impl_;
 };

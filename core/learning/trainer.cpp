@@ -22,7 +22,7 @@ using binfile::put;
 
 const std::set<std::string> kKnown = {"format",    "version", "iteration", "iterations",
                                       "rng_state", "seed",    "augment",   "checkpoint_every",
-                                      "policy",    "demos",   "profile"};
+                                      "policy",    "demos",   "profile", "task"};
 
 std::string file_name(const std::string& p) {
   return std::filesystem::path(p).filename().string();
@@ -106,6 +106,7 @@ void save_checkpoint(const std::string& path, const Checkpoint& c) {
   h["profile"] = c.config.profile;
   h["policy"] = to_json(c.config.policy);
   h["demos"] = c.demos;
+  if (!c.task.empty()) h["task"] = c.task;
   std::string out = binfile::begin(kMagic, kCheckpointFormatVersion, h);
   put<std::uint64_t>(&out, c.weights.size());
   out += c.weights;
@@ -140,6 +141,9 @@ Checkpoint load_checkpoint(const std::string& path) {
     if (!d.is_string()) throw Error(path, "demos", "expected file names");
     c.demos.push_back(d.get<std::string>());
   }
+  if (h.contains("task") && !h["task"].is_string())
+    throw Error(path, "task", "expected a task name");
+  c.task = h.value("task", "");
   if (c.iteration > c.config.iterations)
     throw Error(path, "iteration", "beyond the run's iterations");
   std::uint64_t wlen = 0;
@@ -152,13 +156,16 @@ Checkpoint load_checkpoint(const std::string& path) {
   return c;
 }
 
-Policy load_policy(const std::string& file, int threads) {
-  const Checkpoint c = load_checkpoint(file);
+Policy make_policy(const Checkpoint& c, const std::string& file, int threads) {
   PolicyConfig pc = c.config.policy;
   pc.threads = threads;
   Policy p(pc);
   p.load_state(c.weights, file);
   return p;
+}
+
+Policy load_policy(const std::string& file, int threads) {
+  return make_policy(load_checkpoint(file), file, threads);
 }
 
 PlaceLabel demo_label(const DemoStep& step, const LearnImage& image, int rotations) {
@@ -206,9 +213,7 @@ Trainer Trainer::resume(const DemoDataset& demos, const std::string& out_dir, in
                     " other demonstration files than the " + std::to_string(have.size()) +
                     " given");
   c.config.policy.threads = threads;
-  Policy p(c.config.policy);
-  p.load_state(c.weights, file);
-  Trainer t(c.config, demos, out_dir, std::move(p));
+  Trainer t(c.config, demos, out_dir, make_policy(c, file, threads));
   t.iteration_ = c.iteration;
   t.rng_ = c.rng_state;
   t.losses_ = read_loss_csv(out_dir + "/loss.csv", c.iteration);
@@ -223,6 +228,7 @@ void Trainer::write_checkpoint() {
   c.iteration = iteration_;
   c.rng_state = rng_;
   for (const auto& f : demos_->files()) c.demos.push_back(file_name(f));
+  c.task = demos_->episode(0).task;
   c.weights = policy_.save_state();
   save_checkpoint(checkpoint_file(out_dir_), c);
   write_file_atomic(out_dir_ + "/loss.csv", loss_csv(losses_));

@@ -9,7 +9,7 @@
 //   u32 header length L, L bytes JSON {"format": "inkstudio-checkpoint", "version",
 //   "iteration", "iterations", "rng_state", "seed", "augment", "checkpoint_every",
 //   "policy": {net, correlation, rotations, crop, downsample, learning_rate, seed},
-//   "demos": [file names], "profile"}, u64 length W, W bytes torch archive (weights of the
+//   "demos": [file names], "profile", "task" (optional)}, u64 length W, W bytes torch archive (weights of the
 //   attention, key and query nets, both Adam states).
 // Loss log OUT/loss.csv: iteration,attention_loss,transport_loss,seconds (rewritten
 // atomically at every checkpoint; a resumed run keeps the rows up to its checkpoint).
@@ -47,6 +47,7 @@ struct Checkpoint {
   int iteration = 0;
   std::uint64_t rng_state = 0;
   std::vector<std::string> demos;  ///< demo file names (no folders), in dataset order
+  std::string task;  ///< task of the demonstrations ("" in checkpoints that predate the field)
   std::string weights;             ///< Policy::save_state bytes
   nlohmann::json extra = nlohmann::json::object();  ///< unknown header fields, kept
 };
@@ -54,6 +55,8 @@ struct Checkpoint {
 /// Writes / reads a checkpoint file (atomic write; validated read, errors name the file).
 void save_checkpoint(const std::string& path, const Checkpoint& c);
 Checkpoint load_checkpoint(const std::string& path);
+/// Policy of a loaded checkpoint (weights loaded; `file` names it in errors).
+Policy make_policy(const Checkpoint& checkpoint, const std::string& file, int threads = 2);
 /// Policy from a checkpoint file (weights loaded).
 Policy load_policy(const std::string& checkpoint_file, int threads = 2);
 

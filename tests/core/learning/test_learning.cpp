@@ -147,6 +147,44 @@ TEST(Learning, CheckpointReloadsToIdenticalOutputs) {
   }
 }
 
+TEST(Learning, ActAtAGivenPickIsTheDecisionForThatPick) {
+  const Policy p(tiny_config(5));
+  const FusedHeightmap m = toy_map(0.12, 0.20);
+  const PolicyOutput d = p.act(m);
+  // At the argmax pick: the decision's transport half, exactly.
+  const PolicyOutput at = p.act(m, d.pick_pixel);
+  EXPECT_TRUE(at.pick.p.empty());
+  ASSERT_EQ(at.place.size(), d.place.size());
+  for (std::size_t b = 0; b < d.place.size(); ++b) EXPECT_EQ(at.place[b].p, d.place[b].p);
+  EXPECT_EQ(at.place_bin, d.place_bin);
+  EXPECT_EQ(at.action.place.x, d.action.place.x);
+  EXPECT_EQ(at.action.pick.yaw, d.action.pick.yaw);
+  // Elsewhere: that pick's place maps (the query crop moved), the pick pose at that pixel.
+  const Pixel other{(d.pick_pixel.col + 17) % m.cols, (d.pick_pixel.row + 11) % m.rows};
+  const PolicyOutput o = p.act(m, other);
+  EXPECT_EQ(o.pick_pixel.col, other.col);
+  EXPECT_NEAR(o.action.pick.x, (other.col + 0.5) * m.resolution, 1e-12);
+  EXPECT_NE(o.place[0].p, d.place[0].p);
+  EXPECT_THROW(p.act(m, {m.cols, 0}), std::invalid_argument);
+}
+
+TEST(Learning, CheckpointRecordsTheTaskOfItsDemonstrations) {
+  const std::string dir = temp_dir("task");
+  const std::string demo_dir = dir + "/toy";
+  std::filesystem::create_directories(demo_dir);
+  save_demo(demo_dir + "/" + demo_file_name(0), toy_demo(0, 0.12, 0.20, 0.30, 0.10, 0));
+  const DemoDataset ds = DemoDataset::load(demo_dir);
+  TrainConfig tc;
+  tc.policy = tiny_config(6);
+  tc.iterations = 1;
+  tc.checkpoint_every = 0;
+  Trainer t(tc, ds, dir + "/run");
+  t.run();
+  const Checkpoint c = load_checkpoint(Trainer::checkpoint_file(dir + "/run"));
+  EXPECT_EQ(c.task, "toy");
+  EXPECT_TRUE(c.extra.empty());  // a known field, not an unknown one
+}
+
 TEST(Learning, ResumedRunEqualsUninterruptedRun) {
   const std::string dir = temp_dir("resume");
   const std::string demo_dir = dir + "/toy";
