@@ -16,10 +16,12 @@ add_library(ink_widgets STATIC
   hardware_dock.cpp
   gl_mesh.cpp
   view3d.cpp
+  policy_canvas.cpp
+  policy_tab.cpp
 )
 set_target_properties(ink_widgets PROPERTIES AUTOMOC ON)
 target_include_directories(ink_widgets PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ink_widgets PUBLIC Qt6::Widgets Qt6::Gui Qt6::OpenGL Qt6::OpenGLWidgets
                                          Qt6::SerialPort ink_program ink_hw ink_sim ink_perception
-                                         ink_planning ink_scene ink_terrain ink_util
+                                         ink_planning ink_scene ink_terrain ink_util ink_learning
                                   PRIVATE Qt6::Concurrent)

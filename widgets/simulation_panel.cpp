@@ -36,6 +36,7 @@ struct SimulationPanel::Result {
   ink::Action action;
   ink::StepInfo info;
   QImage colormap;
+  std::shared_ptr<const ink::FusedHeightmap> observation;
   ink::Scene scene;
 };
 
@@ -191,7 +192,20 @@ void SimulationPanel::stop() {
   status_->setText(status_->text() + " \u2014 stopping after this step");
 }
 
-void SimulationPanel::submit(bool reset, bool all) {
+void SimulationPanel::stepWith(const ink::Action& action) {
+  QString why;
+  if (busy_)
+    why = "the simulation is busy";
+  else if (!episodeRunning())
+    why = done_ ? "the episode is done: Reset first" : "no episode: Reset first";
+  if (!why.isEmpty()) {
+    emit message("simulation: " + why);
+    return;
+  }
+  submit(false, false, action);
+}
+
+void SimulationPanel::submit(bool reset, bool all, const std::optional<ink::Action>& external) {
   if (busy_) return;
   if (!doc_->isValid()) {
     status_->setText("the scene is invalid (see Validation): not simulated");
@@ -215,7 +229,8 @@ void SimulationPanel::submit(bool reset, bool all) {
   const bool fromFile = fromFile_;
   auto session = session_;
   auto stop = stop_;
-  pool_.start([this, session, stop, scene, planner, noisy, seed, actions, fromFile, reset, all] {
+  pool_.start([this, session, stop, scene, planner, noisy, seed, actions, fromFile, reset, all,
+               external] {
     bool first = reset;
     for (;;) {
       Result r;
@@ -228,11 +243,15 @@ void SimulationPanel::submit(bool reset, bool all) {
           const ink::Observation o = session->env->reset(scene, seed);
           r.reset = true;
           r.colormap = colormapImage(o.heightmap);
+          r.observation = std::make_shared<const ink::FusedHeightmap>(o.heightmap);
         } else if (session->env) {
           auto& env = *session->env;
           const int k = env.steps_taken();
           bool have = false;
-          if (fromFile) {
+          if (external) {
+            have = true;
+            r.action = *external;
+          } else if (fromFile) {
             have = k < static_cast<int>(actions.size());
             if (have) r.action = actions[k];
           } else {
@@ -248,6 +267,7 @@ void SimulationPanel::submit(bool reset, bool all) {
             r.done = s.done;
             r.reward = s.done ? s.reward : 0;
             r.colormap = colormapImage(s.observation.heightmap);
+            r.observation = std::make_shared<const ink::FusedHeightmap>(s.observation.heightmap);
           }
         } else {
           r.error = "no episode: press Reset";
@@ -296,6 +316,7 @@ void SimulationPanel::apply(const Result& r) {
     colormap_ = r.colormap;
     showColormap();
   }
+  if (r.observation) observation_ = r.observation;
   if (r.stepped) {
     const int row = table_->rowCount();
     table_->insertRow(row);
@@ -334,6 +355,7 @@ void SimulationPanel::apply(const Result& r) {
   } else {
     status_->setText(QString("%1 of %2 steps taken").arg(steps_).arg(total_));
   }
+  if (r.observation) emit observed(*observation_, steps_);
 }
 
 void SimulationPanel::updateButtons() {

@@ -3,7 +3,9 @@
 // `inkctl sim --actions` format, read by core), in core's Environment (Bullet) step by step on a
 // worker thread: Reset, Step, Run all, Stop (takes effect after the running step). Shows each
 // pick and place with its primitive status, the observation after each step and the reward
-// at the end; the final scene can be opened as a new scene.
+// at the end; the final scene can be opened as a new scene. Another panel (the Policy tab) can
+// act as the agent: stepWith() executes its action in the same environment, and observed()
+// publishes every observation.
 
 #include <QImage>
 #include <QPointer>
@@ -11,6 +13,7 @@
 #include <QWidget>
 #include <atomic>
 #include <memory>
+#include <optional>
 
 #include "core/sim/environment.h"
 #include "widgets/scene_document.h"
@@ -40,6 +43,10 @@ class SimulationPanel : public QWidget {
   bool done() const { return done_; }
   double reward() const { return reward_; }
   bool busy() const { return busy_; }
+  /// An episode was reset and is not done yet (stepWith() may be called).
+  bool episodeRunning() const { return started_ && !done_; }
+  /// The fused observation after the last reset or step (null before the first).
+  std::shared_ptr<const ink::FusedHeightmap> latestObservation() const { return observation_; }
   /// Primitive status text of step k ("ok / ok").
   QString stepStatus(int k) const;
   /// The world read back into a scene after the last step (empty before a reset).
@@ -54,6 +61,10 @@ class SimulationPanel : public QWidget {
   void runAll();
   /// Stops Run all after the running step.
   void stop();
+  /// Executes `action`, chosen by an external agent (e.g. the Policy tab) from the latest
+  /// observation, as the episode's next step. Refused (message, nothing runs) while busy or
+  /// when no episode runs.
+  void stepWith(const ink::Action& action);
 
  signals:
   /// A short message for the status bar.
@@ -65,11 +76,14 @@ class SimulationPanel : public QWidget {
   /// The simulated world after a reset or a step, read back into a scene (for other views,
   /// e.g. a 3D preview), with the step's info (default-constructed after a reset).
   void worldUpdated(const ink::Scene& world, const ink::StepInfo& info);
+  /// The fused observation after a reset or a step (emitted after worldUpdated); `step` is the
+  /// number of steps taken (0 after a reset).
+  void observed(const ink::FusedHeightmap& observation, int step);
 
  private:
   struct Session;
   struct Result;
-  void submit(bool reset, bool all);
+  void submit(bool reset, bool all, const std::optional<ink::Action>& external = {});
   void apply(const Result& r);
   void updateButtons();
   /// Shows colormap_ as large as the image area allows (whole pixels, aspect kept).
@@ -83,6 +97,7 @@ class SimulationPanel : public QWidget {
   QTableWidget* table_ = nullptr;
   QLabel* image_ = nullptr;
   QImage colormap_;  ///< fused colormap of the latest observation
+  std::shared_ptr<const ink::FusedHeightmap> observation_;
   QLabel* status_ = nullptr;
   QLabel* actionsLabel_ = nullptr;
   QPushButton *reset_ = nullptr, *step_ = nullptr, *run_ = nullptr, *stopButton_ = nullptr,

@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "widgets/heightmap_view.h"
+#include "widgets/policy_tab.h"
 #include "widgets/scene_editor.h"
 #include "widgets/simulation_panel.h"
 
@@ -51,10 +52,11 @@ int main(int argc, char** argv) {
                                "difference)",
                                "source:layer");
   QCommandLineOption simulate("simulate", "run the oracle in the simulation tab at start");
+  QCommandLineOption policy("policy", "load this checkpoint into the Policy tab", "checkpoint");
   QCommandLineOption select("select", "select the object with this id", "id");
   QCommandLineOption quitAfter("quit-after",
                                "close the window after this many milliseconds (smoke tests)", "ms");
-  cli.addOptions({tab, afterOracle, heightmap, simulate, select, quitAfter});
+  cli.addOptions({tab, afterOracle, heightmap, simulate, policy, select, quitAfter});
   cli.process(app);
 
   inkstudio::MainWindow w;
@@ -82,6 +84,7 @@ int main(int argc, char** argv) {
     else
       std::fprintf(stderr, "inkstudio: --heightmap: unknown source %s\n", qPrintable(parts[0]));
   }
+  if (cli.isSet(policy)) w.policyTab()->loadCheckpoint(cli.value(policy));
   if (cli.isSet(simulate))
     QTimer::singleShot(0, w.simulationPanel(), &ink::widgets::SimulationPanel::runAll);
   if (cli.isSet(quitAfter)) {

@@ -6,6 +6,7 @@
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QScreen>
@@ -22,6 +23,7 @@
 #include "widgets/heightmap_view.h"
 #include "widgets/log_panel.h"
 #include "widgets/plan_dock.h"
+#include "widgets/policy_tab.h"
 #include "widgets/properties_panel.h"
 #include "widgets/scene_editor.h"
 #include "widgets/simulation_panel.h"
@@ -58,9 +60,9 @@ MainWindow::MainWindow() {
   buildMenus();
   planner_->setDocument(doc_);
   addOperatorPanels();
-  // Panels of other issues are added here, one line each: addCentralTab("Policy", ...),
-  // addDock("Training", ...). They read document() (changed) and planner() (planned);
-  // see docs/app.md.
+  addLearningPanels();
+  // Panels of other issues are added here, one line each, e.g. addDock("Training", ...). They
+  // read document() (changed) and planner() (planned); see docs/app.md.
 
   connect(editor_, &SceneEditor::message, this,
           [this](const QString& m) { statusBar()->showMessage(m, 8000); });
@@ -175,6 +177,40 @@ void MainWindow::addOperatorPanels() {
   }
   runMenu_->addSeparator();
   runMenu_->addAction(plan_->makePlanAction());
+}
+
+void MainWindow::addLearningPanels() {
+  // The Policy tab runs a checkpoint on the scene, the simulation or a file, drives the
+  // Simulation tab's environment (its worldUpdated reaches the 3D view) and hands its actions
+  // to the Plan dock (docs/app.md "Policy tab").
+  policy_ = new PolicyTab(doc_, simulation_);
+  addCentralTab("Policy", policy_);
+  connect(policy_, &PolicyTab::message, this,
+          [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+  connect(policy_, &PolicyTab::planRequested, this,
+          [this](const std::vector<ink::Action>& actions, const QString& source) {
+            plan_->setActions(actions, source);
+            plan_->show();
+            plan_->raise();
+            plan_->makePlan();
+          });
+  auto* learn = new QMenu("&Learn", this);
+  menuBar()->insertMenu(viewMenu_->menuAction(), learn);  // before View
+  auto toPolicy = [this](void (PolicyTab::*slot)()) {
+    return [this, slot] {
+      tabs_->setCurrentWidget(policy_);
+      (policy_->*slot)();
+    };
+  };
+  learn->addAction("Load &checkpoint...", QKeySequence(Qt::CTRL | Qt::Key_L), this,
+                   toPolicy(&PolicyTab::loadCheckpointInteractive));
+  learn->addAction("Open &observation...", this, toPolicy(&PolicyTab::loadObservationInteractive));
+  learn->addAction("&Export heatmaps...", this, toPolicy(&PolicyTab::exportPngInteractive));
+  learn->addSeparator();
+  learn->addAction("Policy &step", QKeySequence(Qt::Key_F11), this, toPolicy(&PolicyTab::step));
+  learn->addAction("&Run policy episode", QKeySequence(Qt::SHIFT | Qt::Key_F11), this,
+                   toPolicy(&PolicyTab::runEpisode));
+  learn->addAction("Use policy as &plan", this, toPolicy(&PolicyTab::useAsPlan));
 }
 
 QAction* MainWindow::deviceAction(DeviceAction a) const {

@@ -25,6 +25,7 @@ class SimulationPanel;
 class View3DPanel;
 class PlanDock;
 class HardwareDock;
+class PolicyTab;
 }  // namespace ink::widgets
 
 namespace inkstudio {
@@ -65,6 +66,8 @@ class MainWindow : public QMainWindow {
   ink::widgets::View3DPanel* view3dPanel() const { return view3d_; }
   ink::widgets::PlanDock* planDock() const { return plan_; }
   ink::widgets::HardwareDock* hardwareDock() const { return hardware_; }
+  /// The Policy tab (a Training dock loads checkpoints into it with loadCheckpoint(path)).
+  ink::widgets::PolicyTab* policyTab() const { return policy_; }
   /// Shows the central tab named `name` (case-insensitive); false when there is none.
   bool showTab(const QString& name);
 
@@ -84,6 +87,7 @@ class MainWindow : public QMainWindow {
  private:
   void buildMenus();
   void addOperatorPanels();
+  void addLearningPanels();
   bool maybeSave();
   bool save();
   bool saveAs();
@@ -107,6 +111,7 @@ class MainWindow : public QMainWindow {
   ink::widgets::View3DPanel* view3d_ = nullptr;
   ink::widgets::PlanDock* plan_ = nullptr;
   ink::widgets::HardwareDock* hardware_ = nullptr;
+  ink::widgets::PolicyTab* policy_ = nullptr;
   QMenu* viewMenu_ = nullptr;
   QMenu* runMenu_ = nullptr;
   QMenu* recentMenu_ = nullptr;

@@ -59,3 +59,11 @@ add_executable(app2_harness app2_harness.cpp)
 set_target_properties(app2_harness PROPERTIES AUTOMOC ON)
 target_link_libraries(app2_harness PRIVATE ink_widgets Qt6::Test)
 target_compile_definitions(app2_harness PRIVATE INK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The Policy tab trains a tiny checkpoint in each test process (LibTorch: passive OpenMP wait).
+add_executable(test_policy_tab test_policy_tab.cpp qt_app_environment.cpp)
+target_include_directories(test_policy_tab PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(test_policy_tab PRIVATE ink_widgets Qt6::Test GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_policy_tab PRIVATE INK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_policy_tab DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")

@@ -7,7 +7,7 @@ app="$1" scenes="$2" work="$3"
 rm -rf "$work"
 mkdir -p "$work"
 export QT_QPA_PLATFORM=xcb HOME="$work" XDG_CONFIG_HOME="$work/config" XDG_DATA_HOME="$work/data" XDG_RUNTIME_DIR="$work"
-for tab in Scene Heightmap Simulation 3D; do
+for tab in Scene Heightmap Simulation 3D Policy; do
   "$app" --quit-after 1500 --tab "$tab" "$scenes/real-world-all-in-one.json" >"$work/$tab.log" 2>&1 ||
     { echo "inkstudio exited with $? on tab $tab"; cat "$work/$tab.log"; exit 1; }
 done

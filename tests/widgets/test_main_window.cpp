@@ -63,11 +63,13 @@ TEST(MainWindow, TabsDocksMenusAndExtensionPoints) {
   MainWindow w;
   auto* tabs = w.findChild<QTabWidget*>();
   ASSERT_NE(tabs, nullptr);
-  ASSERT_EQ(tabs->count(), 4);
+  ASSERT_EQ(tabs->count(), 5);
   EXPECT_EQ(tabs->tabText(0), "Scene");
   EXPECT_EQ(tabs->tabText(1), "Heightmap");
   EXPECT_EQ(tabs->tabText(2), "Simulation");
   EXPECT_EQ(tabs->tabText(3), "3D");
+  EXPECT_EQ(tabs->tabText(4), "Policy");
+  EXPECT_NE(w.policyTab(), nullptr);
   for (const char* d : {"PropertiesDock", "ValidationDock", "LogDock"})
     EXPECT_NE(w.findChild<QDockWidget*>(d), nullptr) << d;
   ASSERT_NE(menu(w, "File"), nullptr);
@@ -87,6 +89,9 @@ TEST(MainWindow, TabsDocksMenusAndExtensionPoints) {
                                                      "Step", "Reset", "Make plan"}));
   EXPECT_EQ(menu_texts(menu(w, "Device")),
             QStringList({"Connect", "Start emulator", "Approve plan...", "Send", "E-STOP\tEsc"}));
+  EXPECT_EQ(menu_texts(menu(w, "Learn")),
+            QStringList({"Load checkpoint...", "Open observation...", "Export heatmaps...",
+                         "Policy step", "Run policy episode", "Use policy as plan"}));
   // The Device menu mirrors the docks' actions: nothing to approve, send or stop yet.
   EXPECT_TRUE(w.deviceAction(DeviceAction::StartEmulator)->isEnabled());
   EXPECT_FALSE(w.deviceAction(DeviceAction::ApprovePlan)->isEnabled());
@@ -101,7 +106,7 @@ TEST(MainWindow, TabsDocksMenusAndExtensionPoints) {
   EXPECT_NE(w.hardwareDock()->emulator(ink::Device::Pump), nullptr);
   w.hardwareDock()->stopEmulator();
   w.addDock("Extra", new QLabel("extra"));
-  EXPECT_EQ(w.addCentralTab("Extra", new QLabel("extra")), 4);
+  EXPECT_EQ(w.addCentralTab("Extra", new QLabel("extra")), 5);
   // Every dock, the added ones too, can be restored from the View menu.
   const QStringList view = menu_texts(menu(w, "View"));
   for (const char* d : {"Properties", "Validation", "Log", "Plan", "Hardware", "Extra"})

@@ -1,0 +1,172 @@
+#include "widgets/policy_canvas.h"
+
+#include <QMouseEvent>
+#include <QPainter>
+#include <algorithm>
+#include <cmath>
+
+namespace ink::widgets {
+namespace {
+
+constexpr int kBarWidth = 74;  ///< room for the colour bar and its labels
+
+}  // namespace
+
+PolicyCanvas::PolicyCanvas(QWidget* parent) : QWidget(parent) {
+  setMouseTracking(true);
+  setMinimumSize(120, 90);
+  setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Expanding);
+}
+
+void PolicyCanvas::setPicture(const QImage& picture, int cols, int rows) {
+  picture_ = picture;
+  cols_ = cols;
+  rows_ = rows;
+  update();
+}
+
+void PolicyCanvas::setMarkers(const std::vector<Marker>& markers,
+                              const std::vector<Footprint>& footprints) {
+  markers_ = markers;
+  footprints_ = footprints;
+  update();
+}
+
+void PolicyCanvas::setColourBar(bool show, ink::HeatScale scale, double max) {
+  bar_ = show;
+  scale_ = scale;
+  max_ = max;
+  update();
+}
+
+void PolicyCanvas::setTitle(const QString& title) {
+  title_ = title;
+  update();
+}
+
+QRectF PolicyCanvas::target() const {
+  if (picture_.isNull()) return {};
+  const QRectF area = QRectF(rect()).adjusted(2, 2, -(bar_ ? kBarWidth : 2), -2);
+  const QSizeF pic(picture_.size());
+  // Whole screen pixels per picture pixel when at least two fit, else fit exactly.
+  const double k = std::floor(std::min(area.width() / pic.width(), area.height() / pic.height()));
+  const QSizeF size = k >= 2 ? pic * k : pic.scaled(area.size(), Qt::KeepAspectRatio);
+  return QRectF(std::floor(area.center().x() - size.width() / 2),
+                std::floor(area.center().y() - size.height() / 2), size.width(), size.height());
+}
+
+QPointF PolicyCanvas::toWidget(QPointF map) const {
+  const QRectF t = target();
+  return {t.left() + map.x() / cols_ * t.width(), t.bottom() - map.y() / rows_ * t.height()};
+}
+
+QPoint PolicyCanvas::widgetPoint(int col, int row) const {
+  return toWidget(QPointF(col + 0.5, row + 0.5)).toPoint();
+}
+
+bool PolicyCanvas::mapPixel(QPointF p, int* col, int* row) const {
+  const QRectF t = target();
+  if (cols_ <= 0 || !t.contains(p)) return false;
+  *col = std::clamp(int(std::floor((p.x() - t.left()) / t.width() * cols_)), 0, cols_ - 1);
+  *row = std::clamp(int(std::floor((t.bottom() - p.y()) / t.height() * rows_)), 0, rows_ - 1);
+  return true;
+}
+
+void PolicyCanvas::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.fillRect(rect(), QColor(52, 52, 56));
+  if (picture_.isNull()) {
+    p.setPen(QColor(190, 190, 190));
+    p.drawText(rect(), Qt::AlignCenter | Qt::TextWordWrap, title_);
+    return;
+  }
+  const QRectF t = target();
+  p.drawImage(t, picture_);
+  p.setPen(QColor(150, 150, 150));
+  p.drawRect(t.adjusted(-0.5, -0.5, 0.5, 0.5));
+  p.setRenderHint(QPainter::Antialiasing);
+  const double px = t.width() / std::max(1, cols_);  // screen pixels per map pixel
+  for (const Footprint& f : footprints_) {
+    const QPointF c = toWidget(f.at);
+    // Across the yaw (where the fingertips are) and along it, in screen coordinates (y down).
+    const QPointF across(-std::sin(f.yaw) * f.reach * px, -std::cos(f.yaw) * f.reach * px);
+    const QPointF along = QPointF(std::cos(f.yaw), -std::sin(f.yaw)) * (0.35 * f.reach * px);
+    p.setPen(QPen(f.colour, 1.5, Qt::DashLine));
+    p.drawLine(c - across, c + across);
+    p.setPen(QPen(f.colour, 4, Qt::SolidLine, Qt::RoundCap));
+    for (const QPointF& tip : {c - across, c + across}) p.drawLine(tip - along, tip + along);
+    p.setPen(QPen(f.colour, 1.5));
+    p.drawEllipse(c, 3, 3);
+  }
+  QFont small = font();
+  small.setPointSize(8);
+  p.setFont(small);
+  for (const Marker& m : markers_) {
+    const QPointF c = toWidget(m.at);
+    p.setPen(QPen(QColor(0, 0, 0, 160), 4));
+    if (m.ring) {
+      p.drawEllipse(c, 6, 6);
+      p.setPen(QPen(m.colour, 2));
+      p.drawEllipse(c, 6, 6);
+    } else {
+      for (int pass = 0; pass < 2; ++pass) {
+        p.drawLine(c - QPointF(8, 0), c + QPointF(8, 0));
+        p.drawLine(c - QPointF(0, 8), c + QPointF(0, 8));
+        p.setPen(QPen(m.colour, 2));
+      }
+    }
+    if (!m.label.isEmpty()) {
+      p.setPen(Qt::black);
+      p.drawText(c + QPointF(9, -6), m.label);
+      p.setPen(m.colour);
+      p.drawText(c + QPointF(8, -7), m.label);
+    }
+  }
+  if (!title_.isEmpty()) {
+    const QRectF tr(t.left() + 3, t.top() + 3, QFontMetrics(small).horizontalAdvance(title_) + 8,
+                    16);
+    p.fillRect(tr, QColor(0, 0, 0, 150));
+    p.setPen(QColor(240, 240, 240));
+    p.drawText(tr, Qt::AlignCenter, title_);
+  }
+  if (bar_) {
+    const QRectF br(width() - kBarWidth + 8, t.top() + 8, 14, std::max(20.0, t.height() - 16));
+    QImage bar(1, 256, QImage::Format_RGB32);
+    for (int i = 0; i < 256; ++i) {
+      std::uint8_t c[3];
+      ink::heat_color((255 - i) / 255.0, c);
+      bar.setPixel(0, i, qRgb(c[0], c[1], c[2]));
+    }
+    p.drawImage(br, bar);
+    p.setPen(QColor(220, 220, 220));
+    p.drawRect(br);
+    for (int i = 0; i <= 4; ++i) {
+      const double level = 1 - i / 4.0;
+      const double y = br.top() + br.height() * i / 4.0;
+      p.drawLine(QPointF(br.right(), y), QPointF(br.right() + 4, y));
+      const double v = ink::heat_probability(level, max_, scale_);
+      p.drawText(QPointF(br.right() + 6, y + 4), QString::number(v, 'g', 2));
+    }
+    p.drawText(QRectF(br.left() - 8, br.bottom() + 2, kBarWidth, 14), Qt::AlignLeft,
+               ink::to_string(scale_));
+  }
+}
+
+void PolicyCanvas::mouseMoveEvent(QMouseEvent* e) {
+  int c = 0, r = 0;
+  if (mapPixel(e->position(), &c, &r))
+    emit hovered(c, r);
+  else
+    emit hovered(-1, -1);
+}
+
+void PolicyCanvas::mousePressEvent(QMouseEvent* e) {
+  int c = 0, r = 0;
+  if (e->button() == Qt::LeftButton && mapPixel(e->position(), &c, &r)) emit clicked(c, r);
+}
+
+void PolicyCanvas::leaveEvent(QEvent*) {
+  emit hovered(-1, -1);
+}
+
+}  // namespace ink::widgets
