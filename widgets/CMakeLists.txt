@@ -17,6 +17,9 @@ add_library(ink_widgets STATIC
   gl_mesh.cpp
   view3d.cpp
   policy_canvas.cpp
+  place_view.cpp
+  pick_view.cpp
+  policy_episode.cpp
   policy_tab.cpp
 )
 set_target_properties(ink_widgets PROPERTIES AUTOMOC ON)

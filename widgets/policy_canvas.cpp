@@ -12,6 +12,22 @@ constexpr int kBarWidth = 74;  ///< room for the colour bar and its labels
 
 }  // namespace
 
+QImage toImage(const ink::RgbImage& im) {
+  return QImage(im.rgb.data(), im.width, im.height, im.width * 3, QImage::Format_RGB888).copy();
+}
+
+QPointF pixelWorld(ink::Pixel p, double resolution) {
+  ink::LearnImage grid;  // its pixel <-> world rule, on a map of this resolution
+  grid.resolution = resolution;
+  double x = 0, y = 0;
+  grid.world_of(p, &x, &y);
+  return {x, y};
+}
+
+QString degrees(double radians) {
+  return QString::number(radians * 180 / M_PI, 'f', 0) + "\u00b0";
+}
+
 PolicyCanvas::PolicyCanvas(QWidget* parent) : QWidget(parent) {
   setMouseTracking(true);
   setMinimumSize(120, 90);

@@ -4,7 +4,9 @@
 // screen pixels per picture pixel when it can), with markers and gripper footprints in map
 // pixels, an optional colour bar labelled in probabilities, and the map pixel under the mouse.
 
+#include <QColor>
 #include <QImage>
+#include <QPointF>
 #include <QString>
 #include <QWidget>
 #include <vector>
@@ -12,6 +14,20 @@
 #include "core/learning/heatmap_image.h"
 
 namespace ink::widgets {
+
+/// Colours of the Policy tab's marks: the argmax pick, a chosen pick, the place.
+inline const QColor kPickColour(0, 230, 255), kChosenColour(255, 80, 255),
+    kPlaceColour(80, 255, 120);
+/// A core picture as a QImage (a copy).
+QImage toImage(const ink::RgbImage& picture);
+/// Map coordinates of the centre of pixel p.
+inline QPointF pixelCentre(ink::Pixel p) {
+  return {p.col + 0.5, p.row + 0.5};
+}
+/// World position (m) of the centre of map pixel p, for maps of `resolution` m per pixel.
+QPointF pixelWorld(ink::Pixel p, double resolution);
+/// An angle in whole degrees ("45°").
+QString degrees(double radians);
 
 class PolicyCanvas : public QWidget {
   Q_OBJECT

@@ -26,7 +26,6 @@
 
 class QComboBox;
 class QLabel;
-class QListWidget;
 class QProgressBar;
 class QPushButton;
 class QSlider;
@@ -34,7 +33,9 @@ class QToolButton;
 
 namespace ink::widgets {
 
-class PolicyCanvas;
+class PickView;
+class PolicyEpisode;
+class PlaceView;
 class SimulationPanel;
 
 class PolicyTab : public QWidget {
@@ -72,9 +73,9 @@ class PolicyTab : public QWidget {
   /// True while a job (load, observation, inference) is pending.
   bool busy() const { return pending_ > 0; }
   /// Policy::act on the observation (null until inferred).
-  const ink::PolicyOutput* decision() const { return decision_ ? &*decision_ : nullptr; }
+  const ink::PolicyOutput* decision() const { return decision_.get(); }
   /// What is shown: the decision, or the place heatmaps for a chosen pick.
-  const ink::PolicyOutput* shown() const { return shown_ ? &*shown_ : nullptr; }
+  const ink::PolicyOutput* shown() const { return shown_.get(); }
   /// Computes the place heatmaps for pick pixel (col, row) of the learning image (a click).
   void choosePick(int col, int row);
   /// Back to the argmax pick.
@@ -90,14 +91,11 @@ class PolicyTab : public QWidget {
   QString readoutText() const;
   /// Writes the heatmaps overview (the picture `inkctl infer --png` writes) of what is shown.
   bool exportPng(const QString& path);
-  /// The last episode's final reward (after Run episode or the last Step).
-  std::optional<double> finalReward() const { return finalReward_; }
-  /// Actions the policy executed in the current simulated episode.
-  const std::vector<ink::Action>& episodeActions() const { return episodeActions_; }
+  /// The Simulation-tab loop Step and Run episode drive (its actions, the final reward).
+  const PolicyEpisode* episode() const { return agent_; }
 
-  PolicyCanvas* pickCanvas() const { return pickCanvas_; }
-  PolicyCanvas* placeCanvas() const { return placeCanvas_; }
-  PolicyCanvas* rotationCanvas(int bin) const { return small_.at(bin); }
+  PickView* pickView() const { return pick_; }
+  PlaceView* placeView() const { return place_; }
 
  public slots:
   /// Observes the document's scene again (Document source).
@@ -137,11 +135,10 @@ class PolicyTab : public QWidget {
   void setObservation(std::shared_ptr<const ink::FusedHeightmap> obs, const QString& what);
   void infer();
   void simulationObserved(int step);
-  void simulationProgressed();
   void startSteps(int n);
   void continueEpisode();
+  void setShown(std::shared_ptr<const ink::PolicyOutput> out);
   void render();
-  void renderPlace();
   void setStatus(const QString& text, bool error = false);
   void updateButtons();
   void addRecent(const QString& path);
@@ -165,28 +162,22 @@ class PolicyTab : public QWidget {
   Source source_ = Source::Document;
   std::shared_ptr<const ink::FusedHeightmap> obs_, fileObs_;
   QString obsWhat_, fileWhat_;
-  std::optional<ink::PolicyOutput> decision_, shown_;
+  std::shared_ptr<const ink::PolicyOutput> decision_, shown_;
   const ink::FusedHeightmap* decisionFor_ = nullptr;
   ink::HeatScale scale_ = ink::HeatScale::Sqrt;
   double opacity_ = 0.7;
-  int pendingSteps_ = 0;
-  bool awaitingStep_ = false, foreignSteps_ = false;
-  ink::Action stepped_;
-  std::vector<ink::Action> episodeActions_;
-  quint64 episodeRevision_ = 0;
-  std::optional<double> finalReward_;
+  PolicyEpisode* agent_ = nullptr;
 
   QPushButton *load_ = nullptr, *step_ = nullptr, *run_ = nullptr, *stop_ = nullptr,
-              *plan_ = nullptr, *export_ = nullptr, *argmax_ = nullptr;
+              *plan_ = nullptr, *export_ = nullptr;
   QToolButton* recent_ = nullptr;
   QComboBox *sourceBox_ = nullptr, *scaleBox_ = nullptr;
-  QSlider *opacitySlider_ = nullptr, *rotationSlider_ = nullptr;
+  QSlider* opacitySlider_ = nullptr;
   QLabel *config_ = nullptr, *status_ = nullptr, *readout_ = nullptr, *action_ = nullptr,
-         *rotationLabel_ = nullptr, *crop_ = nullptr, *episode_ = nullptr;
+         *episodeLabel_ = nullptr;
   QProgressBar* busyBar_ = nullptr;
-  QListWidget* top_ = nullptr;
-  PolicyCanvas *pickCanvas_ = nullptr, *placeCanvas_ = nullptr;
-  std::vector<PolicyCanvas*> small_;
+  PickView* pick_ = nullptr;
+  PlaceView* place_ = nullptr;
 };
 
 }  // namespace ink::widgets

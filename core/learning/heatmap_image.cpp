@@ -27,7 +27,8 @@ std::vector<RankedPixel> top_of(const Heatmap* const* maps, int count, int n) {
       const float v = h.p[i];
       if (static_cast<int>(best.size()) == n && v <= best.back().p) continue;
       RankedPixel r{m, {static_cast<int>(i % h.cols), static_cast<int>(i / h.cols)}, v};
-      auto at = std::find_if(best.begin(), best.end(), [v](const RankedPixel& b) { return v > b.p; });
+      auto at =
+          std::find_if(best.begin(), best.end(), [v](const RankedPixel& b) { return v > b.p; });
       best.insert(at, r);
       if (static_cast<int>(best.size()) > n) best.pop_back();
     }
@@ -102,8 +103,8 @@ float heat_max(const std::vector<Heatmap>& maps) {
   return mx;
 }
 
-RgbImage heat_over_colormap(const FusedHeightmap& obs, const Heatmap& m, float max,
-                            HeatScale scale, double opacity) {
+RgbImage heat_over_colormap(const FusedHeightmap& obs, const Heatmap& m, float max, HeatScale scale,
+                            double opacity) {
   RgbImage img(obs.cols, obs.rows);
   const int s = m.cols > 0 ? std::max(1, obs.cols / m.cols) : 1;
   const double a = std::clamp(opacity, 0.0, 1.0);
@@ -152,8 +153,7 @@ void write_heatmaps_png(const std::string& file, const FusedHeightmap& obs,
   write_png_rgb8(file, img.width, img.height, img.rgb);
 }
 
-RgbImage query_crop(const FusedHeightmap& obs, int downsample, Pixel pick, int crop,
-                    double angle) {
+RgbImage query_crop(const FusedHeightmap& obs, int downsample, Pixel pick, int crop, double angle) {
   const int s = std::max(1, downsample);
   const int cols = obs.cols / s, rows = obs.rows / s, h = crop / 2;
   const double ca = std::cos(angle), sa = std::sin(angle);
@@ -170,7 +170,8 @@ RgbImage query_crop(const FusedHeightmap& obs, int downsample, Pixel pick, int c
       int acc[3] = {0, 0, 0};
       for (int dr = 0; dr < s; ++dr)
         for (int dc = 0; dc < s; ++dc) {
-          const std::size_t i = (static_cast<std::size_t>(sr * s + dr) * obs.cols + sc * s + dc) * 3;
+          const std::size_t i =
+              (static_cast<std::size_t>(sr * s + dr) * obs.cols + sc * s + dc) * 3;
           for (int q = 0; q < 3; ++q) acc[q] += obs.rgb[i + q];
         }
       for (int q = 0; q < 3; ++q) d[q] = static_cast<std::uint8_t>(acc[q] / (s * s));

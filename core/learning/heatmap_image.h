@@ -50,8 +50,8 @@ float heat_max(const std::vector<Heatmap>& maps);
 /// Heat of `m` (levels against `max`) blended over the colormap of `obs`:
 /// (1 - opacity) * colour + opacity * heat, one picture pixel per observation pixel (a map
 /// pixel covers obs.cols / m.cols of them), +y up.
-RgbImage heat_over_colormap(const FusedHeightmap& obs, const Heatmap& m, float max,
-                            HeatScale scale, double opacity);
+RgbImage heat_over_colormap(const FusedHeightmap& obs, const Heatmap& m, float max, HeatScale scale,
+                            double opacity);
 
 /// The overview of one decision: the pick heatmap over the dimmed colormap, zoomed 4x, and the k
 /// place heatmaps below as small multiples (4 per row), each read on the sqrt scale against its

@@ -8,6 +8,7 @@
 #include <QFile>
 #include <QSignalSpy>
 #include <QTemporaryDir>
+#include <cmath>
 #include <filesystem>
 
 #include "core/learning/demo_dataset.h"
@@ -16,7 +17,10 @@
 #include "core/scene/scene_io.h"
 #include "core/util/atomic_file.h"
 #include "tests/widgets/widget_test_util.h"
+#include "widgets/pick_view.h"
+#include "widgets/place_view.h"
 #include "widgets/policy_canvas.h"
+#include "widgets/policy_episode.h"
 #include "widgets/policy_tab.h"
 #include "widgets/simulation_panel.h"
 
@@ -28,6 +32,7 @@ struct Fixture {
   ink::Scene scene;
   ink::FusedHeightmap obs;  ///< Environment::reset(scene, 0): inkctl infer --scene's input
   std::string dir, demo, checkpoint;
+  ink::Action oracle;  ///< the demonstrated action
   double first_attention = 0, last_attention = 0, seconds = 0;
 };
 
@@ -48,6 +53,7 @@ const Fixture& fixture() {
     s.observation = f.obs;
     EXPECT_TRUE(env.oracle_action(&s.action));
     d.steps.push_back(s);
+    f.oracle = s.action;
     f.demo = f.dir + "/remove-obstacle/" + ink::demo_file_name(0);
     ink::save_demo(f.demo, d);
     const ink::DemoDataset ds = ink::DemoDataset::load(f.dir + "/remove-obstacle");
@@ -88,12 +94,6 @@ bool loadAndInfer(PolicyTab& tab) {
   return test::wait_until([&] { return tab.decision() && !tab.busy(); }, 120000);
 }
 
-TEST(PolicyTab, TheTinyCheckpointLearned) {
-  const Fixture& f = fixture();
-  std::printf("attention loss %.3f -> %.3f, %.1f s\n", f.first_attention, f.last_attention, f.seconds);
-  EXPECT_LT(f.last_attention, 0.5 * f.first_attention);
-}
-
 TEST(PolicyTab, ArgmaxIsPolicyActOnTheSceneAndTheExportIsInkctlsPicture) {
   const Fixture& f = fixture();
   SceneDocument doc;
@@ -119,12 +119,25 @@ TEST(PolicyTab, ArgmaxIsPolicyActOnTheSceneAndTheExportIsInkctlsPicture) {
   EXPECT_EQ(got.place_bin, want.place_bin);
   EXPECT_EQ(got.action.pick.x, want.action.pick.x);
   EXPECT_EQ(got.action.place.yaw, want.action.place.yaw);
+  // The checkpoint learned: its loss halved and it picks the demonstrated obstacle (59 x 110 mm,
+  // 36 mm high: about 1.4 % of the workspace), not the table.
+  const ink::FusedHeightmap& o = f.obs;
+  const float under =
+      o.at(int(got.action.pick.x / o.resolution), int(got.action.pick.y / o.resolution));
+  std::printf(
+      "attention loss %.3f -> %.3f in %.1f s; %.0f mm under the pick, %.0f mm from the "
+      "demonstration's\n",
+      f.first_attention, f.last_attention, f.seconds, under * 1000,
+      1000 * std::hypot(got.action.pick.x - f.oracle.pick.x, got.action.pick.y - f.oracle.pick.y));
+  EXPECT_LT(f.last_attention, 0.5 * f.first_attention);
+  EXPECT_GT(under, 0.03);
   // What the tab shows is that decision: pick map, 8 rotations, the large view at its bin.
   EXPECT_EQ(tab.shown()->pick.p, want.pick.p);
   EXPECT_EQ(tab.rotation(), want.place_bin);
-  EXPECT_FALSE(tab.pickCanvas()->picture().isNull());
-  EXPECT_FALSE(tab.placeCanvas()->picture().isNull());
-  for (int b = 0; b < 8; ++b) EXPECT_FALSE(tab.rotationCanvas(b)->picture().isNull()) << b;
+  EXPECT_FALSE(tab.pickView()->canvas()->picture().isNull());
+  EXPECT_FALSE(tab.placeView()->canvas()->picture().isNull());
+  for (int b = 0; b < 8; ++b)
+    EXPECT_FALSE(tab.placeView()->rotationCanvas(b)->picture().isNull()) << b;
   // The readout at the argmax: rank 1, and its world position in mm.
   const QString r = tab.readout(want.pick_pixel.col, want.pick_pixel.row, -1);
   EXPECT_TRUE(r.contains("rank 1 of 1200")) << r.toStdString();
@@ -148,19 +161,22 @@ TEST(PolicyTab, ClickingAPixelChangesThePlaceHeatmaps) {
   tab.show();
   ASSERT_TRUE(loadAndInfer(tab));
   const ink::PolicyOutput before = *tab.shown();
-  const QImage placeBefore = tab.placeCanvas()->picture();
+  const QImage placeBefore = tab.placeView()->canvas()->picture();
   const int cols = before.pick.cols, rows = before.pick.rows;
-  const int c = (before.pick_pixel.col + cols / 2) % cols, r = (before.pick_pixel.row + rows / 3) % rows;
-  PolicyCanvas* canvas = tab.pickCanvas();
+  const int c = (before.pick_pixel.col + cols / 2) % cols,
+            r = (before.pick_pixel.row + rows / 3) % rows;
+  PolicyCanvas* canvas = tab.pickView()->canvas();
   QTest::mouseClick(canvas, Qt::LeftButton, Qt::NoModifier, canvas->widgetPoint(c, r));
-  ASSERT_TRUE(test::wait_until([&] {
-    return tab.shown()->pick_pixel.col == c && tab.shown()->pick_pixel.row == r && !tab.busy();
-  }, 60000));
+  ASSERT_TRUE(test::wait_until(
+      [&] {
+        return tab.shown()->pick_pixel.col == c && tab.shown()->pick_pixel.row == r && !tab.busy();
+      },
+      60000));
   const ink::PolicyOutput& now = *tab.shown();
   EXPECT_NE(now.place[0].p, before.place[0].p);
   EXPECT_EQ(now.pick.p, before.pick.p);  // the attention is unchanged
   EXPECT_EQ(tab.decision()->pick_pixel.col, before.pick_pixel.col);
-  EXPECT_NE(tab.placeCanvas()->picture(), placeBefore);
+  EXPECT_NE(tab.placeView()->canvas()->picture(), placeBefore);
   // The same as core's decision for that pick.
   const ink::PolicyOutput want = ink::load_policy(f.checkpoint).act(f.obs, {c, r});
   EXPECT_EQ(now.place_bin, want.place_bin);
@@ -172,11 +188,11 @@ TEST(PolicyTab, ClickingAPixelChangesThePlaceHeatmaps) {
   // Back to the argmax; the log scale changes the picture, not the decision.
   tab.useArgmaxPick();
   EXPECT_EQ(tab.shown()->place[0].p, before.place[0].p);
-  const QImage sqrtPick = tab.pickCanvas()->picture();
+  const QImage sqrtPick = tab.pickView()->canvas()->picture();
   tab.setScale(ink::HeatScale::Log);
-  EXPECT_NE(tab.pickCanvas()->picture(), sqrtPick);
+  EXPECT_NE(tab.pickView()->canvas()->picture(), sqrtPick);
   tab.setOpacity(0);  // the bare colormap
-  const QImage bare = tab.pickCanvas()->picture();
+  const QImage bare = tab.pickView()->canvas()->picture();
   EXPECT_EQ(bare.pixelColor(0, bare.height() - 1).red(), f.obs.rgb[0]);
 }
 
@@ -203,15 +219,15 @@ TEST(PolicyTab, StepRunsThePolicyInTheSimulationAndUpdatesObservationAndWorld) {
   EXPECT_NE(ink::serialize_scene(worlds[1]), ink::serialize_scene(worlds[0]));
   // The executed action is the policy's decision on the reset observation (= the scene's).
   const ink::PolicyOutput first = ink::load_policy(f.checkpoint).act(f.obs);
-  ASSERT_EQ(tab.episodeActions().size(), 1u);
-  EXPECT_EQ(tab.episodeActions()[0].pick.x, first.action.pick.x);
-  EXPECT_EQ(tab.episodeActions()[0].place.yaw, first.action.place.yaw);
+  ASSERT_EQ(tab.episode()->actions().size(), 1u);
+  EXPECT_EQ(tab.episode()->actions()[0].pick.x, first.action.pick.x);
+  EXPECT_EQ(tab.episode()->actions()[0].place.yaw, first.action.place.yaw);
   EXPECT_EQ(sim.stepStatus(0).isEmpty(), false);
   // The observation shown now is the one after the step.
   EXPECT_NE(tab.observation()->rgb, f.obs.rgb);
   // remove-obstacle has one step: the episode is done and its reward shown.
-  ASSERT_TRUE(tab.finalReward().has_value());
-  EXPECT_EQ(*tab.finalReward(), sim.reward());
+  ASSERT_TRUE(tab.episode()->finalReward().has_value());
+  EXPECT_EQ(*tab.episode()->finalReward(), sim.reward());
   // Use as plan hands exactly the executed action to the Plan dock.
   std::vector<std::vector<ink::Action>> plans;
   QObject::connect(&tab, &PolicyTab::planRequested,
@@ -249,8 +265,8 @@ TEST(PolicyTab, BadFilesAreReportedWithTheirNameAndNothingIsLost) {
   EXPECT_EQ(tab.checkpointPath(), q(f.checkpoint));
   // An observation file: the demonstration's first step; a truncated one is refused by name.
   tab.loadObservationFile(q(f.demo));
-  ASSERT_TRUE(test::wait_until([&] { return tab.observation() && tab.decision() && !tab.busy(); },
-                               60000));
+  ASSERT_TRUE(
+      test::wait_until([&] { return tab.observation() && tab.decision() && !tab.busy(); }, 60000));
   EXPECT_EQ(tab.source(), PolicyTab::Source::File);
   EXPECT_EQ(tab.observation()->height, f.obs.height);
   const QString cut = dir.filePath(q(ink::demo_file_name(2)));

@@ -93,6 +93,43 @@ TEST(SimulationPanel, ActionsFromAFileRunInsteadOfTheOracle) {
   EXPECT_TRUE(panel.done());
 }
 
+TEST(SimulationPanel, AnExternalAgentStepsTheEpisodeAndSeesEachObservation) {
+  SceneDocument doc;
+  doc.reset(ink::load_scene(test::scene_file("remove-obstacle.json")), QString());
+  SimulationPanel panel(&doc);
+  std::vector<int> observed;
+  QObject::connect(&panel, &SimulationPanel::observed, [&](const ink::FusedHeightmap& m, int step) {
+    EXPECT_EQ(&m, panel.latestObservation().get());
+    observed.push_back(step);
+  });
+  QStringList messages;
+  QObject::connect(&panel, &SimulationPanel::message, [&](const QString& m) { messages << m; });
+  panel.stepWith({});  // no episode yet: refused, nothing runs
+  EXPECT_FALSE(panel.busy());
+  ASSERT_EQ(messages.size(), 1);
+  EXPECT_TRUE(messages[0].contains("Reset first")) << messages[0].toStdString();
+  panel.resetEpisode();
+  ASSERT_TRUE(test::wait_until([&] { return !panel.busy(); }, 120000));
+  EXPECT_TRUE(panel.episodeRunning());
+  ASSERT_NE(panel.latestObservation(), nullptr);
+  const auto first = panel.latestObservation();
+  // The agent here is the oracle's action, computed outside the panel.
+  ink::Environment env;
+  env.reset(doc.scene(), 0);
+  ink::Action a;
+  ASSERT_TRUE(env.oracle_action(&a));
+  panel.stepWith(a);
+  ASSERT_TRUE(test::wait_until([&] { return !panel.busy(); }, 120000));
+  EXPECT_EQ(panel.stepStatus(0), "ok / ok");
+  EXPECT_TRUE(panel.done());
+  EXPECT_FALSE(panel.episodeRunning());
+  EXPECT_EQ(observed, (std::vector<int>{0, 1}));
+  EXPECT_NE(panel.latestObservation()->height, first->height);  // the obstacle moved
+  panel.stepWith(a);                                            // the episode is done
+  EXPECT_FALSE(panel.busy());
+  EXPECT_EQ(observed.size(), 2u);
+}
+
 TEST(SimulationPanel, BadActionsFileIsReportedAndKeepsTheOracle) {
   SceneDocument doc;
   SimulationPanel panel(&doc);
