@@ -44,9 +44,9 @@ printf '{"format": "inkstudio-scene", "version": 1, "objects": [{"id": "a", "kin
 shot load-error 4 "$tmp/bad.json"
 shot 3d 12 "$scene" --tab 3D
 
-# The Policy tab needs a checkpoint: a quick-profile policy trained for 60 iterations on one
-# oracle demonstration of remove-obstacle (about 2 minutes on a loaded 2-core machine; cached in
-# BUILD_DIR/screenshots-policy, delete it to retrain).
+# The Policy tab needs a checkpoint: a quick-profile policy trained for 150 iterations on one
+# oracle demonstration of remove-obstacle (3 minutes on an idle 2-core machine, 19 at a load of
+# 8; cached in BUILD_DIR/screenshots-policy, delete it to retrain).
 export OMP_WAIT_POLICY=PASSIVE
 inkctl="$build/app/inkctl/inkctl"
 pol="$build/screenshots-policy"
@@ -54,7 +54,7 @@ if [ ! -f "$pol/run/checkpoint.inkckpt" ]; then
   rm -rf "$pol"
   "$inkctl" demos --task remove-obstacle --n 1 --out "$pol/demos" >/dev/null
   "$inkctl" train --data "$pol/demos/remove-obstacle" --out "$pol/run" \
-    --profile quick --iters 60 --checkpoint-every 0 >/dev/null 2>&1
+    --profile quick --iters 150 --checkpoint-every 50 >/dev/null 2>&1
 fi
 shot policy 30 "$root/scenes/remove-obstacle.json" --tab Policy \
   --policy "$pol/run/checkpoint.inkckpt"

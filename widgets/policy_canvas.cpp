@@ -8,7 +8,8 @@
 namespace ink::widgets {
 namespace {
 
-constexpr int kBarWidth = 74;  ///< room for the colour bar and its labels
+constexpr int kBarWidth = 74;     ///< room for the colour bar and its labels
+constexpr int kTitleHeight = 16;  ///< the title's strip above the picture
 
 }  // namespace
 
@@ -62,7 +63,8 @@ void PolicyCanvas::setTitle(const QString& title) {
 
 QRectF PolicyCanvas::target() const {
   if (picture_.isNull()) return {};
-  const QRectF area = QRectF(rect()).adjusted(2, 2, -(bar_ ? kBarWidth : 2), -2);
+  const QRectF area = QRectF(rect()).adjusted(2, title_.isEmpty() ? 2 : kTitleHeight + 2,
+                                              -(bar_ ? kBarWidth : 2), -2);
   const QSizeF pic(picture_.size());
   // Whole screen pixels per picture pixel when at least two fit, else fit exactly.
   const double k = std::floor(std::min(area.width() / pic.width(), area.height() / pic.height()));
@@ -131,22 +133,30 @@ void PolicyCanvas::paintEvent(QPaintEvent*) {
         p.setPen(QPen(m.colour, 2));
       }
     }
-    if (!m.label.isEmpty()) {
-      p.setPen(Qt::black);
-      p.drawText(c + QPointF(9, -6), m.label);
-      p.setPen(m.colour);
-      p.drawText(c + QPointF(8, -7), m.label);
-    }
   }
-  if (!title_.isEmpty()) {
-    const QRectF tr(t.left() + 3, t.top() + 3, QFontMetrics(small).horizontalAdvance(title_) + 8,
-                    16);
-    p.fillRect(tr, QColor(0, 0, 0, 150));
-    p.setPen(QColor(240, 240, 240));
-    p.drawText(tr, Qt::AlignCenter, title_);
+  // Labels, the last marker's first (it is drawn on top); one that would overlap a label
+  // already drawn is left out, so neighbouring top picks stay readable.
+  std::vector<QPointF> placed;
+  for (auto it = markers_.rbegin(); it != markers_.rend(); ++it) {
+    const QPointF c = toWidget(it->at);
+    const bool crowded = std::any_of(placed.begin(), placed.end(), [&](const QPointF& q) {
+      return std::abs(q.x() - c.x()) < 14 && std::abs(q.y() - c.y()) < 12;
+    });
+    if (it->label.isEmpty() || crowded) continue;
+    placed.push_back(c);
+    p.setPen(Qt::black);
+    p.drawText(c + QPointF(9, -6), it->label);
+    p.setPen(it->colour);
+    p.drawText(c + QPointF(8, -7), it->label);
+  }
+  if (!title_.isEmpty()) {  // in its strip above the picture
+    const QRectF tr(t.left(), t.top() - kTitleHeight - 1, width() - t.left(), kTitleHeight);
+    p.setPen(QColor(235, 235, 235));
+    p.drawText(tr, Qt::AlignLeft | Qt::AlignVCenter,
+               QFontMetrics(small).elidedText(title_, Qt::ElideRight, int(tr.width())));
   }
   if (bar_) {
-    const QRectF br(width() - kBarWidth + 8, t.top() + 8, 14, std::max(20.0, t.height() - 16));
+    const QRectF br(width() - kBarWidth + 8, t.top() + 6, 14, std::max(20.0, t.height() - 26));
     QImage bar(1, 256, QImage::Format_RGB32);
     for (int i = 0; i < 256; ++i) {
       std::uint8_t c[3];

@@ -5,6 +5,7 @@
 // runs the policy's action in the Simulation tab's environment; bad files are reported.
 #include <gtest/gtest.h>
 
+#include <QElapsedTimer>
 #include <QFile>
 #include <QSignalSpy>
 #include <QTemporaryDir>
@@ -189,7 +190,11 @@ TEST(PolicyTab, ClickingAPixelChangesThePlaceHeatmaps) {
   tab.useArgmaxPick();
   EXPECT_EQ(tab.shown()->place[0].p, before.place[0].p);
   const QImage sqrtPick = tab.pickView()->canvas()->picture();
-  tab.setScale(ink::HeatScale::Log);
+  QElapsedTimer clock;
+  clock.start();
+  tab.setScale(ink::HeatScale::Log);  // redraws the 10 pictures on the GUI thread
+  std::printf("scale change (pick, large place and 8 small pictures): %lld ms\n",
+              static_cast<long long>(clock.elapsed()));
   EXPECT_NE(tab.pickView()->canvas()->picture(), sqrtPick);
   tab.setOpacity(0);  // the bare colormap
   const QImage bare = tab.pickView()->canvas()->picture();
