@@ -129,7 +129,9 @@ void PlaceView::render() {
   big_->setMarkers(marks, {{pixelCentre(o.pick_pixel), o.action.pick.yaw, reach, kChosenColour},
                            {pixelCentre(best), o.action.pick.yaw + angle, reach, kPlaceColour}});
   for (int i = 0; i < int(small_.size()) && i < k; ++i) {
-    small_[i]->setPicture(toImage(ink::heat_over_colormap(*obs_, o.place[i], mx, scale_, opacity_)),
+    // Thumbnails at the map's own resolution (they are shown small).
+    small_[i]->setPicture(toImage(ink::heat_over_colormap(*obs_, o.place[i], mx, scale_, opacity_,
+                                                          obs_->cols / cols)),
                           cols, rows);
     small_[i]->setTitle(
         QString("%1%2: %3").arg(i == b ? "\u25b6 " : "").arg(i).arg(degrees(ink::bin_angle(i, k))));

@@ -8,10 +8,6 @@
 namespace ink {
 namespace {
 
-std::uint8_t to_byte(double v) {
-  return static_cast<std::uint8_t>(std::lround(255 * std::clamp(v, 0.0, 1.0)));
-}
-
 /// Sets the pixel to cyan where a 7-pixel cross centred on `mark` passes (map pixels).
 bool on_cross(int col, int row, Pixel mark) {
   return (row == mark.row && std::abs(col - mark.col) <= 3) ||
@@ -104,18 +100,27 @@ float heat_max(const std::vector<Heatmap>& maps) {
 }
 
 RgbImage heat_over_colormap(const FusedHeightmap& obs, const Heatmap& m, float max, HeatScale scale,
-                            double opacity) {
-  RgbImage img(obs.cols, obs.rows);
-  const int s = m.cols > 0 ? std::max(1, obs.cols / m.cols) : 1;
-  const double a = std::clamp(opacity, 0.0, 1.0);
-  for (int r = 0; r < obs.rows; ++r)
-    for (int c = 0; c < obs.cols; ++c) {
+                            double opacity, int step) {
+  step = std::max(1, step);
+  RgbImage img(obs.cols / step, obs.rows / step);
+  const int s =
+      m.cols > 0 ? std::max(1, obs.cols / m.cols) : 1;  // observation pixels per map pixel
+  const int a = static_cast<int>(std::lround(255 * std::clamp(opacity, 0.0, 1.0)));
+  // The heat colour of each map pixel once, then an integer blend per picture pixel.
+  std::vector<std::uint8_t> heat(static_cast<std::size_t>(m.cols) * m.rows * 3, 0);
+  for (std::size_t i = 0; i < m.p.size(); ++i)
+    heat_color(heat_level(m.p[i], max, scale), &heat[3 * i]);
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const int r = y * step, c = x * step;  // the block's first observation pixel
       const std::uint8_t* src = &obs.rgb[(static_cast<std::size_t>(r) * obs.cols + c) * 3];
-      std::uint8_t* d = img.at(c, obs.rows - 1 - r);
-      std::uint8_t heat[3] = {0, 0, 0};
       const int mc = c / s, mr = r / s;
-      if (mc < m.cols && mr < m.rows) heat_color(heat_level(m.at(mc, mr), max, scale), heat);
-      for (int q = 0; q < 3; ++q) d[q] = to_byte(((1 - a) * src[q] + a * heat[q]) / 255.0);
+      const std::uint8_t* h = mc < m.cols && mr < m.rows
+                                  ? &heat[(static_cast<std::size_t>(mr) * m.cols + mc) * 3]
+                                  : nullptr;
+      std::uint8_t* d = img.at(x, img.height - 1 - y);
+      for (int q = 0; q < 3; ++q)
+        d[q] = static_cast<std::uint8_t>(((255 - a) * src[q] + a * (h ? h[q] : 0) + 127) / 255);
     }
   return img;
 }

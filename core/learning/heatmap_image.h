@@ -48,10 +48,12 @@ float heat_max(const Heatmap& m);
 float heat_max(const std::vector<Heatmap>& maps);
 
 /// Heat of `m` (levels against `max`) blended over the colormap of `obs`:
-/// (1 - opacity) * colour + opacity * heat, one picture pixel per observation pixel (a map
-/// pixel covers obs.cols / m.cols of them), +y up.
+/// (1 - opacity) * colour + opacity * heat (opacity in 1/255 steps), one picture pixel per
+/// `step` x `step` observation pixels (the colormap read at each block's first pixel; 1 = full
+/// resolution, obs.cols / m.cols = the map's own, for thumbnails), +y up. A map pixel covers
+/// obs.cols / m.cols observation pixels; an empty map gives the colormap dimmed by the opacity.
 RgbImage heat_over_colormap(const FusedHeightmap& obs, const Heatmap& m, float max, HeatScale scale,
-                            double opacity);
+                            double opacity, int step = 1);
 
 /// The overview of one decision: the pick heatmap over the dimmed colormap, zoomed 4x, and the k
 /// place heatmaps below as small multiples (4 per row), each read on the sqrt scale against its

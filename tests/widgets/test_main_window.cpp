@@ -15,8 +15,11 @@
 
 #include "app/inkstudio/main_window.h"
 #include "core/scene/scene_io.h"
+#include "core/sim/environment.h"
 #include "tests/widgets/widget_test_util.h"
 #include "widgets/hardware_dock.h"
+#include "widgets/plan_dock.h"
+#include "widgets/policy_tab.h"
 #include "widgets/properties_panel.h"
 #include "widgets/scene_editor.h"
 #include "widgets/validation_panel.h"
@@ -111,6 +114,21 @@ TEST(MainWindow, TabsDocksMenusAndExtensionPoints) {
   const QStringList view = menu_texts(menu(w, "View"));
   for (const char* d : {"Properties", "Validation", "Log", "Plan", "Hardware", "Extra"})
     EXPECT_TRUE(view.contains(d)) << d;
+}
+
+TEST(MainWindow, PolicyActionsBecomeThePlanDocksPlan) {
+  clearRecovery();
+  MainWindow w;
+  ASSERT_TRUE(w.openFile(QString::fromStdString(test::scene_file("remove-obstacle.json")), false));
+  ink::Environment env;
+  env.reset(w.document()->scene(), 0);
+  ink::Action a;
+  ASSERT_TRUE(env.oracle_action(&a));
+  // What the Policy tab's "Use as plan" emits: the plan dock plans the scene with that action.
+  emit w.policyTab()->planRequested({a}, "policy test.inkckpt (1 executed)");
+  ASSERT_TRUE(
+      test::wait_until([&] { return w.planDock()->hasPlan() && !w.planDock()->busy(); }, 60000));
+  EXPECT_FALSE(w.planDock()->plan().steps.empty());
 }
 
 TEST(MainWindow, TitleShowsFileAndModifiedMark) {

@@ -182,6 +182,14 @@ TEST(PolicyTab, ClickingAPixelChangesThePlaceHeatmaps) {
   const ink::PolicyOutput want = ink::load_policy(f.checkpoint).act(f.obs, {c, r});
   EXPECT_EQ(now.place_bin, want.place_bin);
   EXPECT_EQ(now.place_pixel.col, want.place_pixel.col);
+  // Two quick clicks: the newer supersedes the older, whose result is never shown.
+  int shownPicks = 0;
+  QObject::connect(&tab, &PolicyTab::inferred, [&] { ++shownPicks; });
+  tab.choosePick(0, 0);
+  tab.choosePick(c, (r + 1) % rows);
+  ASSERT_TRUE(test::wait_until([&] { return !tab.busy(); }, 60000));
+  EXPECT_EQ(shownPicks, 1);
+  EXPECT_EQ(tab.shown()->pick_pixel.row, (r + 1) % rows);
   // Hovering reads the pixel under the mouse.
   test::hover(canvas, canvas->widgetPoint(c, r));
   EXPECT_TRUE(tab.readoutText().contains(QString("pixel (%1, %2)").arg(c).arg(r)))

@@ -66,6 +66,13 @@ TEST(HeatmapImage, HeatOverTheColormapHasYUp) {
   EXPECT_EQ(full.at(4, 6 - 1 - 2)[2], 255);  // white
   EXPECT_EQ(full.at(5, 6 - 1 - 3)[2], 255);
   EXPECT_EQ(full.at(3, 6 - 1 - 2)[0], 0);  // black next to it
+  // Thumbnails at the map's resolution: one picture pixel per map pixel, still +y up.
+  const RgbImage thumb = heat_over_colormap(obs, hot, 1, HeatScale::Linear, 1, 2);
+  ASSERT_EQ(thumb.width, 4);
+  ASSERT_EQ(thumb.height, 3);
+  EXPECT_EQ(thumb.at(2, 3 - 1 - 1)[2], 255);
+  const RgbImage half = heat_over_colormap(obs, m, 1, HeatScale::Linear, 0.5, 2);
+  EXPECT_EQ(half.at(3, 0)[0], (128 * 60 + 127) / 255);  // the block (6, 4)'s colour, halved
 }
 
 TEST(HeatmapImage, OverviewMarksBothArgmaxes) {
