@@ -267,6 +267,9 @@ void PolicyTab::loadCheckpoint(const QString& path) {
       config_->setToolTip(path);
       setStatus("loaded " + path);
       emit checkpointLoaded(true, path);
+      decision_.reset();  // the old policy's: gone until this one has decided
+      decisionFor_ = nullptr;
+      setShown(nullptr);
       infer();
     };
   });

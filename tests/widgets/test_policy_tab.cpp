@@ -89,6 +89,17 @@ std::string bytes(const QString& path) {
   return f.open(QIODevice::ReadOnly) ? f.readAll().toStdString() : std::string();
 }
 
+/// A shown tab on the fixture's scene (its document source), without a simulation.
+struct ShownTab {
+  SceneDocument doc;
+  PolicyTab tab{&doc, nullptr};
+  ShownTab() {
+    doc.reset(fixture().scene, QString());
+    tab.resize(1400, 900);
+    tab.show();
+  }
+};
+
 /// Loads the fixture's checkpoint and waits for the decision on the document's scene.
 bool loadAndInfer(PolicyTab& tab) {
   tab.loadCheckpoint(q(fixture().checkpoint));
@@ -97,11 +108,8 @@ bool loadAndInfer(PolicyTab& tab) {
 
 TEST(PolicyTab, ArgmaxIsPolicyActOnTheSceneAndTheExportIsInkctlsPicture) {
   const Fixture& f = fixture();
-  SceneDocument doc;
-  doc.reset(f.scene, QString());
-  PolicyTab tab(&doc, nullptr);
-  tab.resize(1400, 900);
-  tab.show();
+  ShownTab shown;
+  PolicyTab& tab = shown.tab;
   ASSERT_TRUE(loadAndInfer(tab)) << tab.statusText().toStdString();
   EXPECT_TRUE(tab.configText().contains("task remove-obstacle")) << tab.configText().toStdString();
   EXPECT_TRUE(tab.configText().contains("net tiny"));
@@ -155,11 +163,8 @@ TEST(PolicyTab, ArgmaxIsPolicyActOnTheSceneAndTheExportIsInkctlsPicture) {
 
 TEST(PolicyTab, ClickingAPixelChangesThePlaceHeatmaps) {
   const Fixture& f = fixture();
-  SceneDocument doc;
-  doc.reset(f.scene, QString());
-  PolicyTab tab(&doc, nullptr);
-  tab.resize(1400, 900);
-  tab.show();
+  ShownTab shown;
+  PolicyTab& tab = shown.tab;
   ASSERT_TRUE(loadAndInfer(tab));
   const ink::PolicyOutput before = *tab.shown();
   const QImage placeBefore = tab.placeView()->canvas()->picture();
