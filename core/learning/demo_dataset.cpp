@@ -206,7 +206,10 @@ void write_report(const std::string& file, const DemoOptions& o, const DemoRepor
 DemoReport generate_demos(Environment& env, const DemoOptions& o, const std::string& out_dir,
                           const ProgressFn& progress, const CancelToken* cancel) {
   const std::string dir = out_dir + "/" + o.task;
-  std::filesystem::create_directories(dir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir, ec))
+    throw Error(dir, "", "cannot create the folder" + (ec ? ": " + ec.message() : std::string()));
   const std::string report_file = dir + "/demos.json";
   std::set<std::uint64_t> known_rejected, known_no_scene;
   if (std::filesystem::exists(report_file)) {

@@ -7,10 +7,13 @@
 #include "core/learning/evaluator.h"
 #include "core/scene/scene_io.h"
 #include "core/util/atomic_file.h"
+#include "core/util/csv_file.h"
 #include "core/util/error.h"
 
 namespace ink {
 namespace {
+
+constexpr char kTableHeader[] = "task,row,demos,mean_reward,std_error,episodes,paper";
 
 std::string cell_file(const TableOptions& o, const std::string& task, const std::string& row) {
   return o.out_dir + "/cells/" + task + "_" + row + ".json";
@@ -72,6 +75,14 @@ double paper_reward(const std::string& task, int demos) {
                         : -1;
 }
 
+std::string table_demos_dir(const std::string& out_dir, const std::string& task) {
+  return out_dir + "/demos/" + task;
+}
+
+std::string table_run_dir(const std::string& out_dir, const std::string& task, int demos) {
+  return out_dir + "/runs/" + task + "_n" + std::to_string(demos);
+}
+
 bool run_paper_table(const TableOptions& o, const ProgressFn& progress, const CancelToken* cancel) {
   std::filesystem::create_directories(o.out_dir + "/cells");
   Environment env;
@@ -122,10 +133,9 @@ bool run_paper_table(const TableOptions& o, const ProgressFn& progress, const Ca
         ++done;
         continue;
       }
-      const DemoDataset ds = DemoDataset::load(o.out_dir + "/demos/" + task, n);
-      if (ds.size() == 0)
-        throw Error(o.out_dir + "/demos/" + task, "", "no demonstrations accepted");
-      const std::string run = o.out_dir + "/runs/" + task + "_" + row;
+      const DemoDataset ds = DemoDataset::load(table_demos_dir(o.out_dir, task), n);
+      if (ds.size() == 0) throw Error(table_demos_dir(o.out_dir, task), "", "no demonstrations accepted");
+      const std::string run = table_run_dir(o.out_dir, task, n);
       TrainConfig tc;
       tc.policy = o.profile.policy;
       tc.policy.threads = o.threads;
@@ -167,7 +177,7 @@ void write_paper_table(const TableOptions& o) {
   md << "\n|---|---|";
   for (std::size_t i = 0; i < demos.size(); ++i) md << "---|";
   md << "\n";
-  csv << "task,row,demos,mean_reward,std_error,episodes,paper\n";
+  csv << kTableHeader << "\n";
   for (const std::string& task : tasks_of(o)) {
     md << "| " << task << " | learned (" << o.profile.name << ") |";
     for (int n : demos) {
@@ -202,6 +212,30 @@ void write_paper_table(const TableOptions& o) {
   std::filesystem::create_directories(o.out_dir);
   write_file_atomic(o.out_dir + "/table.md", md.str());
   write_file_atomic(o.out_dir + "/table.csv", csv.str());
+}
+
+std::vector<TableRow> read_paper_table(const std::string& out_dir) {
+  const std::string file = out_dir + "/table.csv";
+  std::vector<TableRow> rows;
+  read_csv(file, kTableHeader, [&](const std::vector<std::string>& f, const std::string& where) {
+    TableRow r;
+    r.task = f[0];
+    r.row = f[1];
+    if (r.row != "learned" && r.row != "oracle" && r.row != "random")
+      throw Error(file, where, "row: expected learned, oracle or random: " + r.row);
+    if (r.row == "learned") {
+      const double d = csv_number(file, where, "demos", f[2]);
+      if (!(d >= 1 && d < 1e9) || d != static_cast<int>(d))
+        throw Error(file, where, "demos: expected a positive integer: " + f[2]);
+      r.demos = static_cast<int>(d);
+    }
+    r.mean_reward = csv_number(file, where, "mean_reward", f[3]);
+    r.std_error = csv_number(file, where, "std_error", f[4]);
+    r.episodes = static_cast<int>(csv_number(file, where, "episodes", f[5]));
+    r.paper = r.row == "learned" ? paper_reward(r.task, r.demos) : -1;
+    rows.push_back(r);
+  });
+  return rows;
 }
 
 }  // namespace ink

@@ -45,6 +45,11 @@ struct TableOptions {
   bool references = true;  ///< oracle and random rows
 };
 
+/// Folder layout of a table run (the Training dock uses the same): demonstrations of a task
+/// in OUT/demos/<task>/, the training run on its first n in OUT/runs/<task>_n<n>/.
+std::string table_demos_dir(const std::string& out_dir, const std::string& task);
+std::string table_run_dir(const std::string& out_dir, const std::string& task, int demos);
+
 /// Runs (or resumes) every missing cell, then writes out_dir/table.md and table.csv.
 /// Returns false when cancelled (finished cells stay).
 bool run_paper_table(const TableOptions& options, const ProgressFn& progress = {},
@@ -52,5 +57,18 @@ bool run_paper_table(const TableOptions& options, const ProgressFn& progress = {
 
 /// Writes table.md / table.csv from the cell files present (missing cells shown as "-").
 void write_paper_table(const TableOptions& options);
+
+/// One row of table.csv: a learned cell (demos >= 1) or a reference row (oracle, random;
+/// demos 0).
+struct TableRow {
+  std::string task, row;  ///< row: "learned", "oracle" or "random"
+  int demos = 0;
+  double mean_reward = 0, std_error = 0;
+  int episodes = 0;
+  double paper = -1;  ///< paper_reward(task, demos), negative where the paper has none
+};
+/// Reads OUT/table.csv as write_paper_table writes it. Throws ink::Error(file, "line N",
+/// reason) on a missing file, a wrong header or a malformed row.
+std::vector<TableRow> read_paper_table(const std::string& out_dir);
 
 }  // namespace ink

@@ -4,12 +4,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <cerrno>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <sstream>
 
 #include "core/learning/binary_file.h"
 #include "core/util/atomic_file.h"
+#include "core/util/csv_file.h"
 #include "core/util/error.h"
 
 namespace ink {
@@ -28,29 +32,46 @@ std::string file_name(const std::string& p) {
   return std::filesystem::path(p).filename().string();
 }
 
+constexpr char kLossHeader[] = "iteration,attention_loss,transport_loss,seconds";
+
 std::string loss_csv(const std::vector<LossRow>& rows) {
   std::ostringstream os;
-  os << "iteration,attention_loss,transport_loss,seconds\n";
+  os << kLossHeader << "\n";
   os.precision(9);
   for (const LossRow& r : rows)
     os << r.iteration << "," << r.attention << "," << r.transport << "," << r.seconds << "\n";
   return os.str();
 }
 
-std::vector<LossRow> read_loss_csv(const std::string& file, int up_to) {
-  std::vector<LossRow> rows;
-  if (!std::filesystem::exists(file)) return rows;
-  std::istringstream is(read_file(file, std::size_t(1) << 28));
-  std::string line;
-  std::getline(is, line);
-  while (std::getline(is, line)) {
-    LossRow r;
-    if (std::sscanf(line.c_str(), "%d,%lf,%lf,%lf", &r.iteration, &r.attention, &r.transport,
-                    &r.seconds) == 4 &&
-        r.iteration <= up_to)
-      rows.push_back(r);
+/// The checkpoint's header fields (everything but the weights).
+Checkpoint checkpoint_from_header(const nlohmann::json& h, const std::string& path) {
+  Checkpoint c;
+  auto integer = [&](const char* k) {
+    if (!h.contains(k) || !h[k].is_number_unsigned())
+      throw Error(path, k, "expected an unsigned integer");
+    return h[k].get<std::uint64_t>();
+  };
+  c.iteration = static_cast<int>(integer("iteration"));
+  c.config.iterations = static_cast<int>(integer("iterations"));
+  c.rng_state = integer("rng_state");
+  c.config.seed = integer("seed");
+  c.config.checkpoint_every = static_cast<int>(integer("checkpoint_every"));
+  if (!h.contains("augment") || !h["augment"].is_boolean())
+    throw Error(path, "augment", "expected true or false");
+  c.config.augment = h["augment"].get<bool>();
+  c.config.profile = h.value("profile", "");
+  c.config.policy = policy_config_from_json(h.value("policy", nlohmann::json()), path);
+  if (!h.contains("demos") || !h["demos"].is_array())
+    throw Error(path, "demos", "expected an array of file names");
+  for (const auto& d : h["demos"]) {
+    if (!d.is_string()) throw Error(path, "demos", "expected file names");
+    c.demos.push_back(d.get<std::string>());
   }
-  return rows;
+  if (c.iteration > c.config.iterations)
+    throw Error(path, "iteration", "beyond the run's iterations");
+  for (auto it = h.begin(); it != h.end(); ++it)
+    if (!kKnown.count(it.key())) c.extra[it.key()] = it.value();
+  return c;
 }
 
 }  // namespace
@@ -117,39 +138,88 @@ Checkpoint load_checkpoint(const std::string& path) {
   const binfile::Header bh = binfile::read_header(s, path, kMagic, kCheckpointFormatVersion,
                                                   "inkstudio-checkpoint", "checkpoint");
   std::size_t pos = bh.payload;
-  const nlohmann::json& h = bh.json;
-  Checkpoint c;
-  auto integer = [&](const char* k) {
-    if (!h.contains(k) || !h[k].is_number_unsigned())
-      throw Error(path, k, "expected an unsigned integer");
-    return h[k].get<std::uint64_t>();
-  };
-  c.iteration = static_cast<int>(integer("iteration"));
-  c.config.iterations = static_cast<int>(integer("iterations"));
-  c.rng_state = integer("rng_state");
-  c.config.seed = integer("seed");
-  c.config.checkpoint_every = static_cast<int>(integer("checkpoint_every"));
-  if (!h.contains("augment") || !h["augment"].is_boolean())
-    throw Error(path, "augment", "expected true or false");
-  c.config.augment = h["augment"].get<bool>();
-  c.config.profile = h.value("profile", "");
-  c.config.policy = policy_config_from_json(h.value("policy", nlohmann::json()), path);
-  if (!h.contains("demos") || !h["demos"].is_array())
-    throw Error(path, "demos", "expected an array of file names");
-  for (const auto& d : h["demos"]) {
-    if (!d.is_string()) throw Error(path, "demos", "expected file names");
-    c.demos.push_back(d.get<std::string>());
-  }
-  if (c.iteration > c.config.iterations)
-    throw Error(path, "iteration", "beyond the run's iterations");
+  Checkpoint c = checkpoint_from_header(bh.json, path);
   std::uint64_t wlen = 0;
   if (!get(s, &pos, &wlen) || pos + wlen != s.size())
     throw Error(path, "weights",
                 "truncated or trailing bytes (file has " + std::to_string(s.size()) + " bytes)");
   c.weights = s.substr(pos);
-  for (auto it = h.begin(); it != h.end(); ++it)
-    if (!kKnown.count(it.key())) c.extra[it.key()] = it.value();
   return c;
+}
+
+Checkpoint load_checkpoint_header(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw Error(path, "", std::string("cannot open: ") + std::strerror(errno));
+  // Magic, version and header length first, then just the header.
+  std::string s(16, '\0');
+  f.read(s.data(), 16);
+  s.resize(static_cast<std::size_t>(f.gcount()));
+  std::uint32_t hlen = 0;
+  if (s.size() == 16) {
+    std::memcpy(&hlen, s.data() + 12, 4);
+    std::string h(std::min<std::uint32_t>(hlen, 1u << 24), '\0');
+    f.read(h.data(), static_cast<std::streamsize>(h.size()));
+    h.resize(static_cast<std::size_t>(f.gcount()));
+    s += h;
+  }
+  const binfile::Header bh = binfile::read_header(s, path, kMagic, kCheckpointFormatVersion,
+                                                  "inkstudio-checkpoint", "checkpoint");
+  return checkpoint_from_header(bh.json, path);
+}
+
+std::vector<LossRow> read_loss_log(const std::string& file) {
+  std::vector<LossRow> rows;
+  read_csv(file, kLossHeader, [&](const std::vector<std::string>& f, const std::string& where) {
+    const double it = csv_number(file, where, "iteration", f[0]);
+    LossRow r;
+    r.iteration = std::isfinite(it) && std::fabs(it) < 1e9 ? static_cast<int>(it) : 0;
+    if (r.iteration != it || r.iteration < 1)
+      throw Error(file, where, "iteration: expected a positive integer: " + f[0]);
+    if (!rows.empty() && r.iteration <= rows.back().iteration)
+      throw Error(file, where,
+                  "iteration " + f[0] + " does not follow " + std::to_string(rows.back().iteration));
+    r.attention = csv_number(file, where, "attention_loss", f[1]);
+    r.transport = csv_number(file, where, "transport_loss", f[2]);
+    r.seconds = csv_number(file, where, "seconds", f[3]);
+    rows.push_back(r);
+  });
+  return rows;
+}
+
+std::vector<RunInfo> find_runs(const std::string& dir, int depth) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw Error(dir, "", "not a folder");
+  std::vector<std::string> dirs{dir};
+  std::vector<std::string> level{dir};
+  for (int d = 0; d < depth; ++d) {
+    std::vector<std::string> next;
+    for (const std::string& p : level)
+      for (fs::directory_iterator it(p, ec), end; !ec && it != end; it.increment(ec))
+        if (it->is_directory(ec)) next.push_back(it->path().string());
+    dirs.insert(dirs.end(), next.begin(), next.end());
+    level = std::move(next);
+  }
+  if (ec) throw Error(dir, "", "cannot list: " + ec.message());
+  std::sort(dirs.begin() + 1, dirs.end());
+  std::vector<RunInfo> runs;
+  for (const std::string& d : dirs) {
+    RunInfo r;
+    r.dir = d;
+    r.checkpoint = Trainer::checkpoint_file(d);
+    if (!fs::exists(r.checkpoint, ec)) continue;
+    try {
+      r.header = load_checkpoint_header(r.checkpoint);
+      const std::string log = d + "/loss.csv";
+      if (fs::exists(log, ec))
+        for (const LossRow& l : read_loss_log(log))
+          if (l.iteration == r.header.iteration) r.has_loss = true, r.loss = l;
+    } catch (const std::exception& e) {
+      r.error = e.what();
+    }
+    runs.push_back(std::move(r));
+  }
+  return runs;
 }
 
 Policy load_policy(const std::string& file, int threads) {
@@ -211,7 +281,10 @@ Trainer Trainer::resume(const DemoDataset& demos, const std::string& out_dir, in
   Trainer t(c.config, demos, out_dir, std::move(p));
   t.iteration_ = c.iteration;
   t.rng_ = c.rng_state;
-  t.losses_ = read_loss_csv(out_dir + "/loss.csv", c.iteration);
+  const std::string log = out_dir + "/loss.csv";
+  if (std::filesystem::exists(log))
+    for (const LossRow& r : read_loss_log(log))
+      if (r.iteration <= c.iteration) t.losses_.push_back(r);
   if (!t.losses_.empty()) t.seconds_before_ = t.losses_.back().seconds;
   return t;
 }
@@ -250,13 +323,17 @@ TrainStatus Trainer::run(const ProgressFn& progress, const CancelToken* cancel, 
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     losses_.push_back({iteration_, l.attention, l.transport, seconds_before_ + secs});
+    TrainIteration it;
+    it.losses = losses_.back();
+    it.iterations = config_.iterations;
+    it.rate = (iteration_ - start) / std::max(secs, 1e-9);
+    it.eta = (config_.iterations - iteration_) / std::max(it.rate, 1e-9);
+    if (on_iteration_) on_iteration_(it);
     if (progress) {
-      const double rate = (iteration_ - start) / std::max(secs, 1e-9);
       char buf[160];
       std::snprintf(buf, sizeof buf,
                     "iteration %d/%d: attention %.4f, transport %.4f, %.2f it/s, ETA %.0f s",
-                    iteration_, config_.iterations, l.attention, l.transport, rate,
-                    (config_.iterations - iteration_) / std::max(rate, 1e-9));
+                    iteration_, config_.iterations, l.attention, l.transport, it.rate, it.eta);
       progress(static_cast<double>(iteration_) / config_.iterations, buf);
     }
     if (config_.checkpoint_every > 0 && iteration_ % config_.checkpoint_every == 0 &&

@@ -15,6 +15,7 @@
 // atomically at every checkpoint; a resumed run keeps the rows up to its checkpoint).
 
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -54,6 +55,10 @@ struct Checkpoint {
 /// Writes / reads a checkpoint file (atomic write; validated read, errors name the file).
 void save_checkpoint(const std::string& path, const Checkpoint& c);
 Checkpoint load_checkpoint(const std::string& path);
+/// The checkpoint's header only (config, iteration, demos; `weights` left empty), read
+/// without loading the weights: for listing runs. Same validation and errors as
+/// load_checkpoint for the header.
+Checkpoint load_checkpoint_header(const std::string& path);
 /// Policy from a checkpoint file (weights loaded).
 Policy load_policy(const std::string& checkpoint_file, int threads = 2);
 
@@ -62,6 +67,35 @@ struct LossRow {
   int iteration = 0;
   double attention = 0, transport = 0, seconds = 0;
 };
+
+/// Reads a loss log (OUT/loss.csv). Throws ink::Error(file, "line N", reason) on a missing
+/// or unreadable file, a wrong header, a malformed row or iterations that do not increase.
+std::vector<LossRow> read_loss_log(const std::string& file);
+
+/// One finished training iteration, as Trainer::run reports it to its iteration callback.
+struct TrainIteration {
+  LossRow losses;      ///< iteration, the two losses, training seconds including earlier sessions
+  int iterations = 0;  ///< the run's total
+  double rate = 0;     ///< iterations per second in this session
+  double eta = 0;      ///< seconds left at that rate
+};
+/// Called on the training thread after every iteration.
+using IterationFn = std::function<void(const TrainIteration&)>;
+
+/// A training run found in a folder (find_runs).
+struct RunInfo {
+  std::string dir;         ///< the run folder
+  std::string checkpoint;  ///< dir/checkpoint.inkckpt
+  Checkpoint header;       ///< load_checkpoint_header (valid when error is empty)
+  bool has_loss = false;   ///< the loss log has the checkpoint's iteration
+  LossRow loss;            ///< that row of dir/loss.csv
+  std::string error;       ///< the one-line error of an unreadable checkpoint or loss log
+};
+/// The runs under `dir`: dir itself and its sub-folders down to `depth` levels (an `inkctl
+/// table` folder keeps its runs in runs/<task>_n<N>/) that hold a checkpoint, sorted by path.
+/// A bad checkpoint or loss log is listed with its error, never thrown. Throws ink::Error
+/// when `dir` is not a readable folder.
+std::vector<RunInfo> find_runs(const std::string& dir, int depth = 2);
 
 /// Outcome of Trainer::run.
 enum class TrainStatus { Finished, Cancelled, Stopped };
@@ -85,6 +119,9 @@ class Trainer {
   /// ETA s".
   TrainStatus run(const ProgressFn& progress = {}, const CancelToken* cancel = nullptr,
                   int stop_at = 0);
+  /// Numbers of every iteration (losses, rate, ETA) for live plots; called by run() on its
+  /// thread after each iteration, before `progress`. Empty = none.
+  void set_iteration_callback(IterationFn f) { on_iteration_ = std::move(f); }
 
   int iteration() const { return iteration_; }
   const Policy& policy() const { return policy_; }
@@ -101,6 +138,7 @@ class Trainer {
   std::uint64_t rng_ = 0;
   std::vector<LossRow> losses_;
   double seconds_before_ = 0;  ///< training time of earlier sessions (resume)
+  IterationFn on_iteration_;
 };
 
 /// Labels of a demo step in the learning image of `image` (pick and place pixels, bin of

@@ -4,6 +4,7 @@ add_library(ink_util
   png.cpp
   json_shape.cpp
   json_text.cpp
+  csv_file.cpp
 )
 add_library(ink::util ALIAS ink_util)
 target_include_directories(ink_util PUBLIC ${PROJECT_SOURCE_DIR})

@@ -12,6 +12,7 @@
 #include "core/learning/demo_dataset.h"
 #include "core/learning/evaluator.h"
 #include "core/learning/grasp_yaw.h"
+#include "core/learning/paper_table.h"
 #include "core/learning/trainer.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
@@ -301,6 +302,146 @@ TEST(Learning, OracleAgentSolvesTestEpisodesAndRandomDoesWorse) {
   EXPECT_GT(oracle.mean, 0.9);
   const EvalReport random = evaluate(env, "remove-obstacle", 2, 0, random_agent(1), "random");
   EXPECT_LT(random.mean, oracle.mean);
+}
+
+TEST(Learning, IterationCallbackAndLossLogMatchTheTrainer) {
+  const std::string dir = temp_dir("callback");
+  const std::string demo_dir = dir + "/toy";
+  std::filesystem::create_directories(demo_dir);
+  save_demo(demo_dir + "/" + demo_file_name(0), toy_demo(0, 0.12, 0.20, 0.30, 0.10, M_PI / 2));
+  const DemoDataset ds = DemoDataset::load(demo_dir);
+  TrainConfig tc;
+  tc.policy = tiny_config(3);
+  tc.iterations = 3;
+  tc.checkpoint_every = 0;
+  Trainer t(tc, ds, dir + "/run");
+  std::vector<TrainIteration> seen;
+  int progress_calls = 0;
+  t.set_iteration_callback([&](const TrainIteration& it) { seen.push_back(it); });
+  ASSERT_EQ(t.run([&](double, const std::string&) { ++progress_calls; }), TrainStatus::Finished);
+  ASSERT_EQ(seen.size(), 3u);
+  EXPECT_EQ(progress_calls, 3);  // the text progress still comes
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    EXPECT_EQ(seen[i].losses.iteration, static_cast<int>(i) + 1);
+    EXPECT_EQ(seen[i].losses.attention, t.losses()[i].attention);
+    EXPECT_EQ(seen[i].losses.transport, t.losses()[i].transport);
+    EXPECT_EQ(seen[i].iterations, 3);
+    EXPECT_GT(seen[i].rate, 0);
+  }
+  EXPECT_EQ(seen.back().eta, 0);
+  EXPECT_GT(seen.front().eta, 0);
+  // The loss log reads back what the trainer logged (9 significant digits).
+  const std::vector<LossRow> log = read_loss_log(dir + "/run/loss.csv");
+  ASSERT_EQ(log.size(), 3u);
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    EXPECT_EQ(log[i].iteration, t.losses()[i].iteration);
+    EXPECT_NEAR(log[i].attention, t.losses()[i].attention, 1e-6 * t.losses()[i].attention);
+    EXPECT_NEAR(log[i].seconds, t.losses()[i].seconds, 1e-6);
+  }
+  // A damaged log names the file and the line.
+  auto fails = [&](const std::string& text, const std::string& expect) {
+    const std::string f = dir + "/bad.csv";
+    write_file_atomic(f, text);
+    try {
+      read_loss_log(f);
+      ADD_FAILURE() << "read " << text;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(f + ":" + expect), std::string::npos) << e.what();
+    }
+  };
+  const std::string head = "iteration,attention_loss,transport_loss,seconds\n";
+  fails(head + "1,2,3,4\n2,x,3,4\n", "line 3: attention_loss: not a number: x");
+  fails(head + "1,2,3\n", "line 2: expected 4 comma-separated values, found 3");
+  fails(head + "2,2,3,4\n2,2,3,4\n", "line 3: iteration 2 does not follow 2");
+  fails("iter,a\n", "line 1: expected the header");
+  fails("", "line 1: empty file");
+  EXPECT_THROW(read_loss_log(dir + "/none.csv"), Error);
+  write_file_atomic(dir + "/header_only.csv", head);
+  EXPECT_EQ(read_loss_log(dir + "/header_only.csv").size(), 0u);
+}
+
+TEST(Learning, FindRunsListsCheckpointsWithTheirLossesAndErrors) {
+  const std::string dir = temp_dir("runs");
+  const std::string demo_dir = dir + "/demos/toy";
+  std::filesystem::create_directories(demo_dir);
+  save_demo(demo_dir + "/" + demo_file_name(0), toy_demo(0, 0.12, 0.20, 0.30, 0.10, M_PI / 2));
+  const DemoDataset ds = DemoDataset::load(demo_dir);
+  TrainConfig tc;
+  tc.policy = tiny_config(5);
+  tc.iterations = 4;
+  tc.checkpoint_every = 0;
+  tc.profile = "tiny";
+  const std::string run = table_run_dir(dir, "toy", 1);
+  EXPECT_EQ(run, dir + "/runs/toy_n1");
+  Trainer t(tc, ds, run);
+  ASSERT_EQ(t.run({}, nullptr, 2), TrainStatus::Stopped);
+  std::filesystem::create_directories(dir + "/runs/broken");
+  write_file_atomic(dir + "/runs/broken/checkpoint.inkckpt", "INKCKPT\nnot a checkpoint");
+  const std::vector<RunInfo> runs = find_runs(dir);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].dir, dir + "/runs/broken");
+  EXPECT_NE(runs[0].error.find(dir + "/runs/broken/checkpoint.inkckpt:"), std::string::npos)
+      << runs[0].error;
+  EXPECT_EQ(runs[1].checkpoint, Trainer::checkpoint_file(run));
+  EXPECT_EQ(runs[1].error, "");
+  EXPECT_EQ(runs[1].header.iteration, 2);
+  EXPECT_EQ(runs[1].header.config.iterations, 4);
+  EXPECT_EQ(runs[1].header.config.profile, "tiny");
+  EXPECT_TRUE(runs[1].header.weights.empty());
+  ASSERT_TRUE(runs[1].has_loss);
+  EXPECT_EQ(runs[1].loss.iteration, 2);
+  EXPECT_NEAR(runs[1].loss.transport, t.losses()[1].transport, 1e-6 * t.losses()[1].transport);
+  // The header read agrees with the full load.
+  const Checkpoint full = load_checkpoint(runs[1].checkpoint);
+  EXPECT_EQ(full.rng_state, runs[1].header.rng_state);
+  EXPECT_EQ(full.demos, runs[1].header.demos);
+  EXPECT_FALSE(full.weights.empty());
+  // Depth 0 looks at the folder itself only; a file is not a folder.
+  EXPECT_EQ(find_runs(dir, 0).size(), 0u);
+  EXPECT_EQ(find_runs(run, 0).size(), 1u);
+  try {
+    find_runs(dir + "/demos/toy/" + demo_file_name(0));
+    ADD_FAILURE() << "listed a file";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("not a folder"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Learning, PaperTableReadsBackWithThePaperNumbers) {
+  const std::string dir = temp_dir("table");
+  TableOptions o;
+  o.profile = learning_profile("quick");
+  o.out_dir = dir;
+  o.tasks = {"remove-obstacles"};
+  o.demos = {1, 10};
+  std::filesystem::create_directories(dir + "/cells");
+  write_file_atomic(dir + "/cells/remove-obstacles_n1.json",
+                    R"({"mean_reward": 0.8, "std_error": 0.05, "episodes": 10})");
+  write_file_atomic(dir + "/cells/remove-obstacles_oracle.json",
+                    R"({"mean_reward": 1.0, "std_error": 0.0, "episodes": 10})");
+  write_paper_table(o);
+  const std::vector<TableRow> rows = read_paper_table(dir);
+  ASSERT_EQ(rows.size(), 2u);  // n=10 and random have no cell yet
+  EXPECT_EQ(rows[0].task, "remove-obstacles");
+  EXPECT_EQ(rows[0].row, "learned");
+  EXPECT_EQ(rows[0].demos, 1);
+  EXPECT_DOUBLE_EQ(rows[0].mean_reward, 0.8);
+  EXPECT_DOUBLE_EQ(rows[0].std_error, 0.05);
+  EXPECT_EQ(rows[0].episodes, 10);
+  EXPECT_DOUBLE_EQ(rows[0].paper, paper_reward("remove-obstacles", 1));
+  EXPECT_EQ(rows[1].row, "oracle");
+  EXPECT_EQ(rows[1].demos, 0);
+  EXPECT_LT(rows[1].paper, 0);
+  write_file_atomic(dir + "/table.csv",
+                    "task,row,demos,mean_reward,std_error,episodes,paper\nx,learned,0,1,0,1,\n");
+  try {
+    read_paper_table(dir);
+    FAIL() << "read demos 0";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(dir + "/table.csv:line 2: demos"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(read_paper_table(dir + "/missing"), Error);
 }
 
 }  // namespace
