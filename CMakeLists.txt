@@ -27,7 +27,7 @@ find_package(Threads REQUIRED)
 add_subdirectory(core)
 if(NOT INK_CORE_ONLY)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets SerialPort Concurrent
-                                          Test)
+                                          Charts Test)
   add_subdirectory(hw)
   add_subdirectory(widgets)
   add_subdirectory(app)

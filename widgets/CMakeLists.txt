@@ -16,6 +16,8 @@ add_library(ink_widgets STATIC
   hardware_dock.cpp
   gl_mesh.cpp
   view3d.cpp
+  loss_chart.cpp
+  training_dock.cpp
 )
 set_target_properties(ink_widgets PROPERTIES AUTOMOC ON)
 target_include_directories(ink_widgets PUBLIC ${PROJECT_SOURCE_DIR})
@@ -23,3 +25,5 @@ target_link_libraries(ink_widgets PUBLIC Qt6::Widgets Qt6::Gui Qt6::OpenGL Qt6::
                                          Qt6::SerialPort ink_program ink_hw ink_sim ink_perception
                                          ink_planning ink_scene ink_terrain ink_util
                                   PRIVATE Qt6::Concurrent)
+# The learning docks (Training dock, Policy tab) call core/learning; the loss curves use Qt Charts.
+target_link_libraries(ink_widgets PUBLIC ink_learning Qt6::Charts)

@@ -59,3 +59,9 @@ add_executable(app2_harness app2_harness.cpp)
 set_target_properties(app2_harness PROPERTIES AUTOMOC ON)
 target_link_libraries(app2_harness PRIVATE ink_widgets Qt6::Test)
 target_compile_definitions(app2_harness PRIVATE INK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The Training dock trains, stops, resumes and evaluates tiny policies (torch on 2 threads:
+# OpenMP's passive wait, like the learning tests).
+ink_add_qtest(test_training_dock SOURCES test_training_dock.cpp LIBS ink_widgets)
+set_tests_properties(test_training_dock PROPERTIES
+                     ENVIRONMENT "QT_QPA_PLATFORM=offscreen;OMP_WAIT_POLICY=PASSIVE")

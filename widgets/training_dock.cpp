@@ -1,0 +1,791 @@
+#include "widgets/training_dock.h"
+
+#include <QAbstractItemView>
+#include <QComboBox>
+#include <QCoreApplication>
+#include <QDateTime>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QGridLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMessageBox>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QTabWidget>
+#include <QTableWidget>
+#include <QThread>
+#include <QToolButton>
+#include <QVBoxLayout>
+#include <cmath>
+#include <exception>
+#include <filesystem>
+
+#include "core/scene/scene_io.h"
+#include "core/util/error.h"
+#include "widgets/loss_chart.h"
+
+namespace ink::widgets {
+namespace {
+
+QString qs(const std::string& s) {
+  return QString::fromStdString(s);
+}
+
+/// "42 s", "3 min 20 s", "2 h 05 min".
+QString duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  const long long t = std::llround(s);
+  if (t < 60) return QString("%1 s").arg(t);
+  if (t < 3600) return QString("%1 min %2 s").arg(t / 60).arg(t % 60, 2, 10, QChar('0'));
+  return QString("%1 h %2 min").arg(t / 3600).arg((t % 3600) / 60, 2, 10, QChar('0'));
+}
+
+QTableWidgetItem* cell(const QString& text, Qt::Alignment align = Qt::AlignLeft) {
+  auto* it = new QTableWidgetItem(text);
+  it->setTextAlignment(align | Qt::AlignVCenter);
+  it->setToolTip(text);
+  return it;
+}
+
+QTableWidget* makeTable(const QStringList& headers, QWidget* parent) {
+  auto* t = new QTableWidget(0, headers.size(), parent);
+  t->setHorizontalHeaderLabels(headers);
+  t->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  t->horizontalHeader()->setStretchLastSection(true);
+  t->verticalHeader()->setVisible(false);
+  t->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  t->setSelectionBehavior(QAbstractItemView::SelectRows);
+  t->setSelectionMode(QAbstractItemView::SingleSelection);
+  t->setAlternatingRowColors(true);
+  return t;
+}
+
+int threadCount() {
+  return std::max(1, QThread::idealThreadCount());
+}
+
+/// Same folder whatever the spelling ("a/b/" and "a//b").
+QString cleanPath(const QString& p) {
+  return p.isEmpty() ? p : QDir::cleanPath(p);
+}
+
+}  // namespace
+
+TrainingDock::TrainingDock(QWidget* parent) : QDockWidget("Training", parent) {
+  setObjectName("TrainingDock");
+  pool_.setMaxThreadCount(1);
+  pool_.setExpiryTimeout(-1);  // one long-lived worker: torch's thread settings stay with it
+  for (const char* name : {"quick", "paper"}) profiles_.push_back(ink::learning_profile(name));
+
+  auto* body = new QWidget(this);
+  auto* l = new QVBoxLayout(body);
+  auto* fields = fields_ = new QWidget(body);
+  auto* g = new QGridLayout(fields);
+  g->setContentsMargins(0, 0, 0, 0);
+  taskBox_ = new QComboBox(fields);
+  for (const auto& t : ink::paper_task_names()) taskBox_->addItem(qs(t));
+  taskBox_->setToolTip("the task of the demonstrations, the run and the evaluation");
+  profileBox_ = new QComboBox(fields);
+  for (const auto& p : profiles_) profileBox_->addItem(qs(p.name));
+  profileBox_->setToolTip(
+      "network size and image resolution (docs/learning.md): paper = ResNet43-8s on 320 x 240, "
+      "quick = light nets on the 2x downsampled image");
+  demos_ = new QSpinBox(fields);
+  demos_->setRange(1, 100000);
+  demos_->setToolTip("demonstrations to generate, and to train on (the first N of the task)");
+  iterations_ = new QSpinBox(fields);
+  iterations_->setRange(1, 10000000);
+  iterations_->setToolTip("training iterations of a new run (batch 1; the paper: 1000)");
+  lr_ = new QDoubleSpinBox(fields);
+  lr_->setDecimals(6);
+  lr_->setRange(1e-6, 1.0);
+  lr_->setSingleStep(1e-5);
+  lr_->setToolTip("Adam learning rate of both modules (the paper: 0.0001)");
+  seed_ = new QSpinBox(fields);
+  seed_->setRange(0, 1 << 30);
+  seed_->setToolTip(
+      "base seed: demonstration seeds 2 (S + i), test seeds 2 (S + i) + 1, weight "
+      "initialisation and sampling");
+  evalEpisodes_ = new QSpinBox(fields);
+  evalEpisodes_->setRange(1, 10000);
+  evalEpisodes_->setToolTip("test episodes of Evaluate (unseen seeds)");
+  folder_ = new QLineEdit(fields);
+  folder_->setObjectName("outputFolder");
+  folder_->setPlaceholderText("output folder (demos/, runs/, table.csv)");
+  folder_->setToolTip(
+      "OUT/demos/<task>/: demonstrations; OUT/runs/<task>_n<N>/: checkpoint and loss log; "
+      "OUT/table.csv: results of `inkctl table --out OUT`");
+  auto* browse = new QToolButton(fields);
+  browse->setText("\u2026");
+  browse->setToolTip("choose the output folder");
+  int row = 0;
+  auto pair = [&](const char* label, QWidget* w, int col) {
+    g->addWidget(new QLabel(label, fields), row, col);
+    g->addWidget(w, row, col + 1);
+  };
+  pair("Task", taskBox_, 0);
+  pair("Profile", profileBox_, 2);
+  ++row;
+  pair("Demos", demos_, 0);
+  pair("Iterations", iterations_, 2);
+  ++row;
+  pair("Learning rate", lr_, 0);
+  pair("Seed", seed_, 2);
+  ++row;
+  pair("Eval episodes", evalEpisodes_, 0);
+  ++row;
+  g->addWidget(new QLabel("Output folder", fields), row, 0);
+  auto* folderRow = new QHBoxLayout;
+  folderRow->addWidget(folder_, 1);
+  folderRow->addWidget(browse);
+  g->addLayout(folderRow, row, 1, 1, 3);
+  g->setColumnStretch(1, 1);
+  g->setColumnStretch(3, 1);
+  l->addWidget(fields);
+
+  runLabel_ = new QLabel(body);
+  runLabel_->setObjectName("runLabel");
+  runLabel_->setWordWrap(true);
+  runLabel_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  l->addWidget(runLabel_);
+
+  auto* buttons = new QHBoxLayout;
+  generate_ = new QPushButton("Generate demos", body);
+  train_ = new QPushButton("Train", body);
+  stop_ = new QPushButton("Stop", body);
+  resume_ = new QPushButton("Resume", body);
+  evaluate_ = new QPushButton("Evaluate", body);
+  tableButton_ = new QPushButton("Table", body);
+  generate_->setObjectName("generateButton");
+  train_->setObjectName("trainButton");
+  stop_->setObjectName("stopButton");
+  resume_->setObjectName("resumeButton");
+  evaluate_->setObjectName("evaluateButton");
+  tableButton_->setObjectName("tableButton");
+  generate_->setToolTip("oracle episodes of the task into OUT/demos/<task>/ (rerun resumes)");
+  train_->setToolTip("a new run on the first N demonstrations, into OUT/runs/<task>_n<N>/");
+  stop_->setToolTip("stops the running job; training writes a checkpoint that Resume continues");
+  resume_->setToolTip("continues the run of the task and N from its checkpoint");
+  evaluate_->setToolTip(
+      "test episodes of the task with the selected checkpoint (or the current run's)");
+  tableButton_->setToolTip("the results table of OUT/table.csv beside the paper's numbers");
+  for (auto* b : {generate_, train_, stop_, resume_, evaluate_, tableButton_})
+    buttons->addWidget(b);
+  l->addLayout(buttons);
+
+  progress_ = new QProgressBar(body);
+  progress_->setRange(0, 1000);
+  progress_->setValue(0);
+  progress_->setTextVisible(true);
+  progress_->setFormat("idle");
+  l->addWidget(progress_);
+  status_ = new QLabel(body);
+  status_->setObjectName("status");
+  status_->setWordWrap(true);
+  status_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  l->addWidget(status_);
+
+  tabs_ = new QTabWidget(body);
+  chart_ = new LossChart(tabs_);
+  tabs_->addTab(chart_, "Loss");
+  checkpoints_ = makeTable(
+      {"run", "iteration", "attention", "transport", "trained", "saved", "profile"}, tabs_);
+  checkpoints_->setObjectName("checkpoints");
+  checkpoints_->setToolTip(
+      "the runs of the output folder; select one to see its curves and evaluate it, "
+      "double-click to open it in the Policy tab");
+  tabs_->addTab(checkpoints_, "Checkpoints");
+  auto* evalPage = new QWidget(tabs_);
+  auto* el = new QVBoxLayout(evalPage);
+  el->setContentsMargins(0, 0, 0, 0);
+  evalSummary_ = new QLabel("no evaluation yet", evalPage);
+  evalSummary_->setWordWrap(true);
+  evalSummary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  episodes_ = makeTable({"episode", "seed", "reward", "steps", "pick failures", "place failures"},
+                        evalPage);
+  el->addWidget(evalSummary_);
+  el->addWidget(episodes_, 1);
+  tabs_->addTab(evalPage, "Evaluation");
+  auto* tablePage = new QWidget(tabs_);
+  auto* tl = new QVBoxLayout(tablePage);
+  tl->setContentsMargins(0, 0, 0, 0);
+  tableNote_ = new QLabel("Table reads OUT/table.csv written by `inkctl table --out OUT`.",
+                          tablePage);
+  tableNote_->setWordWrap(true);
+  table_ = makeTable({"task", "row", "demos", "reward", "\u00b1 s.e.", "episodes", "paper",
+                      "reward \u2212 paper"},
+                     tablePage);
+  tl->addWidget(tableNote_);
+  tl->addWidget(table_, 1);
+  tabs_->addTab(tablePage, "Table");
+  l->addWidget(tabs_, 1);
+  setWidget(body);
+
+  connect(browse, &QToolButton::clicked, this, [this] {
+    const QString d = QFileDialog::getExistingDirectory(this, "Output folder", outputFolder());
+    if (!d.isEmpty()) setOutputFolder(d);
+  });
+  connect(folder_, &QLineEdit::editingFinished, this, &TrainingDock::refreshCheckpoints);
+  connect(profileBox_, &QComboBox::currentIndexChanged, this, &TrainingDock::applyProfile);
+  connect(taskBox_, &QComboBox::currentIndexChanged, this, [this] {
+    updateRunLabel();
+    reloadCurves();
+  });
+  connect(demos_, &QSpinBox::valueChanged, this, [this] {
+    updateRunLabel();
+    reloadCurves();
+  });
+  connect(generate_, &QPushButton::clicked, this, &TrainingDock::generateDemos);
+  connect(train_, &QPushButton::clicked, this, &TrainingDock::train);
+  connect(stop_, &QPushButton::clicked, this, &TrainingDock::stop);
+  connect(resume_, &QPushButton::clicked, this, &TrainingDock::resume);
+  connect(evaluate_, &QPushButton::clicked, this, &TrainingDock::evaluate);
+  connect(tableButton_, &QPushButton::clicked, this, &TrainingDock::showTable);
+  connect(checkpoints_, &QTableWidget::itemSelectionChanged, this, [this] {
+    reloadCurves();
+    updateButtons();
+  });
+  connect(checkpoints_, &QTableWidget::cellDoubleClicked, this, [this](int r, int) {
+    if (r >= 0 && r < checkpointCount() && runs_[r].error.empty())
+      emit checkpointActivated(QFileInfo(qs(runs_[r].checkpoint)).absoluteFilePath());
+  });
+
+  demos_->setValue(1);
+  setProfile("quick");
+  updateRunLabel();
+  updateButtons();
+}
+
+TrainingDock::~TrainingDock() {
+  if (cancel_) cancel_->cancel();
+  pool_.waitForDone();
+}
+
+void TrainingDock::addProfile(const ink::LearningProfile& p) {
+  profiles_.push_back(p);
+  profileBox_->addItem(qs(p.name));
+}
+
+const ink::LearningProfile& TrainingDock::profile() const {
+  return profiles_.at(std::max(0, profileBox_->currentIndex()));
+}
+
+void TrainingDock::setOutputFolder(const QString& dir) {
+  folder_->setText(dir);
+  refreshCheckpoints();
+}
+
+QString TrainingDock::outputFolder() const {
+  return cleanPath(folder_->text().trimmed());
+}
+
+void TrainingDock::setTask(const QString& task) {
+  taskBox_->setCurrentText(task);
+}
+
+QString TrainingDock::task() const {
+  return taskBox_->currentText();
+}
+
+void TrainingDock::setDemos(int n) {
+  demos_->setValue(n);
+}
+
+void TrainingDock::setIterations(int n) {
+  iterations_->setValue(n);
+}
+
+void TrainingDock::setLearningRate(double lr) {
+  lr_->setValue(lr);
+}
+
+void TrainingDock::setSeed(int seed) {
+  seed_->setValue(seed);
+}
+
+void TrainingDock::setProfile(const QString& name) {
+  const int i = profileBox_->findText(name);
+  if (i < 0) return;
+  QSignalBlocker block(profileBox_);
+  profileBox_->setCurrentIndex(i);
+  applyProfile();
+}
+
+void TrainingDock::applyProfile() {
+  iterations_->setValue(profile().iterations);
+  evalEpisodes_->setValue(profile().eval_episodes);
+  lr_->setValue(profile().policy.learning_rate);
+}
+
+void TrainingDock::setEvalEpisodes(int n) {
+  evalEpisodes_->setValue(n);
+}
+
+QString TrainingDock::runFolder() const {
+  const QString out = outputFolder();
+  if (out.isEmpty()) return {};
+  return qs(ink::table_run_dir(out.toStdString(), task().toStdString(), demos_->value()));
+}
+
+QString TrainingDock::statusText() const {
+  return status_->text();
+}
+
+void TrainingDock::showTab(const QString& name) {
+  for (int i = 0; i < tabs_->count(); ++i)
+    if (tabs_->tabText(i) == name) tabs_->setCurrentIndex(i);
+}
+
+void TrainingDock::post(std::function<void()> f) {
+  QMetaObject::invokeMethod(this, std::move(f), Qt::QueuedConnection);
+}
+
+bool TrainingDock::startJob(Job job, const QString& what, Work work) {
+  if (isBusy()) return false;
+  cancel_ = std::make_shared<ink::CancelToken>();
+  job_ = job;
+  updateButtons();
+  setProgress(0, what);
+  showStatus(what);
+  auto cancel = cancel_;
+  pool_.start([this, cancel, work = std::move(work)] {
+    Outcome outcome;
+    QString error;
+    try {
+      work(*cancel, &outcome);
+    } catch (const std::exception& e) {
+      error = QString::fromStdString(e.what());
+    }
+    post([this, error, outcome] { endJob(error, outcome); });
+  });
+  return true;
+}
+
+ink::ProgressFn TrainingDock::progressFn() {
+  return [this](double f, const std::string& s) {
+    const QString t = qs(s);
+    post([this, f, t] { setProgress(f, t); });
+  };
+}
+
+void TrainingDock::endJob(const QString& error, const Outcome& outcome) {
+  const Job job = job_;
+  job_ = Job::None;
+  chart_->flush();
+  progress_->setFormat(error.isEmpty() ? (outcome.cancelled ? "stopped" : "done") : "failed");
+  refreshCheckpoints();  // first: the job's outcome is the last word in the status line
+  if (error.isEmpty()) {
+    showStatus(outcome.text);
+    emit message(outcome.text);
+  } else {
+    showError(error);
+  }
+  updateButtons();
+  emit jobFinished(job, error.isEmpty() && !outcome.cancelled);
+}
+
+void TrainingDock::setProgress(double fraction, const QString& text) {
+  progress_->setValue(static_cast<int>(std::lround(std::clamp(fraction, 0.0, 1.0) * 1000)));
+  progress_->setFormat("%p% \u00b7 " + text);
+}
+
+void TrainingDock::showError(const QString& text) {
+  status_->setText(QString("<span style='color:#c00'>%1</span>").arg(text.toHtmlEscaped()));
+  status_->setToolTip(text);
+  emit message(text);
+}
+
+void TrainingDock::showStatus(const QString& text) {
+  status_->setText(text.toHtmlEscaped());
+  status_->setToolTip(text);
+}
+
+void TrainingDock::generateDemos() {
+  const QString out = outputFolder();
+  if (out.isEmpty()) return showError("output folder: not set");
+  ink::DemoOptions o;
+  o.task = task().toStdString();
+  o.episodes = demos_->value();
+  o.seed = static_cast<std::uint64_t>(seed_->value());
+  const std::string root = out.toStdString();
+  startJob(Job::Demos, QString("generating %1 demonstrations of %2").arg(o.episodes).arg(task()),
+           [this, o, root](const ink::CancelToken& cancel, Outcome* res) {
+             ink::Environment env;
+             // generate_demos writes DIR/<task>/, which is table_demos_dir(root, task).
+             const ink::DemoReport r =
+                 ink::generate_demos(env, o, root + "/demos", progressFn(), &cancel);
+             res->cancelled = r.cancelled;
+             res->text = QString("%1: %2 demonstrations in %3 (%4 rejected below reward %5, %6 "
+                                 "seeds without a scene)")
+                             .arg(qs(o.task))
+                             .arg(r.accepted)
+                             .arg(qs(ink::table_demos_dir(root, o.task)))
+                             .arg(r.rejected)
+                             .arg(o.threshold)
+                             .arg(r.no_scene);
+             if (!r.cancelled && r.accepted < o.episodes)
+               res->text += QString(": only %1 of %2 wanted").arg(r.accepted).arg(o.episodes);
+             if (r.cancelled) res->text += " (stopped)";
+           });
+}
+
+void TrainingDock::train() {
+  startTraining(false);
+}
+
+void TrainingDock::resume() {
+  startTraining(true);
+}
+
+void TrainingDock::startTraining(bool resume) {
+  const QString out = outputFolder();
+  if (out.isEmpty()) return showError("output folder: not set");
+  const std::string task = this->task().toStdString();
+  const int n = demos_->value();
+  const std::string demosDir = ink::table_demos_dir(out.toStdString(), task);
+  const std::string run = ink::table_run_dir(out.toStdString(), task, n);
+  ink::TrainConfig tc;
+  const ink::LearningProfile& p = profile();
+  tc.policy = p.policy;
+  tc.policy.threads = threadCount();
+  tc.policy.learning_rate = lr_->value();
+  tc.policy.seed = static_cast<std::uint64_t>(seed_->value());
+  tc.iterations = iterations_->value();
+  tc.checkpoint_every = std::min(p.checkpoint_every, tc.iterations);
+  tc.seed = tc.policy.seed;
+  tc.profile = p.name;
+  checkpoints_->clearSelection();
+  chart_->setTitle(qs(run));
+  const QString what = resume ? QString("resuming %1").arg(qs(run))
+                              : QString("training %1 on %2 demonstrations").arg(qs(task)).arg(n);
+  startJob(Job::Train, what, [this, resume, tc, n, demosDir, run](const ink::CancelToken& cancel,
+                                                                   Outcome* res) {
+    const ink::DemoDataset ds = ink::DemoDataset::load(demosDir, n);
+    if (ds.size() == 0)
+      throw ink::Error(demosDir, "", "no demonstrations (Generate demos first)");
+    if (ds.size() < n)
+      throw ink::Error(demosDir, "",
+                       std::to_string(ds.size()) + " demonstrations, " + std::to_string(n) +
+                           " wanted (Generate demos first)");
+    if (!resume && ink::Trainer::has_checkpoint(run))
+      throw ink::Error(ink::Trainer::checkpoint_file(run), "",
+                       "the run folder already holds a run: Resume it, or choose another "
+                       "output folder or number of demos");
+    if (resume && !ink::Trainer::has_checkpoint(run))
+      throw ink::Error(run, "", "no checkpoint to resume (Train first)");
+    ink::Trainer t = resume ? ink::Trainer::resume(ds, run, tc.policy.threads)
+                            : ink::Trainer(tc, ds, run);
+    const std::vector<ink::LossRow> rows = t.losses();
+    const int total = resume ? ink::load_checkpoint_header(ink::Trainer::checkpoint_file(run))
+                                   .config.iterations
+                             : tc.iterations;
+    const int start = t.iteration();
+    post([this, rows, total, start] {
+      chart_->setIterations(total);
+      chart_->setRows(rows);
+      setProgress(static_cast<double>(start) / total,
+                  QString("iteration %1/%2: starting").arg(start).arg(total));
+    });
+    t.set_iteration_callback([this](const ink::TrainIteration& it) {
+      post([this, it] {
+        chart_->append(it.losses);
+        setProgress(static_cast<double>(it.losses.iteration) / it.iterations,
+                    QString("iteration %1/%2 \u00b7 %3 it/s \u00b7 ETA %4")
+                        .arg(it.losses.iteration)
+                        .arg(it.iterations)
+                        .arg(it.rate, 0, 'f', it.rate < 10 ? 2 : 0)
+                        .arg(duration(it.eta)));
+      });
+    });
+    if (start >= total) {
+      res->text =
+          QString("%1: the run is finished (%2/%3 iterations)").arg(qs(run)).arg(start).arg(total);
+      return;
+    }
+    const ink::TrainStatus st = t.run({}, &cancel);
+    const auto& l = t.losses();
+    const QString losses =
+        l.empty() ? QString()
+                  : QString(": attention %1, transport %2, %3 of training")
+                        .arg(l.back().attention, 0, 'f', 4)
+                        .arg(l.back().transport, 0, 'f', 4)
+                        .arg(duration(l.back().seconds));
+    res->cancelled = st != ink::TrainStatus::Finished;
+    res->text =
+        res->cancelled
+            ? QString("%1: stopped at iteration %2/%3, checkpoint written (Resume continues)%4")
+                  .arg(qs(run))
+                  .arg(t.iteration())
+                  .arg(total)
+                  .arg(losses)
+            : QString("%1: finished at iteration %2%3").arg(qs(run)).arg(t.iteration()).arg(losses);
+  });
+}
+
+void TrainingDock::stop() {
+  if (!isBusy() || !cancel_) return;
+  cancel_->cancel();
+  showStatus(job_ == Job::Train ? "stopping at the next iteration (a checkpoint is written)\u2026"
+                                : "stopping after the running episode\u2026");
+}
+
+void TrainingDock::requestStopAndWait() {
+  if (!isBusy()) return;
+  stop();
+  pool_.waitForDone();
+  // The job's last results are queued to this object: show them now.
+  QCoreApplication::sendPostedEvents(this);
+}
+
+bool TrainingDock::confirmClose() {
+  if (!isBusy()) return true;
+  const QString what = isTraining() ? "Training is running. Stop it at the next iteration (a "
+                                      "checkpoint is written, Resume continues) and close?"
+                                    : "A job is running in the Training dock. Stop it and close?";
+  if (QMessageBox::question(this, "Training", what, QMessageBox::Yes | QMessageBox::No,
+                            QMessageBox::No) != QMessageBox::Yes)
+    return false;
+  requestStopAndWait();
+  return true;
+}
+
+QString TrainingDock::selectedCheckpoint() const {
+  const auto sel = checkpoints_->selectionModel()->selectedRows();
+  if (sel.isEmpty()) return {};
+  const int r = sel.first().row();
+  return r < checkpointCount() && runs_[r].error.empty() ? qs(runs_[r].checkpoint) : QString();
+}
+
+void TrainingDock::selectCheckpoint(int row) {
+  if (row < 0 || row >= checkpoints_->rowCount())
+    checkpoints_->clearSelection();
+  else
+    checkpoints_->selectRow(row);
+}
+
+void TrainingDock::evaluate() {
+  QString file = selectedCheckpoint();
+  if (file.isEmpty() && !runFolder().isEmpty())
+    file = qs(ink::Trainer::checkpoint_file(runFolder().toStdString()));
+  if (file.isEmpty()) return showError("output folder: not set");
+  if (!QFileInfo::exists(file))
+    return showError(file + ": no checkpoint (Train first, or select one in Checkpoints)");
+  const std::string task = this->task().toStdString();
+  const int episodes = evalEpisodes_->value();
+  const auto seed = static_cast<std::uint64_t>(seed_->value());
+  hasEval_ = false;
+  episodes_->setRowCount(0);
+  evalSummary_->setText(QString("evaluating %1 on %2 test episodes of %3\u2026")
+                            .arg(file.toHtmlEscaped())
+                            .arg(episodes)
+                            .arg(qs(task)));
+  showTab("Evaluation");
+  const std::string ckpt = file.toStdString();
+  startJob(Job::Evaluate, QString("evaluating %1").arg(file),
+           [this, ckpt, task, episodes, seed](const ink::CancelToken& cancel, Outcome* res) {
+             const ink::Policy policy = ink::load_policy(ckpt, threadCount());
+             ink::Environment env;
+             const ink::EvalReport r =
+                 ink::evaluate(env, task, episodes, seed, ink::policy_agent(policy), "policy",
+                               progressFn(), &cancel);
+             res->cancelled = r.cancelled;
+             res->text =
+                 QString("%1 with %2: mean reward %3 \u00b1 %4 (standard error) over %5 episodes%6")
+                     .arg(qs(task))
+                     .arg(qs(ckpt))
+                     .arg(r.mean, 0, 'f', 3)
+                     .arg(r.std_error, 0, 'f', 3)
+                     .arg(r.episodes.size())
+                     .arg(r.cancelled ? " (stopped)" : "");
+             post([this, r, ckpt] { showEvaluation(r, qs(ckpt)); });
+           });
+}
+
+void TrainingDock::showEvaluation(const ink::EvalReport& r, const QString& checkpoint) {
+  eval_ = r;
+  hasEval_ = true;
+  episodes_->setRowCount(0);
+  for (std::size_t i = 0; i < r.episodes.size(); ++i) {
+    const ink::EpisodeResult& e = r.episodes[i];
+    const int row = episodes_->rowCount();
+    episodes_->insertRow(row);
+    const QString cells[6] = {QString::number(i + 1),           QString::number(e.seed),
+                              QString::number(e.reward, 'f', 4), QString::number(e.steps),
+                              QString::number(e.pick_failures), QString::number(e.place_failures)};
+    for (int c = 0; c < 6; ++c) episodes_->setItem(row, c, cell(cells[c], Qt::AlignRight));
+  }
+  evalSummary_->setText(
+      QString("<b>mean reward %1 \u00b1 %2</b> (standard error) over %3 episodes of %4%5; %6 "
+              "pick and %7 place failures%8<br>checkpoint %9")
+          .arg(r.mean, 0, 'f', 3)
+          .arg(r.std_error, 0, 'f', 3)
+          .arg(r.episodes.size())
+          .arg(qs(r.task))
+          .arg(r.skipped_seeds ? QString(" (%1 seeds without a scene skipped)").arg(r.skipped_seeds)
+                               : QString())
+          .arg(r.pick_failures)
+          .arg(r.place_failures)
+          .arg(r.cancelled ? " (stopped)" : "")
+          .arg(checkpoint.toHtmlEscaped()));
+}
+
+void TrainingDock::showTable() {
+  const QString out = outputFolder();
+  if (out.isEmpty()) return showError("output folder: not set");
+  std::vector<ink::TableRow> rows;
+  try {
+    rows = ink::read_paper_table(out.toStdString());
+  } catch (const std::exception& e) {
+    return showError(QString::fromStdString(e.what()));
+  }
+  table_->setRowCount(0);
+  for (const ink::TableRow& r : rows) {
+    const int row = table_->rowCount();
+    table_->insertRow(row);
+    const bool paper = r.paper >= 0;
+    const QString cells[8] = {qs(r.task),
+                              qs(r.row),
+                              r.demos ? QString::number(r.demos) : QString(),
+                              QString::number(r.mean_reward, 'f', 2),
+                              QString::number(r.std_error, 'f', 2),
+                              QString::number(r.episodes),
+                              paper ? QString::number(r.paper, 'f', 2) : QString(),
+                              paper ? QString::asprintf("%+.2f", r.mean_reward - r.paper)
+                                    : QString()};
+    for (int c = 0; c < 8; ++c) {
+      auto* it = cell(cells[c], c >= 2 ? Qt::AlignRight : Qt::AlignLeft);
+      if (r.row != "learned") it->setForeground(QColor(110, 110, 110));
+      table_->setItem(row, c, it);
+    }
+  }
+  tableNote_->setText(QString("%1/table.csv: %2 rows; paper = the paper's Table (n = 1, 10, 100 "
+                              "demonstrations); grey rows are the oracle and random references")
+                          .arg(out)
+                          .arg(rows.size()));
+  showTab("Table");
+  showStatus(QString("read %1/table.csv").arg(out));
+}
+
+void TrainingDock::refreshCheckpoints() {
+  const QString keep = selectedCheckpoint();
+  const QString out = outputFolder();
+  runs_.clear();
+  checkpoints_->setRowCount(0);
+  if (!out.isEmpty() && QFileInfo::exists(out)) {
+    try {
+      runs_ = ink::find_runs(out.toStdString());
+    } catch (const std::exception& e) {
+      showError(QString::fromStdString(e.what()));
+    }
+  }
+  const QDir base(out);
+  QSignalBlocker block(checkpoints_);
+  int select = -1;
+  for (const ink::RunInfo& r : runs_) {
+    const int row = checkpoints_->rowCount();
+    checkpoints_->insertRow(row);
+    const QString rel = base.relativeFilePath(qs(r.dir));
+    checkpoints_->setItem(row, 0, cell(rel == "." ? QString("(this folder)") : rel));
+    if (!r.error.empty()) {
+      auto* it = cell(qs(r.error));
+      it->setForeground(QColor(200, 0, 0));
+      checkpoints_->setItem(row, 1, it);
+      checkpoints_->setSpan(row, 1, 1, checkpoints_->columnCount() - 1);
+      continue;
+    }
+    const auto& h = r.header;
+    checkpoints_->setItem(
+        row, 1,
+        cell(QString("%1/%2").arg(h.iteration).arg(h.config.iterations), Qt::AlignRight));
+    checkpoints_->setItem(
+        row, 2, cell(r.has_loss ? QString::number(r.loss.attention, 'f', 4) : "-", Qt::AlignRight));
+    checkpoints_->setItem(
+        row, 3, cell(r.has_loss ? QString::number(r.loss.transport, 'f', 4) : "-", Qt::AlignRight));
+    checkpoints_->setItem(row, 4, cell(r.has_loss ? duration(r.loss.seconds) : "-", Qt::AlignRight));
+    checkpoints_->setItem(
+        row, 5,
+        cell(QFileInfo(qs(r.checkpoint)).lastModified().toString("yyyy-MM-dd hh:mm:ss")));
+    checkpoints_->setItem(row, 6, cell(qs(h.config.profile)));
+    if (qs(r.checkpoint) == keep) select = row;
+  }
+  if (select >= 0) checkpoints_->selectRow(select);
+  updateRunLabel();
+  updateButtons();
+  reloadCurves();
+}
+
+void TrainingDock::reloadCurves() {
+  if (isTraining()) return;
+  QString dir = runFolder();
+  const auto sel = checkpoints_->selectionModel()->selectedRows();
+  if (!sel.isEmpty() && sel.first().row() < checkpointCount())
+    dir = qs(runs_[sel.first().row()].dir);
+  if (dir.isEmpty()) {
+    chart_->setRows({});
+    chart_->setTitle("no output folder");
+    return;
+  }
+  const QString log = dir + "/loss.csv";
+  int total = 0;
+  for (const ink::RunInfo& r : runs_)
+    if (cleanPath(qs(r.dir)) == cleanPath(dir) && r.error.empty())
+      total = r.header.config.iterations;
+  if (!QFileInfo::exists(log)) {
+    chart_->setIterations(total);
+    chart_->setRows({});
+    chart_->setTitle(QString("%1: no loss log yet").arg(dir));
+    return;
+  }
+  try {
+    const std::vector<ink::LossRow> rows = ink::read_loss_log(log.toStdString());
+    chart_->setIterations(total);
+    chart_->setRows(rows);
+    chart_->setTitle(QString("%1 (%2 iterations logged)").arg(log).arg(rows.size()));
+  } catch (const std::exception& e) {
+    chart_->setRows({});
+    chart_->setTitle(log);
+    showError(QString::fromStdString(e.what()));
+  }
+}
+
+void TrainingDock::updateRunLabel() {
+  const QString run = runFolder();
+  if (run.isEmpty()) {
+    runLabel_->setText("Choose an output folder (an `inkctl table --out` folder works too).");
+    return;
+  }
+  QString state = "no checkpoint yet: Train starts it";
+  for (const ink::RunInfo& r : runs_)
+    if (cleanPath(qs(r.dir)) == run)
+      state = !r.error.empty() ? "its checkpoint does not load (see Checkpoints)"
+              : r.header.iteration >= r.header.config.iterations
+                  ? QString("finished, %1 iterations").arg(r.header.iteration)
+                  : QString("checkpoint at iteration %1/%2: Resume continues")
+                        .arg(r.header.iteration)
+                        .arg(r.header.config.iterations);
+  runLabel_->setText(QString("run folder %1 \u2014 %2").arg(run, state));
+}
+
+void TrainingDock::updateButtons() {
+  const bool idle = !isBusy();
+  const QString run = runFolder();
+  bool resumable = false, evaluable = !selectedCheckpoint().isEmpty();
+  for (const ink::RunInfo& r : runs_)
+    if (cleanPath(qs(r.dir)) == run && r.error.empty()) {
+      evaluable = true;
+      resumable = r.header.iteration < r.header.config.iterations;
+    }
+  fields_->setEnabled(idle);
+  for (auto* b : {generate_, train_, tableButton_}) b->setEnabled(idle);
+  resume_->setEnabled(idle && resumable);
+  evaluate_->setEnabled(idle && evaluable);
+  stop_->setEnabled(!idle);
+}
+
+}  // namespace ink::widgets
