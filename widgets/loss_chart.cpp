@@ -149,8 +149,11 @@ void LossChart::setTitle(const QString& text) {
 }
 
 void LossChart::updateAxes() {
+  // The x axis grows with the run (readable from the first points on), up to the total.
   const int last = drawn_ > 0 ? rows_[drawn_ - 1].iteration : 0;
-  x_->setRange(0, std::max({iterations_, last, 2}));
+  const int right =
+      iterations_ > 0 ? std::min(iterations_, std::max(10, last)) : std::max(10, last);
+  x_->setRange(0, std::max(right, last));
   x_->applyNiceNumbers();
   y_->setRange(0, ymax_ > 0 ? ymax_ * 1.08 : 1.0);
   y_->applyNiceNumbers();

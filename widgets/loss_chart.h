@@ -36,7 +36,7 @@ class LossChart : public QWidget {
   void append(const ink::LossRow& row);
   /// Draws the appended points now (tests; the timer does it otherwise).
   void flush();
-  /// The run's total iterations: the x axis spans 0 .. max(total, last iteration).
+  /// The run's total iterations: the x axis grows with the points up to it (at least 10).
   void setIterations(int total);
   /// Smoothing factor of the moving average in [0, 1) (0 = none; default 0.9).
   void setSmoothing(double beta);

@@ -63,7 +63,14 @@ QTableWidget* makeTable(const QStringList& headers, QWidget* parent) {
   t->setSelectionBehavior(QAbstractItemView::SelectRows);
   t->setSelectionMode(QAbstractItemView::SingleSelection);
   t->setAlternatingRowColors(true);
+  t->verticalHeader()->setDefaultSectionSize(t->fontMetrics().height() + 8);  // compact rows
   return t;
+}
+
+/// "+0.12", "-0.05", "0.00" (no "-0.00" for a difference that rounds to zero).
+QString difference(double a, double b) {
+  const double d = std::round((a - b) * 100) / 100;
+  return d == 0 ? QString("0.00") : QString::asprintf("%+.2f", d);
 }
 
 int threadCount() {
@@ -209,18 +216,20 @@ TrainingDock::TrainingDock(QWidget* parent) : QDockWidget("Training", parent) {
   evalSummary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   episodes_ = makeTable({"episode", "seed", "reward", "steps", "pick failures", "place failures"},
                         evalPage);
+  episodes_->horizontalHeader()->setStretchLastSection(false);
   el->addWidget(evalSummary_);
   el->addWidget(episodes_, 1);
   tabs_->addTab(evalPage, "Evaluation");
   auto* tablePage = new QWidget(tabs_);
   auto* tl = new QVBoxLayout(tablePage);
   tl->setContentsMargins(0, 0, 0, 0);
-  tableNote_ = new QLabel("Table reads OUT/table.csv written by `inkctl table --out OUT`.",
-                          tablePage);
+  tableNote_ =
+      new QLabel("Table reads OUT/table.csv written by `inkctl table --out OUT`.", tablePage);
   tableNote_->setWordWrap(true);
-  table_ = makeTable({"task", "row", "demos", "reward", "\u00b1 s.e.", "episodes", "paper",
-                      "reward \u2212 paper"},
-                     tablePage);
+  table_ = makeTable(
+      {"task", "row", "demos", "reward", "\u00b1 s.e.", "episodes", "paper", "reward \u2212 paper"},
+      tablePage);
+  table_->horizontalHeader()->setStretchLastSection(false);
   tl->addWidget(tableNote_);
   tl->addWidget(table_, 1);
   tabs_->addTab(tablePage, "Table");
@@ -351,6 +360,7 @@ bool TrainingDock::startJob(Job job, const QString& what, Work work) {
   cancel_ = std::make_shared<ink::CancelToken>();
   job_ = job;
   updateButtons();
+  updateRunLabel();
   setProgress(0, what);
   showStatus(what);
   auto cancel = cancel_;
@@ -421,8 +431,9 @@ void TrainingDock::generateDemos() {
              const ink::DemoReport r =
                  ink::generate_demos(env, o, root + "/demos", progressFn(), &cancel);
              res->cancelled = r.cancelled;
-             res->text = QString("%1: %2 demonstrations in %3 (%4 rejected below reward %5, %6 "
-                                 "seeds without a scene)")
+             res->text = QString(
+                             "%1: %2 demonstrations in %3 (%4 rejected below reward %5, %6 "
+                             "seeds without a scene)")
                              .arg(qs(o.task))
                              .arg(r.accepted)
                              .arg(qs(ink::table_demos_dir(root, o.task)))
@@ -464,68 +475,74 @@ void TrainingDock::startTraining(bool resume) {
   chart_->setTitle(qs(run));
   const QString what = resume ? QString("resuming %1").arg(qs(run))
                               : QString("training %1 on %2 demonstrations").arg(qs(task)).arg(n);
-  startJob(Job::Train, what, [this, resume, tc, n, demosDir, run](const ink::CancelToken& cancel,
-                                                                   Outcome* res) {
-    const ink::DemoDataset ds = ink::DemoDataset::load(demosDir, n);
-    if (ds.size() == 0)
-      throw ink::Error(demosDir, "", "no demonstrations (Generate demos first)");
-    if (ds.size() < n)
-      throw ink::Error(demosDir, "",
-                       std::to_string(ds.size()) + " demonstrations, " + std::to_string(n) +
-                           " wanted (Generate demos first)");
-    if (!resume && ink::Trainer::has_checkpoint(run))
-      throw ink::Error(ink::Trainer::checkpoint_file(run), "",
-                       "the run folder already holds a run: Resume it, or choose another "
-                       "output folder or number of demos");
-    if (resume && !ink::Trainer::has_checkpoint(run))
-      throw ink::Error(run, "", "no checkpoint to resume (Train first)");
-    ink::Trainer t = resume ? ink::Trainer::resume(ds, run, tc.policy.threads)
-                            : ink::Trainer(tc, ds, run);
-    const std::vector<ink::LossRow> rows = t.losses();
-    const int total = resume ? ink::load_checkpoint_header(ink::Trainer::checkpoint_file(run))
-                                   .config.iterations
-                             : tc.iterations;
-    const int start = t.iteration();
-    post([this, rows, total, start] {
-      chart_->setIterations(total);
-      chart_->setRows(rows);
-      setProgress(static_cast<double>(start) / total,
-                  QString("iteration %1/%2: starting").arg(start).arg(total));
-    });
-    t.set_iteration_callback([this](const ink::TrainIteration& it) {
-      post([this, it] {
-        chart_->append(it.losses);
-        setProgress(static_cast<double>(it.losses.iteration) / it.iterations,
-                    QString("iteration %1/%2 \u00b7 %3 it/s \u00b7 ETA %4")
-                        .arg(it.losses.iteration)
-                        .arg(it.iterations)
-                        .arg(it.rate, 0, 'f', it.rate < 10 ? 2 : 0)
-                        .arg(duration(it.eta)));
+  startJob(
+      Job::Train, what,
+      [this, resume, tc, n, demosDir, run](const ink::CancelToken& cancel, Outcome* res) {
+        const ink::DemoDataset ds = ink::DemoDataset::load(demosDir, n);
+        if (ds.size() == 0)
+          throw ink::Error(demosDir, "", "no demonstrations (Generate demos first)");
+        if (ds.size() < n)
+          throw ink::Error(demosDir, "",
+                           std::to_string(ds.size()) + " demonstrations, " + std::to_string(n) +
+                               " wanted (Generate demos first)");
+        if (!resume && ink::Trainer::has_checkpoint(run))
+          throw ink::Error(ink::Trainer::checkpoint_file(run), "",
+                           "the run folder already holds a run: Resume it, or choose another "
+                           "output folder or number of demos");
+        if (resume && !ink::Trainer::has_checkpoint(run))
+          throw ink::Error(run, "", "no checkpoint to resume (Train first)");
+        ink::Trainer t =
+            resume ? ink::Trainer::resume(ds, run, tc.policy.threads) : ink::Trainer(tc, ds, run);
+        const std::vector<ink::LossRow> rows = t.losses();
+        const int total =
+            resume
+                ? ink::load_checkpoint_header(ink::Trainer::checkpoint_file(run)).config.iterations
+                : tc.iterations;
+        const int start = t.iteration();
+        post([this, rows, total, start] {
+          chart_->setIterations(total);
+          chart_->setRows(rows);
+          setProgress(static_cast<double>(start) / total,
+                      QString("iteration %1/%2: starting").arg(start).arg(total));
+        });
+        t.set_iteration_callback([this](const ink::TrainIteration& it) {
+          post([this, it] {
+            chart_->append(it.losses);
+            setProgress(static_cast<double>(it.losses.iteration) / it.iterations,
+                        QString("iteration %1/%2 \u00b7 %3 it/s \u00b7 ETA %4")
+                            .arg(it.losses.iteration)
+                            .arg(it.iterations)
+                            .arg(it.rate, 0, 'f', it.rate < 10 ? 2 : 0)
+                            .arg(duration(it.eta)));
+          });
+        });
+        if (start >= total) {
+          res->text = QString("%1: the run is finished (%2/%3 iterations)")
+                          .arg(qs(run))
+                          .arg(start)
+                          .arg(total);
+          return;
+        }
+        const ink::TrainStatus st = t.run({}, &cancel);
+        const auto& l = t.losses();
+        const QString losses = l.empty() ? QString()
+                                         : QString(": attention %1, transport %2, %3 of training")
+                                               .arg(l.back().attention, 0, 'f', 4)
+                                               .arg(l.back().transport, 0, 'f', 4)
+                                               .arg(duration(l.back().seconds));
+        res->cancelled = st != ink::TrainStatus::Finished;
+        res->text =
+            res->cancelled
+                ? QString("%1: stopped at iteration %2/%3, checkpoint written (Resume continues)%4")
+                      .arg(qs(run))
+                      .arg(t.iteration())
+                      .arg(total)
+                      .arg(losses)
+                : QString("%1: finished at iteration %2%3")
+                      .arg(qs(run))
+                      .arg(t.iteration())
+                      .arg(losses);
       });
-    });
-    if (start >= total) {
-      res->text =
-          QString("%1: the run is finished (%2/%3 iterations)").arg(qs(run)).arg(start).arg(total);
-      return;
-    }
-    const ink::TrainStatus st = t.run({}, &cancel);
-    const auto& l = t.losses();
-    const QString losses =
-        l.empty() ? QString()
-                  : QString(": attention %1, transport %2, %3 of training")
-                        .arg(l.back().attention, 0, 'f', 4)
-                        .arg(l.back().transport, 0, 'f', 4)
-                        .arg(duration(l.back().seconds));
-    res->cancelled = st != ink::TrainStatus::Finished;
-    res->text =
-        res->cancelled
-            ? QString("%1: stopped at iteration %2/%3, checkpoint written (Resume continues)%4")
-                  .arg(qs(run))
-                  .arg(t.iteration())
-                  .arg(total)
-                  .arg(losses)
-            : QString("%1: finished at iteration %2%3").arg(qs(run)).arg(t.iteration()).arg(losses);
-  });
 }
 
 void TrainingDock::stop() {
@@ -615,9 +632,12 @@ void TrainingDock::showEvaluation(const ink::EvalReport& r, const QString& check
     const ink::EpisodeResult& e = r.episodes[i];
     const int row = episodes_->rowCount();
     episodes_->insertRow(row);
-    const QString cells[6] = {QString::number(i + 1),           QString::number(e.seed),
-                              QString::number(e.reward, 'f', 4), QString::number(e.steps),
-                              QString::number(e.pick_failures), QString::number(e.place_failures)};
+    const QString cells[6] = {QString::number(i + 1),
+                              QString::number(e.seed),
+                              QString::number(e.reward, 'f', 4),
+                              QString::number(e.steps),
+                              QString::number(e.pick_failures),
+                              QString::number(e.place_failures)};
     for (int c = 0; c < 6; ++c) episodes_->setItem(row, c, cell(cells[c], Qt::AlignRight));
   }
   evalSummary_->setText(
@@ -656,8 +676,7 @@ void TrainingDock::showTable() {
                               QString::number(r.std_error, 'f', 2),
                               QString::number(r.episodes),
                               paper ? QString::number(r.paper, 'f', 2) : QString(),
-                              paper ? QString::asprintf("%+.2f", r.mean_reward - r.paper)
-                                    : QString()};
+                              paper ? difference(r.mean_reward, r.paper) : QString()};
     for (int c = 0; c < 8; ++c) {
       auto* it = cell(cells[c], c >= 2 ? Qt::AlignRight : Qt::AlignLeft);
       if (r.row != "learned") it->setForeground(QColor(110, 110, 110));
@@ -701,16 +720,23 @@ void TrainingDock::refreshCheckpoints() {
     }
     const auto& h = r.header;
     checkpoints_->setItem(
-        row, 1,
-        cell(QString("%1/%2").arg(h.iteration).arg(h.config.iterations), Qt::AlignRight));
+        row, 1, cell(QString("%1/%2").arg(h.iteration).arg(h.config.iterations), Qt::AlignRight));
+    const QString none = r.loss_error.empty() ? "-" : "bad log";
     checkpoints_->setItem(
-        row, 2, cell(r.has_loss ? QString::number(r.loss.attention, 'f', 4) : "-", Qt::AlignRight));
+        row, 2,
+        cell(r.has_loss ? QString::number(r.loss.attention, 'f', 4) : none, Qt::AlignRight));
     checkpoints_->setItem(
-        row, 3, cell(r.has_loss ? QString::number(r.loss.transport, 'f', 4) : "-", Qt::AlignRight));
-    checkpoints_->setItem(row, 4, cell(r.has_loss ? duration(r.loss.seconds) : "-", Qt::AlignRight));
+        row, 3,
+        cell(r.has_loss ? QString::number(r.loss.transport, 'f', 4) : none, Qt::AlignRight));
+    checkpoints_->setItem(row, 4,
+                          cell(r.has_loss ? duration(r.loss.seconds) : none, Qt::AlignRight));
+    if (!r.loss_error.empty())
+      for (int c = 2; c <= 4; ++c) {
+        checkpoints_->item(row, c)->setToolTip(qs(r.loss_error));
+        checkpoints_->item(row, c)->setForeground(QColor(200, 0, 0));
+      }
     checkpoints_->setItem(
-        row, 5,
-        cell(QFileInfo(qs(r.checkpoint)).lastModified().toString("yyyy-MM-dd hh:mm:ss")));
+        row, 5, cell(QFileInfo(qs(r.checkpoint)).lastModified().toString("yyyy-MM-dd hh:mm:ss")));
     checkpoints_->setItem(row, 6, cell(qs(h.config.profile)));
     if (qs(r.checkpoint) == keep) select = row;
   }
@@ -732,10 +758,8 @@ void TrainingDock::reloadCurves() {
     return;
   }
   const QString log = dir + "/loss.csv";
-  int total = 0;
-  for (const ink::RunInfo& r : runs_)
-    if (cleanPath(qs(r.dir)) == cleanPath(dir) && r.error.empty())
-      total = r.header.config.iterations;
+  const ink::RunInfo* run = findRun(dir);
+  const int total = run && run->error.empty() ? run->header.config.iterations : 0;
   if (!QFileInfo::exists(log)) {
     chart_->setIterations(total);
     chart_->setRows({});
@@ -754,33 +778,39 @@ void TrainingDock::reloadCurves() {
   }
 }
 
+const ink::RunInfo* TrainingDock::findRun(const QString& dir) const {
+  for (const ink::RunInfo& r : runs_)
+    if (cleanPath(qs(r.dir)) == cleanPath(dir)) return &r;
+  return nullptr;
+}
+
 void TrainingDock::updateRunLabel() {
   const QString run = runFolder();
   if (run.isEmpty()) {
     runLabel_->setText("Choose an output folder (an `inkctl table --out` folder works too).");
     return;
   }
-  QString state = "no checkpoint yet: Train starts it";
-  for (const ink::RunInfo& r : runs_)
-    if (cleanPath(qs(r.dir)) == run)
-      state = !r.error.empty() ? "its checkpoint does not load (see Checkpoints)"
-              : r.header.iteration >= r.header.config.iterations
-                  ? QString("finished, %1 iterations").arg(r.header.iteration)
-                  : QString("checkpoint at iteration %1/%2: Resume continues")
-                        .arg(r.header.iteration)
-                        .arg(r.header.config.iterations);
+  const ink::RunInfo* r = findRun(run);
+  const QString state =
+      isTraining()        ? QString("training\u2026")
+      : !r                ? (QFileInfo::exists(run + "/loss.csv")
+                                 ? QString("a loss log but no checkpoint: Train starts a new run")
+                                 : QString("no checkpoint yet: Train starts it"))
+      : !r->error.empty() ? QString("its checkpoint does not load (see Checkpoints)")
+      : r->header.iteration >= r->header.config.iterations
+          ? QString("finished, %1 iterations").arg(r->header.iteration)
+          : QString("checkpoint at iteration %1/%2: Resume continues")
+                .arg(r->header.iteration)
+                .arg(r->header.config.iterations);
   runLabel_->setText(QString("run folder %1 \u2014 %2").arg(run, state));
 }
 
 void TrainingDock::updateButtons() {
   const bool idle = !isBusy();
-  const QString run = runFolder();
-  bool resumable = false, evaluable = !selectedCheckpoint().isEmpty();
-  for (const ink::RunInfo& r : runs_)
-    if (cleanPath(qs(r.dir)) == run && r.error.empty()) {
-      evaluable = true;
-      resumable = r.header.iteration < r.header.config.iterations;
-    }
+  const ink::RunInfo* r = findRun(runFolder());
+  const bool current = r && r->error.empty();
+  const bool resumable = current && r->header.iteration < r->header.config.iterations;
+  const bool evaluable = current || !selectedCheckpoint().isEmpty();
   fields_->setEnabled(idle);
   for (auto* b : {generate_, train_, tableButton_}) b->setEnabled(idle);
   resume_->setEnabled(idle && resumable);

@@ -144,6 +144,8 @@ class TrainingDock : public QDockWidget {
   /// Shows the loss log of the selected run (or of the current run) when idle.
   void reloadCurves();
   QString selectedCheckpoint() const;
+  /// The listed run of a folder, or null.
+  const ink::RunInfo* findRun(const QString& dir) const;
   const ink::LearningProfile& profile() const;
 
   QThreadPool pool_;
@@ -159,8 +161,7 @@ class TrainingDock : public QDockWidget {
   QSpinBox *demos_ = nullptr, *iterations_ = nullptr, *seed_ = nullptr, *evalEpisodes_ = nullptr;
   QDoubleSpinBox* lr_ = nullptr;
   QLineEdit* folder_ = nullptr;
-  QLabel *runLabel_ = nullptr, *status_ = nullptr, *evalSummary_ = nullptr,
-         *tableNote_ = nullptr;
+  QLabel *runLabel_ = nullptr, *status_ = nullptr, *evalSummary_ = nullptr, *tableNote_ = nullptr;
   QPushButton *generate_ = nullptr, *train_ = nullptr, *stop_ = nullptr, *resume_ = nullptr,
               *evaluate_ = nullptr, *tableButton_ = nullptr;
   QProgressBar* progress_ = nullptr;

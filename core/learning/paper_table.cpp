@@ -134,7 +134,8 @@ bool run_paper_table(const TableOptions& o, const ProgressFn& progress, const Ca
         continue;
       }
       const DemoDataset ds = DemoDataset::load(table_demos_dir(o.out_dir, task), n);
-      if (ds.size() == 0) throw Error(table_demos_dir(o.out_dir, task), "", "no demonstrations accepted");
+      if (ds.size() == 0)
+        throw Error(table_demos_dir(o.out_dir, task), "", "no demonstrations accepted");
       const std::string run = table_run_dir(o.out_dir, task, n);
       TrainConfig tc;
       tc.policy = o.profile.policy;

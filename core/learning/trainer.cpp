@@ -1,11 +1,11 @@
 #include "core/learning/trainer.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstring>
-#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -176,8 +176,9 @@ std::vector<LossRow> read_loss_log(const std::string& file) {
     if (r.iteration != it || r.iteration < 1)
       throw Error(file, where, "iteration: expected a positive integer: " + f[0]);
     if (!rows.empty() && r.iteration <= rows.back().iteration)
-      throw Error(file, where,
-                  "iteration " + f[0] + " does not follow " + std::to_string(rows.back().iteration));
+      throw Error(
+          file, where,
+          "iteration " + f[0] + " does not follow " + std::to_string(rows.back().iteration));
     r.attention = csv_number(file, where, "attention_loss", f[1]);
     r.transport = csv_number(file, where, "transport_loss", f[2]);
     r.seconds = csv_number(file, where, "seconds", f[3]);
@@ -210,12 +211,17 @@ std::vector<RunInfo> find_runs(const std::string& dir, int depth) {
     if (!fs::exists(r.checkpoint, ec)) continue;
     try {
       r.header = load_checkpoint_header(r.checkpoint);
-      const std::string log = d + "/loss.csv";
-      if (fs::exists(log, ec))
-        for (const LossRow& l : read_loss_log(log))
-          if (l.iteration == r.header.iteration) r.has_loss = true, r.loss = l;
     } catch (const std::exception& e) {
       r.error = e.what();
+    }
+    const std::string log = d + "/loss.csv";
+    if (r.error.empty() && fs::exists(log, ec)) {
+      try {
+        for (const LossRow& l : read_loss_log(log))
+          if (l.iteration == r.header.iteration) r.has_loss = true, r.loss = l;
+      } catch (const std::exception& e) {
+        r.loss_error = e.what();
+      }
     }
     runs.push_back(std::move(r));
   }

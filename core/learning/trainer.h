@@ -89,7 +89,8 @@ struct RunInfo {
   Checkpoint header;       ///< load_checkpoint_header (valid when error is empty)
   bool has_loss = false;   ///< the loss log has the checkpoint's iteration
   LossRow loss;            ///< that row of dir/loss.csv
-  std::string error;       ///< the one-line error of an unreadable checkpoint or loss log
+  std::string error;       ///< the one-line error of an unreadable checkpoint
+  std::string loss_error;  ///< the one-line error of an unreadable loss log
 };
 /// The runs under `dir`: dir itself and its sub-folders down to `depth` levels (an `inkctl
 /// table` folder keeps its runs in runs/<task>_n<N>/) that hold a checkpoint, sorted by path.

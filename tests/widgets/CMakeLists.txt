@@ -65,3 +65,8 @@ target_compile_definitions(app2_harness PRIVATE INK_SOURCE_DIR="${PROJECT_SOURCE
 ink_add_qtest(test_training_dock SOURCES test_training_dock.cpp LIBS ink_widgets)
 set_tests_properties(test_training_dock PROPERTIES
                      ENVIRONMENT "QT_QPA_PLATFORM=offscreen;OMP_WAIT_POLICY=PASSIVE")
+
+# The Training dock alone in a window, for looking at it and for screenshots (docs/screenshots).
+add_executable(training_harness training_harness.cpp)
+target_link_libraries(training_harness PRIVATE ink_widgets)
+target_compile_definitions(training_harness PRIVATE INK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

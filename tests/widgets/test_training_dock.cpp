@@ -145,7 +145,8 @@ class TestTrainingDock : public QObject {
         for (const QPointF& q : p) QVERIFY(std::isfinite(q.y()) && q.y() > 0);
       }
     // The chart shows what the trainer logged.
-    const auto log = ink::read_loss_log((work_ + "/runs/remove-obstacle_n1/loss.csv").toStdString());
+    const auto log =
+        ink::read_loss_log((work_ + "/runs/remove-obstacle_n1/loss.csv").toStdString());
     QCOMPARE(log.size(), std::size_t(2));
     QCOMPARE(d->chart()->points(LossChart::Curve::Transport)[1].y(), log[1].transport);
     // The bias-corrected average starts at the first value.
@@ -246,8 +247,8 @@ class TestTrainingDock : public QObject {
   void showsTheResultsTableBesideThePaper() {
     const QString f = tmp_.filePath("table");
     QDir().mkpath(f);
-    QVERIFY(QFile::copy(QString(INK_SOURCE_DIR) + "/results/quick-table/table.csv",
-                        f + "/table.csv"));
+    QVERIFY(
+        QFile::copy(QString(INK_SOURCE_DIR) + "/results/quick-table/table.csv", f + "/table.csv"));
     const auto rows = ink::read_paper_table(f.toStdString());
     QVERIFY(!rows.empty());
     auto d = makeDock(f);

@@ -396,6 +396,14 @@ TEST(Learning, FindRunsListsCheckpointsWithTheirLossesAndErrors) {
   EXPECT_EQ(full.rng_state, runs[1].header.rng_state);
   EXPECT_EQ(full.demos, runs[1].header.demos);
   EXPECT_FALSE(full.weights.empty());
+  // A damaged loss log leaves the checkpoint usable.
+  write_file_atomic(run + "/loss.csv",
+                    "iteration,attention_loss,transport_loss,seconds\n1,x,1,1\n");
+  const std::vector<RunInfo> again = find_runs(dir);
+  EXPECT_EQ(again[1].error, "");
+  EXPECT_FALSE(again[1].has_loss);
+  EXPECT_NE(again[1].loss_error.find(run + "/loss.csv:line 2:"), std::string::npos)
+      << again[1].loss_error;
   // Depth 0 looks at the folder itself only; a file is not a folder.
   EXPECT_EQ(find_runs(dir, 0).size(), 0u);
   EXPECT_EQ(find_runs(run, 0).size(), 1u);
