@@ -17,7 +17,8 @@ mkdir -p "$out"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 
-# shot NAME SECONDS ARGS...: start the app with ARGS, wait, capture, quit.
+# shot NAME SECONDS ARGS...: start the app with ARGS, wait, capture, quit. shot_bin (another
+# program) and shot_crop (WxH+X+Y of the screen) may be set for one call.
 shot() {
   local name="$1" wait="$2"
   shift 2
@@ -28,9 +29,9 @@ shot() {
       "$0" "$@" >"'"$home"'/log" 2>&1 &
       pid=$!
       sleep '"$wait"'
-      import -window root "'"$out/$name.png"'"
+      import -window root '"${shot_crop:+-crop $shot_crop}"' "'"$out/$name.png"'"
       kill $pid
-      wait $pid 2>/dev/null || true' "$app" "$@"
+      wait $pid 2>/dev/null || true' "${shot_bin:-$app}" "$@"
   echo "screenshots: $out/$name.png"
 }
 
@@ -43,3 +44,18 @@ shot simulation 25 "$scene" --tab Simulation --simulate
 printf '{"format": "inkstudio-scene", "version": 1, "objects": [{"id": "a", "kind": "cone"}]}' >"$tmp/bad.json"
 shot load-error 4 "$tmp/bad.json"
 shot 3d 12 "$scene" --tab 3D
+
+# The Training dock alone (tests/widgets/training_harness, 1000 x 900) on a copy of
+# results/quick-table: the remove-obstacle quick run's loss curves, the results table beside
+# the paper, and a live quick-profile training after a minute.
+harness="$build/tests/widgets/training_harness"
+if [ -x "$harness" ]; then
+  cp -r "$root/results/quick-table" "$tmp/quick-table"
+  shot_bin="$harness" shot_crop=1000x900+0+0 shot training 6 --folder "$tmp/quick-table"
+  shot_bin="$harness" shot_crop=1000x900+0+0 shot training-table 6 --folder "$tmp/quick-table" --table
+  rm -rf "$tmp/quick-table/runs/remove-obstacle_n1"
+  shot_bin="$harness" shot_crop=1000x900+0+0 shot training-live 60 \
+    --folder "$tmp/quick-table" --train
+else
+  echo "screenshots: $harness not built (cmake --build build --target training_harness)" >&2
+fi

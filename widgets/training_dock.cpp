@@ -401,8 +401,10 @@ void TrainingDock::endJob(const QString& error, const Outcome& outcome) {
 }
 
 void TrainingDock::setProgress(double fraction, const QString& text) {
-  progress_->setValue(static_cast<int>(std::lround(std::clamp(fraction, 0.0, 1.0) * 1000)));
-  progress_->setFormat("%p% \u00b7 " + text);
+  const double f = std::clamp(fraction, 0.0, 1.0);
+  progress_->setValue(static_cast<int>(std::lround(f * 1000)));
+  // One decimal below 10 %: a long run shows it moves ("0.5 %", not "0 %").
+  progress_->setFormat(QString::number(f * 100, 'f', f < 0.1 ? 1 : 0) + " % \u00b7 " + text);
 }
 
 void TrainingDock::showError(const QString& text) {

@@ -3,14 +3,27 @@
 //   training_harness [--folder DIR] [--task T] [--demos N] [--profile quick|paper]
 //                    [--iterations I] [--episodes E] [--select ROW] [--train] [--evaluate]
 //                    [--table] [--tab Loss|Checkpoints|Evaluation|Table] [--quit-after S]
+//                    [--heartbeat]
 // --train starts a new run of the task on its first N demonstrations of DIR/demos/,
-// --evaluate runs E test episodes with the selected checkpoint, --table reads DIR/table.csv. Under
+// --evaluate runs E test episodes with the selected checkpoint, --table reads DIR/table.csv.
+// --heartbeat prints, at quit, the longest gap of a 10 ms timer while a job ran (how long the
+// GUI thread was ever unable to react) and the GUI thread's own CPU time in that gap. Under
 // xvfb-run with `import -window root`.
 #include <QApplication>
+#include <QElapsedTimer>
 #include <QMainWindow>
 #include <QTimer>
+#include <algorithm>
+#include <ctime>
 
 #include "widgets/training_dock.h"
+
+/// CPU time of the calling thread (ms): tells the GUI's own work from time the OS gave others.
+static double threadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec / 1e6;
+}
 
 int main(int argc, char** argv) {
   // Torch's OpenMP threads sleep instead of spinning between iterations: the GUI keeps its core.
@@ -42,9 +55,29 @@ int main(int argc, char** argv) {
   if (args.contains("--train")) dock->train();
   if (args.contains("--evaluate")) dock->evaluate();
   if (!value("--tab").isEmpty()) dock->showTab(value("--tab"));
+  QElapsedTimer beat;
+  qint64 longest = 0, busyMs = 0;
+  double cpuInLongest = 0, lastCpu = 0;
+  QTimer heartbeat;
+  if (args.contains("--heartbeat")) {
+    beat.start();
+    QObject::connect(&heartbeat, &QTimer::timeout, [&] {
+      const qint64 gap = beat.restart();
+      const double cpu = threadCpuMs();
+      if (dock->isBusy() && gap > longest) longest = gap, cpuInLongest = cpu - lastCpu;
+      if (dock->isBusy()) busyMs += gap;
+      lastCpu = cpu;
+    });
+    heartbeat.start(10);
+  }
   const QString quit = value("--quit-after");
   if (!quit.isEmpty())
-    QTimer::singleShot(int(quit.toDouble() * 1000), &app, [dock] {
+    QTimer::singleShot(int(quit.toDouble() * 1000), &app, [&] {
+      if (heartbeat.isActive())
+        qInfo(
+            "heartbeat: longest gap %lld ms (10 ms timer; GUI thread CPU in it %.1f ms) over "
+            "%.1f s with a job running",
+            longest, cpuInLongest, busyMs / 1000.0);
       dock->requestStopAndWait();
       QApplication::quit();
     });
