@@ -242,14 +242,13 @@ TrainingDock::TrainingDock(QWidget* parent) : QDockWidget("Training", parent) {
   });
   connect(folder_, &QLineEdit::editingFinished, this, &TrainingDock::refreshCheckpoints);
   connect(profileBox_, &QComboBox::currentIndexChanged, this, &TrainingDock::applyProfile);
-  connect(taskBox_, &QComboBox::currentIndexChanged, this, [this] {
+  auto runChanged = [this] {  // task or N name another run folder
     updateRunLabel();
+    updateButtons();
     reloadCurves();
-  });
-  connect(demos_, &QSpinBox::valueChanged, this, [this] {
-    updateRunLabel();
-    reloadCurves();
-  });
+  };
+  connect(taskBox_, &QComboBox::currentIndexChanged, this, runChanged);
+  connect(demos_, &QSpinBox::valueChanged, this, runChanged);
   connect(generate_, &QPushButton::clicked, this, &TrainingDock::generateDemos);
   connect(train_, &QPushButton::clicked, this, &TrainingDock::train);
   connect(stop_, &QPushButton::clicked, this, &TrainingDock::stop);
@@ -496,10 +495,7 @@ void TrainingDock::startTraining(bool resume) {
         ink::Trainer t =
             resume ? ink::Trainer::resume(ds, run, tc.policy.threads) : ink::Trainer(tc, ds, run);
         const std::vector<ink::LossRow> rows = t.losses();
-        const int total =
-            resume
-                ? ink::load_checkpoint_header(ink::Trainer::checkpoint_file(run)).config.iterations
-                : tc.iterations;
+        const int total = t.config().iterations;
         const int start = t.iteration();
         post([this, rows, total, start] {
           chart_->setIterations(total);

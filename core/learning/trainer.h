@@ -125,6 +125,7 @@ class Trainer {
   void set_iteration_callback(IterationFn f) { on_iteration_ = std::move(f); }
 
   int iteration() const { return iteration_; }
+  const TrainConfig& config() const { return config_; }
   const Policy& policy() const { return policy_; }
   const std::vector<LossRow>& losses() const { return losses_; }
 

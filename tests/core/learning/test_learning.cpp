@@ -72,6 +72,22 @@ DemoEpisode toy_demo(std::uint64_t seed, double px, double py, double qx, double
   return d;
 }
 
+/// One toy demonstration saved in `demo_dir` (created) and loaded back as a dataset.
+DemoDataset one_demo_dataset(const std::string& demo_dir) {
+  std::filesystem::create_directories(demo_dir);
+  save_demo(demo_dir + "/" + demo_file_name(0), toy_demo(0, 0.12, 0.20, 0.30, 0.10, M_PI / 2));
+  return DemoDataset::load(demo_dir);
+}
+
+/// Tiny nets, `iterations` iterations, a checkpoint only at the end.
+TrainConfig tiny_train_config(std::uint64_t seed, int iterations) {
+  TrainConfig tc;
+  tc.policy = tiny_config(seed);
+  tc.iterations = iterations;
+  tc.checkpoint_every = 0;
+  return tc;
+}
+
 std::size_t argmax(const std::vector<float>& v) {
   std::size_t a = 0;
   for (std::size_t i = 1; i < v.size(); ++i)
@@ -306,15 +322,8 @@ TEST(Learning, OracleAgentSolvesTestEpisodesAndRandomDoesWorse) {
 
 TEST(Learning, IterationCallbackAndLossLogMatchTheTrainer) {
   const std::string dir = temp_dir("callback");
-  const std::string demo_dir = dir + "/toy";
-  std::filesystem::create_directories(demo_dir);
-  save_demo(demo_dir + "/" + demo_file_name(0), toy_demo(0, 0.12, 0.20, 0.30, 0.10, M_PI / 2));
-  const DemoDataset ds = DemoDataset::load(demo_dir);
-  TrainConfig tc;
-  tc.policy = tiny_config(3);
-  tc.iterations = 3;
-  tc.checkpoint_every = 0;
-  Trainer t(tc, ds, dir + "/run");
+  const DemoDataset ds = one_demo_dataset(dir + "/toy");
+  Trainer t(tiny_train_config(3, 3), ds, dir + "/run");
   std::vector<TrainIteration> seen;
   int progress_calls = 0;
   t.set_iteration_callback([&](const TrainIteration& it) { seen.push_back(it); });
@@ -362,14 +371,8 @@ TEST(Learning, IterationCallbackAndLossLogMatchTheTrainer) {
 
 TEST(Learning, FindRunsListsCheckpointsWithTheirLossesAndErrors) {
   const std::string dir = temp_dir("runs");
-  const std::string demo_dir = dir + "/demos/toy";
-  std::filesystem::create_directories(demo_dir);
-  save_demo(demo_dir + "/" + demo_file_name(0), toy_demo(0, 0.12, 0.20, 0.30, 0.10, M_PI / 2));
-  const DemoDataset ds = DemoDataset::load(demo_dir);
-  TrainConfig tc;
-  tc.policy = tiny_config(5);
-  tc.iterations = 4;
-  tc.checkpoint_every = 0;
+  const DemoDataset ds = one_demo_dataset(dir + "/demos/toy");
+  TrainConfig tc = tiny_train_config(5, 4);
   tc.profile = "tiny";
   const std::string run = table_run_dir(dir, "toy", 1);
   EXPECT_EQ(run, dir + "/runs/toy_n1");
