@@ -57,6 +57,7 @@ LossChart::LossChart(QWidget* parent) : QWidget(parent) {
   l->setContentsMargins(0, 0, 0, 0);
   auto* top = new QHBoxLayout;
   title_ = new QLabel("no run", this);
+  title_->setTextFormat(Qt::PlainText);
   title_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   top->addWidget(title_, 1);
   top->addWidget(new QLabel("smoothing", this));

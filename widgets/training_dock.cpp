@@ -194,6 +194,7 @@ TrainingDock::TrainingDock(QWidget* parent) : QDockWidget("Training", parent) {
   l->addWidget(progress_);
   status_ = new QLabel(body);
   status_->setObjectName("status");
+  status_->setTextFormat(Qt::RichText);  // errors in red; all text HTML-escaped
   status_->setWordWrap(true);
   status_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   l->addWidget(status_);
@@ -213,6 +214,7 @@ TrainingDock::TrainingDock(QWidget* parent) : QDockWidget("Training", parent) {
   el->setContentsMargins(0, 0, 0, 0);
   evalSummary_ = new QLabel("no evaluation yet", evalPage);
   evalSummary_->setWordWrap(true);
+  evalSummary_->setTextFormat(Qt::RichText);
   evalSummary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   episodes_ = makeTable({"episode", "seed", "reward", "steps", "pick failures", "place failures"},
                         evalPage);
@@ -342,7 +344,7 @@ QString TrainingDock::runFolder() const {
 }
 
 QString TrainingDock::statusText() const {
-  return status_->text();
+  return statusPlain_;
 }
 
 void TrainingDock::showTab(const QString& name) {
@@ -394,6 +396,9 @@ void TrainingDock::endJob(const QString& error, const Outcome& outcome) {
     emit message(outcome.text);
   } else {
     showError(error);
+    if (job == Job::Evaluate)
+      evalSummary_->setText(
+          QString("<span style='color:#c00'>%1</span>").arg(error.toHtmlEscaped()));
   }
   updateButtons();
   emit jobFinished(job, error.isEmpty() && !outcome.cancelled);
@@ -409,12 +414,14 @@ void TrainingDock::setProgress(double fraction, const QString& text) {
 void TrainingDock::showError(const QString& text) {
   status_->setText(QString("<span style='color:#c00'>%1</span>").arg(text.toHtmlEscaped()));
   status_->setToolTip(text);
+  statusPlain_ = text;
   emit message(text);
 }
 
 void TrainingDock::showStatus(const QString& text) {
   status_->setText(text.toHtmlEscaped());
   status_->setToolTip(text);
+  statusPlain_ = text;
 }
 
 void TrainingDock::generateDemos() {

@@ -155,6 +155,7 @@ class TrainingDock : public QDockWidget {
   std::vector<ink::RunInfo> runs_;
   ink::EvalReport eval_;
   bool hasEval_ = false;
+  QString statusPlain_;  ///< the status line as plain text
 
   QWidget* fields_ = nullptr;
   QComboBox *taskBox_ = nullptr, *profileBox_ = nullptr;
