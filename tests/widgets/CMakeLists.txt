@@ -67,3 +67,14 @@ target_link_libraries(test_policy_tab PRIVATE ink_widgets Qt6::Test GTest::gtest
 target_compile_definitions(test_policy_tab PRIVATE INK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_policy_tab DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+
+# The Training dock trains, stops, resumes and evaluates tiny policies (torch on 2 threads:
+# OpenMP's passive wait, like the learning tests).
+ink_add_qtest(test_training_dock SOURCES test_training_dock.cpp LIBS ink_widgets)
+set_tests_properties(test_training_dock PROPERTIES
+                     ENVIRONMENT "QT_QPA_PLATFORM=offscreen;OMP_WAIT_POLICY=PASSIVE")
+
+# The Training dock alone in a window, for looking at it and for screenshots (docs/screenshots).
+add_executable(training_harness training_harness.cpp)
+target_link_libraries(training_harness PRIVATE ink_widgets)
+target_compile_definitions(training_harness PRIVATE INK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
