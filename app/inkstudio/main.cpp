@@ -7,6 +7,9 @@
 #include <QTabWidget>
 #include <QTimer>
 #include <cstdio>
+#include <cstdlib>
+
+#include <unistd.h>
 
 #include "widgets/heightmap_view.h"
 #include "widgets/policy_tab.h"
@@ -32,6 +35,13 @@ QString defaultScene() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // LibTorch's OpenMP threads spin between jobs by default and take the GUI thread's core while
+  // training. libgomp reads OMP_WAIT_POLICY when it is loaded, before main: start once more
+  // with it set (a user's own setting is kept).
+  if (!std::getenv("OMP_WAIT_POLICY")) {
+    setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+    execv("/proc/self/exe", argv);  // returns only on failure: go on with the spinning default
+  }
   QApplication app(argc, argv);
   QApplication::setOrganizationName("InkStudio");
   QApplication::setApplicationName("inkstudio");

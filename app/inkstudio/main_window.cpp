@@ -24,6 +24,7 @@
 #include "widgets/log_panel.h"
 #include "widgets/plan_dock.h"
 #include "widgets/policy_tab.h"
+#include "widgets/training_dock.h"
 #include "widgets/properties_panel.h"
 #include "widgets/scene_editor.h"
 #include "widgets/simulation_panel.h"
@@ -211,6 +212,24 @@ void MainWindow::addLearningPanels() {
   learn->addAction("&Run policy episode", QKeySequence(Qt::SHIFT | Qt::Key_F11), this,
                    toPolicy(&PolicyTab::runEpisode));
   learn->addAction("Use policy as &plan", this, toPolicy(&PolicyTab::useAsPlan));
+
+  // The Training dock generates demonstrations, trains, evaluates and shows the results table;
+  // a double-clicked checkpoint opens in the Policy tab.
+  training_ = new TrainingDock;
+  addDock("Training", training_, Qt::BottomDockWidgetArea);
+  training_->hide();  // shown from Learn > Training dock (or View)
+  connect(training_, &TrainingDock::checkpointActivated, this, [this](const QString& path) {
+    tabs_->setCurrentWidget(policy_);
+    policy_->loadCheckpoint(path);
+  });
+  connect(training_, &TrainingDock::message, this,
+          [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+  learn->addSeparator();
+  learn->addAction("&Training dock", QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_T), this,
+                   [this] {
+                     training_->show();
+                     training_->raise();
+                   });
 }
 
 QAction* MainWindow::deviceAction(DeviceAction a) const {
@@ -489,6 +508,11 @@ void MainWindow::offerRecovery() {
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {
+  // Training asks first; Yes stops it at the next iteration with a checkpoint.
+  if (training_ && !training_->confirmClose()) {
+    e->ignore();
+    return;
+  }
   if (!maybeSave()) {
     e->ignore();
     return;

@@ -26,6 +26,7 @@ class View3DPanel;
 class PlanDock;
 class HardwareDock;
 class PolicyTab;
+class TrainingDock;
 }  // namespace ink::widgets
 
 namespace inkstudio {
@@ -68,6 +69,7 @@ class MainWindow : public QMainWindow {
   ink::widgets::HardwareDock* hardwareDock() const { return hardware_; }
   /// The Policy tab (a Training dock loads checkpoints into it with loadCheckpoint(path)).
   ink::widgets::PolicyTab* policyTab() const { return policy_; }
+  ink::widgets::TrainingDock* trainingDock() const { return training_; }
   /// Shows the central tab named `name` (case-insensitive); false when there is none.
   bool showTab(const QString& name);
 
@@ -112,6 +114,7 @@ class MainWindow : public QMainWindow {
   ink::widgets::PlanDock* plan_ = nullptr;
   ink::widgets::HardwareDock* hardware_ = nullptr;
   ink::widgets::PolicyTab* policy_ = nullptr;
+  ink::widgets::TrainingDock* training_ = nullptr;
   QMenu* viewMenu_ = nullptr;
   QMenu* runMenu_ = nullptr;
   QMenu* recentMenu_ = nullptr;

@@ -3,12 +3,14 @@
 // unsaved-changes prompt; autosave and recovery after a crash.
 #include <gtest/gtest.h>
 
+#include <QDir>
 #include <QDockWidget>
 #include <QFile>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QSignalSpy>
 #include <QTabWidget>
 #include <QTemporaryDir>
 #include <QTimer>
@@ -20,6 +22,7 @@
 #include "widgets/hardware_dock.h"
 #include "widgets/plan_dock.h"
 #include "widgets/policy_tab.h"
+#include "widgets/training_dock.h"
 #include "widgets/properties_panel.h"
 #include "widgets/scene_editor.h"
 #include "widgets/validation_panel.h"
@@ -94,7 +97,11 @@ TEST(MainWindow, TabsDocksMenusAndExtensionPoints) {
             QStringList({"Connect", "Start emulator", "Approve plan...", "Send", "E-STOP\tEsc"}));
   EXPECT_EQ(menu_texts(menu(w, "Learn")),
             QStringList({"Load checkpoint...", "Open observation...", "Export heatmaps...",
-                         "Policy step", "Run policy episode", "Use policy as plan"}));
+                         "Policy step", "Run policy episode", "Use policy as plan",
+                         "Training dock"}));
+  // The Training dock exists, hidden until asked for from the Learn menu.
+  ASSERT_NE(w.trainingDock(), nullptr);
+  EXPECT_EQ(w.findChild<QDockWidget*>("TrainingDock"), w.trainingDock());
   // The Device menu mirrors the docks' actions: nothing to approve, send or stop yet.
   EXPECT_TRUE(w.deviceAction(DeviceAction::StartEmulator)->isEnabled());
   EXPECT_FALSE(w.deviceAction(DeviceAction::ApprovePlan)->isEnabled());
@@ -112,7 +119,7 @@ TEST(MainWindow, TabsDocksMenusAndExtensionPoints) {
   EXPECT_EQ(w.addCentralTab("Extra", new QLabel("extra")), 5);
   // Every dock, the added ones too, can be restored from the View menu.
   const QStringList view = menu_texts(menu(w, "View"));
-  for (const char* d : {"Properties", "Validation", "Log", "Plan", "Hardware", "Extra"})
+  for (const char* d : {"Properties", "Validation", "Log", "Plan", "Hardware", "Training", "Extra"})
     EXPECT_TRUE(view.contains(d)) << d;
 }
 
@@ -129,6 +136,37 @@ TEST(MainWindow, PolicyActionsBecomeThePlanDocksPlan) {
   ASSERT_TRUE(
       test::wait_until([&] { return w.planDock()->hasPlan() && !w.planDock()->busy(); }, 60000));
   EXPECT_FALSE(w.planDock()->plan().steps.empty());
+}
+
+TEST(MainWindow, TrainingDocksCheckpointOpensInThePolicyTab) {
+  clearRecovery();
+  MainWindow w;
+  w.show();
+  // Learn > Training dock shows it.
+  QAction* show = nullptr;
+  for (QAction* a : menu(w, "Learn")->actions())
+    if (a->text().remove('&') == "Training dock") show = a;
+  ASSERT_NE(show, nullptr);
+  show->trigger();
+  EXPECT_TRUE(w.trainingDock()->isVisible());
+  // A double-clicked checkpoint (here one that is not a checkpoint) goes to the Policy tab,
+  // which names the file in its error; the window switches to that tab.
+  const QString bad = QDir::temp().filePath("inkstudio_mw_not_a_checkpoint.inkckpt");
+  {
+    QFile f(bad);
+    ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+    f.write("garbage");
+  }
+  QSignalSpy loaded(w.policyTab(), &ink::widgets::PolicyTab::checkpointLoaded);
+  emit w.trainingDock()->checkpointActivated(bad);
+  EXPECT_EQ(w.findChild<QTabWidget*>()->currentWidget(), w.policyTab());
+  ASSERT_TRUE(test::wait_until([&] { return loaded.count() == 1; }, 30000));
+  EXPECT_FALSE(loaded.at(0).at(0).toBool());
+  EXPECT_TRUE(loaded.at(0).at(1).toString().contains("inkstudio_mw_not_a_checkpoint.inkckpt"))
+      << loaded.at(0).at(1).toString().toStdString();
+  // Nothing trains: closing does not ask.
+  EXPECT_FALSE(w.trainingDock()->isTraining());
+  QFile::remove(bad);
 }
 
 TEST(MainWindow, TitleShowsFileAndModifiedMark) {
