@@ -74,6 +74,11 @@ std::array<Vec2, 4> electrode_corners(const Electrode& e) {
   return rect_corners(e.center, e.yaw, e.length, e.width);
 }
 
+bool within_grasp_reach(const RobotPlacement& robot, Vec2 p) {
+  const double d = std::hypot(p.x - robot.base.x, p.y - robot.base.y);
+  return d >= robot.grasp_reach_min && d <= robot.grasp_reach_max;
+}
+
 double object_length(const Object& o) {
   return o.kind == ObjectKind::Ramp ? o.deck_length + 2 * o.slope_length : o.size.x;
 }

@@ -148,8 +148,18 @@ struct RobotPlacement {
   Vec3 base{0.40, -0.10, 0.0};
   double yaw = 1.5707963267948966;
   double reach = 0.9;  ///< meters from the base axis the gripper can reach (Jaco2: about 0.9)
+  /// Distances from the base axis (meters) between which the gripper points straight down at
+  /// every height from the table to the primitives' safe height (the Jaco2: 0.1875 .. 0.7025,
+  /// docs/simulation.md). Outside it the grasp IK tilts the gripper, which lowers one open
+  /// fingertip by 15 mm or more: a low object held across the radial direction (a parked ramp)
+  /// cannot be picked there. The task generators keep every pick and place within it.
+  double grasp_reach_min = 0.19;
+  double grasp_reach_max = 0.70;
   std::string extra;
 };
+
+/// True when (x, y) lies within the robot's straight-down grasp reach (see RobotPlacement).
+bool within_grasp_reach(const RobotPlacement& robot, Vec2 p);
 
 /// Planner parameters (slopes are rise over run, dimensionless).
 struct PlannerParams {

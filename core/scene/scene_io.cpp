@@ -521,7 +521,15 @@ Scene parse_scene(const std::string& text, const std::string& file,
     }
     s.robot.yaw = r.number(*j, "yaw", "robot", s.robot.yaw);
     s.robot.reach = r.number(*j, "reach", "robot", s.robot.reach);
-    s.robot.extra = Reader::extras(*j, {"base", "yaw", "reach"});
+    it = j->find("grasp_reach");
+    if (it != j->end()) {
+      auto v = r.numbers(*it, "robot.grasp_reach", 2, 2);
+      if (v.size() == 2) {
+        s.robot.grasp_reach_min = v[0];
+        s.robot.grasp_reach_max = v[1];
+      }
+    }
+    s.robot.extra = Reader::extras(*j, {"base", "yaw", "reach", "grasp_reach"});
   }
   s.extra = Reader::extras(root, {"format", "version", "name", "description", "workspace",
                                   "electrodes", "objects", "forbidden_zones", "waste_zone",
@@ -771,6 +779,11 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
   c.range(pp.insulation_height, 0, 0.1, "planner.insulation_height", true);
   c.range(pp.groove_spacing, 0, 1, "planner.groove_spacing");
   c.range(s.robot.reach, 0, 10, "robot.reach");
+  c.non_negative(s.robot.grasp_reach_min, "robot.grasp_reach[0]");
+  if (!(s.robot.grasp_reach_max > s.robot.grasp_reach_min))
+    c.error("robot.grasp_reach[1]", "must be greater than robot.grasp_reach[0]");
+  else if (s.robot.grasp_reach_max > s.robot.reach)
+    c.error("robot.grasp_reach[1]", "must not exceed robot.reach");
   return c.out;
 }
 
@@ -920,7 +933,8 @@ std::string serialize_scene(const Scene& s) {
   root["planner"] = pl;
   json rb{{"base", json::array({s.robot.base.x, s.robot.base.y, s.robot.base.z})},
           {"yaw", s.robot.yaw},
-          {"reach", s.robot.reach}};
+          {"reach", s.robot.reach},
+          {"grasp_reach", json::array({s.robot.grasp_reach_min, s.robot.grasp_reach_max})}};
   merge_extra(rb, s.robot.extra);
   root["robot"] = rb;
   merge_extra(root, s.extra);

@@ -95,7 +95,10 @@ Pose2 waste_slot(const Object& o, int k) {
   return {xs[k % 3], 0.535, long_is_local_y ? kPi / 2 : 0.0};
 }
 
+/// Where the oracle may pick `o` (the pick is at its pose) and place it: within the arm's
+/// straight-down grasp reach, on the table clear of other objects, the waste zone and zones.
 bool footprint_ok(const Scene& s, const Object& o, double margin) {
+  if (!within_grasp_reach(s.robot, {o.pose.x, o.pose.y})) return false;
   for (Vec2 p : object_corners(o))
     if (p.x < margin || p.y < margin || p.x > s.workspace.size_x - margin ||
         p.y > s.workspace.size_y - margin)
@@ -212,9 +215,10 @@ bool sample_layout(const std::string& task, SeededRng& rng, Layout* out) {
     for (int tries = 0; tries < 50 && !placed; ++tries) {
       Object o =
           make_obstacle(rng, "obstacle" + std::to_string(k + 1), kind, rng.index(2) ? la : lb);
-      if (footprint_ok(s, o, 0.005)) {
+      const Pose2 slot = waste_slot(o, k);
+      if (footprint_ok(s, o, 0.005) && within_grasp_reach(s.robot, {slot.x, slot.y})) {
         s.objects.push_back(o);
-        L.fixed.push_back({o.id, waste_slot(o, k)});
+        L.fixed.push_back({o.id, slot});
         placed = true;
       }
     }
@@ -226,17 +230,17 @@ bool sample_layout(const std::string& task, SeededRng& rng, Layout* out) {
     Object ramp = task_ramp("ramp" + std::to_string(k + 1));
     if (!park_ramp(rng, s, ramp)) return false;
     std::vector<OracleAction> options;
+    auto add = [&](Pose2 place) {
+      if (within_grasp_reach(s.robot, {place.x, place.y})) options.push_back({ramp.id, place});
+    };
     if (!n.inverted) {
       const ForbiddenZone& z = s.zones[k];
-      const double y = circuit_line(s, bridged[k]).a.y;
-      options.push_back({ramp.id, {z.center.x, y, 0}});
+      add({z.center.x, circuit_line(s, bridged[k]).a.y, 0});
     } else {
       for (double t : {0.3, 0.4, 0.5, 0.6, 0.7})
-        for (double yaw : {kPi / 4, kPi / 2, 3 * kPi / 4}) {
-          const Vec2 p = la.at(t);
-          options.push_back({ramp.id, {p.x, p.y, yaw}});
-        }
+        for (double yaw : {kPi / 4, kPi / 2, 3 * kPi / 4}) add({la.at(t).x, la.at(t).y, yaw});
     }
+    if (options.empty()) return false;
     L.ramp_options.push_back(options);
   }
   s.task.name = task;

@@ -89,6 +89,18 @@ TEST(Generators, CountsSolvabilityAndNeedOverManySeeds) {
       EXPECT_EQ(s.electrodes.inverted, t.inverted) << t.task;
       EXPECT_EQ(s.episode_steps(), t.obstacles + t.ramps) << t.task;
       ASSERT_EQ(static_cast<int>(s.task.oracle.size()), s.episode_steps()) << t.task;
+      // The arm picks every object the oracle moves and places it straight down: its pose and
+      // its place lie within the grasp reach (outside it a tilted gripper jams a fingertip
+      // into the table beside a low ramp: draw-above-circuit seed 10 parked its ramp 0.17 m
+      // from the base and scored 0.5 in the simulation).
+      for (const auto& a : s.task.oracle) {
+        const Object& o = s.objects[s.find_object(a.object)];
+        EXPECT_TRUE(within_grasp_reach(s.robot, {o.pose.x, o.pose.y}))
+            << t.task << " seed " << seed << " " << o.id << " at " << o.pose.x << ", " << o.pose.y;
+        EXPECT_TRUE(within_grasp_reach(s.robot, {a.place.x, a.place.y}))
+            << t.task << " seed " << seed << " " << o.id << " placed at " << a.place.x << ", "
+            << a.place.y;
+      }
       // Re-score independently of the generator: solvable by the oracle, and needing it.
       const double after = run_episode(s, s.task.oracle, PlannerKind::AnyAngle).total_reward;
       const double before = run_episode(s, {}, PlannerKind::AnyAngle).total_reward;

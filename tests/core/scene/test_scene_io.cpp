@@ -63,6 +63,17 @@ TEST(SceneIo, MinimalSceneGetsDefaults) {
   ASSERT_EQ(s.objects.size(), 2u);
   EXPECT_DOUBLE_EQ(s.objects[1].size.x, 0.05 + 2 * 0.045);
   EXPECT_EQ(s.episode_steps(), 2);
+  EXPECT_DOUBLE_EQ(s.robot.grasp_reach_min, 0.19);
+  EXPECT_DOUBLE_EQ(s.robot.grasp_reach_max, 0.70);
+  // A given grasp reach is read, and within_grasp_reach measures from the base axis.
+  const Scene r = parse_scene(
+      with(minimal(), R"("objects")", R"("robot": {"grasp_reach": [0.25, 0.6]}, "objects")"), "r.json");
+  EXPECT_DOUBLE_EQ(r.robot.grasp_reach_min, 0.25);
+  EXPECT_DOUBLE_EQ(r.robot.grasp_reach_max, 0.6);
+  EXPECT_FALSE(within_grasp_reach(r.robot, {0.40, 0.14}));  // 0.24 m from (0.40, -0.10)
+  EXPECT_TRUE(within_grasp_reach(r.robot, {0.40, 0.16}));
+  EXPECT_FALSE(within_grasp_reach(r.robot, {0.40, 0.51}));
+  EXPECT_NE(serialize_scene(r).find("\"grasp_reach\": [\n      0.25,"), std::string::npos);
 }
 
 TEST(SceneIo, RoundTripIsStableAndKeepsUnknownFields) {
@@ -120,6 +131,14 @@ TEST(SceneIo, SemanticErrors) {
                "must be > 0");
   expect_error(with(minimal(), R"("objects")", R"("planner": {"min_slope": 0.6}, "objects")"),
                "planner.max_slope", "greater than planner.min_slope");
+  expect_error(
+      with(minimal(), R"("objects")", R"("robot": {"grasp_reach": [0.5, 0.4]}, "objects")"),
+      "robot.grasp_reach[1]", "greater than robot.grasp_reach[0]");
+  expect_error(
+      with(minimal(), R"("objects")", R"("robot": {"grasp_reach": [0.2, 0.95]}, "objects")"),
+      "robot.grasp_reach[1]", "must not exceed robot.reach");
+  expect_error(with(minimal(), R"("objects")", R"("robot": {"grasp_reach": [0.2]}, "objects")"),
+               "robot.grasp_reach", "");
   expect_error(with(minimal(), R"("objects")", R"("task": {"name": "juggle"}, "objects")"),
                "task.name", "unknown task");
   expect_error(

@@ -177,3 +177,29 @@ TEST(Environment, ResetFromAGeneratedTask) {
 
 }  // namespace
 }  // namespace ink
+
+namespace ink {
+namespace {
+
+TEST(Environment, OracleRampPicksOfFormerlyRejectedSeeds) {
+  // These seeds parked their ramp 0.17 m from the robot base, where the gripper reaches the
+  // table only tilted: one open fingertip hit the table, the pick failed as a collision and the
+  // episode scored 0.5 (one circuit). The generator now parks ramps within the grasp reach.
+  Environment env;
+  for (const auto& [task, seed] : {std::pair<const char*, int>{"draw-above-circuit", 10},
+                                   {"bridge-forbidden-zones", 30}}) {
+    env.reset(task, seed);
+    StepResult r;
+    Action a;
+    while (env.steps_taken() < env.episode_steps() && env.oracle_action(&a)) {
+      r = env.step(a);
+      EXPECT_EQ(r.info.pick, PrimitiveStatus::Ok) << task << " step " << r.info.step;
+      EXPECT_EQ(r.info.place, PrimitiveStatus::Ok) << task << " step " << r.info.step;
+    }
+    EXPECT_TRUE(r.done) << task;
+    EXPECT_GE(r.reward, 0.9) << task << " seed " << seed;
+  }
+}
+
+}  // namespace
+}  // namespace ink

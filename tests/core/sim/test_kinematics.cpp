@@ -8,6 +8,7 @@
 #include <random>
 
 #include "core/sim/arm_kinematics.h"
+#include "core/scene/scene.h"
 #include "core/sim/robot_model.h"
 #include "core/util/error.h"
 
@@ -222,6 +223,33 @@ TEST(ArmKinematics, GraspPosesCoverTheWorkspace) {
                         r.position_error * 1e3);
         }
   EXPECT_EQ(ok, n);
+}
+
+TEST(ArmKinematics, StraightDownExactlyWithinTheGraspReach) {
+  // scene.robot.grasp_reach is the arm's: at its limits the gripper points straight down at
+  // every height from 5 mm to 20 cm, fingers closing along or across the radial direction; 1 cm
+  // outside it some height needs a tilted gripper.
+  const RobotModel m = RobotModel::load(kUrdf);
+  ArmKinematics k(m, kBase, kTip);
+  const Eigen::Isometry3d B = world_from_base().inverse();
+  const RobotPlacement rp;
+  auto column = [&](double r, double theta) {
+    const double x = rp.base.x + r * std::cos(theta), y = rp.base.y + r * std::sin(theta);
+    for (double z = 0.005; z <= 0.2051; z += 0.02)
+      for (double yaw : {theta, theta + M_PI / 2}) {
+        bool ok = false;
+        for (double yw : {yaw, yaw + M_PI})
+          ok = ok || k.inverse(B * top_down(x, y, z, yw), kHome).status == IkStatus::Ok;
+        if (!ok) return false;
+      }
+    return true;
+  };
+  for (double theta : {1.1, 1.5708, 2.0}) {
+    EXPECT_TRUE(column(rp.grasp_reach_min, theta)) << theta;
+    EXPECT_TRUE(column(rp.grasp_reach_max, theta)) << theta;
+    EXPECT_FALSE(column(rp.grasp_reach_min - 0.01, theta)) << theta;
+    EXPECT_FALSE(column(rp.grasp_reach_max + 0.01, theta)) << theta;
+  }
 }
 
 TEST(ArmKinematics, FarPoseIsUnreachable) {

@@ -519,6 +519,43 @@ TEST(SimWorld, InkOnADeckMovesWithTheRamp) {
   EXPECT_LT(px[0], 60);
 }
 
+TEST(PickPlace, LowRampIsPickedStraightDownOnlyWithinTheGraspReach) {
+  // The task generators' ramp (12 mm deck, 60 mm wide) parked with its axis tangential to the
+  // base, so that the fingers close along the radial direction. At the limits of
+  // scene.robot.grasp_reach the pick goes straight down; closer to the base (where the
+  // generator used to park ramps) or farther away the grasp IK tilts the gripper, one open
+  // fingertip lands 15 mm lower, below the table, and the pick stops with Collision.
+  const Observer obs;
+  const RobotPlacement rp;
+  auto pick = [&](double r, double theta, double* clearance) {
+    Scene s = make_empty_scene(false);
+    const Pose2 at{rp.base.x + r * std::cos(theta), rp.base.y + r * std::sin(theta),
+                   theta + M_PI / 2};
+    s.objects.push_back(make_ramp("ramp", at, 0.06, 0.012, 0.05, 0.045));
+    SimWorld w(s, jaco());
+    ArmController arm(w);
+    arm.reset_home();
+    w.step(60);
+    PickPlaceRunner pp(w, arm);
+    const PrimitiveStatus st = pp.pick(obs.observe(w).heightmap, at.x, at.y, at.yaw);
+    *clearance = pp.last_tip_clearance();
+    return st;
+  };
+  double c = 0;
+  for (double theta : {1.2, M_PI / 2, 1.94}) {
+    EXPECT_EQ(pick(rp.grasp_reach_min, theta, &c), PrimitiveStatus::Ok) << theta;
+    EXPECT_GT(c, 0.002) << theta;
+  }
+  for (double theta : {1.128, 2.013}) {  // the outer limit crosses the table near its corners
+    EXPECT_EQ(pick(rp.grasp_reach_max, theta, &c), PrimitiveStatus::Ok) << theta;
+    EXPECT_GT(c, 0.002) << theta;
+  }
+  EXPECT_EQ(pick(0.17, M_PI / 2, &c), PrimitiveStatus::Collision);  // draw-above-circuit seed 10
+  EXPECT_LT(c, 0.0);
+  EXPECT_EQ(pick(0.709, 1.11, &c), PrimitiveStatus::Collision);  // all-in-one seed 38
+  EXPECT_LT(c, 0.0);
+}
+
 TEST(PickPlace, HeldObjectPushedIntoTheTableIsACollision) {
   // Holding a block and driving the gripper down into the table: what the arm holds counts as
   // part of the arm, so the motion stops with Collision.
