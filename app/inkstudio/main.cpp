@@ -49,7 +49,8 @@ int main(int argc, char** argv) {
   QCommandLineParser cli;
   cli.setApplicationDescription(
       "InkStudio: author robot workspaces, watch the ink circuits re-plan live, debug what the\n"
-      "robot sees and simulate the episode.");
+      "robot sees and simulate the episode, debug the learned policy's heatmaps (Policy tab)\n"
+      "and train it (Learn > Training dock), approve the plan and send it to the rig.");
   cli.addHelpOption();
   cli.addVersionOption();
   cli.addPositionalArgument("scene",
