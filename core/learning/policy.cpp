@@ -3,11 +3,20 @@
 // checkpoints).
 #include "core/learning/policy.h"
 
+#include <c10/core/CPUAllocator.h>
 #include <torch/torch.h>
 
+#include <dnnl.hpp>
+
+#include <array>
 #include <cmath>
+#include <cstdlib>
+#include <list>
+#include <map>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "core/learning/grasp_yaw.h"
 #include "core/util/error.h"
@@ -22,13 +31,284 @@ nn::Conv2d conv(int in, int out, int kernel, int stride = 1) {
   return nn::Conv2d(nn::Conv2dOptions(in, out, kernel).stride(stride).padding(kernel / 2));
 }
 
-/// Runs a conv layer through oneDNN (mkldnn) whatever the thread count and kernel size:
-/// LibTorch 1.13 otherwise sends 1x1 convolutions on one thread, and small inputs, to its
-/// im2col path, which on Debian runs on the reference BLAS and is several times slower.
-torch::Tensor run_conv(const nn::Conv2d& c, const torch::Tensor& x) {
-  const auto& o = c->options;
-  const std::vector<std::int64_t> pad{(*o.kernel_size())[0] / 2, (*o.kernel_size())[1] / 2};
-  return torch::mkldnn_convolution(x, c->weight, c->bias, pad, *o.stride(), *o.dilation(), 1);
+/// Torch's CPU allocator with a cache of freed blocks by exact size. A training step allocates
+/// the same few hundred tensors (up to 30 MB each at the paper's size) every iteration; through
+/// glibc most are fresh mmap'd or trimmed heap pages that the kernel faults in and zeroes again
+/// on every step (docs/learning.md: a third of the step's CPU time). Idle blocks are kept up to
+/// kMaxIdle bytes, the least recently freed going back to malloc first.
+class BlockCache final : public c10::Allocator {
+ public:
+  static void install() {
+    static std::once_flag once;
+    std::call_once(once, [] { c10::SetCPUAllocator(new BlockCache, /*priority=*/1); });
+  }
+  c10::DataPtr allocate(std::size_t n) const override {
+    void* p = n ? take(n) : nullptr;
+    return {p, p, &release, c10::Device(c10::DeviceType::CPU)};
+  }
+  c10::DeleterFnPtr raw_deleter() const override { return &release; }
+
+ private:
+  static constexpr std::size_t kMaxIdle = std::size_t(2) << 30;
+  using Idle = std::list<std::pair<std::size_t, void*>>;  // oldest first
+  struct State {
+    std::mutex mutex;
+    std::unordered_map<void*, std::size_t> live;
+    Idle idle;
+    std::unordered_multimap<std::size_t, Idle::iterator> by_size;
+    std::size_t idle_bytes = 0;
+  };
+  static State& state() {
+    static State* s = new State;  // outlives every tensor (never destroyed)
+    return *s;
+  }
+  static void* take(std::size_t n) {
+    State& s = state();
+    {
+      std::lock_guard<std::mutex> lock(s.mutex);
+      const auto it = s.by_size.find(n);
+      if (it != s.by_size.end()) {
+        void* p = it->second->second;
+        s.idle.erase(it->second);
+        s.by_size.erase(it);
+        s.idle_bytes -= n;
+        s.live.emplace(p, n);
+        return p;
+      }
+    }
+    void* p = nullptr;
+    if (posix_memalign(&p, 64, n) != 0) throw std::bad_alloc();
+    std::lock_guard<std::mutex> lock(s.mutex);
+    s.live.emplace(p, n);
+    return p;
+  }
+  static void release(void* p) {
+    if (!p) return;
+    State& s = state();
+    std::lock_guard<std::mutex> lock(s.mutex);
+    const auto it = s.live.find(p);
+    const std::size_t n = it->second;
+    s.live.erase(it);
+    s.idle.emplace_back(n, p);
+    s.by_size.emplace(n, std::prev(s.idle.end()));
+    s.idle_bytes += n;
+    while (s.idle_bytes > kMaxIdle) {
+      const auto [m, q] = s.idle.front();
+      auto range = s.by_size.equal_range(m);
+      for (auto i = range.first; i != range.second; ++i)
+        if (i->second == s.idle.begin()) {
+          s.by_size.erase(i);
+          break;
+        }
+      s.idle.pop_front();
+      s.idle_bytes -= m;
+      std::free(q);
+    }
+  }
+};
+
+/// Every convolution of the FCNs, forward and backward, by oneDNN (the library LibTorch's own
+/// CPU convolutions run on), called directly so that the 3x3 stride-1 convolutions can use its
+/// Winograd F(4x4, 3x3) kernels: half the multiplications of the direct kernels, about half the
+/// time here (docs/learning.md). LibTorch 1.13 never asks oneDNN for Winograd, and its
+/// convolution dispatch sends 1x1 convolutions on one thread and small inputs to an im2col path
+/// on Debian's reference BLAS. Activations are channels-last torch tensors; oneDNN's blocked
+/// copies for Winograd are made around each call. All buffers come from torch's allocator.
+namespace onednn {
+
+using dnnl::memory;
+using Tag = memory::format_tag;
+
+const dnnl::engine& engine() {
+  static const dnnl::engine e(dnnl::engine::kind::cpu, 0);
+  return e;
+}
+
+/// The primitives of one convolution shape; user_* describe the torch tensors' layouts.
+struct Plan {
+  dnnl::convolution_forward::primitive_desc fwd;
+  dnnl::convolution_backward_data::primitive_desc bwd_data;
+  dnnl::convolution_backward_weights::primitive_desc bwd_weights;
+  dnnl::convolution_forward run_fwd;
+  dnnl::convolution_backward_data run_bwd_data;
+  dnnl::convolution_backward_weights run_bwd_weights;
+  memory::desc user_x, user_y, user_w;
+};
+
+/// batch, in and out channels, rows, cols, kernel, stride
+using Shape = std::array<std::int64_t, 7>;
+
+std::unique_ptr<Plan> make_plan(const Shape& sh, dnnl::algorithm alg) {
+  const auto [n, ic, oc, h, w, k, stride] = sh;
+  const std::int64_t pad = k / 2;
+  const std::int64_t oh = (h + 2 * pad - k) / stride + 1, ow = (w + 2 * pad - k) / stride + 1;
+  auto p = std::make_unique<Plan>();
+  const memory::dims src{n, ic, h, w}, wei{oc, ic, k, k}, bias{oc}, dst{n, oc, oh, ow},
+      strides{stride, stride}, pads{pad, pad};
+  const auto f32 = memory::data_type::f32;
+  p->user_x = memory::desc(src, f32, Tag::nhwc);
+  p->user_y = memory::desc(dst, f32, Tag::nhwc);
+  p->user_w = memory::desc(wei, f32, Tag::oihw);
+  // Direct kernels read and write channels-last as it is; Winograd picks its blocked layout.
+  const bool wino = alg == dnnl::algorithm::convolution_winograd;
+  const memory::desc x = wino ? memory::desc(src, f32, Tag::any) : p->user_x;
+  const memory::desc y = wino ? memory::desc(dst, f32, Tag::any) : p->user_y;
+  const memory::desc wd(wei, f32, Tag::any), bd(bias, f32, Tag::x);
+  dnnl::primitive_attr attr;  // scratchpads from torch's allocator
+  attr.set_scratchpad_mode(dnnl::scratchpad_mode::user);
+  p->fwd = {
+      {dnnl::prop_kind::forward_training, alg, x, wd, bd, y, strides, pads, pads}, attr, engine()};
+  p->bwd_data = {{alg, x, wd, y, strides, pads, pads}, attr, engine(), p->fwd};
+  p->bwd_weights = {{alg, x, wd, bd, y, strides, pads, pads}, attr, engine(), p->fwd};
+  p->run_fwd = dnnl::convolution_forward(p->fwd);
+  p->run_bwd_data = dnnl::convolution_backward_data(p->bwd_data);
+  p->run_bwd_weights = dnnl::convolution_backward_weights(p->bwd_weights);
+  return p;
+}
+
+/// The cached plan of a shape: Winograd for 3x3 stride 1 where oneDNN has a kernel for it on
+/// this CPU (AVX-512, channels multiples of 16), the direct algorithm otherwise.
+const Plan& plan(const Shape& sh) {
+  static std::mutex mutex;
+  static std::map<Shape, std::unique_ptr<Plan>> plans;
+  std::lock_guard<std::mutex> lock(mutex);
+  std::unique_ptr<Plan>& p = plans[sh];
+  if (!p && sh[5] == 3 && sh[6] == 1 && sh[1] % 16 == 0 && sh[2] % 16 == 0) {
+    try {
+      p = make_plan(sh, dnnl::algorithm::convolution_winograd);
+    } catch (const dnnl::error&) {
+    }
+  }
+  if (!p) p = make_plan(sh, dnnl::algorithm::convolution_direct);
+  return *p;
+}
+
+/// A float tensor big enough for a oneDNN memory of `d`.
+torch::Tensor buffer(const memory::desc& d) {
+  return torch::empty({static_cast<std::int64_t>((d.get_size() + 3) / 4)}, torch::kFloat32);
+}
+
+memory wrap(const memory::desc& d, const torch::Tensor& t) {
+  return memory(d, engine(), t.data_ptr());
+}
+
+/// The scratchpad argument of a primitive: one buffer per thread, grown to the largest need
+/// (Winograd's reach 130 MB at the paper's size), instead of a fresh one per call.
+std::pair<const int, memory> scratchpad(const memory::desc& d) {
+  thread_local torch::Tensor buf;
+  if (!buf.defined() || static_cast<std::size_t>(buf.numel()) * 4 < d.get_size()) buf = buffer(d);
+  return {DNNL_ARG_SCRATCHPAD, wrap(d, buf)};
+}
+
+void reorder(const memory::desc& from, const torch::Tensor& a, const memory::desc& to,
+             const torch::Tensor& b, dnnl::stream& s) {
+  memory ma = wrap(from, a), mb = wrap(to, b);
+  dnnl::reorder(ma, mb).execute(s, ma, mb);
+}
+
+/// `t` (laid out as `from`) in layout `to`: `t` itself when they agree, else a copy.
+torch::Tensor convert(const torch::Tensor& t, const memory::desc& from, const memory::desc& to,
+                      dnnl::stream& s) {
+  if (from == to) return t;
+  torch::Tensor out = buffer(to);
+  reorder(from, t, to, out, s);
+  return out;
+}
+
+torch::Tensor channels_last(const torch::Tensor& t) {
+  return t.contiguous(torch::MemoryFormat::ChannelsLast);
+}
+
+Shape shape_of(const torch::Tensor& x, const torch::Tensor& weight, std::int64_t stride) {
+  return {x.size(0), x.size(1), weight.size(0), x.size(2), x.size(3), weight.size(2), stride};
+}
+
+/// Forward pass; `src` receives the input in the layout the backward pass needs.
+torch::Tensor forward(const Plan& p, const torch::Tensor& x, const torch::Tensor& weight,
+                      const torch::Tensor& bias, torch::Tensor* src) {
+  dnnl::stream s(engine());
+  *src = convert(channels_last(x), p.user_x, p.fwd.src_desc(), s);
+  const torch::Tensor w = convert(weight.contiguous(), p.user_w, p.fwd.weights_desc(), s);
+  const memory::dims d = p.user_y.dims();
+  torch::Tensor y = torch::empty({d[0], d[1], d[2], d[3]},
+                                 x.options().memory_format(torch::MemoryFormat::ChannelsLast));
+  const bool direct_out = p.fwd.dst_desc() == p.user_y;
+  const torch::Tensor dst = direct_out ? y : buffer(p.fwd.dst_desc());
+  const torch::Tensor b = bias.contiguous();
+  p.run_fwd.execute(s, {{DNNL_ARG_SRC, wrap(p.fwd.src_desc(), *src)},
+                        {DNNL_ARG_WEIGHTS, wrap(p.fwd.weights_desc(), w)},
+                        {DNNL_ARG_BIAS, wrap(p.fwd.bias_desc(), b)},
+                        {DNNL_ARG_DST, wrap(p.fwd.dst_desc(), dst)},
+                        scratchpad(p.fwd.scratchpad_desc())});
+  if (!direct_out) reorder(p.fwd.dst_desc(), dst, p.user_y, y, s);
+  s.wait();
+  return y;
+}
+
+struct Conv : torch::autograd::Function<Conv> {
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x,
+                               const torch::Tensor& weight, const torch::Tensor& bias,
+                               std::int64_t stride) {
+    const Plan& p = plan(shape_of(x, weight, stride));
+    torch::Tensor src;
+    torch::Tensor y = onednn::forward(p, x, weight, bias, &src);
+    ctx->save_for_backward({src, weight});
+    ctx->saved_data["plan"] = reinterpret_cast<std::int64_t>(&p);  // plans live forever
+    return y;
+  }
+
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grads) {
+    const Plan& p = *reinterpret_cast<const Plan*>(ctx->saved_data["plan"].toInt());
+    const auto saved = ctx->get_saved_variables();
+    const torch::Tensor &src = saved[0], &weight = saved[1];
+    dnnl::stream s(engine());
+    const torch::Tensor dy =
+        convert(channels_last(grads[0]), p.user_y, p.bwd_data.diff_dst_desc(), s);
+    torch::Tensor gx, gw, gb;
+    if (ctx->needs_input_grad(0)) {
+      const torch::Tensor w = convert(weight.contiguous(), p.user_w, p.bwd_data.weights_desc(), s);
+      const memory::dims d = p.user_x.dims();
+      gx = torch::empty({d[0], d[1], d[2], d[3]},
+                        grads[0].options().memory_format(torch::MemoryFormat::ChannelsLast));
+      const bool direct_out = p.bwd_data.diff_src_desc() == p.user_x;
+      const torch::Tensor dx = direct_out ? gx : buffer(p.bwd_data.diff_src_desc());
+      p.run_bwd_data.execute(s, {{DNNL_ARG_DIFF_DST, wrap(p.bwd_data.diff_dst_desc(), dy)},
+                                 {DNNL_ARG_WEIGHTS, wrap(p.bwd_data.weights_desc(), w)},
+                                 {DNNL_ARG_DIFF_SRC, wrap(p.bwd_data.diff_src_desc(), dx)},
+                                 scratchpad(p.bwd_data.scratchpad_desc())});
+      if (!direct_out) reorder(p.bwd_data.diff_src_desc(), dx, p.user_x, gx, s);
+    }
+    if (ctx->needs_input_grad(1) || ctx->needs_input_grad(2)) {
+      const auto& bw = p.bwd_weights;
+      const torch::Tensor sw = convert(src, p.fwd.src_desc(), bw.src_desc(), s);
+      const torch::Tensor dyw = convert(dy, p.bwd_data.diff_dst_desc(), bw.diff_dst_desc(), s);
+      const torch::Tensor dw = buffer(bw.diff_weights_desc());
+      gb = torch::empty({weight.size(0)}, weight.options());
+      p.run_bwd_weights.execute(s, {{DNNL_ARG_SRC, wrap(bw.src_desc(), sw)},
+                                    {DNNL_ARG_DIFF_DST, wrap(bw.diff_dst_desc(), dyw)},
+                                    {DNNL_ARG_DIFF_WEIGHTS, wrap(bw.diff_weights_desc(), dw)},
+                                    {DNNL_ARG_DIFF_BIAS, wrap(bw.diff_bias_desc(), gb)},
+                                    scratchpad(bw.scratchpad_desc())});
+      gw = torch::empty_like(weight, torch::MemoryFormat::Contiguous);
+      reorder(bw.diff_weights_desc(), dw, p.user_w, gw, s);
+    }
+    s.wait();
+    return {gx, gw, gb, torch::Tensor()};
+  }
+};
+
+}  // namespace onednn
+
+/// A conv layer (padding kernel/2) on x: by oneDNN (above), or with `reference` by LibTorch's
+/// own conv2d (the tests compare the two, outputs and gradients).
+torch::Tensor run_conv(const nn::Conv2d& c, const torch::Tensor& x, bool reference) {
+  const std::int64_t stride = (*c->options.stride())[0];
+  if (reference) return torch::conv2d(x, c->weight, c->bias, stride, c->weight.size(2) / 2);
+  if (torch::GradMode::is_enabled()) return onednn::Conv::apply(x, c->weight, c->bias, stride);
+  torch::Tensor unused;  // no autograd graph: nothing to keep for a backward pass
+  return onednn::forward(onednn::plan(onednn::shape_of(x, c->weight, stride)), x, c->weight,
+                         c->bias, &unused);
 }
 
 /// Ravens' bottleneck block: 1x1 (f1, stride s) -> ReLU -> 3x3 (f2) -> ReLU -> 1x1 (f3), plus
@@ -42,12 +322,13 @@ struct BlockImpl : nn::Module {
     c3_ = register_module("c3", conv(f2, f3, 1));
     if (conv_shortcut) shortcut_ = register_module("shortcut", conv(in, f3, 1, stride));
   }
-  torch::Tensor forward(const torch::Tensor& x) {
-    torch::Tensor y = torch::relu(run_conv(c1_, x));
-    y = torch::relu(run_conv(c2_, y));
-    y = run_conv(c3_, y);
-    y = y + (shortcut_.is_empty() ? x : run_conv(shortcut_, x));
-    return relu_out_ ? torch::relu(y) : y;
+  /// In place where autograd allows (no conv keeps its output for the backward pass).
+  torch::Tensor forward(const torch::Tensor& x, bool reference) {
+    torch::Tensor y = run_conv(c1_, x, reference).relu_();
+    y = run_conv(c2_, y, reference).relu_();
+    y = run_conv(c3_, y, reference);
+    y.add_(shortcut_.is_empty() ? x : run_conv(shortcut_, x, reference));
+    return relu_out_ ? y.relu_() : y;
   }
   bool relu_out_;
   nn::Conv2d c1_{nullptr}, c2_{nullptr}, c3_{nullptr}, shortcut_{nullptr};
@@ -83,10 +364,10 @@ struct FcnImpl : nn::Module {
     upsample_.push_back(false);
   }
   torch::Tensor forward(torch::Tensor x) {
-    x = torch::relu(run_conv(stem_, x));
+    x = run_conv(stem_, x.contiguous(torch::MemoryFormat::ChannelsLast), reference_).relu_();
     for (std::size_t s = 0; s < upsample_.size(); ++s) {
-      x = blocks_[2 * s]->forward(x);
-      x = blocks_[2 * s + 1]->forward(x);
+      x = blocks_[2 * s]->forward(x, reference_);
+      x = blocks_[2 * s + 1]->forward(x, reference_);
       if (upsample_[s])
         x = F::interpolate(x, F::InterpolateFuncOptions()
                                   .scale_factor(std::vector<double>{2.0, 2.0})
@@ -95,6 +376,7 @@ struct FcnImpl : nn::Module {
     }
     return x;
   }
+  bool reference_ = false;  ///< LibTorch's conv2d instead of the oneDNN path (tests)
   nn::Conv2d stem_{nullptr};
   std::vector<Block> blocks_;
   std::vector<bool> upsample_;
@@ -161,7 +443,10 @@ torch::Tensor rotated_crops(const torch::Tensor& padded, Pixel pick, int crop, i
 torch::Tensor correlate_features(const torch::Tensor& key, const torch::Tensor& q, int rows,
                                  int cols, Correlation method) {
   if (method == Correlation::Valid)
-    return torch::conv2d(key, q).squeeze(0).slice(1, 0, rows).slice(2, 0, cols);
+    return torch::conv2d(key.contiguous(), q.contiguous())  // channels-last: 10x slower
+        .squeeze(0)
+        .slice(1, 0, rows)
+        .slice(2, 0, cols);
   const std::vector<std::int64_t> s{key.size(2), key.size(3)};
   const torch::Tensor kf = torch::fft::rfft2(key, s);  // 1 x C x Hk x (Wk/2+1)
   const torch::Tensor qf = torch::fft::rfft2(q, s);    // k x C x ...
@@ -241,6 +526,7 @@ Policy::Policy(PolicyConfig config) : config_(config) {
   if (config_.rotations < 1 || config_.downsample < 1 || config_.threads < 1)
     throw std::invalid_argument("PolicyConfig: rotations, downsample, threads must be >= 1");
   at::set_num_threads(config_.threads);
+  BlockCache::install();
   torch::manual_seed(config_.seed);
   impl_ = std::make_unique<Impl>(config_);
 }
@@ -411,6 +697,31 @@ std::vector<std::int64_t> Policy::fcn_output_shape(NetSize size, int in_channels
   Fcn net(size, in_channels, out_channels);
   const torch::Tensor y = net->forward(torch::zeros({1, in_channels, rows, cols}));
   return {y.size(1), y.size(2), y.size(3)};
+}
+
+KernelCheck Policy::compare_kernels(NetSize size, int batch, int rows, int cols,
+                                    std::uint64_t seed) {
+  torch::manual_seed(seed);
+  Fcn net(size, 4, 3);
+  const torch::Tensor x = torch::randn({batch, 4, rows, cols});
+  const torch::Tensor r = torch::randn({batch, 3, rows, cols});  // a random linear loss
+  std::vector<torch::Tensor> out[2];
+  for (int ref = 0; ref < 2; ++ref) {
+    net->reference_ = ref == 1;
+    for (auto& p : net->parameters()) p.mutable_grad() = torch::Tensor();
+    const torch::Tensor y = net->forward(x);
+    (y * r).sum().backward();
+    out[ref].push_back(y.detach());
+    for (const auto& p : net->parameters()) out[ref].push_back(p.grad());
+  }
+  auto rel = [](const torch::Tensor& a, const torch::Tensor& b) {
+    return (a - b).abs().max().item<double>() / std::max(b.abs().max().item<double>(), 1e-30);
+  };
+  KernelCheck k;
+  k.output = rel(out[0][0], out[1][0]);
+  for (std::size_t i = 1; i < out[0].size(); ++i)
+    k.gradient = std::max(k.gradient, rel(out[0][i], out[1][i]));
+  return k;
 }
 
 std::vector<float> Policy::correlate(const std::vector<float>& key,

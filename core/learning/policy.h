@@ -61,6 +61,13 @@ struct StepLosses {
   double attention = 0, transport = 0;
 };
 
+/// Largest differences between two computations of the same FCN, each relative to the largest
+/// magnitude of the reference (Policy::compare_kernels).
+struct KernelCheck {
+  double output = 0;    ///< of the outputs
+  double gradient = 0;  ///< of the gradients, worst parameter tensor
+};
+
 /// The two Transporter modules with their Adam optimisers.
 class Policy {
  public:
@@ -103,6 +110,12 @@ class Policy {
   /// multiples of 8).
   static std::vector<std::int64_t> fcn_output_shape(NetSize size, int in_channels, int out_channels,
                                                     int rows, int cols);
+
+  /// The FCN's convolutions as the policy runs them (oneDNN, Winograd for 3x3) against
+  /// LibTorch's own conv2d: one FCN (4 -> 3 channels, weights seeded), a seeded random input
+  /// batch x 4 x rows x cols and a random linear loss; outputs and all parameter gradients.
+  static KernelCheck compare_kernels(NetSize size, int batch, int rows, int cols,
+                                     std::uint64_t seed);
 
   /// Correlation alone on given features (the rotation test on constructed features):
   /// key is channels x (rows + crop) x (cols + crop) (padded by crop/2, channel-major), the

@@ -2,13 +2,33 @@
 // quick profile's (light nets on 160 x 120, crop 32): attention training step, transport
 // training step (FFT and VALID correlation), one full training iteration, pick + place
 // inference. Threads: INK_BENCH_THREADS (default 2). Figures: docs/learning.md.
+// Each benchmark runs its call once untimed first (oneDNN kernel generation, Adam state,
+// first-touch memory), so the figures are a long training run's steady state. The counter
+// cpu_s is the process CPU time per call (all threads): on a shared machine it is steadier
+// than wall time.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
+#include <ctime>
 
 #include "core/learning/policy.h"
 
 namespace {
+
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+/// Calls f once untimed, then once per benchmark iteration; reports cpu_s.
+template <class F>
+void timed(benchmark::State& st, F&& f) {
+  benchmark::DoNotOptimize(f());
+  const double c0 = process_cpu_seconds();
+  for (auto _ : st) benchmark::DoNotOptimize(f());
+  st.counters["cpu_s"] = benchmark::Counter((process_cpu_seconds() - c0) / st.iterations());
+}
 
 int threads() {
   const char* t = std::getenv("INK_BENCH_THREADS");
@@ -49,25 +69,25 @@ void BM_AttentionStep(benchmark::State& st) {
   const int profile = static_cast<int>(st.range(0));
   ink::Policy p(config(profile));
   const ink::LearnImage im = image(profile);
-  for (auto _ : st) benchmark::DoNotOptimize(p.train_attention(im, label(profile).pick));
+  timed(st, [&] { return p.train_attention(im, label(profile).pick); });
 }
 void BM_TransportStep(benchmark::State& st) {
   const int profile = static_cast<int>(st.range(0));
   ink::Policy p(config(profile, st.range(1) ? ink::Correlation::Valid : ink::Correlation::Fft));
   const ink::LearnImage im = image(profile);
-  for (auto _ : st) benchmark::DoNotOptimize(p.train_transport(im, label(profile)));
+  timed(st, [&] { return p.train_transport(im, label(profile)); });
 }
 void BM_TrainingIteration(benchmark::State& st) {
   const int profile = static_cast<int>(st.range(0));
   ink::Policy p(config(profile));
   const ink::LearnImage im = image(profile);
-  for (auto _ : st) benchmark::DoNotOptimize(p.train_step(im, label(profile)));
+  timed(st, [&] { return p.train_step(im, label(profile)); });
 }
 void BM_Inference(benchmark::State& st) {
   const int profile = static_cast<int>(st.range(0));
   ink::Policy p(config(profile));
   const ink::FusedHeightmap obs = observation();
-  for (auto _ : st) benchmark::DoNotOptimize(p.act(obs));
+  timed(st, [&] { return p.act(obs); });
 }
 void BM_Correlation(benchmark::State& st) {
   // Correlation alone on paper-size features: 3 channels, 240 x 320 padded by 32, k = 8.
@@ -75,9 +95,9 @@ void BM_Correlation(benchmark::State& st) {
   std::vector<float> f(3u * (rows + crop) * (cols + crop), 0.5f);
   const auto method = st.range(0) ? ink::Correlation::Valid : ink::Correlation::Fft;
   ink::Policy warm(config(1));  // sets the thread count
-  for (auto _ : st)
-    benchmark::DoNotOptimize(
-        ink::Policy::correlate(f, f, 3, rows, cols, {160, 120}, crop, 8, method));
+  timed(st, [&] {
+    return ink::Policy::correlate(f, f, 3, rows, cols, {160, 120}, crop, 8, method);
+  });
 }
 
 BENCHMARK(BM_AttentionStep)

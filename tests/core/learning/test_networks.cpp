@@ -30,6 +30,25 @@ TEST(Networks, OutputKeepsTheInputSize) {
   }
 }
 
+// The oneDNN convolutions (Winograd F(4x4, 3x3) for the 3x3 ones) compute what LibTorch's
+// conv2d computes, forward and backward: batch 1 (attention, key) and 8 (query crops), sizes
+// that are not multiples of 16, the tiny net (head channels 4: direct kernels) and the light
+// one (16-multiple channels: Winograd where the CPU has it).
+TEST(Networks, OneDnnConvolutionsMatchLibTorchsOutputsAndGradients) {
+  struct Case {
+    NetSize size;
+    int batch, rows, cols;
+  };
+  for (const Case& c : {Case{NetSize::Tiny, 1, 24, 40}, Case{NetSize::Tiny, 8, 16, 16},
+                        Case{NetSize::Light, 1, 40, 56}}) {
+    const KernelCheck k = Policy::compare_kernels(c.size, c.batch, c.rows, c.cols, 7);
+    std::printf("%s batch %d %dx%d: output %.2e gradient %.2e\n", to_string(c.size), c.batch,
+                c.rows, c.cols, k.output, k.gradient);
+    EXPECT_LT(k.output, 1e-4) << to_string(c.size) << " batch " << c.batch;
+    EXPECT_LT(k.gradient, 1e-3) << to_string(c.size) << " batch " << c.batch;
+  }
+}
+
 LearnImage noise_image(int cols, int rows, std::uint64_t seed) {
   LearnImage im;
   im.cols = cols, im.rows = rows, im.resolution = 0.01;
