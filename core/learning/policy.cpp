@@ -6,7 +6,7 @@
 #include <c10/core/CPUAllocator.h>
 #include <torch/torch.h>
 
-#include <dnnl.hpp>
+#include <oneapi/dnnl/dnnl.hpp>
 
 #include <array>
 #include <cmath>
@@ -112,8 +112,13 @@ class BlockCache final : public c10::Allocator {
 /// Winograd F(4x4, 3x3) kernels: half the multiplications of the direct kernels, about half the
 /// time here (docs/learning.md). LibTorch 1.13 never asks oneDNN for Winograd, and its
 /// convolution dispatch sends 1x1 convolutions on one thread and small inputs to an im2col path
-/// on Debian's reference BLAS. Activations are channels-last torch tensors; oneDNN's blocked
-/// copies for Winograd are made around each call. All buffers come from torch's allocator.
+/// on Debian's reference BLAS.
+///
+/// Inside an FCN the activations stay in oneDNN's blocked layout: a torch tensor
+/// N x ceil(C/B) x H x W x B (nChw16c, B = 16 with AVX-512, else nChw8c), channels beyond C
+/// zero. Both Winograd and the direct kernels work on it as it is, ReLU and the residual adds
+/// are plain torch ops on it: no layout conversion between layers. All buffers come from
+/// torch's allocator (BlockCache).
 namespace onednn {
 
 using dnnl::memory;
@@ -124,7 +129,51 @@ const dnnl::engine& engine() {
   return e;
 }
 
-/// The primitives of one convolution shape; user_* describe the torch tensors' layouts.
+/// Channel block B of the activation layout.
+std::int64_t block() {
+  static const std::int64_t b = [] {
+    const auto isa = static_cast<unsigned>(dnnl::get_effective_cpu_isa());
+    const auto avx512 = static_cast<unsigned>(dnnl::cpu_isa::avx512_core);
+    return (isa & avx512) == avx512 ? 16 : 8;
+  }();
+  return b;
+}
+
+memory::desc activation_desc(const memory::dims& nchw) {
+  return {nchw, memory::data_type::f32, block() == 16 ? Tag::nChw16c : Tag::nChw8c};
+}
+
+/// x (N x C x H x W) in the blocked layout.
+torch::Tensor to_blocked(const torch::Tensor& x) {
+  const std::int64_t n = x.size(0), c = x.size(1), h = x.size(2), w = x.size(3), b = block();
+  const std::int64_t cb = (c + b - 1) / b;
+  const torch::Tensor p =
+      c == cb * b ? x : F::pad(x, F::PadFuncOptions({0, 0, 0, 0, 0, cb * b - c}));
+  return p.reshape({n, cb, b, h, w}).permute({0, 1, 3, 4, 2}).contiguous();
+}
+
+/// The first c channels of a blocked tensor as N x c x H x W (a view when they fit one block).
+torch::Tensor from_blocked(const torch::Tensor& x, std::int64_t c) {
+  const std::int64_t n = x.size(0), cb = x.size(1), h = x.size(2), w = x.size(3), b = x.size(4);
+  if (cb == 1) return x.select(1, 0).narrow(3, 0, c).permute({0, 3, 1, 2});
+  return x.permute({0, 1, 4, 2, 3}).reshape({n, cb * b, h, w}).narrow(1, 0, c);
+}
+
+/// Bilinear x2 (align_corners false) of a blocked tensor, by torch's channels-last kernel on
+/// the view (N * C/B) x B x H x W; the result is blocked again without a copy.
+torch::Tensor upsample2(const torch::Tensor& x) {
+  const std::int64_t n = x.size(0), cb = x.size(1), h = x.size(2), w = x.size(3), b = x.size(4);
+  const torch::Tensor u = F::interpolate(x.reshape({n * cb, h, w, b}).permute({0, 3, 1, 2}),
+                                         F::InterpolateFuncOptions()
+                                             .scale_factor(std::vector<double>{2.0, 2.0})
+                                             .mode(torch::kBilinear)
+                                             .align_corners(false));
+  return u.permute({0, 2, 3, 1}).reshape({n, cb, 2 * h, 2 * w, b});
+}
+
+/// The primitives of one convolution shape. user_* describe the torch tensors' layouts, the
+/// primitive descriptors their own (the same unless oneDNN has no fast kernel for the user
+/// layouts, see plan()).
 struct Plan {
   dnnl::convolution_forward::primitive_desc fwd;
   dnnl::convolution_backward_data::primitive_desc bwd_data;
@@ -133,26 +182,28 @@ struct Plan {
   dnnl::convolution_backward_data run_bwd_data;
   dnnl::convolution_backward_weights run_bwd_weights;
   memory::desc user_x, user_y, user_w;
+  std::vector<std::int64_t> y_sizes;  ///< the blocked output tensor
 };
 
-/// batch, in and out channels, rows, cols, kernel, stride
-using Shape = std::array<std::int64_t, 7>;
+/// batch, in and out channels, rows, cols, kernel, stride, input is the N x C x H x W image
+/// (else blocked)
+using Shape = std::array<std::int64_t, 8>;
 
-std::unique_ptr<Plan> make_plan(const Shape& sh, dnnl::algorithm alg) {
-  const auto [n, ic, oc, h, w, k, stride] = sh;
+/// With `any_layout` oneDNN picks the activation layouts and the calls reorder to and from them.
+std::unique_ptr<Plan> make_plan(const Shape& sh, dnnl::algorithm alg, bool any_layout) {
+  const auto [n, ic, oc, h, w, k, stride, image_input] = sh;
   const std::int64_t pad = k / 2;
   const std::int64_t oh = (h + 2 * pad - k) / stride + 1, ow = (w + 2 * pad - k) / stride + 1;
-  auto p = std::make_unique<Plan>();
   const memory::dims src{n, ic, h, w}, wei{oc, ic, k, k}, bias{oc}, dst{n, oc, oh, ow},
       strides{stride, stride}, pads{pad, pad};
   const auto f32 = memory::data_type::f32;
-  p->user_x = memory::desc(src, f32, Tag::nhwc);
-  p->user_y = memory::desc(dst, f32, Tag::nhwc);
+  auto p = std::make_unique<Plan>();
+  p->user_x = image_input ? memory::desc(src, f32, Tag::nchw) : activation_desc(src);
+  p->user_y = activation_desc(dst);
   p->user_w = memory::desc(wei, f32, Tag::oihw);
-  // Direct kernels read and write channels-last as it is; Winograd picks its blocked layout.
-  const bool wino = alg == dnnl::algorithm::convolution_winograd;
-  const memory::desc x = wino ? memory::desc(src, f32, Tag::any) : p->user_x;
-  const memory::desc y = wino ? memory::desc(dst, f32, Tag::any) : p->user_y;
+  p->y_sizes = {n, (oc + block() - 1) / block(), oh, ow, block()};
+  const memory::desc x = any_layout ? memory::desc(src, f32, Tag::any) : p->user_x;
+  const memory::desc y = any_layout ? memory::desc(dst, f32, Tag::any) : p->user_y;
   const memory::desc wd(wei, f32, Tag::any), bd(bias, f32, Tag::x);
   dnnl::primitive_attr attr;  // scratchpads from torch's allocator
   attr.set_scratchpad_mode(dnnl::scratchpad_mode::user);
@@ -166,21 +217,39 @@ std::unique_ptr<Plan> make_plan(const Shape& sh, dnnl::algorithm alg) {
   return p;
 }
 
+/// Whether oneDNN would run a plan with its (very slow) reference code; the image's gradient is
+/// never needed.
+bool slow(const Plan& p, bool image_input) {
+  auto ref = [](const std::string& impl) { return impl.find("ref") != std::string::npos; };
+  return ref(p.fwd.impl_info_str()) || ref(p.bwd_weights.impl_info_str()) ||
+         (!image_input && ref(p.bwd_data.impl_info_str()));
+}
+
 /// The cached plan of a shape: Winograd for 3x3 stride 1 where oneDNN has a kernel for it on
-/// this CPU (AVX-512, channels multiples of 16), the direct algorithm otherwise.
+/// this CPU (AVX-512, channels multiples of 16), the direct algorithm otherwise; on the
+/// activation layout, or on oneDNN's choice where its kernels for the activation layout are
+/// only the reference ones (the first layer's 4 channels, channels that are not a multiple of
+/// the block).
 const Plan& plan(const Shape& sh) {
   static std::mutex mutex;
   static std::map<Shape, std::unique_ptr<Plan>> plans;
   std::lock_guard<std::mutex> lock(mutex);
   std::unique_ptr<Plan>& p = plans[sh];
-  if (!p && sh[5] == 3 && sh[6] == 1 && sh[1] % 16 == 0 && sh[2] % 16 == 0) {
+  if (p) return *p;
+  if (sh[5] == 3 && sh[6] == 1 && sh[1] % 16 == 0 && sh[2] % 16 == 0) {
     try {
-      p = make_plan(sh, dnnl::algorithm::convolution_winograd);
+      p = make_plan(sh, dnnl::algorithm::convolution_winograd, false);
     } catch (const dnnl::error&) {
     }
   }
-  if (!p) p = make_plan(sh, dnnl::algorithm::convolution_direct);
+  if (!p) p = make_plan(sh, dnnl::algorithm::convolution_direct, false);
+  if (slow(*p, sh[7])) p = make_plan(sh, dnnl::algorithm::convolution_direct, true);
   return *p;
+}
+
+Shape shape_of(const torch::Tensor& x, const torch::Tensor& weight, std::int64_t stride) {
+  return {x.size(0), weight.size(1), weight.size(0), x.size(2),
+          x.size(3), weight.size(2), stride,         x.dim() == 4};
 }
 
 /// A float tensor big enough for a oneDNN memory of `d`.
@@ -215,83 +284,85 @@ torch::Tensor convert(const torch::Tensor& t, const memory::desc& from, const me
   return out;
 }
 
-torch::Tensor channels_last(const torch::Tensor& t) {
-  return t.contiguous(torch::MemoryFormat::ChannelsLast);
-}
+/// Where a primitive writes a result that belongs in `user` layout in `out`: `out` itself, or
+/// a buffer that finish() copies into `out`.
+struct Output {
+  Output(const memory::desc& primitive, const memory::desc& user, const torch::Tensor& out)
+      : primitive(primitive),
+        user(user),
+        out(out),
+        mem(primitive == user ? out : buffer(primitive)) {}
+  void finish(dnnl::stream& s) const {
+    if (!(primitive == user)) reorder(primitive, mem, user, out, s);
+  }
+  memory arg() const { return wrap(primitive, mem); }
+  memory::desc primitive, user;
+  torch::Tensor out, mem;
+};
 
-Shape shape_of(const torch::Tensor& x, const torch::Tensor& weight, std::int64_t stride) {
-  return {x.size(0), x.size(1), weight.size(0), x.size(2), x.size(3), weight.size(2), stride};
-}
-
-/// Forward pass; `src` receives the input in the layout the backward pass needs.
+/// Forward pass (x contiguous).
 torch::Tensor forward(const Plan& p, const torch::Tensor& x, const torch::Tensor& weight,
-                      const torch::Tensor& bias, torch::Tensor* src) {
+                      const torch::Tensor& bias) {
   dnnl::stream s(engine());
-  *src = convert(channels_last(x), p.user_x, p.fwd.src_desc(), s);
+  const torch::Tensor src = convert(x, p.user_x, p.fwd.src_desc(), s);
   const torch::Tensor w = convert(weight.contiguous(), p.user_w, p.fwd.weights_desc(), s);
-  const memory::dims d = p.user_y.dims();
-  torch::Tensor y = torch::empty({d[0], d[1], d[2], d[3]},
-                                 x.options().memory_format(torch::MemoryFormat::ChannelsLast));
-  const bool direct_out = p.fwd.dst_desc() == p.user_y;
-  const torch::Tensor dst = direct_out ? y : buffer(p.fwd.dst_desc());
   const torch::Tensor b = bias.contiguous();
-  p.run_fwd.execute(s, {{DNNL_ARG_SRC, wrap(p.fwd.src_desc(), *src)},
+  const Output y(p.fwd.dst_desc(), p.user_y, torch::empty(p.y_sizes, x.options()));
+  p.run_fwd.execute(s, {{DNNL_ARG_SRC, wrap(p.fwd.src_desc(), src)},
                         {DNNL_ARG_WEIGHTS, wrap(p.fwd.weights_desc(), w)},
                         {DNNL_ARG_BIAS, wrap(p.fwd.bias_desc(), b)},
-                        {DNNL_ARG_DST, wrap(p.fwd.dst_desc(), dst)},
+                        {DNNL_ARG_DST, y.arg()},
                         scratchpad(p.fwd.scratchpad_desc())});
-  if (!direct_out) reorder(p.fwd.dst_desc(), dst, p.user_y, y, s);
+  y.finish(s);
   s.wait();
-  return y;
+  return y.out;
 }
 
 struct Conv : torch::autograd::Function<Conv> {
-  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x,
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x_in,
                                const torch::Tensor& weight, const torch::Tensor& bias,
                                std::int64_t stride) {
+    const torch::Tensor x = x_in.contiguous();
     const Plan& p = plan(shape_of(x, weight, stride));
-    torch::Tensor src;
-    torch::Tensor y = onednn::forward(p, x, weight, bias, &src);
-    ctx->save_for_backward({src, weight});
+    ctx->save_for_backward({x, weight});
     ctx->saved_data["plan"] = reinterpret_cast<std::int64_t>(&p);  // plans live forever
-    return y;
+    return onednn::forward(p, x, weight, bias);
   }
 
   static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
                                                  torch::autograd::variable_list grads) {
     const Plan& p = *reinterpret_cast<const Plan*>(ctx->saved_data["plan"].toInt());
     const auto saved = ctx->get_saved_variables();
-    const torch::Tensor &src = saved[0], &weight = saved[1];
+    const torch::Tensor &x = saved[0], &weight = saved[1];
+    const torch::Tensor dy = grads[0].contiguous();
     dnnl::stream s(engine());
-    const torch::Tensor dy =
-        convert(channels_last(grads[0]), p.user_y, p.bwd_data.diff_dst_desc(), s);
     torch::Tensor gx, gw, gb;
     if (ctx->needs_input_grad(0)) {
-      const torch::Tensor w = convert(weight.contiguous(), p.user_w, p.bwd_data.weights_desc(), s);
-      const memory::dims d = p.user_x.dims();
-      gx = torch::empty({d[0], d[1], d[2], d[3]},
-                        grads[0].options().memory_format(torch::MemoryFormat::ChannelsLast));
-      const bool direct_out = p.bwd_data.diff_src_desc() == p.user_x;
-      const torch::Tensor dx = direct_out ? gx : buffer(p.bwd_data.diff_src_desc());
-      p.run_bwd_data.execute(s, {{DNNL_ARG_DIFF_DST, wrap(p.bwd_data.diff_dst_desc(), dy)},
-                                 {DNNL_ARG_WEIGHTS, wrap(p.bwd_data.weights_desc(), w)},
-                                 {DNNL_ARG_DIFF_SRC, wrap(p.bwd_data.diff_src_desc(), dx)},
-                                 scratchpad(p.bwd_data.scratchpad_desc())});
-      if (!direct_out) reorder(p.bwd_data.diff_src_desc(), dx, p.user_x, gx, s);
+      const auto& bd = p.bwd_data;
+      const torch::Tensor w = convert(weight.contiguous(), p.user_w, bd.weights_desc(), s);
+      const torch::Tensor d = convert(dy, p.user_y, bd.diff_dst_desc(), s);
+      const Output dx(bd.diff_src_desc(), p.user_x, torch::empty_like(x));
+      p.run_bwd_data.execute(s, {{DNNL_ARG_DIFF_DST, wrap(bd.diff_dst_desc(), d)},
+                                 {DNNL_ARG_WEIGHTS, wrap(bd.weights_desc(), w)},
+                                 {DNNL_ARG_DIFF_SRC, dx.arg()},
+                                 scratchpad(bd.scratchpad_desc())});
+      dx.finish(s);
+      gx = dx.out;
     }
     if (ctx->needs_input_grad(1) || ctx->needs_input_grad(2)) {
       const auto& bw = p.bwd_weights;
-      const torch::Tensor sw = convert(src, p.fwd.src_desc(), bw.src_desc(), s);
-      const torch::Tensor dyw = convert(dy, p.bwd_data.diff_dst_desc(), bw.diff_dst_desc(), s);
-      const torch::Tensor dw = buffer(bw.diff_weights_desc());
+      const torch::Tensor src = convert(x, p.user_x, bw.src_desc(), s);
+      const torch::Tensor d = convert(dy, p.user_y, bw.diff_dst_desc(), s);
+      const Output dw(bw.diff_weights_desc(), p.user_w,
+                      torch::empty_like(weight, torch::MemoryFormat::Contiguous));
       gb = torch::empty({weight.size(0)}, weight.options());
-      p.run_bwd_weights.execute(s, {{DNNL_ARG_SRC, wrap(bw.src_desc(), sw)},
-                                    {DNNL_ARG_DIFF_DST, wrap(bw.diff_dst_desc(), dyw)},
-                                    {DNNL_ARG_DIFF_WEIGHTS, wrap(bw.diff_weights_desc(), dw)},
+      p.run_bwd_weights.execute(s, {{DNNL_ARG_SRC, wrap(bw.src_desc(), src)},
+                                    {DNNL_ARG_DIFF_DST, wrap(bw.diff_dst_desc(), d)},
+                                    {DNNL_ARG_DIFF_WEIGHTS, dw.arg()},
                                     {DNNL_ARG_DIFF_BIAS, wrap(bw.diff_bias_desc(), gb)},
                                     scratchpad(bw.scratchpad_desc())});
-      gw = torch::empty_like(weight, torch::MemoryFormat::Contiguous);
-      reorder(bw.diff_weights_desc(), dw, p.user_w, gw, s);
+      dw.finish(s);
+      gw = dw.out;
     }
     s.wait();
     return {gx, gw, gb, torch::Tensor()};
@@ -300,15 +371,18 @@ struct Conv : torch::autograd::Function<Conv> {
 
 }  // namespace onednn
 
-/// A conv layer (padding kernel/2) on x: by oneDNN (above), or with `reference` by LibTorch's
-/// own conv2d (the tests compare the two, outputs and gradients).
+/// A conv layer (padding kernel/2) on a blocked x (the first layer: on the N x C x H x W image): by
+/// oneDNN (above), or with `reference` by LibTorch's own conv2d (the tests compare the two, outputs
+/// and gradients).
 torch::Tensor run_conv(const nn::Conv2d& c, const torch::Tensor& x, bool reference) {
   const std::int64_t stride = (*c->options.stride())[0];
-  if (reference) return torch::conv2d(x, c->weight, c->bias, stride, c->weight.size(2) / 2);
+  if (reference) {
+    const torch::Tensor in = x.dim() == 4 ? x : onednn::from_blocked(x, c->weight.size(1));
+    return onednn::to_blocked(torch::conv2d(in, c->weight, c->bias, stride, c->weight.size(2) / 2));
+  }
   if (torch::GradMode::is_enabled()) return onednn::Conv::apply(x, c->weight, c->bias, stride);
-  torch::Tensor unused;  // no autograd graph: nothing to keep for a backward pass
-  return onednn::forward(onednn::plan(onednn::shape_of(x, c->weight, stride)), x, c->weight,
-                         c->bias, &unused);
+  return onednn::forward(onednn::plan(onednn::shape_of(x, c->weight, stride)), x.contiguous(),
+                         c->weight, c->bias);
 }
 
 /// Ravens' bottleneck block: 1x1 (f1, stride s) -> ReLU -> 3x3 (f2) -> ReLU -> 1x1 (f3), plus
@@ -339,7 +413,7 @@ TORCH_MODULE(Block);
 /// 128 s2, 256 s2, 512 s2, then 256, 128, 64 each followed by bilinear x2, then [16, 16, out]
 /// without the last ReLU. No batchnorm. Light: half the filters in every layer.
 struct FcnImpl : nn::Module {
-  FcnImpl(NetSize size, int in, int out) {
+  FcnImpl(NetSize size, int in, int out) : out_(out) {
     const int d = size == NetSize::Tiny ? 4 : size == NetSize::Light ? 2 : 1;
     stem_ = register_module("stem", conv(in, 64 / d, 3));
     int ch = 64 / d;
@@ -363,19 +437,17 @@ struct FcnImpl : nn::Module {
         register_module("b" + std::to_string(index++), Block(out, fh, fh, out, 1, false, false)));
     upsample_.push_back(false);
   }
-  torch::Tensor forward(torch::Tensor x) {
-    x = run_conv(stem_, x.contiguous(torch::MemoryFormat::ChannelsLast), reference_).relu_();
+  /// N x in x H x W -> N x out x H x W (H, W multiples of 8).
+  torch::Tensor forward(const torch::Tensor& image) {
+    torch::Tensor x = run_conv(stem_, image, reference_).relu_();
     for (std::size_t s = 0; s < upsample_.size(); ++s) {
       x = blocks_[2 * s]->forward(x, reference_);
       x = blocks_[2 * s + 1]->forward(x, reference_);
-      if (upsample_[s])
-        x = F::interpolate(x, F::InterpolateFuncOptions()
-                                  .scale_factor(std::vector<double>{2.0, 2.0})
-                                  .mode(torch::kBilinear)
-                                  .align_corners(false));
+      if (upsample_[s]) x = onednn::upsample2(x);
     }
-    return x;
+    return onednn::from_blocked(x, out_);
   }
+  int out_;
   bool reference_ = false;  ///< LibTorch's conv2d instead of the oneDNN path (tests)
   nn::Conv2d stem_{nullptr};
   std::vector<Block> blocks_;
@@ -699,12 +771,12 @@ std::vector<std::int64_t> Policy::fcn_output_shape(NetSize size, int in_channels
   return {y.size(1), y.size(2), y.size(3)};
 }
 
-KernelCheck Policy::compare_kernels(NetSize size, int batch, int rows, int cols,
+KernelCheck Policy::compare_kernels(NetSize size, int out_channels, int batch, int rows, int cols,
                                     std::uint64_t seed) {
   torch::manual_seed(seed);
-  Fcn net(size, 4, 3);
+  Fcn net(size, 4, out_channels);
   const torch::Tensor x = torch::randn({batch, 4, rows, cols});
-  const torch::Tensor r = torch::randn({batch, 3, rows, cols});  // a random linear loss
+  const torch::Tensor r = torch::randn({batch, out_channels, rows, cols});  // a random linear loss
   std::vector<torch::Tensor> out[2];
   for (int ref = 0; ref < 2; ++ref) {
     net->reference_ = ref == 1;

@@ -112,9 +112,10 @@ class Policy {
                                                     int rows, int cols);
 
   /// The FCN's convolutions as the policy runs them (oneDNN, Winograd for 3x3) against
-  /// LibTorch's own conv2d: one FCN (4 -> 3 channels, weights seeded), a seeded random input
-  /// batch x 4 x rows x cols and a random linear loss; outputs and all parameter gradients.
-  static KernelCheck compare_kernels(NetSize size, int batch, int rows, int cols,
+  /// LibTorch's own conv2d: one FCN (4 -> out_channels, weights seeded), a seeded random
+  /// input batch x 4 x rows x cols and a random linear loss; outputs and all parameter
+  /// gradients.
+  static KernelCheck compare_kernels(NetSize size, int out_channels, int batch, int rows, int cols,
                                      std::uint64_t seed);
 
   /// Correlation alone on given features (the rotation test on constructed features):

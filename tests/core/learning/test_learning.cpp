@@ -79,14 +79,18 @@ std::size_t argmax(const std::vector<float>& v) {
 }
 
 TEST(Learning, AttentionOverfitsOneDemonstration) {
-  // lr 1e-3 instead of the paper's 1e-4 so that 40 steps suffice on a 40 x 32 image.
+  // lr 1e-3 instead of the paper's 1e-4 so that 80 steps suffice on a 40 x 32 image. Around
+  // step 40 the loss still jumps between 0.1 and 10 nats, and where it lands depends on float
+  // rounding (LibTorch's conv2d and the oneDNN Winograd path ended at 0.84 and 2.4 nats, one
+  // pixel apart); by step 70 both stay below 0.01 nats.
+  constexpr int kSteps = 80;
   PolicyConfig c = tiny_config();
   c.learning_rate = 1e-3;
   Policy p(c);
   const LearnImage im = make_learn_image(toy_map(0.12, 0.20));
   const Pixel label = im.pixel_of(0.12, 0.20);
   double first = 0, last = 0;
-  for (int i = 0; i < 40; ++i) {
+  for (int i = 0; i < kSteps; ++i) {
     last = p.train_attention(im, label);
     if (i == 0) first = last;
   }

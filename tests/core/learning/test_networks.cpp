@@ -37,13 +37,13 @@ TEST(Networks, OutputKeepsTheInputSize) {
 TEST(Networks, OneDnnConvolutionsMatchLibTorchsOutputsAndGradients) {
   struct Case {
     NetSize size;
-    int batch, rows, cols;
+    int out, batch, rows, cols;
   };
-  for (const Case& c : {Case{NetSize::Tiny, 1, 24, 40}, Case{NetSize::Tiny, 8, 16, 16},
-                        Case{NetSize::Light, 1, 40, 56}}) {
-    const KernelCheck k = Policy::compare_kernels(c.size, c.batch, c.rows, c.cols, 7);
-    std::printf("%s batch %d %dx%d: output %.2e gradient %.2e\n", to_string(c.size), c.batch,
-                c.rows, c.cols, k.output, k.gradient);
+  for (const Case& c : {Case{NetSize::Tiny, 1, 1, 24, 40}, Case{NetSize::Tiny, 3, 8, 16, 16},
+                        Case{NetSize::Light, 3, 1, 40, 56}}) {
+    const KernelCheck k = Policy::compare_kernels(c.size, c.out, c.batch, c.rows, c.cols, 7);
+    std::printf("%s -> %d, batch %d, %dx%d: output %.2e gradient %.2e\n", to_string(c.size), c.out,
+                c.batch, c.rows, c.cols, k.output, k.gradient);
     EXPECT_LT(k.output, 1e-4) << to_string(c.size) << " batch " << c.batch;
     EXPECT_LT(k.gradient, 1e-3) << to_string(c.size) << " batch " << c.batch;
   }
