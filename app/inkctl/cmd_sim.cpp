@@ -54,7 +54,8 @@ int cmd_sim(int argc, char** argv) {
         help ? stdout : stderr,
         "usage: inkctl sim --scene FILE --out DIR [--actions FILE] [--seed N]\n"
         "                  [--planner paper|anyangle|reference] [--noise] [--with-arm]\n"
-        "                  [--grasp constraint|contact]\n"
+        "                  [--grasp constraint|contact] [--calibration-error X,Y,Z]\n"
+        "                  [--z-uncertainty MM]\n"
         "Runs the actions (default: the scene's task.oracle) in the Bullet simulation of\n"
         "the rig and writes DIR/step_NN/ for the initial observation (00) and after each\n"
         "action, all pictures drawn +y up:\n"
@@ -71,6 +72,11 @@ int cmd_sim(int argc, char** argv) {
         "  --grasp    constraint (default, the paper's fixed grasp constraint) or contact\n"
         "             (motor-driven fingers hold by friction and can slip, e.g. off a\n"
         "             prism's slopes; see docs/simulation.md)\n"
+        "  --calibration-error X,Y,Z  mm added to every position the arm is sent to (a\n"
+        "             mis-calibrated rig; the robot does not know it)\n"
+        "  --z-uncertainty MM  how far the rig's z may be off: low objects (e.g. the 12 mm\n"
+        "             ramps) are picked from high to low, going down after each close on\n"
+        "             nothing (default 0: one open-loop height)\n"
         "exit: 0 all primitives ok, 1 a primitive failed, 2 usage, 3 bad input file\n");
     return help ? kOk : kUsage;
   }
@@ -112,6 +118,25 @@ int cmd_sim(int argc, char** argv) {
                kUsage;
     } else if (a == "--with-arm") {
       opt.observe_with_arm = true;
+    } else if (a == "--calibration-error" && (v = need("--calibration-error"))) {
+      double x = 0, y = 0, z = 0;
+      char tail = 0;
+      if (std::sscanf(v, "%lf,%lf,%lf%c", &x, &y, &z, &tail) != 3 || !std::isfinite(x) ||
+          !std::isfinite(y) || !std::isfinite(z) || std::abs(x) > 50 || std::abs(y) > 50 ||
+          std::abs(z) > 50)
+        return std::fprintf(stderr,
+                            "inkctl sim: --calibration-error: expected X,Y,Z in mm, each within "
+                            "+/-50: %s\n",
+                            v),
+               kUsage;
+      opt.pick_place.calibration_error = Eigen::Vector3d(x, y, z) * 1e-3;
+    } else if (a == "--z-uncertainty" && (v = need("--z-uncertainty"))) {
+      char* end = nullptr;
+      const double mm = std::strtod(v, &end);
+      if (!end || *end || !(mm >= 0 && mm <= 20))
+        return std::fprintf(stderr, "inkctl sim: --z-uncertainty: expected 0..20 (mm): %s\n", v),
+               kUsage;
+      opt.pick_place.z_uncertainty = mm * 1e-3;
     } else {
       if (!v) std::fprintf(stderr, "inkctl sim: unexpected argument %s (see --help)\n", argv[i]);
       return kUsage;

@@ -126,16 +126,44 @@ PrimitiveStatus PickPlaceRunner::from_motion(MotionStatus s) const {
   return PrimitiveStatus::Collision;
 }
 
+std::vector<double> pick_attempts(const PickEstimate& e, const PickPlaceParams& p) {
+  const double u = p.z_uncertainty;
+  const double lo = e.surface + p.finger_clearance, hi = e.top - p.min_engagement;
+  const double window = hi - lo;
+  if (u <= 0 || window <= 0 || window >= 2 * u) return {e.z};
+  // Attempt j at c_j: the tips are at c_j + err, err in [-u, u]. c_1 = lo + u keeps them clear
+  // for any err; closing on nothing at c_j means err > hi - c_j, so c_j - window keeps them at
+  // least at lo; the last, hi - u (- margin), engages for any err.
+  const double last = hi - u - p.regrasp_margin;
+  std::vector<double> z{lo + u};
+  while (z.back() > last && static_cast<int>(z.size()) < std::max(1, p.max_pick_attempts))
+    z.push_back(std::max(z.back() - window, last));
+  return z;
+}
+
 PrimitiveStatus PickPlaceRunner::pick(const FusedHeightmap& hm, double x, double y, double yaw) {
   if (world_.held() >= 0) return PrimitiveStatus::Ok;
   // Heights the robot believes: object top under the gripper, surface where the fingertips land.
   last_estimate_ = estimate_pick(hm, x, y, yaw, p_);
-  last_tip_clearance_ = std::nan("");
-  const double top = last_estimate_.top, beside = last_estimate_.surface;
-  const double z = p_.fixed_pick_z >= 0 ? p_.fixed_pick_z : last_estimate_.z;
+  last_attempts_ = 0;
+  last_tip_clearance_ = std::nan("");  // the lowest over all attempts
+  const double above_z = std::max(last_estimate_.top, last_estimate_.surface) + p_.safe_height;
+  const std::vector<double> heights = p_.fixed_pick_z >= 0
+                                          ? std::vector<double>{p_.fixed_pick_z}
+                                          : pick_attempts(last_estimate_, p_);
+  PrimitiveStatus st = PrimitiveStatus::NothingGrasped;
+  for (double z : heights) {
+    ++last_attempts_;
+    st = attempt(x, y, yaw, z, above_z);
+    if (st != PrimitiveStatus::NothingGrasped) break;
+  }
+  return st;
+}
+
+PrimitiveStatus PickPlaceRunner::attempt(double x, double y, double yaw, double z, double above_z) {
   last_pick_z_ = z;
   const Eigen::Vector3d e = p_.calibration_error;
-  const Eigen::Vector3d above(x + e.x(), y + e.y(), std::max(top, beside) + p_.safe_height);
+  const Eigen::Vector3d above(x + e.x(), y + e.y(), above_z);
   const Eigen::Vector3d grasp(x + e.x(), y + e.y(), z + e.z());
   // Plan before moving: both poses must be reachable.
   const std::vector<double> seed = arm_.joints();

@@ -7,6 +7,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -65,6 +66,18 @@ struct PickPlaceParams {
   Eigen::Vector3d calibration_error = Eigen::Vector3d::Zero();
   /// When >= 0, pick at this fixed fingertip height instead of the heightmap-derived z.
   double fixed_pick_z = -1;
+  /// How far the rig's z may be off (calibration), +/- meters; 0: trusted. When the window
+  /// between "tips finger_clearance above the surface" and "min_engagement of pad on the
+  /// object" is narrower than 2 z_uncertainty (a low object), no single z is safe and sure, so
+  /// the pick starts where the tips stay clear at the worst error and, each time the fingers
+  /// close on nothing (the gripper's finger position tells it on the rig), goes down by the
+  /// window's width and tries again (pick_attempts(); docs/simulation.md).
+  double z_uncertainty = 0;
+  /// Extra depth of the lowest attempt (m): covers the measured height's own error (the
+  /// D415-like depth noise reads the 12 mm ramp's deck 0.5-1.1 mm high).
+  double regrasp_margin = 0.002;
+  /// At most this many closes per pick.
+  int max_pick_attempts = 6;
 };
 
 /// What a pick reads from the heightmap (meters, relative to the table level the heightmap
@@ -84,6 +97,13 @@ struct PickEstimate {
 PickEstimate estimate_pick(const FusedHeightmap& hm, double x, double y, double yaw,
                            const PickPlaceParams& p);
 
+/// The fingertip heights (as PickEstimate::z) a pick tries in order with params `p`: one
+/// (`e.z`) when a single height tolerates +/-p.z_uncertainty, else from finger_clearance +
+/// z_uncertainty over the surface down in steps of the window's width to
+/// height - min_engagement - z_uncertainty - regrasp_margin. Each is at least finger_clearance
+/// above the true surface given that the ones before closed on nothing.
+std::vector<double> pick_attempts(const PickEstimate& e, const PickPlaceParams& p);
+
 /// Executes pick / place on a SimWorld with heightmap-derived heights.
 class PickPlaceRunner {
  public:
@@ -96,13 +116,15 @@ class PickPlaceRunner {
   PrimitiveStatus place(const FusedHeightmap& heightmap, double x, double y, double yaw);
   /// Moves back home (clears the cameras' view).
   PrimitiveStatus go_home();
-  /// The fingertip height chosen by the last pick (before calibration error).
+  /// The fingertip height of the last pick's last attempt (before calibration error).
   double last_pick_z() const { return last_pick_z_; }
+  /// How many times the last pick closed the fingers (1 unless it retried lower).
+  int last_attempts() const { return last_attempts_; }
   /// What the last pick read from the heightmap.
   const PickEstimate& last_estimate() const { return last_estimate_; }
   /// True clearance of the open fingertips above what lies below them (table or object) at
-  /// the bottom of the last pick's descent, from the world's geometry; negative: driven into
-  /// the surface. NaN when the last pick did not descend.
+  /// the bottom of the last pick's descents (the lowest over its attempts), from the world's
+  /// geometry; negative: driven into the surface. NaN when the last pick did not descend.
   double last_tip_clearance() const { return last_tip_clearance_; }
   /// Parameters.
   PickPlaceParams& params() { return p_; }
@@ -117,7 +139,10 @@ class PickPlaceRunner {
   SimWorld& world_;
   ArmController& arm_;
   PickPlaceParams p_;
+  PrimitiveStatus attempt(double x, double y, double yaw, double z, double above_z);
+
   double last_pick_z_ = 0;
+  int last_attempts_ = 0;
   PickEstimate last_estimate_;
   double last_tip_clearance_ = 0;
   std::function<void()> on_grasp_;

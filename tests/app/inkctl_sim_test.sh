@@ -28,6 +28,17 @@ check "sim --grasp bad value" 2 $?
 contains "bad --grasp message" "$tmp/err" "--grasp: expected constraint or contact"
 "$INKCTL" sim --scene "$SRC/scenes/remove-obstacle.json" --out "$tmp/og" --grasp constraint >"$tmp/out" 2>"$tmp/err"
 check "sim --grasp constraint" 0 $?
+"$INKCTL" sim --scene "$SRC/scenes/draw-above-circuit.json" --out "$tmp/oc" --calibration-error 1,0,5 >"$tmp/out" 2>"$tmp/err"
+check "12 mm ramp with the rig 5 mm high, open loop, fails" 1 $?
+contains "too high closes on nothing" "$tmp/out" "nothing grasped"
+"$INKCTL" sim --scene "$SRC/scenes/draw-above-circuit.json" --out "$tmp/oc" --calibration-error 1,0,5 --z-uncertainty 5 >"$tmp/out" 2>"$tmp/err"
+check "12 mm ramp with the rig 5 mm high and --z-uncertainty 5" 0 $?
+"$INKCTL" sim --scene "$SRC/scenes/draw-above-circuit.json" --out "$tmp/oc" --calibration-error 1,5 >"$tmp/out" 2>"$tmp/err"
+check "sim --calibration-error needs three values" 2 $?
+contains "bad --calibration-error message" "$tmp/err" "--calibration-error: expected X,Y,Z in mm"
+"$INKCTL" sim --scene "$SRC/scenes/draw-above-circuit.json" --out "$tmp/oc" --z-uncertainty -1 >"$tmp/out" 2>"$tmp/err"
+check "sim --z-uncertainty negative" 2 $?
+contains "bad --z-uncertainty message" "$tmp/err" "--z-uncertainty: expected 0..20 (mm): -1"
 "$INKCTL" validate "$tmp/o/final_scene.json" >"$tmp/out" 2>"$tmp/err"; check "final scene is valid" 0 $?
 
 printf '{"actions": [{"pick": {"x": 0.05, "y": 0.05, "yaw": 0}, "place": {"x": 0.3, "y": 0.3, "yaw": 0}}]}' >"$tmp/a.json"

@@ -253,7 +253,7 @@ constexpr PickCondition kPickConditions[] = {
 
 /// Pick outcomes over seeded trials.
 struct PickTally {
-  int ok = 0, trials = 0, into_surface = 0;
+  int ok = 0, trials = 0, into_surface = 0, attempts = 0;
   double min_clearance = 1;  ///< lowest true fingertip clearance over the trials (m)
   std::map<std::string, int> failures;
 };
@@ -293,6 +293,7 @@ PickTally seeded_picks(const Object& proto, PickCondition cond, int trials,
     if (outcomes) outcomes->push_back(lifted);
     ++tally.trials;
     tally.ok += good;
+    tally.attempts += pp.last_attempts();
     tally.into_surface += !std::isnan(clear) && clear <= 0;
     if (!std::isnan(clear)) tally.min_clearance = std::min(tally.min_clearance, clear);
     if (!good) ++tally.failures[to_string(st)];
@@ -429,20 +430,88 @@ TEST(PickPlace, ContactGraspPrismSlipsOnItsSlopes) {
   }
 }
 
-TEST(PickPlace, ShippedLowRampSurvivesDepthNoise) {
-  // The 12 mm ramp of the shipped scenes leaves a window of 4 mm between "tips clear the table"
-  // and "5 mm of pad engage": depth noise alone (which lifted the noisy maximum by 2.7 mm and
-  // failed 17 of 18 shipped runs) must not matter.
+/// The 12 mm ramp of the shipped scenes.
+Object shipped_low_ramp() {
   Object ramp = make_object(ObjectKind::Ramp);
   ramp.id = "ramp12";
   ramp.size = {0, 0.06, 0.012};
   ramp.deck_length = 0.05;
   ramp.slope_length = 0.045;
-  const PickTally t = seeded_picks(ramp, kPickConditions[0], 2 * pick_trials());
+  return ramp;
+}
+
+TEST(PickPlace, ShippedLowRampSurvivesDepthNoise) {
+  // The 12 mm ramp of the shipped scenes leaves a window of 4 mm between "tips clear the table"
+  // and "5 mm of pad engage": depth noise alone (which lifted the noisy maximum by 2.7 mm and
+  // failed 17 of 18 shipped runs) must not matter.
+  const PickTally t = seeded_picks(shipped_low_ramp(), kPickConditions[0], 2 * pick_trials());
   std::printf("12 mm ramp under depth noise: %d/%d, min clearance %.1f mm\n", t.ok, t.trials,
               t.min_clearance * 1e3);
   EXPECT_GE(t.ok, 0.98 * t.trials);
   EXPECT_EQ(t.into_surface, 0);
+}
+
+TEST(PickPlace, RegraspHeightsAreSafeAndSureForEveryZError) {
+  // pick_attempts() for a low object: whatever the z error within +/-z_uncertainty, the tips
+  // stay at least finger_clearance above the surface on every attempt the pick makes (it makes
+  // the next only when the one before closed on nothing, i.e. was too high) and one engages,
+  // unless max_pick_attempts runs out first (a 9 mm object leaves a 1 mm window: 10 closes).
+  PickPlaceParams p;
+  p.z_uncertainty = 0.005;
+  for (double height : {0.009, 0.0105, 0.012, 0.015}) {
+    PickEstimate e;
+    e.surface = 0.001;
+    e.top = e.surface + height;
+    e.height = height;
+    e.z = 0.5 * (e.surface + p.finger_clearance + e.top - p.min_engagement);
+    const std::vector<double> z = pick_attempts(e, p);
+    ASSERT_GE(z.size(), 2u) << height;
+    const bool capped = height < 0.01;
+    EXPECT_EQ(z.size(), capped ? static_cast<std::size_t>(p.max_pick_attempts) : z.size());
+    const double lo = e.surface + p.finger_clearance, hi = e.top - p.min_engagement;
+    for (double err = -p.z_uncertainty; err <= p.z_uncertainty + 1e-12; err += 1e-4) {
+      bool engaged = false;
+      for (double c : z) {
+        EXPECT_GE(c + err, lo - 1e-9) << "height " << height << " err " << err;
+        if (c + err <= hi) {
+          engaged = true;
+          break;
+        }
+      }
+      if (!capped) {
+        EXPECT_TRUE(engaged) << "height " << height << " err " << err;
+      }
+    }
+  }
+  // Tall objects, and a rig whose z is trusted, keep the single open-loop height.
+  PickEstimate tall;
+  tall.top = tall.height = 0.04;
+  tall.z = 0.02;
+  EXPECT_EQ(pick_attempts(tall, p), std::vector<double>{0.02});
+  PickEstimate low;
+  low.top = low.height = 0.012;
+  low.z = 0.005;
+  EXPECT_EQ(pick_attempts(low, PickPlaceParams{}), std::vector<double>{0.005});
+}
+
+TEST(PickPlace, ShippedLowRampSurvivesCalibrationErrorByRegrasping) {
+  // Open loop, no single z takes +/-5 mm on the 12 mm ramp (window 4 mm): too high closes on
+  // nothing, too low drives the tips into the table. With the rig's z uncertainty given, the
+  // pick starts high and goes down after each empty close.
+  const int n = 2 * pick_trials();
+  PickPlaceParams open_loop, regrasp;
+  regrasp.z_uncertainty = 0.005;
+  for (const PickCondition& c : {kPickConditions[1], kPickConditions[2]}) {
+    const PickTally before = seeded_picks(shipped_low_ramp(), c, n, open_loop);
+    const PickTally t = seeded_picks(shipped_low_ramp(), c, n, regrasp);
+    std::printf("12 mm ramp, %s: open loop %d/%d (%d into the surface), regrasp %d/%d, "
+                "%.2f closes per pick, min clearance %.1f mm\n",
+                c.name, before.ok, n, before.into_surface, t.ok, n,
+                static_cast<double>(t.attempts) / n, t.min_clearance * 1e3);
+    EXPECT_LT(before.ok, 0.98 * n) << c.name;  // why the regrasp exists
+    EXPECT_GE(t.ok, 0.98 * n) << c.name;
+    EXPECT_EQ(t.into_surface, 0) << c.name;
+  }
 }
 
 /// Sum over the finger-object contacts of finger f (-1: both): normal force and the vertical
