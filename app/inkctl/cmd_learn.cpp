@@ -172,7 +172,9 @@ int cmd_train(int argc, char** argv) {
                  "DIR (a task folder written by inkctl demos): cross-entropy, Adam 1e-4,\n"
                  "batch 1, I iterations (default: the profile's, paper 1000). Writes\n"
                  "CKPT_DIR/checkpoint.inkckpt every K iterations (default 100) and at the end,\n"
-                 "and CKPT_DIR/loss.csv. --resume continues the run in CKPT_DIR.\n"
+                 "and CKPT_DIR/loss.csv. --resume continues the run in CKPT_DIR as it was\n"
+                 "started (--profile, --iters or --seed given again must agree).\n"
+                 "--threads: default the CPUs this process may use.\n"
                  "exit: 0 trained, 2 usage, 3 bad demonstration or checkpoint file\n");
     return argc < 2 ? kUsage : kOk;
   }
@@ -182,7 +184,8 @@ int cmd_train(int argc, char** argv) {
               "--checkpoint-every"},
              {"--resume", "--no-augment"}, &a))
     return kUsage;
-  std::uint64_t demos = 0, iters = 0, seed = 0, threads = 2, every = 100;
+  std::uint64_t demos = 0, iters = 0, seed = 0, every = 100;
+  std::uint64_t threads = static_cast<std::uint64_t>(ink::default_threads());
   if (!number("train", a, "--demos", &demos) || !number("train", a, "--iters", &iters) ||
       !number("train", a, "--seed", &seed) || !number("train", a, "--threads", &threads) ||
       !number("train", a, "--checkpoint-every", &every))
@@ -214,8 +217,24 @@ int cmd_train(int argc, char** argv) {
     tc.profile = profile;
     ink::Trainer t = a.has("--resume") ? ink::Trainer::resume(ds, out, static_cast<int>(threads))
                                        : ink::Trainer(tc, ds, out);
+    if (a.has("--resume")) {
+      // A resumed run continues as it was started: settings given again must agree.
+      const ink::TrainConfig& c = t.config();
+      std::string clash;
+      if (a.has("--profile") && profile != c.profile)
+        clash = "profile " + c.profile + ", not " + profile;
+      else if (a.has("--iters") && tc.iterations != c.iterations)
+        clash = std::to_string(c.iterations) + " iterations, not " + std::to_string(tc.iterations);
+      else if (a.has("--seed") && seed != c.seed)
+        clash = "seed " + std::to_string(c.seed) + ", not " + std::to_string(seed);
+      if (!clash.empty())
+        throw ink::Error(ink::Trainer::checkpoint_file(out), "",
+                         "the run was started with " + clash +
+                             "; --resume continues it as it was (drop the option or use another "
+                             "--out)");
+    }
     std::printf("training on %d demonstrations of %s, %s profile, from iteration %d\n", ds.size(),
-                a.str("--data").c_str(), profile.c_str(), t.iteration());
+                a.str("--data").c_str(), t.config().profile.c_str(), t.iteration());
     t.run(print_progress);
     std::fprintf(stderr, "\n");
     const auto& l = t.losses();
@@ -256,7 +275,7 @@ int cmd_infer(int argc, char** argv) {
              {"--checkpoint", "--scene", "--demo", "--png", "--actions", "--seed", "--threads"}, {},
              &a))
     return kUsage;
-  std::uint64_t seed = 0, threads = 2;
+  std::uint64_t seed = 0, threads = static_cast<std::uint64_t>(ink::default_threads());
   if (!number("infer", a, "--seed", &seed) || !number("infer", a, "--threads", &threads))
     return kUsage;
   if (!a.has("--checkpoint") || !a.has("--png") || a.has("--scene") == a.has("--demo"))
@@ -305,8 +324,9 @@ int cmd_eval(int argc, char** argv) {
                  "                   [--episodes M] [--seed S] [--threads T] [--out FILE.json]\n"
                  "Runs M (default 50) unseen test episodes (test seeds 2 (S + i) + 1) of task T\n"
                  "with the policy's actions executed by pick-and-place and circuits drawn by the\n"
-                 "paper's rule. Prints the average total reward, its standard error and the\n"
-                 "primitive failures; --out writes them with the per-episode rewards as JSON.\n"
+                 "paper's rule. Prints each episode's reward and failed primitives, the average\n"
+                 "total reward, its standard error and the primitive failures; --out writes them\n"
+                 "as JSON. --threads: default the CPUs this process may use.\n"
                  "exit: 0 ok, 2 usage, 3 bad checkpoint file\n");
     return argc < 2 ? kUsage : kOk;
   }
@@ -315,7 +335,8 @@ int cmd_eval(int argc, char** argv) {
              {"--task", "--checkpoint", "--agent", "--episodes", "--seed", "--threads", "--out"},
              {}, &a))
     return kUsage;
-  std::uint64_t episodes = 50, seed = 0, threads = 2;
+  std::uint64_t episodes = 50, seed = 0;
+  std::uint64_t threads = static_cast<std::uint64_t>(ink::default_threads());
   if (!number("eval", a, "--episodes", &episodes) || !number("eval", a, "--seed", &seed) ||
       !number("eval", a, "--threads", &threads))
     return kUsage;
@@ -370,6 +391,9 @@ int cmd_table(int argc, char** argv) {
         "quick (docs/learning.md); set OMP_WAIT_POLICY=PASSIVE on a shared machine.\n"
         "--write-only: run nothing, only rewrite the table from the finished cells (the\n"
         "others shown as -), e.g. while another run fills the table.\n"
+        "A cell or interrupted run made with other settings (profile, iterations, test\n"
+        "episodes) is an error naming its file, never skipped as done.\n"
+        "--threads: default the CPUs this process may use.\n"
         "exit: 0 table complete, 1 interrupted, 2 usage, 3 bad file\n");
     return argc < 2 ? kUsage : kOk;
   }
@@ -378,7 +402,7 @@ int cmd_table(int argc, char** argv) {
              {"--out", "--profile", "--tasks", "--demos", "--seed", "--threads"},
              {"--no-references", "--write-only"}, &a))
     return kUsage;
-  std::uint64_t seed = 0, threads = 2;
+  std::uint64_t seed = 0, threads = static_cast<std::uint64_t>(ink::default_threads());
   if (!number("table", a, "--seed", &seed) || !number("table", a, "--threads", &threads))
     return kUsage;
   if (!a.has("--out")) return std::fprintf(stderr, "inkctl table: --out is required\n"), kUsage;

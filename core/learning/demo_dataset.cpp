@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include "core/learning/binary_file.h"
@@ -211,14 +212,19 @@ DemoReport generate_demos(Environment& env, const DemoOptions& o, const std::str
   if (ec || !std::filesystem::is_directory(dir, ec))
     throw Error(dir, "", "cannot create the folder" + (ec ? ": " + ec.message() : std::string()));
   const std::string report_file = dir + "/demos.json";
-  std::set<std::uint64_t> known_rejected, known_no_scene;
+  std::set<std::uint64_t> known_no_scene;
+  std::map<std::uint64_t, double> known_rejected;  // seed -> its final reward
   if (std::filesystem::exists(report_file)) {
     try {
       const nlohmann::json j = nlohmann::json::parse(read_file(report_file, 1 << 24));
-      if (j.value("threshold", -1.0) == o.threshold)
-        for (const auto& e : j.value("rejected_seeds", nlohmann::json::array()))
-          (e.value("reward", 0.0) < 0 ? known_no_scene : known_rejected)
-              .insert(e.value("seed", 0ull));
+      if (j.value("threshold", -1.0) == o.threshold) {
+        for (const auto& e : j.value("rejected_seeds", nlohmann::json::array())) {
+          if (e.value("reward", 0.0) < 0)
+            known_no_scene.insert(e.value("seed", 0ull));
+          else
+            known_rejected[e.value("seed", 0ull)] = e.value("reward", 0.0);
+        }
+      }
     } catch (const nlohmann::json::exception& e) {
       throw Error(report_file, "", std::string("not a demo run report: ") + e.what());
     }
@@ -234,7 +240,13 @@ DemoReport generate_demos(Environment& env, const DemoOptions& o, const std::str
     ++r.tries;
     const std::string file = dir + "/" + demo_file_name(seed);
     if (std::filesystem::exists(file)) {
-      load_demo(file);  // throws naming the file if it is damaged
+      const DemoEpisode have = load_demo(file);  // throws naming the file if it is damaged
+      if (have.task != o.task)
+        throw Error(file, "task", "a demonstration of " + have.task + ", not of " + o.task);
+      if (have.reward < o.threshold)
+        throw Error(file, "reward",
+                    "reward " + std::to_string(have.reward) + " is below this run's threshold " +
+                        std::to_string(o.threshold) + " (use another --out)");
       ++r.accepted;
       r.accepted_seeds.push_back(seed);
       continue;
@@ -244,9 +256,9 @@ DemoReport generate_demos(Environment& env, const DemoOptions& o, const std::str
       r.rejected_seeds.push_back({seed, -1.0});
       continue;
     }
-    if (known_rejected.count(seed)) {
+    if (const auto k = known_rejected.find(seed); k != known_rejected.end()) {
       ++r.rejected;
-      r.rejected_seeds.push_back({seed, 0.0});
+      r.rejected_seeds.push_back({seed, k->second});
       continue;
     }
     DemoEpisode d;

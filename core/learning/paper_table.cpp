@@ -36,6 +36,30 @@ bool read_cell(const std::string& file, nlohmann::json* j) {
   }
 }
 
+/// A finished cell of `o`'s table: false when there is none (or it is damaged: recomputed);
+/// throws when it was made with other settings (another profile, iterations or test episodes),
+/// which must never be skipped as done nor shown under this profile's name.
+bool read_cell(const std::string& file, const TableOptions& o, nlohmann::json* j) {
+  if (!read_cell(file, j)) return false;
+  auto clash = [&](const std::string& field, const std::string& have, const std::string& want) {
+    throw Error(file, field,
+                "made with " + have + ", this table asks for " + want +
+                    " (use another --out, or delete the cell to redo it)");
+  };
+  const std::string profile = j->value("profile", std::string());
+  if (!profile.empty() && profile != o.profile.name)
+    clash("profile", "the " + profile + " profile", "the " + o.profile.name + " one");
+  const int episodes = j->value("episodes", -1);
+  if (episodes >= 0 && episodes != o.profile.eval_episodes)
+    clash("episodes", std::to_string(episodes) + " test episodes",
+          std::to_string(o.profile.eval_episodes));
+  const int iterations = j->value("iterations", -1);
+  if (iterations >= 0 && iterations != o.profile.iterations)
+    clash("iterations", std::to_string(iterations) + " iterations",
+          std::to_string(o.profile.iterations));
+  return true;
+}
+
 }  // namespace
 
 LearningProfile learning_profile(const std::string& name) {
@@ -100,20 +124,22 @@ bool run_paper_table(const TableOptions& o, const ProgressFn& progress, const Ca
       for (const std::string row : {"oracle", "random"}) {
         const std::string f = cell_file(o, task, row);
         nlohmann::json j;
-        if (!read_cell(f, &j)) {
+        if (!read_cell(f, o, &j)) {
           say(task + " " + row + ": evaluating");
           const Agent a = row == "oracle" ? oracle_agent() : random_agent(o.seed);
           const EvalReport r =
               evaluate(env, task, o.profile.eval_episodes, o.seed, a, row, {}, cancel);
           if (r.cancelled) return false;
-          write_file_atomic(f, r.to_json().dump(2) + "\n");
+          nlohmann::json out = r.to_json();
+          out["profile"] = o.profile.name;
+          write_file_atomic(f, out.dump(2) + "\n");
         }
         ++done;
       }
     }
     bool have_all = true;
     nlohmann::json tmp;
-    for (int n : demos) have_all &= read_cell(cell_file(o, task, "n" + std::to_string(n)), &tmp);
+    for (int n : demos) have_all &= read_cell(cell_file(o, task, "n" + std::to_string(n)), o, &tmp);
     if (have_all) {
       done += static_cast<int>(demos.size());
       continue;
@@ -129,7 +155,7 @@ bool run_paper_table(const TableOptions& o, const ProgressFn& progress, const Ca
       const std::string row = "n" + std::to_string(n);
       const std::string f = cell_file(o, task, row);
       nlohmann::json j;
-      if (read_cell(f, &j)) {
+      if (read_cell(f, o, &j)) {
         ++done;
         continue;
       }
@@ -147,6 +173,14 @@ bool run_paper_table(const TableOptions& o, const ProgressFn& progress, const Ca
       tc.profile = o.profile.name;
       Trainer t =
           Trainer::has_checkpoint(run) ? Trainer::resume(ds, run, o.threads) : Trainer(tc, ds, run);
+      if (t.config().profile != tc.profile || t.config().iterations != tc.iterations ||
+          t.config().seed != tc.seed)
+        throw Error(Trainer::checkpoint_file(run), "profile",
+                    "an interrupted run of the " + t.config().profile + " profile (" +
+                        std::to_string(t.config().iterations) + " iterations, seed " +
+                        std::to_string(t.config().seed) + "), this table asks for " +
+                        tc.profile + " (" + std::to_string(tc.iterations) + ", seed " +
+                        std::to_string(tc.seed) + "): use another --out");
       const TrainStatus st =
           t.run([&](double, const std::string& s) { say(task + " " + row + ": " + s); }, cancel);
       if (st != TrainStatus::Finished) return false;
@@ -187,7 +221,7 @@ void write_paper_table(const TableOptions& o) {
       std::ostringstream p;
       p.precision(2);
       p << std::fixed << paper;
-      if (read_cell(cell_file(o, task, "n" + std::to_string(n)), &j)) {
+      if (read_cell(cell_file(o, task, "n" + std::to_string(n)), o, &j)) {
         md << " " << j["mean_reward"].get<double>() << " +- " << j["std_error"].get<double>()
            << " (" << (paper >= 0 ? p.str() : "-") << ") |";
         csv << task << ",learned," << n << "," << j["mean_reward"].get<double>() << ","
@@ -200,7 +234,7 @@ void write_paper_table(const TableOptions& o) {
     md << "\n";
     for (const std::string row : {"oracle", "random"}) {
       nlohmann::json j;
-      if (!read_cell(cell_file(o, task, row), &j)) continue;
+      if (!read_cell(cell_file(o, task, row), o, &j)) continue;
       md << "| " << task << " | " << row << " |";
       for (std::size_t i = 0; i < demos.size(); ++i)
         md << " " << j["mean_reward"].get<double>() << " +- " << j["std_error"].get<double>()

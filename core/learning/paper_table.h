@@ -41,7 +41,7 @@ struct TableOptions {
   std::vector<std::string> tasks;  ///< empty = all seven
   std::vector<int> demos;          ///< empty = the profile's
   std::uint64_t seed = 0;
-  int threads = 2;
+  int threads = default_threads();
   bool references = true;  ///< oracle and random rows
 };
 

@@ -18,6 +18,8 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include <sched.h>
+
 #include "core/learning/grasp_yaw.h"
 #include "core/util/error.h"
 
@@ -591,6 +593,13 @@ struct Policy::Impl {
     return correlate_features(kf, qf, rows, cols, method);  // k x rows x cols
   }
 };
+
+int default_threads() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return 1;
+  return std::max(1, CPU_COUNT(&set));
+}
 
 Policy::Policy(PolicyConfig config) : config_(config) {
   if (config_.crop <= 0 || config_.crop % kStride)

@@ -28,6 +28,10 @@ enum class Correlation {
   Valid,  ///< explicit padding by crop/2 then conv2d with a VALID crop x crop kernel
 };
 
+/// The CPUs this process may run on (its affinity mask, as `nproc` counts), at least 1: the
+/// default thread count of policies, training and evaluation.
+int default_threads();
+
 /// Policy settings (part of every checkpoint).
 struct PolicyConfig {
   NetSize net = NetSize::ResNet43;
@@ -35,7 +39,7 @@ struct PolicyConfig {
   int rotations = 8;            ///< k, the paper's rotation bins
   int crop = 64;                ///< transport crop side in (learning-image) pixels, a multiple of 8
   int downsample = 1;           ///< observation downsampling before the nets (quick profile: 2)
-  int threads = 2;              ///< at::set_num_threads (OpenMP starts with 1 thread here)
+  int threads = default_threads();  ///< at::set_num_threads (OpenMP starts with 1 thread)
   double learning_rate = 1e-4;  ///< Adam, both modules
   std::uint64_t seed = 0;       ///< weight initialisation
 };

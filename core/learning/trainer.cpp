@@ -11,6 +11,8 @@
 #include <set>
 #include <sstream>
 
+#include <zlib.h>
+
 #include "core/learning/binary_file.h"
 #include "core/util/atomic_file.h"
 #include "core/util/csv_file.h"
@@ -26,7 +28,8 @@ using binfile::put;
 
 const std::set<std::string> kKnown = {"format",    "version", "iteration", "iterations",
                                       "rng_state", "seed",    "augment",   "checkpoint_every",
-                                      "policy",    "demos",   "profile", "task"};
+                                      "policy",    "demos",   "profile", "task",
+                                      "weights_crc32"};
 
 std::string file_name(const std::string& p) {
   return std::filesystem::path(p).filename().string();
@@ -117,6 +120,20 @@ PolicyConfig policy_config_from_json(const nlohmann::json& j, const std::string&
   return c;
 }
 
+namespace {
+
+std::uint32_t weights_crc(const std::string& w) {
+  // zlib's crc32 takes 32-bit lengths: feed it in chunks.
+  uLong crc = crc32(0, Z_NULL, 0);
+  for (std::size_t at = 0; at < w.size(); at += 1u << 30) {
+    const std::size_t n = std::min<std::size_t>(w.size() - at, 1u << 30);
+    crc = crc32(crc, reinterpret_cast<const Bytef*>(w.data() + at), static_cast<uInt>(n));
+  }
+  return static_cast<std::uint32_t>(crc);
+}
+
+}  // namespace
+
 void save_checkpoint(const std::string& path, const Checkpoint& c) {
   nlohmann::json h = c.extra.is_object() ? c.extra : nlohmann::json::object();
   h["format"] = "inkstudio-checkpoint";
@@ -131,6 +148,7 @@ void save_checkpoint(const std::string& path, const Checkpoint& c) {
   h["policy"] = to_json(c.config.policy);
   h["demos"] = c.demos;
   if (!c.task.empty()) h["task"] = c.task;
+  h["weights_crc32"] = weights_crc(c.weights);
   std::string out = binfile::begin(kMagic, kCheckpointFormatVersion, h);
   put<std::uint64_t>(&out, c.weights.size());
   out += c.weights;
@@ -148,6 +166,10 @@ Checkpoint load_checkpoint(const std::string& path) {
     throw Error(path, "weights",
                 "truncated or trailing bytes (file has " + std::to_string(s.size()) + " bytes)");
   c.weights = s.substr(pos);
+  // Checkpoints written before the checksum have none; every newer one must match it.
+  if (bh.json.contains("weights_crc32") &&
+      bh.json["weights_crc32"] != nlohmann::json(weights_crc(c.weights)))
+    throw Error(path, "weights", "corrupt (CRC-32 check failed)");
   return c;
 }
 

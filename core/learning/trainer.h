@@ -57,13 +57,14 @@ struct Checkpoint {
 void save_checkpoint(const std::string& path, const Checkpoint& c);
 Checkpoint load_checkpoint(const std::string& path);
 /// Policy of a loaded checkpoint (weights loaded; `file` names it in errors).
-Policy make_policy(const Checkpoint& checkpoint, const std::string& file, int threads = 2);
+Policy make_policy(const Checkpoint& checkpoint, const std::string& file,
+                   int threads = default_threads());
 /// The checkpoint's header only (config, iteration, demos; `weights` left empty), read
 /// without loading the weights: for listing runs. Same validation and errors as
 /// load_checkpoint for the header.
 Checkpoint load_checkpoint_header(const std::string& path);
 /// Policy from a checkpoint file (weights loaded).
-Policy load_policy(const std::string& checkpoint_file, int threads = 2);
+Policy load_policy(const std::string& checkpoint_file, int threads = default_threads());
 
 /// One row of the loss log.
 struct LossRow {
@@ -111,7 +112,8 @@ class Trainer {
   Trainer(TrainConfig config, const DemoDataset& demos, std::string out_dir);
   /// Continues the run in `out_dir` (out_dir/checkpoint.inkckpt); the dataset must hold the
   /// checkpoint's demo files (ink::Error otherwise).
-  static Trainer resume(const DemoDataset& demos, const std::string& out_dir, int threads = 2);
+  static Trainer resume(const DemoDataset& demos, const std::string& out_dir,
+                        int threads = default_threads());
   /// True when out_dir holds a checkpoint.
   static bool has_checkpoint(const std::string& out_dir);
   /// The checkpoint file of a run folder.

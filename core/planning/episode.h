@@ -10,6 +10,12 @@
 
 namespace ink {
 
+/// The height object `idx` of `s` rests at: the highest top of the other objects under its
+/// footprint on the terrain raster (pixel centres, as build_terrain() of the rest shows them;
+/// electrode bars and ink do not hold it up), 0 on the table. Costs the footprint's pixels
+/// times the objects near it, not the whole raster.
+double support_height(const Scene& s, int idx);
+
 /// Moves `action.object` to `action.place`, resting on the highest surface under its new
 /// footprint (other objects, or the table). Throws std::invalid_argument for an unknown id.
 Scene apply_action(const Scene& scene, const OracleAction& action);

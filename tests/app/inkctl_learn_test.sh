@@ -20,6 +20,12 @@ contains "demos report" "$tmp/o" "1 accepted"
 contains "loss log header" "$tmp/r/loss.csv" "iteration,attention_loss,transport_loss,seconds"
 "$inkctl" train --data "$tmp/d/remove-obstacle" --out "$tmp/r" --profile quick --iters 2 \
   >/dev/null 2>&1; check "train refuses to overwrite a run" 2 $?
+"$inkctl" train --data "$tmp/d/remove-obstacle" --out "$tmp/r" --profile paper --resume \
+  >"$tmp/o" 2>&1; check "train --resume refuses another profile" 3 $?
+contains "the clash is named" "$tmp/o" "the run was started with profile quick, not paper"
+"$inkctl" train --data "$tmp/d/remove-obstacle" --out "$tmp/r" --resume >"$tmp/o" 2>&1
+check "train --resume of a finished run" 0 $?
+contains "resume shows the run's own profile" "$tmp/o" "quick profile, from iteration 2"
 
 "$inkctl" infer --checkpoint "$tmp/r/checkpoint.inkckpt" --demo "$tmp/d/remove-obstacle/episode_0.inkdemo" \
   --png "$tmp/h.png" --actions "$tmp/a.json" >"$tmp/o" 2>&1; check "infer" 0 $?

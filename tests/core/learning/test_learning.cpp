@@ -167,6 +167,18 @@ TEST(Learning, CheckpointReloadsToIdenticalOutputs) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("x.inkckpt:weights"), std::string::npos) << e.what();
   }
+  // One flipped byte inside the weights is refused (it used to load as other weights).
+  const std::string file = Trainer::checkpoint_file(dir + "/run");
+  std::string bytes = read_file(file, 1u << 30);
+  bytes[bytes.size() - 100] ^= 0x20;
+  write_file_atomic(file, bytes);
+  try {
+    load_policy(file, 2);
+    FAIL() << "loaded a damaged checkpoint";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(":weights: corrupt (CRC-32"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Learning, ActAtAGivenPickIsTheDecisionForThatPick) {
@@ -485,6 +497,21 @@ TEST(Learning, PaperTableReadsBackWithThePaperNumbers) {
   EXPECT_EQ(rows[1].row, "oracle");
   EXPECT_EQ(rows[1].demos, 0);
   EXPECT_LT(rows[1].paper, 0);
+  // The quick cells are never shown (or skipped as done) under the paper profile's name.
+  TableOptions paper = o;
+  paper.profile = learning_profile("paper");
+  try {
+    write_paper_table(paper);
+    FAIL() << "a 10-episode cell passed as a paper one";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("remove-obstacles_n1.json:episodes: made with 10 test"),
+              std::string::npos)
+        << e.what();
+  }
+  write_file_atomic(dir + "/cells/remove-obstacles_n10.json",
+                    R"({"mean_reward": 0.9, "std_error": 0.05, "episodes": 10, "iterations": 400,
+                        "profile": "paper"})");
+  EXPECT_THROW(write_paper_table(o), Error);  // a cell labelled paper in a quick table
   write_file_atomic(dir + "/table.csv",
                     "task,row,demos,mean_reward,std_error,episodes,paper\nx,learned,0,1,0,1,\n");
   try {

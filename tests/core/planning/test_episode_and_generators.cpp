@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "core/planning/episode.h"
 #include "core/scene/scene_io.h"
 #include "core/scene/task_generator.h"
+#include "core/terrain/terrain.h"
 
 namespace ink {
 namespace {
@@ -49,6 +51,57 @@ TEST(Episode, PlacedObjectRestsOnWhatIsBelow) {
   const Scene out = apply_action(s, {"b", {0.3, 0.1, 0}});
   EXPECT_NEAR(out.objects[1].z, 0.03, 1e-6);
   EXPECT_THROW(apply_action(s, {"zz", {0.3, 0.1, 0}}), std::invalid_argument);
+}
+
+/// support_height() as it was first written: the terrain of the rest of the scene over the
+/// whole raster, the highest object pixel under the footprint.
+double support_by_terrain(const Scene& scene, int idx) {
+  Scene rest = scene;
+  const Object o = rest.objects[static_cast<std::size_t>(idx)];
+  rest.objects.erase(rest.objects.begin() + idx);
+  rest.strokes.clear();
+  const Terrain t = build_terrain(rest);
+  double z = 0;
+  for (int r = 0; r < t.rows(); ++r)
+    for (int c = 0; c < t.cols(); ++c) {
+      const int i = t.index(c, r);
+      if (t.object[i] >= 0 && object_height_at(o, t.center(c, r)) >= 0)
+        z = std::max(z, double(t.height[i]));
+    }
+  return z;
+}
+
+TEST(Episode, SupportHeightIsWhatTheTerrainOfTheRestShows) {
+  // Seeded piles of cuboids, prisms and ramps, some resting on others, over the electrode bars
+  // and past the table's edge: the footprint-only search gives exactly the raster's answer.
+  std::mt19937_64 rng(77);
+  auto uni = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  int compared = 0, raised = 0;
+  for (int scene = 0; scene < 12; ++scene) {
+    Scene s = make_empty_scene(scene % 2 == 1);
+    for (int k = 0; k < 25; ++k) {
+      Object o;
+      o.id = "o" + std::to_string(k);
+      const int kind = k % 3;
+      o.kind = kind == 0 ? ObjectKind::Cuboid : kind == 1 ? ObjectKind::Prism : ObjectKind::Ramp;
+      o.pose = {uni(-0.02, 0.82), uni(-0.02, 0.62), uni(-kPi, kPi)};
+      o.size = {uni(0.01, 0.15), uni(0.01, 0.08), uni(0.002, 0.05)};
+      if (o.kind == ObjectKind::Ramp) {
+        o.deck_length = uni(0.01, 0.06);
+        o.slope_length = uni(0.01, 0.05);
+        o.size.x = 0;
+      }
+      o.z = k % 4 == 3 ? uni(0.0, 0.04) : 0.0;
+      s.objects.push_back(o);
+    }
+    for (int idx = 0; idx < static_cast<int>(s.objects.size()); ++idx) {
+      const double want = support_by_terrain(s, idx), got = support_height(s, idx);
+      EXPECT_EQ(got, want) << "scene " << scene << " object " << idx;
+      ++compared;
+      raised += want > 0;
+    }
+  }
+  EXPECT_GT(raised, compared / 4);  // the piles do stack
 }
 
 struct Expect {

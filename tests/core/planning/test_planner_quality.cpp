@@ -50,10 +50,11 @@ int compare_with_reference(const Scene& s, const std::string& what, Worst* worst
     if (with_paper) {
       const PathSearch paper = find_path(m, PlannerKind::Paper);
       EXPECT_EQ(paper.status == PathSearch::Status::Found, found) << what;
-      if (found && any.status == PathSearch::Status::Found)
+      if (found && any.status == PathSearch::Status::Found) {
         EXPECT_GE(polyline_length(surface_polyline(m, paper.vertices)),
                   polyline_length(surface_polyline(m, any.vertices)) * 0.999)
             << what;
+      }
     }
     if (!found || any.status != PathSearch::Status::Found) continue;
     const double la = polyline_length(surface_polyline(m, any.vertices));

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "core/program/gcode_writer.h"
+#include "core/program/plan_builder.h"
 #include "core/program/plan_io.h"
 #include "core/program/plan_scene.h"
 #include "core/program/plan_validation.h"
@@ -43,6 +44,42 @@ TEST(PlanLimits, TenThousandMovesOverAThousandObjects) {
 
 TEST(PlanLimits, AllStrokePointsAndLengthOnTheLargestWorkspaceUnderOverlappingObjects) {
   handle(inktest::worst_plan_text(inktest::Worst::Strokes));
+}
+
+void build(inktest::Worst w) {
+  // `inkctl program --actions`: the worst plans' moves (10,000 actions, the actions file limit)
+  // on their scenes, through moves_from_actions and build_plan (each move rests the object on
+  // what lies under it, then the circuits are planned on the final scene).
+  const ink::DrawingPlan worst = ink::parse_plan(inktest::worst_plan_text(w), "worst.json");
+  std::vector<ink::Action> actions;
+  {
+    ink::PlanScene ps(worst.scene);
+    for (const ink::PlanStep& st : worst.steps) {
+      if (st.kind != ink::PlanStep::Kind::PickPlace) continue;
+      const ink::Object& o = ps.scene().objects[ps.find(st.pick_place.object)];
+      ink::Action a;
+      a.object = st.pick_place.object;
+      a.pick = o.pose;
+      a.place = st.pick_place.place;
+      actions.push_back(a);
+      ps.apply(st);
+    }
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto moves = ink::moves_from_actions(worst.scene, actions);
+  const double t_moves = since(t0);
+  const ink::PlanBuildResult r = ink::build_plan(worst.scene, moves, {});
+  EXPECT_NE(r.status, ink::PlanBuildStatus::BadAction);
+  EXPECT_NE(r.status, ink::PlanBuildStatus::InvalidScene);
+  std::printf("%zu actions on %zu objects: moves %.2f s, build_plan %.2f s (status %d)\n",
+              actions.size(), worst.scene.objects.size(), t_moves, since(t0) - t_moves,
+              static_cast<int>(r.status));
+}
+
+TEST(PlanLimits, TenThousandActionsOverAThousandObjectsMakeAPlan) { build(inktest::Worst::Moves); }
+
+TEST(PlanLimits, FiveThousandActionsUnderAThousandOverlappingObjectsMakeAPlan) {
+  build(inktest::Worst::Strokes);
 }
 
 TEST(PlanLimits, StrokesBeyondTheLengthLimitAreRefused) {
