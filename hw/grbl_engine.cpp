@@ -275,7 +275,9 @@ void GrblEngine::receive(const char* data, std::size_t size, double now) {
   process(now);
 }
 
-bool GrblEngine::needs_sync(const std::string& line) const {
+bool GrblEngine::needs_sync(const std::string& line) const { return synchronising_line(line); }
+
+bool synchronising_line(const std::string& line) {
   const std::string s = strip(line);
   if (s.rfind("$H", 0) == 0) return true;
   const Words w = parse_words(s);

@@ -19,6 +19,11 @@
 
 namespace ink::hw {
 
+/// Whether GRBL empties its planner before it runs `line` (protocol_buffer_synchronize(): the
+/// spindle M3/M4/M5, dwell G4, program end M2/M30, homing $H, and the arm bridge's M100-M102), so
+/// that its ok also means every line before it has been executed, not only queued.
+bool synchronising_line(const std::string& line);
+
 /// Which device the emulator plays.
 enum class EmulatorProfile {
   Arm,   ///< arm bridge: G0/G1 X Y Z F, M100 P<yaw>, M101/M102 gripper, $H

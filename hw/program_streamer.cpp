@@ -5,6 +5,7 @@
 
 #include "core/program/gcode_writer.h"
 #include "core/util/log.h"
+#include "hw/grbl_engine.h"
 
 namespace ink::hw {
 
@@ -260,6 +261,8 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
   operator_hold_.store(kNoHold);  // a hold of an earlier run does not carry over
   const auto t0 = Clock::now();
   rep.last_acked = from - 1;
+  rep.last_done = from - 1;
+  rep.resume_line = from;
   if (alarmed()) {
     rep.status = StreamStatus::Refused;
     rep.fault = FaultKind::Alarm;
@@ -300,9 +303,20 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
   auto finish = [&](StreamStatus s) {
     rep.status = s;
     rep.seconds = since(t0);
+    if (s == StreamStatus::Done) rep.last_done = rep.last_acked;  // ended on Idle
+    rep.resume_line = std::min(rep.last_done + 1, n);
+    if (rep.resume_line < n &&
+        program.pump_rate_before(static_cast<std::size_t>(rep.resume_line)) > 0) {
+      const int step = program.lines[static_cast<std::size_t>(rep.resume_line)].step;
+      while (rep.resume_line > 0 &&
+             program.lines[static_cast<std::size_t>(rep.resume_line - 1)].step == step)
+        --rep.resume_line;
+    }
     if (log_) {
       log_->note("host", std::string("end: ") + to_string(s) + " " + rep.message + " last acked " +
-                             std::to_string(rep.last_acked));
+                             std::to_string(rep.last_acked) + " last done " +
+                             std::to_string(rep.last_done) + " resume from " +
+                             std::to_string(rep.resume_line));
       log_->sync();
     }
     return rep;
@@ -333,6 +347,7 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
   long next = from;
   bool arm_idle = false;  // arm confirmed Idle since its last line
   int idle_seen = 0;
+  int idle_quiet = 0;  // consecutive Idle reports with nothing outstanding
   bool pump_on = false;
   auto last_poll = Clock::now() - ms(o_.status_poll_ms);
   auto last_keepalive = Clock::now();
@@ -412,6 +427,7 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
         arm_.send_line(line.text, next);
         arm_idle = false;
         waiting_idle = false;
+        idle_quiet = 0;
       }
       ++next;
       ++rep.lines_sent;
@@ -455,7 +471,10 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
               arm_alive = Clock::now();
             else
               pump_alive = Clock::now();
-            if (ev.line_id >= 0 && ev.line_id == rep.last_acked + 1) rep.last_acked = ev.line_id;
+            if (ev.line_id >= 0 && ev.line_id == rep.last_acked + 1) {
+              rep.last_acked = ev.line_id;
+              if (ch == &pump_ || synchronising_line(ev.line_text)) rep.last_done = ev.line_id;
+            }
             if (ch == &pump_ || program.rig == RigProfile::Grbl) {
               if (ev.line_text.rfind("M3 ", 0) == 0) pump_on = true;
               if (ev.line_text == "M5") pump_on = false;
@@ -483,6 +502,12 @@ StreamReport ProgramStreamer::run(const MachineProgram& program, const std::stri
             if (!why.empty()) return fault(FaultKind::State, ch->name(), ch->name() + ": " + why);
             if (ch == &arm_) {
               if (!r.idle()) arm_alive = Clock::now();
+              // Idle twice with nothing outstanding (as arm_idle: a report can slip in between
+              // an ok and the cycle start): every acknowledged line has run.
+              const bool quiet =
+                  r.idle() && arm_.outstanding() == 0 && (!has_pump_ || pump_.outstanding() == 0);
+              idle_quiet = quiet ? idle_quiet + 1 : 0;
+              if (idle_quiet >= 2) rep.last_done = rep.last_acked;
               if (waiting_idle && arm_.outstanding() == 0) {
                 idle_seen = r.idle() ? idle_seen + 1 : 0;
                 if (idle_seen >= 2) {

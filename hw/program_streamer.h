@@ -3,7 +3,9 @@
 // coordinated so the pump switches only at stroke boundaries, after the arm reports Idle at the
 // stroke's start or end. Any fault (timeout, disconnect, garbled reply, error:N, ALARM, an
 // unexpected reset) stops the stream, forces the pump off (M5 then soft reset) and reports the
-// last acknowledged line, from which run() can resume after the operator confirms.
+// line a resume starts from (after the operator confirms): GRBL acknowledges a motion line when
+// it is queued, so that is the first line not known to have been executed, or, when the ink was
+// on there, the start of its stroke (StreamReport::resume_line).
 // E-STOP: feed hold + soft reset to the arm, M5 + soft reset to the pump, within 100 ms.
 
 #include <atomic>
@@ -41,11 +43,21 @@ struct StreamReport {
   std::string device;                        ///< device that faulted
   std::string message;                       ///< human-readable reason
   long last_acked = -1;  ///< every program line up to this index was acknowledged, in order
-  long lines_sent = 0;   ///< program lines written during this run
-  double seconds = 0;    ///< duration of the run
+  /// Every program line up to this index was executed, not only queued: known from the ok of a
+  /// synchronising line (synchronising_line(): M3, M5, G4, the gripper...), of a pump line (the
+  /// arm is Idle before any), or an Idle report with nothing outstanding.
+  long last_done = -1;
+  /// Where a resume starts: last_done + 1, or, when the pump was on before that line (inside a
+  /// stroke), the first line of its plan step, so the stroke is traced again from its start
+  /// with the pump off until its own M3 (resuming mid-stroke would send the arm with ink on
+  /// straight from wherever the queue had taken it back to that line, or skip what was
+  /// queued but never drawn). -1 until run() sets it.
+  long resume_line = -1;
+  long lines_sent = 0;  ///< program lines written during this run
+  double seconds = 0;   ///< duration of the run
 
   /// Index of the line a resume starts from.
-  long resume_from() const { return last_acked + 1; }
+  long resume_from() const { return resume_line >= 0 ? resume_line : last_done + 1; }
 };
 
 /// Banners each profile accepts (ChannelOptions::banner_prefix, docs/hardware.md): the arm needs

@@ -1181,7 +1181,13 @@ void HardwareDock::updateFaultUi() {
                 .arg(r.last_acked)
                 .arg(QString::fromStdString(program_.lines[std::size_t(r.last_acked)].text))
           : tr("No line was acknowledged.");
-  fault_label_->setText(what + "\n" + tr("Pump forced off, both devices reset. ") + last);
+  const QString done =
+      r.resume_from() <= r.last_done
+          ? tr(" Executed up to line %1 (an ok only means queued); the ink was on there, so the "
+               "resume traces that stroke again from its start.")
+                .arg(r.last_done)
+          : tr(" Executed up to line %1 (an ok only means queued).").arg(r.last_done);
+  fault_label_->setText(what + "\n" + tr("Pump forced off, both devices reset. ") + last + done);
   fault_label_->show();
   resume_fault_button_->setText(tr("Resume from line %1...").arg(resume_from_));
   resume_fault_button_->show();

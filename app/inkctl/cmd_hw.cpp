@@ -400,6 +400,11 @@ int cmd_send(int argc, char** argv) {
       std::fprintf(stderr, "last acknowledged line: %ld%s%s%s\n", last, last >= 0 ? " \"" : "",
                    last >= 0 ? prog.lines[static_cast<std::size_t>(last)].text.c_str() : "",
                    last >= 0 ? "\"" : "");
+      std::fprintf(stderr, "last line known executed: %ld (an ok means queued, not done)\n",
+                   r.last_done);
+      if (r.resume_from() <= r.last_done)
+        std::fprintf(stderr, "the ink was on there: the resume traces step %d again from its start\n",
+                     prog.lines[static_cast<std::size_t>(r.resume_from())].step);
       std::fprintf(stderr,
                    "pump forced off. After checking the rig, resume with: --from %ld --unlock\n"
                    "(--unlock clears with $X the alarm a reset during motion leaves)\n",

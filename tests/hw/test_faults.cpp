@@ -288,7 +288,9 @@ TEST_P(FaultCase, StopsPumpOffResumesFromLastAcknowledgedLine) {
   const EmulatorStats pump = rig.pump_emu.stats();
   EXPECT_EQ(pump.pump_rate, 0);
   ASSERT_FALSE(pump.lines.empty());
-  if (pump.lines.back() != "M5") EXPECT_EQ(pump.lines.back(), "M3 S500");  // flushed by the reset
+  if (pump.lines.back() != "M5") {
+    EXPECT_EQ(pump.lines.back(), "M3 S500");  // flushed by the reset
+  }
   std::string last_pump_line;
   bool m5_before_reset = false;
   for (const auto& r : inktest::read_log(rig.log_path)) {

@@ -145,6 +145,54 @@ TEST(Streaming, SingleGrblControllerDrivesThePumpOnTheSpindle) {
   EXPECT_EQ(st2.state, "Idle");
 }
 
+// GRBL answers ok when a motion line is queued, not when it has run: a stop while the queue is
+// still drawing a stroke must not resume after the stroke (the real GRBL 1.1h skipped it and
+// said done) nor inside it with the ink on, but from the stroke's start.
+TEST(Streaming, AStopWhileTheQueueDrawsResumesFromTheStrokesStart) {
+  ink::DrawingPlan plan;
+  plan.scene = ink::make_empty_scene(false);
+  ink::PlanStep st;
+  st.kind = ink::PlanStep::Kind::Stroke;
+  st.stroke.speed = 0.02;
+  st.stroke.flow = 0.25;
+  st.stroke.points = {{0.1, 0.3, 0}, {0.14, 0.3, 0}, {0.18, 0.31, 0}, {0.22, 0.3, 0},
+                      {0.26, 0.31, 0}, {0.30, 0.3, 0}};
+  plan.steps = {st, st};
+  ink::ProgramOptions po;
+  po.rig = ink::RigProfile::Grbl;
+  const ink::MachineProgram prog = ink::make_program(plan, po);
+  long first_on = -1, first_off = -1;  // the first stroke's M3 and M5
+  for (std::size_t i = 0; i < prog.lines.size(); ++i) {
+    if (first_on < 0 && prog.lines[i].text.rfind("M3 ", 0) == 0) first_on = long(i);
+    if (first_on >= 0 && first_off < 0 && prog.lines[i].text == "M5") first_off = long(i);
+  }
+  ASSERT_GT(first_on, 0);
+  ASSERT_GT(first_off, first_on + 4);
+  long step_start = first_on;
+  while (step_start > 0 &&
+         prog.lines[std::size_t(step_start - 1)].step == prog.lines[std::size_t(first_on)].step)
+    --step_start;
+  StreamerOptions o = fast_options();
+  o.arm.banner_prefix = "Grbl 1.1";
+  Rig rig(EmulatorProfile::Grbl, 0.1, o);  // 0.2 m at 20 mm/s: about a second of real motion
+  std::string err;
+  ASSERT_TRUE(rig.connect(&err)) << err;
+  ink::CancelToken cancel;
+  std::thread stop([&] {
+    // Every trace line of the first stroke queued (the emulator has parsed them all; its M5
+    // waits for the queue to empty): the operator stops while the arm is still drawing.
+    inktest::eventually([&] { return long(rig.emu.stats().lines.size()) >= first_off; }, 10.0);
+    cancel.cancel();
+  });
+  const StreamReport rep = rig.streamer->run(prog, ink::plan_hash(plan), 0, &cancel);
+  stop.join();
+  ASSERT_EQ(rep.status, StreamStatus::Cancelled) << rep.message;
+  EXPECT_GE(rep.last_acked, first_off - 1);  // the whole trace was acknowledged (queued)...
+  EXPECT_GE(rep.last_done, first_on);         // ...only up to the M3 is known to have run
+  EXPECT_LT(rep.last_done, first_off);
+  EXPECT_EQ(rep.resume_from(), step_start);
+}
+
 // Circuit names that broke a stock GRBL 1.1h: "A(1)" (error:1), "B)x" (error:2), "Ñ" (C3 91:
 // feed override +10 %) and "Ä" (C3 84: safety door, then an endless wait).
 TEST(Streaming, NamesFromThePlanReachTheControllerOnlyThroughTheWhitelist) {

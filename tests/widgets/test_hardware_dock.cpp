@@ -126,7 +126,14 @@ class TestHardwareDock : public QObject {
     QCOMPARE(ink::hw::to_string(r.status), "fault");
     QCOMPARE(ink::hw::to_string(r.fault), "device error");
     QCOMPARE(r.last_acked, fault_index - 1);
-    QCOMPARE(rig.hw->resumeLine(), fault_index);
+    // The fault came with the ink on: the resume traces the stroke again from its step's first
+    // line (its travel moves, then the pump's own M3), never from inside it.
+    long stroke_start = fault_index;
+    while (stroke_start > 0 && prog.lines[std::size_t(stroke_start - 1)].step ==
+                                   prog.lines[std::size_t(fault_index)].step)
+      --stroke_start;
+    QVERIFY(stroke_start < fault_index);
+    QCOMPARE(rig.hw->resumeLine(), stroke_start);
     QTRY_COMPARE_WITH_TIMEOUT(rig.hw->emulator(ink::Device::Pump)->stats().pump_rate, 0, 2000);
     QString why;
     QVERIFY(!rig.hw->canSend(&why));  // no restart from line 0 by accident
@@ -138,12 +145,15 @@ class TestHardwareDock : public QObject {
     QCOMPARE(ink::hw::to_string(r2.status), "done");
     QCOMPARE(r2.last_acked, long(prog.lines.size()) - 1);
     const auto arm_lines = rig.hw->emulator(ink::Device::Arm)->stats().lines;
-    // After the restore preamble ($X, G21 G90, F) the faulted line is the first program line.
+    // After the restore preamble ($X, G21 G90, F) the stroke's first arm line is the first
+    // program line sent again.
     std::vector<std::string> after(arm_lines.begin() + long(before), arm_lines.end());
-    const auto it =
-        std::find(after.begin(), after.end(), prog.lines[std::size_t(fault_index)].text);
-    QVERIFY(it != after.end());
-    QCOMPARE(std::size_t(it - after.begin()), std::size_t(3));
+    std::size_t first_arm = std::size_t(stroke_start);
+    while (prog.lines[first_arm].device != ink::Device::Arm) ++first_arm;
+    QVERIFY(after.size() > 3);
+    QCOMPARE(after[3], prog.lines[first_arm].text);
+    QVERIFY(std::find(after.begin(), after.end(), prog.lines[std::size_t(fault_index)].text) !=
+            after.end());
     QCOMPARE(rig.hw->emulator(ink::Device::Pump)->stats().pump_rate, 0);
   }
 
