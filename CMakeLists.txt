@@ -39,11 +39,16 @@ if(INK_BUILD_TESTS)
   include(GoogleTest)
   # ink_add_test(name SOURCES ... LIBS ...): one gtest executable registered with ctest.
   function(ink_add_test name)
-    cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+    # TIMEOUT: seconds per test (default 600); lower for the worst-file tests, so that a return
+    # to minutes fails instead of passing slowly (their times are reported by benchmarks).
+    cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+    if(NOT T_TIMEOUT)
+      set(T_TIMEOUT 600)
+    endif()
     add_executable(${name} ${T_SOURCES})
     target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE INK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT})
   endfunction()
   add_subdirectory(tests)
 endif()

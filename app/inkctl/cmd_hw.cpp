@@ -4,6 +4,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
@@ -47,7 +48,13 @@ void on_interrupt(int) {
 
 std::unique_ptr<QSerialPort> open_port(const std::string& path, std::string* err) {
   auto p = std::make_unique<QSerialPort>();
-  p->setPortName(QString::fromStdString(path));
+  // Qt reads a bare name as /dev/<name>: a relative path to an existing file (a pty link in
+  // the working folder) is meant as that file.
+  std::error_code ec;
+  const bool local = path.find('/') == std::string::npos && std::filesystem::exists(path, ec) &&
+                     !std::filesystem::exists("/dev/" + path, ec);
+  p->setPortName(QString::fromStdString(
+      local || path.rfind("./", 0) == 0 ? std::filesystem::absolute(path, ec).string() : path));
   p->setBaudRate(115200);
   p->setDataBits(QSerialPort::Data8);
   p->setParity(QSerialPort::NoParity);
@@ -305,8 +312,14 @@ int cmd_send(int argc, char** argv) {
       return kFailed;
     }
     if (!issues.empty()) {
-      std::fprintf(stderr, "%s: send would refuse this plan (%zu problem%s above)\n",
-                   plan_path.c_str(), issues.size(), issues.size() > 1 ? "s" : "");
+      // Past kMaxPlanIssues the list ends with one line counting the rest.
+      const std::string what =
+          issues.size() > ink::kMaxPlanIssues
+              ? "the first " + std::to_string(ink::kMaxPlanIssues) +
+                    " problems and the count of the rest"
+              : std::to_string(issues.size()) + (issues.size() > 1 ? " problems" : " problem");
+      std::fprintf(stderr, "%s: send would refuse this plan (%s above)\n", plan_path.c_str(),
+                   what.c_str());
       return kFailed;
     }
     return kOk;

@@ -80,10 +80,10 @@ class Writer {
     if (idx < 0)
       throw Error("plan", where + ".object", "no object \"" + a.object + "\" in the scene");
     const Object& ob = scene_.scene().objects[idx];
-    const double depth = std::min(o_.grasp_depth, ob.size.z / 2);
-    const double pick_z = ob.z + ob.size.z - depth;
+    const double tip = grasp_tip_height(ob.size.z, o_.grasp);  // above what the object stands on
+    const double pick_z = ob.z + tip;
     scene_.apply(a);  // the scene after this step
-    const double place_z = scene_.scene().objects[idx].z + ob.size.z - depth;
+    const double place_z = scene_.scene().objects[idx].z + tip;
     const std::string slow = feed(plan_.approach_speed);
     arm("(step " + std::to_string(step) + " pick " + comment_safe(a.object.substr(0, 40)) + ")",
         step);

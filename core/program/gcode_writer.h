@@ -14,7 +14,9 @@ namespace ink {
 struct ProgramOptions {
   RigProfile rig = RigProfile::ArmAndPump;  ///< which devices the lines go to
   bool home_first = false;     ///< emit $H at the start (needs homing on the controller)
-  double grasp_depth = 0.015;  ///< how far below an object's top the fingers close, m
+  /// Where the fingers close on an object (the simulation's rule, grasp_tip_height(), from the
+  /// object's height in the plan's scene; the rig closes once: no retry lower).
+  GraspRule grasp;
   double max_pump_s = 1000;    ///< S value of flow 1.0 (GRBL's default $30)
 };
 

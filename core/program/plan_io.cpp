@@ -77,10 +77,10 @@ struct Reader {
 void check_shape(const std::string& text, const std::string& file) {
   const JsonShape shape = scan_json_shape(text);
   if (shape.depth > kMaxPlanJsonDepth)
-    throw Error(file, "",
+    throw Error(file, "json",
                 "JSON nested deeper than " + std::to_string(kMaxPlanJsonDepth) + " levels");
   if (shape.keys > kMaxPlanJsonKeys)
-    throw Error(file, "",
+    throw Error(file, "json",
                 "a JSON object has more than " + std::to_string(kMaxPlanJsonKeys) + " keys");
 }
 
@@ -147,7 +147,7 @@ DrawingPlan parse_plan(const std::string& text, const std::string& file) {
   check_shape(text, file);
   ojson root;
   const std::string bad = parse_json_text(text, &root);
-  if (!bad.empty()) r.fail("", bad);
+  if (!bad.empty()) r.fail("json", bad);  // the whole text, as scene and action files say
   r.object(root, "");
   if (r.string(root, "format", "", true) != DrawingPlan::kFormat)
     r.fail("format", std::string("expected \"") + DrawingPlan::kFormat + "\"");

@@ -32,7 +32,7 @@ nlohmann::json pose_json(const Pose2& p) {
 std::vector<Action> parse_actions(const std::string& text, const std::string& file) {
   nlohmann::json j;
   const std::string bad = parse_json_text(text, &j);
-  if (!bad.empty()) throw Error(file, "", bad);
+  if (!bad.empty()) throw Error(file, "json", bad);
   const nlohmann::json& arr = j.is_object() && j.contains("actions") ? j["actions"] : j;
   if (!arr.is_array()) throw Error(file, "actions", "expected an array of {pick, place}");
   if (arr.size() > kMaxActions)

@@ -1,5 +1,6 @@
 #include "core/scene/scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -85,6 +86,11 @@ double object_length(const Object& o) {
 
 std::array<Vec2, 4> object_corners(const Object& o) {
   return rect_corners({o.pose.x, o.pose.y}, o.pose.yaw, object_length(o), o.size.y);
+}
+
+double grasp_tip_height(double height, const GraspRule& r) {
+  const double lo = r.finger_clearance, hi = height - r.min_engagement;
+  return std::max({height - r.grasp_depth, 0.5 * (lo + hi), lo});
 }
 
 double object_height_at(const Object& o, Vec2 p) {

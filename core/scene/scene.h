@@ -217,6 +217,20 @@ double object_length(const Object& o);
 /// when p is outside its footprint.
 double object_height_at(const Object& o, Vec2 p);
 
+/// How the 2-finger gripper takes an object (meters): the one rule the simulation's picks and
+/// the rig's program share.
+struct GraspRule {
+  double grasp_depth = 0.02;        ///< fingertips this far below the top of a tall object
+  double finger_clearance = 0.003;  ///< fingertips at least this far above the surface beside it
+  double min_engagement = 0.005;    ///< at least this much finger pad on the object
+};
+
+/// Fingertip height above the surface an object of `height` stands on: height - grasp_depth for
+/// tall objects; for low ones the middle of the window [finger_clearance, height -
+/// min_engagement], which tolerates the same z error up and down; never below
+/// finger_clearance.
+double grasp_tip_height(double height, const GraspRule& rule);
+
 /// A ramp object (its footprint length is deck_length + 2 slope_length).
 Object make_ramp(const std::string& id, Pose2 pose, double width, double height, double deck_length,
                  double slope_length);

@@ -395,7 +395,7 @@ Scene parse_scene(const std::string& text, const std::string& file,
   const JsonShape shape = scan_json_shape(text);
   if (shape.depth > kMaxJsonDepth)
     throw SceneError(file,
-                     {{SceneIssue::Severity::Error, "",
+                     {{SceneIssue::Severity::Error, "json",
                        "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels"}});
   if (shape.keys > kMaxJsonKeys)
     throw SceneError(file,

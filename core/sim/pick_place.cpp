@@ -92,8 +92,8 @@ PickEstimate estimate_pick(const FusedHeightmap& hm, double x, double y, double 
   // Grasp depth from the measured height: tall objects are held grasp_depth deep; low ones at
   // the middle of the window between "tips clear the surface" and "pads engage", which
   // tolerates the same z error up and down; never lower than the clearance.
-  const double lo = p.finger_clearance, hi = e.height - p.min_engagement;
-  e.z = e.surface + std::max({e.height - p.grasp_depth, 0.5 * (lo + hi), lo});
+  e.z = e.surface +
+        grasp_tip_height(e.height, GraspRule{p.grasp_depth, p.finger_clearance, p.min_engagement});
   return e;
 }
 

@@ -226,8 +226,14 @@ TEST(Gcode, PickPlaceUsesVendorCodesAndSurfaceHeights) {
     all += l.text + "\n";
     EXPECT_LE(l.text.size(), 79u);
   }
-  EXPECT_NE(all.find("M100 P0.00\nM102\nG1 Z25.000 F600\nM101\n"), std::string::npos) << all;
-  EXPECT_NE(all.find("M100 P28.65\nG1 Z25.000 F600\nM102\n"), std::string::npos) << all;
+  // The simulation's grasp rule (grasp_tip_height): a 40 mm box 20 mm below its top.
+  EXPECT_NE(all.find("M100 P0.00\nM102\nG1 Z20.000 F600\nM101\n"), std::string::npos) << all;
+  EXPECT_NE(all.find("M100 P28.65\nG1 Z20.000 F600\nM102\n"), std::string::npos) << all;
+  // Low objects at the middle of the window between tips 3 mm clear and 5 mm of pad on: the
+  // 12 mm ramp at 5 mm (the rig's rule was min(15 mm, half the height): 6 mm), never below 3 mm.
+  EXPECT_DOUBLE_EQ(ink::grasp_tip_height(0.04, {}), 0.02);
+  EXPECT_DOUBLE_EQ(ink::grasp_tip_height(0.012, {}), 0.005);
+  EXPECT_DOUBLE_EQ(ink::grasp_tip_height(0.006, {}), 0.003);
   ink::ProgramOptions grbl;
   grbl.rig = ink::RigProfile::Grbl;
   ink::DrawingPlan p = sample_plan();
@@ -309,9 +315,10 @@ TEST(PlanMessages, NoLibraryTextForANumberOverflow) {
   text.replace(at, 9, "\"x\": 1e400");
   const std::string w = what_of_plan(text);
   EXPECT_EQ(w.find("json.exception"), std::string::npos) << w;
-  EXPECT_EQ(w, "p.json: number overflow: 1e400 is too large for a double (at most about 1.8e308)");
+  EXPECT_EQ(w,
+            "p.json:json: number overflow: 1e400 is too large for a double (at most about 1.8e308)");
   EXPECT_EQ(what_of_plan("{\"format\": tru}"),
-            "p.json: parse error at line 1, column 15 (not valid JSON)");
+            "p.json:json: parse error at line 1, column 15 (not valid JSON)");
 }
 
 TEST(PlanMessages, ControlCharactersInIdsAreEscaped) {
