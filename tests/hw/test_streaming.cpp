@@ -115,18 +115,29 @@ TEST(Streaming, CharacterCountingKeepsTheBufferBusyWithoutOverflow) {
   EXPECT_EQ(emu.stats().state, "Idle");  // completion confirmed by status, not by the last ok
 }
 
-TEST(Streaming, SingleGrblControllerDrivesThePumpOnTheSpindle) {
+/// A plan of the same stroke twice (20 mm/s, flow 0.25) on the empty table.
+ink::DrawingPlan two_strokes(std::vector<ink::Vec3> points) {
   ink::DrawingPlan plan;
   plan.scene = ink::make_empty_scene(false);
   ink::PlanStep st;
   st.kind = ink::PlanStep::Kind::Stroke;
   st.stroke.speed = 0.02;
   st.stroke.flow = 0.25;
-  st.stroke.points = {{0.1, 0.3, 0}, {0.3, 0.3, 0}, {0.5, 0.35, 0}};
+  st.stroke.points = std::move(points);
   plan.steps = {st, st};
+  return plan;
+}
+
+/// Its program for one stock GRBL controller.
+ink::MachineProgram grbl_program(const ink::DrawingPlan& plan) {
   ink::ProgramOptions po;
   po.rig = ink::RigProfile::Grbl;
-  const ink::MachineProgram prog = ink::make_program(plan, po);
+  return ink::make_program(plan, po);
+}
+
+TEST(Streaming, SingleGrblControllerDrivesThePumpOnTheSpindle) {
+  const ink::DrawingPlan plan = two_strokes({{0.1, 0.3, 0}, {0.3, 0.3, 0}, {0.5, 0.35, 0}});
+  const ink::MachineProgram prog = grbl_program(plan);
   StreamerOptions o = fast_options();
   o.arm.banner_prefix = "Grbl 1.1";
   Rig rig(EmulatorProfile::Grbl, 0.002, o);
@@ -149,18 +160,9 @@ TEST(Streaming, SingleGrblControllerDrivesThePumpOnTheSpindle) {
 // still drawing a stroke must not resume after the stroke (the real GRBL 1.1h skipped it and
 // said done) nor inside it with the ink on, but from the stroke's start.
 TEST(Streaming, AStopWhileTheQueueDrawsResumesFromTheStrokesStart) {
-  ink::DrawingPlan plan;
-  plan.scene = ink::make_empty_scene(false);
-  ink::PlanStep st;
-  st.kind = ink::PlanStep::Kind::Stroke;
-  st.stroke.speed = 0.02;
-  st.stroke.flow = 0.25;
-  st.stroke.points = {{0.1, 0.3, 0}, {0.14, 0.3, 0}, {0.18, 0.31, 0}, {0.22, 0.3, 0},
-                      {0.26, 0.31, 0}, {0.30, 0.3, 0}};
-  plan.steps = {st, st};
-  ink::ProgramOptions po;
-  po.rig = ink::RigProfile::Grbl;
-  const ink::MachineProgram prog = ink::make_program(plan, po);
+  const ink::DrawingPlan plan = two_strokes({{0.1, 0.3, 0}, {0.14, 0.3, 0}, {0.18, 0.31, 0},
+                                             {0.22, 0.3, 0}, {0.26, 0.31, 0}, {0.30, 0.3, 0}});
+  const ink::MachineProgram prog = grbl_program(plan);
   long first_on = -1, first_off = -1;  // the first stroke's M3 and M5
   for (std::size_t i = 0; i < prog.lines.size(); ++i) {
     if (first_on < 0 && prog.lines[i].text.rfind("M3 ", 0) == 0) first_on = long(i);
