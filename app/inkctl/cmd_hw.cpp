@@ -394,6 +394,16 @@ int cmd_send(int argc, char** argv) {
         return kDeviceError;
       }
     }
+    if (from > 0) {
+      // GRBL without homing trusts its position; a board that resets when the port opens
+      // comes up at 0 without an alarm, which no handshake can tell from a real zero.
+      const char* warn =
+          "resuming: the arm must stand where the program left it. A board that resets when "
+          "its port opens (an Arduino Uno) forgets its position and raises no alarm: home it "
+          "or put the arm back at its zero first (docs/hardware.md)";
+      std::fprintf(stderr, "inkctl send: %s\n", warn);
+      log.note("host", warn);
+    }
     g_streamer = &streamer;
     std::signal(SIGINT, on_interrupt);
     std::signal(SIGTERM, on_interrupt);

@@ -123,6 +123,15 @@ grep -q ' arm > G21 G90' "$work/fresh.log" && fail "a line was sent to the locke
 rc=$?
 [ "$rc" -eq 0 ] || fail "send --unlock: exit $rc: $(cat "$work/unlocked.err")"
 grep -q ' arm > \$X\\n$' "$work/unlocked.log" || fail "--unlock sent no \$X"
+# A send from a later line warns that the arm must stand where the program left it (a board that
+# resets on open forgets its position without an alarm).
+"$inkctl" send --plan "$plan" --arm "$arm" --pump "$pump" --approve-hash "$hash" --from 5 \
+  --log "$work/from.log" --banner-timeout 1000 </dev/null 2>"$work/from.err"
+rc=$?
+[ "$rc" -eq 0 ] || fail "send --from 5: exit $rc: $(cat "$work/from.err")"
+grep -q "resuming: the arm must stand where the program left it" "$work/from.err" ||
+  fail "no position warning on --from: $(cat "$work/from.err")"
+grep -q ' host # resuming: the arm must stand' "$work/from.log" || fail "warning not logged"
 # The operator confirms the unlock at the prompt instead of --unlock.
 restart_arm arm5 --alarm-on-line 12
 "$inkctl" send --plan "$plan" --arm "$arm" --pump "$pump" --approve-hash "$hash" \
