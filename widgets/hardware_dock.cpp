@@ -1182,7 +1182,8 @@ void HardwareDock::updateFaultUi() {
                 .arg(QString::fromStdString(program_.lines[std::size_t(r.last_acked)].text))
           : tr("No line was acknowledged.");
   const QString done =
-      r.resume_from() <= r.last_done
+      r.last_done < 0 ? tr(" No line is known to have been executed (an ok only means queued).")
+      : r.resume_from() <= r.last_done
           ? tr(" Executed up to line %1 (an ok only means queued); the ink was on there, so the "
                "resume traces that stroke again from its start.")
                 .arg(r.last_done)

@@ -53,8 +53,7 @@ std::unique_ptr<QSerialPort> open_port(const std::string& path, std::string* err
   std::error_code ec;
   const bool local = path.find('/') == std::string::npos && std::filesystem::exists(path, ec) &&
                      !std::filesystem::exists("/dev/" + path, ec);
-  p->setPortName(QString::fromStdString(
-      local || path.rfind("./", 0) == 0 ? std::filesystem::absolute(path, ec).string() : path));
+  p->setPortName(QString::fromStdString(local ? std::filesystem::absolute(path, ec).string() : path));
   p->setBaudRate(115200);
   p->setDataBits(QSerialPort::Data8);
   p->setParity(QSerialPort::NoParity);
@@ -423,8 +422,11 @@ int cmd_send(int argc, char** argv) {
       std::fprintf(stderr, "last acknowledged line: %ld%s%s%s\n", last, last >= 0 ? " \"" : "",
                    last >= 0 ? prog.lines[static_cast<std::size_t>(last)].text.c_str() : "",
                    last >= 0 ? "\"" : "");
-      std::fprintf(stderr, "last line known executed: %ld (an ok means queued, not done)\n",
-                   r.last_done);
+      if (r.last_done >= 0)
+        std::fprintf(stderr, "last line known executed: %ld (an ok means queued, not done)\n",
+                     r.last_done);
+      else
+        std::fprintf(stderr, "no line is known to have been executed (an ok means queued)\n");
       if (r.resume_from() <= r.last_done)
         std::fprintf(stderr, "the ink was on there: the resume traces step %d again from its start\n",
                      prog.lines[static_cast<std::size_t>(r.resume_from())].step);
