@@ -169,6 +169,19 @@ int cmd_sim(int argc, char** argv) {
     write_observation(out + "/step_00", obs, cams);
     nlohmann::json summary = nlohmann::json::object();
     summary["steps"] = nlohmann::json::array();
+    auto drawn_json = [](const ink::CircuitPlan& c) {
+      std::printf("  circuit %s drawn: %s, length %.4f m, reward %.4f\n", ink::to_string(c.circuit),
+                  c.feasible ? "feasible" : "infeasible", c.length, c.reward);
+      return nlohmann::json{{"circuit", ink::to_string(c.circuit)},
+                            {"feasible", c.feasible},
+                            {"length", c.length},
+                            {"reward", c.reward}};
+    };
+    // Inverted electrodes in a one-step episode: circuit A before the first observation.
+    if (!env.drawn_at_reset().empty()) {
+      std::printf("reset:\n");
+      for (const auto& c : env.drawn_at_reset()) summary["drawn_at_reset"].push_back(drawn_json(c));
+    }
     bool all_ok = true;
     double reward = 0;
     for (int k = 0; k < env.episode_steps(); ++k) {
@@ -191,15 +204,7 @@ int cmd_sim(int argc, char** argv) {
       nlohmann::json js;
       js["pick"] = ink::to_string(r.info.pick);
       js["place"] = ink::to_string(r.info.place);
-      for (const auto& c : r.info.drawn) {
-        std::printf("  circuit %s drawn: %s, length %.4f m, reward %.4f\n",
-                    ink::to_string(c.circuit), c.feasible ? "feasible" : "infeasible", c.length,
-                    c.reward);
-        js["drawn"].push_back({{"circuit", ink::to_string(c.circuit)},
-                               {"feasible", c.feasible},
-                               {"length", c.length},
-                               {"reward", c.reward}});
-      }
+      for (const auto& c : r.info.drawn) js["drawn"].push_back(drawn_json(c));
       summary["steps"].push_back(js);
       if (r.done) reward = r.reward;
     }

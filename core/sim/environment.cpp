@@ -30,6 +30,7 @@ Observation Environment::reset(const Scene& scene, std::uint64_t seed) {
   pick_place_.reset();
   arm_.reset();
   world_.reset();
+  reset_drawn_.clear();
   initial_ = scene;
   seed_ = seed;
   observations_ = 0;
@@ -44,6 +45,9 @@ Observation Environment::reset(const Scene& scene, std::uint64_t seed) {
   arm_->reset_home();
   pick_place_ = std::make_unique<PickPlaceRunner>(*world_, *arm_, options_.pick_place);
   world_->step(60);  // let objects settle on their supports
+  // Inverted electrodes: circuit A is drawn one step before the last action, so the last
+  // action is chosen from an observation that shows its ink (a one-step episode: now).
+  if (initial_.electrodes.inverted && steps_total_ == 1) reset_drawn_.push_back(draw_circuit(CircuitId::A));
   return observe();
 }
 
@@ -94,8 +98,6 @@ StepResult Environment::step(const Action& a) {
   StepResult r;
   r.info.step = steps_taken_;
   const bool last = steps_taken_ + 1 == steps_total_;
-  // Inverted electrodes: circuit A is drawn one step before the last action.
-  if (last && initial_.electrodes.inverted) r.info.drawn.push_back(draw_circuit(CircuitId::A));
   if (options_.observe_with_arm)
     pick_place_->set_on_grasp([this, &r] { r.info.grasp_observation = observe(true); });
   // The primitives decide on observations without the arm, whatever the pictures show.
@@ -110,6 +112,10 @@ StepResult Environment::step(const Action& a) {
   pick_place_->go_home();
   arm_->wait(0.2);
   ++steps_taken_;
+  // Inverted electrodes: circuit A right after the second-to-last action, before the
+  // observation the last action is chosen from.
+  if (initial_.electrodes.inverted && steps_taken_ + 1 == steps_total_)
+    r.info.drawn.push_back(draw_circuit(CircuitId::A));
   if (last) {
     // Both circuits after all actions (A only if not drawn already), then the paper reward.
     if (!initial_.electrodes.inverted) r.info.drawn.push_back(draw_circuit(CircuitId::A));

@@ -2,8 +2,10 @@
 // The episode API (gym-like): reset(scene or task, seed) -> Observation,
 // step(Action) -> {Observation, reward, done, info}. Steps per episode = the scene's
 // pick-and-place steps (movable objects). Circuits are planned and drawn by the paper's rule:
-// with inverted electrodes circuit A one step before the last action, otherwise both after
-// all actions; the reward is the planner's total (paper reward) when the episode ends.
+// with inverted electrodes circuit A one step before the last action (right after the
+// second-to-last action, or in reset() for a one-step episode, so the observation the last
+// action is chosen from shows A's ink), otherwise both after all actions; the reward is the
+// planner's total (paper reward) when the episode ends.
 
 #include <cstdint>
 #include <memory>
@@ -78,6 +80,9 @@ class Environment {
   /// Actions in this episode, and how many were taken.
   int episode_steps() const { return steps_total_; }
   int steps_taken() const { return steps_taken_; }
+  /// Circuits drawn by reset() (inverted electrodes in a one-step episode: circuit A, before
+  /// the first observation); empty otherwise.
+  const std::vector<CircuitPlan>& drawn_at_reset() const { return reset_drawn_; }
   /// The oracle's next action on the current world (pick at the object's current pose,
   /// fingers across its narrower side), or false when the scene has no oracle step left.
   bool oracle_action(Action* action) const;
@@ -99,6 +104,7 @@ class Environment {
   Scene initial_;
   std::uint64_t seed_ = 0;
   int steps_total_ = 0, steps_taken_ = 0;
+  std::vector<CircuitPlan> reset_drawn_;
   mutable std::uint64_t observations_ = 0;
 };
 

@@ -33,6 +33,9 @@ check "12 mm ramp with the rig 5 mm high, open loop, fails" 1 $?
 contains "too high closes on nothing" "$tmp/out" "nothing grasped"
 "$INKCTL" sim --scene "$SRC/scenes/draw-above-circuit.json" --out "$tmp/oc" --calibration-error 1,0,5 --z-uncertainty 5 >"$tmp/out" 2>"$tmp/err"
 check "12 mm ramp with the rig 5 mm high and --z-uncertainty 5" 0 $?
+# Inverted electrodes, one step: circuit A is drawn before the first observation (step_00).
+head -2 "$tmp/out" | grep -q "circuit A drawn: feasible"; check "A drawn at reset, before step 1" 0 $?
+grep -q '"drawn_at_reset"' "$tmp/oc/summary.json"; check "summary lists A as drawn at reset" 0 $?
 "$INKCTL" sim --scene "$SRC/scenes/draw-above-circuit.json" --out "$tmp/oc" --calibration-error 1,5 >"$tmp/out" 2>"$tmp/err"
 check "sim --calibration-error needs three values" 2 $?
 contains "bad --calibration-error message" "$tmp/err" "--calibration-error: expected X,Y,Z in mm"

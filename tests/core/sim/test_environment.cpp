@@ -53,36 +53,70 @@ TEST(Environment, OracleSolvesRemoveObstacleLikeThePlanner) {
   EXPECT_GT(b, 0);
 }
 
-TEST(Environment, InvertedElectrodesDrawCircuitABeforeTheLastAction) {
-  Environment env;
-  const Scene s = shipped("draw-above-circuit");
-  ASSERT_TRUE(s.electrodes.inverted);
-  std::vector<StepResult> steps;
-  const StepResult r = run_oracle(env, s, 2, &steps);
-  ASSERT_EQ(static_cast<int>(steps.size()), s.episode_steps());
-  ASSERT_TRUE(r.done);
-  ASSERT_GE(r.info.drawn.size(), 2u);
-  EXPECT_EQ(r.info.drawn[0].circuit, CircuitId::A);  // before the action
-  EXPECT_TRUE(r.info.drawn[0].feasible);
-  EXPECT_EQ(r.info.drawn.back().circuit, CircuitId::B);
-  const EpisodeOutcome expect = run_episode(s, s.task.oracle, PlannerKind::AnyAngle);
-  std::printf("draw-above-circuit: sim reward %.4f, spec-only episode %.4f\n", r.reward,
-              expect.total_reward);
-  EXPECT_NEAR(r.reward, expect.total_reward, 0.05);
-  // Circuit A's ink shows in the final colormap: dark pixels along its path.
-  const auto& path = r.info.drawn[0].path;
+/// Fraction of circuit `plan`'s path pixels that are ink-dark in an observation's colormap.
+double dark_fraction(const CircuitPlan& plan, const Observation& o) {
+  const FusedHeightmap& hm = o.heightmap;
   int dark = 0, n = 0;
-  const FusedHeightmap& hm = r.observation.heightmap;
-  for (std::size_t k = 0; k < path.size(); ++k) {
-    const int c = static_cast<int>(path[k].x / hm.resolution),
-              row = static_cast<int>(path[k].y / hm.resolution);
+  for (const auto& p : plan.path) {
+    const int c = static_cast<int>(p.x / hm.resolution), row = static_cast<int>(p.y / hm.resolution);
     if (c < 0 || row < 0 || c >= hm.cols || row >= hm.rows) continue;
     const std::uint8_t* px = &hm.rgb[3 * (static_cast<std::size_t>(row) * hm.cols + c)];
     ++n;
     dark += px[0] < 60 && px[1] < 60 && px[2] < 60;
   }
-  ASSERT_GT(n, 0);
-  EXPECT_GT(dark, 0.8 * n);
+  return n ? static_cast<double>(dark) / n : 0.0;
+}
+
+TEST(Environment, InvertedElectrodesDrawCircuitABeforeTheLastAction) {
+  // One-step episode: A is drawn by reset(), so the very first observation (the one the only
+  // action is chosen from) shows A's ink.
+  Environment env;
+  const Scene s = shipped("draw-above-circuit");
+  ASSERT_TRUE(s.electrodes.inverted);
+  ASSERT_EQ(s.episode_steps(), 1);
+  const Observation first = env.reset(s, 2);
+  ASSERT_EQ(env.drawn_at_reset().size(), 1u);
+  const CircuitPlan a = env.drawn_at_reset()[0];
+  EXPECT_EQ(a.circuit, CircuitId::A);
+  EXPECT_TRUE(a.feasible);
+  EXPECT_GT(dark_fraction(a, first), 0.8);
+  Action act;
+  ASSERT_TRUE(env.oracle_action(&act));
+  const StepResult r = env.step(act);
+  ASSERT_TRUE(r.done);
+  ASSERT_EQ(r.info.drawn.size(), 1u);  // only B after the action
+  EXPECT_EQ(r.info.drawn[0].circuit, CircuitId::B);
+  const EpisodeOutcome expect = run_episode(s, s.task.oracle, PlannerKind::AnyAngle);
+  std::printf("draw-above-circuit: sim reward %.4f, spec-only episode %.4f\n", r.reward,
+              expect.total_reward);
+  EXPECT_NEAR(r.reward, expect.total_reward, 0.05);
+  EXPECT_GT(dark_fraction(a, r.observation), 0.8);
+}
+
+TEST(Environment, InvertedElectrodesShowCircuitAToTheLastActionOfALongerEpisode) {
+  // All-in-one (three steps): A is drawn right after the second action, before the
+  // observation the third action is chosen from; nothing is drawn at reset.
+  Environment env;
+  const Scene s = shipped("all-in-one");
+  ASSERT_TRUE(s.electrodes.inverted);
+  ASSERT_GE(s.episode_steps(), 2);
+  std::vector<StepResult> steps;
+  const StepResult r = run_oracle(env, s, 2, &steps);
+  EXPECT_TRUE(env.drawn_at_reset().empty());
+  ASSERT_EQ(static_cast<int>(steps.size()), s.episode_steps());
+  const StepResult& before_last = steps[steps.size() - 2];
+  ASSERT_EQ(before_last.info.drawn.size(), 1u);
+  const CircuitPlan& a = before_last.info.drawn[0];
+  EXPECT_EQ(a.circuit, CircuitId::A);
+  EXPECT_TRUE(a.feasible);
+  EXPECT_FALSE(before_last.done);
+  EXPECT_GT(dark_fraction(a, before_last.observation), 0.8);
+  for (std::size_t k = 0; k + 2 < steps.size(); ++k) EXPECT_TRUE(steps[k].info.drawn.empty());
+  ASSERT_TRUE(r.done);
+  ASSERT_EQ(r.info.drawn.size(), 1u);
+  EXPECT_EQ(r.info.drawn[0].circuit, CircuitId::B);
+  const EpisodeOutcome expect = run_episode(s, s.task.oracle, PlannerKind::AnyAngle);
+  EXPECT_NEAR(r.reward, expect.total_reward, 0.05);
 }
 
 TEST(Environment, SameSeedSameObservations) {
