@@ -229,8 +229,13 @@ TrainingDock::TrainingDock(QWidget* parent) : QDockWidget("Training", parent) {
       new QLabel("Table reads OUT/table.csv written by `inkctl table --out OUT`.", tablePage);
   tableNote_->setWordWrap(true);
   table_ = makeTable(
-      {"task", "row", "demos", "reward", "\u00b1 s.e.", "episodes", "paper", "reward \u2212 paper"},
+      {"task", "row", "demos", "reward", "\u00b1 s.e.", "episodes", "success", "gain", "paper",
+       "reward \u2212 paper"},
       tablePage);
+  table_->horizontalHeaderItem(6)->setToolTip("success rate: episodes with both circuits drawn");
+  table_->horizontalHeaderItem(7)->setToolTip(
+      "normalised gain (learned \u2212 noop) / (oracle \u2212 noop): 0 = no better than doing "
+      "nothing, 1 = as good as the oracle");
   table_->horizontalHeader()->setStretchLastSection(false);
   tl->addWidget(tableNote_);
   tl->addWidget(table_, 1);
@@ -674,22 +679,25 @@ void TrainingDock::showTable() {
     const int row = table_->rowCount();
     table_->insertRow(row);
     const bool paper = r.paper >= 0;
-    const QString cells[8] = {qs(r.task),
-                              qs(r.row),
-                              r.demos ? QString::number(r.demos) : QString(),
-                              QString::number(r.mean_reward, 'f', 2),
-                              QString::number(r.std_error, 'f', 2),
-                              QString::number(r.episodes),
-                              paper ? QString::number(r.paper, 'f', 2) : QString(),
-                              paper ? difference(r.mean_reward, r.paper) : QString()};
-    for (int c = 0; c < 8; ++c) {
+    const QString cells[10] = {
+        qs(r.task),
+        qs(r.row),
+        r.demos ? QString::number(r.demos) : QString(),
+        QString::number(r.mean_reward, 'f', 2),
+        QString::number(r.std_error, 'f', 2),
+        QString::number(r.episodes),
+        r.success_rate >= 0 ? QString("%1 %").arg(100 * r.success_rate, 0, 'f', 0) : QString(),
+        std::isfinite(r.gain) ? QString::number(r.gain, 'f', 2) : QString(),
+        paper ? QString::number(r.paper, 'f', 2) : QString(),
+        paper ? difference(r.mean_reward, r.paper) : QString()};
+    for (int c = 0; c < 10; ++c) {
       auto* it = cell(cells[c], c >= 2 ? Qt::AlignRight : Qt::AlignLeft);
       if (r.row != "learned") it->setForeground(QColor(110, 110, 110));
       table_->setItem(row, c, it);
     }
   }
   tableNote_->setText(QString("%1/table.csv: %2 rows; paper = the paper's Table (n = 1, 10, 100 "
-                              "demonstrations); grey rows are the oracle and random references")
+                              "demonstrations); grey rows are the oracle, no-op (no action) and random references")
                           .arg(out)
                           .arg(rows.size()));
   showTab("Table");

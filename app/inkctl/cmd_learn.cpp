@@ -1,5 +1,6 @@
 // inkctl demos / train / infer / eval / table: Transporter learning on the simulated rig.
 // Wiring only: the work is in core/learning.
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -10,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "app/inkctl/cli_args.h"
 #include "app/inkctl/commands.h"
@@ -79,9 +82,35 @@ bool known_task(const char* cmd, const std::string& t) {
   return false;
 }
 
-void print_progress(double, const std::string& what) {
-  std::fprintf(stderr, "\r%-100s", what.c_str());
+/// Progress on stderr: on a terminal one line redrawn in place (a bar, the message, the time
+/// left by the fraction done); otherwise (a log file) a newline-terminated line at most every
+/// 5 s and at the end, so a redirected run stays readable line by line.
+void print_progress(double fraction, const std::string& what) {
+  using clock = std::chrono::steady_clock;
+  static const bool tty = isatty(fileno(stderr));
+  static const clock::time_point start = clock::now();
+  static clock::time_point last{};
+  const clock::time_point now = clock::now();
+  const bool end = fraction >= 1.0;
+  if (tty) {
+    const int width = 20, filled = static_cast<int>(std::clamp(fraction, 0.0, 1.0) * width);
+    const double secs = std::chrono::duration<double>(now - start).count();
+    char eta[32] = "";
+    if (fraction > 0.01 && !end)
+      std::snprintf(eta, sizeof eta, " ETA %.0f s", secs * (1 - fraction) / fraction);
+    std::fprintf(stderr, "\r[%s%s] %3.0f%% %-90.90s%s", std::string(filled, '#').c_str(),
+                 std::string(width - filled, '.').c_str(), 100 * fraction, what.c_str(), eta);
+  } else {
+    if (!end && now - last < std::chrono::seconds(5)) return;
+    std::fprintf(stderr, "%3.0f%% %s\n", 100 * fraction, what.c_str());
+  }
+  last = now;
   std::fflush(stderr);
+}
+
+/// Ends the progress line on a terminal (a log already ends each line).
+void end_progress() {
+  if (isatty(fileno(stderr))) std::fprintf(stderr, "\n");
 }
 
 /// Runs `body`, mapping file errors to exit 3 and other exceptions to exit 1.
@@ -149,7 +178,7 @@ int cmd_demos(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const ink::DemoReport r = ink::generate_demos(env, o, a.str("--out"), print_progress);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::fprintf(stderr, "\n");
+    end_progress();
     std::printf(
         "%s: %d accepted, %d rejected (reward < %.2f), %d seeds without a scene, %d tried, "
         "%.1f s\n",
@@ -167,13 +196,23 @@ int cmd_train(int argc, char** argv) {
     std::fprintf(argc < 2 ? stderr : stdout,
                  "usage: inkctl train --data DIR --out CKPT_DIR [--demos N] [--iters I]\n"
                  "                    [--profile paper|quick] [--seed S] [--threads T]\n"
-                 "                    [--checkpoint-every K] [--no-augment] [--resume]\n"
+                 "                    [--checkpoint-every K] [--augment ravens|uniform|none]\n"
+                 "                    [--init glorot|torch] [--labels canonical|raw] [--resume]\n"
                  "Trains the Transporter policy on the first N (default all) demonstrations of\n"
-                 "DIR (a task folder written by inkctl demos): cross-entropy, Adam 1e-4,\n"
-                 "batch 1, I iterations (default: the profile's, paper 1000). Writes\n"
+                 "DIR (a task folder written by inkctl demos, or the --out folder of inkctl\n"
+                 "demos when it holds one task): cross-entropy, Adam 1e-4, batch 1, I\n"
+                 "iterations (default: the profile's, paper 1000). Writes\n"
                  "CKPT_DIR/checkpoint.inkckpt every K iterations (default 100) and at the end,\n"
                  "and CKPT_DIR/loss.csv. --resume continues the run in CKPT_DIR as it was\n"
                  "started (--profile, --iters or --seed given again must agree).\n"
+                 "--augment: the random rigid transform of each sample: ravens (default:\n"
+                 "rotation ~ N(0, 60 deg), shift ~ N(0, min(H, W) / 6) px), uniform (rotation\n"
+                 "over the full circle, shift +-20 px: the earlier default), none\n"
+                 "(--no-augment is the same). --init: glorot (default: Glorot-uniform weights,\n"
+                 "zero biases, transport logits scaled by 1 / sqrt(crop^2 x 3)) or torch\n"
+                 "(LibTorch's default, unscaled: the earlier default). --labels: canonical\n"
+                 "(default: one rotation bin for turns that map a symmetric object onto\n"
+                 "itself) or raw (the oracle's bin). All recorded in the checkpoint.\n"
                  "--threads: default the CPUs this process may use.\n"
                  "exit: 0 trained, 2 usage, 3 bad demonstration or checkpoint file\n");
     return argc < 2 ? kUsage : kOk;
@@ -181,7 +220,7 @@ int cmd_train(int argc, char** argv) {
   Args a;
   if (!parse("train", argc, argv,
              {"--data", "--out", "--demos", "--iters", "--profile", "--seed", "--threads",
-              "--checkpoint-every"},
+              "--checkpoint-every", "--augment", "--init", "--labels"},
              {"--resume", "--no-augment"}, &a))
     return kUsage;
   std::uint64_t demos = 0, iters = 0, seed = 0, every = 100;
@@ -196,9 +235,32 @@ int cmd_train(int argc, char** argv) {
   if (!ink::is_learning_profile(profile))
     return std::fprintf(stderr, "inkctl train: --profile: expected paper or quick\n"), kUsage;
   if (threads < 1) return std::fprintf(stderr, "inkctl train: --threads must be >= 1\n"), kUsage;
+  ink::AugmentKind augment_kind = ink::AugmentKind::Ravens;
+  if (a.has("--augment") && !ink::parse_augment_kind(a.str("--augment"), &augment_kind))
+    return std::fprintf(stderr, "inkctl train: --augment: expected ravens, uniform or none: %s\n",
+                        a.str("--augment").c_str()),
+           kUsage;
+  if (a.has("--no-augment")) {
+    if (a.has("--augment") && augment_kind != ink::AugmentKind::None)
+      return std::fprintf(stderr, "inkctl train: --no-augment contradicts --augment %s\n",
+                          a.str("--augment").c_str()),
+             kUsage;
+    augment_kind = ink::AugmentKind::None;
+  }
+  ink::WeightInit init = ink::WeightInit::Glorot;
+  if (a.has("--init") && !ink::parse_weight_init(a.str("--init"), &init))
+    return std::fprintf(stderr, "inkctl train: --init: expected glorot or torch: %s\n",
+                        a.str("--init").c_str()),
+           kUsage;
+  const std::string labels = a.str("--labels", "canonical");
+  if (labels != "canonical" && labels != "raw")
+    return std::fprintf(stderr, "inkctl train: --labels: expected canonical or raw: %s\n",
+                        labels.c_str()),
+           kUsage;
   return guarded("train", [&] {
-    const ink::DemoDataset ds = ink::DemoDataset::load(a.str("--data"), static_cast<int>(demos));
-    if (ds.size() == 0) throw ink::Error(a.str("--data"), "", "no demonstrations");
+    const std::string data = ink::demo_task_dir(a.str("--data"));
+    const ink::DemoDataset ds = ink::DemoDataset::load(data, static_cast<int>(demos));
+    if (ds.size() == 0) throw ink::Error(data, "", "no demonstrations");
     const std::string out = a.str("--out");
     if (!a.has("--resume") && ink::Trainer::has_checkpoint(out))
       return std::fprintf(stderr,
@@ -213,7 +275,9 @@ int cmd_train(int argc, char** argv) {
     tc.iterations = iters ? static_cast<int>(iters) : p.iterations;
     tc.checkpoint_every = static_cast<int>(every);
     tc.seed = seed;
-    tc.augment = !a.has("--no-augment");
+    tc.augmentation.kind = augment_kind;
+    tc.policy.init = init;
+    tc.canonical_bins = labels == "canonical";
     tc.profile = profile;
     ink::Trainer t = a.has("--resume") ? ink::Trainer::resume(ds, out, static_cast<int>(threads))
                                        : ink::Trainer(tc, ds, out);
@@ -227,6 +291,16 @@ int cmd_train(int argc, char** argv) {
         clash = std::to_string(c.iterations) + " iterations, not " + std::to_string(tc.iterations);
       else if (a.has("--seed") && seed != c.seed)
         clash = "seed " + std::to_string(c.seed) + ", not " + std::to_string(seed);
+      else if ((a.has("--augment") || a.has("--no-augment")) &&
+               augment_kind != c.augmentation.kind)
+        clash = std::string("--augment ") + ink::to_string(c.augmentation.kind) + ", not " +
+                ink::to_string(augment_kind);
+      else if (a.has("--init") && init != c.policy.init)
+        clash = std::string("--init ") + ink::to_string(c.policy.init) + ", not " +
+                ink::to_string(init);
+      else if (a.has("--labels") && (labels == "canonical") != c.canonical_bins)
+        clash = std::string("--labels ") + (c.canonical_bins ? "canonical" : "raw") + ", not " +
+                labels;
       if (!clash.empty())
         throw ink::Error(ink::Trainer::checkpoint_file(out), "",
                          "the run was started with " + clash +
@@ -234,9 +308,9 @@ int cmd_train(int argc, char** argv) {
                              "--out)");
     }
     std::printf("training on %d demonstrations of %s, %s profile, from iteration %d\n", ds.size(),
-                a.str("--data").c_str(), t.config().profile.c_str(), t.iteration());
+                data.c_str(), t.config().profile.c_str(), t.iteration());
     t.run(print_progress);
-    std::fprintf(stderr, "\n");
+    end_progress();
     const auto& l = t.losses();
     if (!l.empty())
       std::printf("iteration %d: attention loss %.4f, transport loss %.4f, %.1f s\n",
@@ -260,7 +334,7 @@ nlohmann::json action_json(const ink::Action& a) {
 int cmd_infer(int argc, char** argv) {
   if (wants_help(argc, argv) || argc < 2) {
     std::fprintf(argc < 2 ? stderr : stdout,
-                 "usage: inkctl infer --checkpoint FILE (--scene FILE | --demo FILE) --png OUT\n"
+                 "usage: inkctl infer --checkpoint FILE|RUN_DIR (--scene FILE | --demo FILE) --png OUT\n"
                  "                    [--actions OUT.json] [--seed S] [--threads T]\n"
                  "Runs the policy on the observation of a scene (rendered and fused like the\n"
                  "simulation's first observation) or on the first step of a demonstration file.\n"
@@ -320,34 +394,48 @@ int cmd_infer(int argc, char** argv) {
 int cmd_eval(int argc, char** argv) {
   if (wants_help(argc, argv) || argc < 2) {
     std::fprintf(argc < 2 ? stderr : stdout,
-                 "usage: inkctl eval --task T (--checkpoint FILE | --agent oracle|random)\n"
+                 "usage: inkctl eval (--task T | --scene FILE)\n"
+                 "                   (--checkpoint FILE|RUN_DIR | --agent oracle|random|noop)\n"
                  "                   [--episodes M] [--seed S] [--threads T] [--out FILE.json]\n"
+                 "--scene: episodes of that one layout (e.g. the paper's real-world scene;\n"
+                 "default 1 episode, episode i with seed S + i) instead of the task's test\n"
+                 "scenes.\n"
                  "Runs M (default 50) unseen test episodes (test seeds 2 (S + i) + 1) of task T\n"
                  "with the policy's actions executed by pick-and-place and circuits drawn by the\n"
-                 "paper's rule. Prints each episode's reward and failed primitives, the average\n"
-                 "total reward, its standard error and the primitive failures; --out writes them\n"
-                 "as JSON. --threads: default the CPUs this process may use.\n"
+                 "paper's rule. Prints each episode's reward (per circuit, and whether both were\n"
+                 "drawn) and failed primitives, the average total reward, its standard error,\n"
+                 "the success rate (both circuits drawn) and the primitive failures; --out\n"
+                 "writes them as JSON with every step's pick and place (poses and pixels), the\n"
+                 "oracle's action for the same step and the primitives' status. --agent noop:\n"
+                 "no action, the circuits drawn on the initial scene (the reference a policy\n"
+                 "must beat); random mostly grasps nothing, so it scores about the same.\n"
+                 "--checkpoint takes the file or its run folder.\n"
+                 "--threads: default the CPUs this process may use.\n"
                  "exit: 0 ok, 2 usage, 3 bad checkpoint file\n");
     return argc < 2 ? kUsage : kOk;
   }
   Args a;
   if (!parse("eval", argc, argv,
-             {"--task", "--checkpoint", "--agent", "--episodes", "--seed", "--threads", "--out"},
+             {"--task", "--scene", "--checkpoint", "--agent", "--episodes", "--seed", "--threads",
+              "--out"},
              {}, &a))
     return kUsage;
-  std::uint64_t episodes = 50, seed = 0;
+  std::uint64_t episodes = a.has("--scene") ? 1 : 50, seed = 0;
   std::uint64_t threads = static_cast<std::uint64_t>(ink::default_threads());
   if (!number("eval", a, "--episodes", &episodes) || !number("eval", a, "--seed", &seed) ||
       !number("eval", a, "--threads", &threads))
     return kUsage;
-  if (!a.has("--task") || a.has("--checkpoint") == a.has("--agent") || episodes == 0)
+  if (a.has("--task") == a.has("--scene") || a.has("--checkpoint") == a.has("--agent") ||
+      episodes == 0)
     return std::fprintf(stderr,
-                        "inkctl eval: --task and one of --checkpoint, --agent are required\n"),
+                        "inkctl eval: one of --task, --scene and one of --checkpoint, --agent are "
+                        "required\n"),
            kUsage;
-  if (!known_task("eval", a.str("--task"))) return kUsage;
+  if (a.has("--task") && !known_task("eval", a.str("--task"))) return kUsage;
   const std::string agent = a.str("--agent", "policy");
-  if (a.has("--agent") && agent != "oracle" && agent != "random")
-    return std::fprintf(stderr, "inkctl eval: --agent: expected oracle or random\n"), kUsage;
+  if (a.has("--agent") && agent != "oracle" && agent != "random" && agent != "noop")
+    return std::fprintf(stderr, "inkctl eval: --agent: expected oracle, random or noop\n"),
+           kUsage;
   return guarded("eval", [&] {
     std::unique_ptr<ink::Policy> policy;
     ink::Agent ag;
@@ -359,18 +447,56 @@ int cmd_eval(int argc, char** argv) {
       ag = agent == "oracle" ? ink::oracle_agent() : ink::random_agent(seed);
     }
     ink::Environment env;
-    const ink::EvalReport r = ink::evaluate(env, a.str("--task"), static_cast<int>(episodes), seed,
-                                            ag, agent, print_progress);
-    std::fprintf(stderr, "\n");
+    ink::EvalReport r;
+    if (a.has("--scene")) {
+      const std::string file = a.str("--scene");
+      ink::Scene scene;
+      try {
+        scene = ink::load_scene(file);
+      } catch (const ink::SceneError& e) {
+        for (const auto& is : e.issues())
+          std::fprintf(stderr, "%s:%s: %s\n", file.c_str(), is.field.c_str(), is.reason.c_str());
+        return static_cast<int>(kInputError);
+      }
+      const std::string name = std::filesystem::path(file).stem().string();
+      if (agent == "noop") {
+        r.task = name;
+        r.agent = agent;
+        for (std::uint64_t i = 0; i < episodes; ++i)
+          r.episodes.push_back(ink::noop_episode(scene, seed + i));
+        r.mean = r.episodes[0].reward;  // every no-op episode of one scene is the same
+        r.success_rate = r.episodes[0].success;
+      } else {
+        r = ink::evaluate_scene(env, scene, name, static_cast<int>(episodes), seed, ag, agent,
+                                print_progress);
+        end_progress();
+      }
+    } else if (agent == "noop") {
+      r = ink::evaluate_noop(a.str("--task"), static_cast<int>(episodes), seed);
+    } else {
+      r = ink::evaluate(env, a.str("--task"), static_cast<int>(episodes), seed, ag, agent,
+                        print_progress);
+      end_progress();
+    }
     for (const auto& e : r.episodes)
-      std::printf("seed %llu: reward %.4f, %d pick and %d place failures\n",
-                  static_cast<unsigned long long>(e.seed), e.reward, e.pick_failures,
-                  e.place_failures);
+      std::printf("seed %llu: reward %.4f (A %.3f, B %.3f)%s, %d pick and %d place failures\n",
+                  static_cast<unsigned long long>(e.seed), e.reward, e.reward_a, e.reward_b,
+                  e.success ? ", both drawn" : "", e.pick_failures, e.place_failures);
+    if (a.has("--scene"))  // one layout: what the agent did, step by step
+      for (const auto& e : r.episodes)
+        for (std::size_t k = 0; k < e.step_log.size(); ++k) {
+          const ink::EvalStep& st = e.step_log[k];
+          std::printf("  seed %llu step %zu: pick (%.3f, %.3f, %.2f) %s, place (%.3f, %.3f, %.2f) %s\n",
+                      static_cast<unsigned long long>(e.seed), k + 1, st.action.pick.x,
+                      st.action.pick.y, st.action.pick.yaw, ink::to_string(st.pick),
+                      st.action.place.x, st.action.place.y, st.action.place.yaw,
+                      ink::to_string(st.place));
+        }
     std::printf(
-        "%s %s: mean reward %.4f +- %.4f (standard error) over %zu episodes, %d pick and %d place "
-        "failures\n",
-        r.task.c_str(), agent.c_str(), r.mean, r.std_error, r.episodes.size(), r.pick_failures,
-        r.place_failures);
+        "%s %s: mean reward %.4f +- %.4f (standard error) over %zu episodes, success rate "
+        "%.0f%%, %d pick and %d place failures\n",
+        r.task.c_str(), agent.c_str(), r.mean, r.std_error, r.episodes.size(),
+        100 * r.success_rate, r.pick_failures, r.place_failures);
     if (a.has("--out")) ink::write_file_atomic(a.str("--out"), r.to_json().dump(2) + "\n");
     return static_cast<int>(kOk);
   });
@@ -384,8 +510,10 @@ int cmd_table(int argc, char** argv) {
         "                    [--demos 1,10,100] [--seed S] [--threads T] [--no-references]\n"
         "                    [--write-only]\n"
         "For every task and number of demonstrations: generates demonstrations, trains,\n"
-        "evaluates; adds oracle and random-policy rows; writes DIR/table.md and\n"
-        "DIR/table.csv beside the paper's numbers. Resumable: finished cells\n"
+        "evaluates; adds the oracle, no-op (no action) and random-policy rows; writes\n"
+        "DIR/table.md and DIR/table.csv beside the paper's numbers, with each cell's\n"
+        "success rate (both circuits drawn) and normalised gain (learned - noop) /\n"
+        "(oracle - noop). Test episodes per cell: paper 100, quick 50. Resumable: finished cells\n"
         "(DIR/cells/*.json) are skipped, interrupted training resumes from\n"
         "DIR/runs/*/checkpoint.inkckpt, demonstrations from DIR/demos/. Default profile:\n"
         "quick (docs/learning.md); set OMP_WAIT_POLICY=PASSIVE on a shared machine.\n"
@@ -441,7 +569,7 @@ int cmd_table(int argc, char** argv) {
     }
   return guarded("table", [&] {
     const bool done = a.has("--write-only") || ink::run_paper_table(o, print_progress);
-    if (!a.has("--write-only")) std::fprintf(stderr, "\n");
+    if (!a.has("--write-only")) end_progress();
     ink::write_paper_table(o);
     std::printf("%s", ink::read_file(o.out_dir + "/table.md", 1 << 20).c_str());
     return static_cast<int>(done ? kOk : kFailed);

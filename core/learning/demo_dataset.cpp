@@ -67,6 +67,7 @@ void save_demo(const std::string& path, const DemoEpisode& d) {
     const FusedHeightmap& m = s.observation;
     h["steps"].push_back({{"pick", pose_json(s.action.pick)},
                           {"place", pose_json(s.action.place)},
+                          {"symmetry", s.symmetry},
                           {"cols", m.cols},
                           {"rows", m.rows},
                           {"resolution", m.resolution}});
@@ -95,6 +96,7 @@ DemoEpisode load_demo(const std::string& path) {
   std::size_t pos = bh.payload;
   const nlohmann::json& h = bh.json;
   DemoEpisode d;
+  d.version = static_cast<int>(bh.version);
   auto num = [&](const char* k) {
     if (!h.contains(k) || !h[k].is_number()) throw Error(path, k, "missing or not a number");
     return h[k];
@@ -127,6 +129,12 @@ DemoEpisode load_demo(const std::string& path) {
     DemoStep st;
     st.action.pick = pose_from(j.value("pick", nlohmann::json()), path, f + ".pick");
     st.action.place = pose_from(j.value("place", nlohmann::json()), path, f + ".place");
+    if (d.version >= 2) {
+      const nlohmann::json sym = j.value("symmetry", nlohmann::json());
+      if (!sym.is_number_integer() || sym.get<int>() < 1 || sym.get<int>() > 64)
+        throw Error(path, f + ".symmetry", "expected an integer 1..64");
+      st.symmetry = sym.get<int>();
+    }
     if (!j.value("cols", nlohmann::json()).is_number_integer() ||
         !j.value("rows", nlohmann::json()).is_number_integer() ||
         !j.value("resolution", nlohmann::json()).is_number())
@@ -166,6 +174,35 @@ DemoEpisode load_demo(const std::string& path) {
   return d;
 }
 
+void require_current_demo(const DemoEpisode& d, const std::string& path) {
+  if (d.version < kDemoFormatVersion)
+    throw Error(path, "version",
+                "format " + std::to_string(d.version) +
+                    " records the last step blind to circuit A's ink and without the objects' "
+                    "symmetry: regenerate the demonstrations (inkctl demos into a new folder)");
+}
+
+std::string demo_task_dir(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw Error(dir, "", "not a folder");
+  auto has_demos = [&](const fs::path& p) {
+    for (fs::directory_iterator it(p, ec), end; !ec && it != end; it.increment(ec))
+      if (it->path().extension() == ".inkdemo") return true;
+    return false;
+  };
+  if (has_demos(dir)) return dir;
+  std::vector<std::string> tasks;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_directory(ec) && has_demos(it->path())) tasks.push_back(it->path().string());
+  std::sort(tasks.begin(), tasks.end());
+  if (tasks.size() == 1) return tasks[0];
+  if (tasks.empty()) throw Error(dir, "", "no demonstrations (no *.inkdemo files in it or in a task folder below it)");
+  std::string names;
+  for (const auto& t : tasks) names += (names.empty() ? "" : ", ") + fs::path(t).filename().string();
+  throw Error(dir, "", "holds demonstrations of several tasks (" + names + "): name one folder");
+}
+
 DemoEpisode record_oracle_episode(Environment& env, const std::string& task, std::uint64_t seed) {
   DemoEpisode d;
   d.task = task;
@@ -173,7 +210,11 @@ DemoEpisode record_oracle_episode(Environment& env, const std::string& task, std
   Observation obs = env.reset(task, seed);
   Action a;
   while (env.steps_taken() < env.episode_steps() && env.oracle_action(&a)) {
-    d.steps.push_back({obs.heightmap, a});
+    int symmetry = 1;
+    const Scene now = env.scene();
+    const int o = now.find_object(env.initial_scene().task.oracle[env.steps_taken()].object);
+    if (o >= 0) symmetry = rotational_symmetry(now.objects[o]);
+    d.steps.push_back({obs.heightmap, a, symmetry});
     d.steps.back().observation.seen.clear();
     StepResult r = env.step(a);
     if (r.done) d.reward = r.reward;
@@ -241,6 +282,7 @@ DemoReport generate_demos(Environment& env, const DemoOptions& o, const std::str
     const std::string file = dir + "/" + demo_file_name(seed);
     if (std::filesystem::exists(file)) {
       const DemoEpisode have = load_demo(file);  // throws naming the file if it is damaged
+      require_current_demo(have, file);
       if (have.task != o.task)
         throw Error(file, "task", "a demonstration of " + have.task + ", not of " + o.task);
       if (have.reward < o.threshold)
@@ -311,6 +353,7 @@ DemoDataset DemoDataset::load(const std::string& task_dir, int limit) {
   const std::string task = tp.filename().string();
   for (const auto& [seed, file] : found) {
     DemoEpisode d = load_demo(file);
+    require_current_demo(d, file);
     if (d.task != task)
       throw Error(file, "task", "the file holds task " + d.task + " but lies in folder " + task);
     if (d.seed % 2 != 0)

@@ -7,7 +7,11 @@
 //   u32      format version (kDemoFormatVersion)
 //   u32      header length L, then L bytes of JSON: {"format": "inkstudio-demo", "version",
 //            "task", "seed", "reward", "threshold", "steps": [{"pick": {x, y, yaw},
-//            "place": {...}, "cols", "rows", "resolution"}], ...unknown fields kept}
+//            "place": {...}, "symmetry", "cols", "rows", "resolution"}], ...unknown fields
+//            kept}. Version 2: with inverted electrodes the last step's observation shows
+//            circuit A's ink, and each step names the rotational symmetry of the object
+//            moved; version 1 files (the last step blind to A's ink) are read for viewing
+//            but refused for training and reuse.
 //   u64      payload length P (zlib), u64 raw length, u32 CRC-32 of the raw bytes, P bytes:
 //            per step the colormap (rows x cols x RGB8, row 0 at y = 0), then the heightmap
 //            (rows x cols float32 meters).
@@ -23,7 +27,7 @@
 
 namespace ink {
 
-constexpr int kDemoFormatVersion = 1;
+constexpr int kDemoFormatVersion = 2;
 
 /// Seed of the i-th training (demonstration) episode of base seed `base`.
 std::uint64_t train_seed(std::uint64_t base, int i);
@@ -34,10 +38,12 @@ std::uint64_t test_seed(std::uint64_t base, int i);
 struct DemoStep {
   FusedHeightmap observation;  ///< cols, rows, resolution, height, rgb (seen/filled not stored)
   Action action;
+  int symmetry = 1;  ///< rotational_symmetry() of the object moved (1 in version-1 files)
 };
 
 /// One accepted demonstration episode.
 struct DemoEpisode {
+  int version = kDemoFormatVersion;  ///< file format version it was read from
   std::string task;
   std::uint64_t seed = 0;
   double reward = 0;     ///< the episode's final total reward
@@ -53,6 +59,13 @@ void save_demo(const std::string& path, const DemoEpisode& demo);
 /// Reads and validates an episode; a truncated, corrupt, foreign or misnamed file throws
 /// ink::Error("path", field, reason).
 DemoEpisode load_demo(const std::string& path);
+/// Throws ink::Error(path, "version", reason) for a file of a format too old to train on or
+/// to reuse (version 1: the last step's observation does not show circuit A's ink).
+void require_current_demo(const DemoEpisode& demo, const std::string& path);
+/// The task folder of `dir`: dir itself when it holds episode files, else its only
+/// sub-folder that does (an `inkctl demos --out` folder with one task in it). Throws
+/// ink::Error naming the folder when there is none, or several tasks to choose from.
+std::string demo_task_dir(const std::string& dir);
 
 /// Settings of a demonstration run.
 struct DemoOptions {

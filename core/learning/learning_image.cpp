@@ -1,5 +1,6 @@
 #include "core/learning/learning_image.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ink {
@@ -48,12 +49,47 @@ LearnImage make_learn_image(const FusedHeightmap& m, int downsample) {
   return im;
 }
 
-void augment(LearnImage* image, PlaceLabel* label, std::uint64_t* rng_state, int max_shift_px) {
+double normal01(std::uint64_t* state) {
+  const double u1 = 1.0 - uniform01(state);  // (0, 1]
+  const double u2 = uniform01(state);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * M_PI * u2);
+}
+
+const char* to_string(AugmentKind k) {
+  return k == AugmentKind::None ? "none" : k == AugmentKind::Uniform ? "uniform" : "ravens";
+}
+
+bool parse_augment_kind(const std::string& s, AugmentKind* out) {
+  if (s == "none") return *out = AugmentKind::None, true;
+  if (s == "uniform") return *out = AugmentKind::Uniform, true;
+  if (s == "ravens") return *out = AugmentKind::Ravens, true;
+  return false;
+}
+
+RigidTransform draw_transform(const Augmentation& how, int rows, int cols,
+                              std::uint64_t* rng_state) {
+  RigidTransform t;
+  if (how.kind == AugmentKind::Uniform) {
+    t.angle = 2 * M_PI * uniform01(rng_state);
+    t.tx = (2 * uniform01(rng_state) - 1) * how.max_shift_px;
+    t.ty = (2 * uniform01(rng_state) - 1) * how.max_shift_px;
+  } else if (how.kind == AugmentKind::Ravens) {
+    const double shift_sigma = how.shift_sigma * std::min(rows, cols);
+    t.angle = how.rotation_sigma * normal01(rng_state);
+    t.tx = shift_sigma * normal01(rng_state);
+    t.ty = shift_sigma * normal01(rng_state);
+  }
+  return t;
+}
+
+void augment(LearnImage* image, PlaceLabel* label, std::uint64_t* rng_state,
+             const Augmentation& how) {
+  if (how.kind == AugmentKind::None) return;
   const double cx = (image->cols - 1) / 2.0, cy = (image->rows - 1) / 2.0;
-  for (int attempt = 0; attempt < 20; ++attempt) {
-    const double a = 2 * M_PI * uniform01(rng_state);
-    const double tx = (2 * uniform01(rng_state) - 1) * max_shift_px;
-    const double ty = (2 * uniform01(rng_state) - 1) * max_shift_px;
+  const int attempts = how.kind == AugmentKind::Uniform ? 20 : 100;
+  for (int attempt = 0; attempt < attempts; ++attempt) {
+    const RigidTransform t = draw_transform(how, image->rows, image->cols, rng_state);
+    const double a = t.angle, tx = t.tx, ty = t.ty;
     const double ca = std::cos(a), sa = std::sin(a);
     // Forward map of a pixel centre: p' = R(a) (p - c) + c + t.
     auto fwd = [&](Pixel p) {

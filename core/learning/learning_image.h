@@ -3,7 +3,9 @@
 // optionally downsampled, plus the pixel <-> world conversions and the seeded rigid-transform
 // augmentation used in training. Plain C++ (no torch): the CLI, the app and tests include it.
 
+#include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/perception/heightmap_fusion.h"
@@ -54,18 +56,47 @@ struct PlaceLabel {
   int bin = 0;
 };
 
+/// The distribution of the training augmentation's random rigid transform (a checkpointed
+/// setting, docs/learning.md).
+enum class AugmentKind {
+  None,     ///< no augmentation
+  Uniform,  ///< rotation uniform in [0, 2 pi), shift uniform in +-max_shift_px per axis (the
+            ///< A/B baseline and checkpoints made before the choice existed)
+  Ravens,   ///< Ravens': rotation ~ N(0, rotation_sigma), shift ~ N(0, shift_sigma x min(H, W))
+            ///< per axis, in pixels of the image in use; the default
+};
+struct Augmentation {
+  AugmentKind kind = AugmentKind::Ravens;
+  double rotation_sigma = M_PI / 3;  ///< Ravens: radians (60 deg)
+  double shift_sigma = 1.0 / 6;      ///< Ravens: fraction of min(rows, cols)
+  int max_shift_px = 20;             ///< Uniform: pixels
+};
+const char* to_string(AugmentKind k);
+bool parse_augment_kind(const std::string& s, AugmentKind* out);
+
+/// A rigid transform of the image plane: rotation by `angle` (radians) about the image
+/// centre, then a shift by (tx, ty) pixels.
+struct RigidTransform {
+  double angle = 0, tx = 0, ty = 0;
+};
+/// One draw from `how` (kind Uniform or Ravens) for a rows x cols image.
+RigidTransform draw_transform(const Augmentation& how, int rows, int cols,
+                              std::uint64_t* rng_state);
+
 /// Seeded random rigid transform (rotation about the image centre, then translation) of an
-/// image and its labels, as in Ravens: angle uniform in [0, 2 pi), translation uniform in
-/// +-max_shift_px per axis; resampled (at most 20 times, then the identity) until both label
-/// pixels stay inside the image. Nearest-neighbour resampling (heights are not blurred);
-/// pixels from outside the image take the values of an empty black table at height 0. The
-/// rotation bin is kept: the transform turns the object at pick and at place alike.
-/// `rng_state` is a splitmix64 state advanced by the call.
-void augment(LearnImage* image, PlaceLabel* label, std::uint64_t* rng_state, int max_shift_px = 20);
+/// image and its labels, drawn from `how`; resampled (at most 100 times, then the identity)
+/// until both label pixels stay inside the image. Nearest-neighbour resampling (heights are
+/// not blurred); pixels from outside the image take the values of an empty black table at
+/// height 0. The rotation bin is kept: the transform turns the object at pick and at place
+/// alike. `rng_state` is a splitmix64 state advanced by the call. Kind None does nothing.
+void augment(LearnImage* image, PlaceLabel* label, std::uint64_t* rng_state,
+             const Augmentation& how = {});
 
 /// splitmix64 step (the learning code's seeded generator; its state is checkpointed).
 std::uint64_t splitmix64(std::uint64_t* state);
 /// Uniform double in [0, 1) from splitmix64.
 double uniform01(std::uint64_t* state);
+/// Standard normal from splitmix64 (Box-Muller, one value per call).
+double normal01(std::uint64_t* state);
 
 }  // namespace ink

@@ -1,5 +1,6 @@
 #include "core/learning/paper_table.h"
 
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -13,7 +14,11 @@
 namespace ink {
 namespace {
 
-constexpr char kTableHeader[] = "task,row,demos,mean_reward,std_error,episodes,paper";
+constexpr char kTableHeader[] =
+    "task,row,demos,mean_reward,std_error,episodes,paper,success_rate,gain";
+/// table.csv as written before the success rate, gain and no-op row (still read).
+constexpr char kOldTableHeader[] = "task,row,demos,mean_reward,std_error,episodes,paper";
+const char* const kReferenceRows[] = {"oracle", "noop", "random"};
 
 std::string cell_file(const TableOptions& o, const std::string& task, const std::string& row) {
   return o.out_dir + "/cells/" + task + "_" + row + ".json";
@@ -65,12 +70,13 @@ bool read_cell(const std::string& file, const TableOptions& o, nlohmann::json* j
 LearningProfile learning_profile(const std::string& name) {
   LearningProfile p;
   p.name = name;
+  p.eval_episodes = 100;  // the paper's table caption: 100 tests per cell
   if (name == "quick") {
     p.policy.net = NetSize::Light;
     p.policy.downsample = 2;
     p.policy.crop = 32;  // the same 16 cm as the paper's 64 px at 2.5 mm
     p.iterations = 400;
-    p.eval_episodes = 10;
+    p.eval_episodes = 50;
     p.checkpoint_every = 100;
   } else if (name != "paper") {
     throw std::invalid_argument("unknown learning profile " + name + " (paper or quick)");
@@ -114,21 +120,24 @@ bool run_paper_table(const TableOptions& o, const ProgressFn& progress, const Ca
   const auto demos = demos_of(o);
   int max_demos = 0;
   for (int n : demos) max_demos = std::max(max_demos, n);
-  const int cells = static_cast<int>(tasks.size() * (demos.size() + (o.references ? 2 : 0)));
+  const int cells = static_cast<int>(tasks.size() * (demos.size() + (o.references ? 3 : 0)));
   int done = 0;
   auto say = [&](const std::string& s) {
     if (progress) progress(static_cast<double>(done) / std::max(cells, 1), s);
   };
   for (const std::string& task : tasks) {
     if (o.references) {
-      for (const std::string row : {"oracle", "random"}) {
+      for (const std::string row : kReferenceRows) {
         const std::string f = cell_file(o, task, row);
         nlohmann::json j;
         if (!read_cell(f, o, &j)) {
           say(task + " " + row + ": evaluating");
           const Agent a = row == "oracle" ? oracle_agent() : random_agent(o.seed);
           const EvalReport r =
-              evaluate(env, task, o.profile.eval_episodes, o.seed, a, row, {}, cancel);
+              row == "noop"
+                  ? evaluate_noop(task, o.profile.eval_episodes, o.seed, PlannerKind::AnyAngle,
+                                  cancel)
+                  : evaluate(env, task, o.profile.eval_episodes, o.seed, a, row, {}, cancel);
           if (r.cancelled) return false;
           nlohmann::json out = r.to_json();
           out["profile"] = o.profile.name;
@@ -194,6 +203,10 @@ bool run_paper_table(const TableOptions& o, const ProgressFn& progress, const Ca
       out["iterations"] = t.iteration();
       out["train_seconds"] = t.losses().empty() ? 0.0 : t.losses().back().seconds;
       out["profile"] = o.profile.name;
+      // The training settings the cell was made with (the checkpoint has them too).
+      out["policy"] = to_json(t.config().policy);
+      out["augmentation"] = to_string(t.config().augmentation.kind);
+      out["labels"] = t.config().canonical_bins ? "canonical" : "raw";
       write_file_atomic(f, out.dump(2) + "\n");
       ++done;
     }
@@ -202,48 +215,83 @@ bool run_paper_table(const TableOptions& o, const ProgressFn& progress, const Ca
   return true;
 }
 
+namespace {
+
+std::string fixed2(double v) {
+  std::ostringstream p;
+  p.precision(2);
+  p << std::fixed << v;
+  return p.str();
+}
+
+/// Normalised gain (learned - noop) / (oracle - noop), or a negative-infinity marker when the
+/// references are missing or the oracle does not beat the no-op (no room to gain).
+double normalised_gain(double learned, const nlohmann::json& oracle, const nlohmann::json& noop) {
+  if (!oracle.contains("mean_reward") || !noop.contains("mean_reward")) return std::nan("");
+  const double o = oracle["mean_reward"].get<double>(), n = noop["mean_reward"].get<double>();
+  return o - n > 0.01 ? (learned - n) / (o - n) : std::nan("");
+}
+
+}  // namespace
+
 void write_paper_table(const TableOptions& o) {
   const auto demos = demos_of(o);
   std::ostringstream md, csv;
-  md.precision(2);
-  md << std::fixed;
   md << "| task | row |";
   for (int n : demos) md << " n=" << n << " (paper) |";
   md << "\n|---|---|";
   for (std::size_t i = 0; i < demos.size(); ++i) md << "---|";
   md << "\n";
+  csv.precision(6);
   csv << kTableHeader << "\n";
   for (const std::string& task : tasks_of(o)) {
+    std::map<std::string, nlohmann::json> ref;
+    for (const std::string row : kReferenceRows) {
+      nlohmann::json j;
+      if (read_cell(cell_file(o, task, row), o, &j)) ref[row] = j;
+    }
     md << "| " << task << " | learned (" << o.profile.name << ") |";
     for (int n : demos) {
       nlohmann::json j;
       const double paper = paper_reward(task, n);
-      std::ostringstream p;
-      p.precision(2);
-      p << std::fixed << paper;
+      const std::string pp = paper >= 0 ? fixed2(paper) : "-";
       if (read_cell(cell_file(o, task, "n" + std::to_string(n)), o, &j)) {
-        md << " " << j["mean_reward"].get<double>() << " +- " << j["std_error"].get<double>()
-           << " (" << (paper >= 0 ? p.str() : "-") << ") |";
-        csv << task << ",learned," << n << "," << j["mean_reward"].get<double>() << ","
-            << j["std_error"].get<double>() << "," << j["episodes"].get<int>() << "," << paper
-            << "\n";
+        const double m = j["mean_reward"].get<double>();
+        const double sr = j.value("success_rate", std::nan(""));
+        const double g = normalised_gain(m, ref["oracle"], ref["noop"]);
+        md << " " << fixed2(m) << " +- " << fixed2(j["std_error"].get<double>()) << " (" << pp
+           << ")";
+        if (std::isfinite(sr)) md << " s " << static_cast<int>(std::lround(100 * sr)) << "%";
+        if (std::isfinite(g)) md << " g " << fixed2(g);
+        md << " |";
+        csv << task << ",learned," << n << "," << m << "," << j["std_error"].get<double>() << ","
+            << j["episodes"].get<int>() << "," << paper << ","
+            << (std::isfinite(sr) ? std::to_string(sr) : "") << ","
+            << (std::isfinite(g) ? std::to_string(g) : "") << "\n";
       } else {
-        md << " - (" << (paper >= 0 ? p.str() : "-") << ") |";
+        md << " - (" << pp << ") |";
       }
     }
     md << "\n";
-    for (const std::string row : {"oracle", "random"}) {
-      nlohmann::json j;
-      if (!read_cell(cell_file(o, task, row), o, &j)) continue;
+    for (const std::string row : kReferenceRows) {
+      if (!ref.count(row)) continue;
+      const nlohmann::json& j = ref[row];
+      const double sr = j.value("success_rate", std::nan(""));
+      std::string cell = fixed2(j["mean_reward"].get<double>()) + " +- " +
+                         fixed2(j["std_error"].get<double>());
+      if (std::isfinite(sr)) cell += " s " + std::to_string(std::lround(100 * sr)) + "%";
       md << "| " << task << " | " << row << " |";
-      for (std::size_t i = 0; i < demos.size(); ++i)
-        md << " " << j["mean_reward"].get<double>() << " +- " << j["std_error"].get<double>()
-           << " |";
+      for (std::size_t i = 0; i < demos.size(); ++i) md << " " << cell << " |";
       md << "\n";
       csv << task << "," << row << ",," << j["mean_reward"].get<double>() << ","
-          << j["std_error"].get<double>() << "," << j["episodes"].get<int>() << ",\n";
+          << j["std_error"].get<double>() << "," << j["episodes"].get<int>() << ",,"
+          << (std::isfinite(sr) ? std::to_string(sr) : "") << ",\n";
     }
   }
+  md << "\nEach cell: mean total reward +- standard error over the test episodes (the paper's "
+        "number in brackets); s = success rate (both circuits drawn); g = normalised gain "
+        "(learned - noop) / (oracle - noop). noop: no action, the circuits drawn on the "
+        "initial scene.\n";
   std::filesystem::create_directories(o.out_dir);
   write_file_atomic(o.out_dir + "/table.md", md.str());
   write_file_atomic(o.out_dir + "/table.csv", csv.str());
@@ -252,12 +300,16 @@ void write_paper_table(const TableOptions& o) {
 std::vector<TableRow> read_paper_table(const std::string& out_dir) {
   const std::string file = out_dir + "/table.csv";
   std::vector<TableRow> rows;
-  read_csv(file, kTableHeader, [&](const std::vector<std::string>& f, const std::string& where) {
+  // Tables written before the success rate and gain columns are read too.
+  const std::string text = std::filesystem::exists(file) ? read_file(file, 1 << 24) : "";
+  const bool old = text.rfind(std::string(kOldTableHeader) + "\n", 0) == 0;
+  read_csv(file, old ? kOldTableHeader : kTableHeader, [&](const std::vector<std::string>& f,
+                                                           const std::string& where) {
     TableRow r;
     r.task = f[0];
     r.row = f[1];
-    if (r.row != "learned" && r.row != "oracle" && r.row != "random")
-      throw Error(file, where, "row: expected learned, oracle or random: " + r.row);
+    if (r.row != "learned" && r.row != "oracle" && r.row != "noop" && r.row != "random")
+      throw Error(file, where, "row: expected learned, oracle, noop or random: " + r.row);
     if (r.row == "learned") {
       const double d = csv_number(file, where, "demos", f[2]);
       if (!(d >= 1 && d < 1e9) || d != static_cast<int>(d))
@@ -268,6 +320,10 @@ std::vector<TableRow> read_paper_table(const std::string& out_dir) {
     r.std_error = csv_number(file, where, "std_error", f[4]);
     r.episodes = static_cast<int>(csv_number(file, where, "episodes", f[5]));
     r.paper = r.row == "learned" ? paper_reward(r.task, r.demos) : -1;
+    if (!old) {
+      if (!f[7].empty()) r.success_rate = csv_number(file, where, "success_rate", f[7]);
+      if (!f[8].empty()) r.gain = csv_number(file, where, "gain", f[8]);
+    }
     rows.push_back(r);
   });
   return rows;

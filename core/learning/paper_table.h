@@ -1,10 +1,11 @@
 #pragma once
 // The paper's results table (average total reward per task and number of demonstrations)
 // reproduced end to end: demonstrations, training, evaluation, for the `paper` or the
-// `quick` profile, with two reference rows per task (oracle, random policy) and the paper's
+// `quick` profile, with three reference rows per task (oracle, no-op, random policy) and the paper's
 // numbers beside. Resumable: every finished cell is a JSON file that is skipped on a rerun,
 // an interrupted training resumes from its checkpoint, demo generation from its files.
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -24,7 +25,7 @@ struct LearningProfile {
   int checkpoint_every = 100;
 };
 
-/// paper: 320 x 240, ResNet43_8s, k = 8, crop 64, 1,000 iterations, 50 test episodes.
+/// paper: 320 x 240, ResNet43_8s, k = 8, crop 64, 1,000 iterations, 100 test episodes.
 /// quick: see docs/learning.md (light nets on the 2x-downsampled image, fewer iterations
 /// and episodes) so the 21 cells finish in about 4 hours on 2 cores.
 LearningProfile learning_profile(const std::string& name);
@@ -42,7 +43,7 @@ struct TableOptions {
   std::vector<int> demos;          ///< empty = the profile's
   std::uint64_t seed = 0;
   int threads = default_threads();
-  bool references = true;  ///< oracle and random rows
+  bool references = true;  ///< oracle, no-op and random rows
 };
 
 /// Folder layout of a table run (the Training dock uses the same): demonstrations of a task
@@ -58,14 +59,17 @@ bool run_paper_table(const TableOptions& options, const ProgressFn& progress = {
 /// Writes table.md / table.csv from the cell files present (missing cells shown as "-").
 void write_paper_table(const TableOptions& options);
 
-/// One row of table.csv: a learned cell (demos >= 1) or a reference row (oracle, random;
-/// demos 0).
+/// One row of table.csv: a learned cell (demos >= 1) or a reference row (oracle, noop,
+/// random; demos 0).
 struct TableRow {
-  std::string task, row;  ///< row: "learned", "oracle" or "random"
+  std::string task, row;  ///< row: "learned", "oracle", "noop" or "random"
   int demos = 0;
   double mean_reward = 0, std_error = 0;
   int episodes = 0;
   double paper = -1;  ///< paper_reward(task, demos), negative where the paper has none
+  double success_rate = -1;  ///< both circuits drawn; negative where the cell has none
+  /// (learned - noop) / (oracle - noop) of a learned cell; NaN where a reference is missing
+  double gain = std::nan("");
 };
 /// Reads OUT/table.csv as write_paper_table writes it. Throws ink::Error(file, "line N",
 /// reason) on a missing file, a wrong header or a malformed row.

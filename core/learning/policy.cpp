@@ -552,6 +552,19 @@ const char* to_string(NetSize s) {
 const char* to_string(Correlation c) {
   return c == Correlation::Valid ? "valid" : "fft";
 }
+const char* to_string(WeightInit w) {
+  return w == WeightInit::Torch ? "torch" : "glorot";
+}
+bool parse_weight_init(const std::string& s, WeightInit* out) {
+  if (s == "glorot") return *out = WeightInit::Glorot, true;
+  if (s == "torch") return *out = WeightInit::Torch, true;
+  return false;
+}
+
+double transport_logit_scale(const PolicyConfig& c) {
+  if (c.logit_scale > 0) return c.logit_scale;
+  return c.init == WeightInit::Glorot ? 1.0 / std::sqrt(3.0 * c.crop * c.crop) : 1.0;
+}
 bool parse_net_size(const std::string& s, NetSize* out) {
   if (s == "resnet43") return *out = NetSize::ResNet43, true;
   if (s == "light") return *out = NetSize::Light, true;
@@ -564,11 +577,30 @@ bool parse_correlation(const std::string& s, Correlation* out) {
   return false;
 }
 
+/// Glorot-uniform weights (limit sqrt(6 / (fan_in + fan_out)), fans counting the kernel
+/// area) and zero biases for every convolution of `net`.
+void glorot_init(nn::Module& net) {
+  torch::NoGradGuard no_grad;
+  for (auto& p : net.named_parameters()) {
+    if (p.value().dim() == 4)
+      nn::init::xavier_uniform_(p.value());
+    else
+      p.value().zero_();
+  }
+}
+
+Fcn make_fcn(const PolicyConfig& c, int out) {
+  Fcn f(c.net, 4, out);
+  if (c.init == WeightInit::Glorot) glorot_init(*f);
+  return f;
+}
+
 struct Policy::Impl {
   Impl(const PolicyConfig& c)
-      : attention(c.net, 4, 1),
-        key(c.net, 4, 3),
-        query(c.net, 4, 3),
+      : attention(make_fcn(c, 1)),
+        key(make_fcn(c, 3)),
+        query(make_fcn(c, 3)),
+        logit_scale(transport_logit_scale(c)),
         opt_attention(attention->parameters(), torch::optim::AdamOptions(c.learning_rate)),
         opt_transport(
             [&] {
@@ -578,6 +610,7 @@ struct Policy::Impl {
             }(),
             torch::optim::AdamOptions(c.learning_rate)) {}
   Fcn attention, key, query;
+  double logit_scale;
   torch::optim::Adam opt_attention, opt_transport;
 
   torch::Tensor attention_logits(const torch::Tensor& x) {
@@ -590,7 +623,8 @@ struct Policy::Impl {
     const torch::Tensor padded = F::pad(x, F::PadFuncOptions({h, h, h, h}));
     const torch::Tensor kf = run_fcn(key, padded);
     const torch::Tensor qf = query->forward(rotated_crops(padded, pick, crop, k));
-    return correlate_features(kf, qf, rows, cols, method);  // k x rows x cols
+    const torch::Tensor l = correlate_features(kf, qf, rows, cols, method);  // k x rows x cols
+    return logit_scale == 1.0 ? l : l * logit_scale;
   }
 };
 
@@ -678,12 +712,19 @@ PolicyOutput Policy::place_for(const FusedHeightmap& observation, const LearnIma
   out.place_bin = static_cast<int>(arg / plane);
   out.place_pixel = {static_cast<int>(arg % plane % im.cols),
                      static_cast<int>(arg % plane / im.cols)};
-  im.world_of(out.pick_pixel, &out.action.pick.x, &out.action.pick.y);
-  im.world_of(out.place_pixel, &out.action.place.x, &out.action.place.y);
-  out.action.pick.yaw = grasp_yaw(observation, out.action.pick.x, out.action.pick.y);
-  out.action.place.yaw =
-      std::remainder(out.action.pick.yaw + bin_angle(out.place_bin, config_.rotations), 2 * M_PI);
+  out.action = pixel_action(observation, im, out.pick_pixel, out.place_pixel, out.place_bin,
+                            config_.rotations);
   return out;
+}
+
+Action pixel_action(const FusedHeightmap& observation, const LearnImage& im, Pixel pick,
+                    Pixel place, int bin, int rotations) {
+  Action a;
+  im.world_of(pick, &a.pick.x, &a.pick.y);
+  im.world_of(place, &a.place.x, &a.place.y);
+  a.pick.yaw = grasp_yaw(observation, a.pick.x, a.pick.y);
+  a.place.yaw = std::remainder(a.pick.yaw + bin_angle(bin, rotations), 2 * M_PI);
+  return a;
 }
 
 double Policy::train_attention(const LearnImage& image, Pixel pick) {

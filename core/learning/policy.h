@@ -28,6 +28,13 @@ enum class Correlation {
   Valid,  ///< explicit padding by crop/2 then conv2d with a VALID crop x crop kernel
 };
 
+/// Weight initialisation of every convolution.
+enum class WeightInit {
+  Glorot,  ///< Glorot-uniform weights, zero biases (Ravens / Keras); the default
+  Torch,   ///< LibTorch's default (kaiming_uniform a = sqrt(5), uniform biases): checkpoints
+           ///< made before the choice existed, and the A/B baseline
+};
+
 /// The CPUs this process may run on (its affinity mask, as `nproc` counts), at least 1: the
 /// default thread count of policies, training and evaluation.
 int default_threads();
@@ -42,7 +49,16 @@ struct PolicyConfig {
   int threads = default_threads();  ///< at::set_num_threads (OpenMP starts with 1 thread)
   double learning_rate = 1e-4;  ///< Adam, both modules
   std::uint64_t seed = 0;       ///< weight initialisation
+  WeightInit init = WeightInit::Glorot;
+  /// Factor on the transport's correlation logits; 0 = the default for `init`
+  /// (transport_logit_scale()): 1 / sqrt(crop^2 x 3) with Glorot weights, whose features
+  /// correlated over crop x crop x 3 values otherwise start with logits in the hundreds (first
+  /// loss ~60 nats, later blow-ups), 1 with LibTorch's.
+  double logit_scale = 0;
 };
+
+/// The logit factor a configuration uses (its logit_scale, or the default for its init).
+double transport_logit_scale(const PolicyConfig& c);
 
 /// A probability map over the image (row-major, row 0 at y = 0), sums to 1 over its support.
 struct Heatmap {
@@ -144,6 +160,13 @@ class Policy {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The action a policy takes for given pixels of its learning image `image` (made from
+/// `observation`): pick and place at the pixel centres, pick yaw from the observation's
+/// heightmap (grasp_yaw.h), place yaw = pick yaw + bin angle. Policy::act uses it for its
+/// argmax; training labels replayed through it must solve the demonstration (tested).
+Action pixel_action(const FusedHeightmap& observation, const LearnImage& image, Pixel pick,
+                    Pixel place, int bin, int rotations);
+
 /// Angle of rotation bin `bin` (radians, counter-clockwise seen from above).
 double bin_angle(int bin, int rotations);
 /// The bin nearest to an angle (wrapped into [0, k)).
@@ -152,7 +175,9 @@ int angle_bin(double angle, int rotations);
 /// Names for configs and files.
 const char* to_string(NetSize s);
 const char* to_string(Correlation c);
+const char* to_string(WeightInit w);
 bool parse_net_size(const std::string& s, NetSize* out);
 bool parse_correlation(const std::string& s, Correlation* out);
+bool parse_weight_init(const std::string& s, WeightInit* out);
 
 }  // namespace ink

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
 #include <set>
 #include <sstream>
 
@@ -26,10 +27,35 @@ constexpr char kMagic[8] = {'I', 'N', 'K', 'C', 'K', 'P', 'T', '\n'};
 using binfile::get;
 using binfile::put;
 
-const std::set<std::string> kKnown = {"format",    "version", "iteration", "iterations",
-                                      "rng_state", "seed",    "augment",   "checkpoint_every",
-                                      "policy",    "demos",   "profile", "task",
-                                      "weights_crc32"};
+const std::set<std::string> kKnown = {
+    "format", "version", "iteration", "iterations",    "rng_state", "seed",   "augment",
+    "augmentation", "labels", "checkpoint_every", "policy", "demos", "profile", "task",
+    "weights_crc32"};
+
+nlohmann::json augmentation_json(const Augmentation& a) {
+  return {{"kind", to_string(a.kind)},
+          {"rotation_sigma", a.rotation_sigma},
+          {"shift_sigma", a.shift_sigma},
+          {"max_shift_px", a.max_shift_px}};
+}
+
+Augmentation augmentation_from_json(const nlohmann::json& j, const std::string& path) {
+  Augmentation a;
+  if (!j.is_object() || !j.contains("kind") || !j["kind"].is_string() ||
+      !parse_augment_kind(j["kind"].get<std::string>(), &a.kind))
+    throw Error(path, "augmentation.kind", "expected none, uniform or ravens");
+  for (auto [k, dst] : {std::pair<const char*, double*>{"rotation_sigma", &a.rotation_sigma},
+                        {"shift_sigma", &a.shift_sigma}}) {
+    if (!j.contains(k) || !j[k].is_number() || j[k].get<double>() < 0)
+      throw Error(path, std::string("augmentation.") + k, "expected a number >= 0");
+    *dst = j[k].get<double>();
+  }
+  if (!j.contains("max_shift_px") || !j["max_shift_px"].is_number_integer() ||
+      j["max_shift_px"].get<int>() < 0)
+    throw Error(path, "augmentation.max_shift_px", "expected an integer >= 0");
+  a.max_shift_px = j["max_shift_px"].get<int>();
+  return a;
+}
 
 std::string file_name(const std::string& p) {
   return std::filesystem::path(p).filename().string();
@@ -61,7 +87,17 @@ Checkpoint checkpoint_from_header(const nlohmann::json& h, const std::string& pa
   c.config.checkpoint_every = static_cast<int>(integer("checkpoint_every"));
   if (!h.contains("augment") || !h["augment"].is_boolean())
     throw Error(path, "augment", "expected true or false");
-  c.config.augment = h["augment"].get<bool>();
+  // Checkpoints from before the distribution was a setting used the uniform one.
+  if (h.contains("augmentation")) {
+    c.config.augmentation = augmentation_from_json(h["augmentation"], path);
+  } else {
+    c.config.augmentation.kind = AugmentKind::Uniform;
+  }
+  if (!h["augment"].get<bool>()) c.config.augmentation.kind = AugmentKind::None;
+  const nlohmann::json labels = h.value("labels", nlohmann::json("raw"));
+  if (labels != "raw" && labels != "canonical")
+    throw Error(path, "labels", "expected canonical or raw");
+  c.config.canonical_bins = labels == "canonical";
   c.config.profile = h.value("profile", "");
   c.config.policy = policy_config_from_json(h.value("policy", nlohmann::json()), path);
   if (!h.contains("demos") || !h["demos"].is_array())
@@ -89,7 +125,9 @@ nlohmann::json to_json(const PolicyConfig& c) {
           {"crop", c.crop},
           {"downsample", c.downsample},
           {"learning_rate", c.learning_rate},
-          {"seed", c.seed}};
+          {"seed", c.seed},
+          {"init", to_string(c.init)},
+          {"logit_scale", transport_logit_scale(c)}};
 }
 
 PolicyConfig policy_config_from_json(const nlohmann::json& j, const std::string& file) {
@@ -117,6 +155,17 @@ PolicyConfig policy_config_from_json(const nlohmann::json& j, const std::string&
   if (!need("seed").is_number_unsigned())
     throw Error(file, "policy.seed", "expected an unsigned integer");
   c.seed = j["seed"].get<std::uint64_t>();
+  // Checkpoints from before these settings: LibTorch's initialisation, unscaled logits.
+  c.init = WeightInit::Torch;
+  if (j.contains("init") &&
+      (!j["init"].is_string() || !parse_weight_init(j["init"].get<std::string>(), &c.init)))
+    throw Error(file, "policy.init", "expected glorot or torch");
+  c.logit_scale = 1.0;
+  if (j.contains("logit_scale")) {
+    if (!j["logit_scale"].is_number() || !(j["logit_scale"].get<double>() > 0))
+      throw Error(file, "policy.logit_scale", "expected a positive number");
+    c.logit_scale = j["logit_scale"].get<double>();
+  }
   return c;
 }
 
@@ -142,7 +191,9 @@ void save_checkpoint(const std::string& path, const Checkpoint& c) {
   h["iterations"] = c.config.iterations;
   h["rng_state"] = c.rng_state;
   h["seed"] = c.config.seed;
-  h["augment"] = c.config.augment;
+  h["augment"] = c.config.augmentation.kind != AugmentKind::None;
+  h["augmentation"] = augmentation_json(c.config.augmentation);
+  h["labels"] = c.config.canonical_bins ? "canonical" : "raw";
   h["checkpoint_every"] = c.config.checkpoint_every;
   h["profile"] = c.config.profile;
   h["policy"] = to_json(c.config.policy);
@@ -155,7 +206,13 @@ void save_checkpoint(const std::string& path, const Checkpoint& c) {
   write_file_atomic(path, out);
 }
 
-Checkpoint load_checkpoint(const std::string& path) {
+std::string checkpoint_path(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_directory(path, ec) ? Trainer::checkpoint_file(path) : path;
+}
+
+Checkpoint load_checkpoint(const std::string& given) {
+  const std::string path = checkpoint_path(given);
   const std::string s = read_file(path, std::size_t(1) << 31);
   const binfile::Header bh = binfile::read_header(s, path, kMagic, kCheckpointFormatVersion,
                                                   "inkstudio-checkpoint", "checkpoint");
@@ -173,7 +230,8 @@ Checkpoint load_checkpoint(const std::string& path) {
   return c;
 }
 
-Checkpoint load_checkpoint_header(const std::string& path) {
+Checkpoint load_checkpoint_header(const std::string& given) {
+  const std::string path = checkpoint_path(given);
   std::ifstream f(path, std::ios::binary);
   if (!f) throw Error(path, "", std::string("cannot open: ") + std::strerror(errno));
   // Magic, version and header length first, then just the header.
@@ -263,14 +321,16 @@ Policy make_policy(const Checkpoint& c, const std::string& file, int threads) {
 }
 
 Policy load_policy(const std::string& file, int threads) {
-  return make_policy(load_checkpoint(file), file, threads);
+  return make_policy(load_checkpoint(file), checkpoint_path(file), threads);
 }
 
-PlaceLabel demo_label(const DemoStep& step, const LearnImage& image, int rotations) {
+PlaceLabel demo_label(const DemoStep& step, const LearnImage& image, int rotations,
+                      bool canonical) {
   PlaceLabel l;
   l.pick = image.pixel_of(step.action.pick.x, step.action.pick.y);
   l.place = image.pixel_of(step.action.place.x, step.action.place.y);
   l.bin = angle_bin(step.action.place.yaw - step.action.pick.yaw, rotations);
+  if (canonical && step.symmetry > 1) l.bin %= rotations / std::gcd(step.symmetry, rotations);
   // A pose on the workspace's far edge maps one pixel outside: clamp onto the image.
   for (Pixel* p : {&l.pick, &l.place}) {
     p->col = std::clamp(p->col, 0, image.cols - 1);
@@ -349,8 +409,8 @@ TrainStatus Trainer::run(const ProgressFn& progress, const CancelToken* cancel, 
     const DemoEpisode& ep = demos_->episode(e);
     const DemoStep& st = ep.steps[splitmix64(&rng_) % ep.steps.size()];
     LearnImage im = make_learn_image(st.observation, config_.policy.downsample);
-    PlaceLabel label = demo_label(st, im, k);
-    if (config_.augment) augment(&im, &label, &rng_);
+    PlaceLabel label = demo_label(st, im, k, config_.canonical_bins);
+    augment(&im, &label, &rng_, config_.augmentation);
     if (!im.contains(label.pick) || !im.contains(label.place)) continue;  // label off the image
     const StepLosses l = policy_.train_step(im, label);
     ++iteration_;

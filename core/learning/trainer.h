@@ -7,8 +7,10 @@
 // Checkpoint file OUT/checkpoint.inkckpt (binary, little-endian):
 //   8 bytes  magic "INKCKPT\n", u32 format version (kCheckpointFormatVersion),
 //   u32 header length L, L bytes JSON {"format": "inkstudio-checkpoint", "version",
-//   "iteration", "iterations", "rng_state", "seed", "augment", "checkpoint_every",
-//   "policy": {net, correlation, rotations, crop, downsample, learning_rate, seed},
+//   "iteration", "iterations", "rng_state", "seed", "augment", "augmentation": {kind,
+//   rotation_sigma, shift_sigma, max_shift_px}, "labels" (canonical | raw), "checkpoint_every",
+//   "policy": {net, correlation, rotations, crop, downsample, learning_rate, seed, init,
+//   logit_scale},
 //   "demos": [file names], "profile", "task" (optional)}, u64 length W, W bytes torch archive (weights of the
 //   attention, key and query nets, both Adam states).
 // Loss log OUT/loss.csv: iteration,attention_loss,transport_loss,seconds (rewritten
@@ -34,7 +36,11 @@ struct TrainConfig {
   int iterations = 1000;       ///< the paper's 1k
   int checkpoint_every = 100;  ///< 0 = only at the end
   std::uint64_t seed = 0;      ///< sampling + augmentation stream
-  bool augment = true;         ///< random rigid transform per sample
+  Augmentation augmentation;   ///< random rigid transform per sample (kind None: off)
+  /// Rotation labels of symmetric objects (DemoStep::symmetry) taken modulo 2 pi / symmetry,
+  /// so identical crops never get two bins; false: the oracle's raw bin (the A/B baseline,
+  /// checkpoints made before the choice existed).
+  bool canonical_bins = true;
   std::string profile = "paper";
 };
 
@@ -53,6 +59,9 @@ struct Checkpoint {
   nlohmann::json extra = nlohmann::json::object();  ///< unknown header fields, kept
 };
 
+/// The checkpoint file of `path`: path itself, or path/checkpoint.inkckpt when path is a run
+/// folder (every loader below accepts either).
+std::string checkpoint_path(const std::string& path);
 /// Writes / reads a checkpoint file (atomic write; validated read, errors name the file).
 void save_checkpoint(const std::string& path, const Checkpoint& c);
 Checkpoint load_checkpoint(const std::string& path);
@@ -149,7 +158,9 @@ class Trainer {
 };
 
 /// Labels of a demo step in the learning image of `image` (pick and place pixels, bin of
-/// place yaw - pick yaw).
-PlaceLabel demo_label(const DemoStep& step, const LearnImage& image, int rotations);
+/// place yaw - pick yaw; with `canonical`, the smallest bin equivalent under the moved
+/// object's symmetry: bin mod k / gcd(symmetry, k)).
+PlaceLabel demo_label(const DemoStep& step, const LearnImage& image, int rotations,
+                      bool canonical = true);
 
 }  // namespace ink

@@ -84,6 +84,11 @@ double object_length(const Object& o) {
   return o.kind == ObjectKind::Ramp ? o.deck_length + 2 * o.slope_length : o.size.x;
 }
 
+int rotational_symmetry(const Object& o) {
+  if (o.kind == ObjectKind::Cuboid && std::fabs(o.size.x - o.size.y) < 1e-9) return 4;
+  return 2;
+}
+
 std::array<Vec2, 4> object_corners(const Object& o) {
   return rect_corners({o.pose.x, o.pose.y}, o.pose.yaw, object_length(o), o.size.y);
 }

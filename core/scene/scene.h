@@ -213,6 +213,11 @@ std::array<Vec2, 4> electrode_corners(const Electrode& e);
 std::array<Vec2, 4> object_corners(const Object& o);
 /// Full ramp length along its travel axis (deck + 2 slopes), or size.x for other kinds.
 double object_length(const Object& o);
+/// How many yaw turns in [0, 2 pi) map the object onto itself (its shape, colour and
+/// footprint; the identity counts): a square cuboid 4, any other cuboid, a prism (ridge
+/// centred) or a ramp (equal entry and exit slopes) 2. Rotation labels of such objects are
+/// taken modulo 2 pi / symmetry (learning: one canonical rotation bin).
+int rotational_symmetry(const Object& o);
 /// Height of an object's top surface above its base at world point p, or a negative value
 /// when p is outside its footprint.
 double object_height_at(const Object& o, Vec2 p);

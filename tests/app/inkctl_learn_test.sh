@@ -3,6 +3,7 @@
 # iterations): exit codes, files written, error messages naming the file.
 # usage: inkctl_learn_test.sh INKCTL SOURCE_DIR
 inkctl="$1"
+SRC="$2"
 . "$(dirname "$0")/cli_test_lib.sh"
 export OMP_WAIT_POLICY=PASSIVE
 
@@ -27,6 +28,28 @@ contains "the clash is named" "$tmp/o" "the run was started with profile quick, 
 check "train --resume of a finished run" 0 $?
 contains "resume shows the run's own profile" "$tmp/o" "quick profile, from iteration 2"
 
+# --data takes the demos --out folder when it holds one task; settings land in the checkpoint.
+"$inkctl" train --data "$tmp/d" --out "$tmp/r3" --profile quick --iters 1 --augment uniform \
+  --init torch --labels raw >"$tmp/o" 2>"$tmp/e"; check "train --data on the demos folder" 0 $?
+contains "the task folder is used" "$tmp/o" "training on 1 demonstrations of $tmp/d/remove-obstacle"
+[ "$(grep -c $'\r' "$tmp/e")" = 0 ]; check "progress to a file has no carriage returns" 0 $?
+contains "progress to a file ends in a line" "$tmp/e" "100% iteration 1/1"
+grep -aq '"augmentation":{"kind":"uniform"' "$tmp/r3/checkpoint.inkckpt"; check "augmentation recorded" 0 $?
+grep -aq '"init":"torch"' "$tmp/r3/checkpoint.inkckpt"; check "init recorded" 0 $?
+grep -aq '"labels":"raw"' "$tmp/r3/checkpoint.inkckpt"; check "labels recorded" 0 $?
+"$inkctl" train --data "$tmp/d" --out "$tmp/r3" --resume --init glorot >"$tmp/o" 2>&1
+check "resume refuses another --init" 3 $?
+contains "the --init clash is named" "$tmp/o" "the run was started with --init torch, not glorot"
+"$inkctl" train --data "$tmp/d" --out "$tmp/r4" --augment sideways >"$tmp/o" 2>&1
+check "train --augment bad value" 2 $?
+contains "bad --augment message" "$tmp/o" "--augment: expected ravens, uniform or none: sideways"
+mkdir -p "$tmp/d2/a" "$tmp/d2/b" && cp "$tmp/d/remove-obstacle/episode_0.inkdemo" "$tmp/d2/a/" \
+  && cp "$tmp/d/remove-obstacle/episode_0.inkdemo" "$tmp/d2/b/"
+"$inkctl" train --data "$tmp/d2" --out "$tmp/r4" >"$tmp/o" 2>&1; check "train --data with two tasks" 3 $?
+contains "the tasks are named" "$tmp/o" "holds demonstrations of several tasks (a, b): name one folder"
+
+"$inkctl" infer --checkpoint "$tmp/r" --demo "$tmp/d/remove-obstacle/episode_0.inkdemo" \
+  --png "$tmp/h2.png" >"$tmp/o" 2>&1; check "infer --checkpoint RUN_DIR" 0 $?
 "$inkctl" infer --checkpoint "$tmp/r/checkpoint.inkckpt" --demo "$tmp/d/remove-obstacle/episode_0.inkdemo" \
   --png "$tmp/h.png" --actions "$tmp/a.json" >"$tmp/o" 2>&1; check "infer" 0 $?
 [ -s "$tmp/h.png" ]; check "heatmap png" 0 $?
@@ -35,6 +58,18 @@ contains "action in the sim format" "$tmp/a.json" "\"place\""
 "$inkctl" eval --task remove-obstacle --agent oracle --episodes 1 --out "$tmp/e.json" >"$tmp/o" 2>&1
 check "eval oracle" 0 $?
 contains "eval summary" "$tmp/o" "mean reward"
+contains "eval success rate" "$tmp/o" "success rate 100%"
+contains "eval JSON step log" "$tmp/e.json" '"step_log"'
+"$inkctl" eval --task remove-obstacle --agent noop --episodes 2 >"$tmp/o" 2>&1; check "eval noop" 0 $?
+contains "noop: the obstacle stays" "$tmp/o" "success rate 0%"
+"$inkctl" eval --task remove-obstacle --checkpoint "$tmp/r" --episodes 1 >"$tmp/o" 2>&1
+check "eval --checkpoint RUN_DIR" 0 $?
+"$inkctl" eval --scene "$SRC/scenes/remove-obstacle.json" --agent oracle >"$tmp/o" 2>&1
+check "eval --scene" 0 $?
+contains "eval --scene prints the steps" "$tmp/o" "step 1: pick"
+contains "eval --scene names the layout" "$tmp/o" "remove-obstacle oracle: mean reward 0.99"
+"$inkctl" eval --scene "$SRC/scenes/remove-obstacle.json" --task remove-obstacle --agent oracle >"$tmp/o" 2>&1
+check "eval --scene and --task" 2 $?
 
 head -c 30 "$tmp/d/remove-obstacle/episode_0.inkdemo" >"$tmp/bad.inkdemo"
 mkdir -p "$tmp/bad/remove-obstacle" && cp "$tmp/bad.inkdemo" "$tmp/bad/remove-obstacle/episode_0.inkdemo"

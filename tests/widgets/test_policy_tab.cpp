@@ -67,7 +67,7 @@ const Fixture& fixture() {
     tc.policy.seed = 3;
     tc.iterations = 30;
     tc.checkpoint_every = 0;
-    tc.augment = false;
+    tc.augmentation.kind = ink::AugmentKind::None;
     tc.profile = "test";
     ink::Trainer t(tc, ds, f.dir + "/run");
     t.run();
@@ -179,12 +179,13 @@ TEST(PolicyTab, ClickingAPixelChangesThePlaceHeatmaps) {
       },
       60000));
   const ink::PolicyOutput& now = *tab.shown();
-  EXPECT_NE(now.place[0].p, before.place[0].p);
   EXPECT_EQ(now.pick.p, before.pick.p);  // the attention is unchanged
   EXPECT_EQ(tab.decision()->pick_pixel.col, before.pick_pixel.col);
   EXPECT_NE(tab.placeView()->canvas()->picture(), placeBefore);
-  // The same as core's decision for that pick.
+  // The place maps are core's for that pick (the overfit toy's may be one-hot at the same
+  // place whatever the pick, so they are compared with core's, not with the argmax pick's).
   const ink::PolicyOutput want = ink::load_policy(f.checkpoint).act(f.obs, {c, r});
+  for (std::size_t b = 0; b < want.place.size(); ++b) EXPECT_EQ(now.place[b].p, want.place[b].p);
   EXPECT_EQ(now.place_bin, want.place_bin);
   EXPECT_EQ(now.place_pixel.col, want.place_pixel.col);
   // Two quick clicks: the newer supersedes the older, whose result is never shown.

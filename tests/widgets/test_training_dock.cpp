@@ -261,10 +261,23 @@ class TestTrainingDock : public QObject {
       QCOMPARE(t->item(i, 3)->text(), QString::number(rows[i].mean_reward, 'f', 2));
       if (rows[i].row != "learned") continue;
       ++learned;
-      QCOMPARE(t->item(i, 6)->text(),
+      QCOMPARE(t->item(i, 8)->text(),
                QString::number(ink::paper_reward(rows[i].task, rows[i].demos), 'f', 2));
     }
     QVERIFY(learned > 0);
+    // A table with the no-op row, success rates and normalised gains shows them.
+    ink::write_file_atomic(
+        (f + "/table.csv").toStdString(),
+        "task,row,demos,mean_reward,std_error,episodes,paper,success_rate,gain\n"
+        "all-in-one,learned,100,0.8,0.04,100,0.77,0.72,0.6\n"
+        "all-in-one,oracle,,1,0,100,,1,\nall-in-one,noop,,0.5,0,100,,0,\n");
+    QTest::mouseClick(button(d.get(), "tableButton"), Qt::LeftButton);
+    QCOMPARE(t->rowCount(), 3);
+    QCOMPARE(t->item(0, 6)->text(), QString("72 %"));
+    QCOMPARE(t->item(0, 7)->text(), QString("0.60"));
+    QCOMPARE(t->item(2, 1)->text(), QString("noop"));
+    QCOMPARE(t->item(2, 6)->text(), QString("0 %"));
+    QCOMPARE(t->item(2, 7)->text(), QString());
   }
 
   void badFoldersAndFilesGiveOneLineMessages() {

@@ -14,6 +14,7 @@
 #include "core/learning/grasp_yaw.h"
 #include "core/learning/paper_table.h"
 #include "core/learning/trainer.h"
+#include "core/scene/scene.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
@@ -301,16 +302,37 @@ TEST(Learning, TrainAndTestSeedsAreDisjoint) {
 
 TEST(Learning, AugmentationMovesLabelsWithTheImage) {
   const LearnImage base = make_learn_image(toy_map(0.12, 0.20));
-  std::uint64_t rng = 5;
-  for (int trial = 0; trial < 20; ++trial) {
+  Augmentation uniform;
+  uniform.kind = AugmentKind::Uniform;
+  uniform.max_shift_px = 6;
+  for (const Augmentation& how : {uniform, Augmentation{}}) {
+    std::uint64_t rng = 5;
+    int moved = 0;
+    for (int trial = 0; trial < 20; ++trial) {
+      LearnImage im = base;
+      PlaceLabel l{base.pixel_of(0.12, 0.20), base.pixel_of(0.30, 0.10), 2};
+      augment(&im, &l, &rng, how);
+      ASSERT_TRUE(im.contains(l.pick));
+      ASSERT_TRUE(im.contains(l.place));
+      EXPECT_EQ(l.bin, 2);
+      moved += l.pick.col != base.pixel_of(0.12, 0.20).col;
+      // The block's centre carries the block's height after the transform.
+      EXPECT_GT(im.at(3, l.pick.col, l.pick.row), 1.0f)
+          << to_string(how.kind) << " trial " << trial;
+    }
+    EXPECT_GT(moved, 10) << to_string(how.kind);
+  }
+  // Kind none leaves image and labels alone and draws nothing.
+  {
     LearnImage im = base;
-    PlaceLabel l{base.pixel_of(0.12, 0.20), base.pixel_of(0.30, 0.10), 2};
-    augment(&im, &l, &rng, 6);
-    ASSERT_TRUE(im.contains(l.pick));
-    ASSERT_TRUE(im.contains(l.place));
-    EXPECT_EQ(l.bin, 2);
-    // The block's centre carries the block's height after the transform.
-    EXPECT_GT(im.at(3, l.pick.col, l.pick.row), 1.0f) << "trial " << trial;
+    PlaceLabel l{{12, 20}, {30, 10}, 1};
+    std::uint64_t rng = 5;
+    Augmentation none;
+    none.kind = AugmentKind::None;
+    augment(&im, &l, &rng, none);
+    EXPECT_EQ(im.data, base.data);
+    EXPECT_EQ(l.pick.col, 12);
+    EXPECT_EQ(rng, 5u);
   }
   // Same seed, same transform.
   LearnImage a = base, b = base;
@@ -320,6 +342,130 @@ TEST(Learning, AugmentationMovesLabelsWithTheImage) {
   augment(&b, &lb, &s2);
   EXPECT_EQ(a.data, b.data);
   EXPECT_EQ(la.pick.col, lb.pick.col);
+}
+
+TEST(Learning, RavensAugmentationDrawsItsDistribution) {
+  // Rotation ~ N(0, 60 deg), shift ~ N(0, min(H, W) / 6) px per axis, for the image in use.
+  const Augmentation how;
+  for (auto [rows, cols] : {std::pair{240, 320}, {120, 160}}) {
+    std::uint64_t rng = 11;
+    constexpr int kDraws = 20000;
+    double sa = 0, saa = 0, sx = 0, sxx = 0, sy = 0, syy = 0;
+    for (int i = 0; i < kDraws; ++i) {
+      const RigidTransform t = draw_transform(how, rows, cols, &rng);
+      sa += t.angle, saa += t.angle * t.angle;
+      sx += t.tx, sxx += t.tx * t.tx;
+      sy += t.ty, syy += t.ty * t.ty;
+    }
+    const double sigma_t = std::min(rows, cols) / 6.0;
+    // Standard errors of the mean (sigma / 141) and of the std (~ sigma / 200) are far inside.
+    EXPECT_NEAR(sa / kDraws, 0.0, 0.03);
+    EXPECT_NEAR(std::sqrt(saa / kDraws), M_PI / 3, 0.03 * M_PI / 3);
+    EXPECT_NEAR(sx / kDraws, 0.0, 0.03 * sigma_t);
+    EXPECT_NEAR(std::sqrt(sxx / kDraws), sigma_t, 0.03 * sigma_t);
+    EXPECT_NEAR(std::sqrt(syy / kDraws), sigma_t, 0.03 * sigma_t);
+    EXPECT_NEAR(sy / kDraws, 0.0, 0.03 * sigma_t);
+  }
+  // The uniform kind stays in its box.
+  Augmentation u;
+  u.kind = AugmentKind::Uniform;
+  std::uint64_t rng = 3;
+  for (int i = 0; i < 1000; ++i) {
+    const RigidTransform t = draw_transform(u, 240, 320, &rng);
+    EXPECT_GE(t.angle, 0.0);
+    EXPECT_LT(t.angle, 2 * M_PI);
+    EXPECT_LE(std::fabs(t.tx), 20.0);
+    EXPECT_LE(std::fabs(t.ty), 20.0);
+  }
+}
+
+TEST(Learning, SymmetricObjectsGetOneCanonicalRotationBin) {
+  const LearnImage im = make_learn_image(toy_map(0.12, 0.20));
+  auto bin_of = [&](double turn, int symmetry, bool canonical) {
+    DemoStep st;
+    st.action.pick = {0.12, 0.20, 0.3};
+    st.action.place = {0.30, 0.10, 0.3 + turn};
+    st.symmetry = symmetry;
+    return demo_label(st, im, 8, canonical).bin;
+  };
+  // A half-turn-symmetric object (cuboid, prism, ramp): 45 deg and 225 deg are one label.
+  EXPECT_EQ(bin_of(M_PI / 4, 2, true), 1);
+  EXPECT_EQ(bin_of(M_PI / 4 + M_PI, 2, true), 1);
+  EXPECT_EQ(bin_of(-M_PI / 4, 2, true), 3);  // bin 7 == bin 3 turned by pi
+  EXPECT_EQ(bin_of(M_PI, 2, true), 0);
+  // A square cuboid: every quarter turn is the same.
+  EXPECT_EQ(bin_of(3 * M_PI / 4, 4, true), 1);
+  EXPECT_EQ(bin_of(M_PI / 2, 4, true), 0);
+  // No symmetry, or raw labels: the oracle's bin.
+  EXPECT_EQ(bin_of(M_PI / 4 + M_PI, 1, true), 5);
+  EXPECT_EQ(bin_of(M_PI / 4 + M_PI, 2, false), 5);
+  // The kinds: every shipped kind turns onto itself by a half turn.
+  Object o;
+  o.kind = ObjectKind::Cuboid;
+  o.size = {0.06, 0.03, 0.04};
+  EXPECT_EQ(rotational_symmetry(o), 2);
+  o.size = {0.05, 0.05, 0.04};
+  EXPECT_EQ(rotational_symmetry(o), 4);
+  o.kind = ObjectKind::Ramp;
+  EXPECT_EQ(rotational_symmetry(o), 2);
+  o.kind = ObjectKind::Prism;
+  EXPECT_EQ(rotational_symmetry(o), 2);
+}
+
+TEST(Learning, CheckpointRecordsTheTrainingSettings) {
+  const std::string dir = temp_dir("settings");
+  const DemoDataset ds = one_demo_dataset(dir + "/toy");
+  TrainConfig tc = tiny_train_config(3, 1);
+  tc.augmentation.kind = AugmentKind::Uniform;
+  tc.augmentation.max_shift_px = 7;
+  tc.canonical_bins = false;
+  tc.policy.init = WeightInit::Torch;
+  Trainer(tc, ds, dir + "/run").run();
+  // A run folder is accepted wherever a checkpoint file is.
+  const Checkpoint c = load_checkpoint(dir + "/run");
+  EXPECT_EQ(c.config.augmentation.kind, AugmentKind::Uniform);
+  EXPECT_EQ(c.config.augmentation.max_shift_px, 7);
+  EXPECT_FALSE(c.config.canonical_bins);
+  EXPECT_EQ(c.config.policy.init, WeightInit::Torch);
+  EXPECT_EQ(transport_logit_scale(c.config.policy), 1.0);
+  // The defaults: Ravens augmentation, canonical labels, Glorot with the scaled logits.
+  Trainer(tiny_train_config(3, 1), ds, dir + "/run2").run();
+  const Checkpoint d = load_checkpoint_header(dir + "/run2");
+  EXPECT_EQ(d.config.augmentation.kind, AugmentKind::Ravens);
+  EXPECT_NEAR(d.config.augmentation.rotation_sigma, M_PI / 3, 1e-12);
+  EXPECT_TRUE(d.config.canonical_bins);
+  EXPECT_EQ(d.config.policy.init, WeightInit::Glorot);
+  EXPECT_NEAR(transport_logit_scale(d.config.policy), 1 / std::sqrt(3.0 * 16 * 16), 1e-12);
+  // A header from before these settings reads as what those runs did.
+  nlohmann::json old = {{"net", "tiny"},  {"correlation", "fft"}, {"rotations", 8},
+                        {"crop", 16},     {"downsample", 1},      {"learning_rate", 1e-4},
+                        {"seed", 0u}};
+  const PolicyConfig pc = policy_config_from_json(old, "old.inkckpt");
+  EXPECT_EQ(pc.init, WeightInit::Torch);
+  EXPECT_EQ(transport_logit_scale(pc), 1.0);
+  old["init"] = "he";
+  try {
+    policy_config_from_json(old, "old.inkckpt");
+    FAIL() << "accepted init he";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("old.inkckpt:policy.init"), std::string::npos);
+  }
+}
+
+TEST(Learning, TransportLossStartsInRangeAndFallsAtThePaperRate) {
+  // Glorot weights with the 1 / sqrt(crop^2 d) logit scale: the first loss is near a uniform
+  // guess (log of H x W x k), every loss is finite, and the paper's lr 1e-4 brings it down.
+  Policy p(tiny_config(7));
+  const LearnImage im = make_learn_image(toy_map(0.12, 0.20));
+  const PlaceLabel label{im.pixel_of(0.12, 0.20), im.pixel_of(0.30, 0.10), 3};
+  const double uniform = std::log(8.0 * im.cols * im.rows);
+  std::vector<double> losses;
+  for (int i = 0; i < 60; ++i) losses.push_back(p.train_transport(im, label));
+  std::printf("transport loss %.3f -> %.3f (uniform %.3f)\n", losses.front(), losses.back(),
+              uniform);
+  EXPECT_NEAR(losses.front(), uniform, 1.0);
+  for (double l : losses) ASSERT_TRUE(std::isfinite(l));
+  EXPECT_LT(losses.back(), losses.front() - 2.0);
 }
 
 TEST(Learning, GraspYawFollowsTheLongAxis) {
@@ -372,6 +518,31 @@ TEST(Learning, OracleAgentSolvesTestEpisodesAndRandomDoesWorse) {
   EXPECT_GT(oracle.mean, 0.9);
   const EvalReport random = evaluate(env, "remove-obstacle", 2, 0, random_agent(1), "random");
   EXPECT_LT(random.mean, oracle.mean);
+  // Per episode: both circuits drawn, and every step's choice beside the oracle's.
+  EXPECT_DOUBLE_EQ(oracle.success_rate, 1.0);
+  for (const auto& e : oracle.episodes) {
+    EXPECT_TRUE(e.success);
+    ASSERT_EQ(static_cast<int>(e.step_log.size()), e.steps);
+    const EvalStep& st = e.step_log[0];
+    EXPECT_TRUE(st.has_oracle);
+    EXPECT_EQ(st.action.place.x, st.oracle.place.x);
+    EXPECT_EQ(st.pick, PrimitiveStatus::Ok);
+    EXPECT_EQ(st.pick_col, static_cast<int>(std::floor(st.action.pick.x / 0.0025)));
+  }
+  const nlohmann::json j = oracle.to_json();
+  EXPECT_EQ(j["success_rate"], 1.0);
+  EXPECT_TRUE(j["per_episode"][0]["step_log"][0].contains("oracle"));
+  EXPECT_EQ(j["per_episode"][0]["step_log"][0]["pick_status"], "ok");
+  // The no-op on the same seeds: the obstacle stays on B's way, one circuit only.
+  const EvalReport noop = evaluate_noop("remove-obstacle", 2, 0);
+  ASSERT_EQ(noop.episodes.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(noop.episodes[i].seed, oracle.episodes[i].seed);
+    EXPECT_FALSE(noop.episodes[i].success);
+    EXPECT_LT(noop.episodes[i].reward, 0.6);
+  }
+  EXPECT_DOUBLE_EQ(noop.success_rate, 0.0);
+  EXPECT_LT(noop.mean, oracle.mean - 0.3);
 }
 
 TEST(Learning, IterationCallbackAndLossLogMatchTheTrainer) {
@@ -481,35 +652,57 @@ TEST(Learning, PaperTableReadsBackWithThePaperNumbers) {
   o.demos = {1, 10};
   std::filesystem::create_directories(dir + "/cells");
   write_file_atomic(dir + "/cells/remove-obstacles_n1.json",
-                    R"({"mean_reward": 0.8, "std_error": 0.05, "episodes": 10})");
+                    R"({"mean_reward": 0.8, "std_error": 0.05, "episodes": 50,
+                        "success_rate": 0.6})");
   write_file_atomic(dir + "/cells/remove-obstacles_oracle.json",
-                    R"({"mean_reward": 1.0, "std_error": 0.0, "episodes": 10})");
+                    R"({"mean_reward": 1.0, "std_error": 0.0, "episodes": 50, "success_rate": 1})");
+  write_file_atomic(dir + "/cells/remove-obstacles_noop.json",
+                    R"({"mean_reward": 0.5, "std_error": 0.0, "episodes": 50, "success_rate": 0})");
   write_paper_table(o);
   const std::vector<TableRow> rows = read_paper_table(dir);
-  ASSERT_EQ(rows.size(), 2u);  // n=10 and random have no cell yet
+  ASSERT_EQ(rows.size(), 3u);  // n=10 and random have no cell yet
   EXPECT_EQ(rows[0].task, "remove-obstacles");
   EXPECT_EQ(rows[0].row, "learned");
   EXPECT_EQ(rows[0].demos, 1);
   EXPECT_DOUBLE_EQ(rows[0].mean_reward, 0.8);
   EXPECT_DOUBLE_EQ(rows[0].std_error, 0.05);
-  EXPECT_EQ(rows[0].episodes, 10);
+  EXPECT_EQ(rows[0].episodes, 50);
   EXPECT_DOUBLE_EQ(rows[0].paper, paper_reward("remove-obstacles", 1));
+  EXPECT_NEAR(rows[0].success_rate, 0.6, 1e-9);
+  EXPECT_NEAR(rows[0].gain, (0.8 - 0.5) / (1.0 - 0.5), 1e-6);  // normalised gain
   EXPECT_EQ(rows[1].row, "oracle");
   EXPECT_EQ(rows[1].demos, 0);
   EXPECT_LT(rows[1].paper, 0);
+  EXPECT_EQ(rows[2].row, "noop");
+  EXPECT_NEAR(rows[2].success_rate, 0.0, 1e-9);
+  const std::string md = read_file(dir + "/table.md", 1 << 20);
+  EXPECT_NE(md.find("| remove-obstacles | learned (quick) | 0.80 +- 0.05 (0.94) s 60% g 0.60 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| remove-obstacles | noop | 0.50 +- 0.00 s 0% |"), std::string::npos) << md;
+  // A table.csv of the earlier layout (no success rate, no gain) still reads.
+  const std::string older = temp_dir("table_old");
+  write_file_atomic(older + "/table.csv",
+                    "task,row,demos,mean_reward,std_error,episodes,paper\n"
+                    "remove-obstacle,learned,1,1,0,10,1\nremove-obstacle,random,,0.5,0,10,\n");
+  const std::vector<TableRow> old_rows = read_paper_table(older);
+  ASSERT_EQ(old_rows.size(), 2u);
+  EXPECT_LT(old_rows[0].success_rate, 0);
+  EXPECT_TRUE(std::isnan(old_rows[0].gain));
   // The quick cells are never shown (or skipped as done) under the paper profile's name.
   TableOptions paper = o;
   paper.profile = learning_profile("paper");
   try {
     write_paper_table(paper);
-    FAIL() << "a 10-episode cell passed as a paper one";
+    FAIL() << "a 50-episode cell passed as a paper one";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("remove-obstacles_n1.json:episodes: made with 10 test"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "_oracle.json:episodes: made with 50 test episodes, this table asks for 100"),
               std::string::npos)
         << e.what();
   }
   write_file_atomic(dir + "/cells/remove-obstacles_n10.json",
-                    R"({"mean_reward": 0.9, "std_error": 0.05, "episodes": 10, "iterations": 400,
+                    R"({"mean_reward": 0.9, "std_error": 0.05, "episodes": 50, "iterations": 400,
                         "profile": "paper"})");
   EXPECT_THROW(write_paper_table(o), Error);  // a cell labelled paper in a quick table
   write_file_atomic(dir + "/table.csv",

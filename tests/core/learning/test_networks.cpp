@@ -2,6 +2,7 @@
 // agree, rotation bins turn the right way.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -72,6 +73,60 @@ TEST(Networks, PolicyHeatmapsCoverTheImageWithoutSquarePadding) {
   for (float v : h.p) sum += v;
   EXPECT_NEAR(sum, 1.0, 1e-4);
   EXPECT_EQ(p.place_logits(im, {5, 7}).size(), 8u * 36 * 20);
+}
+
+/// Standard deviation of a - b (centred) relative to the standard deviation of a: how much
+/// of the output's spread comes from the input rather than the weights and biases alone.
+double input_share(const std::vector<float>& a, const std::vector<float>& b) {
+  double ma = 0, mb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) ma += a[i], mb += b[i];
+  ma /= a.size(), mb /= b.size();
+  double va = 0, vd = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    va += (a[i] - ma) * (a[i] - ma);
+    const double d = (a[i] - ma) - (b[i] - mb);
+    vd += d * d;
+  }
+  return std::sqrt(vd / std::max(va, 1e-30));
+}
+
+std::vector<float> log_of(const Heatmap& h) {
+  std::vector<float> l(h.p.size());
+  for (std::size_t i = 0; i < l.size(); ++i) l[i] = std::log(std::max(h.p[i], 1e-30f));
+  return l;
+}
+
+TEST(Networks, GlorotOutputsRespondToTheInputAtInitialisation) {
+  // Two unrelated observations must give different logits at initialisation: with Glorot
+  // weights the difference is of the order of the spread itself for the attention (0.7-1.1
+  // measured) and a large part of it for the transport (0.3-0.6), for the paper's ResNet43_8s
+  // and the light net.
+  // LibTorch's default initialisation, measured the same way, gives the attention an input
+  // share of about 0.005 (its output is the biases' pattern whatever the image).
+  const LearnImage a = noise_image(64, 48, 21), b = noise_image(64, 48, 22);
+  for (NetSize size : {NetSize::ResNet43, NetSize::Light}) {
+    double glorot_attention = 0;
+    for (WeightInit init : {WeightInit::Glorot, WeightInit::Torch}) {
+      PolicyConfig c;
+      c.net = size;
+      c.crop = 32;
+      c.seed = 5;
+      c.threads = 2;
+      c.init = init;
+      const Policy p(c);
+      const double att = input_share(log_of(p.pick_heatmap(a)), log_of(p.pick_heatmap(b)));
+      const double tra = input_share(p.place_logits(a, {30, 20}), p.place_logits(b, {30, 20}));
+      std::printf("%s, %s init: input share of the spread: attention %.3f, transport %.3f\n",
+                  to_string(size), to_string(init), att, tra);
+      if (init == WeightInit::Glorot) {
+        glorot_attention = att;
+        EXPECT_GT(att, 0.5) << to_string(size);
+        EXPECT_GT(tra, 0.2) << to_string(size);
+      } else {
+        EXPECT_GT(glorot_attention, 10 * att) << to_string(size);
+      }
+    }
+  }
 }
 
 TEST(Networks, FftAndValidCorrelationGiveTheSameLogits) {
