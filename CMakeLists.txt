@@ -24,6 +24,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 
+include(GNUInstallDirs)
 add_subdirectory(core)
 if(NOT INK_CORE_ONLY)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets SerialPort Concurrent
@@ -51,6 +52,37 @@ if(INK_BUILD_TESTS)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT})
   endfunction()
   add_subdirectory(tests)
+endif()
+
+# Install: bin/inkstudio and bin/inkctl (app/), share/inkstudio/{robots,scenes,docs}
+# (found relative to the executables: core/util/resources.h), the desktop entry, icon and
+# AppStream metainfo, the licence. `cpack -G DEB` in the build folder makes a Debian package.
+if(NOT INK_CORE_ONLY)
+  set(ink_share ${CMAKE_INSTALL_DATADIR}/inkstudio)
+  install(DIRECTORY resources/robots DESTINATION ${ink_share})
+  install(DIRECTORY scenes docs DESTINATION ${ink_share})
+  install(FILES resources/desktop/io.github.inkstudio.InkStudio.desktop
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
+  install(FILES resources/desktop/io.github.inkstudio.InkStudio.svg
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
+  install(FILES resources/desktop/io.github.inkstudio.InkStudio.metainfo.xml
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
+  install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/inkstudio)
+
+  set(CPACK_GENERATOR DEB)
+  set(CPACK_PACKAGE_NAME inkstudio)
+  set(CPACK_PACKAGE_VENDOR "The InkStudio developers")
+  set(CPACK_PACKAGE_CONTACT "The InkStudio developers <inkstudio@localhost>")
+  set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+      "robot workspace rearrangement and conductive-ink circuit drawing")
+  set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
+      "Desktop app (inkstudio) and CLI (inkctl): scene authoring, 3D ink path planning,\n Bullet simulation, Transporter policies, plan approval and GRBL streaming.")
+  set(CPACK_DEBIAN_PACKAGE_SECTION science)
+  set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+  set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # Depends: the Debian runtime packages it links
+  set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+  set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
+  include(CPack)
 endif()
 
 message(STATUS "InkStudio: core only=${INK_CORE_ONLY} tests=${INK_BUILD_TESTS} "

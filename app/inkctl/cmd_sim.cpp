@@ -209,6 +209,7 @@ int cmd_sim(int argc, char** argv) {
       if (r.done) reward = r.reward;
     }
     summary["reward"] = reward;
+    summary["urdf"] = opt.urdf.empty() ? ink::Environment::default_urdf() : opt.urdf;
     summary["steps_taken"] = env.steps_taken();
     summary["episode_steps"] = env.episode_steps();
     std::printf("reward %.4f after %d of %d steps\n", reward, env.steps_taken(),

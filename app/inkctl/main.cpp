@@ -6,6 +6,7 @@
 
 #include "app/inkctl/commands.h"
 #include "core/util/log.h"
+#include "core/util/version.h"
 
 namespace {
 
@@ -35,7 +36,8 @@ const Command kCommands[] = {
 
 void usage(std::FILE* out) {
   std::fprintf(out,
-               "usage: inkctl <command> [options]   (inkctl <command> --help for details)\n\n"
+               "usage: inkctl <command> [options]   (inkctl <command> --help for details)\n"
+               "       inkctl --version\n\n"
                "commands:\n");
   for (const auto& c : kCommands) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
   std::fprintf(out,
@@ -52,6 +54,10 @@ int main(int argc, char** argv) {
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     usage(argc < 2 ? stderr : stdout);
     return argc < 2 ? inkctl::kUsage : inkctl::kOk;
+  }
+  if (!std::strcmp(argv[1], "--version")) {
+    std::printf("inkctl %s\n", ink::version_string().c_str());
+    return inkctl::kOk;
   }
   for (const auto& c : kCommands)
     if (!std::strcmp(argv[1], c.name)) {

@@ -17,19 +17,16 @@
 #include "widgets/simulation_panel.h"
 
 #include "app/inkstudio/main_window.h"
+#include "core/util/resources.h"
+#include "core/util/version.h"
 
 namespace {
 
-/// The shipped default scene: $INK_SCENE_DIR, ./scenes, next to the executable's source tree.
+/// The shipped default scene (core/util/resources.h: $INK_SCENE_DIR, the installed
+/// share/inkstudio/scenes, the source tree's scenes/).
 QString defaultScene() {
-  QStringList dirs;
-  if (qEnvironmentVariableIsSet("INK_SCENE_DIR")) dirs << qEnvironmentVariable("INK_SCENE_DIR");
-  dirs << "scenes" << QStringLiteral(INK_SOURCE_DIR) + "/scenes";
-  for (const QString& d : dirs) {
-    const QString p = d + "/real-world-all-in-one.json";
-    if (QFileInfo::exists(p)) return QFileInfo(p).absoluteFilePath();
-  }
-  return {};
+  const QString p = QString::fromStdString(ink::scene_dir()) + "/real-world-all-in-one.json";
+  return QFileInfo::exists(p) ? QFileInfo(p).absoluteFilePath() : QString();
 }
 
 }  // namespace
@@ -45,7 +42,8 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   QApplication::setOrganizationName("InkStudio");
   QApplication::setApplicationName("inkstudio");
-  QApplication::setApplicationVersion("0.1");
+  QApplication::setApplicationVersion(QString::fromStdString(ink::version_string()));
+  QGuiApplication::setDesktopFileName("io.github.inkstudio.InkStudio");
   QCommandLineParser cli;
   cli.setApplicationDescription(
       "InkStudio: author robot workspaces, watch the ink circuits re-plan live, debug what the\n"

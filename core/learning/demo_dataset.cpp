@@ -12,6 +12,7 @@
 #include "core/learning/binary_file.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/version.h"
 
 namespace ink {
 namespace {
@@ -38,7 +39,7 @@ Pose2 pose_from(const nlohmann::json& j, const std::string& file, const std::str
 }
 
 const std::set<std::string> kKnown = {"format", "version",   "task", "seed",
-                                      "reward", "threshold", "steps"};
+                                      "reward", "threshold", "steps", "inkstudio"};
 
 }  // namespace
 
@@ -61,6 +62,7 @@ void save_demo(const std::string& path, const DemoEpisode& d) {
   h["seed"] = d.seed;
   h["reward"] = d.reward;
   h["threshold"] = d.threshold;
+  h["inkstudio"] = version_json();  // the build that recorded it
   h["steps"] = nlohmann::json::array();
   std::string raw;
   for (const DemoStep& s : d.steps) {

@@ -7,6 +7,7 @@
 #include "core/planning/episode.h"
 #include "core/scene/task_generator.h"
 #include "core/util/error.h"
+#include "core/util/version.h"
 
 namespace ink {
 
@@ -60,6 +61,7 @@ nlohmann::json EvalReport::to_json() const {
   nlohmann::json j;
   j["task"] = task;
   j["agent"] = agent;
+  j["inkstudio"] = version_json();
   j["mean_reward"] = mean;
   j["std_error"] = std_error;
   j["success_rate"] = success_rate;

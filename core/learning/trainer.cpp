@@ -18,6 +18,7 @@
 #include "core/util/atomic_file.h"
 #include "core/util/csv_file.h"
 #include "core/util/error.h"
+#include "core/util/version.h"
 
 namespace ink {
 namespace {
@@ -30,7 +31,7 @@ using binfile::put;
 const std::set<std::string> kKnown = {
     "format", "version", "iteration", "iterations",    "rng_state", "seed",   "augment",
     "augmentation", "labels", "checkpoint_every", "policy", "demos", "profile", "task",
-    "weights_crc32"};
+    "weights_crc32", "inkstudio"};
 
 nlohmann::json augmentation_json(const Augmentation& a) {
   return {{"kind", to_string(a.kind)},
@@ -200,6 +201,7 @@ void save_checkpoint(const std::string& path, const Checkpoint& c) {
   h["demos"] = c.demos;
   if (!c.task.empty()) h["task"] = c.task;
   h["weights_crc32"] = weights_crc(c.weights);
+  h["inkstudio"] = version_json();  // the build that wrote it
   std::string out = binfile::begin(kMagic, kCheckpointFormatVersion, h);
   put<std::uint64_t>(&out, c.weights.size());
   out += c.weights;

@@ -1,3 +1,4 @@
+#include "core/util/version.h"
 #include "core/program/plan_io.h"
 
 #include <cmath>
@@ -234,7 +235,7 @@ DrawingPlan parse_plan(const std::string& text, const std::string& file) {
     plan.approval.extra = Reader::extras(*ap, {"hash", "by", "at"});
   }
   plan.extra = Reader::extras(root, {"format", "version", "name", "travel_height", "approach_speed",
-                                     "scene", "steps", "approval"});
+                                     "scene", "steps", "approval", "inkstudio"});
   return plan;
 }
 
@@ -243,7 +244,10 @@ DrawingPlan load_plan(const std::string& path) {
 }
 
 std::string serialize_plan(const DrawingPlan& plan) {
-  return to_json(plan, true).dump(2) + "\n";
+  ojson root = to_json(plan, true);
+  // The build that wrote the file: not part of the plan (nor of its hash).
+  root["inkstudio"] = version_json();
+  return root.dump(2) + "\n";
 }
 
 void save_plan(const DrawingPlan& plan, const std::string& path) {

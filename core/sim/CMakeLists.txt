@@ -23,4 +23,3 @@ target_link_libraries(ink_sim
   PUBLIC ink_planning ink_perception ink_terrain ink_scene ink_util Eigen3::Eigen
   PRIVATE ${urdfdom_LIBRARIES} ${orocos_kdl_LIBRARIES} assimp::assimp console_bridge
           ${BULLET_LIBRARIES} nlohmann_json::nlohmann_json)
-target_compile_definitions(ink_sim PRIVATE INK_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")

@@ -7,16 +7,12 @@
 #include "core/planning/episode.h"
 #include "core/scene/task_generator.h"
 #include "core/terrain/terrain.h"
-
-#ifndef INK_RESOURCE_DIR
-#define INK_RESOURCE_DIR "resources"
-#endif
+#include "core/util/resources.h"
 
 namespace ink {
 
 std::string Environment::default_urdf() {
-  const char* dir = std::getenv("INK_RESOURCE_DIR");
-  return std::string(dir && *dir ? dir : INK_RESOURCE_DIR) + "/robots/j2n6s200/j2n6s200.urdf";
+  return resource_dir() + "/robots/j2n6s200/j2n6s200.urdf";
 }
 
 Environment::Environment(EnvironmentOptions options) : options_(std::move(options)) {

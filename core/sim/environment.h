@@ -88,8 +88,8 @@ class Environment {
   bool oracle_action(Action* action) const;
   /// Observes the current world (with the arm when EnvironmentOptions::observe_with_arm).
   Observation observe() const;
-  /// The bundled robot URDF: $INK_RESOURCE_DIR/robots/j2n6s200/j2n6s200.urdf, where the
-  /// environment variable defaults to the source tree's resources/ folder.
+  /// The bundled robot URDF: resource_dir()/robots/j2n6s200/j2n6s200.urdf ($INK_RESOURCE_DIR,
+  /// else the installed share/inkstudio, else the source tree's resources/; core/util/resources.h).
   static std::string default_urdf();
 
  private:
