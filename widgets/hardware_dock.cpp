@@ -38,6 +38,7 @@
 #include "core/program/plan_io.h"
 #include "core/program/plan_validation.h"
 #include "core/util/error.h"
+#include "core/util/resources.h"
 #include "hw/grbl_channel.h"
 #include "hw/grbl_reply.h"
 #include "hw/pty_emulator.h"
@@ -489,7 +490,7 @@ HardwareDock::HardwareDock(QWidget* parent) : QDockWidget(tr("Hardware"), parent
   qRegisterMetaType<ink::hw::StreamReport>();
   qRegisterMetaType<ink::MachineProgram>();
   qRegisterMetaType<ink::hw::StreamerOptions>();
-  log_dir_ = QDir::tempPath() + "/inkstudio-sessions";
+  log_dir_ = QString::fromStdString(ink::session_log_dir());
   streamer_options_.arm.banner_prefix.clear();
   ui_[0] = std::make_unique<DeviceUi>();
   ui_[1] = std::make_unique<DeviceUi>();

@@ -4,9 +4,9 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
-#include <filesystem>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <ctime>
 #include <memory>
 #include <string>
@@ -18,6 +18,9 @@
 #include "core/program/gcode_writer.h"
 #include "core/program/plan_io.h"
 #include "core/program/plan_validation.h"
+#include "core/program/program_export.h"
+#include "core/util/atomic_file.h"
+#include "core/util/resources.h"
 #include "hw/program_streamer.h"
 #include "hw/pty_emulator.h"
 
@@ -207,7 +210,8 @@ int cmd_send(int argc, char** argv) {
         "  --resume-prompt       after a fault ask on stdin whether to resume at once\n"
         "  --unlock              a controller found in alarm (after a fault, E-STOP or Ctrl-C) is\n"
         "                        cleared with $X without asking (else: asked on a terminal)\n"
-        "  --log FILE            session log (default: PLAN.session-<UTC time>.log)\n"
+        "  --log FILE            session log (default: STATE/sessions/PLAN.session-<UTC>.log,\n"
+        "                        STATE = $XDG_STATE_HOME/inkstudio or ~/.local/state/inkstudio)\n"
         "  --ack-timeout MS      fault when a device stays silent this long (default 5000)\n"
         "  --banner-timeout MS   wait for the startup banner (default 2500)\n"
         "  --print               print the program, its hashes and the approval, run send's\n"
@@ -323,18 +327,13 @@ int cmd_send(int argc, char** argv) {
     }
     return kOk;
   }
-  if (approve.empty()) approve = plan.approval.hash;
-  if (approve.empty()) {
-    std::fprintf(stderr, "%s: refusing: the plan is not approved (hash %s)\n", plan_path.c_str(),
-                 hash.c_str());
+  // The one send gate (approval, validation) that export and the app use too.
+  const ink::SendGate gate = ink::sendable(plan, po, approve);
+  if (!gate.ok()) {
+    if (gate.status != ink::SendGate::Status::Invalid)  // the issues are printed above
+      std::fprintf(stderr, "%s: %s\n", plan_path.c_str(), gate.message.c_str());
     return kFailed;
   }
-  if (approve != hash) {
-    std::fprintf(stderr, "%s: refusing: the plan changed since approval (approved %s, now %s)\n",
-                 plan_path.c_str(), approve.c_str(), hash.c_str());
-    return kFailed;
-  }
-  if (!issues.empty()) return kFailed;
   const ink::MachineProgram prog = ink::make_program(plan, po);
   if (from < 0 || from > static_cast<long>(prog.lines.size())) {
     std::fprintf(stderr, "inkctl send: --from %ld is outside the program (0..%zu)\n", from,
@@ -349,8 +348,12 @@ int cmd_send(int argc, char** argv) {
     char stamp[32];
     const std::time_t t = std::time(nullptr);
     std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", std::gmtime(&t));
-    log_path = plan_path + ".session-" + stamp + ".log";
+    std::error_code ec;
+    std::filesystem::create_directories(ink::session_log_dir(), ec);
+    log_path = ink::session_log_dir() + "/" + std::filesystem::path(plan_path).stem().string() +
+               ".session-" + stamp + ".log";
   }
+  std::fprintf(stderr, "inkctl send: session log %s\n", log_path.c_str());
   std::string err;
   auto arm = open_port(arm_port, &err);
   std::unique_ptr<QSerialPort> pump;
@@ -407,7 +410,7 @@ int cmd_send(int argc, char** argv) {
     std::signal(SIGINT, on_interrupt);
     std::signal(SIGTERM, on_interrupt);
     for (;;) {
-      const ink::hw::StreamReport r = streamer.run(prog, approve, from);
+      const ink::hw::StreamReport r = streamer.run(prog, gate.approved, from);
       std::fprintf(stderr, "inkctl send: %s after %ld lines in %.2f s; session log %s\n",
                    ink::hw::to_string(r.status), r.lines_sent, r.seconds, log_path.c_str());
       if (r.status == ink::hw::StreamStatus::Done) return kOk;
@@ -446,6 +449,90 @@ int cmd_send(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", e.what());
     return kInputError;
   }
+}
+
+int cmd_export(int argc, char** argv) {
+  if (wants_help(argc, argv) || argc < 2) {
+    std::fprintf(
+        argc < 2 ? stderr : stdout,
+        "usage: inkctl export PLAN.json --out FILE.nc [--rig grbl|arm] [--approve-hash H]\n"
+        "Writes an approved plan's program as G-code for another sender. --rig grbl (default):\n"
+        "one stock-GRBL program, the pump on the spindle (M3 S / M5); only a drawing-only plan\n"
+        "(stock GRBL has no gripper). --rig arm: the arm and the pump programs of any plan in\n"
+        "the bridge dialect, as FILE.arm.nc and FILE.pump.nc. Each file starts with ( )\n"
+        "comments naming InkStudio's version, the plan and program hashes and the approval;\n"
+        "every line is one GRBL 1.1 accepts. Refuses an unapproved, changed or invalid plan\n"
+        "like send. InkStudio's own sender adds what a stock sender lacks: resume from the\n"
+        "last executed line, the pump interlock and E-STOP (docs/hardware.md).\n"
+        "exit: 0 written, 1 refused, 2 usage, 3 plan file unreadable or cannot write\n");
+    return argc < 2 ? kUsage : kOk;
+  }
+  std::string plan_path, out, rig = "grbl", approve;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    std::string v;
+    const std::size_t eq = a.find('=');
+    const std::string key = a.rfind("--", 0) == 0 && eq != std::string::npos ? a.substr(0, eq) : a;
+    if (key == "--out" || key == "--rig" || key == "--approve-hash") {
+      if (eq != std::string::npos) {
+        v = a.substr(eq + 1);
+      } else if (i + 1 < argc) {
+        v = argv[++i];
+      } else {
+        std::fprintf(stderr, "inkctl export: %s needs a value\n", key.c_str());
+        return kUsage;
+      }
+      (key == "--out" ? out : key == "--rig" ? rig : approve) = v;
+    } else if (a.rfind("--", 0) != 0 && plan_path.empty()) {
+      plan_path = a;
+    } else {
+      std::fprintf(stderr, "inkctl export: unexpected argument %s (see --help)\n", a.c_str());
+      return kUsage;
+    }
+  }
+  if (plan_path.empty() || out.empty()) {
+    std::fprintf(stderr, "inkctl export: PLAN.json and --out are required\n");
+    return kUsage;
+  }
+  if (rig != "grbl" && rig != "arm") {
+    std::fprintf(stderr, "inkctl export: --rig: expected one of grbl, arm\n");
+    return kUsage;
+  }
+  ink::DrawingPlan plan;
+  try {
+    plan = ink::load_plan(plan_path);
+  } catch (const ink::Error& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kInputError;
+  }
+  ink::ProgramOptions po;
+  po.rig = rig == "grbl" ? ink::RigProfile::Grbl : ink::RigProfile::ArmAndPump;
+  const ink::SendGate gate = ink::sendable(plan, po, approve);
+  if (!gate.ok()) {
+    for (const auto& is : gate.issues)
+      std::fprintf(stderr, "%s\n", ink::Error::compose(plan_path, is.field, is.reason).c_str());
+    std::fprintf(stderr, "%s: %s\n", plan_path.c_str(), gate.message.c_str());
+    return kFailed;
+  }
+  try {
+    const auto files = ink::export_program(plan, po, approve);
+    const std::filesystem::path o(out);
+    for (const ink::ExportedFile& f : files) {
+      const std::string path =
+          f.suffix.empty() ? out
+                           : (o.parent_path() / (o.stem().string() + f.suffix + o.extension().string()))
+                                 .string();
+      ink::write_file_atomic(path, f.text);
+      std::size_t lines = 0;
+      for (char c : f.text) lines += c == '\n';
+      std::printf("%s: %zu lines (%s)\n", path.c_str(), lines,
+                  rig == "grbl" ? "stock GRBL" : ink::to_string(f.device));
+    }
+  } catch (const ink::Error& e) {
+    std::fprintf(stderr, "%s\n", ink::Error::compose(plan_path, e.field(), e.reason()).c_str());
+    return e.field() == "approval" ? kFailed : kInputError;
+  }
+  return kOk;
 }
 
 }  // namespace inkctl

@@ -25,6 +25,7 @@ int cmd_eval(int argc, char** argv);
 int cmd_table(int argc, char** argv);
 int cmd_emulate(int argc, char** argv);
 int cmd_send(int argc, char** argv);
+int cmd_export(int argc, char** argv);
 /// inkctl program: a drawing plan from a scene and its actions (core/program/plan_builder.h).
 int cmd_program(int argc, char** argv);
 /// inkctl approve: record the operator's approval (name, time, hash) in a plan file.

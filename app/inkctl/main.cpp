@@ -32,6 +32,8 @@ const Command kCommands[] = {
     {"table", "the paper's results table: demos, training, evaluation", inkctl::cmd_table},
     {"emulate", "play a GRBL device (arm, pump, grbl) on a pseudo-terminal", inkctl::cmd_emulate},
     {"send", "stream an approved plan to the arm and the pump", inkctl::cmd_send},
+    {"export", "an approved plan's program as G-code files for other senders",
+     inkctl::cmd_export},
 };
 
 void usage(std::FILE* out) {

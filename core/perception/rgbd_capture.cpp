@@ -11,6 +11,7 @@
 
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/json_text.h"
 
 namespace ink {
 namespace fs = std::filesystem;
@@ -39,11 +40,9 @@ std::string camera_to_json(const Camera& cam, double depth_scale) {
 
 Camera camera_from_json(const std::string& text, const std::string& file, double* depth_scale) {
   json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw Error(file, "", std::string("not JSON: ") + e.what());
-  }
+  // The project's JSON checks (clean UTF-8 to the last byte, reasons in our words).
+  const std::string bad = parse_json_text(text, &j);
+  if (!bad.empty()) throw Error(file, "", bad);
   if (!j.is_object()) throw Error(file, "", "expected a JSON object");
   if (j.value("format", std::string()) != "inkstudio-camera")
     throw Error(file, "format", "expected \"inkstudio-camera\"");

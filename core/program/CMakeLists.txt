@@ -8,6 +8,7 @@ add_library(ink_program
   gcode_writer.cpp
   plan_validation.cpp
   plan_builder.cpp
+  program_export.cpp
 )
 add_library(ink::program ALIAS ink_program)
 target_include_directories(ink_program PUBLIC ${PROJECT_SOURCE_DIR})

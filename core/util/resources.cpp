@@ -46,6 +46,16 @@ std::string scene_dir() {
   return std::string(INK_SOURCE_DIR) + "/scenes";
 }
 
+std::string state_dir() {
+  if (std::string x = env("XDG_STATE_HOME"); !x.empty()) return x + "/inkstudio";
+  if (std::string h = env("HOME"); !h.empty()) return h + "/.local/state/inkstudio";
+  return (fs::temp_directory_path() / "inkstudio-state").string();  // no home at all
+}
+
+std::string session_log_dir() {
+  return state_dir() + "/sessions";
+}
+
 std::string doc_dir() {
   if (std::string i = installed("docs"); !i.empty()) return i;
   return std::string(INK_SOURCE_DIR) + "/docs";

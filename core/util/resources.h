@@ -17,6 +17,12 @@ std::string scene_dir();
 /// The documentation: <exe>/../share/inkstudio/docs when it exists, else the source tree's
 /// docs/.
 std::string doc_dir();
+/// The user's state folder for InkStudio: $XDG_STATE_HOME/inkstudio, else
+/// $HOME/.local/state/inkstudio (not created here).
+std::string state_dir();
+/// Where session logs go by default: state_dir()/sessions (kept across reboots, unlike a
+/// temporary folder).
+std::string session_log_dir();
 /// The folder of the running executable ("" if unknown).
 std::string executable_dir();
 

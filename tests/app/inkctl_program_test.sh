@@ -66,4 +66,26 @@ printf '[]' >"$tmp/empty.json"
 "$INKCTL" program "$rw" --actions "$tmp/empty.json" --out "$tmp/e.json" >"$tmp/out" 2>"$tmp/err"
 check "blocked circuit exits 1" 1 $?
 contains "blocked circuit is named" "$tmp/out" ": no path"
+
+# Export: an approved drawing-only plan as one stock-GRBL file = the lines send --rig grbl sends.
+printf '{"actions": []}' >"$tmp/noact.json"
+"$INKCTL" program "$SRC/scenes/bridge-forbidden-zone.json" --actions "$tmp/noact.json" --out "$tmp/d.json" >/dev/null 2>&1
+"$INKCTL" export "$tmp/d.json" --out "$tmp/d.nc" >"$tmp/out" 2>"$tmp/err"; check "export refuses an unapproved plan" 1 $?
+contains "export says why" "$tmp/err" "refusing: the plan is not approved"
+[ ! -e "$tmp/d.nc" ]; check "nothing exported" 0 $?
+"$INKCTL" approve "$tmp/d.json" --by "Ada (QA)" >/dev/null 2>&1
+"$INKCTL" export "$tmp/d.json" --out "$tmp/d.nc" >"$tmp/out" 2>"$tmp/err"; check "export --rig grbl" 0 $?
+contains "export header names the approval" "$tmp/d.nc" "(approved by Ada _QA_ at "
+tail -n +6 "$tmp/d.nc" >"$tmp/body"
+"$INKCTL" send --plan "$tmp/d.json" --rig grbl --print | grep -v '^;' | sed 's/^arm | //' >"$tmp/sent"
+cmp -s "$tmp/body" "$tmp/sent"; check "exported lines are send's lines" 0 $?
+LC_ALL=C grep -q '[^ -~]' "$tmp/d.nc"; check "no byte outside printable ASCII" 1 $?
+"$INKCTL" export "$rw" --out "$tmp/x.nc" --rig=arm >"$tmp/out" 2>"$tmp/err"; check "export of a scene file" 3 $?
+"$INKCTL" approve "$tmp/rw.json" --by Ada >/dev/null 2>&1
+"$INKCTL" export "$tmp/rw.json" --out "$tmp/rw.nc" --rig=arm >"$tmp/out" 2>"$tmp/err"; check "export --rig=arm" 0 $?
+[ -s "$tmp/rw.arm.nc" ] && [ -s "$tmp/rw.pump.nc" ]; check "arm and pump files" 0 $?
+"$INKCTL" export "$tmp/rw.json" --out "$tmp/rw.nc" >"$tmp/out" 2>"$tmp/err"; check "moves on stock GRBL refused" 1 $?
+contains "no gripper on stock GRBL" "$tmp/err" "stock GRBL has no gripper"
+"$INKCTL" export "$tmp/rw.json" --out "$tmp/rw.nc" --rig plotter >"$tmp/out" 2>"$tmp/err"; check "export bad --rig" 2 $?
+contains "bad --rig message" "$tmp/err" "--rig: expected one of grbl, arm"
 exit $fail

@@ -305,6 +305,20 @@ TEST(Capture, BadCameraJsonNamesTheField) {
     EXPECT_EQ(std::string(e.what()), "cam.json:fx: must be > 0");
   }
   EXPECT_THROW(load_capture("/nonexistent/folder"), Error);
+  // Text that is not JSON, or not clean UTF-8, is said in our words (no library text).
+  auto message = [](const std::string& text) {
+    try {
+      camera_from_json(text, "cam.json", nullptr);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(message("{\"format\": "), "cam.json: parse error: the text ends inside the JSON");
+  const std::string nul = message(std::string("{}\0{\"x\":1}", 10));
+  EXPECT_EQ(nul.rfind("cam.json: ", 0), 0u) << nul;
+  EXPECT_EQ(nul.find("json.exception"), std::string::npos) << nul;
+  EXPECT_NE(nul.find("NUL"), std::string::npos) << nul;
 }
 
 }  // namespace
