@@ -20,6 +20,8 @@
 #include "core/learning/heatmap_image.h"
 #include "core/learning/paper_table.h"
 #include "core/learning/trainer.h"
+#include "core/perception/heightmap_fusion.h"
+#include "core/perception/rgbd_capture.h"
 #include "core/scene/scene_io.h"
 #include "core/sim/environment.h"
 #include "core/util/atomic_file.h"
@@ -334,10 +336,14 @@ nlohmann::json action_json(const ink::Action& a) {
 int cmd_infer(int argc, char** argv) {
   if (wants_help(argc, argv) || argc < 2) {
     std::fprintf(argc < 2 ? stderr : stdout,
-                 "usage: inkctl infer --checkpoint FILE|RUN_DIR (--scene FILE | --demo FILE) --png OUT\n"
+                 "usage: inkctl infer --checkpoint FILE|RUN_DIR\n"
+                 "                    (--scene FILE | --demo FILE | --capture DIR) --png OUT\n"
                  "                    [--actions OUT.json] [--seed S] [--threads T]\n"
                  "Runs the policy on the observation of a scene (rendered and fused like the\n"
-                 "simulation's first observation) or on the first step of a demonstration file.\n"
+                 "simulation's first observation), on the first step of a demonstration file, or\n"
+                 "on a capture folder (real or simulated RGB-D frames with their intrinsics and\n"
+                 "poses, docs/simulation.md), fused into the heightmap over the workspace of\n"
+                 "--scene when given, else the default 0.8 x 0.6 m one.\n"
                  "OUT: pick heatmap over the colormap (argmax marked), the k place heatmaps below\n"
                  "as small multiples (+y up). The action goes to stdout and to --actions in the\n"
                  "`inkctl sim --actions` format.\n"
@@ -346,16 +352,18 @@ int cmd_infer(int argc, char** argv) {
   }
   Args a;
   if (!parse("infer", argc, argv,
-             {"--checkpoint", "--scene", "--demo", "--png", "--actions", "--seed", "--threads"}, {},
-             &a))
+             {"--checkpoint", "--scene", "--demo", "--capture", "--png", "--actions", "--seed",
+              "--threads"},
+             {}, &a))
     return kUsage;
   std::uint64_t seed = 0, threads = static_cast<std::uint64_t>(ink::default_threads());
   if (!number("infer", a, "--seed", &seed) || !number("infer", a, "--threads", &threads))
     return kUsage;
-  if (!a.has("--checkpoint") || !a.has("--png") || a.has("--scene") == a.has("--demo"))
-    return std::fprintf(
-               stderr,
-               "inkctl infer: --checkpoint, --png and one of --scene, --demo are required\n"),
+  const int sources = a.has("--demo") + a.has("--capture") + (a.has("--scene") && !a.has("--capture"));
+  if (!a.has("--checkpoint") || !a.has("--png") || sources != 1)
+    return std::fprintf(stderr,
+                        "inkctl infer: --checkpoint, --png and one of --scene, --demo, --capture "
+                        "are required\n"),
            kUsage;
   return guarded("infer", [&] {
     const ink::Policy policy = ink::load_policy(
@@ -363,6 +371,20 @@ int cmd_infer(int argc, char** argv) {
     ink::FusedHeightmap obs;
     if (a.has("--demo")) {
       obs = ink::load_demo(a.str("--demo")).steps.at(0).observation;
+    } else if (a.has("--capture")) {
+      ink::Workspace ws;
+      if (a.has("--scene")) {
+        try {
+          ws = ink::load_scene(a.str("--scene")).workspace;
+        } catch (const ink::SceneError& e) {
+          for (const auto& is : e.issues())
+            std::fprintf(stderr, "%s:%s: %s\n", a.str("--scene").c_str(), is.field.c_str(),
+                         is.reason.c_str());
+          return static_cast<int>(kInputError);
+        }
+      }
+      const ink::RgbdCapture cap = ink::load_capture(a.str("--capture"));
+      obs = ink::HeightmapFusion(cap.cameras, ws).fuse(cap.images);
     } else {
       ink::Scene scene;
       try {

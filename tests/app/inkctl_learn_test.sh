@@ -50,6 +50,13 @@ contains "the tasks are named" "$tmp/o" "holds demonstrations of several tasks (
 
 "$inkctl" infer --checkpoint "$tmp/r" --demo "$tmp/d/remove-obstacle/episode_0.inkdemo" \
   --png "$tmp/h2.png" >"$tmp/o" 2>&1; check "infer --checkpoint RUN_DIR" 0 $?
+"$inkctl" sim --scene "$SRC/scenes/remove-obstacle.json" --out "$tmp/s" >/dev/null 2>&1
+"$inkctl" infer --checkpoint "$tmp/r" --capture "$tmp/s/step_00/cameras" --png "$tmp/h3.png" \
+  >"$tmp/o" 2>&1; check "infer --capture (a capture folder)" 0 $?
+[ -s "$tmp/h3.png" ]; check "capture heatmap png" 0 $?
+contains "capture action" "$tmp/o" '"place_bin"'
+"$inkctl" infer --checkpoint "$tmp/r" --capture "$tmp/nope" --png "$tmp/h4.png" >"$tmp/o" 2>&1
+check "infer --capture of a missing folder" 3 $?
 "$inkctl" infer --checkpoint "$tmp/r/checkpoint.inkckpt" --demo "$tmp/d/remove-obstacle/episode_0.inkdemo" \
   --png "$tmp/h.png" --actions "$tmp/a.json" >"$tmp/o" 2>&1; check "infer" 0 $?
 [ -s "$tmp/h.png" ]; check "heatmap png" 0 $?
