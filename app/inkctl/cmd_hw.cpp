@@ -455,7 +455,8 @@ int cmd_export(int argc, char** argv) {
   if (wants_help(argc, argv) || argc < 2) {
     std::fprintf(
         argc < 2 ? stderr : stdout,
-        "usage: inkctl export PLAN.json --out FILE.nc [--rig grbl|arm] [--approve-hash H]\n"
+        "usage: inkctl export PLAN.json (--out FILE.nc | --trajectory FILE.csv | both)\n"
+        "                     [--rig grbl|arm] [--approve-hash H]\n"
         "Writes an approved plan's program as G-code for another sender. --rig grbl (default):\n"
         "one stock-GRBL program, the pump on the spindle (M3 S / M5); only a drawing-only plan\n"
         "(stock GRBL has no gripper). --rig arm: the arm and the pump programs of any plan in\n"
@@ -464,16 +465,19 @@ int cmd_export(int argc, char** argv) {
         "every line is one GRBL 1.1 accepts. Refuses an unapproved, changed or invalid plan\n"
         "like send. InkStudio's own sender adds what a stock sender lacks: resume from the\n"
         "last executed line, the pump interlock and E-STOP (docs/hardware.md).\n"
+        "--trajectory: the tool's timed path as CSV for a MoveIt or vendor script, columns\n"
+        "t_s,step,line,x_m,y_m,z_m,yaw_rad,gripper,pump (world frame, metres, radians;\n"
+        "gripper 1 = closed, pump 1 = on; straight lines between rows).\n"
         "exit: 0 written, 1 refused, 2 usage, 3 plan file unreadable or cannot write\n");
     return argc < 2 ? kUsage : kOk;
   }
-  std::string plan_path, out, rig = "grbl", approve;
+  std::string plan_path, out, rig = "grbl", approve, trajectory;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     std::string v;
     const std::size_t eq = a.find('=');
     const std::string key = a.rfind("--", 0) == 0 && eq != std::string::npos ? a.substr(0, eq) : a;
-    if (key == "--out" || key == "--rig" || key == "--approve-hash") {
+    if (key == "--out" || key == "--rig" || key == "--approve-hash" || key == "--trajectory") {
       if (eq != std::string::npos) {
         v = a.substr(eq + 1);
       } else if (i + 1 < argc) {
@@ -482,7 +486,7 @@ int cmd_export(int argc, char** argv) {
         std::fprintf(stderr, "inkctl export: %s needs a value\n", key.c_str());
         return kUsage;
       }
-      (key == "--out" ? out : key == "--rig" ? rig : approve) = v;
+      (key == "--out" ? out : key == "--rig" ? rig : key == "--trajectory" ? trajectory : approve) = v;
     } else if (a.rfind("--", 0) != 0 && plan_path.empty()) {
       plan_path = a;
     } else {
@@ -490,8 +494,8 @@ int cmd_export(int argc, char** argv) {
       return kUsage;
     }
   }
-  if (plan_path.empty() || out.empty()) {
-    std::fprintf(stderr, "inkctl export: PLAN.json and --out are required\n");
+  if (plan_path.empty() || (out.empty() && trajectory.empty())) {
+    std::fprintf(stderr, "inkctl export: PLAN.json and --out or --trajectory are required\n");
     return kUsage;
   }
   if (rig != "grbl" && rig != "arm") {
@@ -515,6 +519,14 @@ int cmd_export(int argc, char** argv) {
     return kFailed;
   }
   try {
+    if (!trajectory.empty()) {
+      const std::string csv = ink::trajectory_csv(ink::make_program(plan, po));
+      ink::write_file_atomic(trajectory, csv);
+      std::size_t rows = 0;
+      for (char c : csv) rows += c == '\n';
+      std::printf("%s: %zu timed tool poses\n", trajectory.c_str(), rows - 1);
+    }
+    if (out.empty()) return kOk;
     const auto files = ink::export_program(plan, po, approve);
     const std::filesystem::path o(out);
     for (const ink::ExportedFile& f : files) {

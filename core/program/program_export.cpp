@@ -1,5 +1,8 @@
 #include "core/program/program_export.h"
 
+#include <cstdio>
+
+#include "core/program/plan_builder.h"
 #include "core/program/plan_io.h"
 #include "core/util/error.h"
 #include "core/util/version.h"
@@ -83,6 +86,17 @@ std::vector<ExportedFile> export_program(const DrawingPlan& plan, const ProgramO
     }
   }
   return files;
+}
+
+std::string trajectory_csv(const MachineProgram& program) {
+  std::string out = std::string(kTrajectoryHeader) + "\n";
+  char row[200];
+  for (const MotionKey& k : plan_motion(program)) {
+    std::snprintf(row, sizeof row, "%.3f,%d,%ld,%.5f,%.5f,%.5f,%.5f,%d,%d\n", k.t, k.step, k.line,
+                  k.tool.x, k.tool.y, k.tool.z, k.yaw, k.closed ? 1 : 0, k.pumping ? 1 : 0);
+    out += row;
+  }
+  return out;
 }
 
 }  // namespace ink

@@ -47,4 +47,13 @@ struct ExportedFile {
 std::vector<ExportedFile> export_program(const DrawingPlan& plan, const ProgramOptions& options,
                                          const std::string& approve_hash = "");
 
+/// The tool's timed path through a program as CSV for a MoveIt or vendor script: header
+/// `t_s,step,line,x_m,y_m,z_m,yaw_rad,gripper,pump` (kTrajectoryHeader), one row per
+/// plan_motion() key: seconds from the start (estimate_duration's model), the plan step (-1
+/// preamble), the program line that leads there, the tool point in the world frame (metres),
+/// the gripper yaw, gripper 1 = closed, pump 1 = on. The tool moves in straight lines between
+/// rows.
+std::string trajectory_csv(const MachineProgram& program);
+constexpr char kTrajectoryHeader[] = "t_s,step,line,x_m,y_m,z_m,yaw_rad,gripper,pump";
+
 }  // namespace ink

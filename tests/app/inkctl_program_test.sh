@@ -84,6 +84,10 @@ LC_ALL=C grep -q '[^ -~]' "$tmp/d.nc"; check "no byte outside printable ASCII" 1
 "$INKCTL" approve "$tmp/rw.json" --by Ada >/dev/null 2>&1
 "$INKCTL" export "$tmp/rw.json" --out "$tmp/rw.nc" --rig=arm >"$tmp/out" 2>"$tmp/err"; check "export --rig=arm" 0 $?
 [ -s "$tmp/rw.arm.nc" ] && [ -s "$tmp/rw.pump.nc" ]; check "arm and pump files" 0 $?
+"$INKCTL" export "$tmp/rw.json" --rig arm --trajectory "$tmp/rw.csv" >"$tmp/out" 2>"$tmp/err"
+check "export --trajectory" 0 $?
+contains "trajectory header" "$tmp/rw.csv" "t_s,step,line,x_m,y_m,z_m,yaw_rad,gripper,pump"
+grep -q ',1,[01]$' "$tmp/rw.csv"; check "the gripper closes in the trajectory" 0 $?
 "$INKCTL" export "$tmp/rw.json" --out "$tmp/rw.nc" >"$tmp/out" 2>"$tmp/err"; check "moves on stock GRBL refused" 1 $?
 contains "no gripper on stock GRBL" "$tmp/err" "stock GRBL has no gripper"
 "$INKCTL" export "$tmp/rw.json" --out "$tmp/rw.nc" --rig plotter >"$tmp/out" 2>"$tmp/err"; check "export bad --rig" 2 $?

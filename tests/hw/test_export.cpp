@@ -4,8 +4,10 @@
 // profiles the same way; unapproved, changed and invalid plans are refused like send.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <sstream>
 
+#include "core/program/plan_builder.h"
 #include "core/program/plan_io.h"
 #include "core/program/program_export.h"
 #include "core/scene/scene.h"
@@ -109,6 +111,33 @@ TEST(Export, ArmRigGivesTwoBridgeDialectFilesThatTheirDevicesAccept) {
     const auto replies = stream(profile, lines);
     for (std::size_t i = 0; i < lines.size(); ++i) EXPECT_EQ(replies[i], "ok") << lines[i];
   }
+}
+
+TEST(Export, TrajectoryCsvHasTheToolsTimedPath) {
+  const ink::DrawingPlan plan = approved_drawing_plan();
+  const ink::MachineProgram prog = ink::make_program(plan, {});
+  const auto rows = lines_of(ink::trajectory_csv(prog));
+  ASSERT_GT(rows.size(), 4u);
+  EXPECT_EQ(rows[0], ink::kTrajectoryHeader);
+  double last_t = -1;
+  int pumping = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    double t, x, y, z, yaw;
+    int step, grip, pump;
+    long line;
+    ASSERT_EQ(std::sscanf(rows[i].c_str(), "%lf,%d,%ld,%lf,%lf,%lf,%lf,%d,%d", &t, &step, &line,
+                          &x, &y, &z, &yaw, &grip, &pump),
+              9)
+        << rows[i];
+    EXPECT_GE(t, last_t);  // time never runs back
+    last_t = t;
+    EXPECT_GE(x, 0.0);
+    EXPECT_LE(x, 0.8);
+    pumping += pump;
+    if (pump) EXPECT_LT(z, 0.002) << rows[i];  // ink only at the surface
+  }
+  EXPECT_GT(pumping, 0);
+  EXPECT_NEAR(last_t, ink::estimate_duration(prog), 1e-3 + 1e-3 * last_t);
 }
 
 TEST(Export, RefusesWhatSendRefuses) {
