@@ -2,6 +2,7 @@
 
 #include <QApplication>
 #include <QCloseEvent>
+#include <QDesktopServices>
 #include <QDir>
 #include <QDockWidget>
 #include <QFileDialog>
@@ -14,10 +15,13 @@
 #include <QStandardPaths>
 #include <QStatusBar>
 #include <QTabWidget>
+#include <QUrl>
 #include <algorithm>
 #include <exception>
 
 #include "core/util/atomic_file.h"
+#include "core/util/resources.h"
+#include "core/util/version.h"
 #include "widgets/generate_task_dialog.h"
 #include "widgets/hardware_dock.h"
 #include "widgets/heightmap_view.h"
@@ -325,6 +329,25 @@ void MainWindow::buildMenus() {
 
   viewMenu_ = menuBar()->addMenu("&View");
   for (QDockWidget* d : findChildren<QDockWidget*>()) viewMenu_->addAction(d->toggleViewAction());
+
+  QMenu* help = menuBar()->addMenu("&Help");
+  help->addAction("&Documentation", QKeySequence::HelpContents, this, [this] {
+    const QString page = QString::fromStdString(ink::doc_dir()) + "/app.md";
+    if (!QFileInfo::exists(page) || !QDesktopServices::openUrl(QUrl::fromLocalFile(page)))
+      statusBar()->showMessage("documentation: " + page + " (could not be opened)");
+  });
+  help->addAction("&About InkStudio", this,
+                  [this] { QMessageBox::about(this, "About InkStudio", aboutText()); });
+}
+
+QString MainWindow::aboutText() const {
+  return QString(
+             "<b>InkStudio %1</b> (commit %2)<br>Author robot workspaces, debug Transporter "
+             "policies, approve ink circuits and stream them to the rig.<br><br>Qt %3; "
+             "LibTorch 1.13 and oneDNN, Bullet, OpenCV, assimp, urdfdom, orocos-kdl, Eigen, "
+             "nlohmann-json (Debian 12 packages).<br>Documentation: %4<br>Licence: Apache-2.0")
+      .arg(ink::version(), ink::commit(), qVersion(),
+           QString::fromStdString(ink::doc_dir()).toHtmlEscaped());
 }
 
 void MainWindow::updateTitle() {

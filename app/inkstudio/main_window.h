@@ -54,6 +54,8 @@ class MainWindow : public QMainWindow {
   QAction* deviceAction(DeviceAction a) const;
   /// Restores dock layout and geometry from QSettings (call after every dock was added).
   void restoreLayout();
+  /// Help > About's text: version, commit, libraries, where the docs are, the licence.
+  QString aboutText() const;
 
   /// The document every panel observes.
   ink::widgets::SceneDocument* document() const { return doc_; }

@@ -15,6 +15,7 @@
 #include <QTemporaryDir>
 #include <QTimer>
 
+#include "core/util/version.h"
 #include "app/inkstudio/main_window.h"
 #include "core/scene/scene_io.h"
 #include "core/sim/environment.h"
@@ -99,6 +100,9 @@ TEST(MainWindow, TabsDocksMenusAndExtensionPoints) {
             QStringList({"Load checkpoint...", "Open observation...", "Export heatmaps...",
                          "Policy step", "Run policy episode", "Use policy as plan",
                          "Training dock"}));
+  EXPECT_EQ(menu_texts(menu(w, "Help")), QStringList({"Documentation", "About InkStudio"}));
+  EXPECT_TRUE(w.aboutText().contains(QString("InkStudio ") + ink::version())) << w.aboutText().toStdString();
+  EXPECT_TRUE(w.aboutText().contains(QString("commit ") + ink::commit()));
   // The Training dock exists, hidden until asked for from the Learn menu.
   ASSERT_NE(w.trainingDock(), nullptr);
   EXPECT_EQ(w.findChild<QDockWidget*>("TrainingDock"), w.trainingDock());
