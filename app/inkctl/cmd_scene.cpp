@@ -1,4 +1,5 @@
 // inkctl validate | generate | plan: the headless scene -> terrain -> ink path -> reward spine.
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -11,6 +12,7 @@
 #include "app/inkctl/cli_args.h"
 #include "app/inkctl/commands.h"
 #include "core/planning/circuit_planner.h"
+#include "core/planning/diagnosis.h"
 #include "core/planning/episode.h"
 #include "core/planning/plan_image.h"
 #include "core/scene/scene_io.h"
@@ -174,6 +176,34 @@ int cmd_generate(int argc, char** argv) {
 
 namespace {
 
+nlohmann::ordered_json diagnosis_json(const ink::CircuitDiagnosis& d) {
+  nlohmann::ordered_json j;
+  if (!d.feasible) {
+    j["blocked_by"] = nlohmann::ordered_json::array();
+    for (const auto& b : d.blocked_by) {
+      static const char* kinds[] = {"object", "zone", "ink", "electrode", "table_edge"};
+      j["blocked_by"].push_back(
+          {{"kind", kinds[static_cast<int>(b.kind)]}, {"id", b.id}, {"text", b.text()}});
+    }
+    if (d.has_cut) j["cut"] = {{"x", d.cut.x}, {"y", d.cut.y}};
+    j["no_single_move"] = d.no_single_move;
+  }
+  j["suggestions"] = nlohmann::ordered_json::array();
+  for (const auto& s : d.suggestions) {
+    static const char* kinds[] = {"remove_object", "ramp_over_zone", "ramp_over_ink"};
+    j["suggestions"].push_back({{"kind", kinds[static_cast<int>(s.kind)]},
+                                {"target", s.target},
+                                {"object", s.object},
+                                {"pose", {{"x", s.pose.x}, {"y", s.pose.y}, {"yaw", s.pose.yaw}}},
+                                {"taken_away", s.taken_away},
+                                {"reward_before", s.reward_before},
+                                {"reward_after", s.reward_after},
+                                {"feasible_after", s.feasible_after},
+                                {"text", s.text()}});
+  }
+  return j;
+}
+
 nlohmann::ordered_json circuit_json(const ink::CircuitPlan& c) {
   nlohmann::ordered_json j;
   j["circuit"] = ink::to_string(c.circuit);
@@ -201,6 +231,11 @@ int cmd_plan(int argc, char** argv) {
         "                   [--png OUT.png] [--require-feasible]\n"
         "Plans circuit A (robot+ to power+), paints it as ink, then plans B, and prints per\n"
         "circuit: feasibility, length, direct length, paper reward, resistance, ink volume.\n"
+        "For a circuit that cannot be drawn: what cuts its electrodes apart (objects, zones,\n"
+        "the other circuit's ink) and where the cut is narrowest; for it and for a circuit\n"
+        "that makes a detour: the single moves that would fix it (remove an object to the\n"
+        "waste zone, a ramp across a zone or an ink line), each checked by re-planning, with\n"
+        "the total reward before and after (--json: blocked_by, cut, suggestions).\n"
         "  --planner  anyangle (default: grid route pulled taut, 3D surface costs), paper\n"
         "             (the paper's double-layer A*), reference (dense-lattice A*, slow, for "
         "checking)\n"
@@ -276,12 +311,23 @@ int cmd_plan(int argc, char** argv) {
       return kInputError;
     }
   }
+  const auto d0 = std::chrono::steady_clock::now();
+  const std::array<ink::CircuitDiagnosis, 2> why = ink::diagnose_scene(shown, plan, planner);
+  const double diag_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - d0).count();
   if (json) {
     nlohmann::ordered_json j;
     j["scene"] = file;
     j["planner"] = ink::to_string(planner);
     j["oracle"] = oracle;
-    j["circuits"] = {circuit_json(plan.circuits[0]), circuit_json(plan.circuits[1])};
+    j["circuits"] = nlohmann::ordered_json::array();
+    for (int k = 0; k < 2; ++k) {
+      nlohmann::ordered_json cj = circuit_json(plan.circuits[k]);
+      const nlohmann::ordered_json dj = diagnosis_json(why[k]);
+      for (auto it = dj.begin(); it != dj.end(); ++it) cj[it.key()] = it.value();
+      j["circuits"].push_back(cj);
+    }
+    j["diagnosis_ms"] = diag_ms;
     j["total_reward"] = plan.total_reward;
     j["time_ms"] = ms;
     std::cout << j.dump(2) << "\n";
@@ -298,6 +344,22 @@ int cmd_plan(int argc, char** argv) {
       else
         std::printf("  circuit %s: infeasible  reward 0.000  (%s)\n", ink::to_string(c.circuit),
                     c.reason.c_str());
+      const ink::CircuitDiagnosis& d = why[static_cast<int>(c.circuit)];
+      if (!d.feasible) {
+        std::string items;
+        for (const auto& b : d.blocked_by) items += (items.empty() ? "" : ", ") + b.text();
+        std::printf("    cut by %s", items.c_str());
+        if (d.has_cut) std::printf(" at (%.0f, %.0f) mm", d.cut.x * 1e3, d.cut.y * 1e3);
+        std::printf("\n");
+        if (d.no_single_move) std::printf("    no single move makes it feasible\n");
+      }
+      for (const auto& s : d.suggestions)
+        std::printf("    %s %s: reward %.2f -> %.2f\n", s.text().c_str(),
+                    !d.feasible ? (std::string("would make ") + ink::to_string(c.circuit) +
+                                   " feasible")
+                                      .c_str()
+                                : "would shorten it",
+                    s.reward_before, s.reward_after);
     }
     std::printf("  total reward %.3f  (weights %.2f / %.2f, mu %.2f)\n", plan.total_reward,
                 scene.reward.weight_a, scene.reward.weight_b, scene.reward.mu);

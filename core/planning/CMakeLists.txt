@@ -7,6 +7,7 @@ add_library(ink_planning
   reference_search.cpp
   circuit_planner.cpp
   episode.cpp
+  diagnosis.cpp
   plan_image.cpp
 )
 add_library(ink::planning ALIAS ink_planning)

@@ -27,6 +27,21 @@ contains "unknown task message" "$tmp/err" "unknown task \"fly\""
 "$INKCTL" plan "$tmp/gen/draw-above-circuit-3.json" >"$tmp/out" 2>"$tmp/err"; check "plan blocked circuit" 0 $?
 "$INKCTL" plan "$tmp/gen/draw-above-circuit-3.json" --require-feasible >/dev/null 2>&1; check "plan blocked circuit, strict" 1 $?
 contains "blocked circuit reported" "$tmp/out" "circuit B: infeasible"
+contains "what cuts it" "$tmp/out" "cut by circuit A's ink at ("
+contains "what fixes it" "$tmp/out" "would make B feasible: reward 0.50 -> "
+"$INKCTL" plan "$SRC/scenes/remove-obstacle.json" --json >"$tmp/why.json" 2>"$tmp/err"; check "plan --json of a blocked scene" 0 $?
+python3 - "$tmp/why.json" <<'PY' || fail=1
+import json, sys
+d = json.load(open(sys.argv[1]))
+a, b = d["circuits"]
+assert not b["feasible"] and b["blocked_by"] == [{"kind": "object", "id": "obstacle1", "text": "obstacle1"}], b["blocked_by"]
+assert "x" in b["cut"] and b["no_single_move"] is False
+s = b["suggestions"][0]
+assert s["kind"] == "remove_object" and s["object"] == "obstacle1" and s["feasible_after"], s
+assert s["reward_before"] < 0.6 < 0.95 < s["reward_after"], s
+assert "blocked_by" not in a and a["suggestions"] == []
+print("ok: json blocked_by and suggestions")
+PY
 "$INKCTL" plan "$tmp/gen/draw-above-circuit-3.json" --oracle --json --png "$tmp/p.png" >"$tmp/out.json" 2>"$tmp/err"; check "plan after oracle" 0 $?
 python3 - "$tmp/out.json" <<'PY' || fail=1
 import json, sys

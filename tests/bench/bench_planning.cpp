@@ -7,12 +7,16 @@
 // (tests/core/planning/large_scenes.h) from its file text: parse, validate, terrain and both
 // circuits, as `inkctl plan` does.
 //   build/tests/bench/bench_planning --benchmark_filter=large --benchmark_repetitions=3
+// diagnose/<scene>: why a circuit is infeasible or makes a detour, and the single moves that
+// fix it, each checked by re-planning (core/planning/diagnosis.h; target <= 50 ms).
+//   build/tests/bench/bench_planning --benchmark_filter=diagnose --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
 #include <map>
 
 #include "core/planning/circuit_planner.h"
+#include "core/planning/diagnosis.h"
 #include "core/scene/scene_io.h"
 #include "tests/core/planning/large_scenes.h"
 
@@ -32,6 +36,18 @@ void plan(benchmark::State& state, const ink::Scene& scene, ink::PlannerKind kin
   state.counters["length_mm"] = total_length(p) * 1e3;
   state.counters["ratio_vs_ref"] = ref_len > 0 ? total_length(p) / ref_len : 0;
   state.counters["total_reward"] = p.total_reward;
+}
+
+void diagnose(benchmark::State& state, const ink::Scene& scene) {
+  const ink::ScenePlan p = ink::plan_scene(scene, ink::PlannerKind::AnyAngle);
+  std::size_t suggestions = 0;
+  for (auto _ : state) {
+    const auto d = ink::diagnose_scene(scene, p, ink::PlannerKind::AnyAngle);
+    suggestions = d[0].suggestions.size() + d[1].suggestions.size();
+    benchmark::DoNotOptimize(&d);
+    benchmark::ClobberMemory();
+  }
+  state.counters["suggestions"] = static_cast<double>(suggestions);
 }
 
 void large(benchmark::State& state, const std::string& text) {
@@ -63,6 +79,12 @@ int main(int argc, char** argv) {
                                    [s, k, ref](benchmark::State& st) { plan(st, *s, k, ref); })
           ->Unit(benchmark::kMillisecond);
     }
+  }
+  for (const auto& [name, scene] : scenes) {
+    const ink::Scene* s = &scene;
+    benchmark::RegisterBenchmark(("diagnose/" + name).c_str(),
+                                 [s](benchmark::State& st) { diagnose(st, *s); })
+        ->Unit(benchmark::kMillisecond);
   }
   namespace t = ink::testing;
   for (t::LargeKind k : {t::LargeKind::Objects, t::LargeKind::RectZones, t::LargeKind::PolygonZones,
