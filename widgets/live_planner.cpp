@@ -144,6 +144,7 @@ void LivePlanner::loop() {
         o.finalScene = std::move(e.final_scene);
       } else {
         o.plan = ink::plan_scene(job->scene, job->planner, token.get());
+        o.diagnosis = ink::diagnose_scene(job->scene, o.plan, job->planner, {}, token.get());
       }
       o.planned = true;
     } catch (const std::exception& e) {
@@ -203,9 +204,27 @@ QString plan_problems(const PlanOutcome& o) {
   QStringList p;
   for (int c = 0; c < 2; ++c) {
     const auto& cp = o.plan.circuits[c];
+    const ink::CircuitDiagnosis& d = o.diagnosis[c];
+    QString why;
+    if (!cp.feasible && !d.blocked_by.empty()) {
+      QStringList items;
+      for (const auto& b : d.blocked_by) items << QString::fromStdString(b.text());
+      why = QString(" \u2014 cut by %1").arg(items.join(", "));
+      if (d.has_cut)
+        why += QString(" at (%1, %2) mm").arg(d.cut.x * 1e3, 0, 'f', 0).arg(d.cut.y * 1e3, 0, 'f', 0);
+    }
+    if (!cp.feasible && !d.suggestions.empty()) {
+      const ink::Suggestion& s = d.suggestions[0];
+      why += QString("; %1 would make it feasible (reward %2 \u2192 %3)")
+                 .arg(QString::fromStdString(s.text()))
+                 .arg(s.reward_before, 0, 'f', 2)
+                 .arg(s.reward_after, 0, 'f', 2);
+    } else if (!cp.feasible && d.no_single_move) {
+      why += "; no single move makes it feasible";
+    }
     if (!cp.feasible)
-      p << QString("circuit %1 infeasible: %2")
-               .arg(c == 0 ? "A" : "B", QString::fromStdString(cp.reason));
+      p << QString("circuit %1 infeasible: %2%3")
+               .arg(c == 0 ? "A" : "B", QString::fromStdString(cp.reason), why);
   }
   return p.join("; ");
 }

@@ -11,7 +11,10 @@
 #include <mutex>
 #include <thread>
 
+#include <array>
+
 #include "core/planning/circuit_planner.h"
+#include "core/planning/diagnosis.h"
 #include "core/planning/episode.h"
 #include "core/util/progress.h"
 #include "widgets/scene_document.h"
@@ -27,6 +30,9 @@ struct PlanOutcome {
   ink::PlannerKind planner = ink::PlannerKind::AnyAngle;
   ink::ScenePlan plan;      ///< circuits and total reward
   ink::Scene finalScene;    ///< afterOracle: the scene after the moves (with both circuits as ink)
+  /// Why a circuit is infeasible or detours, and the single moves that fix it (planned as it
+  /// is, not after the oracle).
+  std::array<ink::CircuitDiagnosis, 2> diagnosis;
   QString error;            ///< why nothing was planned
   double milliseconds = 0;  ///< wall time of the job
 };

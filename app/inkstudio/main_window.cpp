@@ -266,7 +266,10 @@ void MainWindow::buildMenus() {
   recentMenu_ = file->addMenu("Open &Recent");
   rebuildRecentMenu();
   file->addAction("&Save", QKeySequence::Save, this, &MainWindow::save);
-  file->addAction("Save &As...", QKeySequence::SaveAs, this, &MainWindow::saveAs);
+  // Qt's SaveAs and HelpContents have no key on a plain X11 session (no desktop environment's
+  // theme): name the usual keys too.
+  QAction* saveAs = file->addAction("Save &As...", this, &MainWindow::saveAs);
+  saveAs->setShortcuts({QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S)});
   file->addSeparator();
   file->addAction("&Export view as PNG...", QKeySequence(Qt::CTRL | Qt::Key_E), this,
                   &MainWindow::exportPng);
@@ -331,7 +334,7 @@ void MainWindow::buildMenus() {
   for (QDockWidget* d : findChildren<QDockWidget*>()) viewMenu_->addAction(d->toggleViewAction());
 
   QMenu* help = menuBar()->addMenu("&Help");
-  help->addAction("&Documentation", QKeySequence::HelpContents, this, [this] {
+  help->addAction("&Documentation", QKeySequence(Qt::Key_F1), this, [this] {
     const QString page = QString::fromStdString(ink::doc_dir()) + "/app.md";
     if (!QFileInfo::exists(page) || !QDesktopServices::openUrl(QUrl::fromLocalFile(page)))
       statusBar()->showMessage("documentation: " + page + " (could not be opened)");

@@ -124,5 +124,20 @@ TEST(LivePlanning, PlanAfterOracleFollowsThePaperEpisodeRule) {
   EXPECT_TRUE(o.plan.circuits[0].feasible && o.plan.circuits[1].feasible);
 }
 
+TEST(LivePlanning, ABlockedCircuitSaysWhatCutsItAndWhatFixesIt) {
+  SceneDocument doc;
+  doc.reset(ink::load_scene(test::scene_file("remove-obstacle.json")), QString());
+  LivePlanner planner;
+  planner.setDocument(&doc);
+  ASSERT_TRUE(test::wait_until([&] { return planner.latest().planned; }));
+  const PlanOutcome& o = planner.latest();
+  ASSERT_FALSE(o.plan.circuits[1].feasible);
+  ASSERT_EQ(o.diagnosis[1].blocked_by.size(), 1u);
+  const QString p = plan_problems(o);
+  EXPECT_TRUE(p.contains("cut by obstacle1 at (")) << p.toStdString();
+  EXPECT_TRUE(p.contains("remove obstacle1 (to the waste zone")) << p.toStdString();
+  EXPECT_TRUE(p.contains("would make it feasible (reward 0.50 \u2192 1.00)")) << p.toStdString();
+}
+
 }  // namespace
 }  // namespace ink::widgets

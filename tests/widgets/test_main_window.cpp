@@ -101,6 +101,8 @@ TEST(MainWindow, TabsDocksMenusAndExtensionPoints) {
                          "Policy step", "Run policy episode", "Use policy as plan",
                          "Training dock"}));
   EXPECT_EQ(menu_texts(menu(w, "Help")), QStringList({"Documentation", "About InkStudio"}));
+  EXPECT_EQ(menu(w, "Help")->actions()[0]->shortcut(), QKeySequence(Qt::Key_F1));
+  EXPECT_EQ(menu(w, "File")->actions()[4]->shortcut(), QKeySequence("Ctrl+Shift+S"));
   EXPECT_TRUE(w.aboutText().contains(QString("InkStudio ") + ink::version())) << w.aboutText().toStdString();
   EXPECT_TRUE(w.aboutText().contains(QString("commit ") + ink::commit()));
   // The Training dock exists, hidden until asked for from the Learn menu.
