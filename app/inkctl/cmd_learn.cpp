@@ -199,7 +199,8 @@ int cmd_train(int argc, char** argv) {
                  "usage: inkctl train --data DIR --out CKPT_DIR [--demos N] [--iters I]\n"
                  "                    [--profile paper|quick] [--seed S] [--threads T]\n"
                  "                    [--checkpoint-every K] [--augment ravens|uniform|none]\n"
-                 "                    [--init glorot|torch] [--labels canonical|raw] [--resume]\n"
+                 "                    [--init glorot|torch] [--labels canonical|raw]\n"
+                 "                    [--snapshots I1,I2,..] [--resume [--extend-to I]]\n"
                  "Trains the Transporter policy on the first N (default all) demonstrations of\n"
                  "DIR (a task folder written by inkctl demos, or the --out folder of inkctl\n"
                  "demos when it holds one task): cross-entropy, Adam 1e-4, batch 1, I\n"
@@ -215,6 +216,10 @@ int cmd_train(int argc, char** argv) {
                  "(LibTorch's default, unscaled: the earlier default). --labels: canonical\n"
                  "(default: one rotation bin for turns that map a symmetric object onto\n"
                  "itself) or raw (the oracle's bin). All recorded in the checkpoint.\n"
+                 "--snapshots: keep a copy of the checkpoint at these iterations as\n"
+                 "CKPT_DIR/snapshot_<I>.inkckpt (evaluate one run at several budgets).\n"
+                 "--extend-to I (with --resume): continue a finished or interrupted run to I\n"
+                 "iterations; it reaches what a run started with --iters I reaches.\n"
                  "--threads: default the CPUs this process may use.\n"
                  "exit: 0 trained, 2 usage, 3 bad demonstration or checkpoint file\n");
     return argc < 2 ? kUsage : kOk;
@@ -222,7 +227,7 @@ int cmd_train(int argc, char** argv) {
   Args a;
   if (!parse("train", argc, argv,
              {"--data", "--out", "--demos", "--iters", "--profile", "--seed", "--threads",
-              "--checkpoint-every", "--augment", "--init", "--labels"},
+              "--checkpoint-every", "--augment", "--init", "--labels", "--snapshots", "--extend-to"},
              {"--resume", "--no-augment"}, &a))
     return kUsage;
   std::uint64_t demos = 0, iters = 0, seed = 0, every = 100;
@@ -259,6 +264,29 @@ int cmd_train(int argc, char** argv) {
     return std::fprintf(stderr, "inkctl train: --labels: expected canonical or raw: %s\n",
                         labels.c_str()),
            kUsage;
+  std::vector<int> snapshots;
+  if (a.has("--snapshots")) {
+    const std::string v = a.str("--snapshots");
+    std::size_t p = 0;
+    while (p <= v.size()) {
+      const std::size_t q = v.find(',', p);
+      const std::string tok = v.substr(p, q == std::string::npos ? std::string::npos : q - p);
+      char* end = nullptr;
+      const long n = std::strtol(tok.c_str(), &end, 10);
+      if (tok.empty() || !end || *end || n < 1)
+        return std::fprintf(stderr,
+                            "inkctl train: --snapshots: expected iterations like 1000,2000,5000\n"),
+               kUsage;
+      snapshots.push_back(static_cast<int>(n));
+      if (q == std::string::npos) break;
+      p = q + 1;
+    }
+  }
+  std::uint64_t extend_to = 0;
+  if (!number("train", a, "--extend-to", &extend_to)) return kUsage;
+  if (a.has("--extend-to") && (!a.has("--resume") || extend_to < 1))
+    return std::fprintf(stderr, "inkctl train: --extend-to needs --resume and a positive count\n"),
+           kUsage;
   return guarded("train", [&] {
     const std::string data = ink::demo_task_dir(a.str("--data"));
     const ink::DemoDataset ds = ink::DemoDataset::load(data, static_cast<int>(demos));
@@ -281,6 +309,7 @@ int cmd_train(int argc, char** argv) {
     tc.policy.init = init;
     tc.canonical_bins = labels == "canonical";
     tc.profile = profile;
+    tc.snapshots = snapshots;
     ink::Trainer t = a.has("--resume") ? ink::Trainer::resume(ds, out, static_cast<int>(threads))
                                        : ink::Trainer(tc, ds, out);
     if (a.has("--resume")) {
@@ -308,6 +337,12 @@ int cmd_train(int argc, char** argv) {
                          "the run was started with " + clash +
                              "; --resume continues it as it was (drop the option or use another "
                              "--out)");
+      if (a.has("--extend-to") && static_cast<int>(extend_to) < t.iteration())
+        throw ink::Error(ink::Trainer::checkpoint_file(out), "iteration",
+                         "the run is at iteration " + std::to_string(t.iteration()) +
+                             ", beyond --extend-to " + std::to_string(extend_to));
+      t.extend(a.has("--extend-to") ? static_cast<int>(extend_to) : t.config().iterations,
+               snapshots);
     }
     std::printf("training on %d demonstrations of %s, %s profile, from iteration %d\n", ds.size(),
                 data.c_str(), t.config().profile.c_str(), t.iteration());

@@ -31,7 +31,7 @@ using binfile::put;
 const std::set<std::string> kKnown = {
     "format", "version", "iteration", "iterations",    "rng_state", "seed",   "augment",
     "augmentation", "labels", "checkpoint_every", "policy", "demos", "profile", "task",
-    "weights_crc32", "inkstudio"};
+    "weights_crc32", "inkstudio", "snapshots"};
 
 nlohmann::json augmentation_json(const Augmentation& a) {
   return {{"kind", to_string(a.kind)},
@@ -110,6 +110,14 @@ Checkpoint checkpoint_from_header(const nlohmann::json& h, const std::string& pa
   if (h.contains("task") && !h["task"].is_string())
     throw Error(path, "task", "expected a task name");
   c.task = h.value("task", "");
+  if (h.contains("snapshots")) {
+    if (!h["snapshots"].is_array()) throw Error(path, "snapshots", "expected iteration numbers");
+    for (const auto& v : h["snapshots"]) {
+      if (!v.is_number_integer() || v.get<int>() < 1)
+        throw Error(path, "snapshots", "expected positive iteration numbers");
+      c.config.snapshots.push_back(v.get<int>());
+    }
+  }
   if (c.iteration > c.config.iterations)
     throw Error(path, "iteration", "beyond the run's iterations");
   for (auto it = h.begin(); it != h.end(); ++it)
@@ -202,6 +210,7 @@ void save_checkpoint(const std::string& path, const Checkpoint& c) {
   if (!c.task.empty()) h["task"] = c.task;
   h["weights_crc32"] = weights_crc(c.weights);
   h["inkstudio"] = version_json();  // the build that wrote it
+  if (!c.config.snapshots.empty()) h["snapshots"] = c.config.snapshots;
   std::string out = binfile::begin(kMagic, kCheckpointFormatVersion, h);
   put<std::uint64_t>(&out, c.weights.size());
   out += c.weights;
@@ -345,6 +354,20 @@ std::string Trainer::checkpoint_file(const std::string& out_dir) {
   return out_dir + "/checkpoint.inkckpt";
 }
 
+std::string Trainer::snapshot_file(const std::string& out_dir, int it) {
+  return out_dir + "/snapshot_" + std::to_string(it) + ".inkckpt";
+}
+
+void Trainer::extend(int iterations, const std::vector<int>& snapshots) {
+  if (iterations < iteration_)
+    throw std::invalid_argument("Trainer::extend: below the iterations already trained");
+  config_.iterations = iterations;
+  for (int s : snapshots)
+    if (std::find(config_.snapshots.begin(), config_.snapshots.end(), s) == config_.snapshots.end())
+      config_.snapshots.push_back(s);
+  std::sort(config_.snapshots.begin(), config_.snapshots.end());
+}
+
 bool Trainer::has_checkpoint(const std::string& out_dir) {
   return std::filesystem::exists(checkpoint_file(out_dir));
 }
@@ -432,9 +455,15 @@ TrainStatus Trainer::run(const ProgressFn& progress, const CancelToken* cancel, 
                     iteration_, config_.iterations, l.attention, l.transport, it.rate, it.eta);
       progress(static_cast<double>(iteration_) / config_.iterations, buf);
     }
-    if (config_.checkpoint_every > 0 && iteration_ % config_.checkpoint_every == 0 &&
-        iteration_ < end)
+    const bool snapshot = std::find(config_.snapshots.begin(), config_.snapshots.end(),
+                                    iteration_) != config_.snapshots.end();
+    if ((config_.checkpoint_every > 0 && iteration_ % config_.checkpoint_every == 0 &&
+         iteration_ < end) ||
+        snapshot)
       write_checkpoint();
+    if (snapshot)
+      write_file_atomic(snapshot_file(out_dir_, iteration_),
+                        read_file(checkpoint_file(out_dir_), std::size_t(1) << 31));
   }
   write_checkpoint();
   return iteration_ >= config_.iterations ? TrainStatus::Finished : TrainStatus::Stopped;

@@ -42,6 +42,9 @@ struct TrainConfig {
   /// checkpoints made before the choice existed).
   bool canonical_bins = true;
   std::string profile = "paper";
+  /// Iterations at which a copy of the checkpoint is kept as OUT/snapshot_<it>.inkckpt (to
+  /// evaluate the same run at several budgets, e.g. 1000, 2000, 5000).
+  std::vector<int> snapshots;
 };
 
 /// JSON form of a policy configuration (checkpoints, results), and back (throws ink::Error).
@@ -125,6 +128,12 @@ class Trainer {
                         int threads = default_threads());
   /// True when out_dir holds a checkpoint.
   static bool has_checkpoint(const std::string& out_dir);
+  /// The snapshot file of iteration `it` in a run folder.
+  static std::string snapshot_file(const std::string& out_dir, int it);
+  /// Raises the run's iteration count (a finished or interrupted run continues to `iterations`,
+  /// reaching what an uninterrupted run of that many iterations reaches) and adds snapshot
+  /// iterations. Throws std::invalid_argument when `iterations` is below the current one.
+  void extend(int iterations, const std::vector<int>& snapshots = {});
   /// The checkpoint file of a run folder.
   static std::string checkpoint_file(const std::string& out_dir);
 

@@ -40,6 +40,15 @@ grep -aq '"labels":"raw"' "$tmp/r3/checkpoint.inkckpt"; check "labels recorded" 
 "$inkctl" train --data "$tmp/d" --out "$tmp/r3" --resume --init glorot >"$tmp/o" 2>&1
 check "resume refuses another --init" 3 $?
 contains "the --init clash is named" "$tmp/o" "the run was started with --init torch, not glorot"
+"$inkctl" train --data "$tmp/d" --out "$tmp/r5" --profile quick --iters 2 --snapshots 1 >"$tmp/o" 2>&1
+check "train --snapshots" 0 $?
+[ -f "$tmp/r5/snapshot_1.inkckpt" ]; check "snapshot at iteration 1" 0 $?
+"$inkctl" train --data "$tmp/d" --out "$tmp/r5" --resume --extend-to 3 >"$tmp/o" 2>&1
+check "train --resume --extend-to" 0 $?
+contains "extended run goes on" "$tmp/o" "iteration 3: attention loss"
+"$inkctl" train --data "$tmp/d" --out "$tmp/r5" --resume --extend-to 2 >"$tmp/o" 2>&1
+check "extend below the run's iteration" 3 $?
+contains "extend clash named" "$tmp/o" "the run is at iteration 3, beyond --extend-to 2"
 "$inkctl" train --data "$tmp/d" --out "$tmp/r4" --augment sideways >"$tmp/o" 2>&1
 check "train --augment bad value" 2 $?
 contains "bad --augment message" "$tmp/o" "--augment: expected ravens, uniform or none: sideways"

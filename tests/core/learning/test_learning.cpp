@@ -468,6 +468,35 @@ TEST(Learning, TransportLossStartsInRangeAndFallsAtThePaperRate) {
   EXPECT_LT(losses.back(), losses.front() - 2.0);
 }
 
+TEST(Learning, SnapshotsAndAnExtendedRunEqualAnUninterruptedLongerRun) {
+  const std::string dir = temp_dir("extend");
+  const DemoDataset ds = one_demo_dataset(dir + "/toy");
+  // 6 iterations in one go, snapshots at 2 and 4.
+  TrainConfig tc = tiny_train_config(8, 6);
+  tc.snapshots = {2, 4};
+  Trainer full(tc, ds, dir + "/full");
+  ASSERT_EQ(full.run(), TrainStatus::Finished);
+  for (int it : {2, 4}) {
+    const Checkpoint s = load_checkpoint(Trainer::snapshot_file(dir + "/full", it));
+    EXPECT_EQ(s.iteration, it);
+    EXPECT_EQ(s.config.snapshots, (std::vector<int>{2, 4}));
+  }
+  EXPECT_FALSE(std::filesystem::exists(Trainer::snapshot_file(dir + "/full", 6)));
+  // 4 iterations, finished, then extended to 6: the same weights as the 6-iteration run.
+  Trainer part(tiny_train_config(8, 4), ds, dir + "/part");
+  ASSERT_EQ(part.run(), TrainStatus::Finished);
+  Trainer more = Trainer::resume(ds, dir + "/part", 2);
+  EXPECT_THROW(more.extend(3), std::invalid_argument);
+  more.extend(6, {5});
+  ASSERT_EQ(more.run(), TrainStatus::Finished);
+  EXPECT_EQ(more.iteration(), 6);
+  EXPECT_TRUE(std::filesystem::exists(Trainer::snapshot_file(dir + "/part", 5)));
+  const LearnImage im = make_learn_image(toy_map(0.25, 0.15));
+  EXPECT_EQ(full.policy().pick_heatmap(im).p, more.policy().pick_heatmap(im).p);
+  EXPECT_EQ(full.policy().place_logits(im, {20, 12}), more.policy().place_logits(im, {20, 12}));
+  EXPECT_EQ(load_checkpoint(dir + "/part").config.iterations, 6);
+}
+
 TEST(Learning, GraspYawFollowsTheLongAxis) {
   for (double yaw : {0.0, 0.5, 1.2, -0.7}) {
     const FusedHeightmap m = toy_map(0.2, 0.16, yaw, 0.12, 0.04);
