@@ -197,6 +197,21 @@ int cmd_emulate(int argc, char** argv) {
   return kOk;
 }
 
+namespace {
+
+/// Loads a plan file; false after printing its error ("file:field: reason").
+bool load_plan_reporting(const std::string& path, ink::DrawingPlan* plan) {
+  try {
+    *plan = ink::load_plan(path);
+    return true;
+  } catch (const ink::Error& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return false;
+  }
+}
+
+}  // namespace
+
 int cmd_send(int argc, char** argv) {
   if (wants_help(argc, argv) || argc < 2) {
     std::fprintf(
@@ -282,12 +297,7 @@ int cmd_send(int argc, char** argv) {
     return kUsage;
   }
   ink::DrawingPlan plan;
-  try {
-    plan = ink::load_plan(plan_path);
-  } catch (const ink::Error& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return kInputError;
-  }
+  if (!load_plan_reporting(plan_path, &plan)) return kInputError;
   const std::string hash = ink::plan_hash(plan);
   ink::ProgramOptions po;
   po.rig = grbl ? ink::RigProfile::Grbl : ink::RigProfile::ArmAndPump;
@@ -503,12 +513,7 @@ int cmd_export(int argc, char** argv) {
     return kUsage;
   }
   ink::DrawingPlan plan;
-  try {
-    plan = ink::load_plan(plan_path);
-  } catch (const ink::Error& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return kInputError;
-  }
+  if (!load_plan_reporting(plan_path, &plan)) return kInputError;
   ink::ProgramOptions po;
   po.rig = rig == "grbl" ? ink::RigProfile::Grbl : ink::RigProfile::ArmAndPump;
   const ink::SendGate gate = ink::sendable(plan, po, approve);
