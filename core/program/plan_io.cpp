@@ -76,6 +76,9 @@ struct Reader {
 
 /// Refuses deep or key-heavy JSON before parsing (see core/util/json_shape.h).
 void check_shape(const std::string& text, const std::string& file) {
+  // A binary file (a PNG renamed .json) is said to be one, before its bytes are read as JSON.
+  if (const std::string bad = utf8_problem(text); !bad.empty())
+    throw Error(file, "json", "not a JSON text file (" + bad + ")");
   const JsonShape shape = scan_json_shape(text);
   if (shape.depth > kMaxPlanJsonDepth)
     throw Error(file, "json",

@@ -392,6 +392,10 @@ Scene parse_scene(const std::string& text, const std::string& file,
   if (text.size() > kMaxSceneBytes)
     throw SceneError(file, {{SceneIssue::Severity::Error, "",
                              "file larger than " + std::to_string(kMaxSceneBytes) + " bytes"}});
+  // A binary file (a PNG renamed .json) is said to be one, before its bytes are read as JSON.
+  if (const std::string bad = utf8_problem(text); !bad.empty())
+    throw SceneError(file, {{SceneIssue::Severity::Error, "json",
+                             "not a JSON text file (" + bad + ")"}});
   const JsonShape shape = scan_json_shape(text);
   if (shape.depth > kMaxJsonDepth)
     throw SceneError(file,

@@ -343,6 +343,9 @@ TEST(SceneIo, RefusesBytesAfterANulAndInvalidUtf8) {
   std::string bad = full;
   bad.insert(bad.rfind('}'), "\xFF");
   expect_error(bad, "json", "invalid UTF-8 (byte 0xFF)");
+  // A PNG renamed .json is said not to be JSON text (not "nested deeper than 32 levels").
+  const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + std::string(40, '[');
+  expect_error(png, "json", "not a JSON text file (invalid UTF-8 (byte 0x89) at line 1, column 1)");
 }
 
 TEST(SceneIo, ErrorListIsCappedOneLinePerError) {
