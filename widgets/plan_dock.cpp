@@ -18,6 +18,7 @@
 #include <cmath>
 
 #include "core/program/plan_io.h"
+#include "core/program/program_export.h"
 #include "core/scene/scene_io.h"
 #include "core/util/error.h"
 
@@ -75,8 +76,14 @@ PlanDock::PlanDock(QWidget* parent) : QDockWidget(tr("Plan"), parent) {
   row->addWidget(make_button_);
   row->addWidget(planner_combo_);
   row->addStretch();
+  export_button_ = new QPushButton(tr("Export G-code..."), body);
+  export_button_->setObjectName("exportGcode");
+  export_button_->setToolTip(
+      tr("The approved plan's program as .nc files for a stock sender (docs/hardware.md)"));
+  connect(export_button_, &QPushButton::clicked, this, &PlanDock::exportGcodeInteractive);
   row->addWidget(approve_button_);
   row->addWidget(save_button_);
+  row->addWidget(export_button_);
   v->addLayout(row);
 
   source_label_ = new QLabel(body);
@@ -338,6 +345,32 @@ void PlanDock::savePlanInteractive() {
   }
 }
 
+bool PlanDock::exportGcode(const QString& file) {
+  QString why;
+  if (!sendable(&why)) {
+    emit message(tr("Cannot export: %1").arg(why));
+    return false;
+  }
+  ink::ProgramOptions po;
+  po.rig = rig_;
+  try {
+    QStringList paths;
+    for (const std::string& p : ink::write_exported_program(plan_, po, file.toStdString()))
+      paths << QString::fromStdString(p);
+    emit message(tr("G-code exported to %1").arg(paths.join(", ")));
+    return true;
+  } catch (const ink::Error& e) {
+    emit message(tr("Cannot export: %1").arg(QString::fromStdString(e.what())));
+    return false;
+  }
+}
+
+void PlanDock::exportGcodeInteractive() {
+  const QString file = QFileDialog::getSaveFileName(this, tr("Export G-code"), QString(),
+                                                    tr("G-code (*.nc *.gcode)"));
+  if (!file.isEmpty()) exportGcode(file);
+}
+
 void PlanDock::refresh() {
   const QString src =
       actions_.empty() ? tr("Actions: the scene's oracle (%1 moves)").arg(scene_.task.oracle.size())
@@ -448,6 +481,7 @@ void PlanDock::updateApproval() {
   const bool can_approve = has_plan_ && !scene_changed_ && summary_.problems.empty();
   approve_button_->setEnabled(can_approve);
   approve_action_->setEnabled(can_approve);
+  export_button_->setEnabled(sendable());
   if (!has_plan_) {
     approval_label_->clear();
     approval_label_->setStyleSheet({});

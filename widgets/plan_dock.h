@@ -78,6 +78,12 @@ class PlanDock : public QDockWidget {
   void approveInteractive();
   /// Asks for a file and saves the plan there (atomically, core's save_plan).
   void savePlanInteractive();
+  /// Writes the approved plan's program as G-code for a stock sender (core's
+  /// write_exported_program for the dock's rig: one file for a stock GRBL rig, FILE.arm.nc and
+  /// FILE.pump.nc for the arm rig). False (after a message) when the plan cannot be sent.
+  bool exportGcode(const QString& file);
+  /// Asks for the file, then exportGcode().
+  void exportGcodeInteractive();
 
  signals:
   /// A new plan is shown (made or set): for the 3D preview.
@@ -118,6 +124,7 @@ class PlanDock : public QDockWidget {
   QPushButton* make_button_ = nullptr;
   QPushButton* approve_button_ = nullptr;
   QPushButton* save_button_ = nullptr;
+  QPushButton* export_button_ = nullptr;
   QComboBox* planner_combo_ = nullptr;
   QLabel* source_label_ = nullptr;
   QLabel* totals_label_ = nullptr;

@@ -532,13 +532,8 @@ int cmd_export(int argc, char** argv) {
       std::printf("%s: %zu timed tool poses\n", trajectory.c_str(), rows - 1);
     }
     if (out.empty()) return kOk;
-    const auto files = ink::export_program(plan, po, approve);
-    const std::filesystem::path o(out);
-    for (const ink::ExportedFile& f : files) {
-      const std::string path =
-          f.suffix.empty() ? out
-                           : (o.parent_path() / (o.stem().string() + f.suffix + o.extension().string()))
-                                 .string();
+    for (const ink::ExportedFile& f : ink::export_program(plan, po, approve)) {
+      const std::string path = ink::exported_file_path(out, f);
       ink::write_file_atomic(path, f.text);
       std::size_t lines = 0;
       for (char c : f.text) lines += c == '\n';

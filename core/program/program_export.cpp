@@ -1,9 +1,11 @@
 #include "core/program/program_export.h"
 
 #include <cstdio>
+#include <filesystem>
 
 #include "core/program/plan_builder.h"
 #include "core/program/plan_io.h"
+#include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/util/version.h"
 
@@ -86,6 +88,24 @@ std::vector<ExportedFile> export_program(const DrawingPlan& plan, const ProgramO
     }
   }
   return files;
+}
+
+std::string exported_file_path(const std::string& out, const ExportedFile& f) {
+  if (f.suffix.empty()) return out;
+  const std::filesystem::path o(out);
+  return (o.parent_path() / (o.stem().string() + f.suffix + o.extension().string())).string();
+}
+
+std::vector<std::string> write_exported_program(const DrawingPlan& plan,
+                                                const ProgramOptions& options,
+                                                const std::string& out,
+                                                const std::string& approve_hash) {
+  std::vector<std::string> paths;
+  for (const ExportedFile& f : export_program(plan, options, approve_hash)) {
+    paths.push_back(exported_file_path(out, f));
+    write_file_atomic(paths.back(), f.text);
+  }
+  return paths;
 }
 
 std::string trajectory_csv(const MachineProgram& program) {

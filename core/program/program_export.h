@@ -47,6 +47,16 @@ struct ExportedFile {
 std::vector<ExportedFile> export_program(const DrawingPlan& plan, const ProgramOptions& options,
                                          const std::string& approve_hash = "");
 
+/// Where an exported file goes for the --out path `out`: `out` itself for the single file of a
+/// stock GRBL rig, else the suffix before the extension ("rig.nc" -> "rig.arm.nc").
+std::string exported_file_path(const std::string& out, const ExportedFile& file);
+
+/// Writes export_program()'s files for `out` (atomically); returns their paths.
+std::vector<std::string> write_exported_program(const DrawingPlan& plan,
+                                                const ProgramOptions& options,
+                                                const std::string& out,
+                                                const std::string& approve_hash = "");
+
 /// The tool's timed path through a program as CSV for a MoveIt or vendor script: header
 /// `t_s,step,line,x_m,y_m,z_m,yaw_rad,gripper,pump` (kTrajectoryHeader), one row per
 /// plan_motion() key: seconds from the start (estimate_duration's model), the plan step (-1

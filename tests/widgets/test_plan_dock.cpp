@@ -1,10 +1,12 @@
 // Plan dock: making a plan on the worker thread, the summary, approval and its invalidation,
 // and the road to the hardware dock (Send disabled until approval, again after a scene change).
 #include <QApplication>
+#include <QFile>
 #include <QInputDialog>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTest>
+#include <QTemporaryDir>
 #include <QTimer>
 #include <QTreeWidget>
 
@@ -137,6 +139,33 @@ class TestPlanDock : public QObject {
     QVERIFY(plan.approvalText().contains("VOID"));
     QVERIFY(plan.approve("Bob"));
     QVERIFY(plan.sendable());
+  }
+
+  void exportWritesTheApprovedPlansGcodeForAStockSender() {
+    PlanDock plan;
+    plan.setScene(real_world());
+    QVERIFY(make_plan(plan));
+    auto* button = plan.findChild<QPushButton*>("exportGcode");
+    QVERIFY(button);
+    QVERIFY(!button->isEnabled());  // not approved yet
+    QTemporaryDir dir;
+    const QString file = dir.filePath("rw.nc");
+    QSignalSpy msg(&plan, &PlanDock::message);
+    QVERIFY(!plan.exportGcode(file));
+    QVERIFY2(msg.last().at(0).toString().contains("not approved"),
+             qPrintable(msg.last().at(0).toString()));
+    QVERIFY(!QFile::exists(dir.filePath("rw.arm.nc")));
+    QVERIFY(plan.approve("Ada"));
+    QVERIFY(button->isEnabled());
+    QVERIFY(plan.exportGcode(file));
+    // The arm rig: the arm's and the pump's programs, each headed by the plan hash.
+    for (const char* name : {"rw.arm.nc", "rw.pump.nc"}) {
+      QFile f(dir.filePath(name));
+      QVERIFY2(f.open(QIODevice::ReadOnly), name);
+      const QString text = QString::fromLatin1(f.readAll());
+      QVERIFY(text.contains("(plan " + QString::fromStdString(ink::plan_hash(plan.plan())) + ")"));
+      QVERIFY(text.contains("(approved by Ada at "));
+    }
   }
 
   void approveAsksForTheNameAndSavesToThePlanFile() {
