@@ -9,6 +9,7 @@
 #include <ctime>
 
 #include "core/util/error.h"
+#include "core/util/version.h"
 
 namespace ink::hw {
 
@@ -16,6 +17,7 @@ SessionLog::SessionLog(const std::string& path) : path_(path) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd_ < 0)
     throw Error(path, "", std::string("cannot open session log: ") + std::strerror(errno));
+  note("host", "inkstudio " + version_string());  // which build wrote what follows
 }
 
 SessionLog::~SessionLog() {

@@ -14,7 +14,8 @@ namespace ink::hw {
 /// Append-only, crash-surviving log of a streaming session.
 class SessionLog {
  public:
-  /// Opens (creating or appending to) `path`. Throws ink::Error on failure.
+  /// Opens (creating or appending to) `path` and notes the build ("host # inkstudio 0.1.0
+  /// (commit ...)"). Throws ink::Error on failure.
   explicit SessionLog(const std::string& path);
   /// Flushes (fsync) and closes.
   ~SessionLog();

@@ -1,4 +1,5 @@
 #include "hw/session_log.h"
+#include "core/util/version.h"
 
 #include <gtest/gtest.h>
 
@@ -32,6 +33,9 @@ TEST(SessionLog, RecordsSurviveACrash) {
   ASSERT_TRUE(WIFSIGNALED(status));
   std::ifstream in(path);
   std::string line;
+  // First the build that wrote the log.
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line.substr(28), std::string("host # inkstudio ") + ink::version_string());
   int n = 0;
   while (std::getline(in, line)) {
     // "2026-12-14T01:02:03.123456Z arm > G1 X0\n"
