@@ -40,7 +40,7 @@ for c in configs:
                 continue
             rs = [p["reward"] for p in e["per_episode"]]
             rewards += rs
-            per.append("%.2f +- %.2f" % stats(rs))
+            per.append("%.3f +- %.3f" % stats(rs))
             if "success" in e["per_episode"][0]:
                 succ += [p["success"] for p in e["per_episode"]]
         m, se = stats(rewards)
