@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Commits the finished cells of the paper table (cell JSON, each run's loss log, table.md/csv,
+# run.log; never checkpoints or demonstrations), one commit naming the new cells.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+cd "$here"
+git add cells/*.json runs/*/loss.csv table.md table.csv run.log 2>/dev/null || true
+new="$(git diff --cached --name-only -- cells | xargs -r -n1 basename | sed 's/\.json$//' | tr '\n' ' ')"
+[ -n "$new" ] || { echo "no new cells"; exit 0; }
+git commit -qm "Paper table: cells $new(results/paper-table/run.sh on commit $(sed -n 's/.*start: commit \([0-9a-f]*\).*/\1/p' run.log | tail -1))"
+echo "committed: $new"
