@@ -171,8 +171,11 @@ void SimulationPanel::useOracle() {
 }
 
 QString SimulationPanel::stepStatus(int k) const {
-  if (k < 0 || k >= table_->rowCount()) return {};
-  return table_->item(k, 2)->text() + " / " + table_->item(k, 4)->text();
+  // Rows are numbered by step (1, 2, ...); a "0 (reset)" row lists what reset() drew.
+  for (int row = 0; row < table_->rowCount(); ++row)
+    if (table_->item(row, 0)->text() == QString::number(k + 1))
+      return table_->item(row, 2)->text() + " / " + table_->item(row, 4)->text();
+  return {};
 }
 
 void SimulationPanel::resetEpisode() {
@@ -242,6 +245,7 @@ void SimulationPanel::submit(bool reset, bool all, const std::optional<ink::Acti
           session->env = std::make_unique<ink::Environment>(opt);
           const ink::Observation o = session->env->reset(scene, seed);
           r.reset = true;
+          r.info.drawn = session->env->drawn_at_reset();  // inverted, one step: circuit A
           r.colormap = colormapImage(o.heightmap);
           r.observation = std::make_shared<const ink::FusedHeightmap>(o.heightmap);
         } else if (session->env) {
@@ -317,17 +321,24 @@ void SimulationPanel::apply(const Result& r) {
     showColormap();
   }
   if (r.observation) observation_ = r.observation;
+  QStringList drawn;
+  for (const auto& c : r.info.drawn)
+    drawn << (c.feasible ? QString("%1: %2 mm, r %3")
+                               .arg(ink::to_string(c.circuit))
+                               .arg(c.length * 1000, 0, 'f', 1)
+                               .arg(c.reward, 0, 'f', 3)
+                         : QString("%1: infeasible (%2)")
+                               .arg(ink::to_string(c.circuit), QString::fromStdString(c.reason)));
+  if (r.reset && !drawn.isEmpty()) {
+    // Inverted electrodes, one step: circuit A is drawn before the first observation.
+    const int row = table_->rowCount();
+    table_->insertRow(row);
+    const QString cells[6] = {"0", "(reset)", "", "", "", drawn.join("; ")};
+    for (int c = 0; c < 6; ++c) table_->setItem(row, c, new QTableWidgetItem(cells[c]));
+  }
   if (r.stepped) {
     const int row = table_->rowCount();
     table_->insertRow(row);
-    QStringList drawn;
-    for (const auto& c : r.info.drawn)
-      drawn << (c.feasible ? QString("%1: %2 mm, r %3")
-                                 .arg(ink::to_string(c.circuit))
-                                 .arg(c.length * 1000, 0, 'f', 1)
-                                 .arg(c.reward, 0, 'f', 3)
-                           : QString("%1: infeasible (%2)")
-                                 .arg(ink::to_string(c.circuit), QString::fromStdString(c.reason)));
     const QString cells[6] = {QString::number(r.info.step + 1), pose(r.action.pick),
                               ink::to_string(r.info.pick),      pose(r.action.place),
                               ink::to_string(r.info.place),     drawn.join("; ")};

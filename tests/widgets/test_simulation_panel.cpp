@@ -5,6 +5,7 @@
 #include <QCoreApplication>
 #include <QFile>
 #include <QLabel>
+#include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
 #include <cmath>
@@ -57,6 +58,25 @@ TEST(SimulationPanel, OracleRunsStepByStepToTheReward) {
     EXPECT_LE(image->pixmap().height(), image->height());
     EXPECT_GE(image->pixmap().width(), 320);  // never below one screen pixel per map pixel
   }
+}
+
+TEST(SimulationPanel, CircuitADrawnAtResetIsListedBeforeTheFirstStep) {
+  // Inverted electrodes and one step: A is ink before the first observation.
+  SceneDocument doc;
+  doc.reset(ink::load_scene(test::scene_file("draw-above-circuit.json")), QString());
+  SimulationPanel panel(&doc);
+  panel.show();
+  panel.resetEpisode();
+  ASSERT_TRUE(test::wait_until([&] { return !panel.busy(); }, 120000));
+  auto* table = panel.findChild<QTableWidget*>();
+  ASSERT_NE(table, nullptr);
+  ASSERT_EQ(table->rowCount(), 1);
+  EXPECT_EQ(table->item(0, 1)->text(), "(reset)");
+  EXPECT_TRUE(table->item(0, 5)->text().startsWith("A: ")) << table->item(0, 5)->text().toStdString();
+  panel.step();
+  ASSERT_TRUE(test::wait_until([&] { return !panel.busy(); }, 120000));
+  EXPECT_EQ(panel.stepStatus(0), "ok / ok");
+  EXPECT_TRUE(table->item(1, 5)->text().startsWith("B: ")) << table->item(1, 5)->text().toStdString();
 }
 
 TEST(SimulationPanel, ActionsFromAFileRunInsteadOfTheOracle) {
