@@ -13,12 +13,26 @@
 
 #include <unistd.h>
 
+#include "core/program/drawing_plan.h"
 #include "core/program/machine_program.h"
 #include "hw/program_streamer.h"
 #include "hw/pty_emulator.h"
 #include "hw/session_log.h"
 
 namespace inktest {
+
+/// A plan of the same stroke twice (20 mm/s, flow 0.25) on the empty table.
+inline ink::DrawingPlan two_strokes(std::vector<ink::Vec3> points) {
+  ink::DrawingPlan plan;
+  plan.scene = ink::make_empty_scene(false);
+  ink::PlanStep st;
+  st.kind = ink::PlanStep::Kind::Stroke;
+  st.stroke.speed = 0.02;
+  st.stroke.flow = 0.25;
+  st.stroke.points = std::move(points);
+  plan.steps = {st, st};
+  return plan;
+}
 
 /// Emulator options for a profile, motion time scaled by `scale` (0 = instant).
 inline ink::hw::EngineOptions engine(ink::hw::EmulatorProfile p, double scale) {

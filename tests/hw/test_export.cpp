@@ -13,6 +13,7 @@
 #include "core/scene/scene.h"
 #include "core/util/error.h"
 #include "hw/grbl_engine.h"
+#include "tests/hw/hw_test_util.h"
 
 namespace {
 
@@ -51,14 +52,7 @@ std::vector<std::string> stream(EmulatorProfile profile, const std::vector<std::
 }
 
 ink::DrawingPlan approved_drawing_plan() {
-  ink::DrawingPlan plan;
-  plan.scene = ink::make_empty_scene(false);
-  ink::PlanStep st;
-  st.kind = ink::PlanStep::Kind::Stroke;
-  st.stroke.speed = 0.02;
-  st.stroke.flow = 0.25;
-  st.stroke.points = {{0.1, 0.3, 0}, {0.3, 0.3, 0}, {0.5, 0.35, 0}};
-  plan.steps = {st, st};
+  ink::DrawingPlan plan = inktest::two_strokes({{0.1, 0.3, 0}, {0.3, 0.3, 0}, {0.5, 0.35, 0}});
   plan.approval.hash = ink::plan_hash(plan);
   plan.approval.by = "A. Operator (night shift)";
   plan.approval.at = "2026-12-23T13:00:00Z";

@@ -115,18 +115,7 @@ TEST(Streaming, CharacterCountingKeepsTheBufferBusyWithoutOverflow) {
   EXPECT_EQ(emu.stats().state, "Idle");  // completion confirmed by status, not by the last ok
 }
 
-/// A plan of the same stroke twice (20 mm/s, flow 0.25) on the empty table.
-ink::DrawingPlan two_strokes(std::vector<ink::Vec3> points) {
-  ink::DrawingPlan plan;
-  plan.scene = ink::make_empty_scene(false);
-  ink::PlanStep st;
-  st.kind = ink::PlanStep::Kind::Stroke;
-  st.stroke.speed = 0.02;
-  st.stroke.flow = 0.25;
-  st.stroke.points = std::move(points);
-  plan.steps = {st, st};
-  return plan;
-}
+using inktest::two_strokes;
 
 /// Its program for one stock GRBL controller.
 ink::MachineProgram grbl_program(const ink::DrawingPlan& plan) {
