@@ -81,10 +81,15 @@ PlanDock::PlanDock(QWidget* parent) : QDockWidget(tr("Plan"), parent) {
   export_button_->setToolTip(
       tr("The approved plan's program as .nc files for a stock sender (docs/hardware.md)"));
   connect(export_button_, &QPushButton::clicked, this, &PlanDock::exportGcodeInteractive);
-  row->addWidget(approve_button_);
-  row->addWidget(save_button_);
-  row->addWidget(export_button_);
   v->addLayout(row);
+  // The plan's own actions on a second row: one row of six controls made the dock (and so
+  // the window) wider than a 1600 px screen.
+  auto* actions = new QHBoxLayout;
+  actions->addStretch();
+  actions->addWidget(approve_button_);
+  actions->addWidget(save_button_);
+  actions->addWidget(export_button_);
+  v->addLayout(actions);
 
   source_label_ = new QLabel(body);
   source_label_->setWordWrap(true);
