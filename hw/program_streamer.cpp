@@ -181,6 +181,22 @@ void ProgramStreamer::estop() {
   log(LogLevel::Warning, "E-STOP sent");
 }
 
+bool ProgramStreamer::settle_and_query(std::string* error) {
+  bool ok = true;
+  for (GrblChannel* ch : {&arm_, &pump_}) {
+    if ((ch == &pump_ && !has_pump_) || !ch->connected()) continue;
+    std::string err;
+    const int timeout = ch == &arm_ ? o_.arm.banner_timeout_ms : o_.pump.banner_timeout_ms;
+    if (!ch->settle(&err) || ch->query_state(timeout).empty()) {
+      if (ok && error) *error = err.empty() ? ch->name() + ": no status report" : err;
+      ok = false;
+    }
+    ch->forget();
+    if (log_) log_->note(ch->name(), "after the stop: state " + (ch->state().empty() ? std::string("unknown") : ch->state()));
+  }
+  return ok;
+}
+
 void ProgramStreamer::safe_stop(const std::string& why) {
   if (log_) log_->note("host", "stopping: " + why);
   estop();
@@ -254,298 +270,379 @@ void ProgramStreamer::set_operator_hold(bool held) {
   }
 }
 
-StreamReport ProgramStreamer::run(const MachineProgram& program, const std::string& approved_hash,
-                                  long from, const CancelToken* cancel,
-                                  const ProgressFn& progress) {
-  StreamReport rep;
-  operator_hold_.store(kNoHold);  // a hold of an earlier run does not carry over
-  const auto t0 = Clock::now();
-  rep.last_acked = from - 1;
-  rep.last_done = from - 1;
-  rep.resume_line = from;
-  if (alarmed()) {
-    rep.status = StreamStatus::Refused;
-    rep.fault = FaultKind::Alarm;
-    rep.message = "a device is in alarm: unlock() it first (after the operator confirmed)";
-    return rep;
-  }
-  if (program.plan_hash.empty() || program.plan_hash != approved_hash) {
-    rep.status = StreamStatus::Refused;
-    rep.fault = FaultKind::HashMismatch;
-    rep.message = "the program's plan hash " + program.plan_hash.substr(0, 12) +
-                  " is not the approved " + approved_hash.substr(0, 12);
-    return rep;
-  }
-  // Defence in depth: whatever produced the program, nothing outside the whitelist reaches a
-  // device (a byte above 0x7F is a real-time command to GRBL, a stray ')' an error).
-  for (long i = std::max(0L, from); i < static_cast<long>(program.lines.size()); ++i) {
-    const std::string why = ink::grbl_line_problem(program.lines[static_cast<std::size_t>(i)].text);
-    if (why.empty()) continue;
-    rep.status = StreamStatus::Refused;
-    rep.fault = FaultKind::UnsafeLine;
-    rep.message = "program line " + std::to_string(i) + " \"" +
-                  SessionLog::escape(program.lines[static_cast<std::size_t>(i)].text) +
-                  "\" must not reach a controller: " + why;
-    if (log_) log_->note("host", "refused: " + rep.message);
-    return rep;
-  }
-  if ((program.rig == RigProfile::ArmAndPump) != has_pump_) {
-    rep.status = StreamStatus::Refused;
-    rep.message = std::string("a program for the ") + ink::to_string(program.rig) + " rig needs " +
-                  (has_pump_ ? "no pump port" : "a pump port");
-    return rep;
-  }
-  if (log_) {
-    log_->note("host", "run plan " + program.plan_hash + " program " + program.hash() +
-                           " from line " + std::to_string(from));
-  }
-  const long n = static_cast<long>(program.lines.size());
-  auto finish = [&](StreamStatus s) {
-    rep.status = s;
-    rep.seconds = since(t0);
-    if (s == StreamStatus::Done) rep.last_done = rep.last_acked;  // ended on Idle
-    rep.resume_line = std::min(rep.last_done + 1, n);
-    if (rep.resume_line < n &&
-        program.pump_rate_before(static_cast<std::size_t>(rep.resume_line)) > 0) {
-      const int step = program.lines[static_cast<std::size_t>(rep.resume_line)].step;
-      while (rep.resume_line > 0 &&
-             program.lines[static_cast<std::size_t>(rep.resume_line - 1)].step == step)
-        --rep.resume_line;
-    }
-    if (log_) {
-      log_->note("host", std::string("end: ") + to_string(s) + " " + rep.message + " last acked " +
-                             std::to_string(rep.last_acked) + " last done " +
-                             std::to_string(rep.last_done) + " resume from " +
-                             std::to_string(rep.resume_line));
-      log_->sync();
-    }
-    return rep;
-  };
-  auto fault = [&](FaultKind k, const std::string& dev, const std::string& msg) {
-    rep.fault = k;
-    rep.device = dev;
-    rep.message = msg;
-    safe_stop(msg);
-    return finish(StreamStatus::Fault);
-  };
-  const bool resume = from > 0 || needs_restore_;
-  if (resume && !restore(program, from, &rep)) {
-    if (estop_.exchange(false)) {
-      estop();
-      return finish(StreamStatus::EStopped);
-    }
-    safe_stop(rep.message);
-    return finish(StreamStatus::Fault);
-  }
-  if (estop_.exchange(false)) {
-    estop();
-    return finish(StreamStatus::EStopped);
+/// One run(): the stream's state and its phases (preflight, restore, feed, status polling,
+/// reply handling, timeouts, finish). Lives for one call of run().
+class ProgramStreamer::Run {
+ public:
+  Run(ProgramStreamer& streamer, const MachineProgram& program, long from,
+      const CancelToken* cancel, const ProgressFn& progress)
+      : s_(streamer),
+        program_(program),
+        n_(static_cast<long>(program.lines.size())),
+        from_(from),
+        next_(from),
+        cancel_(cancel),
+        progress_(progress),
+        last_progress_report_(from) {
+    rep_.last_acked = from - 1;
+    rep_.last_done = from - 1;
+    rep_.resume_line = from;
   }
 
-  // A resume inside a stroke must turn the pump back on before the arm continues the trace.
-  int restore_rate = resume ? program.pump_rate_before(static_cast<std::size_t>(from)) : 0;
-  long next = from;
-  bool arm_idle = false;  // arm confirmed Idle since its last line
-  int idle_seen = 0;
-  int idle_quiet = 0;  // consecutive Idle reports with nothing outstanding
-  bool pump_on = false;
-  auto last_poll = Clock::now() - ms(o_.status_poll_ms);
-  auto last_keepalive = Clock::now();
-  auto arm_alive = Clock::now();  // last ok/error or non-Idle status while lines were outstanding
-  auto pump_alive = Clock::now();
-  auto wait_idle_since = Clock::now();
-  bool waiting_idle = false;
-  long last_progress_report = from;
+  StreamReport execute(const std::string& approved_hash) {
+    s_.operator_hold_.store(kNoHold);  // a hold of an earlier run does not carry over
+    if (!preflight(approved_hash)) return rep_;
+    if (s_.log_)
+      s_.log_->note("host", "run plan " + program_.plan_hash + " program " + program_.hash() +
+                                " from line " + std::to_string(from_));
+    report_lines();
+    const bool resume = from_ > 0 || s_.needs_restore_;
+    if (resume && !s_.restore(program_, from_, &rep_)) {
+      if (s_.estop_.exchange(false)) {
+        s_.estop();
+        return finish(StreamStatus::EStopped);
+      }
+      s_.safe_stop(rep_.message);
+      return finish(StreamStatus::Fault);
+    }
+    // A resume inside a stroke must turn the pump back on before the arm continues the trace.
+    restore_rate_ = resume ? program_.pump_rate_before(static_cast<std::size_t>(from_)) : 0;
+    for (;;) {
+      if (s_.estop_.exchange(false)) {
+        s_.estop();
+        return finish(StreamStatus::EStopped);
+      }
+      if (cancel_ && cancel_->cancelled()) {
+        rep_.message = "cancelled by the operator";
+        s_.safe_stop(rep_.message);
+        return finish(StreamStatus::Cancelled);
+      }
+      if (feed()) break;  // every line acknowledged and the motion complete
+      poll_status();
+      if (!read() || !check_timeouts()) return rep_;  // fault() has finished the run
+      report_lines();
+      if (progress_ && rep_.last_acked - last_progress_report_ >= 100) {
+        last_progress_report_ = rep_.last_acked;
+        progress_(n_ > 0 ? double(rep_.last_acked + 1) / n_ : 1.0,
+                  "line " + std::to_string(rep_.last_acked + 1));
+      }
+    }
+    if (progress_) progress_(1.0, "done");
+    return finish(StreamStatus::Done);
+  }
 
-  // Whether a Hold in this status report is the operator's (Pause, or a Resume the
-  // controller has not acted on yet, for at most the ack timeout).
-  auto resuming_since = Clock::now();
-  int hold_seen = kNoHold;
-  auto hold_expected = [&](const std::string& state) {
-    int hold = operator_hold_.load();
-    if (hold == kResuming && hold_seen != kResuming) resuming_since = Clock::now();
-    hold_seen = hold;
-    if (hold != kResuming) return hold == kHeld;
-    if (state.rfind("Hold", 0) != 0) {
-      operator_hold_.compare_exchange_strong(hold, kNoHold);  // resumed
+ private:
+  /// Refuses (nothing is sent) a device in alarm, a program not of the approved plan, a line
+  /// outside the whitelist or a program for the other rig.
+  bool preflight(const std::string& approved_hash) {
+    const MachineProgram& p = program_;
+    auto refuse = [&](FaultKind k, const std::string& why) {
+      rep_.status = StreamStatus::Refused;
+      rep_.fault = k;
+      rep_.message = why;
+      return false;
+    };
+    if (s_.alarmed())
+      return refuse(FaultKind::Alarm,
+                    "a device is in alarm: unlock() it first (after the operator confirmed)");
+    if (p.plan_hash.empty() || p.plan_hash != approved_hash)
+      return refuse(FaultKind::HashMismatch, "the program's plan hash " +
+                                                 p.plan_hash.substr(0, 12) +
+                                                 " is not the approved " +
+                                                 approved_hash.substr(0, 12));
+    // Defence in depth: whatever produced the program, nothing outside the whitelist reaches a
+    // device (a byte above 0x7F is a real-time command to GRBL, a stray ')' an error).
+    for (long i = std::max(0L, from_); i < n_; ++i) {
+      const std::string& text = p.lines[static_cast<std::size_t>(i)].text;
+      const std::string why = ink::grbl_line_problem(text);
+      if (why.empty()) continue;
+      refuse(FaultKind::UnsafeLine, "program line " + std::to_string(i) + " \"" +
+                                        SessionLog::escape(text) +
+                                        "\" must not reach a controller: " + why);
+      if (s_.log_) s_.log_->note("host", "refused: " + rep_.message);
       return false;
     }
-    return since(resuming_since) * 1000 < o_.ack_timeout_ms;
-  };
+    if ((p.rig == RigProfile::ArmAndPump) != s_.has_pump_)
+      return refuse(FaultKind::None, std::string("a program for the ") + ink::to_string(p.rig) +
+                                         " rig needs " +
+                                         (s_.has_pump_ ? "no pump port" : "a pump port"));
+    return true;
+  }
 
-  auto need_idle = [&]() {
-    if (!waiting_idle) {
-      waiting_idle = true;
-      idle_seen = 0;
-      wait_idle_since = Clock::now();
-    }
-  };
-
-  for (;;) {
-    if (estop_.exchange(false)) {
-      estop();
-      return finish(StreamStatus::EStopped);
-    }
-    if (cancel && cancel->cancelled()) {
-      rep.message = "cancelled by the operator";
-      safe_stop(rep.message);
-      return finish(StreamStatus::Cancelled);
-    }
-
-    // Send what the rules allow.
-    while (next < n || restore_rate > 0) {
-      if (restore_rate > 0 && has_pump_) {
-        if (arm_.outstanding() > 0 || !arm_idle) {
+  /// Sends what the rules allow: the arm's lines within its budget, a pump line only at a stroke
+  /// boundary (the arm Idle with nothing outstanding), no arm line while the pump switches.
+  /// True when everything was sent, acknowledged and the arm reported Idle after it.
+  bool feed() {
+    GrblChannel& arm = s_.arm_;
+    GrblChannel& pump = s_.pump_;
+    const bool has_pump = s_.has_pump_;
+    while (next_ < n_ || restore_rate_ > 0) {
+      if (restore_rate_ > 0) {
+        const std::string on = "M3 S" + std::to_string(restore_rate_);
+        if (!has_pump) {  // single controller: spindle on in-stream
+          if (!arm.can_send(on)) break;
+          arm.send_line(on, -2);
+          restore_rate_ = 0;
+          continue;
+        }
+        if (arm.outstanding() > 0 || !arm_idle_) {
           need_idle();
           break;
         }
-        pump_.send_line("M3 S" + std::to_string(restore_rate), -2);
-        restore_rate = 0;
+        pump.send_line(on, -2);
+        restore_rate_ = 0;
         break;
       }
-      if (restore_rate > 0) {  // single controller: spindle on in-stream
-        if (!arm_.can_send("M3 S" + std::to_string(restore_rate))) break;
-        arm_.send_line("M3 S" + std::to_string(restore_rate), -2);
-        restore_rate = 0;
-        continue;
-      }
-      const ProgramLine& line = program.lines[static_cast<std::size_t>(next)];
-      const bool to_pump = has_pump_ && line.device == Device::Pump;
-      if (to_pump) {
+      const ProgramLine& line = program_.lines[static_cast<std::size_t>(next_)];
+      if (has_pump && line.device == Device::Pump) {
         // Stroke boundary: the arm must have reached the start (or finished the trace).
-        if (arm_.outstanding() > 0 || !arm_idle) {
+        if (arm.outstanding() > 0 || !arm_idle_) {
           need_idle();
           break;
         }
-        if (!pump_.can_send(line.text)) break;
-        pump_.send_line(line.text, next);
-        pump_alive = Clock::now();
+        if (!pump.can_send(line.text)) break;
+        pump.send_line(line.text, next_);
+        pump_alive_ = Clock::now();
       } else {
-        if (has_pump_ && pump_.outstanding() > 0) break;  // the pump must have switched first
-        if (!arm_.can_send(line.text)) break;
-        if (arm_.outstanding() == 0) arm_alive = Clock::now();
-        arm_.send_line(line.text, next);
-        arm_idle = false;
-        waiting_idle = false;
-        idle_quiet = 0;
+        if (has_pump && pump.outstanding() > 0) break;  // the pump must have switched first
+        if (!arm.can_send(line.text)) break;
+        if (arm.outstanding() == 0) arm_alive_ = Clock::now();
+        arm.send_line(line.text, next_);
+        arm_idle_ = false;
+        waiting_idle_ = false;
+        idle_quiet_ = 0;
       }
-      ++next;
-      ++rep.lines_sent;
+      ++next_;
+      ++rep_.lines_sent;
     }
-    if (next >= n && restore_rate == 0 && arm_.outstanding() == 0 &&
-        (!has_pump_ || pump_.outstanding() == 0)) {
-      if (arm_idle) break;  // everything acknowledged and the motion is complete
+    if (next_ >= n_ && restore_rate_ == 0 && arm.outstanding() == 0 &&
+        (!has_pump || pump.outstanding() == 0)) {
+      if (arm_idle_) return true;
       need_idle();
     }
+    return false;
+  }
 
-    // Status polling: while waiting for Idle, and as a liveness probe while streaming.
-    const bool streaming = arm_.outstanding() > 0;
-    if ((waiting_idle || streaming) && since(last_poll) * 1000 >= o_.status_poll_ms) {
-      arm_.send_realtime('?');
-      last_poll = Clock::now();
+  /// '?' to the arm while waiting for Idle and as a liveness probe while lines are out; to the
+  /// pump while it pumps (its watchdog stops the ink after 2 s of silence).
+  void poll_status() {
+    const StreamerOptions& o = s_.o_;
+    if ((waiting_idle_ || s_.arm_.outstanding() > 0) && since(last_poll_) * 1000 >= o.status_poll_ms) {
+      s_.arm_.send_realtime('?');
+      last_poll_ = Clock::now();
     }
-    if (has_pump_ && pump_on && since(last_keepalive) * 1000 >= o_.pump_keepalive_ms) {
-      pump_.send_realtime('?');
-      last_keepalive = Clock::now();
+    if (s_.has_pump_ && pump_on_ && since(last_keepalive_) * 1000 >= o.pump_keepalive_ms) {
+      s_.pump_.send_realtime('?');
+      last_keepalive_ = Clock::now();
     }
+  }
 
-    // Read. Block briefly on the device we expect to hear from.
-    const bool pump_first = has_pump_ && pump_.outstanding() > 0;
-    GrblChannel& wait_on = pump_first ? pump_ : arm_;
+  /// Reads both devices (blocking briefly on the one a reply is due from) and handles every
+  /// reply. False after a fault.
+  bool read() {
+    GrblChannel& arm = s_.arm_;
+    GrblChannel& pump = s_.pump_;
+    const bool pump_first = s_.has_pump_ && pump.outstanding() > 0;
+    GrblChannel& wait_on = pump_first ? pump : arm;
     if (!wait_on.poll(5))
       return fault(FaultKind::Disconnect, wait_on.name(), wait_on.name() + ": disconnected");
-    if (has_pump_) {
-      GrblChannel& other = pump_first ? arm_ : pump_;
+    if (s_.has_pump_) {
+      GrblChannel& other = pump_first ? arm : pump;
       if (!other.poll(0))
         return fault(FaultKind::Disconnect, other.name(), other.name() + ": disconnected");
     }
-
-    for (GrblChannel* ch : {&arm_, &pump_}) {
-      if (ch == &pump_ && !has_pump_) continue;
+    for (GrblChannel* ch : {&arm, &pump}) {
+      if (ch == &pump && !s_.has_pump_) continue;
       ChannelEvent ev;
-      while (ch->take_event(&ev)) {
-        const GrblReply& r = ev.reply;
-        switch (r.kind) {
-          case GrblReply::Kind::Ok:
-            if (ch == &arm_)
-              arm_alive = Clock::now();
-            else
-              pump_alive = Clock::now();
-            if (ev.line_id >= 0 && ev.line_id == rep.last_acked + 1) {
-              rep.last_acked = ev.line_id;
-              if (ch == &pump_ || synchronising_line(ev.line_text)) rep.last_done = ev.line_id;
-            }
-            if (ch == &pump_ || program.rig == RigProfile::Grbl) {
-              if (ev.line_text.rfind("M3 ", 0) == 0) pump_on = true;
-              if (ev.line_text == "M5") pump_on = false;
-            }
-            break;
-          case GrblReply::Kind::Error:
-            return fault(FaultKind::DeviceError, ch->name(),
-                         ch->name() + ": " + r.text + " on line " + std::to_string(ev.line_id) +
-                             " \"" + ev.line_text + "\"");
-          case GrblReply::Kind::Alarm:
-            return fault(FaultKind::Alarm, ch->name(), ch->name() + ": " + r.text);
-          case GrblReply::Kind::Garbled:
-            return fault(FaultKind::Garbled, ch->name(),
-                         ch->name() + ": garbled reply \"" + SessionLog::escape(r.text) + "\"");
-          case GrblReply::Kind::Banner:
-            if (ev.expected) break;
-            return fault(FaultKind::UnexpectedReset, ch->name(),
-                         ch->name() + ": device reset itself (\"" + r.text + "\")");
-          case GrblReply::Kind::Status: {
-            std::string why = state_fault(r.state, hold_expected(r.state));
-            if (!why.empty() && operator_hold_.load() == kResuming)
-              why = "still in feed hold (state " + r.state + ") " +
-                    std::to_string(o_.ack_timeout_ms) +
-                    " ms after Resume: the resume did not reach the controller";
-            if (!why.empty()) return fault(FaultKind::State, ch->name(), ch->name() + ": " + why);
-            if (ch == &arm_) {
-              if (!r.idle()) arm_alive = Clock::now();
-              // Idle twice with nothing outstanding (as arm_idle: a report can slip in between
-              // an ok and the cycle start): every acknowledged line has run.
-              const bool quiet =
-                  r.idle() && arm_.outstanding() == 0 && (!has_pump_ || pump_.outstanding() == 0);
-              idle_quiet = quiet ? idle_quiet + 1 : 0;
-              if (idle_quiet >= 2) rep.last_done = rep.last_acked;
-              if (waiting_idle && arm_.outstanding() == 0) {
-                idle_seen = r.idle() ? idle_seen + 1 : 0;
-                if (idle_seen >= 2) {
-                  arm_idle = true;
-                  waiting_idle = false;
-                }
-              }
-            }
-            break;
-          }
-          case GrblReply::Kind::Message:
-            if (r.text.find("watchdog") != std::string::npos)  // the ink stopped on its own
-              return fault(FaultKind::DeviceError, ch->name(), ch->name() + ": " + r.text);
-            break;
-          case GrblReply::Kind::Empty:
-            break;
+      while (ch->take_event(&ev))
+        if (!handle(*ch, ev)) return false;
+    }
+    return true;
+  }
+
+  /// One reply. False after a fault.
+  bool handle(GrblChannel& ch, const ChannelEvent& ev) {
+    const GrblReply& r = ev.reply;
+    const bool is_arm = &ch == &s_.arm_;
+    switch (r.kind) {
+      case GrblReply::Kind::Ok:
+        (is_arm ? arm_alive_ : pump_alive_) = Clock::now();
+        if (ev.line_id >= 0 && ev.line_id == rep_.last_acked + 1) {
+          rep_.last_acked = ev.line_id;
+          if (!is_arm || synchronising_line(ev.line_text)) rep_.last_done = ev.line_id;
         }
+        if (!is_arm || program_.rig == RigProfile::Grbl) {
+          if (ev.line_text.rfind("M3 ", 0) == 0) pump_on_ = true;
+          if (ev.line_text == "M5") pump_on_ = false;
+        }
+        return true;
+      case GrblReply::Kind::Error:
+        return fault(FaultKind::DeviceError, ch.name(),
+                     ch.name() + ": " + r.text + " on line " + std::to_string(ev.line_id) + " \"" +
+                         ev.line_text + "\"");
+      case GrblReply::Kind::Alarm:
+        return fault(FaultKind::Alarm, ch.name(), ch.name() + ": " + r.text);
+      case GrblReply::Kind::Garbled:
+        return fault(FaultKind::Garbled, ch.name(),
+                     ch.name() + ": garbled reply \"" + SessionLog::escape(r.text) + "\"");
+      case GrblReply::Kind::Banner:
+        if (ev.expected) return true;
+        return fault(FaultKind::UnexpectedReset, ch.name(),
+                     ch.name() + ": device reset itself (\"" + r.text + "\")");
+      case GrblReply::Kind::Status:
+        return handle_status(ch, r);
+      case GrblReply::Kind::Message:
+        if (r.text.find("watchdog") != std::string::npos)  // the ink stopped on its own
+          return fault(FaultKind::DeviceError, ch.name(), ch.name() + ": " + r.text);
+        return true;
+      case GrblReply::Kind::Empty:
+        return true;
+    }
+    return true;
+  }
+
+  /// A status report: a state the stream does not drive the controller through is a fault;
+  /// the arm's Idle reports tell when the queued motion has run.
+  bool handle_status(GrblChannel& ch, const GrblReply& r) {
+    std::string why = state_fault(r.state, hold_expected(r.state));
+    if (!why.empty() && s_.operator_hold_.load() == kResuming)
+      why = "still in feed hold (state " + r.state + ") " + std::to_string(s_.o_.ack_timeout_ms) +
+            " ms after Resume: the resume did not reach the controller";
+    if (!why.empty()) return fault(FaultKind::State, ch.name(), ch.name() + ": " + why);
+    if (&ch != &s_.arm_) return true;
+    GrblChannel& arm = s_.arm_;
+    if (!r.idle()) arm_alive_ = Clock::now();
+    // Idle twice with nothing outstanding (as arm_idle_: a report can slip in between an ok
+    // and the cycle start): every acknowledged line has run.
+    const bool quiet =
+        r.idle() && arm.outstanding() == 0 && (!s_.has_pump_ || s_.pump_.outstanding() == 0);
+    idle_quiet_ = quiet ? idle_quiet_ + 1 : 0;
+    if (idle_quiet_ >= 2) rep_.last_done = rep_.last_acked;
+    if (waiting_idle_ && arm.outstanding() == 0) {
+      idle_seen_ = r.idle() ? idle_seen_ + 1 : 0;
+      if (idle_seen_ >= 2) {
+        arm_idle_ = true;
+        waiting_idle_ = false;
       }
     }
-
-    if (arm_.outstanding() > 0 && since(arm_alive) * 1000 > o_.ack_timeout_ms)
-      return fault(FaultKind::Timeout, arm_.name(),
-                   arm_.name() + ": no reply for " + std::to_string(o_.ack_timeout_ms) + " ms");
-    if (has_pump_ && pump_.outstanding() > 0 && since(pump_alive) * 1000 > o_.ack_timeout_ms)
-      return fault(FaultKind::Timeout, pump_.name(),
-                   pump_.name() + ": no reply for " + std::to_string(o_.ack_timeout_ms) + " ms");
-    if (waiting_idle && since(arm_.last_rx()) * 1000 > o_.ack_timeout_ms)
-      return fault(FaultKind::Timeout, arm_.name(), arm_.name() + ": no status reply");
-    if (waiting_idle && since(wait_idle_since) * 1000 > o_.idle_timeout_ms)
-      return fault(FaultKind::Timeout, arm_.name(), arm_.name() + ": did not reach Idle");
-    if (progress && rep.last_acked - last_progress_report >= 100) {
-      last_progress_report = rep.last_acked;
-      progress(n > 0 ? double(rep.last_acked + 1) / n : 1.0,
-               "line " + std::to_string(rep.last_acked + 1));
-    }
+    return true;
   }
-  if (progress) progress(1.0, "done");
-  return finish(StreamStatus::Done);
+
+  /// A device silent with lines outstanding, no status while waiting for Idle, or no Idle in
+  /// time is a fault. False after one.
+  bool check_timeouts() {
+    const StreamerOptions& o = s_.o_;
+    GrblChannel& arm = s_.arm_;
+    GrblChannel& pump = s_.pump_;
+    const std::string silent = ": no reply for " + std::to_string(o.ack_timeout_ms) + " ms";
+    if (arm.outstanding() > 0 && since(arm_alive_) * 1000 > o.ack_timeout_ms)
+      return fault(FaultKind::Timeout, arm.name(), arm.name() + silent);
+    if (s_.has_pump_ && pump.outstanding() > 0 && since(pump_alive_) * 1000 > o.ack_timeout_ms)
+      return fault(FaultKind::Timeout, pump.name(), pump.name() + silent);
+    if (waiting_idle_ && since(arm.last_rx()) * 1000 > o.ack_timeout_ms)
+      return fault(FaultKind::Timeout, arm.name(), arm.name() + ": no status reply");
+    if (waiting_idle_ && since(wait_idle_since_) * 1000 > o.idle_timeout_ms)
+      return fault(FaultKind::Timeout, arm.name(), arm.name() + ": did not reach Idle");
+    return true;
+  }
+
+  /// Whether a Hold in this status report is the operator's (Pause, or a Resume the
+  /// controller has not acted on yet, for at most the ack timeout).
+  bool hold_expected(const std::string& state) {
+    int hold = s_.operator_hold_.load();
+    if (hold == kResuming && hold_seen_ != kResuming) resuming_since_ = Clock::now();
+    hold_seen_ = hold;
+    if (hold != kResuming) return hold == kHeld;
+    if (state.rfind("Hold", 0) != 0) {
+      s_.operator_hold_.compare_exchange_strong(hold, kNoHold);  // resumed
+      return false;
+    }
+    return since(resuming_since_) * 1000 < s_.o_.ack_timeout_ms;
+  }
+
+  void need_idle() {
+    if (waiting_idle_) return;
+    waiting_idle_ = true;
+    idle_seen_ = 0;
+    wait_idle_since_ = Clock::now();
+  }
+
+  /// The line progress callback, when last_acked or last_done moved.
+  void report_lines() {
+    if (!s_.line_progress_ ||
+        (rep_.last_acked == reported_acked_ && rep_.last_done == reported_done_))
+      return;
+    reported_acked_ = rep_.last_acked;
+    reported_done_ = rep_.last_done;
+    s_.line_progress_(rep_.last_acked, rep_.last_done);
+  }
+
+  /// Records the outcome: the resume line (last_done + 1, or the start of its stroke when the
+  /// ink was on there) and the end note.
+  StreamReport finish(StreamStatus st) {
+    rep_.status = st;
+    rep_.seconds = since(t0_);
+    if (st == StreamStatus::Done) rep_.last_done = rep_.last_acked;  // ended on Idle
+    rep_.resume_line = std::min(rep_.last_done + 1, n_);
+    if (rep_.resume_line < n_ &&
+        program_.pump_rate_before(static_cast<std::size_t>(rep_.resume_line)) > 0) {
+      const int step = program_.lines[static_cast<std::size_t>(rep_.resume_line)].step;
+      while (rep_.resume_line > 0 &&
+             program_.lines[static_cast<std::size_t>(rep_.resume_line - 1)].step == step)
+        --rep_.resume_line;
+    }
+    report_lines();
+    if (s_.log_) {
+      s_.log_->note("host", std::string("end: ") + to_string(st) + " " + rep_.message +
+                                " last acked " + std::to_string(rep_.last_acked) + " last done " +
+                                std::to_string(rep_.last_done) + " resume from " +
+                                std::to_string(rep_.resume_line));
+      s_.log_->sync();
+    }
+    return rep_;
+  }
+
+  /// Stops the rig (pump off, resets) and finishes with the fault. Returns false.
+  bool fault(FaultKind k, const std::string& device, const std::string& message) {
+    rep_.fault = k;
+    rep_.device = device;
+    rep_.message = message;
+    s_.safe_stop(message);
+    finish(StreamStatus::Fault);
+    return false;
+  }
+
+  ProgramStreamer& s_;
+  const MachineProgram& program_;
+  const long n_;
+  const long from_;
+  long next_;
+  const CancelToken* cancel_;
+  const ProgressFn& progress_;
+  StreamReport rep_;
+  const Clock::time_point t0_ = Clock::now();
+  int restore_rate_ = 0;     ///< pump rate to switch back on first (a resume inside a stroke)
+  bool arm_idle_ = false;    ///< arm confirmed Idle since its last line
+  bool waiting_idle_ = false;
+  int idle_seen_ = 0;
+  int idle_quiet_ = 0;  ///< consecutive Idle reports with nothing outstanding
+  bool pump_on_ = false;
+  Clock::time_point last_poll_ = Clock::now() - ms(s_.o_.status_poll_ms);
+  Clock::time_point last_keepalive_ = Clock::now();
+  /// Last ok/error (or non-Idle status) while lines were outstanding.
+  Clock::time_point arm_alive_ = Clock::now();
+  Clock::time_point pump_alive_ = Clock::now();
+  Clock::time_point wait_idle_since_ = Clock::now();
+  Clock::time_point resuming_since_ = Clock::now();
+  int hold_seen_ = kNoHold;
+  long last_progress_report_;
+  long reported_acked_ = -2, reported_done_ = -2;
+};
+
+StreamReport ProgramStreamer::run(const MachineProgram& program, const std::string& approved_hash,
+                                  long from, const CancelToken* cancel,
+                                  const ProgressFn& progress) {
+  return Run(*this, program, from, cancel, progress).execute(approved_hash);
 }
 
 }  // namespace ink::hw

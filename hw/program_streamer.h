@@ -9,6 +9,7 @@
 // E-STOP: feed hold + soft reset to the arm, M5 + soft reset to the pump, within 100 ms.
 
 #include <atomic>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -121,8 +122,22 @@ class ProgramStreamer {
   void set_operator_hold(bool held);
   /// E-STOP now, from the owning thread.
   void estop();
+  /// After a stop (E-STOP, fault, Abort) reset the devices: waits for each connected device's
+  /// banner and asks it for its state (each channel's state() then holds it). False with the
+  /// first device that did not answer ("arm: ...") when one did not; every device is asked.
+  bool settle_and_query(std::string* error);
+  /// The state the arm (or the single controller) / the pump last reported to this streamer.
+  const std::string& state(Device device) const {
+    return device == Device::Pump ? pump_.state() : arm_.state();
+  }
+
+  /// Per-line progress: called by run(), in its thread, with StreamReport::last_acked and
+  /// last_done whenever either advances (and once at the start).
+  using LineProgressFn = std::function<void(long last_acked, long last_done)>;
+  void set_line_progress(LineProgressFn fn) { line_progress_ = std::move(fn); }
 
  private:
+  class Run;  // one run(): its state and phases (program_streamer.cpp)
   void safe_stop(const std::string& why);
   bool restore(const MachineProgram& program, long from, StreamReport* report);
   bool roundtrip(GrblChannel& ch, const std::string& line, StreamReport* report);
@@ -137,6 +152,7 @@ class ProgramStreamer {
   std::atomic<int> operator_hold_{kNoHold};
   bool needs_restore_ = false;  ///< the devices were stopped by a reset: restore before streaming
   std::vector<GrblChannel*> alarmed_;  ///< devices connect() found in alarm
+  LineProgressFn line_progress_;
 };
 
 }  // namespace ink::hw

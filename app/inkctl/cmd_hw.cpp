@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <filesystem>
 #include <ctime>
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -23,6 +23,7 @@
 #include "core/util/resources.h"
 #include "hw/program_streamer.h"
 #include "hw/pty_emulator.h"
+#include "hw/serial_port.h"
 
 namespace inkctl {
 
@@ -47,26 +48,6 @@ std::atomic<ink::hw::ProgramStreamer*> g_streamer{nullptr};
 
 void on_interrupt(int) {
   if (auto* s = g_streamer.load()) s->request_estop();  // lock-free atomic store: signal-safe
-}
-
-std::unique_ptr<QSerialPort> open_port(const std::string& path, std::string* err) {
-  auto p = std::make_unique<QSerialPort>();
-  // Qt reads a bare name as /dev/<name>: a relative path to an existing file (a pty link in
-  // the working folder) is meant as that file.
-  std::error_code ec;
-  const bool local = path.find('/') == std::string::npos && std::filesystem::exists(path, ec) &&
-                     !std::filesystem::exists("/dev/" + path, ec);
-  p->setPortName(QString::fromStdString(local ? std::filesystem::absolute(path, ec).string() : path));
-  p->setBaudRate(115200);
-  p->setDataBits(QSerialPort::Data8);
-  p->setParity(QSerialPort::NoParity);
-  p->setStopBits(QSerialPort::OneStop);
-  p->setFlowControl(QSerialPort::NoFlowControl);
-  if (!p->open(QIODevice::ReadWrite)) {
-    *err = path + ": " + p->errorString().toStdString();
-    return nullptr;
-  }
-  return p;
 }
 
 }  // namespace
@@ -365,9 +346,9 @@ int cmd_send(int argc, char** argv) {
   }
   std::fprintf(stderr, "inkctl send: session log %s\n", log_path.c_str());
   std::string err;
-  auto arm = open_port(arm_port, &err);
+  auto arm = ink::hw::open_serial(arm_port, 115200, &err);
   std::unique_ptr<QSerialPort> pump;
-  if (arm && !grbl) pump = open_port(pump_port, &err);
+  if (arm && !grbl) pump = ink::hw::open_serial(pump_port, 115200, &err);
   if (!arm || (!grbl && !pump)) {
     std::fprintf(stderr, "inkctl send: %s\n", err.c_str());
     return kDeviceError;

@@ -2,6 +2,7 @@ ink_add_test(test_hw_engine SOURCES test_grbl_reply.cpp test_grbl_engine.cpp tes
   LIBS ink_hw)
 ink_add_test(test_hw_streaming SOURCES test_streaming.cpp qt_environment.cpp LIBS ink_hw)
 ink_add_test(test_hw_faults SOURCES test_faults.cpp qt_environment.cpp LIBS ink_hw)
+ink_add_test(test_hw_device_session SOURCES test_device_session.cpp qt_environment.cpp LIBS ink_hw)
 ink_add_test(test_hw_export SOURCES test_export.cpp LIBS ink_hw ink_program)
 
 # Pump firmware: the parser on the host, and the whole sketch with avr-g++ when it is installed.

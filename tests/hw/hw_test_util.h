@@ -17,6 +17,7 @@
 #include "core/program/machine_program.h"
 #include "hw/program_streamer.h"
 #include "hw/pty_emulator.h"
+#include "hw/serial_port.h"
 #include "hw/session_log.h"
 
 namespace inktest {
@@ -52,13 +53,10 @@ inline ink::hw::StreamerOptions fast_options() {
   return o;
 }
 
-/// Opens a serial port (a pty slave here) by path at 115200 8N1; null on failure.
+/// Opens a serial port (a pty slave here) by path at 115200 8N1 (the app's and inkctl's
+/// open_serial()); null on failure.
 inline std::unique_ptr<QSerialPort> open_port(const std::string& path) {
-  auto p = std::make_unique<QSerialPort>();
-  p->setPortName(QString::fromStdString(path));
-  p->setBaudRate(115200);
-  if (!p->open(QIODevice::ReadWrite)) return nullptr;
-  return p;
+  return ink::hw::open_serial(path, 115200, nullptr);
 }
 
 /// One parsed session-log record.
