@@ -1,11 +1,13 @@
 #pragma once
-// Hardware dock: sending an approved plan to the arm and the ink pump (DESIGN.md "Hardware
-// protocol", docs/hardware.md). Ports (QSerialPortInfo list plus a free path), baud, rig
-// profile, Connect/Disconnect per device, live state and position from status reports, a raw
-// console per device; "Start emulator" runs hw's GRBL emulator in-process on pseudo-terminals.
-// Send streams on a worker thread through hw::ProgramStreamer with progress, Pause (feed hold),
-// Resume, Abort; a fault shows what happened and offers Resume from the first unacknowledged
-// line after confirmation. E-STOP (big button, Esc) goes through the streamer's E-STOP path.
+// Hardware dock: the UI of the rig's hw::DeviceSession (DESIGN.md "Hardware protocol",
+// docs/hardware.md). Ports (QSerialPortInfo list plus a free path), baud, rig profile,
+// Connect/Disconnect per device, each device's state and position as its status reports give
+// them, a raw console per device; "Start emulator" runs hw's GRBL emulator in-process on
+// pseudo-terminals. Send (after a confirmation naming the plan, its hash, the devices and the
+// expected duration) streams with progress, Pause (feed hold), Resume, Abort; a fault shows what
+// happened and offers Resume from the first line not known executed, after confirmation.
+// E-STOP: the big button and Shift+Esc always; Esc while something is sent or a device reports
+// motion (elsewhere Esc does what it does in the widget that has the focus).
 
 #include <QDockWidget>
 #include <QElapsedTimer>
@@ -14,6 +16,8 @@
 
 #include "core/program/drawing_plan.h"
 #include "core/program/machine_program.h"
+#include "core/program/plan_builder.h"
+#include "hw/device_session.h"
 #include "hw/grbl_engine.h"
 #include "hw/program_streamer.h"
 
@@ -28,7 +32,6 @@ class QPlainTextEdit;
 class QProgressBar;
 class QPushButton;
 class QSpinBox;
-class QThread;
 class QTimer;
 
 namespace ink::hw {
@@ -36,8 +39,6 @@ class PtyEmulator;
 }
 
 namespace ink::widgets {
-
-class DeviceLink;
 
 /// How "Start emulator" sets up the emulated devices.
 struct EmulatorSettings {
@@ -51,7 +52,7 @@ class HardwareDock : public QDockWidget {
   Q_OBJECT
 
  public:
-  /// Starts the device thread; nothing is connected.
+  /// Starts the device session; nothing is connected.
   explicit HardwareDock(QWidget* parent = nullptr);
   /// E-STOPs a running stream, disconnects, stops the emulators and the device thread.
   ~HardwareDock() override;
@@ -79,11 +80,22 @@ class HardwareDock : public QDockWidget {
   /// Disconnects one device.
   void disconnectDevice(ink::Device device);
   /// True when the device's port is open and its banner was seen.
-  bool isConnected(ink::Device device) const;
+  bool isConnected(ink::Device device) const { return session_->isOpen(device); }
   /// True when every device the rig needs is connected.
-  bool rigConnected() const;
+  bool rigConnected() const { return session_->rigOpen(); }
   /// True while a stream runs.
   bool isStreaming() const { return streaming_; }
+  /// The state shown for a device (its last status report).
+  QString stateText(ink::Device device) const;
+  /// The session behind the dock.
+  ink::hw::DeviceSession* session() const { return session_; }
+  /// Whether the stream is held by Pause (until Resume).
+  bool isPaused() const { return paused_; }
+  /// The progress bar's value (lines known executed, never lower over a resume) and text.
+  int progressValue() const;
+  QString progressText() const;
+  /// The session log view's text (for tests).
+  QString logViewText() const;
   /// Whether Send (from line 0) is possible now; `why` gets the reason when not. While a
   /// stopped stream can be resumed, only the resume (or "Start over") is offered.
   bool canSend(QString* why = nullptr) const;
@@ -94,9 +106,11 @@ class HardwareDock : public QDockWidget {
   /// Path of the current session log (empty before the first connect).
   QString sessionLogPath() const;
 
-  /// Actions for the main window's Device menu. The E-STOP action has the Esc shortcut
-  /// (application-wide while a device is connected).
+  /// Actions for the main window's Device menu. The E-STOP action (Shift+Esc) stops whenever a
+  /// device is connected; escAction() is Esc, enabled only while a stream runs or a device
+  /// reports motion (is_motion_state()), so that Esc elsewhere keeps its usual meaning.
   QAction* estopAction() const { return estop_action_; }
+  QAction* escAction() const { return esc_action_; }
   QAction* sendAction() const { return send_action_; }
   QAction* startEmulatorAction() const { return emulator_action_; }
   QAction* connectAction() const { return connect_action_; }
@@ -109,8 +123,9 @@ class HardwareDock : public QDockWidget {
   void connectAll();
   /// Disconnects every device.
   void disconnectAll();
-  /// Streams the plan from line 0 (enabled only when canSend()).
-  void send();
+  /// Streams the plan from line 0 (enabled only when canSend()); `confirmed` false asks the
+  /// operator first (plan, hash, devices, expected duration, how to stop).
+  void send(bool confirmed = false);
   /// Feed hold (!) to the devices / cycle resume (~).
   void pause();
   void resume();
@@ -134,6 +149,11 @@ class HardwareDock : public QDockWidget {
   void streamFinished(const ink::hw::StreamReport& report);
   /// A line for the log dock / status bar.
   void message(const QString& text);
+  /// A device's status report (state, position), e.g. for the 3D view's live tool.
+  void deviceStatus(ink::Device device, const ink::hw::DeviceStatus& status);
+  /// Stream progress in the plan's time: lines [0, done) are known executed, which the plan's
+  /// motion (plan_motion() of the program) reaches at `seconds` (for the 3D view to follow).
+  void programDone(long done, double seconds);
 
  protected:
   /// Up/Down in a console input walk its history.
@@ -148,11 +168,15 @@ class HardwareDock : public QDockWidget {
   void refreshPorts();
   void updateEnabled();
   void startStream(long from);
-  void onProgress(long acked, long total);
+  void onProgress(long acked, long done, long total);
+  void updateProgressText();
+  void emitProgramDone();
   void onFinished(const ink::hw::StreamReport& report);
-  void onStatus(int device, const QString& state, const QString& pos);
-  void onConsole(int device, const QString& text);
+  void onOpened(ink::Device device, bool ok, const QString& message);
+  void onStatus(ink::Device device, const ink::hw::DeviceStatus& status);
   void tailSessionLog();
+  /// The Send confirmation's text.
+  QString sendSummary() const;
   void updateFaultUi();
   /// Why neither Send nor a resume is possible now (empty: both are).
   QString blocker() const;
@@ -164,19 +188,18 @@ class HardwareDock : public QDockWidget {
   bool plan_sendable_ = false;
   QString plan_reason_;
   ink::MachineProgram program_;
+  std::vector<ink::MotionKey> motion_;  ///< plan_motion(program_), for programDone()
   QString program_problem_;
   bool streaming_ = false;
-  bool connected_[2] = {false, false};
-  bool connecting_[2] = {false, false};
+  bool paused_ = false;
   std::optional<ink::hw::StreamReport> last_report_;
   long resume_from_ = -1;
-  long stream_total_ = 0;
   long stream_from_ = 0;
+  long acked_ = 0;      ///< lines acknowledged in this program's streams
+  long done_ = 0;       ///< lines known executed (the bar; kept over a resume)
   QElapsedTimer stream_clock_;
   std::unique_ptr<ink::hw::PtyEmulator> emulators_[2];
-
-  QThread* thread_ = nullptr;
-  DeviceLink* link_ = nullptr;
+  ink::hw::DeviceSession* session_ = nullptr;
 
   std::unique_ptr<DeviceUi> ui_[2];
   QComboBox* rig_combo_ = nullptr;
@@ -201,8 +224,9 @@ class HardwareDock : public QDockWidget {
   QPlainTextEdit* log_view_ = nullptr;
   QTimer* log_timer_ = nullptr;
   qint64 log_offset_ = 0;
-  QString log_path_;
+  bool log_follow_ = true;  ///< the log view shows its end (until the operator scrolls up)
   QAction* estop_action_ = nullptr;
+  QAction* esc_action_ = nullptr;
   const QEvent* last_esc_ = nullptr;  ///< Esc in a modal dialog: the event last acted on
   quint64 last_esc_time_ = 0;
   QAction* send_action_ = nullptr;

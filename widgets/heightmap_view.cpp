@@ -222,11 +222,16 @@ HeightmapView::HeightmapView(SceneDocument* doc, LivePlanner* planner, QWidget* 
   source_ = new QComboBox(this);
   source_->addItems({"exact terrain", "fused observation", "fused observation + depth noise",
                      "capture folder..."});
+  // Long item texts must not widen the tab: the combos shrink to 14 characters and elide.
+  source_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  source_->setMinimumContentsLength(14);
   bar->addWidget(source_);
   bar->addWidget(new QLabel("Layer:"));
   layer_ = new QComboBox(this);
   layer_->addItems({"height", "colormap (RGB)", "labels", "cost map A", "cost map B",
                     "difference fused \u2212 exact"});
+  layer_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  layer_->setMinimumContentsLength(12);
   bar->addWidget(layer_);
   paths_ = new QCheckBox("planned paths", this);
   paths_->setChecked(true);
@@ -245,6 +250,7 @@ HeightmapView::HeightmapView(SceneDocument* doc, LivePlanner* planner, QWidget* 
   l->addWidget(canvas_, 1);
   readout_ = new QLabel("hover the image for pixel, position, height and label", this);
   readout_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  readout_->setWordWrap(true);
   l->addWidget(readout_);
   auto* stripBox = new QWidget(this);
   strip_ = new QHBoxLayout(stripBox);

@@ -21,6 +21,7 @@
 #include "core/program/program_export.h"
 #include "core/scene/scene_io.h"
 #include "core/util/error.h"
+#include "widgets/scroll_body.h"
 
 namespace ink::widgets {
 
@@ -129,7 +130,7 @@ PlanDock::PlanDock(QWidget* parent) : QDockWidget(tr("Plan"), parent) {
   tabs_->addTab(gcode_arm_, tr("G-code arm"));
   tabs_->addTab(gcode_pump_, tr("G-code pump"));
   v->addWidget(tabs_, 1);
-  setWidget(body);
+  setWidget(scroll_body(body, this));
 
   watcher_ = new QFutureWatcher<std::shared_ptr<Built>>(this);
   connect(watcher_, &QFutureWatcherBase::finished, this, &PlanDock::showBuilt);
@@ -279,24 +280,33 @@ void PlanDock::showBuilt() {
   emit planningFinished(true, text);
 }
 
-void PlanDock::sceneChanged() {
-  if (!has_plan_ || scene_changed_) return;
-  scene_changed_ = true;
-  refresh();
-}
-
 bool PlanDock::sendable(QString* why) const {
   QString reason;
   if (!has_plan_)
     reason = tr("no plan");
   else if (scene_changed_)
     reason = tr("the scene changed after the plan was made: make the plan again");
-  else if (!summary_.problems.empty())
-    reason = tr("the plan has %1 problem(s)").arg(summary_.problems.size());
-  else if (ink::approval_state(plan_) == ink::ApprovalState::Unapproved)
-    reason = tr("the plan is not approved");
-  else if (ink::approval_state(plan_) == ink::ApprovalState::Stale)
-    reason = tr("the plan changed after approval");
+  else {
+    // The one send gate (core/program, also `inkctl send` / `export` and the hardware dock).
+    ink::ProgramOptions po;
+    po.rig = rig_;
+    const ink::SendGate gate = ink::sendable(plan_, po);
+    switch (gate.status) {
+      case ink::SendGate::Status::Ok:  // the summary's own problems (e.g. no program) too
+        if (!summary_.problems.empty())
+          reason = tr("the plan has %1 problem(s)").arg(summary_.problems.size());
+        break;
+      case ink::SendGate::Status::Invalid:
+        reason = tr("the plan has %1 problem(s)").arg(gate.issues.size());
+        break;
+      case ink::SendGate::Status::NotApproved:
+        reason = tr("the plan is not approved");
+        break;
+      case ink::SendGate::Status::Changed:
+        reason = tr("the plan changed after approval");
+        break;
+    }
+  }
   if (why) *why = reason;
   return reason.isEmpty();
 }

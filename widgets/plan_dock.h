@@ -70,8 +70,6 @@ class PlanDock : public QDockWidget {
   /// Plans the current scene with the current actions on a worker thread (the newest request
   /// wins: a running build is cancelled and its result dropped).
   void makePlan();
-  /// The document changed: the plan no longer matches it (connect SceneDocument::changed).
-  void sceneChanged();
   /// Approves the plan as `name` without asking; false (with a message) when it cannot be.
   bool approve(const QString& name);
   /// Asks for the operator's name, then approve().

@@ -79,6 +79,10 @@ SimulationPanel::SimulationPanel(SceneDocument* doc, QWidget* parent)
   auto* load = new QPushButton("Load actions...", this);
   bar->addWidget(oracle);
   bar->addWidget(load);
+  bar->addStretch(1);
+  l->addLayout(bar);
+  // Second row: what runs and how (one long row made the tab, and the window, too wide).
+  bar = new QHBoxLayout;
   actionsLabel_ = new QLabel("actions: the scene's oracle", this);
   bar->addWidget(actionsLabel_);
   bar->addSpacing(12);

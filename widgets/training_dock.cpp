@@ -29,6 +29,7 @@
 #include "core/scene/scene_io.h"
 #include "core/util/error.h"
 #include "widgets/loss_chart.h"
+#include "widgets/scroll_body.h"
 
 namespace ink::widgets {
 namespace {
@@ -241,7 +242,7 @@ TrainingDock::TrainingDock(QWidget* parent) : QDockWidget("Training", parent) {
   tl->addWidget(table_, 1);
   tabs_->addTab(tablePage, "Table");
   l->addWidget(tabs_, 1);
-  setWidget(body);
+  setWidget(scroll_body(body, this));
 
   connect(browse, &QToolButton::clicked, this, [this] {
     const QString d = QFileDialog::getExistingDirectory(this, "Output folder", outputFolder());

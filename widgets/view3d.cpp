@@ -8,6 +8,7 @@
 #include <QPushButton>
 #include <QSlider>
 #include <QTimer>
+#include <QToolButton>
 #include <QVBoxLayout>
 #include <QWheelEvent>
 #include <cmath>
@@ -121,6 +122,7 @@ View3D::~View3D() {
   for (auto& o : objects_) o->destroy();
   for (auto& t : tubes_) t.mesh->destroy();
   tip_.destroy();
+  live_tool_mesh_.destroy();
   for (auto& l : links_)
     if (l) l->destroy();
   doneCurrent();
@@ -497,6 +499,11 @@ void View3D::paintGL() {
         tube_geometry({tip_from_, tip_to_}, sc.ink.width / 2, st.circuit == "B" ? kInkB : kInkA));
     drawMesh(tip_, id, none);
   }
+  if (live_tool_shown_) {  // a pin standing on the reported tool point
+    const Vec3& p = live_tool_;
+    live_tool_mesh_.create(tube_geometry({p, {p.x, p.y, p.z + 0.05}}, 0.004, {40, 200, 60}));
+    drawMesh(live_tool_mesh_, id, none);
+  }
   if (robot_ && links_.size() == robot_->links().size()) {
     const std::vector<Eigen::Isometry3d> poses = robot_->link_poses(q_);
     const Eigen::Isometry3d B = world_from_base(has_plan_ ? plan_.scene : scene_);
@@ -505,6 +512,15 @@ void View3D::paintGL() {
       if (links_[l]) drawMesh(*links_[l], qmat(B * poses[l]), tint);
   }
   program_.release();
+}
+
+void View3D::setLiveTool(bool shown, const Vec3& p) {
+  if (shown == live_tool_shown_ && (!shown || (p.x == live_tool_.x && p.y == live_tool_.y &&
+                                               p.z == live_tool_.z)))
+    return;
+  live_tool_shown_ = shown;
+  live_tool_ = p;
+  update();
 }
 
 void View3D::setPreset(Preset p) {
@@ -571,14 +587,16 @@ View3DPanel::View3DPanel(QWidget* parent) : QWidget(parent) {
                                                             {"Side", View3D::Preset::Side},
                                                             {"Iso", View3D::Preset::Iso}};
   for (const auto& [name, p] : presets) {
-    auto* b = new QPushButton(tr(name), this);
+    auto* b = new QToolButton(this);  // compact: the bar must fit a narrow window
+    b->setText(tr(name));
     b->setObjectName(QString("preset") + name);
     const View3D::Preset preset = p;
-    connect(b, &QPushButton::clicked, this, [this, preset] { view_->setPreset(preset); });
+    connect(b, &QToolButton::clicked, this, [this, preset] { view_->setPreset(preset); });
     bar->addWidget(b);
   }
-  auto* fitb = new QPushButton(tr("Fit"), this);
-  connect(fitb, &QPushButton::clicked, view_, &View3D::fit);
+  auto* fitb = new QToolButton(this);
+  fitb->setText(tr("Fit"));
+  connect(fitb, &QToolButton::clicked, view_, &View3D::fit);
   bar->addWidget(fitb);
   bar->addSpacing(12);
   play_ = new QPushButton(tr("Play"), this);

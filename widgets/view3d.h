@@ -71,6 +71,12 @@ class View3D : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   const QString& activity() const { return activity_; }
   /// Number of keys of the plan whose pose has no IK solution.
   int unreachableKeys() const;
+  /// The rig's tool where the arm's status reports put it (world frame, m; the machine frame
+  /// is the world frame in mm), drawn as a green pin while a device is connected; `shown`
+  /// false hides it.
+  void setLiveTool(bool shown, const ink::Vec3& p = {});
+  bool liveToolShown() const { return live_tool_shown_; }
+  const ink::Vec3& liveTool() const { return live_tool_; }
   /// Non-empty when the robot could not be loaded.
   const QString& robotError() const { return robot_error_; }
   /// Frames drawn so far (for the frame-rate benchmark).
@@ -130,6 +136,9 @@ class View3D : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   bool has_tip_ = false;   ///< the pen is down: ink from the last point reached to the pen
   ink::Vec3 tip_from_, tip_to_;
   GlMesh tip_;
+  bool live_tool_shown_ = false;
+  ink::Vec3 live_tool_;
+  GlMesh live_tool_mesh_;
 
   // GPU.
   bool gl_ready_ = false;

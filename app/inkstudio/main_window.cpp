@@ -137,8 +137,9 @@ void MainWindow::addOperatorPanels() {
 
   auto sceneToViews = [this] {
     view3d_->setScene(doc_->scene());
+    // The plan dock compares with the scene its plan was made on: an undo back to that very
+    // scene shows the approval valid again (it follows the plan's hash).
     plan_->setScene(doc_->scene());
-    plan_->sceneChanged();
   };
   connect(doc_, &SceneDocument::changed, this, sceneToViews);
   sceneToViews();
@@ -151,6 +152,20 @@ void MainWindow::addOperatorPanels() {
   connect(plan_, &PlanDock::planChanged, view3d_, &View3DPanel::setPlan);
   connect(plan_, &PlanDock::planForSendChanged, hardware_, &HardwareDock::setPlanForSend);
   connect(hardware_, &HardwareDock::rigChanged, plan_, &PlanDock::setRig);
+  // The 3D view follows the rig: the tool where the arm reports it, the plan up to the part of
+  // the program known executed.
+  connect(hardware_, &HardwareDock::deviceStatus, this,
+          [this](ink::Device d, const ink::hw::DeviceStatus& s) {
+            if (d != ink::Device::Arm || !s.has_position) return;
+            view3d_->view()->setLiveTool(
+                true, {s.position[0] / 1000, s.position[1] / 1000, s.position[2] / 1000});
+          });
+  connect(hardware_, &HardwareDock::connectedChanged, this,
+          [this](ink::Device d, bool connected, const QString&) {
+            if (d == ink::Device::Arm && !connected) view3d_->view()->setLiveTool(false);
+          });
+  connect(hardware_, &HardwareDock::programDone, this,
+          [this](long, double seconds) { view3d_->view()->setTime(seconds); });
   for (auto* sender : {static_cast<QObject*>(plan_), static_cast<QObject*>(hardware_)}) {
     auto show = [this](const QString& m) { statusBar()->showMessage(m, 8000); };
     if (auto* p = qobject_cast<PlanDock*>(sender)) connect(p, &PlanDock::message, this, show);
@@ -159,8 +174,11 @@ void MainWindow::addOperatorPanels() {
   }
 
   // The Device menu triggers the docks' own actions and mirrors their enabled state. The
-  // hardware dock's E-STOP action carries the application-wide Esc shortcut (one owner, so the
-  // shortcut is never ambiguous).
+  // hardware dock's E-STOP actions carry the application-wide shortcuts (one owner each, so a
+  // shortcut is never ambiguous): Shift+Esc always, Esc while a stream runs or a device moves.
+  // They are the window's too, so they work while the dock is tabbed away or closed.
+  addAction(hardware_->estopAction());
+  addAction(hardware_->escAction());
   const std::pair<DeviceAction, QAction*> forward[] = {
       {DeviceAction::Connect, hardware_->connectAction()},
       {DeviceAction::StartEmulator, hardware_->startEmulatorAction()},
@@ -169,7 +187,7 @@ void MainWindow::addOperatorPanels() {
       {DeviceAction::EStop, hardware_->estopAction()}};
   QAction* estop = deviceAction(DeviceAction::EStop);
   estop->setShortcut(QKeySequence());
-  estop->setText("E-&STOP\tEsc");
+  estop->setText("E-&STOP\tShift+Esc");
   for (const auto& [which, target] : forward) {
     QAction* menu = deviceAction(which);
     connect(menu, &QAction::triggered, target, &QAction::trigger);

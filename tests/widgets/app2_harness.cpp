@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   }
   if (opt("--show-hardware")) hw->raise();
   if (opt("--show-plan")) plan->raise();
-  if (opt("--stream")) hw->send();
+  if (opt("--stream")) hw->send(true);
   if (!value("--time").isEmpty()) view->view()->setTime(value("--time").toDouble());
   const QString preset = value("--preset");
   if (preset == "top") view->view()->setPreset(ink::widgets::View3D::Preset::Top);

@@ -1,9 +1,15 @@
 // Hardware dock against the in-process emulator on pseudo-terminals: the approved real-world
 // plan streams with every line acknowledged; an injected fault stops the stream with the pump
-// off and offers the right resume line; Esc reaches the emulator as a reset within 100 ms.
+// off and offers the right resume line; Esc reaches the emulator as a reset within 100 ms
+// while the rig moves and never while it is idle (Shift+Esc always); after every stop the
+// dock shows the state the device reports; the log view follows; the progress never goes back.
 #include <QApplication>
 #include <QMainWindow>
 #include <QMessageBox>
+#include <QPlainTextEdit>
+#include <QPushButton>
+#include <QScrollBar>
+#include <QTimer>
 #include <QSignalSpy>
 #include <QTest>
 
@@ -17,7 +23,6 @@
 using ink::widgets::HardwareDock;
 using ink::widgets::PlanDock;
 
-Q_DECLARE_METATYPE(ink::hw::StreamReport)
 
 namespace {
 
@@ -78,7 +83,7 @@ class TestHardwareDock : public QObject {
     emu.time_scale = 0;  // motion instant: the test checks the protocol, not the clock
     QVERIFY(rig.start(emu));
     const ink::MachineProgram prog = rig.program();
-    const auto r = rig.stream([&] { rig.hw->send(); });
+    const auto r = rig.stream([&] { rig.hw->send(true); });
     QCOMPARE(ink::hw::to_string(r.status), "done");
     QCOMPARE(r.last_acked, long(prog.lines.size()) - 1);
     QCOMPARE(r.lines_sent, long(prog.lines.size()));
@@ -122,7 +127,7 @@ class TestHardwareDock : public QObject {
     ink::hw::FaultOptions f;
     f.error_on_line = arm_count;
     rig.hw->emulator(ink::Device::Arm)->set_faults(f);
-    const auto r = rig.stream([&] { rig.hw->send(); });
+    const auto r = rig.stream([&] { rig.hw->send(true); });
     QCOMPARE(ink::hw::to_string(r.status), "fault");
     QCOMPARE(ink::hw::to_string(r.fault), "device error");
     QCOMPARE(r.last_acked, fault_index - 1);
@@ -157,7 +162,7 @@ class TestHardwareDock : public QObject {
     QCOMPARE(rig.hw->emulator(ink::Device::Pump)->stats().pump_rate, 0);
   }
 
-  void escReachesTheEmulatorAsAResetWithin100ms() {
+  void escStopsOnlyWhatMovesAndShiftEscAlwaysStops() {
     Rig rig;
     ink::widgets::EmulatorSettings emu;
     emu.time_scale = 1;  // real-time motion: the stream is still running when Esc comes
@@ -168,23 +173,36 @@ class TestHardwareDock : public QObject {
     auto* arm = rig.hw->emulator(ink::Device::Arm);
     auto* pump = rig.hw->emulator(ink::Device::Pump);
 
-    // Idle, connected.
+    // Idle, connected: Esc is the focused widget's (clearing a selection), not an E-STOP.
     double t0 = ink::hw::PtyEmulator::now();
     QTest::keyClick(rig.plan, Qt::Key_Escape);
+    QTest::qWait(300);
+    QCOMPARE(first_realtime(*arm, 0x18, t0), -1.0);
+    QCOMPARE(first_realtime(*pump, 0x18, t0), -1.0);
+    QCOMPARE(first_realtime(*arm, '!', t0), -1.0);
+    QCOMPARE(rig.hw->stateText(ink::Device::Arm), QString("Idle"));
+
+    // Shift+Esc stops whatever the state.
+    t0 = ink::hw::PtyEmulator::now();
+    QTest::keyClick(rig.plan, Qt::Key_Escape, Qt::ShiftModifier);
     QTRY_VERIFY_WITH_TIMEOUT(
         first_realtime(*arm, 0x18, t0) > 0 && first_realtime(*pump, 0x18, t0) > 0, 2000);
     QVERIFY2(first_realtime(*arm, 0x18, t0) - t0 < 0.1,
              qPrintable(QString::number(first_realtime(*arm, 0x18, t0) - t0)));
     QVERIFY(first_realtime(*pump, 0x18, t0) - t0 < 0.1);
     QVERIFY(first_realtime(*arm, '!', t0) > 0);
-    qInfo("E-STOP while idle: reset at the arm after %.1f ms, at the pump after %.1f ms",
+    qInfo("Shift+Esc while idle: reset at the arm after %.1f ms, at the pump after %.1f ms",
           (first_realtime(*arm, 0x18, t0) - t0) * 1000,
           (first_realtime(*pump, 0x18, t0) - t0) * 1000);
+    // A reset while idle leaves GRBL idle (no motion was lost): the dock says what it says.
+    QTRY_COMPARE_WITH_TIMEOUT(rig.hw->stateText(ink::Device::Arm),
+                              QString::fromStdString(arm->stats().state), 2000);
 
-    // While streaming.
+    // While streaming, Esc stops within 100 ms.
     QSignalSpy fin(rig.hw, &HardwareDock::streamFinished);
-    rig.hw->send();
+    rig.hw->send(true);
     QVERIFY(rig.hw->isStreaming());
+    QVERIFY(rig.hw->escAction()->isEnabled());
     QTRY_VERIFY_WITH_TIMEOUT(arm->stats().lines.size() > 5, 10000);
     t0 = ink::hw::PtyEmulator::now();
     QTest::keyClick(rig.hw, Qt::Key_Escape);
@@ -199,9 +217,36 @@ class TestHardwareDock : public QObject {
     QCOMPARE(rig.hw->lastReport()->status, ink::hw::StreamStatus::EStopped);
     QCOMPARE(pump->stats().pump_rate, 0);
     QVERIFY(rig.hw->resumeLine() >= 0);
+    // The reset during motion put the arm in alarm: the dock shows the device's own state,
+    // not the Run of the last report before the stop.
+    QCOMPARE(QString::fromStdString(arm->stats().state), QString("Alarm"));
+    QTRY_COMPARE_WITH_TIMEOUT(rig.hw->stateText(ink::Device::Arm), QString("Alarm"), 2000);
+    QTRY_COMPARE_WITH_TIMEOUT(rig.hw->stateText(ink::Device::Pump),
+                              QString::fromStdString(pump->stats().state), 2000);
+    QVERIFY(!rig.hw->escAction()->isEnabled());  // nothing moves any more
   }
 
-  void escInAModalDialogStillReachesTheDevices() {
+  void abortAndAFaultShowTheStateTheDevicesReport() {
+    Rig rig;
+    ink::widgets::EmulatorSettings emu;
+    emu.time_scale = 1;
+    QVERIFY(rig.start(emu));
+    auto* arm = rig.hw->emulator(ink::Device::Arm);
+    QSignalSpy fin(rig.hw, &HardwareDock::streamFinished);
+    rig.hw->send(true);
+    QTRY_VERIFY_WITH_TIMEOUT(arm->stats().state == "Run", 10000);
+    QTRY_COMPARE_WITH_TIMEOUT(rig.hw->stateText(ink::Device::Arm), QString("Run"), 2000);
+    rig.hw->abort();
+    QTRY_COMPARE_WITH_TIMEOUT(fin.count(), 1, 5000);
+    QCOMPARE(rig.hw->lastReport()->status, ink::hw::StreamStatus::Cancelled);
+    QCOMPARE(QString::fromStdString(arm->stats().state), QString("Alarm"));
+    QTRY_COMPARE_WITH_TIMEOUT(rig.hw->stateText(ink::Device::Arm), QString("Alarm"), 2000);
+    // And it stays the device's word: the idle poll keeps asking.
+    QTest::qWait(600);
+    QCOMPARE(rig.hw->stateText(ink::Device::Arm), QString("Alarm"));
+  }
+
+  void shiftEscInAModalDialogStillReachesTheDevices() {
     Rig rig;
     ink::widgets::EmulatorSettings emu;
     emu.time_scale = 0;
@@ -209,7 +254,6 @@ class TestHardwareDock : public QObject {
     rig.window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&rig.window));
     auto* arm = rig.hw->emulator(ink::Device::Arm);
-    const double t0 = ink::hw::PtyEmulator::now();
     QMessageBox box(QMessageBox::Question, "Resume", "Resume?", QMessageBox::Yes | QMessageBox::No,
                     &rig.window);
     box.setModal(true);
@@ -217,7 +261,17 @@ class TestHardwareDock : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&box));
     QApplication::setActiveWindow(&box);
     QTRY_VERIFY(QApplication::activeModalWidget() == &box);
+    // Nothing moves: Esc only answers the dialog.
+    double t0 = ink::hw::PtyEmulator::now();
     QTest::keyClick(&box, Qt::Key_Escape);
+    QTest::qWait(200);
+    QCOMPARE(first_realtime(*arm, 0x18, t0), -1.0);
+    box.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&box));
+    QApplication::setActiveWindow(&box);
+    QTRY_VERIFY(QApplication::activeModalWidget() == &box);
+    t0 = ink::hw::PtyEmulator::now();
+    QTest::keyClick(&box, Qt::Key_Escape, Qt::ShiftModifier);
     QTRY_VERIFY_WITH_TIMEOUT(first_realtime(*arm, 0x18, t0) > 0, 2000);
     QVERIFY(first_realtime(*arm, 0x18, t0) - t0 < 0.1);
     // Once per key press: one reset, not one per widget the event passed through.
@@ -225,6 +279,128 @@ class TestHardwareDock : public QObject {
     int resets = 0;
     for (const auto& e : arm->stats().realtime) resets += e.byte == 0x18 && e.time >= t0;
     QCOMPARE(resets, 1);
+  }
+
+  void sendAsksFirstNamingThePlanTheDevicesAndHowToStop() {
+    Rig rig;
+    ink::widgets::EmulatorSettings emu;
+    emu.time_scale = 0;
+    QVERIFY(rig.start(emu));
+    QCOMPARE(rig.hw->progressText(), QString("not sent yet"));
+    QString asked;
+    auto answer = [&](QMessageBox::StandardButton button) {
+      QTimer::singleShot(0, [&asked, button] {
+        auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+        if (!box) return;
+        asked = box->text();
+        box->button(button)->click();
+      });
+    };
+    answer(QMessageBox::Cancel);
+    rig.hw->send();
+    QVERIFY(!asked.isEmpty());
+    QVERIFY(!rig.hw->isStreaming());
+    const QString hash = QString::fromStdString(rig.plan->plan().approval.hash.substr(0, 12));
+    QVERIFY2(asked.contains(hash), qPrintable(asked));
+    QVERIFY2(asked.contains("Ada"), qPrintable(asked));
+    QVERIFY2(asked.contains(rig.hw->emulator(ink::Device::Arm)->slave_path().c_str()),
+             qPrintable(asked));
+    QVERIFY2(asked.contains(rig.hw->emulator(ink::Device::Pump)->slave_path().c_str()),
+             qPrintable(asked));
+    QVERIFY2(asked.contains("Shift+Esc") && asked.contains("E-STOP"), qPrintable(asked));
+    QVERIFY2(asked.contains(" s of motion") || asked.contains(" min of motion"), qPrintable(asked));
+    QCOMPARE(rig.hw->emulator(ink::Device::Arm)->stats().lines.size(), std::size_t(0));
+    asked.clear();
+    QSignalSpy fin(rig.hw, &HardwareDock::streamFinished);
+    answer(QMessageBox::Yes);
+    rig.hw->send();
+    QVERIFY(!asked.isEmpty());
+    QVERIFY(fin.wait(60000));
+    QCOMPARE(rig.hw->lastReport()->status, ink::hw::StreamStatus::Done);
+  }
+
+  void theProgressNeverGoesBackOverAResumeAndPauseShowsItsState() {
+    Rig rig;
+    ink::widgets::EmulatorSettings emu;
+    emu.time_scale = 0.02;
+    QVERIFY(rig.start(emu));
+    const ink::MachineProgram prog = rig.program();
+    // A fault with the ink on, so the resume starts below what was acknowledged.
+    long arm_count = 0, trace = 0;
+    bool pumping = false;
+    for (const auto& l : prog.lines) {
+      if (l.device == ink::Device::Pump) pumping = l.text.rfind("M3", 0) == 0;
+      if (l.device != ink::Device::Arm) continue;
+      ++arm_count;
+      if (pumping && l.text.rfind("G1 X", 0) == 0 && ++trace == 6) break;
+    }
+    ink::hw::FaultOptions f;
+    f.error_on_line = arm_count;
+    rig.hw->emulator(ink::Device::Arm)->set_faults(f);
+    std::vector<int> values;
+    QTimer sample;
+    QObject::connect(&sample, &QTimer::timeout, [&] { values.push_back(rig.hw->progressValue()); });
+    sample.start(5);
+    const auto r = rig.stream([&] { rig.hw->send(true); });
+    QCOMPARE(r.status, ink::hw::StreamStatus::Fault);
+    QVERIFY(r.resume_from() <= r.last_acked);  // lines acknowledged but not done go again
+    const int at_fault = rig.hw->progressValue();
+    QVERIFY(at_fault > 0);
+    rig.hw->emulator(ink::Device::Arm)->set_faults({});
+    QSignalSpy fin(rig.hw, &HardwareDock::streamFinished);
+    rig.hw->resumeFromFault(true);
+    QVERIFY(rig.hw->isStreaming());
+    QTRY_VERIFY_WITH_TIMEOUT(rig.hw->progressValue() > at_fault, 20000);
+    rig.hw->pause();
+    QVERIFY(rig.hw->isPaused());
+    QVERIFY2(rig.hw->progressText().contains("PAUSED"), qPrintable(rig.hw->progressText()));
+    QTest::qWait(200);
+    rig.hw->resume();
+    QVERIFY(!rig.hw->isPaused());
+    QVERIFY(!rig.hw->progressText().contains("PAUSED"));
+    QVERIFY(fin.wait(60000));
+    QCOMPARE(rig.hw->lastReport()->status, ink::hw::StreamStatus::Done);
+    sample.stop();
+    values.push_back(rig.hw->progressValue());
+    QVERIFY(values.size() > 20);
+    for (std::size_t i = 1; i < values.size(); ++i)
+      QVERIFY2(values[i] >= values[i - 1],
+               qPrintable(QString("%1 -> %2 at sample %3").arg(values[i - 1]).arg(values[i]).arg(i)));
+    QCOMPARE(values.back(), int(prog.lines.size()));
+  }
+
+  void theLogViewKeepsFollowingAfterAnEStop() {
+    Rig rig;
+    ink::widgets::EmulatorSettings emu;
+    emu.time_scale = 1;
+    QVERIFY(rig.start(emu));
+    rig.window.resize(1280, 800);
+    rig.window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&rig.window));
+    rig.hw->raise();
+    auto* arm = rig.hw->emulator(ink::Device::Arm);
+    QSignalSpy fin(rig.hw, &HardwareDock::streamFinished);
+    rig.hw->send(true);
+    QTRY_VERIFY_WITH_TIMEOUT(arm->stats().lines.size() > 5, 20000);
+    rig.hw->estop();
+    QVERIFY(fin.wait(5000));
+    // The idle poll goes on writing the log; the view shows its last complete line.
+    QTest::qWait(800);
+    auto last_line = [](const QString& text) {
+      const QStringList lines = text.split('\n', Qt::SkipEmptyParts);
+      return lines.isEmpty() ? QString() : lines.back();
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(
+        [&] {
+          QFile log(rig.hw->sessionLogPath());
+          if (!log.open(QIODevice::ReadOnly)) return false;
+          return last_line(QString::fromUtf8(log.readAll())) == last_line(rig.hw->logViewText());
+        }(),
+        3000);
+    auto* view = rig.hw->findChild<QPlainTextEdit*>();
+    QVERIFY(view);
+    QTRY_VERIFY_WITH_TIMEOUT(
+        view->verticalScrollBar()->value() >= view->verticalScrollBar()->maximum() - 2, 2000);
   }
 
   void aDisconnectIsResumedOnReconnectedDevices() {
@@ -235,7 +411,7 @@ class TestHardwareDock : public QObject {
     ink::hw::FaultOptions f;
     f.disconnect_after = 30;  // the arm's cable comes off after 30 lines
     rig.hw->emulator(ink::Device::Arm)->set_faults(f);
-    const auto r = rig.stream([&] { rig.hw->send(); });
+    const auto r = rig.stream([&] { rig.hw->send(true); });
     QCOMPARE(r.status, ink::hw::StreamStatus::Fault);
     QCOMPARE(r.fault, ink::hw::FaultKind::Disconnect);
     QTRY_VERIFY_WITH_TIMEOUT(!rig.hw->isConnected(ink::Device::Arm), 2000);
@@ -267,7 +443,7 @@ class TestHardwareDock : public QObject {
     QVERIFY(rig.start(emu));
     auto* arm = rig.hw->emulator(ink::Device::Arm);
     QSignalSpy fin(rig.hw, &HardwareDock::streamFinished);
-    rig.hw->send();
+    rig.hw->send(true);
     QTRY_VERIFY_WITH_TIMEOUT(arm->stats().state == "Run", 5000);
     rig.hw->pause();
     QTRY_VERIFY_WITH_TIMEOUT(arm->stats().state.rfind("Hold", 0) == 0, 1000);

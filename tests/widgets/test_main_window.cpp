@@ -14,6 +14,9 @@
 #include <QTabWidget>
 #include <QTemporaryDir>
 #include <QTimer>
+#include <QTest>
+#include <QScreen>
+#include "core/program/plan_io.h"
 
 #include "core/util/version.h"
 #include "app/inkstudio/main_window.h"
@@ -27,6 +30,7 @@
 #include "widgets/properties_panel.h"
 #include "widgets/scene_editor.h"
 #include "widgets/validation_panel.h"
+#include "widgets/view3d.h"
 
 namespace ink::widgets {
 namespace {
@@ -95,7 +99,7 @@ TEST(MainWindow, TabsDocksMenusAndExtensionPoints) {
   EXPECT_EQ(menu_texts(menu(w, "Run")), QStringList({"Plan circuits", "Run oracle in simulation",
                                                      "Step", "Reset", "Make plan"}));
   EXPECT_EQ(menu_texts(menu(w, "Device")),
-            QStringList({"Connect", "Start emulator", "Approve plan...", "Send", "E-STOP\tEsc"}));
+            QStringList({"Connect", "Start emulator", "Approve plan...", "Send", "E-STOP\tShift+Esc"}));
   EXPECT_EQ(menu_texts(menu(w, "Learn")),
             QStringList({"Load checkpoint...", "Open observation...", "Export heatmaps...",
                          "Policy step", "Run policy episode", "Use policy as plan",
@@ -188,6 +192,114 @@ TEST(MainWindow, TitleShowsFileAndModifiedMark) {
       << w.windowTitle().toStdString();
   w.document()->undoStack()->undo();
   EXPECT_FALSE(w.windowTitle().contains("*"));
+}
+
+TEST(MainWindow, AnUndoBackToThePlannedSceneShowsTheApprovalAgain) {
+  clearRecovery();
+  MainWindow w;
+  ASSERT_TRUE(
+      w.openFile(QString::fromStdString(test::scene_file("real-world-all-in-one.json")), false));
+  PlanDock* plan = w.planDock();
+  QSignalSpy done(plan, &PlanDock::planningFinished);
+  plan->makePlan();
+  ASSERT_TRUE(done.wait(60000));
+  ASSERT_TRUE(plan->approve("Ada"));
+  ASSERT_TRUE(plan->sendable());
+  const std::string approved = plan->plan().approval.hash;
+  // An edit voids it...
+  w.document()->setSelection({{ItemKind::Object, 0}});
+  w.sceneEditor()->duplicateSelection();
+  EXPECT_FALSE(plan->sendable());
+  EXPECT_TRUE(plan->approvalText().contains("VOID")) << plan->approvalText().toStdString();
+  // ...and the undo brings back the scene the approved plan (same hash) was made on.
+  w.document()->undoStack()->undo();
+  QString why;
+  EXPECT_TRUE(plan->sendable(&why)) << why.toStdString();
+  EXPECT_TRUE(plan->approvalText().contains("Approved by Ada")) << plan->approvalText().toStdString();
+  EXPECT_EQ(ink::plan_hash(plan->plan()), approved);
+}
+
+TEST(MainWindow, The3DViewFollowsTheRigWhileStreaming) {
+  clearRecovery();
+  MainWindow w;
+  ASSERT_TRUE(
+      w.openFile(QString::fromStdString(test::scene_file("real-world-all-in-one.json")), false));
+  QSignalSpy done(w.planDock(), &PlanDock::planningFinished);
+  w.planDock()->makePlan();
+  ASSERT_TRUE(done.wait(60000));
+  ASSERT_TRUE(w.planDock()->approve("Ada"));
+  HardwareDock* hw = w.hardwareDock();
+  ink::widgets::EmulatorSettings emu;
+  emu.time_scale = 0.02;
+  ASSERT_TRUE(hw->startEmulator(emu));
+  hw->connectAll();
+  ASSERT_TRUE(test::wait_until([&] { return hw->rigConnected(); }, 10000));
+  View3D* view = w.view3dPanel()->view();
+  // Connected and idle: the pin stands where the arm says it is.
+  ASSERT_TRUE(test::wait_until([&] { return view->liveToolShown(); }, 3000));
+  std::vector<double> times;
+  QObject::connect(view, &View3D::timeChanged, [&](double t) { times.push_back(t); });
+  QSignalSpy fin(hw, &HardwareDock::streamFinished);
+  hw->send(true);
+  ASSERT_TRUE(fin.wait(60000));
+  ASSERT_EQ(hw->lastReport()->status, ink::hw::StreamStatus::Done);
+  // The view's time went forward with the program to the end of the episode...
+  ASSERT_GT(times.size(), 3u);
+  for (std::size_t i = 1; i < times.size(); ++i) EXPECT_GE(times[i], times[i - 1]) << i;
+  EXPECT_NEAR(view->time(), view->duration(), 1e-9);
+  // ...and the pin is at the last position the arm reported (the program's end point).
+  const auto& s = hw->session()->status(ink::Device::Arm);
+  ASSERT_TRUE(test::wait_until([&] { return s.has_position; }, 2000));
+  EXPECT_NEAR(view->liveTool().x, s.position[0] / 1000, 1e-9);
+  EXPECT_NEAR(view->liveTool().y, s.position[1] / 1000, 1e-9);
+  EXPECT_NEAR(view->liveTool().z, s.position[2] / 1000, 1e-9);
+  hw->disconnectAll();
+  ASSERT_TRUE(test::wait_until([&] { return !view->liveToolShown(); }, 3000));
+}
+
+TEST(MainWindow, NoDockWidensTheWindowBeyondTheScreen) {
+  clearRecovery();
+  MainWindow w;
+  const QRect screen = w.screen()->availableGeometry();
+  w.resize(std::min(1280, screen.width()), std::min(800, screen.height()));
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  auto within = [&](const char* after) {
+    QCoreApplication::processEvents();
+    QTest::qWait(50);
+    EXPECT_LE(w.frameGeometry().width(), screen.width()) << after;
+    EXPECT_LE(w.frameGeometry().height(), screen.height()) << after;
+  };
+  ASSERT_TRUE(
+      w.openFile(QString::fromStdString(test::scene_file("real-world-all-in-one.json")), false));
+  QSignalSpy done(w.planDock(), &PlanDock::planningFinished);
+  w.planDock()->makePlan();
+  ASSERT_TRUE(done.wait(60000));
+  within("Make plan");
+  ASSERT_TRUE(w.planDock()->approve("Ada"));
+  within("approve");
+  w.trainingDock()->show();
+  w.trainingDock()->raise();
+  within("Training dock");
+  for (auto* dock : w.findChildren<QDockWidget*>()) {
+    dock->hide();
+    dock->show();
+  }
+  within("reopening every dock");
+  // At 1280 x 800 the Hardware dock keeps E-STOP, Send and Pause on screen.
+  w.hardwareDock()->show();
+  w.hardwareDock()->raise();
+  QCoreApplication::processEvents();
+  QTest::qWait(50);
+  for (const char* text : {"E-STOP  (Shift+Esc)", "Send", "Pause"}) {
+    QPushButton* found = nullptr;
+    for (auto* b : w.hardwareDock()->findChildren<QPushButton*>())
+      if (b->text() == text) found = b;
+    ASSERT_NE(found, nullptr) << text;
+    EXPECT_TRUE(found->isVisible()) << text;
+    const QRect r(found->mapTo(&w, QPoint(0, 0)), found->size());
+    EXPECT_TRUE(w.rect().contains(r)) << text << " at " << r.x() << "," << r.y();
+  }
 }
 
 TEST(MainWindow, FileThatDoesNotLoadIsListedAndTheAppKeepsRunning) {

@@ -104,7 +104,9 @@ class TestPlanDock : public QObject {
     QVERIFY(plan.approvalText().contains("Approved by Ada"));
     QCOMPARE(plan.plan().approval.hash, ink::plan_hash(plan.plan()));
 
-    plan.sceneChanged();  // the document's changed signal
+    ink::Scene edited = scene;  // an edit in the document
+    edited.objects[0].pose.y += 0.002;
+    plan.setScene(edited);
     QVERIFY(!hw.canSend(&why));
     QVERIFY2(why.contains("scene changed"), qPrintable(why));
     QVERIFY(!hw.sendAction()->isEnabled());
