@@ -7,6 +7,7 @@ add_library(ink_widgets STATIC
   scene_view.cpp
   scene_editor.cpp
   properties_panel.cpp
+  number_field.cpp
   validation_panel.cpp
   log_panel.cpp
   heightmap_view.cpp

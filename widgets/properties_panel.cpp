@@ -1,12 +1,14 @@
 #include "widgets/properties_panel.h"
 
 #include <QCheckBox>
-#include <QDoubleSpinBox>
 #include <QFormLayout>
+#include <QHBoxLayout>
 #include <QLabel>
 #include <QScrollArea>
 #include <QVBoxLayout>
 #include <cmath>
+
+#include "widgets/number_field.h"
 
 namespace ink::widgets {
 namespace {
@@ -214,6 +216,11 @@ PropertiesPanel::PropertiesPanel(SceneDocument* doc, QWidget* parent) : QWidget(
   form_->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
   scroll->setWidget(inner);
   outer->addWidget(scroll, 1);
+  problems_ = new QLabel(this);
+  problems_->setWordWrap(true);
+  problems_->setStyleSheet("color:#842029;");
+  problems_->hide();
+  outer->addWidget(problems_);
   connect(doc_, &SceneDocument::selectionChanged, this, &PropertiesPanel::rebuild);
   connect(doc_, &SceneDocument::changed, this, &PropertiesPanel::rebuild);
   rebuild();
@@ -297,21 +304,45 @@ void PropertiesPanel::rebuild() {
       editors_.push_back(cb);
       continue;
     }
-    auto* sb = new QDoubleSpinBox;
-    sb->setKeyboardTracking(false);
-    const double sc = scaleOf(f.unit);
-    sb->setRange(f.unit == U::Degree ? -360 : f.min * (f.unit == U::Plain ? 1 : 1),
-                 f.unit == U::Degree ? 360 : f.max);
-    if (f.unit == U::Millimetre) sb->setRange(f.min, f.max);
-    sb->setDecimals(f.unit == U::Plain ? 3 : 2);
-    sb->setSingleStep(f.unit == U::Degree ? 15 : f.unit == U::Millimetre ? 1 : 0.05);
-    sb->setSuffix(f.unit == U::Millimetre ? " mm" : f.unit == U::Degree ? " \u00b0" : "");
-    (void)sc;
-    connect(sb, &QDoubleSpinBox::valueChanged, this, [this, k](double v) { applyValue(k, v); });
-    form_->addRow(f.label, sb);
-    editors_.push_back(sb);
+    auto* nf = new NumberField;
+    nf->setObjectName(k);
+    if (f.unit == U::Degree)
+      nf->setRange(-360, 360);
+    else
+      nf->setRange(f.min, f.max);
+    nf->setDecimals(f.unit == U::Plain ? 3 : 2);
+    nf->setSingleStep(f.unit == U::Degree ? 15 : f.unit == U::Millimetre ? 1 : 0.05);
+    const QString unit = f.unit == U::Millimetre ? "mm" : f.unit == U::Degree ? "\u00b0" : "";
+    nf->setUnit(unit);
+    connect(nf, &NumberField::valueEntered, this, [this, k](double v) { applyValue(k, v); });
+    const QString label = f.label;
+    connect(nf, &NumberField::problemChanged, this, [this] { showProblems(); });
+    QWidget* row = nf;
+    if (!unit.isEmpty()) {
+      row = new QWidget;
+      auto* h = new QHBoxLayout(row);
+      h->setContentsMargins(0, 0, 0, 0);
+      h->addWidget(nf, 1);
+      h->addWidget(new QLabel(unit));
+    }
+    form_->addRow(label, row);
+    editors_.push_back(nf);
   }
+  showProblems();
   refresh();
+}
+
+void PropertiesPanel::showProblems() {
+  QStringList lines;
+  for (std::size_t i = 0; i < fields_.size() && i < editors_.size(); ++i)
+    if (auto* nf = qobject_cast<NumberField*>(editors_[i]); nf && !nf->problem().isEmpty())
+      lines << tr("%1: %2 - not applied").arg(fields_[i].label, nf->problem());
+  problems_->setText(lines.join('\n'));
+  problems_->setVisible(!lines.isEmpty());
+}
+
+QString PropertiesPanel::problemText() const {
+  return problems_->text();
 }
 
 void PropertiesPanel::refresh() {
@@ -323,10 +354,9 @@ void PropertiesPanel::refresh() {
     if (auto* cb = qobject_cast<QCheckBox*>(editors_[i])) {
       QSignalBlocker b(cb);
       cb->setChecked(v != 0);
-    } else if (auto* sb = qobject_cast<QDoubleSpinBox*>(editors_[i])) {
-      if (sb->hasFocus() && sb->property("editing").toBool()) continue;
-      QSignalBlocker b(sb);
-      sb->setValue(v * scaleOf(f.unit));
+    } else if (auto* nf = qobject_cast<NumberField*>(editors_[i])) {
+      if (!nf->problem().isEmpty()) continue;  // the invalid entry stays shown until fixed
+      nf->setValue(v * scaleOf(f.unit));
     }
   }
 }

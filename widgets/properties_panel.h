@@ -1,7 +1,8 @@
 #pragma once
 // Properties of the selected items (or of the scene when nothing is selected): every field
 // with its unit, millimetres and degrees shown, SI stored. An edited value is applied to every
-// selected item that has the field, as one undo command.
+// selected item that has the field, as one undo command. A typed value outside the field's
+// range (or not a number) is never stored: it stays shown, marked, with the reason below.
 
 #include <QPointer>
 #include <QWidget>
@@ -39,13 +40,18 @@ class PropertiesPanel : public QWidget {
   bool applyValue(const QString& key, double displayValue);
   /// The keys of the fields now shown.
   QStringList shownKeys() const;
+  /// The entries not applied, one line each ("size x: -5 mm is below the minimum 1 mm - not
+  /// applied"); empty when every field holds a stored value.
+  QString problemText() const;
 
  private:
   void rebuild();
   void refresh();
+  void showProblems();
   QPointer<SceneDocument> doc_;
   QFormLayout* form_ = nullptr;
   QLabel* title_ = nullptr;
+  QLabel* problems_ = nullptr;
   std::vector<PropertyField> fields_;
   std::vector<QWidget*> editors_;
   QString layoutKey_;

@@ -13,6 +13,7 @@
 #include "core/scene/scene_io.h"
 #include "tests/widgets/widget_test_util.h"
 #include "widgets/live_planner.h"
+#include "widgets/number_field.h"
 #include "widgets/properties_panel.h"
 #include "widgets/scene_document.h"
 #include "widgets/scene_editor.h"
@@ -284,6 +285,55 @@ TEST(SceneEditor, PropertiesOfSeveralItemsEditTheirCommonFieldsAsOneCommand) {
   doc.setSelection({});
   ASSERT_TRUE(props.applyValue("ink.width", 3));
   EXPECT_DOUBLE_EQ(doc.scene().ink.width, 0.003);
+}
+
+TEST(SceneEditor, ATypedValueIsStoredAsTypedOrNotAtAll) {
+  SceneDocument doc;
+  doc.reset(ink::load_scene(test::scene_file("real-world-all-in-one.json")), QString());
+  PropertiesPanel props(&doc);
+  const int cuboid = doc.scene().find_object("cuboid");
+  doc.setSelection({{ItemKind::Object, cuboid}});
+  auto* size_x = props.findChild<NumberField*>("size.x");
+  auto* x = props.findChild<NumberField*>("x");
+  ASSERT_NE(size_x, nullptr);
+  ASSERT_NE(x, nullptr);
+  const ink::Scene before = doc.scene();
+  const int commands = doc.undoStack()->count();
+  auto type = [](NumberField* f, const QString& text) {
+    f->setFocus();
+    f->selectAll();
+    QTest::keyClicks(f, text);
+    QTest::keyClick(f, Qt::Key_Return);
+  };
+  // "-5" in size x: the minus is kept, the entry refused with its reason, nothing stored.
+  type(size_x, "-5");
+  EXPECT_EQ(size_x->text(), "-5");
+  EXPECT_TRUE(size_x->problem().contains("below the minimum 1.00 mm")) << size_x->problem().toStdString();
+  EXPECT_TRUE(props.problemText().contains("size x: -5 mm is below the minimum"))
+      << props.problemText().toStdString();
+  EXPECT_DOUBLE_EQ(doc.scene().objects[cuboid].size.x, before.objects[cuboid].size.x);
+  EXPECT_EQ(doc.undoStack()->count(), commands);
+  // "-5000" in x is not turned into -50 or -100: refused as typed.
+  type(x, "-5000");
+  EXPECT_EQ(x->text(), "-5000");
+  EXPECT_TRUE(x->problem().contains("-5000 mm is below the minimum -100.00 mm"));
+  EXPECT_DOUBLE_EQ(doc.scene().objects[cuboid].pose.x, before.objects[cuboid].pose.x);
+  // Not a number.
+  type(x, "12,5");
+  EXPECT_TRUE(x->problem().contains("not a number")) << x->problem().toStdString();
+  EXPECT_EQ(doc.undoStack()->count(), commands);
+  // A valid entry (with or without the unit) is stored exactly and clears the mark.
+  type(x, "312.5 mm");
+  EXPECT_TRUE(x->problem().isEmpty());
+  EXPECT_DOUBLE_EQ(doc.scene().objects[cuboid].pose.x, 0.3125);
+  type(size_x, "40");
+  EXPECT_DOUBLE_EQ(doc.scene().objects[cuboid].size.x, 0.04);
+  EXPECT_TRUE(props.problemText().isEmpty());
+  EXPECT_EQ(doc.undoStack()->count(), commands + 2);
+  // Up steps by 1 mm from the stored value.
+  x->setFocus();
+  QTest::keyClick(x, Qt::Key_Up);
+  EXPECT_DOUBLE_EQ(doc.scene().objects[cuboid].pose.x, 0.3135);
 }
 
 TEST(SceneEdit, FieldPathsNameTheirItems) {
