@@ -15,6 +15,7 @@
 #include <QStandardPaths>
 #include <QStatusBar>
 #include <QTabWidget>
+#include <QTimer>
 #include <QUrl>
 #include <algorithm>
 #include <exception>
@@ -260,11 +261,21 @@ QAction* MainWindow::deviceAction(DeviceAction a) const {
 
 void MainWindow::restoreLayout() {
   QSettings s;
-  if (!restoreGeometry(s.value("window/geometry").toByteArray()) && screen()) {
+  // The frame's top-left and the client size (restoreGeometry() of a saveGeometry() blob reopened
+  // the window a title bar lower on X11 each time, the status bar off-screen), then kept within
+  // the screen it is on (a layout saved on a bigger screen must not open wider than this one).
+  const QRect saved = s.value("window/frame").toRect();
+  if (saved.isValid()) {
+    resize(saved.size());
+    move(saved.topLeft());
+    if (s.value("window/maximized").toBool()) showMaximized();
+  } else if (screen()) {
     const QRect avail = screen()->availableGeometry();
     setGeometry(avail.adjusted(0, 0, -std::max(0, avail.width() - 1800),
                                -std::max(0, avail.height() - 1100)));
   }
+  fitToScreen();
+  QTimer::singleShot(0, this, &MainWindow::fitToScreen);  // once the frame is known
   if (!restoreState(s.value("window/state").toByteArray())) {
     // First start: a slim log, properties above validation.
     if (auto* log = findChild<QDockWidget*>("LogDock")) resizeDocks({log}, {150}, Qt::Vertical);
@@ -275,6 +286,21 @@ void MainWindow::restoreLayout() {
       resizeDocks({props}, {340}, Qt::Horizontal);
     }
   }
+}
+
+void MainWindow::fitToScreen() {
+  QScreen* sc = screen();
+  if (!sc || isMaximized() || isFullScreen()) return;
+  const QRect avail = sc->availableGeometry();
+  const QRect frame = frameGeometry();
+  const int deco_w = frame.width() - width(), deco_h = frame.height() - height();
+  const QSize size(std::min(width(), avail.width() - deco_w),
+                   std::min(height(), avail.height() - deco_h));
+  if (size != this->size()) resize(size);
+  const QSize outer(size.width() + deco_w, size.height() + deco_h);
+  const QPoint at(std::clamp(frame.x(), avail.left(), std::max(avail.left(), avail.right() + 1 - outer.width())),
+                  std::clamp(frame.y(), avail.top(), std::max(avail.top(), avail.bottom() + 1 - outer.height())));
+  if (at != frame.topLeft()) move(at);  // a window's move() places its frame
 }
 
 void MainWindow::buildMenus() {
@@ -562,7 +588,8 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     return;
   }
   QSettings s;
-  s.setValue("window/geometry", saveGeometry());
+  s.setValue("window/maximized", isMaximized());
+  if (!isMaximized()) s.setValue("window/frame", QRect(frameGeometry().topLeft(), size()));
   s.setValue("window/state", saveState());
   QFile::remove(recoveryPath());
   e->accept();

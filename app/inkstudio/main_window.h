@@ -52,8 +52,11 @@ class MainWindow : public QMainWindow {
   /// The Device menu action `a` (for the code that wires the Hardware and Plan docks). The
   /// actions exist from construction on.
   QAction* deviceAction(DeviceAction a) const;
-  /// Restores dock layout and geometry from QSettings (call after every dock was added).
+  /// Restores dock layout and geometry from QSettings (call after every dock was added): the
+  /// window where it was, never larger than the screen it is on nor partly off it.
   void restoreLayout();
+  /// Shrinks and moves the window so its frame lies within the available screen area.
+  void fitToScreen();
   /// Help > About's text: version, commit, libraries, where the docs are, the licence.
   QString aboutText() const;
 

@@ -10,6 +10,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QSettings>
 #include <QSignalSpy>
 #include <QTabWidget>
 #include <QTemporaryDir>
@@ -255,6 +256,44 @@ TEST(MainWindow, The3DViewFollowsTheRigWhileStreaming) {
   EXPECT_NEAR(view->liveTool().z, s.position[2] / 1000, 1e-9);
   hw->disconnectAll();
   ASSERT_TRUE(test::wait_until([&] { return !view->liveToolShown(); }, 3000));
+}
+
+TEST(MainWindow, ReopensWhereItWasAndNeverLargerThanTheScreen) {
+  clearRecovery();
+  QSettings().remove("window");
+  QRect closed_at;
+  {
+    MainWindow w;
+    w.show();
+    w.restoreLayout();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+    w.resize(1000, 700);
+    w.move(120, 60);
+    QTest::qWait(100);
+    closed_at = QRect(w.frameGeometry().topLeft(), w.size());
+    w.close();
+  }
+  {
+    MainWindow w;
+    w.show();
+    w.restoreLayout();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+    QTest::qWait(100);
+    EXPECT_EQ(QRect(w.frameGeometry().topLeft(), w.size()), closed_at);
+    // A layout saved on a bigger screen, partly off this one.
+    w.close();
+  }
+  QSettings().setValue("window/frame", QRect(300, 200, 2400, 1500));
+  MainWindow w;
+  w.show();
+  w.restoreLayout();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  QTest::qWait(100);
+  const QRect avail = w.screen()->availableGeometry();
+  EXPECT_TRUE(avail.contains(w.frameGeometry()))
+      << w.frameGeometry().x() << "," << w.frameGeometry().y() << " " << w.frameGeometry().width()
+      << "x" << w.frameGeometry().height();
+  QSettings().remove("window");
 }
 
 TEST(MainWindow, NoDockWidensTheWindowBeyondTheScreen) {
