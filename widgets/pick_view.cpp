@@ -24,7 +24,8 @@ PickView::PickView(QWidget* parent) : QWidget(parent) {
   auto* row = new QHBoxLayout;
   top_ = new QListWidget(this);
   top_->setMaximumHeight(100);
-  top_->setToolTip("the five most probable picks; click one to see its place heatmaps");
+  top_->setToolTip("the five most probable distinct picks (peaks at least 20 mm apart); click one to see its "
+      "place heatmaps");
   argmaxButton_ = new QPushButton("Use argmax pick", this);
   row->addWidget(top_, 1);
   row->addWidget(argmaxButton_, 0, Qt::AlignTop);
@@ -80,8 +81,9 @@ void PickView::render() {
   }
   // The top picks (ranks 2..5 as rings, the argmax as a cross), the chosen pick, the gripper.
   std::vector<PolicyCanvas::Marker> marks;
-  const auto best = ink::top_pixels(m, kTop);
   const double res = obs_->resolution * obs_->cols / m.cols;  // meters per map pixel
+  // Distinct picks: peaks at least a finger width (20 mm) apart, not five pixels of one blob.
+  const auto best = ink::top_peaks(m, kTop, std::max(2.0, 0.02 / res));
   for (int i = int(best.size()) - 1; i >= 0; --i)
     marks.push_back({pixelCentre(best[i].pixel), i == 0 ? kPickColour : QColor(255, 255, 255),
                      QString::number(i + 1), i > 0});

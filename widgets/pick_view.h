@@ -1,8 +1,9 @@
 #pragma once
 // The Policy tab's pick side: the observation's colormap with the pick heatmap (the attention
-// softmax, the paper's V_pick) over it, its colour bar, the argmax and the next four picks
-// marked, the gripper footprint at the pick shown, and the top five listed with their
-// probabilities. A click on the map or the list chooses a pick.
+// softmax, the paper's V_pick) over it, its colour bar, the argmax and the next four distinct
+// picks (peaks at least 20 mm apart, ink::top_peaks) marked, the gripper footprint at the pick
+// shown, and those five listed with their probabilities. A click on the map or the list chooses
+// a pick.
 
 #include <QWidget>
 #include <memory>

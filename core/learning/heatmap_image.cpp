@@ -194,6 +194,27 @@ std::vector<RankedPixel> top_pixels(const Heatmap& m, int n) {
   return top_of(&p, 1, n);
 }
 
+std::vector<RankedPixel> top_peaks(const Heatmap& m, int n, double min_distance) {
+  std::vector<RankedPixel> kept;
+  if (n <= 0 || m.p.empty()) return kept;
+  std::vector<int> order(m.p.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  // Best first; ties by index, as top_pixels().
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return m.p[a] > m.p[b]; });
+  const double d2 = min_distance * min_distance;
+  for (int i : order) {
+    const Pixel q{i % m.cols, i / m.cols};
+    const bool apart = std::all_of(kept.begin(), kept.end(), [&](const RankedPixel& k) {
+      const double dc = k.pixel.col - q.col, dr = k.pixel.row - q.row;
+      return dc * dc + dr * dr >= d2;
+    });
+    if (!apart) continue;
+    kept.push_back({0, q, m.p[static_cast<std::size_t>(i)]});
+    if (static_cast<int>(kept.size()) == n) break;
+  }
+  return kept;
+}
+
 long heat_rank(const std::vector<Heatmap>& maps, int map, Pixel p) {
   const auto ps = pointers(maps);
   return rank_of(ps.data(), static_cast<int>(ps.size()), map, p);

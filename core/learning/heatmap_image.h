@@ -79,6 +79,10 @@ struct RankedPixel {
 /// The n most probable pixels of the maps together, best first (ties: lower map, then index).
 std::vector<RankedPixel> top_pixels(const std::vector<Heatmap>& maps, int n);
 std::vector<RankedPixel> top_pixels(const Heatmap& m, int n);
+/// The n most probable *distinct* picks of a map, best first: greedy non-maximum suppression,
+/// each pixel kept only when it is at least `min_distance` pixels (Euclidean) from every pixel
+/// kept before it, so the list names n separate blobs instead of n neighbours of one.
+std::vector<RankedPixel> top_peaks(const Heatmap& m, int n, double min_distance);
 /// Rank of pixel `p` of map `map` among all pixels of all maps: 1 + the number of larger values.
 long heat_rank(const std::vector<Heatmap>& maps, int map, Pixel p);
 long heat_rank(const Heatmap& m, Pixel p);

@@ -142,5 +142,41 @@ TEST(HeatmapImage, TopPixelsAndRanks) {
   EXPECT_FLOAT_EQ(heat_max(std::vector<Heatmap>{a, b}), 0.3f);
 }
 
+TEST(HeatmapImage, TopPeaksNameSeparateBlobsNotNeighboursOfOne) {
+  // Three Gaussian blobs of falling height on a 120 x 80 map.
+  Heatmap m;
+  m.cols = 120;
+  m.rows = 80;
+  m.p.assign(std::size_t(m.cols * m.rows), 0.0f);
+  const int centres[3][2] = {{30, 20}, {80, 50}, {100, 10}};
+  const float heights[3] = {1.0f, 0.6f, 0.3f};
+  for (int r = 0; r < m.rows; ++r)
+    for (int c = 0; c < m.cols; ++c)
+      for (int b = 0; b < 3; ++b) {
+        const double dc = c - centres[b][0], dr = r - centres[b][1];
+        m.p[std::size_t(r * m.cols + c)] += heights[b] * float(std::exp(-(dc * dc + dr * dr) / 18));
+      }
+  // The plain top 3 are the first blob's centre and two of its neighbours...
+  const auto plain = top_pixels(m, 3);
+  for (const auto& t : plain)
+    EXPECT_LE(std::hypot(t.pixel.col - 30, t.pixel.row - 20), 1.5);
+  // ...the peaks are the three centres, best first, with their values.
+  const auto peaks = top_peaks(m, 3, 8);
+  ASSERT_EQ(peaks.size(), 3u);
+  for (int b = 0; b < 3; ++b) {
+    EXPECT_EQ(peaks[b].pixel.col, centres[b][0]) << b;
+    EXPECT_EQ(peaks[b].pixel.row, centres[b][1]) << b;
+    EXPECT_NEAR(peaks[b].p, m.at(centres[b][0], centres[b][1]), 1e-7);
+  }
+  // Asking for more than there are blobs fills with the best pixels 8 px from all others.
+  const auto five = top_peaks(m, 5, 8);
+  ASSERT_EQ(five.size(), 5u);
+  for (std::size_t i = 0; i < five.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      EXPECT_GE(std::hypot(five[i].pixel.col - five[j].pixel.col,
+                           five[i].pixel.row - five[j].pixel.row), 8.0);
+  EXPECT_TRUE(top_peaks(m, 0, 8).empty());
+}
+
 }  // namespace
 }  // namespace ink
