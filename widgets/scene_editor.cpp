@@ -57,6 +57,7 @@ SceneEditor::SceneEditor(SceneDocument* doc, LivePlanner* planner, QWidget* pare
   afterOracle_->setToolTip(
       "Show the circuits the paper's episode rule draws after the oracle's moves");
   bar->addWidget(afterOracle_);
+  connect(afterOracle_, &QCheckBox::toggled, this, &SceneEditor::planAfterOracleChanged);
   bar->addSeparator();
   bar->addAction("Fit", view_, &SceneView::fitWorkspace);
   bar->addAction("1:1", view_, &SceneView::trueScale)->setToolTip("True scale on this screen");
@@ -184,6 +185,10 @@ void SceneEditor::paste() {
 
 void SceneEditor::setPlanAfterOracle(bool on) {
   afterOracle_->setChecked(on);
+}
+
+bool SceneEditor::planAfterOracle() const {
+  return afterOracle_->isChecked();
 }
 
 void SceneEditor::selectAll() {

@@ -47,10 +47,13 @@ class SceneEditor : public QWidget {
   void selectAll();
   /// Ticks "Plan after oracle" (the planner then follows the paper's episode rule).
   void setPlanAfterOracle(bool on);
+  bool planAfterOracle() const;
 
  signals:
   /// A short message for the status bar.
   void message(const QString& text);
+  /// The "Plan after oracle" toggle changed (toolbar or setPlanAfterOracle()).
+  void planAfterOracleChanged(bool on);
 
  private:
   void onPlanned(const PlanOutcome& o);

@@ -17,7 +17,11 @@ ValidationPanel::ValidationPanel(SceneDocument* doc, QWidget* parent) : QWidget(
   l->addWidget(list_, 1);
   connect(list_, &QListWidget::itemClicked, this,
           [this](QListWidgetItem* it) { activate(list_->row(it)); });
-  connect(doc_, &SceneDocument::changed, this, &ValidationPanel::refresh);
+  connect(doc_, &SceneDocument::changed, this, [this] {
+    // An edit of the open document: the failed file's errors are old news.
+    loadIssues_.clear();
+    refresh();
+  });
   connect(doc_, &SceneDocument::pathChanged, this, [this] {
     loadIssues_.clear();
     refresh();

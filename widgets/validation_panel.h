@@ -17,7 +17,8 @@ class ValidationPanel : public QWidget {
   Q_OBJECT
  public:
   explicit ValidationPanel(SceneDocument* doc, QWidget* parent = nullptr);
-  /// Shows the errors of a file that did not load (kept until the next successful load).
+  /// Shows the errors of a file that did not load (kept until the next successful load or
+  /// the next edit of the open document).
   void showLoadErrors(const QString& file, const std::vector<ink::SceneIssue>& issues);
   /// Lines now listed ("file:json.path: reason" or "json.path: reason").
   QStringList lines() const;

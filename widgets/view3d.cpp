@@ -673,6 +673,8 @@ void View3DPanel::sync() {
   time_label_->setText(d > 0 ? tr("%1 / %2 s").arg(view_->time(), 0, 'f', 1).arg(d, 0, 'f', 0)
                              : tr("no plan"));
   QString text = view_->activity();
+  if (d <= 0 && text.isEmpty())
+    text = tr("No plan to play: make one with Run > Make plan (or Make plan in the Plan dock).");
   if (!view_->robotError().isEmpty())
     text += tr("  (robot not shown: %1)").arg(view_->robotError());
   if (!view_->poseProblem().isEmpty()) {

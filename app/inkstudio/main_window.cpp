@@ -355,6 +355,12 @@ void MainWindow::buildMenus() {
 
   QMenu* run = runMenu_ = menuBar()->addMenu("&Run");
   run->addAction("&Plan circuits", QKeySequence(Qt::Key_F5), planner_, &LivePlanner::replan);
+  QAction* after = run->addAction("Plan &after oracle");
+  after->setCheckable(true);
+  after->setToolTip("Show the circuits the paper's episode rule draws after the oracle's moves");
+  after->setChecked(editor_->planAfterOracle());
+  connect(after, &QAction::toggled, editor_, &SceneEditor::setPlanAfterOracle);
+  connect(editor_, &SceneEditor::planAfterOracleChanged, after, &QAction::setChecked);
   run->addAction("Run &oracle in simulation", QKeySequence(Qt::Key_F6), this, [this] {
     tabs_->setCurrentWidget(simulation_);
     simulation_->runAll();

@@ -97,8 +97,16 @@ TEST(MainWindow, TabsDocksMenusAndExtensionPoints) {
   EXPECT_EQ(menu_texts(menu(w, "Scene")),
             QStringList({"Add cuboid", "Add prism", "Add ramp", "Add forbidden zone",
                          "Add waste zone", "Generate task scene...", "Validate"}));
-  EXPECT_EQ(menu_texts(menu(w, "Run")), QStringList({"Plan circuits", "Run oracle in simulation",
-                                                     "Step", "Reset", "Make plan"}));
+  EXPECT_EQ(menu_texts(menu(w, "Run")),
+            QStringList({"Plan circuits", "Plan after oracle", "Run oracle in simulation", "Step",
+                         "Reset", "Make plan"}));
+  // Run > Plan after oracle and the Scene tab's toggle are one setting.
+  QAction* after = menu(w, "Run")->actions()[1];
+  ASSERT_TRUE(after->isCheckable());
+  after->setChecked(true);
+  EXPECT_TRUE(w.sceneEditor()->planAfterOracle());
+  w.sceneEditor()->setPlanAfterOracle(false);
+  EXPECT_FALSE(after->isChecked());
   EXPECT_EQ(menu_texts(menu(w, "Device")),
             QStringList({"Connect", "Start emulator", "Approve plan...", "Send", "E-STOP\tShift+Esc"}));
   EXPECT_EQ(menu_texts(menu(w, "Learn")),
@@ -363,6 +371,10 @@ TEST(MainWindow, FileThatDoesNotLoadIsListedAndTheAppKeepsRunning) {
   ASSERT_NE(box, nullptr);
   EXPECT_TRUE(box->detailedText().contains("objects[0].kind"));
   box->close();
+  // The next edit of the open document clears the failed file's errors.
+  w.sceneEditor()->addObject(ink::ObjectKind::Cuboid);
+  for (const QString& l : w.validationPanel()->lines())
+    EXPECT_FALSE(l.startsWith(bad)) << l.toStdString();
   EXPECT_FALSE(w.openFile(dir.filePath("missing.json"), false));
 }
 
