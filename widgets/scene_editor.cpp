@@ -1,5 +1,7 @@
 #include "widgets/scene_editor.h"
 
+#include <cmath>
+
 #include <QApplication>
 #include <QCheckBox>
 #include <QClipboard>
@@ -36,6 +38,7 @@ SceneEditor::SceneEditor(SceneDocument* doc, LivePlanner* planner, QWidget* pare
   bar->addAction("Waste", this, &SceneEditor::addWaste)->setToolTip("Add the waste zone");
   bar->addSeparator();
   view_ = new SceneView(doc, this);
+  connect(view_, &SceneView::cursorMoved, this, &SceneEditor::cursorMoved);
   auto* snap = new QCheckBox("Snap 5 mm / 15\u00b0", this);
   snap->setChecked(view_->snap());
   connect(snap, &QCheckBox::toggled, view_, &SceneView::setSnap);
@@ -103,16 +106,25 @@ void SceneEditor::onPlanned(const PlanOutcome& o) {
   emit message(p.isEmpty() ? QString("planned in %1 ms").arg(o.milliseconds, 0, 'f', 0) : p);
 }
 
+ink::Vec2 SceneEditor::newItemCentre() const {
+  ink::Vec2 c = view_->visibleCentre();
+  if (view_->snap()) {  // on the grid, like a dragged item
+    c.x = std::round(c.x / SceneView::kSnapStep) * SceneView::kSnapStep;
+    c.y = std::round(c.y / SceneView::kSnapStep) * SceneView::kSnapStep;
+  }
+  return c;
+}
+
 void SceneEditor::addObject(ink::ObjectKind kind) {
   ink::Scene s = doc_->scene();
-  s.objects.push_back(default_object(s, kind, view_->visibleCentre()));
+  s.objects.push_back(default_object(s, kind, newItemCentre()));
   doc_->edit(QString("Add %1").arg(ink::to_string(kind)), s);
   doc_->setSelection({{ItemKind::Object, int(doc_->scene().objects.size()) - 1}});
 }
 
 void SceneEditor::addZone() {
   ink::Scene s = doc_->scene();
-  s.zones.push_back(default_zone(s, view_->visibleCentre()));
+  s.zones.push_back(default_zone(s, newItemCentre()));
   doc_->edit("Add forbidden zone", s);
   doc_->setSelection({{ItemKind::Zone, int(doc_->scene().zones.size()) - 1}});
 }
@@ -120,7 +132,7 @@ void SceneEditor::addZone() {
 void SceneEditor::addWaste() {
   if (!doc_->scene().waste) {
     ink::Scene s = doc_->scene();
-    s.waste = default_waste(view_->visibleCentre());
+    s.waste = default_waste(newItemCentre());
     doc_->edit("Add waste zone", s);
   }
   doc_->setSelection({{ItemKind::Waste, 0}});

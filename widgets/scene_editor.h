@@ -52,11 +52,15 @@ class SceneEditor : public QWidget {
  signals:
   /// A short message for the status bar.
   void message(const QString& text);
+  /// The mouse is over world point (x, y), meters (for the status bar).
+  void cursorMoved(double x, double y);
   /// The "Plan after oracle" toggle changed (toolbar or setPlanAfterOracle()).
   void planAfterOracleChanged(bool on);
 
  private:
   void onPlanned(const PlanOutcome& o);
+  /// Where a new item goes: the visible centre, on the snap grid when Snap is on.
+  ink::Vec2 newItemCentre() const;
   QPointer<SceneDocument> doc_;
   QPointer<LivePlanner> planner_;
   SceneView* view_ = nullptr;

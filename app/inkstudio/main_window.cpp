@@ -7,6 +7,7 @@
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QLabel>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -82,10 +83,21 @@ MainWindow::MainWindow() {
   connect(doc_, &SceneDocument::modifiedChanged, this, &MainWindow::updateTitle);
   connect(doc_, &SceneDocument::pathChanged, this, &MainWindow::updateTitle);
   connect(planner_, &LivePlanner::planned, this, [this](const PlanOutcome& o) {
-    if (!o.planned) log_->append(ink::LogLevel::Warning, o.error);
-    const QString p = plan_problems(o);
-    if (!p.isEmpty() && o.planned) log_->append(ink::LogLevel::Info, p);
+    // One line per change of the outcome, not the same line after every edit.
+    const QString line = o.planned ? plan_problems(o) : o.error;
+    if (line == lastPlanLog_) return;
+    lastPlanLog_ = line;
+    if (!line.isEmpty())
+      log_->append(o.planned ? ink::LogLevel::Info : ink::LogLevel::Warning, line);
   });
+  auto* cursor = new QLabel(this);
+  cursor->setMinimumWidth(190);
+  statusBar()->addPermanentWidget(cursor);
+  connect(editor_, &SceneEditor::cursorMoved, cursor, [cursor](double x, double y) {
+    cursor->setText(QString("x %1 mm, y %2 mm").arg(x * 1000, 0, 'f', 1).arg(y * 1000, 0, 'f', 1));
+  });
+  connect(tabs_, &QTabWidget::currentChanged, cursor,
+          [this, cursor] { cursor->setVisible(tabs_->currentWidget() == editor_); });
   autosave_.setInterval(30000);
   connect(&autosave_, &QTimer::timeout, this, &MainWindow::autosave);
   autosave_.start();

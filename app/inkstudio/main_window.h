@@ -121,6 +121,7 @@ class MainWindow : public QMainWindow {
   ink::widgets::PolicyTab* policy_ = nullptr;
   ink::widgets::TrainingDock* training_ = nullptr;
   QMenu* viewMenu_ = nullptr;
+  QString lastPlanLog_;  ///< the planner's last line in the log (not repeated)
   QMenu* runMenu_ = nullptr;
   QMenu* recentMenu_ = nullptr;
   QAction* device_[5] = {};

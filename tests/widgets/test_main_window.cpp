@@ -25,6 +25,8 @@
 #include "core/sim/environment.h"
 #include "tests/widgets/widget_test_util.h"
 #include "widgets/hardware_dock.h"
+#include "widgets/live_planner.h"
+#include "widgets/log_panel.h"
 #include "widgets/plan_dock.h"
 #include "widgets/policy_tab.h"
 #include "widgets/training_dock.h"
@@ -264,6 +266,24 @@ TEST(MainWindow, The3DViewFollowsTheRigWhileStreaming) {
   EXPECT_NEAR(view->liveTool().z, s.position[2] / 1000, 1e-9);
   hw->disconnectAll();
   ASSERT_TRUE(test::wait_until([&] { return !view->liveToolShown(); }, 3000));
+}
+
+TEST(MainWindow, ThePlannersLineIsLoggedOncePerChangeNotAfterEveryEdit) {
+  clearRecovery();
+  MainWindow w;
+  ASSERT_TRUE(
+      w.openFile(QString::fromStdString(test::scene_file("real-world-all-in-one.json")), false));
+  ASSERT_TRUE(test::wait_until([&] { return w.planner()->latest().planned; }, 30000));
+  for (double x : {0.90, 0.95, 1.0}) {  // three edits, each beyond the table
+    ink::Scene s = w.document()->scene();
+    s.objects[0].pose.x = x;
+    w.document()->edit("move", s);
+    ASSERT_TRUE(test::wait_until([&] { return !w.planner()->latest().planned; }, 30000));
+    QTest::qWait(100);
+  }
+  const QString error = w.planner()->latest().error;
+  ASSERT_FALSE(error.isEmpty());
+  EXPECT_EQ(w.logPanel()->toPlainText().count(error), 1) << w.logPanel()->toPlainText().toStdString();
 }
 
 TEST(MainWindow, ReopensWhereItWasAndNeverLargerThanTheScreen) {

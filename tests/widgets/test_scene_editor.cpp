@@ -287,6 +287,29 @@ TEST(SceneEditor, PropertiesOfSeveralItemsEditTheirCommonFieldsAsOneCommand) {
   EXPECT_DOUBLE_EQ(doc.scene().ink.width, 0.003);
 }
 
+TEST(SceneEditor, NewItemsLandOnTheSnapGridAndTheCursorIsReported) {
+  Rig rig(ink::make_empty_scene(false));
+  rig.view()->centerOn(rig.view()->mapToScene(rig.port()->rect().center()) + QPointF(1.37, 2.71));
+  auto on_grid = [](double v) {
+    const double k = v / SceneView::kSnapStep;
+    return std::abs(k - std::round(k)) < 1e-9;
+  };
+  rig.view()->setSnap(true);
+  rig.editor.addObject(ink::ObjectKind::Cuboid);
+  const auto& o = rig.doc.scene().objects.back();
+  EXPECT_TRUE(on_grid(o.pose.x) && on_grid(o.pose.y)) << o.pose.x << ", " << o.pose.y;
+  rig.editor.addZone();
+  // The mouse over the view reports its world point.
+  std::vector<std::pair<double, double>> seen;
+  QObject::connect(&rig.editor, &SceneEditor::cursorMoved,
+                   [&](double x, double y) { seen.emplace_back(x, y); });
+  const QPoint at = rig.view()->viewportPoint(0.3, 0.2);
+  QTest::mouseMove(rig.port(), at);
+  ASSERT_TRUE(test::wait_until([&] { return !seen.empty(); }, 2000));
+  EXPECT_NEAR(seen.back().first, 0.3, 0.003);
+  EXPECT_NEAR(seen.back().second, 0.2, 0.003);
+}
+
 TEST(SceneEditor, ATypedValueIsStoredAsTypedOrNotAtAll) {
   SceneDocument doc;
   doc.reset(ink::load_scene(test::scene_file("real-world-all-in-one.json")), QString());
