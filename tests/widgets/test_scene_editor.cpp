@@ -65,7 +65,7 @@ TEST(SceneEditor, BuildUndoAllRedoAllSaveReloadMatchesExpected) {
   // Ramp: rotated by E with Shift (-1 degree).
   rig.editor.addObject(ink::ObjectKind::Ramp);
   ASSERT_TRUE(rig.props.applyValue("x", 500));
-  ASSERT_TRUE(rig.props.applyValue("y", 300));
+  ASSERT_TRUE(rig.props.applyValue("y", 310));  // not the (snapped) centre it was added at
   QTest::keyClick(rig.view(), Qt::Key_E, Qt::ShiftModifier);
   // Zone: properties, then a mouse drag of 50 mm to the right (snapped to 5 mm).
   rig.editor.addZone();
@@ -92,7 +92,7 @@ TEST(SceneEditor, BuildUndoAllRedoAllSaveReloadMatchesExpected) {
   box.pose.yaw = 15.0 * M_PI / 180;
   box.size = {0.05, 0.05, 0.03};
   expected.objects.push_back(box);
-  ink::Object ramp = ink::make_ramp("ramp1", {0.5, 0.3, -1.0 * M_PI / 180}, 0.06, 0.02, 0.04, 0.04);
+  ink::Object ramp = ink::make_ramp("ramp1", {0.5, 0.31, -1.0 * M_PI / 180}, 0.06, 0.02, 0.04, 0.04);
   ramp.color = {120, 170, 110};
   expected.objects.push_back(ramp);
   ink::ForbiddenZone zone;
