@@ -9,6 +9,7 @@
 #include <QPainter>
 #include <QPushButton>
 #include <QScrollArea>
+#include <QToolButton>
 #include <QVBoxLayout>
 #include <QWheelEvent>
 #include <algorithm>
@@ -222,23 +223,25 @@ HeightmapView::HeightmapView(SceneDocument* doc, LivePlanner* planner, QWidget* 
   source_ = new QComboBox(this);
   source_->addItems({"exact terrain", "fused observation", "fused observation + depth noise",
                      "capture folder..."});
-  // Long item texts must not widen the tab: the combos shrink to 14 characters and elide.
+  // Long item texts must not widen the tab: the combos shrink to 10 characters and elide.
   source_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
-  source_->setMinimumContentsLength(14);
+  source_->setMinimumContentsLength(10);
   bar->addWidget(source_);
   bar->addWidget(new QLabel("Layer:"));
   layer_ = new QComboBox(this);
   layer_->addItems({"height", "colormap (RGB)", "labels", "cost map A", "cost map B",
                     "difference fused \u2212 exact"});
   layer_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
-  layer_->setMinimumContentsLength(12);
+  layer_->setMinimumContentsLength(10);
   bar->addWidget(layer_);
   paths_ = new QCheckBox("planned paths", this);
   paths_->setChecked(true);
   bar->addWidget(paths_);
-  auto* one = new QPushButton("1:1", this);
+  auto* one = new QToolButton(this);  // compact: the bar must fit a 1024 px window
+  one->setText("1:1");
   one->setToolTip("one screen pixel per heightmap pixel");
-  auto* fit = new QPushButton("2x", this);
+  auto* fit = new QToolButton(this);
+  fit->setText("2x");
   bar->addWidget(one);
   bar->addWidget(fit);
   status_ = new QLabel(this);
@@ -274,8 +277,8 @@ HeightmapView::HeightmapView(SceneDocument* doc, LivePlanner* planner, QWidget* 
   connect(layer_, &QComboBox::currentIndexChanged, this,
           [this](int i) { setLayer(static_cast<Layer>(i)); });
   connect(paths_, &QCheckBox::toggled, this, &HeightmapView::render);
-  connect(one, &QPushButton::clicked, this, [this] { canvas_->setZoom(1); });
-  connect(fit, &QPushButton::clicked, this, [this] { canvas_->setZoom(2); });
+  connect(one, &QToolButton::clicked, this, [this] { canvas_->setZoom(1); });
+  connect(fit, &QToolButton::clicked, this, [this] { canvas_->setZoom(2); });
   connect(canvas_, &HeightmapCanvas::hovered, this, [this](int c, int r) {
     readout_->setText(c < 0 ? QString("outside the grid") : readout(c, r));
   });

@@ -136,8 +136,10 @@ PolicyTab::PolicyTab(SceneDocument* doc, SimulationPanel* sim, QWidget* parent)
 
   readout_ = new QLabel("hover a heatmap for pixel, position, probability and rank", this);
   readout_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  readout_->setWordWrap(true);  // long readouts wrap instead of widening the window
   action_ = new QLabel(this);
   action_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  action_->setWordWrap(true);
   l->addWidget(readout_);
   l->addWidget(action_);
   auto* bottom = new QHBoxLayout;

@@ -39,32 +39,36 @@ SceneEditor::SceneEditor(SceneDocument* doc, LivePlanner* planner, QWidget* pare
   bar->addSeparator();
   view_ = new SceneView(doc, this);
   connect(view_, &SceneView::cursorMoved, this, &SceneEditor::cursorMoved);
-  auto* snap = new QCheckBox("Snap 5 mm / 15\u00b0", this);
-  snap->setChecked(view_->snap());
-  connect(snap, &QCheckBox::toggled, view_, &SceneView::setSnap);
-  bar->addWidget(snap);
-  auto* oracle = new QCheckBox("Oracle moves", this);
-  oracle->setChecked(view_->showOracle());
-  connect(oracle, &QCheckBox::toggled, view_, &SceneView::setShowOracle);
-  bar->addWidget(oracle);
-  bar->addSeparator();
-  bar->addWidget(new QLabel(" Planner: "));
+  bar->addAction("Fit", view_, &SceneView::fitWorkspace);
+  bar->addAction("1:1", view_, &SceneView::trueScale)->setToolTip("True scale on this screen");
+  // Second row: how the scene is shown and planned (one row hid the planner behind "»" in a
+  // 1024 px window).
+  auto* bar2 = new QToolBar(this);
+  bar2->setToolButtonStyle(Qt::ToolButtonTextOnly);
+  bar2->addWidget(new QLabel(" Planner: "));
   plannerBox_ = new QComboBox(this);
   plannerBox_->addItem("anyangle", int(ink::PlannerKind::AnyAngle));
   plannerBox_->addItem("paper", int(ink::PlannerKind::Paper));
   plannerBox_->addItem("reference", int(ink::PlannerKind::Reference));
   plannerBox_->setToolTip(
       "anyangle: fast, taut paths; paper: double-layer A*; reference: slow, near-optimal");
-  bar->addWidget(plannerBox_);
+  bar2->addWidget(plannerBox_);
   afterOracle_ = new QCheckBox("Plan after oracle", this);
   afterOracle_->setToolTip(
       "Show the circuits the paper's episode rule draws after the oracle's moves");
-  bar->addWidget(afterOracle_);
+  bar2->addWidget(afterOracle_);
   connect(afterOracle_, &QCheckBox::toggled, this, &SceneEditor::planAfterOracleChanged);
-  bar->addSeparator();
-  bar->addAction("Fit", view_, &SceneView::fitWorkspace);
-  bar->addAction("1:1", view_, &SceneView::trueScale)->setToolTip("True scale on this screen");
+  bar2->addSeparator();
+  auto* snap = new QCheckBox("Snap 5 mm / 15\u00b0", this);
+  snap->setChecked(view_->snap());
+  connect(snap, &QCheckBox::toggled, view_, &SceneView::setSnap);
+  bar2->addWidget(snap);
+  auto* oracle = new QCheckBox("Oracle moves", this);
+  oracle->setChecked(view_->showOracle());
+  connect(oracle, &QCheckBox::toggled, view_, &SceneView::setShowOracle);
+  bar2->addWidget(oracle);
   l->addWidget(bar);
+  l->addWidget(bar2);
   l->addWidget(view_, 1);
   // The strip never changes its size with its text: no relayout of the view while dragging.
   auto* strip = new QWidget(this);

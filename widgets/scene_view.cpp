@@ -100,6 +100,10 @@ SceneView::SceneView(SceneDocument* doc, QWidget* parent) : QGraphicsView(parent
   setMouseTracking(true);
   setFocusPolicy(Qt::StrongFocus);
   setMinimumSize(320, 240);
+  // Scroll bars always shown: a fit that makes them appear shrinks the viewport, whose resize
+  // fits again and hides them... (a resize loop that froze the app at some window sizes).
+  setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOn);
+  setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOn);
   scale(1, -1);  // +y up
   band_ = new QRubberBand(QRubberBand::Rectangle, viewport());
   connect(doc_, &SceneDocument::changed, this, &SceneView::scheduleRebuild);

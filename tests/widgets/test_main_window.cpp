@@ -3,6 +3,10 @@
 // unsaved-changes prompt; autosave and recovery after a crash.
 #include <gtest/gtest.h>
 
+#include <thread>
+
+#include <atomic>
+
 #include <QDir>
 #include <QDockWidget>
 #include <QFile>
@@ -286,6 +290,36 @@ TEST(MainWindow, ThePlannersLineIsLoggedOncePerChangeNotAfterEveryEdit) {
   EXPECT_EQ(w.logPanel()->toPlainText().count(error), 1) << w.logPanel()->toPlainText().toStdString();
 }
 
+TEST(MainWindow, NeverFreezesInAResizeLoopAtSmallWindowSizes) {
+  // At 1024 x 700 the Scene tab's view once fitted itself, toggled its scroll bars, resized and
+  // fitted again, forever. A watchdog turns such a hang into a failure.
+  clearRecovery();
+  QSettings().remove("window");
+  std::atomic<bool> done{false};
+  std::thread watchdog([&] {
+    for (int i = 0; i < 900 && !done; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (!done) {
+      std::fprintf(stderr, "the window did not settle after a resize\n");
+      std::abort();
+    }
+  });
+  {
+    MainWindow w;
+    w.show();
+    w.restoreLayout();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+    ASSERT_TRUE(
+        w.openFile(QString::fromStdString(test::scene_file("real-world-all-in-one.json")), false));
+    for (int h = 680; h <= 720; h += 2)
+      for (int wd = 1000; wd <= 1040; wd += 4) {
+        w.resize(wd, h);
+        QTest::qWait(5);
+      }
+  }
+  done = true;
+  watchdog.join();
+}
+
 TEST(MainWindow, ReopensWhereItWasAndNeverLargerThanTheScreen) {
   clearRecovery();
   QSettings().remove("window");
@@ -353,6 +387,9 @@ TEST(MainWindow, NoDockWidensTheWindowBeyondTheScreen) {
     dock->show();
   }
   within("reopening every dock");
+  // The window can be made as small as a 1024 x 700 screen (toolbars and docks shrink).
+  EXPECT_LE(w.minimumSizeHint().width(), 1024);
+  EXPECT_LE(w.minimumSizeHint().height(), 700);
   // At 1280 x 800 the Hardware dock keeps E-STOP, Send and Pause on screen.
   w.hardwareDock()->show();
   w.hardwareDock()->raise();
