@@ -2,9 +2,61 @@
 
 #include <QLabel>
 #include <QListWidget>
+#include <QRegularExpression>
 #include <QVBoxLayout>
+#include <cmath>
+
+#include "widgets/scene_edit.h"
 
 namespace ink::widgets {
+
+namespace {
+
+/// How a field's numbers are shown in the app: "mm" for lengths (stored in m), "deg" for angles
+/// (stored in rad), "" for the rest.
+QString unit_of(const QString& field) {
+  QString key = field.section('.', -1);
+  key = key.left(key.indexOf('['));  // "points[2]" -> "points"
+  static const QStringList lengths = {"x", "y", "z", "width", "length", "thickness",
+                                      "deck_length", "slope_length", "clearance_margin",
+                                      "insulation_height", "wet_thickness", "height"};
+  if (key == "yaw") return "deg";
+  if (lengths.contains(key)) return "mm";
+  return {};
+}
+
+}  // namespace
+
+QString ValidationPanel::describe(const ink::Scene& scene, const QString& field,
+                                  const QString& reason) {
+  // The item by its name, then the field's path inside it ("prism \"prism\" (objects[3]).pose.x").
+  QString where = field;
+  ItemRef r;
+  if (item_for_field(field.toStdString(), &r) && item_exists(scene, r)) {
+    const QString prefix = QString::fromStdString(field_of_item(r));
+    where = QString::fromStdString(item_name(scene, r)) + " (" + prefix + ")" +
+            field.mid(prefix.size());
+  }
+  // The numbers of a range message in the units the app shows ("got -0.004" -> "got -4 mm").
+  const QString unit = unit_of(field);
+  QString text = reason;
+  if (!unit.isEmpty()) {
+    static const QRegularExpression number(
+        R"(((?:got|>=|>|at most|<=|<)\s+)(-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?))");
+    QString out;
+    qsizetype at = 0;
+    auto it = number.globalMatch(reason);
+    while (it.hasNext()) {
+      const auto m = it.next();
+      const double v = m.captured(2).toDouble();
+      const double shown = unit == "mm" ? v * 1000 : v * 180 / M_PI;
+      out += reason.mid(at, m.capturedStart(2) - at) + QString::number(shown, 'g', 6) + " " + unit;
+      at = m.capturedEnd(2);
+    }
+    text = out + reason.mid(at);
+  }
+  return where + ": " + text;
+}
 
 ValidationPanel::ValidationPanel(SceneDocument* doc, QWidget* parent) : QWidget(parent), doc_(doc) {
   auto* l = new QVBoxLayout(this);
@@ -65,10 +117,10 @@ void ValidationPanel::refresh() {
   for (const auto& is : doc_->issues()) {
     const bool err = is.severity == ink::SceneIssue::Severity::Error;
     (err ? errors : warnings)++;
-    auto* it =
-        new QListWidgetItem(QString("%1 %2: %3")
-                                .arg(err ? "error" : "warning", QString::fromStdString(is.field),
-                                     QString::fromStdString(is.reason)));
+    auto* it = new QListWidgetItem(
+        QString("%1 %2").arg(err ? "error" : "warning",
+                             describe(doc_->scene(), QString::fromStdString(is.field),
+                                      QString::fromStdString(is.reason))));
     it->setForeground(err ? QColor(200, 0, 0) : QColor(150, 100, 0));
     it->setData(Qt::UserRole, QString::fromStdString(is.field));
     it->setData(Qt::UserRole + 1, true);

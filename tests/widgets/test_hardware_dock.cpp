@@ -69,6 +69,22 @@ double first_realtime(const ink::hw::PtyEmulator& e, char c, double since) {
   return -1;
 }
 
+/// The program index of the n-th arm trace line (G1 X... while the pump pumps) and, in
+/// `arm_line`, its number among the arm's lines counted from 1 (the emulator's fault option).
+long nth_inked_trace(const ink::MachineProgram& prog, int n, long* arm_line) {
+  bool pumping = false;
+  int trace = 0;
+  *arm_line = 0;
+  for (std::size_t i = 0; i < prog.lines.size(); ++i) {
+    const auto& l = prog.lines[i];
+    if (l.device == ink::Device::Pump) pumping = l.text.rfind("M3", 0) == 0;
+    if (l.device != ink::Device::Arm) continue;
+    ++*arm_line;
+    if (pumping && l.text.rfind("G1 X", 0) == 0 && ++trace == n) return long(i);
+  }
+  return -1;
+}
+
 }  // namespace
 
 class TestHardwareDock : public QObject {
@@ -110,19 +126,8 @@ class TestHardwareDock : public QObject {
     // The arm rejects the third trace line of stroke A, while the pump pumps.
     QVERIFY(rig.start(emu));
     const ink::MachineProgram prog = rig.program();
-    long fault_index = -1, arm_count = 0;
-    bool pumping = false;
-    int trace = 0;
-    for (std::size_t i = 0; i < prog.lines.size(); ++i) {
-      const auto& l = prog.lines[i];
-      if (l.device == ink::Device::Pump) pumping = l.text.rfind("M3", 0) == 0;
-      if (l.device != ink::Device::Arm) continue;
-      ++arm_count;
-      if (pumping && l.text.rfind("G1 X", 0) == 0 && ++trace == 3) {
-        fault_index = long(i);
-        break;
-      }
-    }
+    long arm_count = 0;
+    const long fault_index = nth_inked_trace(prog, 3, &arm_count);
     QVERIFY(fault_index > 0);
     ink::hw::FaultOptions f;
     f.error_on_line = arm_count;
@@ -326,14 +331,8 @@ class TestHardwareDock : public QObject {
     QVERIFY(rig.start(emu));
     const ink::MachineProgram prog = rig.program();
     // A fault with the ink on, so the resume starts below what was acknowledged.
-    long arm_count = 0, trace = 0;
-    bool pumping = false;
-    for (const auto& l : prog.lines) {
-      if (l.device == ink::Device::Pump) pumping = l.text.rfind("M3", 0) == 0;
-      if (l.device != ink::Device::Arm) continue;
-      ++arm_count;
-      if (pumping && l.text.rfind("G1 X", 0) == 0 && ++trace == 6) break;
-    }
+    long arm_count = 0;
+    QVERIFY(nth_inked_trace(prog, 6, &arm_count) > 0);
     ink::hw::FaultOptions f;
     f.error_on_line = arm_count;
     rig.hw->emulator(ink::Device::Arm)->set_faults(f);

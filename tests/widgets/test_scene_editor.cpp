@@ -310,6 +310,24 @@ TEST(SceneEditor, NewItemsLandOnTheSnapGridAndTheCursorIsReported) {
   EXPECT_NEAR(seen.back().second, 0.2, 0.003);
 }
 
+TEST(SceneEditor, ValidationNamesItemsByIdAndShowsTheUnitsTheAppShows) {
+  const ink::Scene s = ink::load_scene(test::scene_file("real-world-all-in-one.json"));
+  const int prism = s.find_object("prism");
+  ASSERT_GE(prism, 0);
+  const QString f = QString("objects[%1]").arg(prism);
+  EXPECT_EQ(ValidationPanel::describe(s, f + ".size.z", "must be > 0 (got -0.004)"),
+            "prism \"prism\" (" + f + ").size.z: must be > 0 mm (got -4 mm)");
+  EXPECT_EQ(ValidationPanel::describe(s, f + ".pose.yaw", "must be at most 3.14159 (got 4)"),
+            "prism \"prism\" (" + f + ").pose.yaw: must be at most 180 deg (got 229.183 deg)");
+  // Plain numbers stay as they are; fields outside items keep their path.
+  EXPECT_EQ(ValidationPanel::describe(s, "reward.mu", "must be >= 0 (got -1)"),
+            "reward.mu: must be >= 0 (got -1)");
+  EXPECT_EQ(ValidationPanel::describe(s, "ink.width", "must be > 0 (got 0)"),
+            "ink.width: must be > 0 mm (got 0 mm)");
+  EXPECT_EQ(ValidationPanel::describe(s, f + ".pose", "object footprint extends outside the workspace"),
+            "prism \"prism\" (" + f + ").pose: object footprint extends outside the workspace");
+}
+
 TEST(SceneEditor, ATypedValueIsStoredAsTypedOrNotAtAll) {
   SceneDocument doc;
   doc.reset(ink::load_scene(test::scene_file("real-world-all-in-one.json")), QString());
