@@ -2,10 +2,12 @@
 
 #include <QChart>
 #include <QChartView>
+#include <QCheckBox>
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineSeries>
+#include <QLogValueAxis>
 #include <QPen>
 #include <QTimer>
 #include <QVBoxLayout>
@@ -43,8 +45,15 @@ LossChart::LossChart(QWidget* parent) : QWidget(parent) {
   y_ = new QValueAxis(chart_);
   y_->setTitleText("cross-entropy (nats)");
   y_->setLabelFormat("%.1f");
+  ylog_ = new QLogValueAxis(chart_);
+  ylog_->setTitleText("cross-entropy (nats, log scale)");
+  ylog_->setLabelFormat("%.2g");
+  ylog_->setBase(10);
+  ylog_->setMinorTickCount(8);
   chart_->addAxis(x_, Qt::AlignBottom);
   chart_->addAxis(y_, Qt::AlignLeft);
+  chart_->addAxis(ylog_, Qt::AlignLeft);
+  ylog_->hide();  // setLogScale() swaps the two
   for (auto* s : {attention_, transport_, attentionSmooth_, transportSmooth_}) {
     s->attachAxis(x_);
     s->attachAxis(y_);
@@ -71,6 +80,10 @@ LossChart::LossChart(QWidget* parent) : QWidget(parent) {
       "weight of the past in the moving average of the bold lines (0 = raw values); the "
       "average is bias-corrected, so its first points are not pulled towards 0");
   top->addWidget(beta_);
+  log_ = new QCheckBox("log scale", this);
+  log_->setToolTip("a logarithmic loss axis: the falls late in a run stay readable");
+  connect(log_, &QCheckBox::toggled, this, &LossChart::setLogScale);
+  top->addWidget(log_);
   l->addLayout(top);
   l->addWidget(view_, 1);
 
@@ -86,7 +99,7 @@ void LossChart::setRows(const std::vector<ink::LossRow>& rows) {
   flushTimer_->stop();
   rows_ = rows;
   drawn_ = 0;
-  ymax_ = 0;
+  ymax_ = ymin_ = 0;
   emaA_ = emaT_ = 0;
   for (auto* s : {attention_, transport_, attentionSmooth_, transportSmooth_}) s->clear();
   flush();
@@ -114,8 +127,11 @@ void LossChart::flush() {
     t.append({double(r.iteration), r.transport});
     as.append({double(r.iteration), emaA_ / debias});
     ts.append({double(r.iteration), emaT_ / debias});
-    for (double v : {r.attention, r.transport})
-      if (std::isfinite(v)) ymax_ = std::max(ymax_, v);
+    for (double v : {r.attention, r.transport}) {
+      if (!std::isfinite(v)) continue;
+      ymax_ = std::max(ymax_, v);
+      if (v > 0) ymin_ = ymin_ > 0 ? std::min(ymin_, v) : v;
+    }
   }
   attention_->append(a);
   transport_->append(t);
@@ -150,14 +166,43 @@ void LossChart::setTitle(const QString& text) {
 }
 
 void LossChart::updateAxes() {
-  // The x axis grows with the run (readable from the first points on), up to the total.
+  // The x axis is the run's length when known (how far the run has come shows), else it grows
+  // with the points (readable from the first ones on).
   const int last = drawn_ > 0 ? rows_[drawn_ - 1].iteration : 0;
-  const int right =
-      iterations_ > 0 ? std::min(iterations_, std::max(10, last)) : std::max(10, last);
-  x_->setRange(0, std::max(right, last));
-  x_->applyNiceNumbers();
-  y_->setRange(0, ymax_ > 0 ? ymax_ * 1.08 : 1.0);
+  x_->setRange(0, std::max(iterations_ > 0 ? iterations_ : std::max(10, last), last));
+  // The loss axis spans the data, not 0 .. max: a transport at 9-10 nats is not a flat line.
+  const double lo = ymin_ > 0 ? ymin_ : 0.1, hi = ymax_ > 0 ? ymax_ : 1.0;
+  const double pad = std::max(0.05 * (hi - lo), 0.05);
+  y_->setRange(std::max(0.0, lo - pad), hi + pad);
   y_->applyNiceNumbers();
+  ylog_->setRange(lo / 1.15, hi * 1.15);
+}
+
+void LossChart::setLogScale(bool on) {
+  if (on == logScale()) return;
+  QSignalBlocker block(log_);
+  log_->setChecked(on);
+  QAbstractAxis* from = on ? static_cast<QAbstractAxis*>(y_) : ylog_;
+  QAbstractAxis* to = on ? static_cast<QAbstractAxis*>(ylog_) : y_;
+  for (auto* s : {attention_, transport_, attentionSmooth_, transportSmooth_}) {
+    s->detachAxis(from);
+    s->attachAxis(to);
+  }
+  from->hide();
+  to->show();
+  updateAxes();
+}
+
+bool LossChart::logScale() const {
+  return attention_->attachedAxes().contains(ylog_);
+}
+
+QPointF LossChart::xRange() const {
+  return {x_->min(), x_->max()};
+}
+
+QPointF LossChart::yRange() const {
+  return logScale() ? QPointF(ylog_->min(), ylog_->max()) : QPointF(y_->min(), y_->max());
 }
 
 QList<QPointF> LossChart::points(Curve c, bool smoothed) const {

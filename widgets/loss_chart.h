@@ -16,6 +16,9 @@ class QChart;
 class QChartView;
 class QLineSeries;
 class QValueAxis;
+class QLogValueAxis;
+class QAbstractAxis;
+class QCheckBox;
 class QDoubleSpinBox;
 class QLabel;
 class QTimer;
@@ -44,6 +47,14 @@ class LossChart : public QWidget {
   /// A caption above the curves (the run folder).
   void setTitle(const QString& text);
 
+  /// A logarithmic loss axis (the falls of a long run stay readable); off by default.
+  void setLogScale(bool on);
+  bool logScale() const;
+  /// The axes' ranges now: x from 0 to the run's length (or the last point), y from the data
+  /// (its smallest to its largest finite loss, with a margin; not from 0).
+  QPointF xRange() const;
+  QPointF yRange() const;
+
   /// The drawn points (iteration, loss) of a curve, raw or smoothed.
   QList<QPointF> points(Curve c, bool smoothed = false) const;
   /// The rows shown (drawn and pending).
@@ -58,6 +69,8 @@ class LossChart : public QWidget {
   QLineSeries *attention_ = nullptr, *transport_ = nullptr;
   QLineSeries *attentionSmooth_ = nullptr, *transportSmooth_ = nullptr;
   QValueAxis *x_ = nullptr, *y_ = nullptr;
+  QLogValueAxis* ylog_ = nullptr;
+  QCheckBox* log_ = nullptr;
   QDoubleSpinBox* beta_ = nullptr;
   QLabel* title_ = nullptr;
   QTimer* flushTimer_ = nullptr;
@@ -65,6 +78,7 @@ class LossChart : public QWidget {
   std::size_t drawn_ = 0;  ///< rows_ already in the series
   int iterations_ = 0;
   double ymax_ = 0;
+  double ymin_ = 0;  ///< smallest finite loss above 0 (for the log axis), 0 before any
   double emaA_ = 0, emaT_ = 0;  ///< running moving averages (before bias correction)
 };
 

@@ -99,6 +99,28 @@ class TestTrainingDock : public QObject {
     work_ = tmp_.filePath("work");
   }
 
+  void lossAxesSpanTheDataAndTheRunWithALogOption() {
+    LossChart c;
+    c.setIterations(1000);
+    std::vector<ink::LossRow> rows;
+    for (int i = 1; i <= 200; ++i)
+      rows.push_back({i, 9.0 - 4.0 * i / 200.0, 9.5 - 1.0 * i / 200.0});  // 9 -> 5, 9.5 -> 8.5
+    c.setRows(rows);
+    // x: the run's 1,000 iterations, not just the 200 done; y: the data's 5 .. 9.5, not 0 .. 9.5.
+    QCOMPARE(c.xRange().x(), 0.0);
+    QCOMPARE(c.xRange().y(), 1000.0);
+    QVERIFY2(c.yRange().x() > 3 && c.yRange().x() <= 5.0,
+             qPrintable(QString::number(c.yRange().x())));
+    QVERIFY(c.yRange().y() >= 9.5 && c.yRange().y() < 11);
+    c.setLogScale(true);
+    QVERIFY(c.logScale());
+    QVERIFY(c.yRange().x() > 0 && c.yRange().x() <= 5.0);
+    QVERIFY(c.yRange().y() >= 9.5);
+    QCOMPARE(c.points(LossChart::Curve::Transport).size(), 200);  // the curves stay
+    c.setLogScale(false);
+    QVERIFY(!c.logScale());
+  }
+
   void lossChartDrawsInBatchesAndSmooths() {
     LossChart c;
     c.show();
