@@ -67,6 +67,10 @@ SceneEditor::SceneEditor(SceneDocument* doc, LivePlanner* planner, QWidget* pare
   oracle->setChecked(view_->showOracle());
   connect(oracle, &QCheckBox::toggled, view_, &SceneView::setShowOracle);
   bar2->addWidget(oracle);
+  // The palette and the toolbars' buttons are in the Tab order (keyboard users reach them).
+  for (QToolBar* b : {bar, bar2})
+    for (QAction* a : b->actions())
+      if (QWidget* w = b->widgetForAction(a)) w->setFocusPolicy(Qt::TabFocus);
   l->addWidget(bar);
   l->addWidget(bar2);
   l->addWidget(view_, 1);

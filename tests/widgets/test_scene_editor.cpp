@@ -8,6 +8,7 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QToolButton>
 #include <cmath>
 
 #include "core/scene/scene_io.h"
@@ -299,6 +300,14 @@ TEST(SceneEditor, NewItemsLandOnTheSnapGridAndTheCursorIsReported) {
   const auto& o = rig.doc.scene().objects.back();
   EXPECT_TRUE(on_grid(o.pose.x) && on_grid(o.pose.y)) << o.pose.x << ", " << o.pose.y;
   rig.editor.addZone();
+  // The Add palette is in the Tab order.
+  int palette = 0;
+  for (auto* b : rig.editor.findChildren<QToolButton*>())
+    if (b->text() == "Cuboid" || b->text() == "Prism" || b->text() == "Ramp") {
+      ++palette;
+      EXPECT_TRUE(b->focusPolicy() & Qt::TabFocus) << b->text().toStdString();
+    }
+  EXPECT_EQ(palette, 3);
   // The mouse over the view reports its world point.
   std::vector<std::pair<double, double>> seen;
   QObject::connect(&rig.editor, &SceneEditor::cursorMoved,
