@@ -35,6 +35,8 @@ class SceneDocument : public QObject {
   const std::vector<ink::SceneIssue>& issues() const { return issues_; }
   /// True when validation found no error (warnings allowed): only then is it planned.
   bool isValid() const { return errors_ == 0; }
+  /// Errors of validate_scene() in the current scene.
+  int errorCount() const { return errors_; }
   /// Issues whose field names this item.
   std::vector<ink::SceneIssue> issuesOf(const ItemRef& item) const;
 

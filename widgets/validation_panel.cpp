@@ -17,9 +17,11 @@ namespace {
 QString unit_of(const QString& field) {
   QString key = field.section('.', -1);
   key = key.left(key.indexOf('['));  // "points[2]" -> "points"
-  static const QStringList lengths = {"x", "y", "z", "width", "length", "thickness",
-                                      "deck_length", "slope_length", "clearance_margin",
-                                      "insulation_height", "wet_thickness", "height"};
+  static const QStringList lengths = {
+      "x",      "y",         "z",           "width",        "length",           "thickness",
+      "height", "size",      "points",      "center",       "min",              "max",
+      "base",   "reach",     "grasp_reach", "deck_length",  "slope_length",     "wet_thickness",
+      "clearance_margin",    "insulation_height",           "groove_spacing"};
   if (key == "yaw") return "deg";
   if (lengths.contains(key)) return "mm";
   return {};

@@ -424,37 +424,56 @@ bool MainWindow::openFile(const QString& path, bool interactive) {
   try {
     doc_->load(path);
   } catch (const ink::SceneError& e) {
-    QStringList lines;
-    for (const auto& is : e.issues())
-      lines << QString("%1:%2: %3")
-                   .arg(path, QString::fromStdString(is.field), QString::fromStdString(is.reason));
-    validation_->showLoadErrors(path, e.issues());
-    for (const auto& l : lines) log_->append(ink::LogLevel::Error, l);
+    // A scene that reads but fails validation (a size out of range, an object off the table)
+    // opens to be repaired: its problems are the Validation dock's, and planning and saving
+    // wait until they are fixed.
+    try {
+      doc_->reset(ink::load_scene_for_repair(path.toStdString()), path);
+    } catch (const ink::SceneError&) {
+      QStringList lines;
+      for (const auto& is : e.issues())
+        lines << QString("%1:%2: %3")
+                     .arg(path, QString::fromStdString(is.field),
+                          QString::fromStdString(is.reason));
+      showLoadFailure(path, e.issues(), lines, interactive);
+      return false;
+    }
+    addRecent(path);
     if (auto* d = findChild<QDockWidget*>("ValidationDock")) d->show(), d->raise();
-    auto* box = new QMessageBox(QMessageBox::Warning, "Scene did not load",
-                                QString("%1 could not be loaded (%2 problems).")
-                                    .arg(QFileInfo(path).fileName())
-                                    .arg(lines.size()),
-                                QMessageBox::Ok, this);
-    box->setDetailedText(lines.join("\n"));
-    box->setInformativeText(lines.mid(0, 8).join("\n"));
-    box->setAttribute(Qt::WA_DeleteOnClose);
-    interactive ? box->open() : box->show();
-    return false;
+    const QString m = QString("%1 opened with %2 problem(s) to repair (listed in Validation); "
+                              "planning and saving wait until they are fixed")
+                          .arg(QFileInfo(path).fileName())
+                          .arg(doc_->errorCount());
+    log_->append(ink::LogLevel::Warning, m);
+    statusBar()->showMessage(m, 15000);
+    return true;
   } catch (const std::exception& e) {
     const QString m = QString::fromStdString(e.what());
-    validation_->showLoadErrors(path, {{ink::SceneIssue::Severity::Error, "", m.toStdString()}});
-    log_->append(ink::LogLevel::Error, m);
-    auto* box =
-        new QMessageBox(QMessageBox::Warning, "Scene did not load", m, QMessageBox::Ok, this);
-    box->setAttribute(Qt::WA_DeleteOnClose);
-    box->open();
+    showLoadFailure(path, {{ink::SceneIssue::Severity::Error, "", m.toStdString()}}, {m},
+                    interactive);
     return false;
   }
   addRecent(path);
   log_->append(ink::LogLevel::Info, "opened " + path);
   statusBar()->showMessage("opened " + path, 5000);
   return true;
+}
+
+void MainWindow::showLoadFailure(const QString& path, const std::vector<ink::SceneIssue>& issues,
+                                 const QStringList& lines, bool interactive) {
+  validation_->showLoadErrors(path, issues);
+  for (const auto& l : lines) log_->append(ink::LogLevel::Error, l);
+  if (auto* d = findChild<QDockWidget*>("ValidationDock")) d->show(), d->raise();
+  auto* box = new QMessageBox(QMessageBox::Warning, "Scene did not load",
+                              QString("%1 could not be loaded (%2 problem%3).")
+                                  .arg(QFileInfo(path).fileName())
+                                  .arg(lines.size())
+                                  .arg(lines.size() == 1 ? "" : "s"),
+                              QMessageBox::Ok, this);
+  box->setDetailedText(lines.join("\n"));
+  box->setInformativeText(lines.mid(0, 8).join("\n"));
+  box->setAttribute(Qt::WA_DeleteOnClose);
+  interactive ? box->open() : box->show();
 }
 
 bool MainWindow::maybeSave() {
@@ -468,7 +487,19 @@ bool MainWindow::maybeSave() {
   return r == QMessageBox::Discard;
 }
 
+bool MainWindow::savable() {
+  if (doc_->isValid()) return true;
+  const QString m = QString("Not saved: the scene has %1 error(s); fix them first (Validation "
+                            "dock). The autosave keeps your edits meanwhile.")
+                        .arg(doc_->errorCount());
+  statusBar()->showMessage(m, 15000);
+  log_->append(ink::LogLevel::Warning, m);
+  if (auto* d = findChild<QDockWidget*>("ValidationDock")) d->show(), d->raise();
+  return false;
+}
+
 bool MainWindow::save() {
+  if (!savable()) return false;
   if (doc_->path().isEmpty()) return saveAs();
   try {
     doc_->save(doc_->path());
@@ -483,6 +514,7 @@ bool MainWindow::save() {
 }
 
 bool MainWindow::saveAs() {
+  if (!savable()) return false;
   QString p = QFileDialog::getSaveFileName(this, "Save scene", doc_->path(), "Scenes (*.json)");
   if (p.isEmpty()) return false;
   if (!p.endsWith(".json")) p += ".json";

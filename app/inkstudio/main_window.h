@@ -96,7 +96,12 @@ class MainWindow : public QMainWindow {
   void addOperatorPanels();
   void addLearningPanels();
   bool maybeSave();
+  /// False (with the reason in the status bar and the log) while the scene has errors.
+  bool savable();
   bool save();
+  /// A file that did not load: the Validation dock, the log and a message box list why.
+  void showLoadFailure(const QString& path, const std::vector<ink::SceneIssue>& issues,
+                       const QStringList& lines, bool interactive);
   bool saveAs();
   void newScene();
   void openDialog();

@@ -387,8 +387,7 @@ const std::vector<std::string>& paper_task_names() {
   return names;
 }
 
-Scene parse_scene(const std::string& text, const std::string& file,
-                  std::vector<SceneIssue>* warnings) {
+Scene parse_scene_for_repair(const std::string& text, const std::string& file) {
   if (text.size() > kMaxSceneBytes)
     throw SceneError(file, {{SceneIssue::Severity::Error, "",
                              "file larger than " + std::to_string(kMaxSceneBytes) + " bytes"}});
@@ -539,7 +538,14 @@ Scene parse_scene(const std::string& text, const std::string& file,
                                   "electrodes", "objects", "forbidden_zones", "waste_zone",
                                   "ink_strokes", "task", "reward", "ink", "planner", "robot"});
   if (!r.issues.empty()) throw SceneError(file, r.issues);
+  // The limits hold even for a scene opened to be repaired (nothing may make the app crawl).
+  if (auto limits = scene_limit_issues(s); !limits.empty()) throw SceneError(file, limits);
+  return s;
+}
 
+Scene parse_scene(const std::string& text, const std::string& file,
+                  std::vector<SceneIssue>* warnings) {
+  Scene s = parse_scene_for_repair(text, file);
   auto issues = validate_scene(s);
   std::vector<SceneIssue> errors;
   for (auto& i : issues) {
@@ -552,14 +558,24 @@ Scene parse_scene(const std::string& text, const std::string& file,
   return s;
 }
 
-Scene load_scene(const std::string& path, std::vector<SceneIssue>* warnings) {
-  std::string text;
+namespace {
+
+std::string read_scene_text(const std::string& path) {
   try {
-    text = read_file(path, kMaxSceneBytes);
+    return read_file(path, kMaxSceneBytes);
   } catch (const Error& e) {
     throw SceneError(path, {{SceneIssue::Severity::Error, "", e.reason()}});
   }
-  return parse_scene(text, path, warnings);
+}
+
+}  // namespace
+
+Scene load_scene(const std::string& path, std::vector<SceneIssue>* warnings) {
+  return parse_scene(read_scene_text(path), path, warnings);
+}
+
+Scene load_scene_for_repair(const std::string& path) {
+  return parse_scene_for_repair(read_scene_text(path), path);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -602,7 +618,7 @@ bool inside(const Workspace& ws, Vec2 p, double tol = 1e-9) {
 
 }  // namespace
 
-std::vector<SceneIssue> validate_scene(const Scene& s) {
+std::vector<SceneIssue> scene_limit_issues(const Scene& s) {
   Checker c;
   // Counts first: a scene with absurdly many items is refused before any per-item work.
   auto count = [&](std::size_t n, std::size_t max, const char* field) {
@@ -632,7 +648,14 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
             "raster would exceed " + std::to_string(kMaxRasterSide) + " pixels per side");
   if (ws.resolution > 0 && (ws.size_x / ws.resolution < 16 || ws.size_y / ws.resolution < 16))
     c.error("workspace.resolution", "raster would have fewer than 16 pixels per side");
+  return c.out;
+}
+
+std::vector<SceneIssue> validate_scene(const Scene& s) {
+  Checker c;
+  c.out = scene_limit_issues(s);
   if (!c.out.empty()) return c.out;
+  const Workspace& ws = s.workspace;
 
   // Electrodes: one bar per (side, polarity), positive sizes, inside, not overlapping.
   const auto& bars = s.electrodes.bars;

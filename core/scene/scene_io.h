@@ -51,8 +51,17 @@ Scene parse_scene(const std::string& text, const std::string& file,
                   std::vector<SceneIssue>* warnings = nullptr);
 /// Reads and parses a scene file.
 Scene load_scene(const std::string& path, std::vector<SceneIssue>* warnings = nullptr);
+/// Like parse_scene() / load_scene() without validate_scene()'s checks: the scene as written,
+/// for an editor to open and repair (an out-of-range size, an object off the table). Throws
+/// SceneError only for what cannot be read: not text or JSON, the wrong format or version, a
+/// field of the wrong type or an unknown kind, scene_limit_issues().
+Scene parse_scene_for_repair(const std::string& text, const std::string& file);
+Scene load_scene_for_repair(const std::string& path);
 /// Semantic checks of a scene (sizes, inside the workspace, overlaps, references, parameters).
 std::vector<SceneIssue> validate_scene(const Scene& scene);
+/// The part of validate_scene() that bounds the work a scene can cause: item counts, the
+/// workspace's size and raster. A scene opened for repair must pass it too.
+std::vector<SceneIssue> scene_limit_issues(const Scene& scene);
 /// Scene as formatted JSON text (stable key order, unknown fields merged back).
 std::string serialize_scene(const Scene& scene);
 /// Writes the scene atomically (temp file + rename). Throws ink::Error on failure.

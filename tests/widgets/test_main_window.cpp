@@ -435,6 +435,53 @@ TEST(MainWindow, FileThatDoesNotLoadIsListedAndTheAppKeepsRunning) {
   EXPECT_FALSE(w.openFile(dir.filePath("missing.json"), false));
 }
 
+TEST(MainWindow, AnOutOfRangeFieldOpensForRepairAndBlocksSavingUntilFixed) {
+  clearRecovery();
+  MainWindow w;
+  QTemporaryDir dir;
+  const QString path = dir.filePath("repair.json");
+  ink::Scene s = ink::load_scene(test::scene_file("real-world-all-in-one.json"));
+  const int prism = s.find_object("prism");
+  s.objects[prism].size.z = -0.004;  // out of range: validate_scene refuses it
+  {
+    QFile f(path);
+    ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+    f.write(QByteArray::fromStdString(ink::serialize_scene(s)));
+  }
+  const QByteArray written = [&] {
+    QFile f(path);
+    f.open(QIODevice::ReadOnly);
+    return f.readAll();
+  }();
+  ASSERT_TRUE(w.openFile(path, false));
+  EXPECT_EQ(w.document()->path(), path);
+  EXPECT_FALSE(w.document()->isValid());
+  bool listed = false;
+  for (const QString& l : w.validationPanel()->lines())
+    listed |= l.contains("prism") && l.contains("size") && l.contains("-4 mm");
+  EXPECT_TRUE(listed) << w.validationPanel()->lines().join("\n").toStdString();
+  ASSERT_TRUE(test::wait_until([&] { return !w.planner()->latest().planned; }, 10000));
+  // Saving waits: the file keeps what it had.
+  QAction* save = nullptr;
+  for (QAction* a : menu(w, "File")->actions())
+    if (a->text().remove('&') == "Save") save = a;
+  ASSERT_NE(save, nullptr);
+  save->trigger();
+  {
+    QFile f(path);
+    ASSERT_TRUE(f.open(QIODevice::ReadOnly));
+    EXPECT_EQ(f.readAll(), written);
+  }
+  // Repaired, it plans and saves.
+  ink::Scene fixed = w.document()->scene();
+  fixed.objects[prism].size.z = 0.03;
+  w.document()->edit("fix", fixed);
+  EXPECT_TRUE(w.document()->isValid());
+  ASSERT_TRUE(test::wait_until([&] { return w.planner()->latest().planned; }, 30000));
+  save->trigger();
+  EXPECT_NEAR(ink::load_scene(path.toStdString()).objects[prism].size.z, 0.03, 1e-12);
+}
+
 TEST(MainWindow, UnsavedChangesPromptCancelKeepsTheWindowDiscardCloses) {
   clearRecovery();
   MainWindow w;

@@ -324,8 +324,8 @@ TEST(SceneEditor, ValidationNamesItemsByIdAndShowsTheUnitsTheAppShows) {
   const int prism = s.find_object("prism");
   ASSERT_GE(prism, 0);
   const QString f = QString("objects[%1]").arg(prism);
-  EXPECT_EQ(ValidationPanel::describe(s, f + ".size.z", "must be > 0 (got -0.004)"),
-            "prism \"prism\" (" + f + ").size.z: must be > 0 mm (got -4 mm)");
+  EXPECT_EQ(ValidationPanel::describe(s, f + ".size[2]", "must be > 0 (got -0.004)"),
+            "prism \"prism\" (" + f + ").size[2]: must be > 0 mm (got -4 mm)");
   EXPECT_EQ(ValidationPanel::describe(s, f + ".pose.yaw", "must be at most 3.14159 (got 4)"),
             "prism \"prism\" (" + f + ").pose.yaw: must be at most 180 deg (got 229.183 deg)");
   // Plain numbers stay as they are; fields outside items keep their path.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "core/scene/scene_io.h"
 #include "core/util/atomic_file.h"
@@ -117,6 +118,34 @@ TEST(SceneIo, StructuralErrorsNameFileFieldAndReason) {
                "required field is missing");
   expect_error(R"({"format": "inkstudio-scene"})", "version", "required field is missing");
   expect_error("[1, 2]", "json", "expected an object");
+}
+
+TEST(SceneIo, AScenesThatFailsOnlyValidationOpensForRepair) {
+  // A negative size and an object off the table: parse_scene refuses, the repair parse gives
+  // the scene as written, and validate_scene lists exactly those problems.
+  const std::string bad =
+      with(with(minimal(), R"("size": [0.05, 0.06, 0.04])", R"("size": [0.05, -0.06, 0.04])"),
+           R"("pose": {"x": 0.2, "y": 0.1})", R"("pose": {"x": 0.9, "y": 0.1})");
+  EXPECT_FALSE(errors_of(bad).empty());
+  const Scene s = parse_scene_for_repair(bad, "t.json");
+  ASSERT_EQ(s.objects.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.objects[0].size.y, -0.06);
+  EXPECT_DOUBLE_EQ(s.objects[1].pose.x, 0.9);
+  const auto issues = validate_scene(s);
+  std::set<std::string> fields;
+  for (const auto& i : issues)
+    if (i.severity == SceneIssue::Severity::Error) fields.insert(i.field);
+  EXPECT_TRUE(fields.count("objects[0].size[1]"));
+  EXPECT_TRUE(fields.count("objects[1].pose"));
+  // What cannot be read is still refused, and so is a scene past the limits.
+  EXPECT_THROW(parse_scene_for_repair(with(minimal(), R"("kind": "cuboid")", R"("kind": "cone")"),
+                                      "t.json"),
+               SceneError);
+  EXPECT_THROW(parse_scene_for_repair("not json", "t.json"), SceneError);
+  EXPECT_THROW(parse_scene_for_repair(with(minimal(), R"("objects")",
+                                           R"("workspace": {"resolution": 0.00001}, "objects")"),
+                                      "t.json"),
+               SceneError);
 }
 
 TEST(SceneIo, SemanticErrors) {
