@@ -7,6 +7,8 @@
 #include <QFile>
 #include <QSignalSpy>
 #include <QTemporaryDir>
+#include <QApplication>
+#include <QLabel>
 #include <QTest>
 #include <QToolButton>
 #include <cmath>
@@ -335,6 +337,28 @@ TEST(SceneEditor, ValidationNamesItemsByIdAndShowsTheUnitsTheAppShows) {
             "ink.width: must be > 0 mm (got 0 mm)");
   EXPECT_EQ(ValidationPanel::describe(s, f + ".pose", "object footprint extends outside the workspace"),
             "prism \"prism\" (" + f + ").pose: object footprint extends outside the workspace");
+}
+
+TEST(SceneEditor, ADarkPaletteKeepsTheLightStripsTextDark) {
+  const QPalette before = QApplication::palette();
+  QPalette dark;
+  dark.setColor(QPalette::Window, QColor(40, 40, 44));
+  dark.setColor(QPalette::WindowText, QColor(235, 235, 235));
+  dark.setColor(QPalette::Base, QColor(30, 30, 34));
+  dark.setColor(QPalette::Text, QColor(235, 235, 235));
+  QApplication::setPalette(dark);
+  {
+    Rig rig(ink::load_scene(test::scene_file("real-world-all-in-one.json")));
+    int checked = 0;
+    for (auto* l : rig.editor.findChildren<QLabel*>()) {
+      if (!l->parentWidget() || !l->parentWidget()->styleSheet().contains("#f4f4f0")) continue;
+      l->ensurePolished();
+      EXPECT_LT(l->palette().color(QPalette::WindowText).lightness(), 100);
+      ++checked;
+    }
+    EXPECT_GE(checked, 2);
+  }
+  QApplication::setPalette(before);
 }
 
 TEST(SceneEditor, ATypedValueIsStoredAsTypedOrNotAtAll) {
