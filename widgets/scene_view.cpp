@@ -19,6 +19,7 @@ namespace {
 constexpr int kRoleKind = 0;    ///< ItemKind as int, or -1 for decoration
 constexpr int kRoleIndex = 1;   ///< item index
 constexpr int kRoleHandle = 2;  ///< true for the rotate handle
+constexpr int kRoleBlocked = 3;  ///< the circuit (0 = A, 1 = B) a "cut here" label is about
 constexpr double kMm = 1000.0;  ///< scene units are millimetres
 
 QPointF mm(Vec2 p) {
@@ -266,6 +267,14 @@ void SceneView::rebuild() {
   for (const auto& g : ghosts_) paths << g;
   for (const auto& o : plan_.finalScene.objects) paths << o.color;
   layer("paths", paths.s, [&] { addPaths(); });
+  Sig blocked;
+  for (int c = 0; c < 2; ++c) {
+    const ink::CircuitDiagnosis& d = plan_.diagnosis[c];
+    if (!plan_.planned || plan_.plan.circuits[c].feasible || !d.has_cut) continue;
+    blocked << double(c) << d.cut.x << d.cut.y;
+    for (const auto& b : d.blocked_by) blocked << b.text();
+  }
+  layer("blocked", blocked.s, [&] { addBlocked(); });
   if (showOracle_) {
     Sig o;
     for (const auto& a : s.task.oracle) {
@@ -436,6 +445,63 @@ void SceneView::addPaths() {
     it->setToolTip("where the oracle leaves this object (the circuits are planned on this layout)");
     it->setData(kRoleKind, -1);
     it->setAcceptedMouseButtons(Qt::NoButton);
+  }
+}
+
+QStringList SceneView::blockedLabels() const {
+  QStringList out;
+  for (QGraphicsItem* it : scene_.items())
+    if (it->data(kRoleBlocked).isValid())
+      if (auto* t = dynamic_cast<QGraphicsSimpleTextItem*>(it)) out << t->text();
+  return out;
+}
+
+void SceneView::addBlocked() {
+  // Why a circuit cannot be drawn, where the user looks: its electrodes ringed, what cuts it
+  // outlined, a cross at the cut's narrowest place with the items named (core's diagnosis).
+  const auto& s = doc_->scene();
+  for (int c = 0; c < 2; ++c) {
+    const ink::CircuitDiagnosis& d = plan_.diagnosis[c];
+    if (!plan_.planned || plan_.plan.circuits[c].feasible || !d.has_cut) continue;
+    const ink::CircuitId id = c == 0 ? ink::CircuitId::A : ink::CircuitId::B;
+    const QColor col = c == 0 ? QColor(200, 30, 30) : QColor(30, 60, 200);
+    QPen pen(col, 0, Qt::DashLine);
+    pen.setCosmetic(true);
+    pen.setWidthF(2.5);
+    auto add = [&](QGraphicsItem* it) {
+      it->setZValue(9);
+      it->setData(kRoleKind, -1);
+      it->setAcceptedMouseButtons(Qt::NoButton);
+    };
+    for (const auto& e : s.electrodes.bars)
+      if (e.polarity == ink::circuit_polarity(id)) {
+        const Vec2 t = ink::electrode_tip(e, s.workspace);
+        add(scene_.addEllipse(QRectF(mm(t) - QPointF(12, 12), QSizeF(24, 24)), pen));
+      }
+    QStringList names;
+    for (const auto& b : d.blocked_by) {
+      names << QString::fromStdString(b.text());
+      std::vector<Vec2> outline;
+      if (b.kind == ink::BlockingItem::Kind::Object) {
+        const int i = s.find_object(b.id);
+        if (i >= 0) outline = item_outline(s, {ItemKind::Object, i});
+      } else if (b.kind == ink::BlockingItem::Kind::Zone) {
+        for (std::size_t z = 0; z < s.zones.size(); ++z)
+          if (s.zones[z].id == b.id) outline = item_outline(s, {ItemKind::Zone, int(z)});
+      }
+      if (!outline.empty()) add(scene_.addPolygon(polygon(outline), pen));
+    }
+    QPen cross(col, 0);
+    cross.setCosmetic(true);
+    cross.setWidthF(3);
+    const QPointF at = mm(d.cut);
+    add(scene_.addLine(QLineF(at - QPointF(8, 8), at + QPointF(8, 8)), cross));
+    add(scene_.addLine(QLineF(at - QPointF(8, -8), at + QPointF(8, -8)), cross));
+    auto* t = label(&scene_, QString("%1 cut here by %2").arg(c == 0 ? "A" : "B", names.join(", ")),
+                    at + QPointF(10, 10), col, 9, true);
+    t->setZValue(9.5);
+    t->setData(kRoleKind, -1);
+    t->setData(kRoleBlocked, c);
   }
 }
 

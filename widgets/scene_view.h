@@ -26,6 +26,10 @@ class SceneView : public QGraphicsView {
 
   /// Draws the circuits of a planning outcome (A red, B blue); an unplanned one clears them.
   void setPlan(const PlanOutcome& outcome);
+  /// The "cut here" labels of infeasible circuits now drawn ("B cut here by prism, ..."): each
+  /// blocked circuit's electrodes are ringed, what cuts it outlined and the cut's narrowest
+  /// place crossed, from the plan's diagnosis.
+  QStringList blockedLabels() const;
   /// Snap moves to a 5 mm grid and handle rotations to 15 degrees.
   void setSnap(bool on) { snap_ = on; }
   bool snap() const { return snap_; }
@@ -77,6 +81,7 @@ class SceneView : public QGraphicsView {
   void addItemGraphics(const ItemRef& ref);
   void addPaths();
   void addOracle();
+  void addBlocked();
   void addHandle();
   bool hitTest(const QPoint& p, ItemRef* ref, bool* handle) const;
   void nudge(double dx, double dy, bool repeat);

@@ -339,6 +339,26 @@ TEST(SceneEditor, ValidationNamesItemsByIdAndShowsTheUnitsTheAppShows) {
             "prism \"prism\" (" + f + ").pose: object footprint extends outside the workspace");
 }
 
+TEST(SceneEditor, AnInfeasibleCircuitIsMarkedWhereItIsCut) {
+  SceneDocument doc;
+  doc.reset(ink::load_scene(test::scene_file("real-world-all-in-one.json")), QString());
+  LivePlanner planner;
+  SceneEditor editor(&doc, &planner);
+  editor.resize(1000, 760);
+  editor.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&editor));
+  planner.setDocument(&doc);
+  ASSERT_TRUE(test::wait_until([&] { return planner.latest().planned; }, 30000));
+  ASSERT_FALSE(planner.latest().plan.circuits[1].feasible);  // B is cut off in this scene
+  ASSERT_TRUE(planner.latest().diagnosis[1].has_cut);
+  ASSERT_TRUE(test::wait_until([&] { return !editor.view()->blockedLabels().isEmpty(); }, 5000));
+  const QString label = editor.view()->blockedLabels().join("\n");
+  EXPECT_TRUE(label.startsWith("B cut here by ")) << label.toStdString();
+  for (const auto& b : planner.latest().diagnosis[1].blocked_by)
+    EXPECT_TRUE(label.contains(QString::fromStdString(b.text()))) << b.text();
+  EXPECT_FALSE(label.contains("A cut"));  // A is drawn
+}
+
 TEST(SceneEditor, ADarkPaletteKeepsTheLightStripsTextDark) {
   const QPalette before = QApplication::palette();
   QPalette dark;
