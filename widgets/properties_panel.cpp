@@ -208,6 +208,10 @@ PropertiesPanel::PropertiesPanel(SceneDocument* doc, QWidget* parent) : QWidget(
   bold.setBold(true);
   title_->setFont(bold);
   outer->addWidget(title_);
+  description_ = new QLabel(this);
+  description_->setWordWrap(true);
+  description_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  outer->addWidget(description_);
   auto* scroll = new QScrollArea(this);
   scroll->setWidgetResizable(true);
   scroll->setFrameShape(QFrame::NoFrame);
@@ -260,6 +264,9 @@ bool PropertiesPanel::applyValue(const QString& key, double displayValue) {
 void PropertiesPanel::rebuild() {
   const ink::Scene& s = doc_->scene();
   const auto sel = doc_->selectedItems();
+  // The scene's description (what the task is about) with its parameters.
+  description_->setText(QString::fromStdString(s.description));
+  description_->setVisible(sel.empty() && !s.description.empty());
   // Common fields: those of the first item whose key every selected item has.
   std::vector<PropertyField> common;
   if (sel.empty()) {
@@ -339,6 +346,11 @@ void PropertiesPanel::showProblems() {
       lines << tr("%1: %2 - not applied").arg(fields_[i].label, nf->problem());
   problems_->setText(lines.join('\n'));
   problems_->setVisible(!lines.isEmpty());
+}
+
+QString PropertiesPanel::descriptionText() const {
+  return description_->isVisibleTo(const_cast<PropertiesPanel*>(this)) ? description_->text()
+                                                                        : QString();
 }
 
 QString PropertiesPanel::problemText() const {

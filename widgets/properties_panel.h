@@ -43,6 +43,8 @@ class PropertiesPanel : public QWidget {
   /// The entries not applied, one line each ("size x: -5 mm is below the minimum 1 mm - not
   /// applied"); empty when every field holds a stored value.
   QString problemText() const;
+  /// The scene's description, shown while nothing is selected (empty otherwise).
+  QString descriptionText() const;
 
  private:
   void rebuild();
@@ -52,6 +54,7 @@ class PropertiesPanel : public QWidget {
   QFormLayout* form_ = nullptr;
   QLabel* title_ = nullptr;
   QLabel* problems_ = nullptr;
+  QLabel* description_ = nullptr;
   std::vector<PropertyField> fields_;
   std::vector<QWidget*> editors_;
   QString layoutKey_;

@@ -284,8 +284,11 @@ TEST(SceneEditor, PropertiesOfSeveralItemsEditTheirCommonFieldsAsOneCommand) {
   keys = props.shownKeys();
   EXPECT_EQ(keys, QStringList({"x", "y", "yaw"}));
   EXPECT_FALSE(props.applyValue("size.z", 10));
-  // Nothing selected: the scene's parameters.
+  EXPECT_TRUE(props.descriptionText().isEmpty());  // only with nothing selected
+  // Nothing selected: the scene's parameters, under its description.
   doc.setSelection({});
+  EXPECT_EQ(props.descriptionText().toStdString(), doc.scene().description);
+  EXPECT_FALSE(props.descriptionText().isEmpty());
   ASSERT_TRUE(props.applyValue("ink.width", 3));
   EXPECT_DOUBLE_EQ(doc.scene().ink.width, 0.003);
 }
