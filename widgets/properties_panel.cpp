@@ -208,16 +208,23 @@ PropertiesPanel::PropertiesPanel(SceneDocument* doc, QWidget* parent) : QWidget(
   bold.setBold(true);
   title_->setFont(bold);
   outer->addWidget(title_);
-  description_ = new QLabel(this);
-  description_->setWordWrap(true);
-  description_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  outer->addWidget(description_);
   auto* scroll = new QScrollArea(this);
   scroll->setWidgetResizable(true);
   scroll->setFrameShape(QFrame::NoFrame);
   auto* inner = new QWidget(scroll);
-  form_ = new QFormLayout(inner);
+  auto* iv = new QVBoxLayout(inner);
+  iv->setContentsMargins(0, 0, 0, 0);
+  // The description scrolls with the fields: a long one must not make the dock (and the
+  // window) taller.
+  description_ = new QLabel(inner);
+  description_->setWordWrap(true);
+  description_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  iv->addWidget(description_);
+  auto* fields = new QWidget(inner);
+  form_ = new QFormLayout(fields);
   form_->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+  iv->addWidget(fields);
+  iv->addStretch(1);
   scroll->setWidget(inner);
   outer->addWidget(scroll, 1);
   problems_ = new QLabel(this);
