@@ -331,12 +331,12 @@ bool HeightmapView::loadCapture(const QString& dir) {
     for (const auto& c : cap.cameras) cameraNames_.push_back(QString::fromStdString(c.name()));
     captureDir_ = dir;
   } catch (const std::exception& e) {
-    status_->setText(QString("<span style='color:#c00'>%1</span>")
+    setSourceStatus(QString("<span style='color:#c00'>%1</span>")
                          .arg(QString::fromStdString(e.what()).toHtmlEscaped()));
     return false;
   }
   source_->setCurrentIndex(int(Source::Capture));
-  status_->setText("capture " + dir);
+  setSourceStatus("capture " + dir);
   showCameras();
   render();
   return true;
@@ -367,7 +367,7 @@ void HeightmapView::observe() {
   const bool noisy = s == Source::FusedNoisy;
   const quint64 n = ++observeRequest_;
   observing_ = true;
-  status_->setText("rendering the three cameras\u2026");
+  setSourceStatus("rendering the three cameras\u2026");
   auto alive = alive_;
   pool_.clear();
   pool_.start([this, alive, scene, noisy, n] {
@@ -388,14 +388,14 @@ void HeightmapView::observe() {
           if (n != observeRequest_) return;
           observing_ = false;
           if (!error.isEmpty()) {
-            status_->setText("observation failed: " + error);
+            setSourceStatus("observation failed: " + error);
           } else {
             fused_ = std::move(obs.heightmap);
             images_ = std::move(obs.images);
             cameraNames_.clear();
             for (const auto& c : ink::default_rig_cameras())
               cameraNames_.push_back(QString::fromStdString(c.name()));
-            status_->setText(QString("fused from %1 cameras, %2 pixels hole-filled, %3 empty")
+            setSourceStatus(QString("fused from %1 cameras, %2 pixels hole-filled, %3 empty")
                                  .arg(images_.size())
                                  .arg(fused_->filled)
                                  .arg(fused_->empty));
@@ -432,6 +432,15 @@ QString HeightmapView::readout(int col, int row) const {
   return s;
 }
 
+void HeightmapView::setSourceStatus(const QString& text) {
+  sourceStatus_ = text;
+  status_->setText(text);
+}
+
+QString HeightmapView::statusText() const {
+  return status_->text();
+}
+
 QString HeightmapView::readoutText() const {
   return readout_->text();
 }
@@ -445,6 +454,7 @@ void HeightmapView::render() {
   const float* height = useFused ? fused_->height.data() : terrain_.height.data();
   QImage img(W, H, QImage::Format_RGB32);
   QString title;
+  QString hint;  ///< what this layer shows; empty: the source's status stays
   double lo = 0, hi = 1;
   QImage bar;
   if (layer == Layer::Height) {
@@ -493,7 +503,7 @@ void HeightmapView::render() {
           reinterpret_cast<QRgb*>(img.scanLine(H - 1 - r))[c] = px;
         }
       title = QString("cost %1").arg(cid == ink::CircuitId::A ? "A" : "B");
-      status_->setText(QString("cost map %1%2: white free, yellow slope, dark blocked%3")
+      hint = (QString("cost map %1%2: white free, yellow slope, dark blocked%3")
                            .arg(cid == ink::CircuitId::A ? "A" : "B")
                            .arg(withA ? " (with A's planned ink)" : "")
                            .arg(map.problem().empty()
@@ -501,12 +511,12 @@ void HeightmapView::render() {
                                     : " \u2014 " + QString::fromStdString(map.problem())));
     } catch (const std::exception& e) {
       img.fill(Qt::black);
-      status_->setText(QString("cost map: %1").arg(e.what()));
+      hint = QString("cost map: %1").arg(e.what());
     }
   } else if (layer == Layer::Difference) {
     if (!fused_ || fused_->cols != W || fused_->rows != H) {
       img.fill(QColor(80, 80, 80));
-      status_->setText("difference: choose a fused observation or a capture as the source first");
+      hint = "difference: choose a fused observation or a capture as the source first";
     } else {
       const double range = 5.0;  // mm either way
       for (int r = 0; r < H; ++r)
@@ -522,6 +532,9 @@ void HeightmapView::render() {
     }
   }
   canvas_->setImage(img, title, lo, hi, bar);
+  // The line above the image follows the layer: a cost map's legend never stays under the
+  // height layer.
+  status_->setText(hint.isEmpty() ? sourceStatus_ : hint);
   std::vector<QPolygonF> polys;
   if (paths_->isChecked() && planner_ && planner_->latest().planned) {
     const double res = terrain_.resolution();

@@ -84,6 +84,9 @@ class HeightmapView : public QWidget {
   QString readout(int col, int row) const;
   /// The readout label's current text.
   QString readoutText() const;
+  /// The line above the image: the layer's legend (cost maps, difference), else the source's
+  /// state (fusion, capture).
+  QString statusText() const;
   /// The canvas (for tests: synthesized hover).
   HeightmapCanvas* canvas() const { return canvas_; }
   /// The exact terrain of the current scene.
@@ -98,6 +101,7 @@ class HeightmapView : public QWidget {
   void observationReady();
 
  private:
+  void setSourceStatus(const QString& text);
   void showEvent(QShowEvent* e) override;
   void sceneChanged();
   void refreshNow();
@@ -112,6 +116,7 @@ class HeightmapView : public QWidget {
   QCheckBox* paths_ = nullptr;
   QLabel* readout_ = nullptr;
   QLabel* status_ = nullptr;
+  QString sourceStatus_;  ///< the source's state (fusion, capture), shown for plain layers
   QHBoxLayout* strip_ = nullptr;
   QTimer debounce_;
   QTimer coalesce_;  ///< terrain + image rebuilt at most every 30 ms, only while visible

@@ -57,6 +57,21 @@ TEST(HeightmapView, HoverReadoutGivesTheExactTerrainHeight) {
   for (int l = 0; l <= 5; ++l) rig.view.setLayer(static_cast<HeightmapView::Layer>(l));
 }
 
+TEST(HeightmapView, TheLineAboveTheImageFollowsTheLayer) {
+  Rig rig;
+  rig.view.setLayer(HeightmapView::Layer::CostA);
+  EXPECT_TRUE(rig.view.statusText().startsWith("cost map A")) << rig.view.statusText().toStdString();
+  rig.view.setLayer(HeightmapView::Layer::CostB);
+  EXPECT_TRUE(rig.view.statusText().startsWith("cost map B"));
+  // Back to the height: the cost map's legend does not stay.
+  rig.view.setLayer(HeightmapView::Layer::Height);
+  EXPECT_FALSE(rig.view.statusText().contains("cost map")) << rig.view.statusText().toStdString();
+  rig.view.setLayer(HeightmapView::Layer::Difference);
+  EXPECT_TRUE(rig.view.statusText().contains("choose a fused observation"));
+  rig.view.setLayer(HeightmapView::Layer::Labels);
+  EXPECT_FALSE(rig.view.statusText().contains("choose a fused observation"));
+}
+
 TEST(HeightmapView, FusedObservationIsWithinTheDocumentedErrorOfTheExactTerrain) {
   Rig rig;
   QSignalSpy ready(&rig.view, &HeightmapView::observationReady);
