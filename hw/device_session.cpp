@@ -209,14 +209,13 @@ class DeviceWorker : public QObject {
       return;
     }
     connect(sp.get(), &QSerialPort::readyRead, this, [this, dev] { readIdle(dev); });
-    connect(sp.get(), &QSerialPort::errorOccurred, this,
-            [this, dev](QSerialPort::SerialPortError e) {
-              // A hang-up while idle (during a stream the streamer reports it as a fault).
-              if (e == QSerialPort::ResourceError && !blocking_)
-                QMetaObject::invokeMethod(
-                    this, [this, dev] { close(dev, "disconnected (hang-up)"); },
-                    Qt::QueuedConnection);
-            });
+    connect(
+        sp.get(), &QSerialPort::errorOccurred, this, [this, dev](QSerialPort::SerialPortError e) {
+          // A hang-up while idle (during a stream the streamer reports it as a fault).
+          if (e == QSerialPort::ResourceError && !blocking_)
+            QMetaObject::invokeMethod(
+                this, [this, dev] { close(dev, "disconnected (hang-up)"); }, Qt::QueuedConnection);
+        });
     {
       std::lock_guard<std::mutex> lock(streamer_mutex_);
       streamer_.reset();  // the devices changed: a fresh streamer at the next stream
@@ -524,7 +523,7 @@ void DeviceSession::open(Device device, const QString& path, int baud) {
                 QDateTime::currentDateTimeUtc().toString("yyyyMMddTHHmmsszzzZ") + ".log"
           : log_path_;
   // The arm needs the bridge's vendor codes; the pump's M3 S / M5 / $X are plain GRBL.
-  const QString banner = device == Device::Pump ? QString(kPumpBanners)
+  const QString banner = device == Device::Pump     ? QString(kPumpBanners)
                          : rig_ == RigProfile::Grbl ? QString(kGrblBanners)
                                                     : QString(kArmBanners);
   opening_[i] = true;
@@ -564,10 +563,9 @@ void DeviceSession::stream(const MachineProgram& program, const std::string& app
                            long from) {
   if (streaming_) return;
   streaming_ = true;
-  QMetaObject::invokeMethod(worker_, "stream", Qt::QueuedConnection,
-                            Q_ARG(ink::MachineProgram, program),
-                            Q_ARG(QString, QString::fromStdString(approved_hash)),
-                            Q_ARG(long, from));
+  QMetaObject::invokeMethod(
+      worker_, "stream", Qt::QueuedConnection, Q_ARG(ink::MachineProgram, program),
+      Q_ARG(QString, QString::fromStdString(approved_hash)), Q_ARG(long, from));
 }
 
 void DeviceSession::estop() {

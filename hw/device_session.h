@@ -28,8 +28,8 @@ class DeviceWorker;
 
 /// One status report of a device.
 struct DeviceStatus {
-  QString state;              ///< "Idle", "Run", "Hold:0", "Alarm"... (before the first '|')
-  bool has_position = false;  ///< the report had MPos (or WPos) fields
+  QString state;                   ///< "Idle", "Run", "Hold:0", "Alarm"... (before the first '|')
+  bool has_position = false;       ///< the report had MPos (or WPos) fields
   double position[3] = {0, 0, 0};  ///< machine position, mm
 };
 

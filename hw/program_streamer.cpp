@@ -192,7 +192,9 @@ bool ProgramStreamer::settle_and_query(std::string* error) {
       ok = false;
     }
     ch->forget();
-    if (log_) log_->note(ch->name(), "after the stop: state " + (ch->state().empty() ? std::string("unknown") : ch->state()));
+    if (log_)
+      log_->note(ch->name(), "after the stop: state " +
+                                 (ch->state().empty() ? std::string("unknown") : ch->state()));
   }
   return ok;
 }
@@ -346,10 +348,9 @@ class ProgramStreamer::Run {
       return refuse(FaultKind::Alarm,
                     "a device is in alarm: unlock() it first (after the operator confirmed)");
     if (p.plan_hash.empty() || p.plan_hash != approved_hash)
-      return refuse(FaultKind::HashMismatch, "the program's plan hash " +
-                                                 p.plan_hash.substr(0, 12) +
-                                                 " is not the approved " +
-                                                 approved_hash.substr(0, 12));
+      return refuse(FaultKind::HashMismatch,
+                    "the program's plan hash " + p.plan_hash.substr(0, 12) +
+                        " is not the approved " + approved_hash.substr(0, 12));
     // Defence in depth: whatever produced the program, nothing outside the whitelist reaches a
     // device (a byte above 0x7F is a real-time command to GRBL, a stray ')' an error).
     for (long i = std::max(0L, from_); i < n_; ++i) {
@@ -427,7 +428,8 @@ class ProgramStreamer::Run {
   /// pump while it pumps (its watchdog stops the ink after 2 s of silence).
   void poll_status() {
     const StreamerOptions& o = s_.o_;
-    if ((waiting_idle_ || s_.arm_.outstanding() > 0) && since(last_poll_) * 1000 >= o.status_poll_ms) {
+    if ((waiting_idle_ || s_.arm_.outstanding() > 0) &&
+        since(last_poll_) * 1000 >= o.status_poll_ms) {
       s_.arm_.send_realtime('?');
       last_poll_ = Clock::now();
     }
@@ -621,8 +623,8 @@ class ProgramStreamer::Run {
   const ProgressFn& progress_;
   StreamReport rep_;
   const Clock::time_point t0_ = Clock::now();
-  int restore_rate_ = 0;     ///< pump rate to switch back on first (a resume inside a stroke)
-  bool arm_idle_ = false;    ///< arm confirmed Idle since its last line
+  int restore_rate_ = 0;   ///< pump rate to switch back on first (a resume inside a stroke)
+  bool arm_idle_ = false;  ///< arm confirmed Idle since its last line
   bool waiting_idle_ = false;
   int idle_seen_ = 0;
   int idle_quiet_ = 0;  ///< consecutive Idle reports with nothing outstanding

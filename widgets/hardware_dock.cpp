@@ -102,8 +102,9 @@ HardwareDock::HardwareDock(QWidget* parent) : QDockWidget(tr("Hardware"), parent
             updateEnabled();
           });
   connect(session_, &ink::hw::DeviceSession::statusChanged, this, &HardwareDock::onStatus);
-  connect(session_, &ink::hw::DeviceSession::consoleText, this,
-          [this](ink::Device d, const QString& text) { ui(d).console->appendPlainText("< " + text); });
+  connect(
+      session_, &ink::hw::DeviceSession::consoleText, this,
+      [this](ink::Device d, const QString& text) { ui(d).console->appendPlainText("< " + text); });
   connect(session_, &ink::hw::DeviceSession::progress, this, &HardwareDock::onProgress);
   connect(session_, &ink::hw::DeviceSession::streamFinished, this, &HardwareDock::onFinished);
   connect(session_, &ink::hw::DeviceSession::estopped, this,
@@ -149,8 +150,9 @@ void HardwareDock::buildUi() {
   estop_button_->setStyleSheet(
       "QPushButton{background:#c62828;color:white;font-size:20px;font-weight:bold;"
       "border:3px solid #7f0000;border-radius:6px;} QPushButton:pressed{background:#7f0000;}");
-  estop_button_->setToolTip(tr("Feed hold + reset to the arm, pump off + reset to the pump.\n"
-                               "Shift+Esc always; Esc while a stream runs or a device moves."));
+  estop_button_->setToolTip(
+      tr("Feed hold + reset to the arm, pump off + reset to the pump.\n"
+         "Shift+Esc always; Esc while a stream runs or a device moves."));
   top->addWidget(estop_button_);
   estop_action_ = new QAction(tr("E-STOP"), this);
   estop_action_->setShortcut(QKeySequence(Qt::SHIFT | Qt::Key_Escape));
@@ -493,7 +495,6 @@ bool HardwareDock::startEmulator(const EmulatorSettings& s) {
   return true;
 }
 
-
 void HardwareDock::stopEmulator() {
   if (!emulators_[0] && !emulators_[1]) return;
   for (int d = 0; d < 2; ++d) {
@@ -571,9 +572,8 @@ void HardwareDock::onOpened(ink::Device d, bool ok, const QString& msg) {
 
 void HardwareDock::setPlanForSend(const ink::DrawingPlan& plan, bool sendable,
                                   const QString& reason) {
-  const bool same_program = plan_sendable_ && sendable &&
-                            plan.approval.hash == plan_.approval.hash &&
-                            ink::plan_hash(plan) == ink::plan_hash(plan_);
+  // The same approved plan again (the gate below checks its hash): the progress stays.
+  const bool same_program = plan_sendable_ && sendable && plan.approval.hash == plan_.approval.hash;
   plan_ = plan;
   plan_sendable_ = sendable;
   plan_reason_ = reason;
@@ -587,8 +587,8 @@ void HardwareDock::setPlanForSend(const ink::DrawingPlan& plan, bool sendable,
     po.rig = rig_;
     const ink::SendGate gate = ink::sendable(plan, po);
     if (gate.status == ink::SendGate::Status::Invalid)
-      program_problem_ =
-          tr("invalid for this rig: %1").arg(QString::fromStdString(ink::format_issues(gate.issues)));
+      program_problem_ = tr("invalid for this rig: %1")
+                             .arg(QString::fromStdString(ink::format_issues(gate.issues)));
     else if (!gate.ok())
       program_problem_ = tr("the approval does not match the plan's hash");
     else
@@ -655,10 +655,9 @@ QString HardwareDock::sendSummary() const {
 
 void HardwareDock::send(bool confirmed) {
   if (!canSend()) return;
-  if (!confirmed &&
-      QMessageBox::question(this, tr("Send the plan"), sendSummary(),
-                            QMessageBox::Yes | QMessageBox::Cancel,
-                            QMessageBox::Cancel) != QMessageBox::Yes)
+  if (!confirmed && QMessageBox::question(this, tr("Send the plan"), sendSummary(),
+                                          QMessageBox::Yes | QMessageBox::Cancel,
+                                          QMessageBox::Cancel) != QMessageBox::Yes)
     return;
   if (!canSend()) return;  // something changed while the question was open
   acked_ = done_ = 0;
@@ -733,7 +732,6 @@ void HardwareDock::resumeFromFault(bool confirmed) {
   startStream(resume_from_);
 }
 
-
 void HardwareDock::sendConsole(ink::Device d, const QString& line) {
   if (!isConnected(d) || streaming_) return;
   ui(d).console->appendPlainText("> " + line);
@@ -793,9 +791,10 @@ void HardwareDock::updateProgressText() {
     const int s = program_.lines[std::size_t(std::min(acked_, total) - 1)].step;
     if (s >= 0 && s < int(plan_.steps.size())) {
       const auto& ps = plan_.steps[std::size_t(s)];
-      step = ps.kind == ink::PlanStep::Kind::Stroke
-                 ? tr(" - step %1 (stroke %2)").arg(s).arg(QString::fromStdString(ps.stroke.circuit))
-                 : tr(" - step %1 (pick %2)").arg(s).arg(QString::fromStdString(ps.pick_place.object));
+      step =
+          ps.kind == ink::PlanStep::Kind::Stroke
+              ? tr(" - step %1 (stroke %2)").arg(s).arg(QString::fromStdString(ps.stroke.circuit))
+              : tr(" - step %1 (pick %2)").arg(s).arg(QString::fromStdString(ps.pick_place.object));
     }
     ink::MachineProgram rest;
     rest.lines.assign(program_.lines.begin() + std::clamp(done_, 0L, total), program_.lines.end());
@@ -879,7 +878,6 @@ void HardwareDock::updateFaultUi() {
   resume_fault_button_->show();
   start_over_button_->show();
 }
-
 
 void HardwareDock::updateEnabled() {
   const bool any = session_->anyOpen();

@@ -195,8 +195,8 @@ class HardwareDock : public QDockWidget {
   std::optional<ink::hw::StreamReport> last_report_;
   long resume_from_ = -1;
   long stream_from_ = 0;
-  long acked_ = 0;      ///< lines acknowledged in this program's streams
-  long done_ = 0;       ///< lines known executed (the bar; kept over a resume)
+  long acked_ = 0;  ///< lines acknowledged in this program's streams
+  long done_ = 0;   ///< lines known executed (the bar; kept over a resume)
   QElapsedTimer stream_clock_;
   std::unique_ptr<ink::hw::PtyEmulator> emulators_[2];
   ink::hw::DeviceSession* session_ = nullptr;

@@ -332,7 +332,7 @@ bool HeightmapView::loadCapture(const QString& dir) {
     captureDir_ = dir;
   } catch (const std::exception& e) {
     setSourceStatus(QString("<span style='color:#c00'>%1</span>")
-                         .arg(QString::fromStdString(e.what()).toHtmlEscaped()));
+                        .arg(QString::fromStdString(e.what()).toHtmlEscaped()));
     return false;
   }
   source_->setCurrentIndex(int(Source::Capture));
@@ -396,9 +396,9 @@ void HeightmapView::observe() {
             for (const auto& c : ink::default_rig_cameras())
               cameraNames_.push_back(QString::fromStdString(c.name()));
             setSourceStatus(QString("fused from %1 cameras, %2 pixels hole-filled, %3 empty")
-                                 .arg(images_.size())
-                                 .arg(fused_->filled)
-                                 .arg(fused_->empty));
+                                .arg(images_.size())
+                                .arg(fused_->filled)
+                                .arg(fused_->empty));
           }
           showCameras();
           render();
@@ -504,11 +504,10 @@ void HeightmapView::render() {
         }
       title = QString("cost %1").arg(cid == ink::CircuitId::A ? "A" : "B");
       hint = (QString("cost map %1%2: white free, yellow slope, dark blocked%3")
-                           .arg(cid == ink::CircuitId::A ? "A" : "B")
-                           .arg(withA ? " (with A's planned ink)" : "")
-                           .arg(map.problem().empty()
-                                    ? ""
-                                    : " \u2014 " + QString::fromStdString(map.problem())));
+                  .arg(cid == ink::CircuitId::A ? "A" : "B")
+                  .arg(withA ? " (with A's planned ink)" : "")
+                  .arg(map.problem().empty() ? ""
+                                             : " \u2014 " + QString::fromStdString(map.problem())));
     } catch (const std::exception& e) {
       img.fill(Qt::black);
       hint = QString("cost map: %1").arg(e.what());

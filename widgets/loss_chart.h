@@ -78,7 +78,7 @@ class LossChart : public QWidget {
   std::size_t drawn_ = 0;  ///< rows_ already in the series
   int iterations_ = 0;
   double ymax_ = 0;
-  double ymin_ = 0;  ///< smallest finite loss above 0 (for the log axis), 0 before any
+  double ymin_ = 0;             ///< smallest finite loss above 0 (for the log axis), 0 before any
   double emaA_ = 0, emaT_ = 0;  ///< running moving averages (before bias correction)
 };
 

@@ -87,7 +87,9 @@ void NumberField::keyPressEvent(QKeyEvent* e) {
 void NumberField::setProblem(const QString& why) {
   if (why == problem_) return;
   problem_ = why;
-  setStyleSheet(why.isEmpty() ? QString() : "QLineEdit{border:2px solid #c62828;background:#fdecea;color:#202020;}");
+  setStyleSheet(why.isEmpty()
+                    ? QString()
+                    : "QLineEdit{border:2px solid #c62828;background:#fdecea;color:#202020;}");
   setToolTip(why);
   emit problemChanged(why);
 }

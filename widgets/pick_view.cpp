@@ -24,7 +24,8 @@ PickView::PickView(QWidget* parent) : QWidget(parent) {
   auto* row = new QHBoxLayout;
   top_ = new QListWidget(this);
   top_->setMaximumHeight(100);
-  top_->setToolTip("the five most probable distinct picks (peaks at least 20 mm apart); click one to see its "
+  top_->setToolTip(
+      "the five most probable distinct picks (peaks at least 20 mm apart); click one to see its "
       "place heatmaps");
   argmaxButton_ = new QPushButton("Use argmax pick", this);
   row->addWidget(top_, 1);

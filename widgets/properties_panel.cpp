@@ -357,7 +357,7 @@ void PropertiesPanel::showProblems() {
 
 QString PropertiesPanel::descriptionText() const {
   return description_->isVisibleTo(const_cast<PropertiesPanel*>(this)) ? description_->text()
-                                                                        : QString();
+                                                                       : QString();
 }
 
 QString PropertiesPanel::problemText() const {

@@ -77,8 +77,7 @@ SceneEditor::SceneEditor(SceneDocument* doc, LivePlanner* planner, QWidget* pare
   // The strip never changes its size with its text: no relayout of the view while dragging.
   auto* strip = new QWidget(this);
   // Background and text both set: a dark palette must not give light text on this light strip.
-  strip->setStyleSheet(
-      "QWidget { background: #f4f4f0; color: #202020; } QLabel { padding: 3px; }");
+  strip->setStyleSheet("QWidget { background: #f4f4f0; color: #202020; } QLabel { padding: 3px; }");
   auto* row = new QHBoxLayout(strip);
   row->setContentsMargins(0, 0, 0, 0);
   busy_ = new QLabel(strip);

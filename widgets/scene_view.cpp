@@ -16,11 +16,11 @@
 namespace ink::widgets {
 namespace {
 
-constexpr int kRoleKind = 0;    ///< ItemKind as int, or -1 for decoration
-constexpr int kRoleIndex = 1;   ///< item index
-constexpr int kRoleHandle = 2;  ///< true for the rotate handle
+constexpr int kRoleKind = 0;     ///< ItemKind as int, or -1 for decoration
+constexpr int kRoleIndex = 1;    ///< item index
+constexpr int kRoleHandle = 2;   ///< true for the rotate handle
 constexpr int kRoleBlocked = 3;  ///< the circuit (0 = A, 1 = B) a "cut here" label is about
-constexpr double kMm = 1000.0;  ///< scene units are millimetres
+constexpr double kMm = 1000.0;   ///< scene units are millimetres
 
 QPointF mm(Vec2 p) {
   return {p.x * kMm, p.y * kMm};

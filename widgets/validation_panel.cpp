@@ -17,11 +17,12 @@ namespace {
 QString unit_of(const QString& field) {
   QString key = field.section('.', -1);
   key = key.left(key.indexOf('['));  // "points[2]" -> "points"
+  // clang-format off
   static const QStringList lengths = {
-      "x",      "y",         "z",           "width",        "length",           "thickness",
-      "height", "size",      "points",      "center",       "min",              "max",
-      "base",   "reach",     "grasp_reach", "deck_length",  "slope_length",     "wet_thickness",
-      "clearance_margin",    "insulation_height",           "groove_spacing"};
+      "x", "y", "z", "width", "length", "thickness", "height", "size", "points", "center",
+      "min", "max", "base", "reach", "grasp_reach", "deck_length", "slope_length",
+      "wet_thickness", "clearance_margin", "insulation_height", "groove_spacing"};
+  // clang-format on
   if (key == "yaw") return "deg";
   if (lengths.contains(key)) return "mm";
   return {};
@@ -119,10 +120,9 @@ void ValidationPanel::refresh() {
   for (const auto& is : doc_->issues()) {
     const bool err = is.severity == ink::SceneIssue::Severity::Error;
     (err ? errors : warnings)++;
-    auto* it = new QListWidgetItem(
-        QString("%1 %2").arg(err ? "error" : "warning",
-                             describe(doc_->scene(), QString::fromStdString(is.field),
-                                      QString::fromStdString(is.reason))));
+    auto* it = new QListWidgetItem(QString("%1 %2").arg(
+        err ? "error" : "warning", describe(doc_->scene(), QString::fromStdString(is.field),
+                                            QString::fromStdString(is.reason))));
     it->setForeground(err ? QColor(200, 0, 0) : QColor(150, 100, 0));
     it->setData(Qt::UserRole, QString::fromStdString(is.field));
     it->setData(Qt::UserRole + 1, true);

@@ -515,8 +515,8 @@ void View3D::paintGL() {
 }
 
 void View3D::setLiveTool(bool shown, const Vec3& p) {
-  if (shown == live_tool_shown_ && (!shown || (p.x == live_tool_.x && p.y == live_tool_.y &&
-                                               p.z == live_tool_.z)))
+  if (shown == live_tool_shown_ &&
+      (!shown || (p.x == live_tool_.x && p.y == live_tool_.y && p.z == live_tool_.z)))
     return;
   live_tool_shown_ = shown;
   live_tool_ = p;

@@ -146,10 +146,9 @@ TEST(DeviceSession, TheConsoleGetsTheDevicesReplies) {
   SessionRig rig(0);
   ASSERT_TRUE(rig.open());
   QStringList seen;
-  QObject::connect(&rig.session, &DeviceSession::consoleText,
-                   [&](ink::Device d, const QString& t) {
-                     if (d == ink::Device::Arm) seen << t;
-                   });
+  QObject::connect(&rig.session, &DeviceSession::consoleText, [&](ink::Device d, const QString& t) {
+    if (d == ink::Device::Arm) seen << t;
+  });
   rig.session.console(ink::Device::Arm, "$I");
   ASSERT_TRUE(wait_for([&] { return seen.contains("ok"); }));
   EXPECT_EQ(rig.arm.stats().lines.back(), "$I");

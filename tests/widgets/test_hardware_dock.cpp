@@ -9,9 +9,9 @@
 #include <QPlainTextEdit>
 #include <QPushButton>
 #include <QScrollBar>
-#include <QTimer>
 #include <QSignalSpy>
 #include <QTest>
+#include <QTimer>
 
 #include "core/program/gcode_writer.h"
 #include "core/program/plan_builder.h"
@@ -22,7 +22,6 @@
 
 using ink::widgets::HardwareDock;
 using ink::widgets::PlanDock;
-
 
 namespace {
 
@@ -363,8 +362,9 @@ class TestHardwareDock : public QObject {
     values.push_back(rig.hw->progressValue());
     QVERIFY(values.size() > 20);
     for (std::size_t i = 1; i < values.size(); ++i)
-      QVERIFY2(values[i] >= values[i - 1],
-               qPrintable(QString("%1 -> %2 at sample %3").arg(values[i - 1]).arg(values[i]).arg(i)));
+      QVERIFY2(
+          values[i] >= values[i - 1],
+          qPrintable(QString("%1 -> %2 at sample %3").arg(values[i - 1]).arg(values[i]).arg(i)));
     QCOMPARE(values.back(), int(prog.lines.size()));
   }
 

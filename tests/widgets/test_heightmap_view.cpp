@@ -60,7 +60,8 @@ TEST(HeightmapView, HoverReadoutGivesTheExactTerrainHeight) {
 TEST(HeightmapView, TheLineAboveTheImageFollowsTheLayer) {
   Rig rig;
   rig.view.setLayer(HeightmapView::Layer::CostA);
-  EXPECT_TRUE(rig.view.statusText().startsWith("cost map A")) << rig.view.statusText().toStdString();
+  EXPECT_TRUE(rig.view.statusText().startsWith("cost map A"))
+      << rig.view.statusText().toStdString();
   rig.view.setLayer(HeightmapView::Layer::CostB);
   EXPECT_TRUE(rig.view.statusText().startsWith("cost map B"));
   // Back to the height: the cost map's legend does not stay.

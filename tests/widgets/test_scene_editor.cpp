@@ -3,12 +3,12 @@
 // invalid edit; selection gestures; clipboard between two documents.
 #include <gtest/gtest.h>
 
+#include <QApplication>
 #include <QClipboard>
 #include <QFile>
+#include <QLabel>
 #include <QSignalSpy>
 #include <QTemporaryDir>
-#include <QApplication>
-#include <QLabel>
 #include <QTest>
 #include <QToolButton>
 #include <cmath>
@@ -95,7 +95,8 @@ TEST(SceneEditor, BuildUndoAllRedoAllSaveReloadMatchesExpected) {
   box.pose.yaw = 15.0 * M_PI / 180;
   box.size = {0.05, 0.05, 0.03};
   expected.objects.push_back(box);
-  ink::Object ramp = ink::make_ramp("ramp1", {0.5, 0.31, -1.0 * M_PI / 180}, 0.06, 0.02, 0.04, 0.04);
+  ink::Object ramp =
+      ink::make_ramp("ramp1", {0.5, 0.31, -1.0 * M_PI / 180}, 0.06, 0.02, 0.04, 0.04);
   ramp.color = {120, 170, 110};
   expected.objects.push_back(ramp);
   ink::ForbiddenZone zone;
@@ -338,8 +339,9 @@ TEST(SceneEditor, ValidationNamesItemsByIdAndShowsTheUnitsTheAppShows) {
             "reward.mu: must be >= 0 (got -1)");
   EXPECT_EQ(ValidationPanel::describe(s, "ink.width", "must be > 0 (got 0)"),
             "ink.width: must be > 0 mm (got 0 mm)");
-  EXPECT_EQ(ValidationPanel::describe(s, f + ".pose", "object footprint extends outside the workspace"),
-            "prism \"prism\" (" + f + ").pose: object footprint extends outside the workspace");
+  EXPECT_EQ(
+      ValidationPanel::describe(s, f + ".pose", "object footprint extends outside the workspace"),
+      "prism \"prism\" (" + f + ").pose: object footprint extends outside the workspace");
 }
 
 TEST(SceneEditor, AnInfeasibleCircuitIsMarkedWhereItIsCut) {
@@ -405,7 +407,8 @@ TEST(SceneEditor, ATypedValueIsStoredAsTypedOrNotAtAll) {
   // "-5" in size x: the minus is kept, the entry refused with its reason, nothing stored.
   type(size_x, "-5");
   EXPECT_EQ(size_x->text(), "-5");
-  EXPECT_TRUE(size_x->problem().contains("below the minimum 1.00 mm")) << size_x->problem().toStdString();
+  EXPECT_TRUE(size_x->problem().contains("below the minimum 1.00 mm"))
+      << size_x->problem().toStdString();
   EXPECT_TRUE(props.problemText().contains("size x: -5 mm is below the minimum"))
       << props.problemText().toStdString();
   EXPECT_DOUBLE_EQ(doc.scene().objects[cuboid].size.x, before.objects[cuboid].size.x);

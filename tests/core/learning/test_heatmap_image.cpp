@@ -158,8 +158,7 @@ TEST(HeatmapImage, TopPeaksNameSeparateBlobsNotNeighboursOfOne) {
       }
   // The plain top 3 are the first blob's centre and two of its neighbours...
   const auto plain = top_pixels(m, 3);
-  for (const auto& t : plain)
-    EXPECT_LE(std::hypot(t.pixel.col - 30, t.pixel.row - 20), 1.5);
+  for (const auto& t : plain) EXPECT_LE(std::hypot(t.pixel.col - 30, t.pixel.row - 20), 1.5);
   // ...the peaks are the three centres, best first, with their values.
   const auto peaks = top_peaks(m, 3, 8);
   ASSERT_EQ(peaks.size(), 3u);
@@ -173,8 +172,9 @@ TEST(HeatmapImage, TopPeaksNameSeparateBlobsNotNeighboursOfOne) {
   ASSERT_EQ(five.size(), 5u);
   for (std::size_t i = 0; i < five.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
-      EXPECT_GE(std::hypot(five[i].pixel.col - five[j].pixel.col,
-                           five[i].pixel.row - five[j].pixel.row), 8.0);
+      EXPECT_GE(
+          std::hypot(five[i].pixel.col - five[j].pixel.col, five[i].pixel.row - five[j].pixel.row),
+          8.0);
   EXPECT_TRUE(top_peaks(m, 0, 8).empty());
 }
 
