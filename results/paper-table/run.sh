@@ -10,7 +10,12 @@ commit="$(git rev-parse --short "${1:?usage: run.sh COMMIT}")"
 root="$(git rev-parse --show-toplevel)"
 wt="${INK_TABLE_WORKTREE:-$root/../table-$commit}"
 [ -d "$wt" ] || git -C "$root" worktree add --detach "$wt" "$commit"
-INK_BUILD_DIR="$wt/build" bash "$wt/tools/setup.sh" >"$root/results/paper-table/build.log" 2>&1
+# Only the inkctl target (no tests, benchmarks or app): packages as tools/setup.sh installs them.
+{
+  [ -f "$wt/build/CMakeCache.txt" ] || cmake -S "$wt" -B "$wt/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+    -DINK_BUILD_TESTS=OFF -DINK_BUILD_BENCHMARKS=OFF
+  nice -n 10 cmake --build "$wt/build" --target inkctl --parallel "$(nproc)"
+} >"$root/results/paper-table/build.log" 2>&1
 out="$root/results/paper-table"
 echo "$(date -u +%FT%TZ) start: commit $commit, binary $wt/build/app/inkctl/inkctl" >>"$out/run.log"
 OMP_WAIT_POLICY=PASSIVE nice -n 10 "$wt/build/app/inkctl/inkctl" table --profile paper --seed 0 \
