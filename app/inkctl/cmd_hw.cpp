@@ -4,16 +4,16 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <iostream>
+#include <limits>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include <unistd.h>
 
-#include "app/inkctl/cli_args.h"
 #include "app/inkctl/commands.h"
 #include "core/program/gcode_writer.h"
 #include "core/program/plan_io.h"
@@ -29,125 +29,22 @@ namespace inkctl {
 
 namespace {
 
-bool number(const char* s, double* out) {
-  char* end = nullptr;
-  const double v = std::strtod(s, &end);
-  if (!end || *end || end == s || v < 0) return false;
-  *out = v;
-  return true;
-}
-
-bool count(const char* s, long* out) {
-  double d = 0;
-  if (!number(s, &d) || d != static_cast<long>(d)) return false;
-  *out = static_cast<long>(d);
-  return true;
-}
-
 std::atomic<ink::hw::ProgramStreamer*> g_streamer{nullptr};
 
 void on_interrupt(int) {
   if (auto* s = g_streamer.load()) s->request_estop();  // lock-free atomic store: signal-safe
 }
 
-}  // namespace
-
-int cmd_emulate(int argc, char** argv) {
-  if (wants_help(argc, argv)) {
-    std::printf(
-        "usage: inkctl emulate --profile arm|pump|grbl [options]\n"
-        "Opens a pseudo-terminal, prints its path on the first line of stdout and plays a GRBL "
-        "1.1\n"
-        "device on it until interrupted (or --duration seconds).\n"
-        "  --time-scale X        real seconds per second of emulated motion (default 1, 0 = "
-        "instant)\n"
-        "  --drop-reply N        never send the Nth ok/error\n"
-        "  --garble-reply N      corrupt the Nth ok/error\n"
-        "  --delay S             delay every ok/error by S seconds\n"
-        "  --disconnect-after N  hang up after receiving N lines\n"
-        "  --error-on-line N     answer line N with error:C (--error-code C, default 20)\n"
-        "  --alarm-on-line N     raise ALARM:1 when line N arrives\n"
-        "  --state-on-line N     enter a state when line N arrives (--state door|hold|sleep,\n"
-        "                        default door: safety door open)\n"
-        "  --door-open 1         the safety-door switch is open (state Door from the start)\n"
-        "  --boot-delay S        seconds from the port's open to the banner (default 0.05)\n"
-        "  --baud B              pace bytes like a UART at B baud (e.g. 115200; default: unpaced)\n"
-        "  --watchdog S          pump: stop pumping after S silent seconds (default 2, 0 = off)\n"
-        "  --duration S          exit after S seconds\n");
-    return kOk;
-  }
-  ink::hw::EngineOptions o;
-  bool have_profile = false;
+struct EmulateOptions {
+  ink::hw::EngineOptions engine;
+  std::string door_open = "0";
   double duration = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "inkctl emulate: %s needs a value (or is unknown)\n", a.c_str());
-      return kUsage;
-    }
-    const char* v = argv[++i];
-    bool ok = true;
-    double d = 0;
-    if (a == "--profile") {
-      const std::string p = v;
-      have_profile = true;
-      if (p == "arm")
-        o.profile = ink::hw::EmulatorProfile::Arm;
-      else if (p == "pump")
-        o.profile = ink::hw::EmulatorProfile::Pump;
-      else if (p == "grbl")
-        o.profile = ink::hw::EmulatorProfile::Grbl;
-      else
-        ok = false;
-    } else if (a == "--time-scale") {
-      ok = number(v, &o.time_scale);
-    } else if (a == "--drop-reply") {
-      ok = count(v, &o.faults.drop_reply);
-    } else if (a == "--garble-reply") {
-      ok = count(v, &o.faults.garble_reply);
-    } else if (a == "--delay") {
-      ok = number(v, &o.faults.reply_delay);
-    } else if (a == "--disconnect-after") {
-      ok = count(v, &o.faults.disconnect_after);
-    } else if (a == "--error-on-line") {
-      ok = count(v, &o.faults.error_on_line);
-    } else if (a == "--error-code") {
-      long c = 0;
-      ok = count(v, &c);
-      o.faults.error_code = static_cast<int>(c);
-    } else if (a == "--alarm-on-line") {
-      ok = count(v, &o.faults.alarm_on_line);
-    } else if (a == "--state-on-line") {
-      ok = count(v, &o.faults.state_on_line);
-    } else if (a == "--state") {
-      o.faults.state_fault = v;
-      ok = o.faults.state_fault == "door" || o.faults.state_fault == "hold" ||
-           o.faults.state_fault == "sleep";
-    } else if (a == "--door-open") {
-      o.door_switch_open = std::string(v) == "1";
-      ok = o.door_switch_open || std::string(v) == "0";
-    } else if (a == "--boot-delay") {
-      ok = number(v, &o.boot_delay);
-    } else if (a == "--baud") {
-      ok = number(v, &o.wire_baud);
-    } else if (a == "--watchdog") {
-      ok = number(v, &o.watchdog);
-    } else if (a == "--duration") {
-      ok = number(v, &d);
-      duration = d;
-    } else {
-      std::fprintf(stderr, "inkctl emulate: unknown option %s\n", a.c_str());
-      return kUsage;
-    }
-    if (!ok) {
-      std::fprintf(stderr, "inkctl emulate: bad value \"%s\" for %s\n", v, a.c_str());
-      return kUsage;
-    }
-  }
-  if (!have_profile) {
-    std::fprintf(stderr, "inkctl emulate: --profile arm|pump|grbl is required\n");
-    return kUsage;
-  }
+};
+
+int emulate(const EmulateOptions& eo) {
+  ink::hw::EngineOptions o = eo.engine;
+  o.door_switch_open = eo.door_open == "1";
+  const double duration = eo.duration;
   // Block the stop signals before the serving thread starts, then wait for one.
   sigset_t set;
   sigemptyset(&set);
@@ -168,17 +65,16 @@ int cmd_emulate(int argc, char** argv) {
       sigwait(&set, &sig);
     }
     const ink::hw::EmulatorStats st = emu.stats();
-    std::fprintf(stderr,
-                 "inkctl emulate: %zu lines received, %ld receive-buffer overflows, state %s\n",
-                 st.lines.size(), st.overflows, st.state.c_str());
+    if (!quiet())
+      std::fprintf(stderr,
+                   "inkctl emulate: %zu lines received, %ld receive-buffer overflows, state %s\n",
+                   st.lines.size(), st.overflows, st.state.c_str());
   } catch (const ink::Error& e) {
     std::fprintf(stderr, "inkctl emulate: %s\n", e.what());
     return kDeviceError;
   }
   return kOk;
 }
-
-namespace {
 
 /// Loads a plan file; false after printing its error ("file:field: reason").
 bool load_plan_reporting(const std::string& path, ink::DrawingPlan* plan) {
@@ -191,97 +87,52 @@ bool load_plan_reporting(const std::string& path, ink::DrawingPlan* plan) {
   }
 }
 
-}  // namespace
-
-int cmd_send(int argc, char** argv) {
-  if (wants_help(argc, argv) || argc < 2) {
-    std::fprintf(
-        argc < 2 ? stderr : stdout,
-        "usage: inkctl send --plan P --arm PORT [--pump PORT] [options]\n"
-        "Streams an approved plan to the rig. Refuses a plan whose hash differs from the approved\n"
-        "one (--approve-hash H, else the plan file's approval.hash). Ctrl-C is an E-STOP.\n"
-        "  --rig arm+pump|grbl   two ports (default) or one stock GRBL controller (no --pump)\n"
-        "  --mode count|response character counting (default) or send-response for the arm\n"
-        "  --from N              resume from program line N (as reported after a fault)\n"
-        "  --resume-prompt       after a fault ask on stdin whether to resume at once\n"
-        "  --unlock              a controller found in alarm (after a fault, E-STOP or Ctrl-C) is\n"
-        "                        cleared with $X without asking (else: asked on a terminal)\n"
-        "  --log FILE            session log (default: STATE/sessions/PLAN.session-<UTC>.log,\n"
-        "                        STATE = $XDG_STATE_HOME/inkstudio or ~/.local/state/inkstudio)\n"
-        "  --ack-timeout MS      fault when a device stays silent this long (default 5000)\n"
-        "  --banner-timeout MS   wait for the startup banner (default 2500)\n"
-        "  --print               print the program, its hashes and the approval, run send's\n"
-        "                        checks and exit (nothing is sent; exit 1 if the plan is invalid)\n"
-        "exit: 0 done, 1 refused (unapproved, changed or invalid plan), 2 usage, 3 plan file\n"
-        "      unreadable, 4 device error or fault (the resume line is printed)\n");
-    return argc < 2 ? kUsage : kOk;
-  }
-  std::string plan_path, arm_port, pump_port, approve, log_path, rig = "arm+pump", mode = "count";
+struct SendOptions {
+  std::string plan_path, arm_port, pump_port, approve, log_path, mode = "count";
+  ink::RigProfile rig = ink::RigProfile::ArmAndPump;
   long from = 0;
-  bool print_only = false;
-  bool prompt = false;
-  ink::hw::StreamerOptions so;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--print") {
-      print_only = true;
-      continue;
-    }
-    if (a == "--resume-prompt") {
-      prompt = true;
-      continue;
-    }
-    if (a == "--unlock") {
-      so.unlock_alarm = true;
-      continue;
-    }
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "inkctl send: %s needs a value (or is unknown)\n", a.c_str());
-      return kUsage;
-    }
-    const char* v = argv[++i];
-    long n = 0;
-    if (a == "--plan")
-      plan_path = v;
-    else if (a == "--arm")
-      arm_port = v;
-    else if (a == "--pump")
-      pump_port = v;
-    else if (a == "--approve-hash")
-      approve = v;
-    else if (a == "--log")
-      log_path = v;
-    else if (a == "--rig")
-      rig = v;
-    else if (a == "--mode")
-      mode = v;
-    else if (a == "--from" && count(v, &n))
-      from = n;
-    else if (a == "--ack-timeout" && count(v, &n))
-      so.ack_timeout_ms = static_cast<int>(n);
-    else if (a == "--banner-timeout" && count(v, &n))
-      so.arm.banner_timeout_ms = so.pump.banner_timeout_ms = static_cast<int>(n);
-    else {
-      std::fprintf(stderr, "inkctl send: bad option %s %s\n", a.c_str(), v);
-      return kUsage;
-    }
-  }
-  if (plan_path.empty() || (!print_only && arm_port.empty()) ||
-      (rig != "arm+pump" && rig != "grbl") || (mode != "count" && mode != "response")) {
-    std::fprintf(stderr, "inkctl send: need --plan and --arm (see --help)\n");
-    return kUsage;
-  }
-  const bool grbl = rig == "grbl";
-  if (!print_only && grbl != pump_port.empty()) {
-    std::fprintf(stderr, "inkctl send: --rig %s %s --pump\n", rig.c_str(),
-                 grbl ? "takes no" : "needs");
-    return kUsage;
-  }
+  bool print_only = false, prompt = false, json = false;
+  ink::hw::StreamerOptions streamer;
+};
+
+/// send --print --json: the program, its hashes, the approval and send's checks.
+template <typename Issues>
+nlohmann::ordered_json preview_json(const std::string& plan_path, const std::string& hash,
+                                    const std::string& approved, ink::RigProfile rig,
+                                    const Issues& issues) {
+  const char* approval = approved.empty()   ? "not approved"
+                         : approved != hash ? "changed since approval"
+                                            : "approved";
+  nlohmann::ordered_json j;
+  j["plan"] = plan_path;
+  j["rig"] = ink::to_string(rig);
+  j["plan_hash"] = hash;
+  j["approval"] = approval;
+  j["approved_hash"] = approved;
+  j["issues"] = nlohmann::ordered_json::array();
+  for (const auto& i : issues) j["issues"].push_back({{"field", i.field}, {"reason", i.reason}});
+  j["sendable"] = issues.empty() && approved == hash;  // what send would do
+  return j;
+}
+
+int send(const SendOptions& o) {
+  const std::string& plan_path = o.plan_path;
+  const std::string& arm_port = o.arm_port;
+  const std::string& pump_port = o.pump_port;
+  const std::string& mode = o.mode;
+  const bool print_only = o.print_only, prompt = o.prompt;
+  std::string approve = o.approve, log_path = o.log_path;
+  long from = o.from;
+  ink::hw::StreamerOptions so = o.streamer;
+  if (!print_only && arm_port.empty()) usage_error("--arm", "required (or --print)");
+  const bool grbl = o.rig == ink::RigProfile::Grbl;
+  if (!print_only && grbl != pump_port.empty())
+    usage_error("--pump", grbl ? "not used with --rig grbl" : "required with --rig arm+pump");
   ink::DrawingPlan plan;
   if (!load_plan_reporting(plan_path, &plan)) return kInputError;
   const std::string hash = ink::plan_hash(plan);
   ink::ProgramOptions po;
-  po.rig = grbl ? ink::RigProfile::Grbl : ink::RigProfile::ArmAndPump;
+  po.rig = o.rig;
   // The same checks for a preview and for a send: --print says what send would refuse.
   const auto issues = ink::validate_plan(plan, {}, po);
   for (const auto& i : issues)
@@ -293,17 +144,33 @@ int cmd_send(int argc, char** argv) {
                                      ? "changed since approval (send would refuse it; approved " +
                                            approve.substr(0, 12) + ")"
                                      : "approved";
+    nlohmann::ordered_json j = preview_json(plan_path, hash, approve, o.rig, issues);
+    ink::MachineProgram prog;
     try {
-      const ink::MachineProgram prog = ink::make_program(plan, po);
-      std::printf("; plan %s, program %s, %zu lines\n", hash.c_str(), prog.hash().c_str(),
-                  prog.lines.size());
-      std::printf("; approval: %s\n", approval.c_str());
-      std::fputs(prog.listing().c_str(), stdout);
+      prog = ink::make_program(plan, po);
     } catch (const ink::Error& e) {  // validation has reported it already
       if (issues.empty())
         std::fprintf(stderr, "%s\n", ink::Error::compose(plan_path, e.field(), e.reason()).c_str());
       std::fprintf(stderr, "%s: send would refuse this plan\n", plan_path.c_str());
+      if (o.json) {
+        if (issues.empty()) j["issues"].push_back({{"field", e.field()}, {"reason", e.reason()}});
+        j["sendable"] = false;
+        std::cout << j.dump(2) << "\n";
+      }
       return kFailed;
+    }
+    if (o.json) {
+      j["program_hash"] = prog.hash();
+      j["lines"] = nlohmann::ordered_json::array();
+      for (const ink::ProgramLine& l : prog.lines)
+        j["lines"].push_back(
+            {{"device", ink::to_string(l.device)}, {"step", l.step}, {"text", l.text}});
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::printf("; plan %s, program %s, %zu lines\n", hash.c_str(), prog.hash().c_str(),
+                  prog.lines.size());
+      std::printf("; approval: %s\n", approval.c_str());
+      std::fputs(prog.listing().c_str(), stdout);
     }
     if (!issues.empty()) {
       // Past kMaxPlanIssues the list ends with one line counting the rest.
@@ -326,11 +193,9 @@ int cmd_send(int argc, char** argv) {
     return kFailed;
   }
   const ink::MachineProgram prog = ink::make_program(plan, po);
-  if (from < 0 || from > static_cast<long>(prog.lines.size())) {
-    std::fprintf(stderr, "inkctl send: --from %ld is outside the program (0..%zu)\n", from,
-                 prog.lines.size());
-    return kUsage;
-  }
+  if (from > static_cast<long>(prog.lines.size()))
+    usage_error("--from", "outside the program (0.." + std::to_string(prog.lines.size()) +
+                              "): " + std::to_string(from));
   int qargc = 1;
   char qname[] = "inkctl";
   char* qargv[] = {qname, nullptr};
@@ -344,7 +209,7 @@ int cmd_send(int argc, char** argv) {
     log_path = ink::session_log_dir() + "/" + std::filesystem::path(plan_path).stem().string() +
                ".session-" + stamp + ".log";
   }
-  std::fprintf(stderr, "inkctl send: session log %s\n", log_path.c_str());
+  if (!quiet()) std::fprintf(stderr, "inkctl send: session log %s\n", log_path.c_str());
   std::string err;
   auto arm = ink::hw::open_serial(arm_port, 115200, &err);
   std::unique_ptr<QSerialPort> pump;
@@ -422,7 +287,8 @@ int cmd_send(int argc, char** argv) {
       else
         std::fprintf(stderr, "no line is known to have been executed (an ok means queued)\n");
       if (r.resume_from() <= r.last_done)
-        std::fprintf(stderr, "the ink was on there: the resume traces step %d again from its start\n",
+        std::fprintf(stderr,
+                     "the ink was on there: the resume traces step %d again from its start\n",
                      prog.lines[static_cast<std::size_t>(r.resume_from())].step);
       std::fprintf(stderr,
                    "pump forced off. After checking the rig, resume with: --from %ld --unlock\n"
@@ -442,57 +308,14 @@ int cmd_send(int argc, char** argv) {
   }
 }
 
-int cmd_export(int argc, char** argv) {
-  if (wants_help(argc, argv) || argc < 2) {
-    std::fprintf(
-        argc < 2 ? stderr : stdout,
-        "usage: inkctl export PLAN.json (--out FILE.nc | --trajectory FILE.csv | both)\n"
-        "                     [--rig grbl|arm] [--approve-hash H]\n"
-        "Writes an approved plan's program as G-code for another sender. --rig grbl (default):\n"
-        "one stock-GRBL program, the pump on the spindle (M3 S / M5); only a drawing-only plan\n"
-        "(stock GRBL has no gripper). --rig arm: the arm and the pump programs of any plan in\n"
-        "the bridge dialect, as FILE.arm.nc and FILE.pump.nc. Each file starts with ( )\n"
-        "comments naming InkStudio's version, the plan and program hashes and the approval;\n"
-        "every line is one GRBL 1.1 accepts. Refuses an unapproved, changed or invalid plan\n"
-        "like send. InkStudio's own sender adds what a stock sender lacks: resume from the\n"
-        "last executed line, the pump interlock and E-STOP (docs/hardware.md).\n"
-        "--trajectory: the tool's timed path as CSV for a MoveIt or vendor script, columns\n"
-        "t_s,step,line,x_m,y_m,z_m,yaw_rad,gripper,pump (world frame, metres, radians;\n"
-        "gripper 1 = closed, pump 1 = on; straight lines between rows).\n"
-        "exit: 0 written, 1 refused, 2 usage, 3 plan file unreadable or cannot write\n");
-    return argc < 2 ? kUsage : kOk;
-  }
+struct ExportOptions {
   std::string plan_path, out, rig = "grbl", approve, trajectory;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    std::string v;
-    const std::size_t eq = a.find('=');
-    const std::string key = a.rfind("--", 0) == 0 && eq != std::string::npos ? a.substr(0, eq) : a;
-    if (key == "--out" || key == "--rig" || key == "--approve-hash" || key == "--trajectory") {
-      if (eq != std::string::npos) {
-        v = a.substr(eq + 1);
-      } else if (i + 1 < argc) {
-        v = argv[++i];
-      } else {
-        std::fprintf(stderr, "inkctl export: %s needs a value\n", key.c_str());
-        return kUsage;
-      }
-      (key == "--out" ? out : key == "--rig" ? rig : key == "--trajectory" ? trajectory : approve) = v;
-    } else if (a.rfind("--", 0) != 0 && plan_path.empty()) {
-      plan_path = a;
-    } else {
-      std::fprintf(stderr, "inkctl export: unexpected argument %s (see --help)\n", a.c_str());
-      return kUsage;
-    }
-  }
-  if (plan_path.empty() || (out.empty() && trajectory.empty())) {
-    std::fprintf(stderr, "inkctl export: PLAN.json and --out or --trajectory are required\n");
-    return kUsage;
-  }
-  if (rig != "grbl" && rig != "arm") {
-    std::fprintf(stderr, "inkctl export: --rig: expected one of grbl, arm\n");
-    return kUsage;
-  }
+};
+
+int export_plan(const ExportOptions& o) {
+  const std::string &plan_path = o.plan_path, &out = o.out, &rig = o.rig, &approve = o.approve,
+                    &trajectory = o.trajectory;
+  if (out.empty() && trajectory.empty()) usage_error("--out or --trajectory", "one is required");
   ink::DrawingPlan plan;
   if (!load_plan_reporting(plan_path, &plan)) return kInputError;
   ink::ProgramOptions po;
@@ -526,6 +349,153 @@ int cmd_export(int argc, char** argv) {
     return e.field() == "approval" ? kFailed : kInputError;
   }
   return kOk;
+}
+
+}  // namespace
+
+Command add_emulate(CLI::App& app) {
+  auto o = std::make_shared<EmulateOptions>();
+  CLI::App* c = add_command(
+      app, "emulate", "play a GRBL device (arm, pump, grbl) on a pseudo-terminal",
+      "Opens a pseudo-terminal, prints its path on the first line of stdout and plays a GRBL\n"
+      "1.1 device on it until interrupted (or --duration seconds).\n"
+      "exit: 0 stopped (a signal or --duration), 2 usage, 4 no pseudo-terminal");
+  ink::hw::EngineOptions& e = o->engine;
+  ink::hw::FaultOptions& f = e.faults;
+  add_enum(c, "--profile", &e.profile,
+           {ink::hw::EmulatorProfile::Arm, ink::hw::EmulatorProfile::Pump,
+            ink::hw::EmulatorProfile::Grbl},
+           "the device played")
+      ->required();
+  const CLI::Validator seconds = real("a number >= 0", [](double v) { return v >= 0; });
+  c->add_option("--time-scale", e.time_scale,
+                "real seconds per second of emulated motion (default 1, 0 = instant)")
+      ->type_name("X")
+      ->check(seconds);
+  c->add_option("--drop-reply", f.drop_reply, "never send the Nth ok/error")
+      ->type_name("N")
+      ->check(whole());
+  c->add_option("--garble-reply", f.garble_reply, "corrupt the Nth ok/error")
+      ->type_name("N")
+      ->check(whole());
+  c->add_option("--delay", f.reply_delay, "delay every ok/error by S seconds")
+      ->type_name("S")
+      ->check(seconds);
+  c->add_option("--disconnect-after", f.disconnect_after, "hang up after receiving N lines")
+      ->type_name("N")
+      ->check(whole());
+  c->add_option("--error-on-line", f.error_on_line,
+                "answer line N with error:C (--error-code C, default 20)")
+      ->type_name("N")
+      ->check(whole());
+  c->add_option("--error-code", f.error_code, "the code of --error-on-line (default 20)")
+      ->type_name("C")
+      ->check(whole(0, std::numeric_limits<int>::max()));
+  c->add_option("--alarm-on-line", f.alarm_on_line, "raise ALARM:1 when line N arrives")
+      ->type_name("N")
+      ->check(whole());
+  c->add_option("--state-on-line", f.state_on_line, "enter --state when line N arrives")
+      ->type_name("N")
+      ->check(whole());
+  c->add_option("--state", f.state_fault,
+                "the state --state-on-line enters: door (default: safety door open), hold or "
+                "sleep")
+      ->check(one_of({"door", "hold", "sleep"}));
+  c->add_option("--door-open", o->door_open,
+                "1: the safety-door switch is open (state Door from the start)")
+      ->check(one_of({"0", "1"}));
+  c->add_option("--boot-delay", e.boot_delay,
+                "seconds from the port's open to the banner (default 0.05)")
+      ->type_name("S")
+      ->check(seconds);
+  c->add_option("--baud", e.wire_baud,
+                "pace bytes like a UART at B baud (e.g. 115200; default: unpaced)")
+      ->type_name("B")
+      ->check(seconds);
+  c->add_option("--watchdog", e.watchdog,
+                "pump: stop pumping after S silent seconds (default 2, 0 = off)")
+      ->type_name("S")
+      ->check(seconds);
+  c->add_option("--duration", o->duration, "exit after S seconds")->type_name("S")->check(seconds);
+  return {c, [o] { return emulate(*o); }};
+}
+
+Command add_send(CLI::App& app) {
+  auto o = std::make_shared<SendOptions>();
+  CLI::App* c = add_command(
+      app, "send", "stream an approved plan to the arm and the pump",
+      "Streams an approved plan to the rig. Refuses a plan whose hash differs from the approved\n"
+      "one (--approve-hash H, else the plan file's approval.hash). Ctrl-C is an E-STOP.\n"
+      "--print --json: one JSON document on stdout: plan, rig, plan_hash, approval\n"
+      "(approved, not approved, changed since approval), approved_hash, issues [{field,\n"
+      "reason}], sendable, program_hash and lines [{device, step, text}].\n"
+      "exit: 0 done, 1 refused (unapproved, changed or invalid plan), 2 usage, 3 plan file\n"
+      "      unreadable, 4 device error or fault (the resume line is printed)");
+  c->add_option("--plan", o->plan_path, "the plan file")->type_name("P")->required();
+  c->add_option("--arm", o->arm_port, "the arm's serial port (or the GRBL board's)")
+      ->type_name("PORT");
+  c->add_option("--pump", o->pump_port, "the pump's serial port (not with --rig grbl)")
+      ->type_name("PORT");
+  c->add_option("--approve-hash", o->approve, "the approved plan hash")->type_name("H");
+  add_enum(c, "--rig", &o->rig, {ink::RigProfile::ArmAndPump, ink::RigProfile::Grbl},
+           "two ports (default arm+pump) or one stock GRBL controller (grbl, no --pump)");
+  c->add_option("--mode", o->mode,
+                "character counting (count, default) or send-response (response) for the arm")
+      ->check(one_of({"count", "response"}));
+  c->add_option("--from", o->from, "resume from program line N (as reported after a fault)")
+      ->type_name("N")
+      ->check(whole(0, std::numeric_limits<long>::max()));
+  c->add_flag("--resume-prompt", o->prompt, "after a fault ask on stdin whether to resume at once");
+  c->add_flag("--unlock", o->streamer.unlock_alarm,
+              "a controller found in alarm (after a fault, E-STOP or Ctrl-C) is cleared with $X "
+              "without asking (else: asked on a terminal)");
+  c->add_option("--log", o->log_path,
+                "session log (default: STATE/sessions/PLAN.session-<UTC>.log, STATE = "
+                "$XDG_STATE_HOME/inkstudio or ~/.local/state/inkstudio)")
+      ->type_name("FILE");
+  const CLI::Validator ms = whole(0, std::numeric_limits<int>::max());
+  c->add_option("--ack-timeout", o->streamer.ack_timeout_ms,
+                "fault when a device stays silent this long (default 5000)")
+      ->type_name("MS")
+      ->check(ms);
+  c->add_option_function<int>(
+       "--banner-timeout",
+       [o](const int& v) {
+         o->streamer.arm.banner_timeout_ms = o->streamer.pump.banner_timeout_ms = v;
+       },
+       "MS: wait for the startup banner (default 2500)")
+      ->check(ms);
+  CLI::Option* print = c->add_flag(
+      "--print", o->print_only,
+      "print the program, its hashes and the approval, run send's checks and exit (nothing is "
+      "sent; exit 1 if the plan is invalid)");
+  c->add_flag("--json", o->json, "with --print: machine-readable result on stdout")->needs(print);
+  return {c, [o] { return send(*o); }};
+}
+
+Command add_export(CLI::App& app) {
+  auto o = std::make_shared<ExportOptions>();
+  CLI::App* c = add_command(
+      app, "export", "an approved plan's program as G-code files for other senders",
+      "Writes an approved plan's program as G-code for another sender. --rig grbl (default):\n"
+      "one stock-GRBL program, the pump on the spindle (M3 S / M5); only a drawing-only plan\n"
+      "(stock GRBL has no gripper). --rig arm: the arm and the pump programs of any plan in\n"
+      "the bridge dialect, as FILE.arm.nc and FILE.pump.nc. Each file starts with ( )\n"
+      "comments naming InkStudio's version, the plan and program hashes and the approval;\n"
+      "every line is one GRBL 1.1 accepts. Refuses an unapproved, changed or invalid plan\n"
+      "like send. InkStudio's own sender adds what a stock sender lacks: resume from the\n"
+      "last executed line, the pump interlock and E-STOP (docs/hardware.md).\n"
+      "--trajectory: the tool's timed path as CSV for a MoveIt or vendor script, columns\n"
+      "t_s,step,line,x_m,y_m,z_m,yaw_rad,gripper,pump (world frame, metres, radians;\n"
+      "gripper 1 = closed, pump 1 = on; straight lines between rows).\n"
+      "exit: 0 written, 1 refused, 2 usage, 3 plan file unreadable or cannot write");
+  c->add_option("PLAN", o->plan_path, "the approved plan file")->required();
+  c->add_option("--out", o->out, "the G-code file (--rig arm: FILE.arm.nc, FILE.pump.nc)")
+      ->type_name("FILE.nc");
+  c->add_option("--trajectory", o->trajectory, "the timed tool poses")->type_name("FILE.csv");
+  c->add_option("--rig", o->rig, "grbl (default) or arm")->check(one_of({"grbl", "arm"}));
+  c->add_option("--approve-hash", o->approve, "the approved plan hash")->type_name("H");
+  return {c, [o] { return export_plan(*o); }};
 }
 
 }  // namespace inkctl

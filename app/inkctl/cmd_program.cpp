@@ -1,10 +1,10 @@
 // inkctl program | approve: a drawing plan from a scene and its actions, and the operator's
 // approval recorded in the plan file. Wiring only: the work is core/program/plan_builder.h.
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "app/inkctl/cli_args.h"
 #include "app/inkctl/commands.h"
 #include "core/planning/path_search.h"
 #include "core/program/plan_builder.h"
@@ -16,87 +16,18 @@ namespace inkctl {
 
 namespace {
 
-bool positive(const char* s, double* out) {
-  char* end = nullptr;
-  const double v = std::strtod(s, &end);
-  if (!end || *end || end == s || !(v > 0)) return false;
-  *out = v;
-  return true;
-}
-
-}  // namespace
-
-int cmd_program(int argc, char** argv) {
-  if (wants_help(argc, argv) || argc < 2) {
-    std::fprintf(
-        argc < 2 ? stderr : stdout,
-        "usage: inkctl program SCENE [--oracle | --actions A.json] --out PLAN.json [options]\n"
-        "Turns a scene and its pick-and-place actions into a drawing plan: the pick-and-place\n"
-        "steps, then both circuits planned by the paper's episode rule (inverted electrodes:\n"
-        "circuit A one step before the last action) as ink strokes. The plan is not approved.\n"
-        "  --oracle            the scene's task.oracle (default)\n"
-        "  --actions FILE      an `inkctl sim --actions` list {\"actions\": [{pick, place}]}\n"
-        "  --planner P         paper | anyangle (default) | reference\n"
-        "  --speed V           tracing speed, m/s (default 0.02)\n"
-        "  --flow F            pump rate, fraction of its maximum (0, 1] (default 0.5)\n"
-        "  --rig arm+pump|grbl rig the summary's validation is for (default arm+pump)\n"
-        "exit: 0 plan written and valid, 1 written but a circuit has no path or the plan does\n"
-        "      not validate (printed), or nothing written (bad action), 2 usage, 3 unreadable\n"
-        "      or invalid scene or actions file\n");
-    return argc < 2 ? kUsage : kOk;
-  }
-  std::string scene_path, actions_path, out, rig = "arm+pump";
+struct ProgramOptions {
+  std::string scene_path, actions_path, out;
   bool oracle = false;
-  ink::PlanBuilderOptions o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--oracle") {
-      oracle = true;
-      continue;
-    }
-    if (a.rfind("--", 0) != 0) {
-      if (!scene_path.empty()) {
-        std::fprintf(stderr, "inkctl program: more than one scene (%s)\n", a.c_str());
-        return kUsage;
-      }
-      scene_path = a;
-      continue;
-    }
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "inkctl program: %s needs a value (or is unknown)\n", a.c_str());
-      return kUsage;
-    }
-    const char* v = argv[++i];
-    bool ok = true;
-    if (a == "--actions")
-      actions_path = v;
-    else if (a == "--out")
-      out = v;
-    else if (a == "--planner")
-      ok = ink::parse_planner(v, &o.planner);
-    else if (a == "--speed")
-      ok = positive(v, &o.draw_speed);
-    else if (a == "--flow")
-      ok = positive(v, &o.flow) && o.flow <= 1;
-    else if (a == "--rig")
-      ok = (rig = v) == "arm+pump" || rig == "grbl";
-    else {
-      std::fprintf(stderr, "inkctl program: unknown option %s\n", a.c_str());
-      return kUsage;
-    }
-    if (!ok) {
-      std::fprintf(stderr, "inkctl program: bad value \"%s\" for %s\n", v, a.c_str());
-      return kUsage;
-    }
-  }
-  if (scene_path.empty() || out.empty()) {
-    std::fprintf(stderr, "inkctl program: need SCENE and --out (see --help)\n");
-    return kUsage;
-  }
-  if (oracle && !actions_path.empty()) {
-    std::fprintf(stderr, "inkctl program: --oracle and --actions exclude each other\n");
-    return kUsage;
-  }
+  ink::RigProfile rig = ink::RigProfile::ArmAndPump;
+  ink::PlanBuilderOptions build;
+};
+
+int program(const ProgramOptions& opts) {
+  const std::string& scene_path = opts.scene_path;
+  const std::string& actions_path = opts.actions_path;
+  const std::string& out = opts.out;
+  const ink::PlanBuilderOptions& o = opts.build;
   ink::Scene scene;
   std::vector<ink::OracleAction> moves;
   try {
@@ -139,7 +70,7 @@ int cmd_program(int argc, char** argv) {
     return kFailed;
   }
   ink::ProgramOptions po;
-  po.rig = rig == "grbl" ? ink::RigProfile::Grbl : ink::RigProfile::ArmAndPump;
+  po.rig = opts.rig;
   const ink::PlanSummary s = ink::summarize_plan(r.plan, po);
   for (std::size_t i = 0; i < s.steps.size(); ++i) {
     const ink::StepSummary& st = s.steps[i];
@@ -163,48 +94,14 @@ int cmd_program(int argc, char** argv) {
              : kFailed;
 }
 
-int cmd_approve(int argc, char** argv) {
-  if (wants_help(argc, argv) || argc < 2) {
-    std::fprintf(argc < 2 ? stderr : stdout,
-                 "usage: inkctl approve PLAN.json --by NAME [--hash H]\n"
-                 "Records the operator's approval in the plan file (name, UTC time and the plan's\n"
-                 "hash; the file is rewritten atomically). Refuses an invalid plan. With --hash,\n"
-                 "refuses unless the plan's hash is H (approve exactly what you reviewed).\n"
-                 "exit: 0 approved, 1 refused (invalid plan, hash differs, bad name), 2 usage,\n"
-                 "      3 plan file unreadable\n");
-    return argc < 2 ? kUsage : kOk;
-  }
-  std::string path, by, want;
-  bool have_by = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a.rfind("--", 0) != 0) {
-      if (!path.empty()) {
-        std::fprintf(stderr, "inkctl approve: more than one plan (%s)\n", a.c_str());
-        return kUsage;
-      }
-      path = a;
-      continue;
-    }
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "inkctl approve: %s needs a value (or is unknown)\n", a.c_str());
-      return kUsage;
-    }
-    const char* v = argv[++i];
-    if (a == "--by") {
-      by = v;
-      have_by = true;
-    } else if (a == "--hash") {
-      want = v;
-    } else {
-      std::fprintf(stderr, "inkctl approve: unknown option %s\n", a.c_str());
-      return kUsage;
-    }
-  }
-  if (path.empty() || !have_by) {
-    std::fprintf(stderr, "inkctl approve: need PLAN.json and --by NAME (see --help)\n");
-    return kUsage;
-  }
+struct ApproveOptions {
+  std::string path, by, hash;
+};
+
+int approve(const ApproveOptions& o) {
+  const std::string& path = o.path;
+  const std::string& by = o.by;
+  const std::string& want = o.hash;
   ink::DrawingPlan plan;
   try {
     plan = ink::load_plan(path);
@@ -237,6 +134,52 @@ int cmd_approve(int argc, char** argv) {
               plan.approval.at.c_str(), plan.approval.hash.c_str(),
               before == ink::ApprovalState::Stale ? " (replaces a stale approval)" : "");
   return kOk;
+}
+
+}  // namespace
+
+Command add_program(CLI::App& app) {
+  auto o = std::make_shared<ProgramOptions>();
+  CLI::App* c = add_command(
+      app, "program", "make a drawing plan from a scene and its actions",
+      "Turns a scene and its pick-and-place actions into a drawing plan: the pick-and-place\n"
+      "steps, then both circuits planned by the paper's episode rule (inverted electrodes:\n"
+      "circuit A one step before the last action) as ink strokes. The plan is not approved.\n"
+      "exit: 0 plan written and valid, 1 written but a circuit has no path or the plan does\n"
+      "      not validate (printed), or nothing written (bad action), 2 usage, 3 unreadable\n"
+      "      or invalid scene or actions file");
+  c->add_option("SCENE", o->scene_path, "scene file")->required();
+  c->add_option("--out", o->out, "the plan file to write")->type_name("PLAN.json")->required();
+  CLI::Option* oracle = c->add_flag("--oracle", o->oracle, "the scene's task.oracle (default)");
+  c->add_option("--actions", o->actions_path,
+                "an `inkctl sim --actions` list {\"actions\": [{pick, place}]}")
+      ->type_name("FILE")
+      ->excludes(oracle);
+  add_planner(c, &o->build.planner);
+  c->add_option("--speed", o->build.draw_speed, "tracing speed, m/s (default 0.02)")
+      ->type_name("V")
+      ->check(real("a speed > 0 (m/s)", [](double v) { return v > 0; }));
+  c->add_option("--flow", o->build.flow, "pump rate, fraction of its maximum (0, 1] (default 0.5)")
+      ->type_name("F")
+      ->check(real("a fraction in (0, 1]", [](double v) { return v > 0 && v <= 1; }));
+  add_enum(c, "--rig", &o->rig, {ink::RigProfile::ArmAndPump, ink::RigProfile::Grbl},
+           "rig the summary's validation is for (default arm+pump)");
+  return {c, [o] { return program(*o); }};
+}
+
+Command add_approve(CLI::App& app) {
+  auto o = std::make_shared<ApproveOptions>();
+  CLI::App* c = add_command(
+      app, "approve", "record the operator's approval in a plan file",
+      "Records the operator's approval in the plan file (name, UTC time and the plan's\n"
+      "hash; the file is rewritten atomically). Refuses an invalid plan. With --hash,\n"
+      "refuses unless the plan's hash is H (approve exactly what you reviewed).\n"
+      "exit: 0 approved, 1 refused (invalid plan, hash differs, bad name), 2 usage,\n"
+      "      3 plan file unreadable");
+  c->add_option("PLAN", o->path, "plan file")->required();
+  c->add_option("--by", o->by, "the operator's name")->type_name("NAME")->required();
+  c->add_option("--hash", o->hash, "the plan hash that was reviewed")->type_name("H");
+  return {c, [o] { return approve(*o); }};
 }
 
 }  // namespace inkctl

@@ -2,14 +2,13 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include "app/inkctl/cli_args.h"
 #include "app/inkctl/commands.h"
 #include "core/planning/circuit_planner.h"
 #include "core/planning/diagnosis.h"
@@ -22,26 +21,10 @@ namespace inkctl {
 
 namespace {
 
-/// Value of option argv[i] (advances i); prints an error when missing.
-const char* value(int argc, char** argv, int& i) {
-  if (i + 1 >= argc) {
-    std::fprintf(stderr, "inkctl: option %s needs a value\n", argv[i]);
-    return nullptr;
-  }
-  return argv[++i];
-}
-
-bool parse_u64(const char* s, std::uint64_t* out) {
-  char* end = nullptr;
-  errno = 0;
-  unsigned long long v = std::strtoull(s, &end, 10);
-  if (errno || !end || *end || *s == '-') return false;
-  *out = v;
-  return true;
-}
-
-/// Prints the warnings among `issues`, one line each with control characters escaped.
+/// Prints the warnings among `issues` (none with -q), one line each with control characters
+/// escaped.
 void print_warnings(const std::string& file, const std::vector<ink::SceneIssue>& issues) {
+  if (quiet()) return;
   for (const auto& i : issues)
     if (i.severity == ink::SceneIssue::Severity::Warning)
       std::fprintf(stderr, "%s\n",
@@ -54,33 +37,76 @@ void print_failure(const std::string& file, const ink::SceneError& e) {
   print_warnings(file, e.issues());
 }
 
-}  // namespace
+struct ValidateOptions {
+  std::vector<std::string> files;
+  bool json = false;
+};
 
-int cmd_validate(int argc, char** argv) {
-  if (wants_help(argc, argv) || argc < 2) {
-    std::fprintf(argc < 2 ? stderr : stdout,
-                 "usage: inkctl validate FILE...\n"
-                 "Checks scene files; prints each problem as file:json.path: reason on stderr.\n"
-                 "exit: 0 all valid, 1 some file invalid, 3 some file unreadable\n");
-    return argc < 2 ? kUsage : kOk;
-  }
+nlohmann::ordered_json issues_json(const std::vector<ink::SceneIssue>& issues,
+                                   ink::SceneIssue::Severity severity) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::array();
+  for (const auto& i : issues)
+    if (i.severity == severity) j.push_back({{"field", i.field}, {"reason", i.reason}});
+  return j;
+}
+
+int validate(const ValidateOptions& o) {
   int rc = kOk;
-  for (int i = 1; i < argc; ++i) {
+  nlohmann::ordered_json files = nlohmann::ordered_json::array();
+  for (const std::string& file : o.files) {
     std::vector<ink::SceneIssue> warnings;
+    nlohmann::ordered_json j;
+    j["file"] = file;
     try {
-      const ink::Scene s = ink::load_scene(argv[i], &warnings);
-      print_warnings(argv[i], warnings);
-      std::printf("%s: ok (%zu objects, %zu forbidden zones, %s electrodes, %d steps)\n", argv[i],
-                  s.objects.size(), s.zones.size(), s.electrodes.inverted ? "inverted" : "normal",
-                  s.episode_steps());
+      const ink::Scene s = ink::load_scene(file, &warnings);
+      print_warnings(file, warnings);
+      if (!o.json)
+        std::printf("%s: ok (%zu objects, %zu forbidden zones, %s electrodes, %d steps)\n",
+                    file.c_str(), s.objects.size(), s.zones.size(),
+                    s.electrodes.inverted ? "inverted" : "normal", s.episode_steps());
+      j["valid"] = true;
+      j["objects"] = s.objects.size();
+      j["zones"] = s.zones.size();
+      j["electrodes"] = s.electrodes.inverted ? "inverted" : "normal";
+      j["steps"] = s.episode_steps();
+      j["errors"] = nlohmann::ordered_json::array();
+      j["warnings"] = issues_json(warnings, ink::SceneIssue::Severity::Warning);
     } catch (const ink::SceneError& e) {
-      print_failure(argv[i], e);
+      print_failure(file, e);
       const bool unreadable = e.issues().size() == 1 && e.issues()[0].field.empty() &&
-                              !std::filesystem::is_regular_file(argv[i]);
+                              !std::filesystem::is_regular_file(file);
       rc = std::max(rc, unreadable ? int(kInputError) : int(kFailed));
+      j["valid"] = false;
+      j["unreadable"] = unreadable;
+      j["errors"] = issues_json(e.issues(), ink::SceneIssue::Severity::Error);
+      j["warnings"] = issues_json(e.issues(), ink::SceneIssue::Severity::Warning);
     }
+    files.push_back(j);
+  }
+  if (o.json) {
+    nlohmann::ordered_json j;
+    j["valid"] = rc == kOk;
+    j["files"] = files;
+    std::cout << j.dump(2) << "\n";
   }
   return rc;
+}
+
+}  // namespace
+
+Command add_validate(CLI::App& app) {
+  auto o = std::make_shared<ValidateOptions>();
+  CLI::App* c = add_command(
+      app, "validate", "check scene files, print every error as file:field: reason",
+      "Checks scene files; prints each problem as file:json.path: reason on stderr.\n"
+      "--json: one JSON document on stdout instead of the ok lines: {\"valid\", \"files\": "
+      "[{\"file\",\n"
+      "\"valid\", \"errors\" and \"warnings\" ([{\"field\", \"reason\"}]), an invalid file's\n"
+      "\"unreadable\", a valid one's \"objects\", \"zones\", \"electrodes\", \"steps\"}]}.\n"
+      "exit: 0 all valid, 1 some file invalid, 3 some file unreadable");
+  c->add_option("FILE", o->files, "scene files")->required();
+  c->add_flag("--json", o->json, "machine-readable result on stdout");
+  return {c, [o] { return validate(*o); }};
 }
 
 namespace {
@@ -90,88 +116,82 @@ double episode_total(const ink::Scene& s, const std::vector<ink::OracleAction>& 
   return ink::run_episode(s, actions, planner).total_reward;
 }
 
-}  // namespace
-
-int cmd_generate(int argc, char** argv) {
-  if (wants_help(argc, argv)) {
-    std::printf(
-        "usage: inkctl generate --task T --seed S [--count N] --out DIR [--planner P]\n"
-        "Writes N seeded scenes of task T (seeds S..S+N-1) to DIR/T-<seed>.json, each with its\n"
-        "expert solution (task.oracle), and prints the total reward before and after it.\n"
-        "T: one of the seven paper tasks, or 'all'. P: planner used to score (default anyangle).\n"
-        "exit: 0 ok, 1 some seed had no solvable layout, 2 usage, 3 cannot write\n");
-    return kOk;
-  }
+struct GenerateOptions {
   std::string task, out;
   std::uint64_t seed = 0, count = 1;
-  bool have_seed = false;
   ink::PlannerKind planner = ink::PlannerKind::AnyAngle;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const char* v = nullptr;
-    if (a == "--task" && (v = value(argc, argv, i)))
-      task = v;
-    else if (a == "--out" && (v = value(argc, argv, i)))
-      out = v;
-    else if (a == "--seed" && (v = value(argc, argv, i))) {
-      if (!parse_u64(v, &seed))
-        return std::fprintf(stderr, "inkctl generate: --seed: not a number: %s\n", v), kUsage;
-      have_seed = true;
-    } else if (a == "--count" && (v = value(argc, argv, i))) {
-      if (!parse_u64(v, &count) || count == 0 || count > 100000)
-        return std::fprintf(stderr, "inkctl generate: --count: expected 1..100000, got %s\n", v),
-               kUsage;
-    } else if (a == "--planner" && (v = value(argc, argv, i))) {
-      if (!ink::parse_planner(v, &planner))
-        return std::fprintf(stderr,
-                            "inkctl generate: --planner: expected paper, anyangle or reference\n"),
-               kUsage;
-    } else {
-      if (!v) std::fprintf(stderr, "inkctl generate: unknown option %s (see --help)\n", argv[i]);
-      return kUsage;
-    }
-  }
-  if (task.empty() || out.empty() || !have_seed) {
-    std::fprintf(stderr, "inkctl generate: --task, --seed and --out are required (see --help)\n");
-    return kUsage;
-  }
-  std::vector<std::string> tasks;
-  if (task == "all")
-    tasks = ink::paper_task_names();
-  else if (std::find(ink::paper_task_names().begin(), ink::paper_task_names().end(), task) ==
-           ink::paper_task_names().end()) {
-    std::fprintf(stderr, "inkctl generate: --task: unknown task \"%s\"; tasks:", task.c_str());
-    for (const auto& t : ink::paper_task_names()) std::fprintf(stderr, " %s", t.c_str());
-    std::fprintf(stderr, " all\n");
-    return kUsage;
-  } else
-    tasks = {task};
+  bool json = false;
+};
+
+int generate(const GenerateOptions& o) {
+  const std::vector<std::string> tasks =
+      o.task == "all" ? ink::paper_task_names() : std::vector<std::string>{o.task};
   std::error_code ec;
-  std::filesystem::create_directories(out, ec);
+  std::filesystem::create_directories(o.out, ec);
   if (ec)
-    return std::fprintf(stderr, "%s: cannot create directory: %s\n", out.c_str(),
+    return std::fprintf(stderr, "%s: cannot create directory: %s\n", o.out.c_str(),
                         ec.message().c_str()),
            kInputError;
+  const ink::PlannerKind planner = o.planner;
   auto scorer = [planner](const ink::Scene& s, const std::vector<ink::OracleAction>& a) {
     return episode_total(s, a, planner);
   };
   int rc = kOk;
+  nlohmann::ordered_json scenes = nlohmann::ordered_json::array();
   for (const auto& t : tasks)
-    for (std::uint64_t k = 0; k < count; ++k) {
-      const std::uint64_t sd = seed + k;
-      const std::string path = out + "/" + t + "-" + std::to_string(sd) + ".json";
+    for (std::uint64_t k = 0; k < o.count; ++k) {
+      const std::uint64_t sd = o.seed + k;
+      const std::string path = o.out + "/" + t + "-" + std::to_string(sd) + ".json";
+      nlohmann::ordered_json j = {{"file", path}, {"task", t}, {"seed", sd}};
       try {
         const ink::GeneratedTask g = ink::generate_task(t, sd, scorer);
         ink::save_scene(g.scene, path);
-        std::printf("%s: reward before %.3f, after oracle %.3f (%d steps, %d attempts)\n",
-                    path.c_str(), g.reward_before, g.reward_after, g.scene.episode_steps(),
-                    g.attempts);
+        if (!o.json)
+          std::printf("%s: reward before %.3f, after oracle %.3f (%d steps, %d attempts)\n",
+                      path.c_str(), g.reward_before, g.reward_after, g.scene.episode_steps(),
+                      g.attempts);
+        j["reward_before"] = g.reward_before;
+        j["reward_after"] = g.reward_after;
+        j["steps"] = g.scene.episode_steps();
+        j["attempts"] = g.attempts;
       } catch (const ink::Error& e) {
         std::fprintf(stderr, "%s: %s\n", path.c_str(), e.what());
+        j["error"] = e.what();
         rc = kFailed;
       }
+      scenes.push_back(j);
     }
+  if (o.json) {
+    nlohmann::ordered_json j;
+    j["planner"] = ink::to_string(o.planner);
+    j["scenes"] = scenes;
+    std::cout << j.dump(2) << "\n";
+  }
   return rc;
+}
+
+}  // namespace
+
+Command add_generate(CLI::App& app) {
+  auto o = std::make_shared<GenerateOptions>();
+  CLI::App* c = add_command(
+      app, "generate", "generate seeded scenes of a paper task",
+      "Writes N seeded scenes of task T (seeds S..S+N-1) to DIR/T-<seed>.json, each with its\n"
+      "expert solution (task.oracle), and prints the total reward before and after it.\n"
+      "--json: one JSON document on stdout instead: {\"planner\", \"scenes\": [{\"file\", "
+      "\"task\",\n"
+      "\"seed\", \"reward_before\", \"reward_after\", \"steps\", \"attempts\"} or {..., "
+      "\"error\"}]}.\n"
+      "exit: 0 ok, 1 some seed had no solvable layout, 2 usage, 3 cannot write");
+  add_task(c, &o->task, "one of the seven paper tasks, or all", {"all"})->required();
+  add_seed(c, &o->seed, "first seed")->required();
+  c->add_option("--count", o->count, "scenes per task (default 1)")
+      ->type_name("N")
+      ->check(whole(1, 100000));
+  c->add_option("--out", o->out, "output folder")->type_name("DIR")->required();
+  add_planner(c, &o->planner)->description("planner used to score (default anyangle)");
+  c->add_flag("--json", o->json, "machine-readable result on stdout");
+  return {c, [o] { return generate(*o); }};
 }
 
 namespace {
@@ -221,60 +241,16 @@ nlohmann::ordered_json circuit_json(const ink::CircuitPlan& c) {
   return j;
 }
 
-}  // namespace
-
-int cmd_plan(int argc, char** argv) {
-  if (wants_help(argc, argv) || argc < 2) {
-    std::fprintf(
-        argc < 2 ? stderr : stdout,
-        "usage: inkctl plan FILE [--planner paper|anyangle|reference] [--oracle] [--json]\n"
-        "                   [--png OUT.png] [--require-feasible]\n"
-        "Plans circuit A (robot+ to power+), paints it as ink, then plans B, and prints per\n"
-        "circuit: feasibility, length, direct length, paper reward, resistance, ink volume.\n"
-        "For a circuit that cannot be drawn: what cuts its electrodes apart (objects, zones,\n"
-        "the other circuit's ink) and where the cut is narrowest; for it and for a circuit\n"
-        "that makes a detour: the single moves that would fix it (remove an object to the\n"
-        "waste zone, a ramp across a zone or an ink line), each checked by re-planning, with\n"
-        "the total reward before and after (--json: blocked_by, cut, suggestions).\n"
-        "  --planner  anyangle (default: grid route pulled taut, 3D surface costs), paper\n"
-        "             (the paper's double-layer A*), reference (dense-lattice A*, slow, for "
-        "checking)\n"
-        "  --oracle   first run the scene's task.oracle actions by the paper's episode rule\n"
-        "  --json     machine-readable output on stdout\n"
-        "  --png      picture: heightmap colour-mapped, labels, A red, B blue\n"
-        "  --require-feasible  exit 1 when a circuit is infeasible\n"
-        "exit: 0 planned (an infeasible circuit is a result, shown with its reason), 1 a circuit\n"
-        "      is infeasible and --require-feasible was given, 2 usage, 3 bad scene\n");
-    return argc < 2 ? kUsage : kOk;
-  }
+struct PlanOptions {
   std::string file, png;
   bool json = false, oracle = false, require_feasible = false;
   ink::PlannerKind planner = ink::PlannerKind::AnyAngle;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const char* v = nullptr;
-    if (a == "--json")
-      json = true;
-    else if (a == "--oracle")
-      oracle = true;
-    else if (a == "--require-feasible")
-      require_feasible = true;
-    else if (a == "--png" && (v = value(argc, argv, i)))
-      png = v;
-    else if (a == "--planner" && (v = value(argc, argv, i))) {
-      if (!ink::parse_planner(v, &planner))
-        return std::fprintf(
-                   stderr,
-                   "inkctl plan: --planner: expected paper, anyangle or reference, got %s\n", v),
-               kUsage;
-    } else if (!a.empty() && a[0] != '-' && file.empty())
-      file = a;
-    else {
-      if (!v) std::fprintf(stderr, "inkctl plan: unexpected argument %s (see --help)\n", argv[i]);
-      return kUsage;
-    }
-  }
-  if (file.empty()) return std::fprintf(stderr, "inkctl plan: no scene file given\n"), kUsage;
+};
+
+int plan(const PlanOptions& o) {
+  const std::string& file = o.file;
+  const ink::PlannerKind planner = o.planner;
+  const bool oracle = o.oracle;
   ink::Scene scene;
   std::vector<ink::SceneIssue> warnings;
   try {
@@ -303,9 +279,9 @@ int cmd_plan(int argc, char** argv) {
   }
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (!png.empty()) {
+  if (!o.png.empty()) {
     try {
-      ink::write_plan_png(png, shown, &plan, 2);
+      ink::write_plan_png(o.png, shown, &plan, 2);
     } catch (const ink::Error& e) {
       std::fprintf(stderr, "%s\n", e.what());
       return kInputError;
@@ -315,7 +291,7 @@ int cmd_plan(int argc, char** argv) {
   const std::array<ink::CircuitDiagnosis, 2> why = ink::diagnose_scene(shown, plan, planner);
   const double diag_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - d0).count();
-  if (json) {
+  if (o.json) {
     nlohmann::ordered_json j;
     j["scene"] = file;
     j["planner"] = ink::to_string(planner);
@@ -354,12 +330,12 @@ int cmd_plan(int argc, char** argv) {
         if (d.no_single_move) std::printf("    no single move makes it feasible\n");
       }
       for (const auto& s : d.suggestions)
-        std::printf("    %s %s: reward %.2f -> %.2f\n", s.text().c_str(),
-                    !d.feasible ? (std::string("would make ") + ink::to_string(c.circuit) +
-                                   " feasible")
-                                      .c_str()
-                                : "would shorten it",
-                    s.reward_before, s.reward_after);
+        std::printf(
+            "    %s %s: reward %.2f -> %.2f\n", s.text().c_str(),
+            !d.feasible
+                ? (std::string("would make ") + ink::to_string(c.circuit) + " feasible").c_str()
+                : "would shorten it",
+            s.reward_before, s.reward_after);
     }
     std::printf("  total reward %.3f  (weights %.2f / %.2f, mu %.2f)\n", plan.total_reward,
                 scene.reward.weight_a, scene.reward.weight_b, scene.reward.mu);
@@ -369,7 +345,33 @@ int cmd_plan(int argc, char** argv) {
           scene.task.oracle.size());
   }
   const bool feasible = plan.circuits[0].feasible && plan.circuits[1].feasible;
-  return feasible || !require_feasible ? kOk : kFailed;
+  return feasible || !o.require_feasible ? kOk : kFailed;
+}
+
+}  // namespace
+
+Command add_plan(CLI::App& app) {
+  auto o = std::make_shared<PlanOptions>();
+  CLI::App* c = add_command(
+      app, "plan", "plan both ink circuits of a scene and score them",
+      "Plans circuit A (robot+ to power+), paints it as ink, then plans B, and prints per\n"
+      "circuit: feasibility, length, direct length, paper reward, resistance, ink volume.\n"
+      "For a circuit that cannot be drawn: what cuts its electrodes apart (objects, zones,\n"
+      "the other circuit's ink) and where the cut is narrowest; for it and for a circuit\n"
+      "that makes a detour: the single moves that would fix it (remove an object to the\n"
+      "waste zone, a ramp across a zone or an ink line), each checked by re-planning, with\n"
+      "the total reward before and after (--json: blocked_by, cut, suggestions).\n"
+      "exit: 0 planned (an infeasible circuit is a result, shown with its reason), 1 a circuit\n"
+      "      is infeasible and --require-feasible was given, 2 usage, 3 bad scene");
+  c->add_option("FILE", o->file, "scene file")->required();
+  add_planner(c, &o->planner);
+  c->add_flag("--oracle", o->oracle,
+              "first run the scene's task.oracle actions by the paper's episode rule");
+  c->add_flag("--json", o->json, "machine-readable output on stdout");
+  c->add_option("--png", o->png, "picture: heightmap colour-mapped, labels, A red, B blue")
+      ->type_name("OUT.png");
+  c->add_flag("--require-feasible", o->require_feasible, "exit 1 when a circuit is infeasible");
+  return {c, [o] { return plan(*o); }};
 }
 
 }  // namespace inkctl

@@ -1,11 +1,9 @@
 // inkctl sim: runs pick-and-place actions (or the scene's oracle) in the Bullet simulation and
 // writes every observation (heightmap, colormap, camera images) and the final scene.
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -43,107 +41,41 @@ void write_observation(const std::string& dir, const ink::Observation& o,
   ink::save_capture(dir + "/cameras", ink::RgbdCapture{cams, o.images});
 }
 
-}  // namespace
+/// "X,Y,Z" in mm, each within +/-50; false for anything else.
+bool parse_offset(const std::string& v, Eigen::Vector3d* mm) {
+  double x = 0, y = 0, z = 0;
+  char tail = 0;
+  if (std::sscanf(v.c_str(), "%lf,%lf,%lf%c", &x, &y, &z, &tail) != 3 || !std::isfinite(x) ||
+      !std::isfinite(y) || !std::isfinite(z) || std::abs(x) > 50 || std::abs(y) > 50 ||
+      std::abs(z) > 50)
+    return false;
+  *mm = Eigen::Vector3d(x, y, z);
+  return true;
+}
 
-int cmd_sim(int argc, char** argv) {
-  bool help = false;
-  for (int i = 1; i < argc; ++i)
-    help |= !std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h");
-  if (help || argc < 2) {
-    std::fprintf(
-        help ? stdout : stderr,
-        "usage: inkctl sim --scene FILE --out DIR [--actions FILE] [--seed N]\n"
-        "                  [--planner paper|anyangle|reference] [--noise] [--with-arm]\n"
-        "                  [--grasp constraint|contact] [--calibration-error X,Y,Z]\n"
-        "                  [--z-uncertainty MM]\n"
-        "Runs the actions (default: the scene's task.oracle) in the Bullet simulation of\n"
-        "the rig and writes DIR/step_NN/ for the initial observation (00) and after each\n"
-        "action, all pictures drawn +y up:\n"
-        "  heightmap.png      heights colour-mapped 0..60 mm (plan --png ramp), scale bar\n"
-        "  heightmap_raw.png  16-bit grey heights in 0.1 mm units (for tools)\n"
-        "  colormap.png       fused colours\n"
-        "  cameras/NAME_{color,depth}.png + NAME.json (depth 16-bit, 0.1 mm units)\n"
-        "and DIR/final_scene.json, DIR/summary.json.\n"
-        "  --actions  {\"actions\": [{\"pick\": {\"x\":..,\"y\":..,\"yaw\":..}, "
-        "\"place\": {...}}]}\n"
-        "  --noise    D415-like depth noise (seeded by --seed, default 0)\n"
-        "  --with-arm pictures draw the arm, and DIR/step_NN/grasp/ shows the moment the\n"
-        "             fingers close (the primitives still decide without the arm)\n"
-        "  --grasp    constraint (default, the paper's fixed grasp constraint) or contact\n"
-        "             (motor-driven fingers hold by friction and can slip, e.g. off a\n"
-        "             prism's slopes; see docs/simulation.md)\n"
-        "  --calibration-error X,Y,Z  mm added to every position the arm is sent to (a\n"
-        "             mis-calibrated rig; the robot does not know it)\n"
-        "  --z-uncertainty MM  how far the rig's z may be off: low objects (e.g. the 12 mm\n"
-        "             ramps) are picked from high to low, going down after each close on\n"
-        "             nothing (default 0: one open-loop height)\n"
-        "exit: 0 all primitives ok, 1 a primitive failed, 2 usage, 3 bad input file\n");
-    return help ? kOk : kUsage;
-  }
-  std::string scene_file, actions_file, out;
+struct SimOptions {
+  std::string scene_file, actions_file, out, calibration_error;
   std::uint64_t seed = 0;
+  bool noise = false, with_arm = false;
+  double z_uncertainty_mm = 0;
+  ink::PlannerKind planner = ink::PlannerKind::AnyAngle;
+  ink::GraspMode grasp = ink::GraspMode::Constraint;
+};
+
+int sim(const SimOptions& so) {
+  const std::string& scene_file = so.scene_file;
+  const std::string& actions_file = so.actions_file;
+  const std::string& out = so.out;
+  const std::uint64_t seed = so.seed;
   ink::EnvironmentOptions opt;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto need = [&](const char* name) -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "inkctl sim: %s needs a value\n", name);
-        return nullptr;
-      }
-      return argv[++i];
-    };
-    const char* v = nullptr;
-    if (a == "--scene" && (v = need("--scene"))) {
-      scene_file = v;
-    } else if (a == "--actions" && (v = need("--actions"))) {
-      actions_file = v;
-    } else if (a == "--out" && (v = need("--out"))) {
-      out = v;
-    } else if (a == "--seed" && (v = need("--seed"))) {
-      char* end = nullptr;
-      errno = 0;
-      seed = std::strtoull(v, &end, 10);
-      if (errno || !end || *end || *v == '-')
-        return std::fprintf(stderr, "inkctl sim: --seed: not a number: %s\n", v), kUsage;
-    } else if (a == "--planner" && (v = need("--planner"))) {
-      if (!ink::parse_planner(v, &opt.planner))
-        return std::fprintf(stderr,
-                            "inkctl sim: --planner: expected paper, anyangle or reference\n"),
-               kUsage;
-    } else if (a == "--noise") {
-      opt.depth_noise = {0.0002, 0.0008};
-    } else if (a == "--grasp" && (v = need("--grasp"))) {
-      if (!ink::parse_grasp_mode(v, &opt.grasp))
-        return std::fprintf(stderr, "inkctl sim: --grasp: expected constraint or contact\n"),
-               kUsage;
-    } else if (a == "--with-arm") {
-      opt.observe_with_arm = true;
-    } else if (a == "--calibration-error" && (v = need("--calibration-error"))) {
-      double x = 0, y = 0, z = 0;
-      char tail = 0;
-      if (std::sscanf(v, "%lf,%lf,%lf%c", &x, &y, &z, &tail) != 3 || !std::isfinite(x) ||
-          !std::isfinite(y) || !std::isfinite(z) || std::abs(x) > 50 || std::abs(y) > 50 ||
-          std::abs(z) > 50)
-        return std::fprintf(stderr,
-                            "inkctl sim: --calibration-error: expected X,Y,Z in mm, each within "
-                            "+/-50: %s\n",
-                            v),
-               kUsage;
-      opt.pick_place.calibration_error = Eigen::Vector3d(x, y, z) * 1e-3;
-    } else if (a == "--z-uncertainty" && (v = need("--z-uncertainty"))) {
-      char* end = nullptr;
-      const double mm = std::strtod(v, &end);
-      if (!end || *end || !(mm >= 0 && mm <= 20))
-        return std::fprintf(stderr, "inkctl sim: --z-uncertainty: expected 0..20 (mm): %s\n", v),
-               kUsage;
-      opt.pick_place.z_uncertainty = mm * 1e-3;
-    } else {
-      if (!v) std::fprintf(stderr, "inkctl sim: unexpected argument %s (see --help)\n", argv[i]);
-      return kUsage;
-    }
-  }
-  if (scene_file.empty() || out.empty())
-    return std::fprintf(stderr, "inkctl sim: --scene and --out are required\n"), kUsage;
+  opt.planner = so.planner;
+  opt.grasp = so.grasp;
+  if (so.noise) opt.depth_noise = {0.0002, 0.0008};
+  opt.observe_with_arm = so.with_arm;
+  Eigen::Vector3d mm = Eigen::Vector3d::Zero();
+  if (!so.calibration_error.empty()) parse_offset(so.calibration_error, &mm);
+  opt.pick_place.calibration_error = mm * 1e-3;
+  opt.pick_place.z_uncertainty = so.z_uncertainty_mm * 1e-3;
   ink::Scene scene;
   std::vector<ink::Action> actions;
   try {
@@ -224,6 +156,56 @@ int cmd_sim(int argc, char** argv) {
     std::fprintf(stderr, "inkctl sim: %s\n", e.what());
     return kFailed;
   }
+}
+
+}  // namespace
+
+Command add_sim(CLI::App& app) {
+  auto o = std::make_shared<SimOptions>();
+  CLI::App* c = add_command(
+      app, "sim", "run pick-and-place actions in simulation, write observations",
+      "Runs the actions (default: the scene's task.oracle) in the Bullet simulation of\n"
+      "the rig and writes DIR/step_NN/ for the initial observation (00) and after each\n"
+      "action, all pictures drawn +y up:\n"
+      "  heightmap.png      heights colour-mapped 0..60 mm (plan --png ramp), scale bar\n"
+      "  heightmap_raw.png  16-bit grey heights in 0.1 mm units (for tools)\n"
+      "  colormap.png       fused colours\n"
+      "  cameras/NAME_{color,depth}.png + NAME.json (depth 16-bit, 0.1 mm units)\n"
+      "and DIR/final_scene.json, DIR/summary.json.\n"
+      "exit: 0 all primitives ok, 1 a primitive failed, 2 usage, 3 bad input file");
+  c->add_option("--scene", o->scene_file, "scene file")->type_name("FILE")->required();
+  c->add_option("--out", o->out, "output folder")->type_name("DIR")->required();
+  c->add_option("--actions", o->actions_file,
+                "{\"actions\": [{\"pick\": {\"x\":..,\"y\":..,\"yaw\":..}, \"place\": {...}}]}")
+      ->type_name("FILE");
+  add_seed(c, &o->seed, "seed of the depth noise (default 0)");
+  add_planner(c, &o->planner);
+  c->add_flag("--noise", o->noise, "D415-like depth noise (seeded by --seed)");
+  c->add_flag("--with-arm", o->with_arm,
+              "pictures draw the arm, and DIR/step_NN/grasp/ shows the moment the fingers close "
+              "(the primitives still decide without the arm)");
+  add_enum(c, "--grasp", &o->grasp, {ink::GraspMode::Constraint, ink::GraspMode::Contact},
+           "constraint (default, the paper's fixed grasp constraint) or contact (motor-driven "
+           "fingers hold by friction and can slip, e.g. off a prism's slopes; see "
+           "docs/simulation.md)");
+  c->add_option("--calibration-error", o->calibration_error,
+                "mm added to every position the arm is sent to (a mis-calibrated rig; the "
+                "robot does not know it)")
+      ->type_name("X,Y,Z")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            Eigen::Vector3d mm;
+            return parse_offset(v, &mm) ? std::string()
+                                        : "expected X,Y,Z in mm, each within +/-50: " + v;
+          },
+          ""));
+  c->add_option("--z-uncertainty", o->z_uncertainty_mm,
+                "how far the rig's z may be off: low objects (e.g. the 12 mm ramps) are "
+                "picked from high to low, going down after each close on nothing (default 0: "
+                "one open-loop height)")
+      ->type_name("MM")
+      ->check(real("0..20 (mm)", [](double mm) { return mm >= 0 && mm <= 20; }));
+  return {c, [o] { return sim(*o); }};
 }
 
 }  // namespace inkctl

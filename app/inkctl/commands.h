@@ -1,5 +1,8 @@
 #pragma once
-// inkctl sub-commands. Each returns the process exit code (see `inkctl --help`).
+// inkctl sub-commands. Each add_ function adds its sub-command and options to the one CLI11 app
+// (cli.h) and returns what runs it; that returns the process exit code (see `inkctl --help`).
+
+#include "app/inkctl/cli.h"
 
 namespace inkctl {
 
@@ -12,23 +15,25 @@ enum Exit : int {
   kDeviceError = 4,  ///< a device refused, faulted or timed out
 };
 
-int cmd_validate(int argc, char** argv);
-int cmd_generate(int argc, char** argv);
-int cmd_plan(int argc, char** argv);
+/// inkctl validate / generate / plan: scene -> terrain -> ink path -> reward (cmd_scene.cpp).
+Command add_validate(CLI::App& app);
+Command add_generate(CLI::App& app);
+Command add_plan(CLI::App& app);
 /// inkctl sim: pick-and-place actions in the Bullet simulation, observations as PNG.
-int cmd_sim(int argc, char** argv);
-/// inkctl demos / train / infer / eval / table: Transporter learning (cmd_learn.cpp).
-int cmd_demos(int argc, char** argv);
-int cmd_train(int argc, char** argv);
-int cmd_infer(int argc, char** argv);
-int cmd_eval(int argc, char** argv);
-int cmd_table(int argc, char** argv);
-int cmd_emulate(int argc, char** argv);
-int cmd_send(int argc, char** argv);
-int cmd_export(int argc, char** argv);
+Command add_sim(CLI::App& app);
 /// inkctl program: a drawing plan from a scene and its actions (core/program/plan_builder.h).
-int cmd_program(int argc, char** argv);
+Command add_program(CLI::App& app);
 /// inkctl approve: record the operator's approval (name, time, hash) in a plan file.
-int cmd_approve(int argc, char** argv);
+Command add_approve(CLI::App& app);
+/// inkctl demos / train / infer / eval / table: Transporter learning (cmd_learn.cpp).
+Command add_demos(CLI::App& app);
+Command add_train(CLI::App& app);
+Command add_infer(CLI::App& app);
+Command add_eval(CLI::App& app);
+Command add_table(CLI::App& app);
+/// inkctl emulate / send / export: GRBL devices, streaming and G-code files (cmd_hw.cpp).
+Command add_emulate(CLI::App& app);
+Command add_send(CLI::App& app);
+Command add_export(CLI::App& app);
 
 }  // namespace inkctl

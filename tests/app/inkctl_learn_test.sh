@@ -51,7 +51,7 @@ check "extend below the run's iteration" 3 $?
 contains "extend clash named" "$tmp/o" "the run is at iteration 3, beyond --extend-to 2"
 "$inkctl" train --data "$tmp/d" --out "$tmp/r4" --augment sideways >"$tmp/o" 2>&1
 check "train --augment bad value" 2 $?
-contains "bad --augment message" "$tmp/o" "--augment: expected ravens, uniform or none: sideways"
+contains "bad --augment message" "$tmp/o" "inkctl train: --augment: expected one of ravens, uniform, none: sideways"
 mkdir -p "$tmp/d2/a" "$tmp/d2/b" && cp "$tmp/d/remove-obstacle/episode_0.inkdemo" "$tmp/d2/a/" \
   && cp "$tmp/d/remove-obstacle/episode_0.inkdemo" "$tmp/d2/b/"
 "$inkctl" train --data "$tmp/d2" --out "$tmp/r4" >"$tmp/o" 2>&1; check "train --data with two tasks" 3 $?
@@ -76,6 +76,24 @@ check "eval oracle" 0 $?
 contains "eval summary" "$tmp/o" "mean reward"
 contains "eval success rate" "$tmp/o" "success rate 100%"
 contains "eval JSON step log" "$tmp/e.json" '"step_log"'
+"$inkctl" eval --task remove-obstacle --agent oracle --episodes 1 --json >"$tmp/ej.json" 2>"$tmp/e2"
+check "eval --json" 0 $?
+python3 - "$tmp/ej.json" <<'PY' || fail=1
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["task"] == "remove-obstacle" and d["agent"] == "oracle" and d["episodes"] == 1, d
+assert d["success_rate"] == 1 and len(d["per_episode"][0]["step_log"]) >= 1, d
+print("ok: eval --json")
+PY
+contains "eval shows progress" "$tmp/e2" "100% "
+"$inkctl" -q eval --task=remove-obstacle --agent=oracle --episodes=1 >"$tmp/o" 2>"$tmp/e3"; check "eval -q" 0 $?
+[ ! -s "$tmp/e3" ]; check "-q silences the progress lines" 0 $?
+contains "-q keeps the result" "$tmp/o" "success rate 100%"
+"$inkctl" demos --task remove-obstacle --n 1 --out "$tmp/d" --json -q >"$tmp/dj.json" 2>"$tmp/e4"
+check "demos --json (resumed)" 0 $?
+python3 -c 'import json,sys; d = json.load(open(sys.argv[1])); assert d["accepted"] == 1 and d["accepted_seeds"] == [0], d' "$tmp/dj.json"
+check "demos --json report" 0 $?
+[ ! -s "$tmp/e4" ]; check "demos -q: nothing on stderr" 0 $?
 "$inkctl" eval --task remove-obstacle --agent noop --episodes 2 >"$tmp/o" 2>&1; check "eval noop" 0 $?
 contains "noop: the obstacle stays" "$tmp/o" "success rate 0%"
 "$inkctl" eval --task remove-obstacle --checkpoint "$tmp/r" --episodes 1 >"$tmp/o" 2>&1

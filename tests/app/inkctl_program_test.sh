@@ -38,6 +38,17 @@ ls "$tmp" | grep -q '\.tmp' ; check "no temp file left" 1 $?
 # Approving changes no content: the hash the streamer checks is the same.
 hash2=$("$INKCTL" send --plan "$tmp/rw.json" --print | head -1 | cut -d' ' -f3 | tr -d ,)
 [ "$hash" = "$hash2" ]; check "approval keeps the plan hash" 0 $?
+"$INKCTL" send --plan="$tmp/rw.json" --print --json >"$tmp/sp.json" 2>"$tmp/err"; check "send --print --json" 0 $?
+python3 - "$tmp/sp.json" "$hash" <<'PY' || fail=1
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["plan_hash"] == sys.argv[2] and d["approval"] == "approved" and d["sendable"], d
+assert d["rig"] == "arm+pump" and d["issues"] == [] and len(d["program_hash"]) == 64, d
+assert {l["device"] for l in d["lines"]} == {"arm", "pump"} and d["lines"][0]["text"], d["lines"][:2]
+print("ok: send --print --json")
+PY
+"$INKCTL" send --plan "$tmp/rw.json" --json >"$tmp/out" 2>"$tmp/err"; check "send --json without --print" 2 $?
+contains "--json needs --print" "$tmp/err" "inkctl send: --json: needs --print"
 # A changed plan is stale: send refuses it.
 sed -e 's/"speed": 0.02/"speed": 0.021/' "$tmp/rw.json" >"$tmp/rw2.json"
 "$INKCTL" send --plan "$tmp/rw2.json" --arm /dev/null --pump /dev/null >"$tmp/out" 2>"$tmp/err"

@@ -25,7 +25,7 @@ cmp -s "$tmp/o/step_01/cameras/front_color.png" "$tmp/oa/step_01/cameras/front_c
 check "the arm shows in the --with-arm camera images" 1 $?
 "$INKCTL" sim --scene "$SRC/scenes/remove-obstacle.json" --out "$tmp/og" --grasp sideways >"$tmp/out" 2>"$tmp/err"
 check "sim --grasp bad value" 2 $?
-contains "bad --grasp message" "$tmp/err" "--grasp: expected constraint or contact"
+contains "bad --grasp message" "$tmp/err" "inkctl sim: --grasp: expected one of constraint, contact: sideways"
 "$INKCTL" sim --scene "$SRC/scenes/remove-obstacle.json" --out "$tmp/og" --grasp constraint >"$tmp/out" 2>"$tmp/err"
 check "sim --grasp constraint" 0 $?
 "$INKCTL" sim --scene "$SRC/scenes/draw-above-circuit.json" --out "$tmp/oc" --calibration-error 1,0,5 >"$tmp/out" 2>"$tmp/err"
