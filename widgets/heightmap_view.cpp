@@ -487,13 +487,16 @@ void HeightmapView::render() {
     try {
       // As plan_scene does: B is planned with A's ink on the surface.
       ink::Terrain t = terrain_;
+      ink::Scene scene = doc_->scene();
       bool withA = false;
       if (cid == ink::CircuitId::B && planner_ && planner_->latest().planned &&
           !planner_->latest().afterOracle && planner_->latest().plan.circuits[0].feasible) {
-        ink::paint_ink(t, ink::plan_stroke(planner_->latest().plan.circuits[0], doc_->scene()));
+        scene = ink::circuit_scene(scene, planner_->latest().plan, cid);
+        if (scene.strokes.size() > doc_->scene().strokes.size())
+          ink::paint_ink(t, scene.strokes.back());
         withA = true;
       }
-      const ink::CostMap map(doc_->scene(), t, cid);
+      const ink::CostMap map(scene, t, cid);
       for (int r = 0; r < H; ++r)
         for (int c = 0; c < W; ++c) {
           const int i = r * W + c;

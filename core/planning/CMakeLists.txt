@@ -1,4 +1,5 @@
 add_library(ink_planning
+  blocking_edges.cpp
   cost_map.cpp
   surface_path.cpp
   path_search.cpp

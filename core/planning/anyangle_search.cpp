@@ -222,6 +222,9 @@ struct PaddedGrid {
   int fine_start = 0, fine_goal = 0;
   std::vector<std::uint8_t>& ok;  ///< free cells (storage of the caller, reused between calls)
   std::vector<float>& h;          ///< mean height of each free cell
+  /// Cells where a move needs the exact clearance test (step_clear() on the fine pixels): a
+  /// tight() pixel, or for coarse cells any near() pixel (their moves are longer).
+  std::vector<std::uint8_t> check;
 
   PaddedGrid(const CostMap& m, int f, const std::vector<char>* veto,
              std::vector<std::uint8_t>& ok_store, std::vector<float>& h_store)
@@ -258,6 +261,12 @@ struct PaddedGrid {
     start = pad(fine_start % fine_cols / f, fine_start / fine_cols / f);
     goal = pad(fine_goal % fine_cols / f, fine_goal / fine_cols / f);
     ok[start] = ok[goal] = 1;
+    check.assign(ok.size(), 0);
+    for (int r = 0; r < m.rows(); ++r)
+      for (int c = 0; c < fine_cols; ++c) {
+        const int i = r * fine_cols + c;
+        if (f == 1 ? m.tight(i) : m.near(i)) check[pad(c / f, r / f)] = 1;
+      }
   }
   /// Cells of `factor` x `factor` pixels: free when all are free and not vetoed, at their mean
   /// height.
@@ -404,6 +413,7 @@ Route route16(const PaddedGrid& pg, const CostMap& m, const GoalField* field, do
   g.resize(n);
   parent.resize(n);
   const std::uint8_t* ok = pg.ok.data();
+  const std::uint8_t* chk = pg.check.data();
   std::uint8_t* st = state.data();
   const double h0 = h16(start % stride, start / stride);
   if (!std::isfinite(h0)) return out;  // the field sees no way from the start
@@ -430,6 +440,10 @@ Route route16(const PaddedGrid& pg, const CostMap& m, const GoalField* field, do
       const std::uint8_t sq = st[q];
       // A move's end must be free and not expanded, its via cells only free.
       if (!(sq & 1) || !ok[s + via0[k]] || !ok[s + via1[k]]) continue;
+      if ((chk[s] | chk[q] | chk[s + via0[k]] | chk[s + via1[k]]) &&
+          !(pg.factor == 1 ? step_clear(m, pg.fine(s), pg.fine(q))
+                           : segment_clear(m, pg.fine(s), pg.fine(q))))
+        continue;
       const float dz = pg.h[q] - hs;
       const float cand = gs + (dz == 0 ? len[k] : std::sqrt(len2[k] + dz * dz));
       if (!(sq & 2) || cand < g[q]) {
@@ -467,15 +481,36 @@ double path_length(const CostMap& m, const std::vector<int>& v) {
   return len;
 }
 
-/// The pixels under a polyline of free segments (their supercover, so every step between two
-/// of them is free), with cumulative surface costs.
+/// The pixels under a polyline of free segments (their supercover), with cumulative surface
+/// costs. A segment whose pixels are not all free with clear steps between them (beside an
+/// edge the steps can come closer to it than the segment does) adds only its end.
 Route densify(const CostMap& m, const std::vector<int>& v) {
   Route out;
   out.chain.push_back(v.front());
-  for (std::size_t k = 1; k < v.size(); ++k) segment_pixels(m, v[k - 1], v[k], &out.chain);
-  out.g.assign(out.chain.size(), 0.0);
-  for (std::size_t k = 1; k < out.chain.size(); ++k)
-    out.g[k] = out.g[k - 1] + seg(m, out.chain[k - 1], out.chain[k]);
+  out.g.push_back(0.0);
+  thread_local std::vector<int> under;
+  thread_local std::vector<double> cost;
+  for (std::size_t k = 1; k < v.size(); ++k) {
+    under.clear();
+    segment_pixels(m, v[k - 1], v[k], &under);
+    cost.clear();
+    int prev = v[k - 1];
+    for (int p : under) {
+      const double d = m.free(p) ? seg(m, prev, p) : kInf;
+      if (d == kInf) break;
+      cost.push_back(d);
+      prev = p;
+    }
+    if (cost.size() == under.size()) {
+      for (std::size_t i = 0; i < under.size(); ++i) {
+        out.chain.push_back(under[i]);
+        out.g.push_back(out.g.back() + cost[i]);
+      }
+    } else {
+      out.chain.push_back(v[k]);
+      out.g.push_back(out.g.back() + seg(m, v[k - 1], v[k]));
+    }
+  }
   return out;
 }
 

@@ -49,6 +49,13 @@ InkStroke plan_stroke(const CircuitPlan& plan, const Scene& scene) {
   return s;
 }
 
+Scene circuit_scene(const Scene& scene, const ScenePlan& plan, CircuitId circuit) {
+  Scene out = scene;
+  if (circuit == CircuitId::B && plan.circuits[0].feasible && !plan.circuits[0].drawn)
+    out.strokes.push_back(plan_stroke(plan.circuits[0], scene));
+  return out;
+}
+
 bool circuit_drawn(const Scene& scene, const Terrain& t, CircuitId circuit) {
   const CostMap map(scene, t, circuit);
   if (map.start() < 0 || map.goal() < 0) return false;
@@ -92,6 +99,8 @@ ScenePlan plan_scene(const Scene& scene, PlannerKind planner, const CancelToken*
   // (see Scratch in anyangle_search.cpp).
   static thread_local Terrain terrain;
   build_terrain(scene, &terrain);
+  Scene with_a;  // B is planned with A's new ink (circuit_scene()): on the terrain and as edges
+  const Scene* on = &scene;
   for (CircuitId c : {CircuitId::A, CircuitId::B}) {
     CircuitPlan& p = out.circuits[static_cast<int>(c)];
     double drawn_len = 0;
@@ -107,8 +116,12 @@ ScenePlan plan_scene(const Scene& scene, PlannerKind planner, const CancelToken*
       fill_estimates(p, scene);
       continue;
     }
-    p = plan_circuit(scene, terrain, c, planner, cancel);
-    if (p.feasible) paint_ink(terrain, plan_stroke(p, scene));
+    p = plan_circuit(*on, terrain, c, planner, cancel);
+    if (c == CircuitId::A && p.feasible) {
+      with_a = circuit_scene(scene, out, CircuitId::B);
+      paint_ink(terrain, with_a.strokes.back());
+      on = &with_a;
+    }
   }
   out.total_reward = scene.reward.weight_a * out.circuits[0].reward +
                      scene.reward.weight_b * out.circuits[1].reward;

@@ -43,6 +43,11 @@ CircuitPlan plan_circuit(const Scene& scene, const Terrain& terrain, CircuitId c
 
 /// True when the circuit's ink on the terrain joins its two electrode contacts (8-connected
 /// ink pixels from within one pixel of one contact to within one pixel of the other).
+/// The scene `circuit` is planned on in plan_scene(): `scene` itself for A; for B, `scene` with
+/// A's planned ink as one more stroke when `plan` plans A (feasible, not drawn before), so B's
+/// cost map keeps its clearance from that ink. Its terrain is build_terrain() of it.
+Scene circuit_scene(const Scene& scene, const ScenePlan& plan, CircuitId circuit);
+
 bool circuit_drawn(const Scene& scene, const Terrain& terrain, CircuitId circuit);
 
 /// Plans A, paints it as ink, then plans B. A circuit whose strokes in the scene already join

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <limits>
 
+#include "core/scene/geometry2d.h"
+
 namespace ink {
 
 bool four_connected(const std::uint8_t* open, int cols, int rows, int a, int b) {
@@ -254,19 +256,95 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
       if (el[i] >= 0) bl[i] |= foreign[el[i] + 1];
     }
   }
-  // Clearance: a pixel is free when no blocked pixel centre (and no point outside the map) lies
-  // closer than the clearance radius. The nearest blocked pixel of any unblocked pixel is a
-  // boundary pixel, so stamping a disc around each boundary pixel is exact; it costs the boundary
-  // length times the disc's rows. When that exceeds a few passes over the map (large radius in
-  // pixels, long boundaries), an exact squared distance transform does the same in linear time.
-  // Clearance between pixel centres, grown by half a pixel diagonal: ink runs anywhere within its
-  // free pixels' squares (up to half a diagonal from their centres), and every point of a
-  // blocked region's edge lies in a square of four blocked centres (a wall edge blocks both
-  // ends), whose nearest point to a pixel centre is one of its corners.
-  const double rad_px = clearance_ / res_ + std::sqrt(0.5);
-  const double need = rad_px * rad_px - 1e-6;
+  // Clearance: the exact distance from each centre to the real geometry, within band_ of the
+  // edges (each edge visits the rows of its band, and in each row only the columns its band
+  // spans); beyond the band every point of a pixel's square is clear.
+  const double cl = clearance_;
+  near_ = cl + std::sqrt(0.5) * res_;
+  // Half a knight's move is sqrt(5) / 2 pixels; 1 um more than the bound, so that the float
+  // distances never let a step through that the exact test (to 1 nm) would refuse.
+  tight_ = std::sqrt(cl * cl + 1.25 * res_ * res_) + 1e-6;
+  band_ = std::max(near_, tight_) * (1 + 1e-9);
+  dist_.assign(n, std::numeric_limits<float>::infinity());
+  const double band = band_;
+  // Work of a few passes over the map's pixels (what the raster rule costs): beyond it, scenes
+  // of many overlapping items whose outlines cross everywhere get the raster rule.
+  const double budget = 16.0 * n + 1e6;
+  exact_ = blocking_edges(scene, circuit, res_, budget, &edges_);
+  if (exact_) {
+    double stamps = 0;
+    for (const Segment2& e : edges_) {  // the band's pixels on the map
+      const double y0 = std::max(0.0, std::min(e.a.y, e.b.y) - band);
+      const double y1 = std::min(rows_ * res_, std::max(e.a.y, e.b.y) + band);
+      const double rows_in = std::max(0.0, (y1 - y0) / res_ + 1);
+      stamps += std::min(rows_in * (2 * band / res_ + 2) + std::abs(e.b.x - e.a.x) / res_,
+                         rows_in * cols_);
+    }
+    exact_ = stamps <= budget;
+  }
+  if (!exact_) edges_.clear();
+  for (const Segment2& e : edges_) {
+    const double y0 = std::min(e.a.y, e.b.y) - band, y1 = std::max(e.a.y, e.b.y) + band;
+    const int r0 = std::max(0, static_cast<int>(std::floor(y0 / res_ - 0.5)));
+    const int r1 = std::min(rows_ - 1, static_cast<int>(std::ceil(y1 / res_ - 0.5)));
+    const double dx = e.b.x - e.a.x, dy = e.b.y - e.a.y;
+    for (int r = r0; r <= r1; ++r) {
+      const double y = (r + 0.5) * res_;
+      double u0 = 0, u1 = 1;  // the part of the edge within band of this row's line
+      if (dy != 0) {
+        u0 = (y - band - e.a.y) / dy;
+        u1 = (y + band - e.a.y) / dy;
+        if (u0 > u1) std::swap(u0, u1);
+        u0 = std::clamp(u0, 0.0, 1.0);
+        u1 = std::clamp(u1, 0.0, 1.0);
+      }
+      const double xl = std::min(e.a.x + u0 * dx, e.a.x + u1 * dx) - band;
+      const double xr = std::max(e.a.x + u0 * dx, e.a.x + u1 * dx) + band;
+      const int c0 = std::max(0, static_cast<int>(std::floor(xl / res_ - 0.5)));
+      const int c1 = std::min(cols_ - 1, static_cast<int>(std::ceil(xr / res_ - 0.5)));
+      float* d = dist_.data() + static_cast<std::ptrdiff_t>(r) * cols_;
+      for (int c = c0; c <= c1; ++c) {
+        const double v = distance_to_segment({(c + 0.5) * res_, y}, e.a, e.b);
+        if (v < band && v < d[c]) d[c] = static_cast<float>(v);
+      }
+    }
+  }
+  // Edges by tile: each edge in every tile its band's bounding box reaches.
+  const int tile_rows = (rows_ + kTile - 1) / kTile;
+  tile_cols_ = (cols_ + kTile - 1) / kTile;
+  tile_start_.assign(static_cast<std::size_t>(tile_cols_) * tile_rows + 1, 0);
+  auto tiles = [&](const Segment2& e, auto&& visit) {
+    const double tsz = kTile * res_;
+    const int c0 = std::max(0, static_cast<int>(std::floor((std::min(e.a.x, e.b.x) - band) / tsz)));
+    const int c1 = std::min(tile_cols_ - 1,
+                            static_cast<int>(std::floor((std::max(e.a.x, e.b.x) + band) / tsz)));
+    const int r0 = std::max(0, static_cast<int>(std::floor((std::min(e.a.y, e.b.y) - band) / tsz)));
+    const int r1 = std::min(tile_rows - 1,
+                            static_cast<int>(std::floor((std::max(e.a.y, e.b.y) + band) / tsz)));
+    for (int r = r0; r <= r1; ++r)
+      for (int c = c0; c <= c1; ++c) visit(r * tile_cols_ + c);
+  };
+  for (const Segment2& e : edges_) tiles(e, [&](int t) { ++tile_start_[t + 1]; });
+  for (std::size_t t = 1; t < tile_start_.size(); ++t) tile_start_[t] += tile_start_[t - 1];
+  tile_edges_.assign(tile_start_.back(), 0);
+  {
+    std::vector<int> fill(tile_start_.begin(), tile_start_.end() - 1);
+    for (std::size_t k = 0; k < edges_.size(); ++k)
+      tiles(edges_[k], [&](int t) { tile_edges_[fill[t]++] = static_cast<int>(k); });
+  }
   free_.resize(n);
-  keep_clear(bl, cols_, rows_, need, ClearanceMethod::Auto, free_.data());
+  if (exact_) {
+    const float clf = static_cast<float>(cl);
+    for (int i = 0; i < n; ++i) free_[i] = static_cast<std::uint8_t>(!bl[i] && !(dist_[i] < clf));
+  } else {
+    // The raster rule: centres clearance + half a pixel diagonal from every blocked centre.
+    // Every point of a wall's edge lies in a square of four blocked centres, whose nearest point
+    // to a centre is a corner, so ink within half a diagonal of a free centre keeps the clearance
+    // from walls; from zones, bars and ink the clearance less half a diagonal (their pixels
+    // beside them are not blocked).
+    const double rad_px = cl / res_ + std::sqrt(0.5);
+    keep_clear(bl, cols_, rows_, rad_px * rad_px - 1e-6, ClearanceMethod::Auto, free_.data());
+  }
   // The table's edge is a straight line, so a segment between two centres that keep the
   // clearance from it keeps it all along: a pixel is free when its centre is at least the
   // clearance from the edge (rows and columns d < edge_px from the outermost are too close).

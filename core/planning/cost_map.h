@@ -6,15 +6,18 @@
 // above the table), (3) over ink of the other circuit with less than insulation_height between
 // that ink and the surface, or (4) next to a wall: an 8-neighbour whose height differs by more
 // than max_slope * distance. A pixel is free when it is not blocked, its centre is at least
-// clearance() + half a pixel diagonal from the centre of every blocked pixel, and its square is
-// at least clearance() from the table's edge. Then every point of a path over free pixels keeps
-// clearance() (ink half-width + margin) from every blocked region's real edge, at any angle
-// (docs/planning.md).
+// clearance() (ink half-width + margin) from the real geometry (blocking_edges(): the exact
+// distance to footprints, zone outlines, bars, strokes and walls) and from the table's edge.
+// Straight segments between free centres are checked against the same edges (segment_clear()),
+// so every point of a path keeps clearance() at any angle (docs/planning.md, "Exact
+// clearance").
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "core/planning/blocking_edges.h"
 #include "core/scene/scene.h"
 #include "core/terrain/terrain.h"
 
@@ -62,6 +65,35 @@ class CostMap {
 
   /// Clearance radius in meters (ink half-width + margin).
   double clearance() const { return clearance_; }
+
+  /// True when free pixels and segments are decided from the real geometry (edges()); false
+  /// for scenes too complex for it within a few passes over the map (many overlapping items,
+  /// blocking_edges()), which get the raster rule: centres clearance() + half a pixel diagonal
+  /// from every blocked centre (the ink then keeps the clearance from walls, and the clearance
+  /// less half a pixel diagonal from zones, bars and ink).
+  bool exact() const { return exact_; }
+  /// The edges this circuit keeps clearance() from (blocking_edges(); empty unless exact()).
+  const std::vector<Segment2>& edges() const { return edges_; }
+  /// Exact distance (m) from pixel i's centre to the nearest edge, where it is below
+  /// band(); infinity elsewhere.
+  float edge_distance(int i) const { return dist_[i]; }
+  /// Radius (m) round the edges within which edge_distance() is exact: clearance() + half a
+  /// pixel diagonal or more, so a pixel beyond it has all of its square clear.
+  double band() const { return band_; }
+  /// True when some point of pixel i's square may lie closer than clearance() to an edge: a
+  /// straight segment through it needs the exact test.
+  bool near(int i) const { return dist_[i] < near_; }
+  /// True when a grid step (up to a knight's move) from or to free pixel i needs the exact
+  /// test: between two free centres farther than sqrt(c^2 + (step/2)^2) from every edge, no
+  /// point of the step comes closer than c.
+  bool tight(int i) const { return dist_[i] < tight_; }
+  /// Indices into edges() of the edges within band() of some centre of tile t (tile_of()).
+  std::pair<const int*, const int*> tile_edges(int t) const {
+    return {tile_edges_.data() + tile_start_[t], tile_edges_.data() + tile_start_[t + 1]};
+  }
+  /// The tile (a block of kTile x kTile pixels) holding pixel i.
+  int tile_of(int i) const { return (i / cols_ / kTile) * tile_cols_ + (i % cols_) / kTile; }
+  static constexpr int kTile = 8;
   const PlannerParams& params() const { return params_; }
 
  private:
@@ -73,6 +105,12 @@ class CostMap {
   double clearance_;
   std::vector<std::uint8_t> free_;
   std::vector<std::uint8_t> flat_;
+  std::vector<Segment2> edges_;
+  std::vector<float> dist_;
+  double band_ = 0, near_ = 0, tight_ = 0;
+  bool exact_ = false;
+  int tile_cols_ = 0;
+  std::vector<int> tile_start_, tile_edges_;
   int start_ = -1, goal_ = -1;
   bool connected_ = false;
   std::string problem_;

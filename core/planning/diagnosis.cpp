@@ -21,13 +21,6 @@ CircuitId other_circuit(CircuitId c) {
 
 /// The scene circuit `c` is planned on: for B, A's planned ink painted first (plan_scene's
 /// order).
-Scene scene_for(const Scene& s, const ScenePlan& plan, CircuitId c) {
-  Scene out = s;
-  if (c == CircuitId::B && plan.circuits[0].feasible && !plan.circuits[0].drawn)
-    out.strokes.push_back(plan_stroke(plan.circuits[0], s));
-  return out;
-}
-
 /// A scene's items and the pixels of the cost map of one circuit that each one blocks itself.
 struct ItemPixels {
   BlockingItem item;
@@ -274,7 +267,7 @@ Scene apply_suggestion(const Scene& scene, const ScenePlan& plan, CircuitId circ
                        const Suggestion& s) {
   // The move is the episode's last action: with inverted electrodes circuit A is already ink by
   // then (drawn one step before the last action), otherwise both are planned after it.
-  Scene out = scene.electrodes.inverted ? scene_for(scene, plan, circuit) : scene;
+  Scene out = scene.electrodes.inverted ? circuit_scene(scene, plan, circuit) : scene;
   if (s.kind == Suggestion::Kind::RemoveObject) {
     const int i = out.find_object(s.object);
     if (i < 0) return out;
@@ -310,7 +303,7 @@ std::array<CircuitDiagnosis, 2> diagnose_scene(const Scene& scene, const ScenePl
     if (cp.feasible && !detour) continue;
     if (cancel && cancel->cancelled()) break;
 
-    const Scene planned = scene_for(scene, plan, c);
+    const Scene planned = circuit_scene(scene, plan, c);
     const Terrain t = build_terrain(planned);
     const CostMap m(planned, t, c);
     const int cols = m.cols(), rows = m.rows();

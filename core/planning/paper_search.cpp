@@ -183,7 +183,8 @@ class PaperPlanner {
         const int q = r * cols + c;
         if (!m_.free(q) || !allowed(q) || closed2_[q] == search_id_) continue;
         if (k >= 4 && (!m_.free(sr * cols + c) || !m_.free(r * cols + sc)))
-          continue;  // no corner cutting
+          continue;                           // no corner cutting
+        if (!step_clear(m_, s, q)) continue;  // (exact only next to an edge)
         const double d = kNbrLen[k] * m_.resolution(), dz = m_.height(q) - m_.height(s);
         const double cand = g2_[s] + std::sqrt(d * d + dz * dz);
         if (cand < g_of(q)) {

@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <utility>
 
+#include "core/scene/geometry2d.h"
+
 namespace ink {
 
 namespace {
@@ -87,6 +89,36 @@ double euclid3(const CostMap& m, int a, int b) {
   return std::sqrt(dx * dx + dy * dy + dz * dz);
 }
 
+bool segment_clear(const CostMap& m, int a, int b) {
+  const int cols = m.cols();
+  thread_local std::vector<int> tiles;
+  tiles.clear();
+  walk(a % cols, a / cols, b % cols, b / cols, [&](int c, int r) {
+    const int p = r * cols + c;
+    if (m.near(p)) {
+      const int t = m.tile_of(p);
+      if (std::find(tiles.begin(), tiles.end(), t) == tiles.end()) tiles.push_back(t);
+    }
+    return true;
+  });
+  // An edge closer than the clearance to a point of the segment is within band() of the centre
+  // of the pixel that point lies in, which is near(), so its tile lists the edge.
+  const Vec2 pa = m.terrain().center(a % cols, a / cols),
+             pb = m.terrain().center(b % cols, b / cols);
+  const double c = m.clearance() - 1e-9;  // 1 nm: rounding
+  const std::vector<Segment2>& edges = m.edges();
+  for (int t : tiles) {
+    const auto [e0, e1] = m.tile_edges(t);
+    for (const int* e = e0; e != e1; ++e)
+      if (segment_distance(pa, pb, edges[*e].a, edges[*e].b) < c) return false;
+  }
+  return true;
+}
+
+bool step_clear(const CostMap& m, int p, int q) {
+  return !(m.tight(p) || m.tight(q)) || segment_clear(m, p, q);
+}
+
 bool segment_free(const CostMap& m, int a, int b, double* length) {
   const int cols = m.cols();
   const int ca = a % cols, ra = a / cols, cb = b % cols, rb = b / cols;
@@ -99,13 +131,25 @@ bool segment_free(const CostMap& m, int a, int b, double* length) {
   bumpy.clear();
   const int sc = cb > ca ? 1 : -1, sr = rb > ra ? 1 : -1, srow = sr * cols;
   const long adc = std::labs(cb - ca), adr = std::labs(rb - ra);
+  // A pixel on the way is passed when it is free and clear of every edge all over its square;
+  // one near() an edge (free or not: the segment may pass its centre's side away from the edge)
+  // leaves it to the exact test; any other pixel stops the segment.
+  bool exact = false;
+  auto pass = [&](int q) {
+    if (m.near(q)) {
+      exact = true;
+      return true;
+    }
+    return fr[q] != 0;
+  };
   int p = a;
   if (!fr[p]) return false;
   if (!fl[p]) bumpy.push_back(p);
+  exact |= m.near(p);
   long ix = 0, iy = 0, lhs = adr, rhs = adc;  // lhs = (1 + 2 ix) adr, rhs = (1 + 2 iy) adc
   while (ix < adc || iy < adr) {
     if (lhs == rhs) {
-      if (!fr[p + sc] || !fr[p + srow]) return false;
+      if (!pass(p + sc) || !pass(p + srow)) return false;
       if (!fl[p + sc]) bumpy.push_back(p + sc);
       if (!fl[p + srow]) bumpy.push_back(p + srow);
       p += sc + srow;
@@ -122,9 +166,10 @@ bool segment_free(const CostMap& m, int a, int b, double* length) {
       ++iy;
       rhs += 2 * adc;
     }
-    if (!fr[p]) return false;
+    if (!pass(p)) return false;
     if (!fl[p]) bumpy.push_back(p);
   }
+  if (exact && !segment_clear(m, a, b)) return false;
   // Parameter intervals around non-flat pixels on the way (0.75 px either side of the
   // projection of the pixel centre covers the pixel and the bilinear support).
   thread_local std::vector<std::pair<double, double>> spans;

@@ -13,12 +13,22 @@ namespace ink {
 void segment_pixels(const CostMap& map, int a, int b, std::vector<int>* out);
 
 /// Visits every pixel the straight segment between the centres of pixels a and b passes
-/// through (both pixels at a corner crossing); true when all of them are free. When `length`
+/// through (both pixels at a corner crossing); true when a is free and each of them is free and
+/// clear of the edges (not near()), or near() an edge, free or not, and the segment keeps the
+/// clearance (segment_clear()). When `length`
 /// is given and the segment is free, it receives the 3D surface length along the segment
 /// (exact 2D length when every pixel on the way is flat at one height; otherwise integrated
 /// over bilinear heights in steps of a quarter pixel).
 /// a and b must be pixels of the map (0 <= a, b < cols * rows).
 bool segment_free(const CostMap& map, int a, int b, double* length = nullptr);
+
+/// True when the straight segment between the centres of pixels a and b keeps clearance() from
+/// every edge of the map (CostMap::edges(), exact; the edges near the pixels it crosses).
+bool segment_clear(const CostMap& map, int a, int b);
+
+/// A grid step between free pixels p and q (up to a knight's move) that keeps the clearance:
+/// the exact test only when either end is tight().
+bool step_clear(const CostMap& map, int p, int q);
 
 /// 3D straight-line distance between two pixel centres on the surface (a lower bound of the
 /// surface length between them).

@@ -64,4 +64,10 @@ double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
   return std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy));
 }
 
+double segment_distance(Vec2 a0, Vec2 a1, Vec2 b0, Vec2 b1) {
+  if (segments_intersect(a0, a1, b0, b1)) return 0;
+  return std::min(std::min(distance_to_segment(a0, b0, b1), distance_to_segment(a1, b0, b1)),
+                  std::min(distance_to_segment(b0, a0, a1), distance_to_segment(b1, a0, a1)));
+}
+
 }  // namespace ink

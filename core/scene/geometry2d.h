@@ -16,5 +16,7 @@ bool segments_intersect(Vec2 p0, Vec2 p1, Vec2 q0, Vec2 q1);
 bool point_in_polygon(const std::vector<Vec2>& poly, Vec2 p);
 /// Distance from p to segment a-b.
 double distance_to_segment(Vec2 p, Vec2 a, Vec2 b);
+/// Smallest distance between segments a0-a1 and b0-b1 (0 when they touch or cross).
+double segment_distance(Vec2 a0, Vec2 a1, Vec2 b0, Vec2 b1);
 
 }  // namespace ink

@@ -10,6 +10,7 @@
 
 #include "core/planning/cost_map.h"
 #include "core/planning/surface_path.h"
+#include "core/scene/geometry2d.h"
 #include "core/scene/task_generator.h"
 #include "core/terrain/terrain.h"
 
@@ -107,7 +108,7 @@ TEST(Definitions, CostMapFreeAndFlatMatchTheRules) {
   for (const auto& size : kSizes)
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
       Scene s = random_scene(size[0], size[1], seed);
-      if (seed == 4) s.planner.clearance_margin = 0.03;  // 13 px: the distance transform
+      if (seed == 4) s.planner.clearance_margin = 0.03;  // 13 px: a wide band
       const Terrain t = build_terrain(s);
       const int cols = t.cols(), rows = t.rows();
       ASSERT_EQ(cols, size[0]);
@@ -137,26 +138,37 @@ TEST(Definitions, CostMapFreeAndFlatMatchTheRules) {
             const float iz = t.ink_z[0][i];
             if (!std::isnan(iz) && t.height[i] - iz < insul) blocked[i] = 1;
           }
-        // Between centres: the clearance plus half a pixel diagonal; from the table's edge: the
-        // clearance.
-        const double rad = m.clearance() / res + std::sqrt(0.5), need = rad * rad - 1e-6;
-        const int R = static_cast<int>(std::ceil(rad));
-        int mismatches = 0, free_count = 0;
+        // Free: not blocked, the centre at least the clearance from every edge of the real
+        // geometry and from the table's edge; edge_distance() exact within band().
+        ASSERT_TRUE(m.exact()) << cols << "x" << rows << " seed " << seed;
+        int mismatches = 0, free_count = 0, distance_errors = 0, unexplained = 0;
         for (int r = 0; r < rows; ++r)
           for (int c = 0; c < cols; ++c) {
             const int i = t.index(c, r);
-            bool free = !blocked[i];
-            for (int dr = -R; dr <= R && free; ++dr)
-              for (int dc = -R; dc <= R && free; ++dc)
-                if (t.contains(c + dc, r + dr) && blocked[t.index(c + dc, r + dr)] &&
-                    dc * dc + dr * dr < need)
-                  free = false;
+            const Vec2 p = t.center(c, r);
+            double d = std::numeric_limits<double>::infinity();
+            for (const Segment2& e : m.edges()) d = std::min(d, distance_to_segment(p, e.a, e.b));
+            if (d < m.band())
+              distance_errors += std::abs(m.edge_distance(i) - d) > 1e-7 * d + 1e-12;  // (a float)
+            else
+              distance_errors += !std::isinf(m.edge_distance(i));
+            bool free = !blocked[i] && d >= m.clearance();
             const double edge =
                 (std::min(std::min(c, cols - 1 - c), std::min(r, rows - 1 - r)) + 0.5) * res;
             if (edge < m.clearance() - 1e-9) free = false;
             mismatches += (free != m.free(i)) + ((flat[i] != 0) != m.flat(i));
             free_count += free;
+            // The edges explain the raster: a blocked pixel beside an unblocked one has an edge
+            // within a pixel diagonal of its centre.
+            bool border = false;
+            for (int k = 0; k < 4; ++k) {
+              const int cc = c + (k == 0) - (k == 1), rr = r + (k == 2) - (k == 3);
+              border = border || (t.contains(cc, rr) && !blocked[t.index(cc, rr)]);
+            }
+            if (blocked[i] && border && d > res * std::sqrt(2.0) + 1e-9) ++unexplained;
           }
+        EXPECT_EQ(distance_errors, 0) << cols << "x" << rows << " seed " << seed;
+        EXPECT_EQ(unexplained, 0) << cols << "x" << rows << " seed " << seed;
         EXPECT_EQ(mismatches, 0) << cols << "x" << rows << " seed " << seed;
         if (cols > (seed == 4 ? 100 : 30)) {
           EXPECT_GT(free_count, 0);
@@ -165,7 +177,7 @@ TEST(Definitions, CostMapFreeAndFlatMatchTheRules) {
     }
 }
 
-TEST(Definitions, SegmentFreeIsAllPixelsOfTheSupercoverFree) {
+TEST(Definitions, SegmentFreeIsTheSupercoverPassedAndTheExactClearanceKept) {
   for (const auto& size : kSizes) {
     const Scene s = random_scene(size[0], size[1], 11);
     const Terrain t = build_terrain(s);
@@ -176,10 +188,20 @@ TEST(Definitions, SegmentFreeIsAllPixelsOfTheSupercoverFree) {
       const int a = rng.index(t.size()), b = rng.index(t.size());
       std::vector<int> pixels{a};
       segment_pixels(m, a, b, &pixels);
-      bool all_free = true, all_flat = true;
+      // Free: a is free, every pixel on the way is free and clear of the edges all over its
+      // square, or near an edge (free or not); where one is near, the segment keeps the
+      // clearance from every edge (brute force over all of them).
+      bool all_free = m.free(a), all_flat = true, near = false;
       for (int p : pixels) {
-        all_free = all_free && m.free(p);
+        all_free = all_free && (m.free(p) || m.near(p));
+        near = near || m.near(p);
         all_flat = all_flat && m.flat(p);
+      }
+      if (all_free && near) {
+        const Vec2 pa = t.center(a % t.cols(), a / t.cols()),
+                   pb = t.center(b % t.cols(), b / t.cols());
+        for (const Segment2& e : m.edges())
+          all_free = all_free && segment_distance(pa, pb, e.a, e.b) >= m.clearance() - 1e-9;
       }
       double len = -1;
       ASSERT_EQ(segment_free(m, a, b, &len), all_free) << a << " " << b;

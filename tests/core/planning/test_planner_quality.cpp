@@ -40,9 +40,10 @@ int compare_with_reference(const Scene& s, const std::string& what, Worst* worst
                            bool with_paper = true) {
   const double err = reference_lattice_error();
   int compared = 0;
+  Scene on = s;  // B with A's ink, as plan_scene() plans it
   Terrain t = build_terrain(s);
   for (CircuitId c : {CircuitId::A, CircuitId::B}) {
-    const CostMap m(s, t, c);
+    const CostMap m(on, t, c);
     const PathSearch any = find_path(m, PlannerKind::AnyAngle);
     const PathSearch ref = find_path(m, PlannerKind::Reference);
     const bool found = ref.status == PathSearch::Status::Found;
@@ -66,7 +67,8 @@ int compare_with_reference(const Scene& s, const std::string& what, Worst* worst
                      " m, reference " + std::to_string(lr) + " m";
     }
     ++compared;
-    paint_ink(t, InkStroke{c, s.ink.width, surface_polyline(m, any.vertices), ""});
+    on.strokes.push_back(InkStroke{c, s.ink.width, surface_polyline(m, any.vertices), ""});
+    paint_ink(t, on.strokes.back());
   }
   return compared;
 }

@@ -158,15 +158,23 @@ TEST(Planning, ForbiddenZoneBlocksUnlessBridged) {
     EXPECT_FALSE(p.circuits[0].feasible) << to_string(k);
     EXPECT_FALSE(p.circuits[1].feasible) << to_string(k);
   }
-  // A ramp deck over the zone on circuit A's line bridges A only (20 mm wide: room for one
-  // trace; a wider deck could carry B beside A).
+  // A ramp deck over the zone on circuit A's line bridges A only: 15 mm wide, room for one
+  // trace (3 mm margin, 4 mm of ink, 3 mm margin); two need 17 mm: a 30 mm deck carries B beside
+  // A when A keeps to the middle (the any-angle planner's straight line; the paper's grid path
+  // runs 9 mm off it, on B's side).
   const double ya = electrode_tip(s.electrode(Side::Robot, Polarity::Positive), s.workspace).y;
-  s.objects = {ramp("bridge", 0.40, ya, 0, 0.02, 0.012, 0.05, 0.045)};
+  s.objects = {ramp("bridge", 0.40, ya, 0, 0.015, 0.012, 0.05, 0.045)};
   for (PlannerKind k : kFast) {
     const ScenePlan p = plan_scene(s, k);
     EXPECT_TRUE(p.circuits[0].feasible) << to_string(k) << p.circuits[0].reason;
     EXPECT_FALSE(p.circuits[1].feasible) << to_string(k);
     EXPECT_NEAR(p.total_reward, 0.5 * p.circuits[0].reward, 1e-12);
+  }
+  s.objects[0].size.y = 0.030;
+  {
+    const ScenePlan p = plan_scene(s, PlannerKind::AnyAngle);
+    EXPECT_TRUE(p.circuits[0].feasible);
+    EXPECT_TRUE(p.circuits[1].feasible) << p.circuits[1].reason;
   }
   // A deck lower than the insulation height does not count as covering.
   s.objects[0].size.z = 0.005;
@@ -291,13 +299,6 @@ TEST(Planning, CrossingKeepsClearanceAlongTheWholePath) {
   EXPECT_GT(over, 0);  // B really passes over A
 }
 
-/// Distance between segments p0-p1 and q0-q1 (0 when they cross).
-double segment_distance(Vec2 p0, Vec2 p1, Vec2 q0, Vec2 q1) {
-  if (segments_intersect(p0, p1, q0, q1)) return 0;
-  return std::min(std::min(distance_to_segment(p0, q0, q1), distance_to_segment(p1, q0, q1)),
-                  std::min(distance_to_segment(q0, p0, p1), distance_to_segment(q1, p0, p1)));
-}
-
 /// Smallest distance from a path (its 2D centreline) to a convex polygon (0 when it enters).
 double distance_to_polygon(const std::vector<Vec3>& path, const std::vector<Vec2>& poly) {
   double best = 1e9;
@@ -400,7 +401,9 @@ TEST(Planning, OddRasterWithContactInTheLastRow) {
       e.center.y = 0.6;
       e.width = 0.005;
     }
-  s.objects = {cuboid("box", 0.40, 0.55, 0.05, 0.10, 0.05)};
+  // Up to 0.5 mm from the table's top edge: no room for the ink (1 mm either side of its
+  // centreline) between the two.
+  s.objects = {cuboid("box", 0.40, 0.55, 0.05, 0.104, 0.05)};
   ASSERT_TRUE(validate_scene(s).empty())
       << validate_scene(s)[0].field << " " << validate_scene(s)[0].reason;
   const ScenePlan p = plan_scene(s, PlannerKind::AnyAngle);
