@@ -1,6 +1,7 @@
 add_library(ink_scene
   scene.cpp
   scene_io.cpp
+  scene_validation.cpp
   geometry2d.cpp
   task_generator.cpp
   action_list.cpp

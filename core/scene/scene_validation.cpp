@@ -1,0 +1,249 @@
+// Semantic checks of a scene: the limits that bound its work first, then sizes, placement,
+// overlaps, references and parameters, each finding as (JSON path, reason).
+#include "core/scene/scene_validation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <string>
+
+#include "core/scene/geometry2d.h"
+#include "core/scene/scene_io.h"  // paper_task_names()
+
+namespace ink {
+
+namespace {
+
+struct Checker {
+  std::vector<SceneIssue> out;
+  void error(const std::string& f, const std::string& r) {
+    out.push_back({SceneIssue::Severity::Error, f, r});
+  }
+  void warn(const std::string& f, const std::string& r) {
+    out.push_back({SceneIssue::Severity::Warning, f, r});
+  }
+  void positive(double v, const std::string& f) {
+    if (!(v > 0)) error(f, "must be > 0 (got " + fmt(v) + ")");
+  }
+  void non_negative(double v, const std::string& f) {
+    if (!(v >= 0)) error(f, "must be >= 0 (got " + fmt(v) + ")");
+  }
+  /// lo < v <= hi (or lo <= v <= hi when zero_ok).
+  void range(double v, double lo, double hi, const std::string& f, bool zero_ok = false) {
+    if (zero_ok ? !(v >= lo) : !(v > lo))
+      error(f,
+            std::string("must be ") + (zero_ok ? ">= " : "> ") + fmt(lo) + " (got " + fmt(v) + ")");
+    else if (!(v <= hi))
+      error(f, "must be at most " + fmt(hi) + " (got " + fmt(v) + ")");
+  }
+  static std::string fmt(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return b;
+  }
+};
+
+bool inside(const Workspace& ws, Vec2 p, double tol = 1e-9) {
+  return p.x >= -tol && p.y >= -tol && p.x <= ws.size_x + tol && p.y <= ws.size_y + tol;
+}
+
+}  // namespace
+
+std::vector<SceneIssue> scene_limit_issues(const Scene& s) {
+  Checker c;
+  // Counts first: a scene with absurdly many items is refused before any per-item work.
+  auto count = [&](std::size_t n, std::size_t max, const char* field) {
+    if (n > max)
+      c.error(field, "more than " + std::to_string(max) + " entries (" + std::to_string(n) + ")");
+  };
+  count(s.electrodes.bars.size(), 4, "electrodes.bars");
+  count(s.objects.size(), kMaxItems, "objects");
+  count(s.zones.size(), kMaxItems, "forbidden_zones");
+  count(s.strokes.size(), kMaxItems, "ink_strokes");
+  count(s.task.oracle.size(), kMaxItems, "task.oracle");
+  std::size_t stroke_points = 0;
+  for (const auto& k : s.strokes) stroke_points += k.points.size();
+  count(stroke_points, kMaxStrokePoints, "ink_strokes");
+  for (std::size_t i = 0; i < s.zones.size() && i < kMaxItems; ++i)
+    count(s.zones[i].points.size(), kMaxPolygonPoints,
+          ("forbidden_zones[" + std::to_string(i) + "].points").c_str());
+  if (!c.out.empty()) return c.out;
+
+  const Workspace& ws = s.workspace;
+  c.range(ws.size_x, 0, 10, "workspace.size[0]");
+  c.range(ws.size_y, 0, 10, "workspace.size[1]");
+  c.positive(ws.resolution, "workspace.resolution");
+  if (ws.resolution > 0 &&
+      (ws.size_x / ws.resolution > kMaxRasterSide || ws.size_y / ws.resolution > kMaxRasterSide))
+    c.error("workspace.resolution",
+            "raster would exceed " + std::to_string(kMaxRasterSide) + " pixels per side");
+  if (ws.resolution > 0 && (ws.size_x / ws.resolution < 16 || ws.size_y / ws.resolution < 16))
+    c.error("workspace.resolution", "raster would have fewer than 16 pixels per side");
+  return c.out;
+}
+
+std::vector<SceneIssue> validate_scene(const Scene& s) {
+  Checker c;
+  c.out = scene_limit_issues(s);
+  if (!c.out.empty()) return c.out;
+  const Workspace& ws = s.workspace;
+
+  // Electrodes: one bar per (side, polarity), positive sizes, inside, not overlapping.
+  const auto& bars = s.electrodes.bars;
+  if (bars.size() != 4)
+    c.error("electrodes.bars", "expected exactly 4 bars, got " + std::to_string(bars.size()));
+  int seen[2][2] = {{-1, -1}, {-1, -1}};
+  for (std::size_t i = 0; i < bars.size(); ++i) {
+    const std::string p = "electrodes.bars[" + std::to_string(i) + "]";
+    const Electrode& e = bars[i];
+    c.positive(e.length, p + ".length");
+    c.positive(e.width, p + ".width");
+    if (e.length > 0 && e.width > 0 &&
+        (e.length < 2 * ws.resolution || e.width < 2 * ws.resolution))
+      c.error(p, "bar smaller than 2 pixels of workspace.resolution");
+    c.range(e.thickness, 0, 0.05, p + ".thickness", true);
+    int& slot = seen[e.side == Side::Robot ? 0 : 1][e.polarity == Polarity::Positive ? 0 : 1];
+    if (slot >= 0)
+      c.error(p, std::string("second ") + (e.side == Side::Robot ? "robot" : "power") +
+                     (e.polarity == Polarity::Positive ? "+" : "-") + " bar (first is bars[" +
+                     std::to_string(slot) + "])");
+    else
+      slot = static_cast<int>(i);
+    for (Vec2 q : electrode_corners(e))
+      if (!inside(ws, q)) {
+        c.error(p + ".center", "bar extends outside the workspace");
+        break;
+      }
+    for (std::size_t k = 0; k < i; ++k)
+      if (convex_overlap(electrode_corners(e), electrode_corners(bars[k])))
+        c.error(p, "overlaps electrodes.bars[" + std::to_string(k) + "]");
+  }
+  bool all_roles =
+      bars.size() == 4 && seen[0][0] >= 0 && seen[0][1] >= 0 && seen[1][0] >= 0 && seen[1][1] >= 0;
+  if (all_roles && c.out.empty()) {
+    Vec2 a0 = electrode_tip(bars[seen[0][0]], ws), a1 = electrode_tip(bars[seen[1][0]], ws);
+    Vec2 b0 = electrode_tip(bars[seen[0][1]], ws), b1 = electrode_tip(bars[seen[1][1]], ws);
+    bool cross = segments_intersect(a0, a1, b0, b1);
+    if (cross != s.electrodes.inverted)
+      c.error("electrodes.inverted",
+              cross ? "false, but the straight A (robot+ to power+) and B (robot- to power-) "
+                      "connections cross: set true"
+                    : "true, but the straight A and B connections do not cross: set false");
+  }
+
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < s.objects.size(); ++i) {
+    const Object& o = s.objects[i];
+    const std::string p = "objects[" + std::to_string(i) + "]";
+    if (o.id.empty())
+      c.error(p + ".id", "must not be empty");
+    else if (!ids.insert(o.id).second)
+      c.error(p + ".id", "duplicate id \"" + o.id + "\"");
+    if (o.kind == ObjectKind::Ramp) {
+      c.positive(o.size.y, p + ".width");
+      c.range(o.size.z, 0, 1, p + ".height");
+      c.positive(o.deck_length, p + ".deck_length");
+      c.positive(o.slope_length, p + ".slope_length");
+      if (o.size.z > 0 && o.slope_length > 0) {
+        double g = o.size.z / o.slope_length;
+        if (g > s.planner.max_slope)
+          c.warn(p + ".slope_length",
+                 "slope " + Checker::fmt(g) + " is steeper than planner.max_slope " +
+                     Checker::fmt(s.planner.max_slope) + ": ink cannot be drawn up it");
+        if (o.size.z < s.planner.insulation_height)
+          c.warn(p + ".height", "deck lower than planner.insulation_height " +
+                                    Checker::fmt(s.planner.insulation_height) +
+                                    ": it cannot bridge ink or a forbidden zone");
+      }
+    } else {
+      for (int k = 0; k < 3; ++k)
+        c.range((&o.size.x)[k], 0, 10, p + ".size[" + std::to_string(k) + "]");
+      c.range(o.size.z, 0, 1, p + ".size[2]");
+    }
+    c.range(o.z, 0, 1, p + ".z", true);
+    bool ok_size = o.size.x > 0 && o.size.y > 0;
+    if (ok_size)
+      for (Vec2 q : object_corners(o))
+        if (!inside(ws, q)) {
+          c.error(p + ".pose", "object footprint extends outside the workspace");
+          break;
+        }
+  }
+
+  for (std::size_t i = 0; i < s.zones.size(); ++i) {
+    const ForbiddenZone& z = s.zones[i];
+    const std::string p = "forbidden_zones[" + std::to_string(i) + "]";
+    if (z.shape == ZoneShape::Rect) {
+      c.positive(z.size.x, p + ".size[0]");
+      c.positive(z.size.y, p + ".size[1]");
+    } else if (z.points.size() < 3) {
+      c.error(p + ".points", "a polygon needs at least 3 points");
+      continue;
+    }
+    for (Vec2 q : z.polygon())
+      if (!inside(ws, q)) {
+        c.error(p, "zone extends outside the workspace");
+        break;
+      }
+  }
+  if (s.waste) {
+    if (!(s.waste->min.x < s.waste->max.x && s.waste->min.y < s.waste->max.y))
+      c.error("waste_zone", "min must be below max in x and y");
+    if (!inside(ws, s.waste->min) || !inside(ws, s.waste->max))
+      c.error("waste_zone", "zone extends outside the workspace");
+  }
+  for (std::size_t i = 0; i < s.strokes.size(); ++i) {
+    const InkStroke& k = s.strokes[i];
+    const std::string p = "ink_strokes[" + std::to_string(i) + "]";
+    c.range(k.width, 0, 0.05, p + ".width");
+    if (k.points.size() < 2) c.error(p + ".points", "a stroke needs at least 2 points");
+    for (std::size_t j = 0; j < k.points.size(); ++j)
+      if (!inside(ws, {k.points[j].x, k.points[j].y}) || k.points[j].z < -1e-6) {
+        c.error(p + ".points[" + std::to_string(j) + "]", "point outside the workspace");
+        break;
+      }
+  }
+  if (!s.task.name.empty()) {
+    const auto& names = paper_task_names();
+    if (std::find(names.begin(), names.end(), s.task.name) == names.end())
+      c.error("task.name", "unknown task \"" + s.task.name + "\"");
+  }
+  if (s.task.steps < -1)
+    c.error("task.steps", "must be >= 0 (or -1 for the number of movable objects)");
+  for (std::size_t i = 0; i < s.task.oracle.size(); ++i) {
+    const auto& a = s.task.oracle[i];
+    const std::string p = "task.oracle[" + std::to_string(i) + "]";
+    int idx = s.find_object(a.object);
+    if (idx < 0)
+      c.error(p + ".object", "no object with id \"" + a.object + "\"");
+    else if (!s.objects[idx].movable)
+      c.error(p + ".object", "object \"" + a.object + "\" is not movable");
+    if (!inside(ws, {a.place.x, a.place.y}))
+      c.error(p + ".place", "place pose outside the workspace");
+  }
+  c.range(s.reward.mu, 0, 100, "reward.mu");
+  c.range(s.reward.weight_a, 0, 100, "reward.weight_a", true);
+  c.range(s.reward.weight_b, 0, 100, "reward.weight_b", true);
+  if (s.reward.weight_a + s.reward.weight_b <= 0) c.error("reward", "weights must not both be 0");
+  c.range(s.ink.width, 0, 0.05, "ink.width");
+  c.range(s.ink.sheet_resistance, 0, 1e6, "ink.sheet_resistance");
+  c.range(s.ink.wet_thickness, 0, 0.01, "ink.wet_thickness");
+  const PlannerParams& pp = s.planner;
+  c.non_negative(pp.min_slope, "planner.min_slope");
+  if (!(pp.max_slope > pp.min_slope))
+    c.error("planner.max_slope", "must be greater than planner.min_slope");
+  c.range(pp.max_slope, 0, 100, "planner.max_slope");
+  c.range(pp.clearance_margin, 0, 0.05, "planner.clearance_margin", true);
+  c.range(pp.insulation_height, 0, 0.1, "planner.insulation_height", true);
+  c.range(pp.groove_spacing, 0, 1, "planner.groove_spacing");
+  c.range(s.robot.reach, 0, 10, "robot.reach");
+  c.non_negative(s.robot.grasp_reach_min, "robot.grasp_reach[0]");
+  if (!(s.robot.grasp_reach_max > s.robot.grasp_reach_min))
+    c.error("robot.grasp_reach[1]", "must be greater than robot.grasp_reach[0]");
+  else if (s.robot.grasp_reach_max > s.robot.reach)
+    c.error("robot.grasp_reach[1]", "must not exceed robot.reach");
+  return c.out;
+}
+
+}  // namespace ink
