@@ -1,4 +1,4 @@
-# Learning: Transporter networks (LibTorch, only inside policy.cpp), demonstrations, training,
+# Learning: Transporter networks (LibTorch, only inside policy.cpp and torch_impl/), demonstrations, training,
 # evaluation, the paper's results table. Public headers are plain C++.
 find_package(Torch REQUIRED)
 # oneDNN (Debian libdnnl-dev), the library LibTorch itself runs its CPU convolutions on:
@@ -15,6 +15,9 @@ add_library(ink_learning
   evaluator.cpp
   paper_table.cpp
   policy.cpp
+  torch_impl/block_cache.cpp
+  torch_impl/onednn_conv.cpp
+  torch_impl/fcn.cpp
 )
 add_library(ink::learning ALIAS ink_learning)
 target_include_directories(ink_learning PUBLIC ${PROJECT_SOURCE_DIR})

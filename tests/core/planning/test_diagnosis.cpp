@@ -148,8 +148,9 @@ TEST(Diagnosis, GeneratedScenesOfEveryTaskGetSuggestionsThatHold) {
     // Every task's scenes start with at least one circuit cut off or detouring; one move fixes
     // the one-object tasks.
     if (task == "remove-obstacle" || task == "bridge-forbidden-zones" ||
-        task == "draw-above-circuit")
+        task == "draw-above-circuit") {
       EXPECT_EQ(fixed, infeasible) << task;
+    }
   }
 }
 
