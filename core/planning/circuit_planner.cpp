@@ -92,13 +92,13 @@ bool circuit_drawn(const Scene& scene, const Terrain& t, CircuitId circuit) {
   return false;
 }
 
-ScenePlan plan_scene(const Scene& scene, PlannerKind planner, const CancelToken* cancel) {
+namespace {
+
+/// plan_scene() on `terrain`, which it paints A's ink on.
+ScenePlan plan_on(const Scene& scene, Terrain& terrain, PlannerKind planner,
+                  const CancelToken* cancel) {
   ScenePlan out;
   out.planner = planner;
-  // Kept per thread: a fresh 2 MB terrain per plan would be faulted in page by page each time
-  // (see Scratch in anyangle_search.cpp).
-  static thread_local Terrain terrain;
-  build_terrain(scene, &terrain);
   Scene with_a;  // B is planned with A's new ink (circuit_scene()): on the terrain and as edges
   const Scene* on = &scene;
   for (CircuitId c : {CircuitId::A, CircuitId::B}) {
@@ -126,6 +126,22 @@ ScenePlan plan_scene(const Scene& scene, PlannerKind planner, const CancelToken*
   out.total_reward = scene.reward.weight_a * out.circuits[0].reward +
                      scene.reward.weight_b * out.circuits[1].reward;
   return out;
+}
+
+}  // namespace
+
+ScenePlan plan_scene(const Scene& scene, PlannerKind planner, const CancelToken* cancel) {
+  // Kept per thread: a fresh 2 MB terrain per plan would be faulted in page by page each time
+  // (see Scratch in anyangle_search.cpp).
+  static thread_local Terrain terrain;
+  build_terrain(scene, &terrain);
+  return plan_on(scene, terrain, planner, cancel);
+}
+
+ScenePlan plan_scene(const Scene& scene, const Terrain& terrain, PlannerKind planner,
+                     const CancelToken* cancel) {
+  Terrain t = terrain;
+  return plan_on(scene, t, planner, cancel);
 }
 
 }  // namespace ink

@@ -54,6 +54,10 @@ bool circuit_drawn(const Scene& scene, const Terrain& terrain, CircuitId circuit
 /// its electrodes is reported as drawn (its length is the strokes' length); one whose strokes
 /// do not is planned (its own ink does not hinder it).
 ScenePlan plan_scene(const Scene& scene, PlannerKind planner, const CancelToken* cancel = nullptr);
+/// The same on a given terrain of the scene: a measured surface (measured_terrain(), e.g. of a
+/// camera capture) or build_terrain(scene).
+ScenePlan plan_scene(const Scene& scene, const Terrain& terrain, PlannerKind planner,
+                     const CancelToken* cancel = nullptr);
 
 /// The ink stroke a feasible plan leaves on the surface.
 InkStroke plan_stroke(const CircuitPlan& plan, const Scene& scene);

@@ -234,6 +234,7 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   const std::uint8_t* forb = t.forbidden.data();
   const std::int32_t* obj = t.object.data();
   const float* iz = t.ink_z[other].data();
+  const bool measured = t.measured;  // a measured surface covers a zone wherever it is high
   flat_.resize(n);
   std::uint8_t* bl = blocked.data();
   std::uint8_t* fl = flat_.data();
@@ -252,7 +253,7 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
       if (f == 0 && e == ~std::uint64_t{0}) continue;  // no zone, no bar (index -1 everywhere)
     }
     for (int i = i0; i < i1; ++i) {
-      if (forb[i] && !(obj[i] >= 0 && H[i] >= insul)) bl[i] = 1;
+      if (forb[i] && !((obj[i] >= 0 || measured) && H[i] >= insul)) bl[i] = 1;
       if (el[i] >= 0) bl[i] |= foreign[el[i] + 1];
     }
   }
@@ -270,7 +271,8 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   // Work of a few passes over the map's pixels (what the raster rule costs): beyond it, scenes
   // of many overlapping items whose outlines cross everywhere get the raster rule.
   const double budget = 16.0 * n + 1e6;
-  exact_ = blocking_edges(scene, circuit, res_, budget, &edges_);
+  // A measured surface is not the scene's geometry: its walls are the raster's.
+  exact_ = !t.measured && blocking_edges(scene, circuit, res_, budget, &edges_);
   if (exact_) {
     double stamps = 0;
     for (const Segment2& e : edges_) {  // the band's pixels on the map

@@ -67,8 +67,8 @@ class CostMap {
   double clearance() const { return clearance_; }
 
   /// True when free pixels and segments are decided from the real geometry (edges()); false
-  /// for scenes too complex for it within a few passes over the map (many overlapping items,
-  /// blocking_edges()), which get the raster rule: centres clearance() + half a pixel diagonal
+  /// for a measured terrain (Terrain::measured) and for scenes too complex for it within a few
+  /// passes over the map (many overlapping items, blocking_edges()), which get the raster rule: centres clearance() + half a pixel diagonal
   /// from every blocked centre (the ink then keeps the clearance from walls, and the clearance
   /// less half a pixel diagonal from zones, bars and ink).
   bool exact() const { return exact_; }

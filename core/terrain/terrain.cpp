@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "core/scene/geometry2d.h"
 
@@ -39,6 +40,7 @@ void Terrain::reset(int cols, int rows, double resolution) {
   forbidden.assign(n, 0);
   electrode.assign(n, -1);
   object.assign(n, -1);
+  measured = false;
   for (auto& z : ink_z) z.assign(n, std::numeric_limits<float>::quiet_NaN());
   cols_ = cols;
   rows_ = rows;
@@ -259,6 +261,30 @@ void build_terrain(const Scene& s, Terrain* out, double resolution) {
     }
   }
   for (const auto& st : s.strokes) paint_ink(t, st);
+}
+
+Terrain measured_terrain(const Scene& scene, const std::vector<float>& heights, int cols, int rows,
+                         double resolution) {
+  if (cols <= 0 || rows <= 0 || !(resolution > 0) ||
+      heights.size() != static_cast<std::size_t>(cols) * rows)
+    throw std::invalid_argument("measured_terrain: heights must hold cols x rows values");
+  Scene bare = scene;
+  bare.objects.clear();
+  bare.strokes.clear();  // painted on the measured surface below
+  Terrain t = build_terrain(bare);
+  t.measured = true;
+  for (int r = 0; r < t.rows(); ++r)
+    for (int c = 0; c < t.cols(); ++c) {
+      const Vec2 p = t.center(c, r);
+      const int mc = static_cast<int>(std::floor(p.x / resolution));
+      const int mr = static_cast<int>(std::floor(p.y / resolution));
+      const float h = mc >= 0 && mr >= 0 && mc < cols && mr < rows
+                          ? heights[static_cast<std::size_t>(mr) * cols + mc]
+                          : 0.0f;
+      t.height[t.index(c, r)] = std::isfinite(h) ? h : 0.0f;
+    }
+  for (const auto& st : scene.strokes) paint_ink(t, st);
+  return t;
 }
 
 void paint_ink(Terrain& t, const InkStroke& st) {

@@ -70,6 +70,9 @@ class Terrain {
   std::vector<float> ink_z[2];          ///< per circuit A/B: z of its ink here, NaN when none
   std::vector<std::int8_t> electrode;   ///< index into scene.electrodes.bars, -1 when none
   std::vector<std::int32_t> object;     ///< index of the topmost object, -1 when none
+  /// True when the heights were measured (measured_terrain()), not built from the scene's
+  /// objects: the scene's object geometry then says nothing about the surface.
+  bool measured = false;
 
  private:
   int cols_ = 0, rows_ = 0;
@@ -78,6 +81,16 @@ class Terrain {
 
 /// Rasterizes a scene at its workspace resolution (or `resolution` when > 0).
 Terrain build_terrain(const Scene& scene, double resolution = 0);
+
+/// The scene's surface as measured: its zones, electrode bars and ink strokes rasterized as
+/// build_terrain() does, its objects left out, and the heights those of a measured heightmap
+/// (`cols` x `rows` pixels of `resolution` m, row 0 at y = 0, meters above the table, e.g. a
+/// capture's fused heightmap less its table level) at each pixel centre (nearest pixel;
+/// outside it, the table). measured is set: zones count as covered where the measured surface
+/// is insulation_height above the table, whatever covers them. Throws std::invalid_argument
+/// when `heights` does not hold cols x rows values.
+Terrain measured_terrain(const Scene& scene, const std::vector<float>& heights, int cols, int rows,
+                         double resolution);
 /// The same into an existing terrain, reusing its memory (for repeated planning).
 void build_terrain(const Scene& scene, Terrain* out, double resolution = 0);
 

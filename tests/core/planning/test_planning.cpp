@@ -4,9 +4,11 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <stdexcept>
 
 #include "core/planning/circuit_planner.h"
 #include "core/planning/cost_map.h"
+#include "core/planning/episode.h"
 #include "core/planning/surface_path.h"
 #include "core/scene/geometry2d.h"
 #include "core/scene/scene_io.h"
@@ -409,6 +411,37 @@ TEST(Planning, OddRasterWithContactInTheLastRow) {
   const ScenePlan p = plan_scene(s, PlannerKind::AnyAngle);
   ASSERT_TRUE(p.circuits[0].feasible) << p.circuits[0].reason;
   EXPECT_GT(p.circuits[0].length, p.circuits[0].mincost * 1.01);
+}
+
+TEST(Planning, AMeasuredSurfaceIsPlannedOnItsOwnHeights) {
+  // The scene after its expert rearrangement (a ramp across the zone), its heights as a camera
+  // would measure them: planned on the measured surface (raster rule), both circuits as on the
+  // scene itself, lengths within 1 %.
+  const Scene scene =
+      load_scene(std::string(INK_SOURCE_DIR) + "/scenes/bridge-forbidden-zone.json");
+  const Scene after = run_episode(scene, scene.task.oracle, PlannerKind::AnyAngle).final_scene;
+  const Terrain real = build_terrain(after);
+  const Terrain seen =
+      measured_terrain(after, real.height, real.cols(), real.rows(), real.resolution());
+  EXPECT_TRUE(seen.measured);
+  EXPECT_FALSE(CostMap(after, seen, CircuitId::A).exact());
+  const ScenePlan p = plan_scene(after, seen, PlannerKind::AnyAngle);
+  const ScenePlan q = plan_scene(after, PlannerKind::AnyAngle);
+  for (int k = 0; k < 2; ++k) {
+    ASSERT_EQ(p.circuits[k].feasible, q.circuits[k].feasible) << k;
+    if (q.circuits[k].feasible) {
+      EXPECT_NEAR(p.circuits[k].length, q.circuits[k].length, 0.01 * q.circuits[k].length) << k;
+    }
+  }
+  // A bare table measured under a scene that lists an obstacle on A's line: it is not there.
+  const Scene blocked = load_scene(std::string(INK_SOURCE_DIR) + "/scenes/remove-obstacle.json");
+  const std::vector<float> flat(static_cast<std::size_t>(real.cols()) * real.rows(), 0.0f);
+  const ScenePlan bare = plan_scene(
+      blocked, measured_terrain(blocked, flat, real.cols(), real.rows(), real.resolution()),
+      PlannerKind::AnyAngle);
+  ASSERT_TRUE(bare.circuits[0].feasible);
+  EXPECT_NEAR(bare.circuits[0].length, bare.circuits[0].mincost, 1e-3);
+  EXPECT_THROW(measured_terrain(scene, flat, 3, 3, 0.0025), std::invalid_argument);
 }
 
 }  // namespace
