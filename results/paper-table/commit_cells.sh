@@ -4,7 +4,10 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 cd "$here"
-git add cells/*.json runs/*/loss.csv table.md table.csv run.log 2>/dev/null || true
+# Each existing path on its own: one missing pattern (no finished run yet) must not stop the rest.
+for f in cells/*.json runs/*/loss.csv table.md table.csv run.log; do
+  [ -e "$f" ] && git add "$f"
+done
 new="$(git diff --cached --name-only -- cells | xargs -r -n1 basename | sed 's/\.json$//' | tr '\n' ' ')"
 [ -n "$new" ] || { echo "no new cells"; exit 0; }
 git commit -qm "Paper table: cells $new(results/paper-table/run.sh on commit $(sed -n 's/.*start: commit \([0-9a-f]*\).*/\1/p' run.log | tail -1))"
