@@ -213,13 +213,15 @@ Poly capsule(Vec2 a, Vec2 b, double r) {
   return p;
 }
 
-/// The scene's surface height at p: the table, the bars and the tops of `objects` (those that
-/// may cover p; the terrain's rule, at any point).
-double surface(const Scene& s, const std::vector<const Object*>& objects, Vec2 p) {
+/// The scene's surface height at p: the table, the bars (`bars`: their outlines, in the
+/// scene's order) and the tops of `objects` (those that may cover p; the terrain's rule, at any
+/// point).
+double surface(const Scene& s, const std::vector<Poly>& bars,
+               const std::vector<const Object*>& objects, Vec2 p) {
   double h = 0;
-  for (const Electrode& e : s.electrodes.bars) {
-    const auto c = electrode_corners(e);
-    if (e.thickness > h && point_in_polygon(Poly(c.begin(), c.end()), p)) h = e.thickness;
+  for (std::size_t k = 0; k < bars.size(); ++k) {
+    const double t = s.electrodes.bars[k].thickness;
+    if (t > h && point_in_polygon(bars[k], p)) h = t;
   }
   for (const Object* o : objects) {
     const double t = object_height_at(*o, p);
@@ -230,7 +232,8 @@ double surface(const Scene& s, const std::vector<const Object*>& objects, Vec2 p
 
 /// The stretches of edge a-b (a footprint edge, outward normal to its right for a
 /// counter-clockwise outline) where the surface steps by more than `step`.
-void walls_along(const Scene& s, Vec2 a, Vec2 b, const std::vector<const Segment2*>& lines,
+void walls_along(const Scene& s, const std::vector<Poly>& bars, Vec2 a, Vec2 b,
+                 const std::vector<const Segment2*>& lines,
                  const std::vector<const Object*>& objects, bool sloped, double step,
                  std::vector<Segment2>* out) {
   const double l = std::hypot(b.x - a.x, b.y - a.y);
@@ -242,8 +245,8 @@ void walls_along(const Scene& s, Vec2 a, Vec2 b, const std::vector<const Segment
   constexpr double eps = 1e-7;  // meters either side of the edge
   auto jump = [&](double t) {
     const Vec2 q = lerp(a, b, t);
-    return std::abs(surface(s, objects, {q.x + eps * n.x, q.y + eps * n.y}) -
-                    surface(s, objects, {q.x - eps * n.x, q.y - eps * n.y})) -
+    return std::abs(surface(s, bars, objects, {q.x + eps * n.x, q.y + eps * n.y}) -
+                    surface(s, bars, objects, {q.x - eps * n.x, q.y - eps * n.y})) -
            step;
   };
   Spans wall;
@@ -322,9 +325,11 @@ bool blocking_edges(const Scene& s, CircuitId circuit, double pixel, double budg
   // edges; along an edge the tops that meet there change where other outlines or the kinks of
   // sloped tops (a ramp's deck ends, a prism's ridge) cross it.
   std::vector<Segment2> lines;
+  std::vector<Poly> bars;
   for (const Electrode& e : s.electrodes.bars) {
     const auto c = electrode_corners(e);
-    polygon_edges(Poly(c.begin(), c.end()), &lines);
+    bars.emplace_back(c.begin(), c.end());
+    polygon_edges(bars.back(), &lines);
   }
   std::vector<Box> boxes;  // per object: its footprint's box
   for (const Object& o : s.objects) {
@@ -360,14 +365,12 @@ bool blocking_edges(const Scene& s, CircuitId circuit, double pixel, double budg
               static_cast<double>(near_lines.size() + 1) * (sloped ? 18 : 2) *
                   static_cast<double>(near_objects.size() + 4);
       if (work > budget) return false;
-      walls_along(s, p[j], p[i], near_lines, near_objects, sloped, step, &out);
+      walls_along(s, bars, p[j], p[i], near_lines, near_objects, sloped, step, &out);
     }
     return true;
   };
-  for (const Electrode& e : s.electrodes.bars) {
-    const auto c = electrode_corners(e);
-    if (!outline_walls(Poly(c.begin(), c.end()))) return false;
-  }
+  for (const Poly& b : bars)
+    if (!outline_walls(b)) return false;
   for (const Object& o : s.objects) {
     const double hl = object_length(o) / 2, hw = o.size.y / 2;
     if (!outline_walls(local_rect(o.pose, -hl, hl, -hw, hw))) return false;

@@ -262,11 +262,12 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   // spans); beyond the band every point of a pixel's square is clear.
   const double cl = clearance_;
   near_ = cl + std::sqrt(0.5) * res_;
-  // Half a knight's move is sqrt(5) / 2 pixels; 1 um more than the bound, so that the float
-  // distances never let a step through that the exact test (to 1 nm) would refuse.
+  // Half a knight's move is sqrt(5) / 2 pixels; 1 um more than the bound, so that rounding
+  // never lets a step through that the exact test (to 1 nm) would refuse.
   tight_ = std::sqrt(cl * cl + 1.25 * res_ * res_) + 1e-6;
   band_ = std::max(near_, tight_) * (1 + 1e-9);
-  dist_.assign(n, std::numeric_limits<float>::infinity());
+  zone_.assign(n, 0);
+  const double cl2 = cl * cl, tight2 = tight_ * tight_, near2 = near_ * near_;
   const double band = band_;
   // Work of a few passes over the map's pixels (what the raster rule costs): beyond it, scenes
   // of many overlapping items whose outlines cross everywhere get the raster rule.
@@ -289,7 +290,7 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
     const double y0 = std::min(e.a.y, e.b.y) - band, y1 = std::max(e.a.y, e.b.y) + band;
     const int r0 = std::max(0, static_cast<int>(std::floor(y0 / res_ - 0.5)));
     const int r1 = std::min(rows_ - 1, static_cast<int>(std::ceil(y1 / res_ - 0.5)));
-    const double dx = e.b.x - e.a.x, dy = e.b.y - e.a.y;
+    const double dx = e.b.x - e.a.x, dy = e.b.y - e.a.y, l2 = dx * dx + dy * dy;
     for (int r = r0; r <= r1; ++r) {
       const double y = (r + 0.5) * res_;
       double u0 = 0, u1 = 1;  // the part of the edge within band of this row's line
@@ -304,10 +305,13 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
       const double xr = std::max(e.a.x + u0 * dx, e.a.x + u1 * dx) + band;
       const int c0 = std::max(0, static_cast<int>(std::floor(xl / res_ - 0.5)));
       const int c1 = std::min(cols_ - 1, static_cast<int>(std::ceil(xr / res_ - 0.5)));
-      float* d = dist_.data() + static_cast<std::ptrdiff_t>(r) * cols_;
-      for (int c = c0; c <= c1; ++c) {
-        const double v = distance_to_segment({(c + 0.5) * res_, y}, e.a, e.b);
-        if (v < band && v < d[c]) d[c] = static_cast<float>(v);
+      std::uint8_t* z = zone_.data() + static_cast<std::ptrdiff_t>(r) * cols_;
+      for (int c = c0; c <= c1; ++c) {  // squared distances: no root in the loop
+        const double px = (c + 0.5) * res_ - e.a.x, py = y - e.a.y;
+        const double t = l2 > 0 ? std::clamp((px * dx + py * dy) / l2, 0.0, 1.0) : 0.0;
+        const double ex = px - t * dx, ey = py - t * dy, v2 = ex * ex + ey * ey;
+        z[c] |= static_cast<std::uint8_t>((v2 < cl2 ? kClear : 0) | (v2 < tight2 ? kTight : 0) |
+                                          (v2 < near2 ? kNear : 0));
       }
     }
   }
@@ -336,8 +340,8 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   }
   free_.resize(n);
   if (exact_) {
-    const float clf = static_cast<float>(cl);
-    for (int i = 0; i < n; ++i) free_[i] = static_cast<std::uint8_t>(!bl[i] && !(dist_[i] < clf));
+    const std::uint8_t* z = zone_.data();
+    for (int i = 0; i < n; ++i) free_[i] = static_cast<std::uint8_t>(!(bl[i] | (z[i] & kClear)));
   } else {
     // The raster rule: centres clearance + half a pixel diagonal from every blocked centre.
     // Every point of a wall's edge lies in a square of four blocked centres, whose nearest point

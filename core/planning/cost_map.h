@@ -68,25 +68,29 @@ class CostMap {
 
   /// True when free pixels and segments are decided from the real geometry (edges()); false
   /// for a measured terrain (Terrain::measured) and for scenes too complex for it within a few
-  /// passes over the map (many overlapping items, blocking_edges()), which get the raster rule: centres clearance() + half a pixel diagonal
-  /// from every blocked centre (the ink then keeps the clearance from walls, and the clearance
-  /// less half a pixel diagonal from zones, bars and ink).
+  /// passes over the map (many overlapping items, blocking_edges()), which get the raster rule:
+  /// centres clearance() + half a pixel diagonal from every blocked centre (the ink then keeps the
+  /// clearance from walls, and the clearance less half a pixel diagonal from zones, bars and ink).
   bool exact() const { return exact_; }
   /// The edges this circuit keeps clearance() from (blocking_edges(); empty unless exact()).
   const std::vector<Segment2>& edges() const { return edges_; }
-  /// Exact distance (m) from pixel i's centre to the nearest edge, where it is below
-  /// band(); infinity elsewhere.
-  float edge_distance(int i) const { return dist_[i]; }
-  /// Radius (m) round the edges within which edge_distance() is exact: clearance() + half a
-  /// pixel diagonal or more, so a pixel beyond it has all of its square clear.
+  /// Radius (m) round the edges within which pixels are classified (near(), tight(), the
+  /// clearance): clearance() + half a pixel diagonal or more, so a pixel beyond it has all of
+  /// its square clear.
   double band() const { return band_; }
-  /// True when some point of pixel i's square may lie closer than clearance() to an edge: a
-  /// straight segment through it needs the exact test.
-  bool near(int i) const { return dist_[i] < near_; }
+  /// True when some point of pixel i's square may lie closer than clearance() to an edge (its
+  /// centre within near_radius() of one): a straight segment through it needs the exact test.
+  bool near(int i) const { return (zone_[i] & kNear) != 0; }
   /// True when a grid step (up to a knight's move) from or to free pixel i needs the exact
-  /// test: between two free centres farther than sqrt(c^2 + (step/2)^2) from every edge, no
-  /// point of the step comes closer than c.
-  bool tight(int i) const { return dist_[i] < tight_; }
+  /// test (its centre within tight_radius() of an edge): between two free centres farther than
+  /// sqrt(c^2 + (step/2)^2) from every edge, no point of the step comes closer than c.
+  bool tight(int i) const { return (zone_[i] & kTight) != 0; }
+  /// Per pixel: which radii round the edges its centre lies within (bits kClear: the
+  /// clearance, kTight: tight_radius(), kNear: near_radius()), row-major.
+  const std::vector<std::uint8_t>& zone_mask() const { return zone_; }
+  enum : std::uint8_t { kClear = 1, kTight = 2, kNear = 4 };
+  double near_radius() const { return near_; }
+  double tight_radius() const { return tight_; }
   /// Indices into edges() of the edges within band() of some centre of tile t (tile_of()).
   std::pair<const int*, const int*> tile_edges(int t) const {
     return {tile_edges_.data() + tile_start_[t], tile_edges_.data() + tile_start_[t + 1]};
@@ -106,7 +110,7 @@ class CostMap {
   std::vector<std::uint8_t> free_;
   std::vector<std::uint8_t> flat_;
   std::vector<Segment2> edges_;
-  std::vector<float> dist_;
+  std::vector<std::uint8_t> zone_;
   double band_ = 0, near_ = 0, tight_ = 0;
   bool exact_ = false;
   int tile_cols_ = 0;

@@ -89,30 +89,64 @@ double euclid3(const CostMap& m, int a, int b) {
   return std::sqrt(dx * dx + dy * dy + dz * dz);
 }
 
-bool segment_clear(const CostMap& m, int a, int b) {
-  const int cols = m.cols();
-  thread_local std::vector<int> tiles;
-  tiles.clear();
-  walk(a % cols, a / cols, b % cols, b / cols, [&](int c, int r) {
-    const int p = r * cols + c;
-    if (m.near(p)) {
-      const int t = m.tile_of(p);
-      if (std::find(tiles.begin(), tiles.end(), t) == tiles.end()) tiles.push_back(t);
-    }
-    return true;
-  });
+namespace {
+
+/// Squared distance from p to segment a-b.
+inline double distance2(Vec2 p, Vec2 a, Vec2 b) {
+  const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+  const double t = l2 > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / l2, 0.0, 1.0) : 0;
+  const double ex = p.x - a.x - t * dx, ey = p.y - a.y - t * dy;
+  return ex * ex + ey * ey;
+}
+
+/// True when segment a-b keeps more than sqrt(c2) from segment e (they do not cross, and no
+/// end of either is that close to the other).
+inline bool keeps(Vec2 a, Vec2 b, const Segment2& e, double c2) {
+  return distance2(a, e.a, e.b) >= c2 && distance2(b, e.a, e.b) >= c2 &&
+         distance2(e.a, a, b) >= c2 && distance2(e.b, a, b) >= c2 &&
+         !segments_intersect(a, b, e.a, e.b);
+}
+
+/// The exact test of segment_clear() over the edges of `tiles`.
+bool clear_of_tiles(const CostMap& m, int a, int b, const std::vector<int>& tiles) {
   // An edge closer than the clearance to a point of the segment is within band() of the centre
   // of the pixel that point lies in, which is near(), so its tile lists the edge.
+  const int cols = m.cols();
   const Vec2 pa = m.terrain().center(a % cols, a / cols),
              pb = m.terrain().center(b % cols, b / cols);
   const double c = m.clearance() - 1e-9;  // 1 nm: rounding
+  const double c2 = c * c;
   const std::vector<Segment2>& edges = m.edges();
   for (int t : tiles) {
     const auto [e0, e1] = m.tile_edges(t);
     for (const int* e = e0; e != e1; ++e)
-      if (segment_distance(pa, pb, edges[*e].a, edges[*e].b) < c) return false;
+      if (!keeps(pa, pb, edges[*e], c2)) return false;
   }
   return true;
+}
+
+/// Adds the tile of pixel p to `tiles` unless it is there already (the walk visits tiles in
+/// runs, so mostly the last one).
+inline void add_tile(const CostMap& m, int p, std::vector<int>* tiles) {
+  const int t = m.tile_of(p);
+  if (tiles->empty() ||
+      (tiles->back() != t && std::find(tiles->begin(), tiles->end(), t) == tiles->end()))
+    tiles->push_back(t);
+}
+
+}  // namespace
+
+bool segment_clear(const CostMap& m, int a, int b) {
+  const int cols = m.cols();
+  thread_local std::vector<int> tiles;
+  tiles.clear();
+  const std::uint8_t* zn = m.zone_mask().data();
+  walk(a % cols, a / cols, b % cols, b / cols, [&](int c, int r) {
+    const int p = r * cols + c;
+    if (zn[p] & CostMap::kNear) add_tile(m, p, &tiles);
+    return true;
+  });
+  return clear_of_tiles(m, a, b, tiles);
 }
 
 bool step_clear(const CostMap& m, int p, int q) {
@@ -134,10 +168,12 @@ bool segment_free(const CostMap& m, int a, int b, double* length) {
   // A pixel on the way is passed when it is free and clear of every edge all over its square;
   // one near() an edge (free or not: the segment may pass its centre's side away from the edge)
   // leaves it to the exact test; any other pixel stops the segment.
-  bool exact = false;
+  thread_local std::vector<int> tiles;  // of the near() pixels on the way
+  tiles.clear();
+  const std::uint8_t* zn = m.zone_mask().data();
   auto pass = [&](int q) {
-    if (m.near(q)) {
-      exact = true;
+    if (zn[q] & CostMap::kNear) {
+      add_tile(m, q, &tiles);
       return true;
     }
     return fr[q] != 0;
@@ -145,7 +181,7 @@ bool segment_free(const CostMap& m, int a, int b, double* length) {
   int p = a;
   if (!fr[p]) return false;
   if (!fl[p]) bumpy.push_back(p);
-  exact |= m.near(p);
+  if (zn[p] & CostMap::kNear) add_tile(m, p, &tiles);
   long ix = 0, iy = 0, lhs = adr, rhs = adc;  // lhs = (1 + 2 ix) adr, rhs = (1 + 2 iy) adc
   while (ix < adc || iy < adr) {
     if (lhs == rhs) {
@@ -169,7 +205,7 @@ bool segment_free(const CostMap& m, int a, int b, double* length) {
     if (!pass(p)) return false;
     if (!fl[p]) bumpy.push_back(p);
   }
-  if (exact && !segment_clear(m, a, b)) return false;
+  if (!tiles.empty() && !clear_of_tiles(m, a, b, tiles)) return false;
   // Parameter intervals around non-flat pixels on the way (0.75 px either side of the
   // projection of the pixel centre covers the pixel and the bilinear support).
   thread_local std::vector<std::pair<double, double>> spans;

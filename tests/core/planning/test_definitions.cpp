@@ -139,7 +139,7 @@ TEST(Definitions, CostMapFreeAndFlatMatchTheRules) {
             if (!std::isnan(iz) && t.height[i] - iz < insul) blocked[i] = 1;
           }
         // Free: not blocked, the centre at least the clearance from every edge of the real
-        // geometry and from the table's edge; edge_distance() exact within band().
+        // geometry and from the table's edge; near() and tight() as their radii say.
         ASSERT_TRUE(m.exact()) << cols << "x" << rows << " seed " << seed;
         int mismatches = 0, free_count = 0, distance_errors = 0, unexplained = 0;
         for (int r = 0; r < rows; ++r)
@@ -148,10 +148,8 @@ TEST(Definitions, CostMapFreeAndFlatMatchTheRules) {
             const Vec2 p = t.center(c, r);
             double d = std::numeric_limits<double>::infinity();
             for (const Segment2& e : m.edges()) d = std::min(d, distance_to_segment(p, e.a, e.b));
-            if (d < m.band())
-              distance_errors += std::abs(m.edge_distance(i) - d) > 1e-7 * d + 1e-12;  // (a float)
-            else
-              distance_errors += !std::isinf(m.edge_distance(i));
+            distance_errors += m.near(i) != (d < m.near_radius());
+            distance_errors += m.tight(i) != (d < m.tight_radius());
             bool free = !blocked[i] && d >= m.clearance();
             const double edge =
                 (std::min(std::min(c, cols - 1 - c), std::min(r, rows - 1 - r)) + 0.5) * res;
