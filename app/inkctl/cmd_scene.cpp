@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "app/inkctl/commands.h"
+#include "core/perception/heightmap_fusion.h"
+#include "core/perception/rgbd_capture.h"
 #include "core/planning/circuit_planner.h"
 #include "core/planning/diagnosis.h"
 #include "core/planning/episode.h"
@@ -242,7 +244,7 @@ nlohmann::ordered_json circuit_json(const ink::CircuitPlan& c) {
 }
 
 struct PlanOptions {
-  std::string file, png;
+  std::string file, png, capture;
   bool json = false, oracle = false, require_feasible = false;
   ink::PlannerKind planner = ink::PlannerKind::AnyAngle;
 };
@@ -274,6 +276,21 @@ int plan(const PlanOptions& o) {
     plan.total_reward = ep.total_reward;
     shown = ep.final_scene;
     shown.strokes = scene.strokes;  // picture: the rearranged objects, paths drawn on top
+  } else if (!o.capture.empty()) {
+    // The scene's electrodes, zones and ink on the surface a camera measured.
+    ink::FusedHeightmap seen;
+    try {
+      const ink::RgbdCapture cap = ink::load_capture(o.capture);
+      seen = ink::HeightmapFusion(cap.cameras, scene.workspace).fuse(cap.images);
+    } catch (const ink::Error& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return kInputError;
+    }
+    const float level = static_cast<float>(ink::table_level(seen));
+    for (float& h : seen.height) h -= level;
+    plan = ink::plan_scene(
+        scene, ink::measured_terrain(scene, seen.height, seen.cols, seen.rows, seen.resolution),
+        planner);
   } else {
     plan = ink::plan_scene(scene, planner);
   }
@@ -288,7 +305,10 @@ int plan(const PlanOptions& o) {
     }
   }
   const auto d0 = std::chrono::steady_clock::now();
-  const std::array<ink::CircuitDiagnosis, 2> why = ink::diagnose_scene(shown, plan, planner);
+  // The diagnosis re-plans moves on the scene's geometry, which a capture does not describe.
+  std::array<ink::CircuitDiagnosis, 2> why;
+  for (int k = 0; k < 2; ++k) why[k].feasible = true;
+  if (o.capture.empty()) why = ink::diagnose_scene(shown, plan, planner);
   const double diag_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - d0).count();
   if (o.json) {
@@ -296,6 +316,7 @@ int plan(const PlanOptions& o) {
     j["scene"] = file;
     j["planner"] = ink::to_string(planner);
     j["oracle"] = oracle;
+    if (!o.capture.empty()) j["capture"] = o.capture;
     j["circuits"] = nlohmann::ordered_json::array();
     for (int k = 0; k < 2; ++k) {
       nlohmann::ordered_json cj = circuit_json(plan.circuits[k]);
@@ -308,8 +329,9 @@ int plan(const PlanOptions& o) {
     j["time_ms"] = ms;
     std::cout << j.dump(2) << "\n";
   } else {
-    std::printf("scene %s  planner %s%s  (%.1f ms)\n", file.c_str(), ink::to_string(planner),
-                oracle ? "  after oracle" : "", ms);
+    std::printf("scene %s  planner %s%s%s  (%.1f ms)\n", file.c_str(), ink::to_string(planner),
+                oracle ? "  after oracle" : "",
+                o.capture.empty() ? "" : ("  on capture " + o.capture).c_str(), ms);
     for (const auto& c : plan.circuits) {
       if (c.feasible)
         std::printf(
@@ -339,7 +361,7 @@ int plan(const PlanOptions& o) {
     }
     std::printf("  total reward %.3f  (weights %.2f / %.2f, mu %.2f)\n", plan.total_reward,
                 scene.reward.weight_a, scene.reward.weight_b, scene.reward.mu);
-    if (!oracle && !scene.task.oracle.empty())
+    if (!oracle && o.capture.empty() && !scene.task.oracle.empty())
       std::printf(
           "  the scene has an expert rearrangement (%zu steps): add --oracle to plan after it\n",
           scene.task.oracle.size());
@@ -361,6 +383,9 @@ Command add_plan(CLI::App& app) {
       "that makes a detour: the single moves that would fix it (remove an object to the\n"
       "waste zone, a ramp across a zone or an ink line), each checked by re-planning, with\n"
       "the total reward before and after (--json: blocked_by, cut, suggestions).\n"
+      "With --capture DIR: the circuits on the surface a camera measured (the capture fused on\n"
+      "the scene's workspace, its table level taken off; walls and covers from the measured\n"
+      "heights, the scene's electrodes, zones and ink), without the diagnosis.\n"
       "exit: 0 planned (an infeasible circuit is a result, shown with its reason), 1 a circuit\n"
       "      is infeasible and --require-feasible was given, 2 usage, 3 bad scene");
   c->add_option("FILE", o->file, "scene file")->required();
@@ -371,6 +396,14 @@ Command add_plan(CLI::App& app) {
   c->add_option("--png", o->png, "picture: heightmap colour-mapped, labels, A red, B blue")
       ->type_name("OUT.png");
   c->add_flag("--require-feasible", o->require_feasible, "exit 1 when a circuit is infeasible");
+  CLI::Option* capture =
+      c->add_option("--capture", o->capture,
+                    "plan on the surface a camera measured: a capture folder (frames, "
+                    "intrinsics, pose; docs/simulation.md), fused on the scene's workspace; the "
+                    "scene gives the electrodes, zones and ink")
+          ->type_name("DIR");
+  capture->excludes(c->get_option("--oracle"));
+  capture->excludes(c->get_option("--png"));
   return {c, [o] { return plan(*o); }};
 }
 

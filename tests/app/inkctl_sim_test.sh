@@ -15,6 +15,21 @@ for f in final_scene.json summary.json step_00/heightmap.png step_00/colormap.pn
 done
 file "$tmp/o/step_01/heightmap_raw.png" | grep -q "16-bit grayscale"; check "raw heights are 16-bit grey" 0 $?
 file "$tmp/o/step_01/heightmap.png" | grep -q "RGB"; check "heightmap picture is colour" 0 $?
+# Planning on what the cameras saw: before the step the obstacle on the power- electrode cuts
+# circuit B off; after it (moved to the waste zone) both circuits are drawable.
+"$INKCTL" plan "$SRC/scenes/remove-obstacle.json" --capture "$tmp/o/step_00/cameras" >"$tmp/out" 2>"$tmp/err"
+check "plan --capture before the step" 0 $?
+contains "capture named" "$tmp/out" "on capture $tmp/o/step_00/cameras"
+contains "B cut off on the captured surface" "$tmp/out" "circuit B: infeasible"
+"$INKCTL" plan "$SRC/scenes/remove-obstacle.json" --capture="$tmp/o/step_01/cameras" --json >"$tmp/out" 2>"$tmp/err"
+check "plan --capture after the step" 0 $?
+python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); assert all(c["feasible"] for c in j["circuits"]), j; assert j["capture"]' "$tmp/out"
+check "both circuits feasible on the captured surface after the step" 0 $?
+"$INKCTL" plan "$SRC/scenes/remove-obstacle.json" --capture "$tmp/o/step_01/cameras" --oracle >"$tmp/out" 2>"$tmp/err"
+check "plan --capture with --oracle" 2 $?
+contains "capture excludes oracle" "$tmp/err" "inkctl plan: --oracle: cannot be combined with --capture"
+"$INKCTL" plan "$SRC/scenes/remove-obstacle.json" --capture "$tmp/nope" >"$tmp/out" 2>"$tmp/err"
+check "plan --capture of a missing folder" 3 $?
 "$INKCTL" sim --help >"$tmp/out" 2>&1; check "sim --help" 0 $?
 contains "help names the raw heights" "$tmp/out" "heightmap_raw.png  16-bit grey heights in 0.1 mm"
 "$INKCTL" sim --scene "$SRC/scenes/remove-obstacle.json" --out "$tmp/oa" --with-arm >"$tmp/out" 2>"$tmp/err"; check "sim --with-arm" 0 $?
