@@ -1,6 +1,7 @@
 # Qt Widgets panels and views of the desktop app (DESIGN.md "The desktop app"). One class per
 # panel; they call core and hw for everything (no parsing, planning or G-code here).
 add_library(ink_widgets STATIC
+  job_runner.cpp
   scene_edit.cpp
   scene_document.cpp
   live_planner.cpp
@@ -30,5 +31,4 @@ target_include_directories(ink_widgets PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ink_widgets PUBLIC Qt6::Widgets Qt6::Gui Qt6::OpenGL Qt6::OpenGLWidgets
                                          Qt6::SerialPort ink_program ink_hw ink_sim ink_perception
                                          ink_planning ink_scene ink_terrain ink_util ink_learning
-                                         Qt6::Charts
-                                  PRIVATE Qt6::Concurrent)
+                                         Qt6::Charts)

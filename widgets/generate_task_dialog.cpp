@@ -22,10 +22,8 @@
 
 namespace ink::widgets {
 
-GenerateTaskDialog::GenerateTaskDialog(QWidget* parent)
-    : QDialog(parent), cancel_(std::make_shared<std::atomic<bool>>(false)) {
+GenerateTaskDialog::GenerateTaskDialog(QWidget* parent) : QDialog(parent) {
   setWindowTitle("Generate task scene");
-  pool_.setMaxThreadCount(1);
   auto* l = new QVBoxLayout(this);
   auto* form = new QFormLayout;
   task_ = new QComboBox(this);
@@ -92,9 +90,10 @@ GenerateTaskDialog::~GenerateTaskDialog() {
 }
 
 void GenerateTaskDialog::cancel() {
-  cancel_->store(true);
-  pool_.clear();
-  pool_.waitForDone();
+  // Drops what the running generation would still list, and waits for the scene it is
+  // writing.
+  jobs_.cancel();
+  jobs_.wait();
 }
 
 void GenerateTaskDialog::setInputs(const QString& task, int seed, int count,
@@ -106,7 +105,7 @@ void GenerateTaskDialog::setInputs(const QString& task, int seed, int count,
 }
 
 void GenerateTaskDialog::generate() {
-  if (running_) return;
+  if (jobs_.busy()) return;
   const std::string task = task_->currentText().toStdString();
   const int seed0 = seed_->value(), count = count_->value();
   const QString folder = folder_->text();
@@ -114,38 +113,34 @@ void GenerateTaskDialog::generate() {
     status_->setText("cannot create " + folder);
     return;
   }
-  running_ = true;
   go_->setEnabled(false);
   list_->clear();
   written_.clear();
   progress_->setRange(0, count);
   progress_->setValue(0);
-  cancel_->store(false);
-  auto stop = cancel_;
-  pool_.start([this, stop, task, seed0, count, folder] {
-    const ink::EpisodeScorer scorer = [](const ink::Scene& s,
-                                         const std::vector<ink::OracleAction>& a) {
-      return ink::run_episode(s, a, ink::PlannerKind::AnyAngle).total_reward;
-    };
-    for (int i = 0; i < count && !stop->load(); ++i) {
-      const int seed = seed0 + i;
-      QString line, path, error;
-      try {
-        const ink::GeneratedTask g = ink::generate_task(task, seed, scorer);
-        path = QString("%1/%2_%3.json").arg(folder, QString::fromStdString(task)).arg(seed);
-        ink::save_scene(g.scene, path.toStdString());
-        line = QString("%1 seed %2: reward %3 -> %4 (%5 attempts)")
-                   .arg(QString::fromStdString(task))
-                   .arg(seed)
-                   .arg(g.reward_before, 0, 'f', 3)
-                   .arg(g.reward_after, 0, 'f', 3)
-                   .arg(g.attempts);
-      } catch (const std::exception& e) {
-        error = QString("seed %1: %2").arg(seed).arg(e.what());
-      }
-      QMetaObject::invokeMethod(
-          this,
-          [this, line, path, error, i] {
+  jobs_.submit(
+      [this, task, seed0, count, folder](const JobContext& job) {
+        const ink::EpisodeScorer scorer = [](const ink::Scene& s,
+                                             const std::vector<ink::OracleAction>& a) {
+          return ink::run_episode(s, a, ink::PlannerKind::AnyAngle).total_reward;
+        };
+        for (int i = 0; i < count && !job.cancelled(); ++i) {
+          const int seed = seed0 + i;
+          QString line, path, error;
+          try {
+            const ink::GeneratedTask g = ink::generate_task(task, seed, scorer);
+            path = QString("%1/%2_%3.json").arg(folder, QString::fromStdString(task)).arg(seed);
+            ink::save_scene(g.scene, path.toStdString());
+            line = QString("%1 seed %2: reward %3 -> %4 (%5 attempts)")
+                       .arg(QString::fromStdString(task))
+                       .arg(seed)
+                       .arg(g.reward_before, 0, 'f', 3)
+                       .arg(g.reward_after, 0, 'f', 3)
+                       .arg(g.attempts);
+          } catch (const std::exception& e) {
+            error = QString("seed %1: %2").arg(seed).arg(e.what());
+          }
+          job.post([this, line, path, error, i] {
             if (!path.isEmpty()) {
               written_ << path;
               list_->addItem(line);
@@ -155,30 +150,25 @@ void GenerateTaskDialog::generate() {
               written_ << QString();
             }
             progress_->setValue(i + 1);
-          },
-          Qt::QueuedConnection);
-    }
-    QMetaObject::invokeMethod(
-        this,
-        [this, count] {
-          running_ = false;
-          go_->setEnabled(true);
-          status_->setText(QString("%1 of %2 generated in %3")
-                               .arg(written_.count(QString())
-                                        ? written_.size() - written_.count(QString())
-                                        : written_.size())
-                               .arg(count)
-                               .arg(folder_->text()));
-          if (count == 1 && !written_.isEmpty() && !written_.front().isEmpty()) {
-            chosen_ = written_.front();
-            emit finished();
-            accept();
-            return;
-          }
+          });
+        }
+      },
+      [this, count] {
+        go_->setEnabled(true);
+        status_->setText(QString("%1 of %2 generated in %3")
+                             .arg(written_.count(QString())
+                                      ? written_.size() - written_.count(QString())
+                                      : written_.size())
+                             .arg(count)
+                             .arg(folder_->text()));
+        if (count == 1 && !written_.isEmpty() && !written_.front().isEmpty()) {
+          chosen_ = written_.front();
           emit finished();
-        },
-        Qt::QueuedConnection);
-  });
+          accept();
+          return;
+        }
+        emit finished();
+      });
 }
 
 }  // namespace ink::widgets

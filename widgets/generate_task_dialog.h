@@ -4,9 +4,8 @@
 // opened; count > 1 writes TASK_SEED.json files into a chosen folder and lists them to pick.
 
 #include <QDialog>
-#include <QThreadPool>
-#include <atomic>
-#include <memory>
+
+#include "widgets/job_runner.h"
 
 class QComboBox;
 class QSpinBox;
@@ -47,11 +46,9 @@ class GenerateTaskDialog : public QDialog {
   QProgressBar* progress_ = nullptr;
   QPushButton* go_ = nullptr;
   QPushButton* open_ = nullptr;
-  QThreadPool pool_;
-  std::shared_ptr<std::atomic<bool>> cancel_;
   QStringList written_;
   QString chosen_;
-  bool running_ = false;
+  JobRunner jobs_;  ///< the generation
 };
 
 }  // namespace ink::widgets

@@ -214,8 +214,7 @@ void HeightmapCanvas::leaveEvent(QEvent*) {
 }
 
 HeightmapView::HeightmapView(SceneDocument* doc, LivePlanner* planner, QWidget* parent)
-    : QWidget(parent), doc_(doc), planner_(planner), alive_(std::make_shared<bool>(true)) {
-  pool_.setMaxThreadCount(1);
+    : QWidget(parent), doc_(doc), planner_(planner) {
   auto* l = new QVBoxLayout(this);
   l->setContentsMargins(4, 4, 4, 4);
   auto* bar = new QHBoxLayout;
@@ -296,15 +295,18 @@ HeightmapView::HeightmapView(SceneDocument* doc, LivePlanner* planner, QWidget* 
   coalesce_.setSingleShot(true);
   coalesce_.setInterval(30);
   connect(&coalesce_, &QTimer::timeout, this, &HeightmapView::refreshNow);
+  connect(&jobs_, &JobRunner::failed, this, [this](const QString& error) {
+    observing_ = false;
+    setSourceStatus("observation failed: " + error);
+    showCameras();
+    render();
+    emit observationReady();
+  });
   refreshNow();
   showCameras();
 }
 
-HeightmapView::~HeightmapView() {
-  *alive_ = false;
-  pool_.clear();
-  pool_.waitForDone();
-}
+HeightmapView::~HeightmapView() = default;  // jobs_ drops a running observation and waits
 
 void HeightmapView::setSource(Source s) {
   if (source_->currentIndex() != int(s)) source_->setCurrentIndex(int(s));
@@ -365,47 +367,30 @@ void HeightmapView::observe() {
   if (s != Source::Fused && s != Source::FusedNoisy) return;
   const ink::Scene scene = doc_->scene();
   const bool noisy = s == Source::FusedNoisy;
-  const quint64 n = ++observeRequest_;
   observing_ = true;
   setSourceStatus("rendering the three cameras\u2026");
-  auto alive = alive_;
-  pool_.clear();
-  pool_.start([this, alive, scene, noisy, n] {
-    ink::Observation obs;
-    QString error;
-    try {
-      ink::DepthNoise noise;
-      if (noisy) noise = {0.0002, 0.0008};
-      ink::Observer observer(ink::default_rig_cameras(), scene.workspace, noise);
-      obs = observer.observe(scene, 0);
-    } catch (const std::exception& e) {
-      error = QString::fromStdString(e.what());
-    }
-    if (!*alive) return;
-    QMetaObject::invokeMethod(
-        this,
-        [this, obs = std::move(obs), error, n]() mutable {
-          if (n != observeRequest_) return;
-          observing_ = false;
-          if (!error.isEmpty()) {
-            setSourceStatus("observation failed: " + error);
-          } else {
-            fused_ = std::move(obs.heightmap);
-            images_ = std::move(obs.images);
-            cameraNames_.clear();
-            for (const auto& c : ink::default_rig_cameras())
-              cameraNames_.push_back(QString::fromStdString(c.name()));
-            setSourceStatus(QString("fused from %1 cameras, %2 pixels hole-filled, %3 empty")
-                                .arg(images_.size())
-                                .arg(fused_->filled)
-                                .arg(fused_->empty));
-          }
-          showCameras();
-          render();
-          emit observationReady();
-        },
-        Qt::QueuedConnection);
-  });
+  jobs_.submit(
+      [scene, noisy](const JobContext&) {
+        ink::DepthNoise noise;
+        if (noisy) noise = {0.0002, 0.0008};
+        ink::Observer observer(ink::default_rig_cameras(), scene.workspace, noise);
+        return observer.observe(scene, 0);
+      },
+      [this](ink::Observation obs) {
+        observing_ = false;
+        fused_ = std::move(obs.heightmap);
+        images_ = std::move(obs.images);
+        cameraNames_.clear();
+        for (const auto& c : ink::default_rig_cameras())
+          cameraNames_.push_back(QString::fromStdString(c.name()));
+        setSourceStatus(QString("fused from %1 cameras, %2 pixels hole-filled, %3 empty")
+                            .arg(images_.size())
+                            .arg(fused_->filled)
+                            .arg(fused_->empty));
+        showCameras();
+        render();
+        emit observationReady();
+      });
 }
 
 QString HeightmapView::readout(int col, int row) const {

@@ -8,7 +8,6 @@
 
 #include <QImage>
 #include <QPointer>
-#include <QThreadPool>
 #include <QTimer>
 #include <QWidget>
 #include <memory>
@@ -17,6 +16,7 @@
 #include "core/perception/heightmap_fusion.h"
 #include "core/perception/rgbd_image.h"
 #include "core/terrain/terrain.h"
+#include "widgets/job_runner.h"
 #include "widgets/live_planner.h"
 #include "widgets/scene_document.h"
 
@@ -127,9 +127,7 @@ class HeightmapView : public QWidget {
   std::vector<QString> cameraNames_;
   QString captureDir_;
   bool observing_ = false;
-  quint64 observeRequest_ = 0;
-  std::shared_ptr<bool> alive_;
-  QThreadPool pool_;
+  JobRunner jobs_{JobRunner::Mode::NewestWins};  ///< observations (the newest request wins)
 };
 
 }  // namespace ink::widgets

@@ -1,7 +1,6 @@
 #include "widgets/live_planner.h"
 
 #include <QElapsedTimer>
-#include <QMetaObject>
 #include <exception>
 
 #ifdef __linux__
@@ -14,49 +13,59 @@ namespace ink::widgets {
 
 LivePlanner::LivePlanner(QObject* parent) : QObject(parent) {
   qRegisterMetaType<ink::widgets::PlanOutcome>();
-  worker_ = std::thread([this] { loop(); });
 }
 
-LivePlanner::~LivePlanner() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    quit_ = true;
-    if (running_) running_->cancel();
-  }
-  wake_.notify_all();
-  worker_.join();
-}
+LivePlanner::~LivePlanner() = default;
 
 quint64 LivePlanner::request(const ink::Scene& scene, quint64 revision, ink::PlannerKind planner,
                              bool afterOracle) {
-  auto job = std::make_unique<Job>();
-  job->scene = scene;
-  job->revision = revision;
-  job->planner = planner;
-  job->afterOracle = afterOracle;
-  quint64 n;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    n = job->request = ++lastRequest_;
-    if (pending_) ++cancelled_;
-    pending_ = std::move(job);
-    if (running_ && !running_->cancelled()) {
-      running_->cancel();
-      ++cancelled_;
-    }
-  }
-  wake_.notify_one();
+  const quint64 n = ++lastRequest_;
+  // Newest wins: this request cancels the running job and replaces a queued one.
+  jobs_.submit(
+      [this, n, scene, revision, planner, afterOracle](const JobContext& job) {
+#ifdef __linux__
+        // Planning yields to the GUI thread when they share a core (nice +5 for the runner's
+        // thread only; it keeps the value for its life).
+        thread_local bool niced = false;
+        if (!niced)
+          niced = setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 5) == 0;
+#endif
+        job.post([this, n] { emit started(n); });
+        PlanOutcome o;
+        o.request = n;
+        o.revision = revision;
+        o.planner = planner;
+        o.afterOracle = afterOracle;
+        QElapsedTimer t;
+        t.start();
+        try {
+          if (afterOracle) {
+            ink::EpisodeOutcome e =
+                ink::run_episode(scene, scene.task.oracle, planner, &job.token());
+            o.plan.planner = planner;
+            o.plan.circuits[0] = e.circuits[0];
+            o.plan.circuits[1] = e.circuits[1];
+            o.plan.total_reward = e.total_reward;
+            o.finalScene = std::move(e.final_scene);
+          } else {
+            o.plan = ink::plan_scene(scene, planner, &job.token());
+            o.diagnosis = ink::diagnose_scene(scene, o.plan, planner, {}, &job.token());
+          }
+          o.planned = true;
+        } catch (const std::exception& e) {
+          o.error = QString::fromStdString(e.what());
+        }
+        o.milliseconds = t.nsecsElapsed() / 1e6;
+        return o;
+      },
+      [this](const PlanOutcome& o) { deliver(o); });
   return n;
 }
 
 quint64 LivePlanner::reject(quint64 revision, const QString& reason) {
+  jobs_.cancel();
   PlanOutcome o;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    o.request = ++lastRequest_;
-    pending_.reset();
-    if (running_) running_->cancel();
-  }
+  o.request = ++lastRequest_;
   o.revision = revision;
   o.error = reason;
   deliver(o);
@@ -98,75 +107,8 @@ void LivePlanner::replan() {
   request(doc_->scene(), doc_->revision(), planner_, afterOracle_);
 }
 
-bool LivePlanner::busy() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return pending_ != nullptr || runningJob_;
-}
-
-quint64 LivePlanner::cancelledJobs() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return cancelled_;
-}
-
-void LivePlanner::loop() {
-#ifdef __linux__
-  // Planning yields to the GUI thread when they share a core (nice +5 for this thread only).
-  setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 5);
-#endif
-  for (;;) {
-    std::unique_ptr<Job> job;
-    std::shared_ptr<ink::CancelToken> token = std::make_shared<ink::CancelToken>();
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [this] { return quit_ || pending_ != nullptr; });
-      if (quit_) return;
-      job = std::move(pending_);
-      running_ = token;
-      runningJob_ = true;
-    }
-    QMetaObject::invokeMethod(
-        this, [this, n = job->request] { emit started(n); }, Qt::QueuedConnection);
-    PlanOutcome o;
-    o.request = job->request;
-    o.revision = job->revision;
-    o.planner = job->planner;
-    o.afterOracle = job->afterOracle;
-    QElapsedTimer t;
-    t.start();
-    try {
-      if (job->afterOracle) {
-        ink::EpisodeOutcome e =
-            ink::run_episode(job->scene, job->scene.task.oracle, job->planner, token.get());
-        o.plan.planner = job->planner;
-        o.plan.circuits[0] = e.circuits[0];
-        o.plan.circuits[1] = e.circuits[1];
-        o.plan.total_reward = e.total_reward;
-        o.finalScene = std::move(e.final_scene);
-      } else {
-        o.plan = ink::plan_scene(job->scene, job->planner, token.get());
-        o.diagnosis = ink::diagnose_scene(job->scene, o.plan, job->planner, {}, token.get());
-      }
-      o.planned = true;
-    } catch (const std::exception& e) {
-      o.error = QString::fromStdString(e.what());
-    }
-    o.milliseconds = t.nsecsElapsed() / 1e6;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      running_.reset();
-      runningJob_ = false;
-      if (token->cancelled()) continue;  // a newer request replaced it: drop
-    }
-    QMetaObject::invokeMethod(
-        this, [this, o = std::move(o)] { deliver(o); }, Qt::QueuedConnection);
-  }
-}
-
 void LivePlanner::deliver(const PlanOutcome& outcome) {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (outcome.request != lastRequest_) return;  // stale
-  }
+  if (outcome.request != lastRequest_) return;  // stale (the runner drops those already)
   latest_ = outcome;
   emit planned(latest_);
 }
@@ -211,7 +153,8 @@ QString plan_problems(const PlanOutcome& o) {
       for (const auto& b : d.blocked_by) items << QString::fromStdString(b.text());
       why = QString(" \u2014 cut by %1").arg(items.join(", "));
       if (d.has_cut)
-        why += QString(" at (%1, %2) mm").arg(d.cut.x * 1e3, 0, 'f', 0).arg(d.cut.y * 1e3, 0, 'f', 0);
+        why +=
+            QString(" at (%1, %2) mm").arg(d.cut.x * 1e3, 0, 'f', 0).arg(d.cut.y * 1e3, 0, 'f', 0);
     }
     if (!cp.feasible && !d.suggestions.empty()) {
       const ink::Suggestion& s = d.suggestions[0];

@@ -1,22 +1,18 @@
 #pragma once
-// Live re-planning of both circuits off the GUI thread. Each request cancels the running job
-// through its CancelToken; only the newest request's result is delivered (stale ones dropped).
-// The planning itself is core's plan_scene / run_episode.
+// Live re-planning of both circuits off the GUI thread (a newest-wins JobRunner). Each request
+// cancels the running job through its CancelToken; only the newest request's result is
+// delivered (stale ones dropped). The planning itself is core's plan_scene / run_episode.
 
 #include <QObject>
 #include <QPointer>
 #include <QString>
-#include <condition_variable>
-#include <memory>
-#include <mutex>
-#include <thread>
-
 #include <array>
 
 #include "core/planning/circuit_planner.h"
 #include "core/planning/diagnosis.h"
 #include "core/planning/episode.h"
 #include "core/util/progress.h"
+#include "widgets/job_runner.h"
 #include "widgets/scene_document.h"
 
 namespace ink::widgets {
@@ -28,8 +24,8 @@ struct PlanOutcome {
   bool planned = false;      ///< false: the scene was invalid or planning failed (see error)
   bool afterOracle = false;  ///< circuits of the paper's episode after the oracle's moves
   ink::PlannerKind planner = ink::PlannerKind::AnyAngle;
-  ink::ScenePlan plan;      ///< circuits and total reward
-  ink::Scene finalScene;    ///< afterOracle: the scene after the moves (with both circuits as ink)
+  ink::ScenePlan plan;    ///< circuits and total reward
+  ink::Scene finalScene;  ///< afterOracle: the scene after the moves (with both circuits as ink)
   /// Why a circuit is infeasible or detours, and the single moves that fix it (planned as it
   /// is, not after the oracle).
   std::array<ink::CircuitDiagnosis, 2> diagnosis;
@@ -41,7 +37,7 @@ class LivePlanner : public QObject {
   Q_OBJECT
  public:
   explicit LivePlanner(QObject* parent = nullptr);
-  /// Cancels the running job and joins the worker.
+  /// Cancels the running job and waits for it.
   ~LivePlanner() override;
 
   /// Plans `scene` (document revision `revision`): as it is, or after its oracle's moves by the
@@ -65,9 +61,9 @@ class LivePlanner : public QObject {
   /// The last delivered outcome.
   const PlanOutcome& latest() const { return latest_; }
   /// True while a job is queued or running.
-  bool busy() const;
+  bool busy() const { return jobs_.busy(); }
   /// Jobs cancelled so far (for the benchmark and the log).
-  quint64 cancelledJobs() const;
+  quint64 cancelledJobs() const { return jobs_.dropped(); }
 
  signals:
   /// The newest request's outcome (queued to the GUI thread).
@@ -76,29 +72,15 @@ class LivePlanner : public QObject {
   void started(quint64 request);
 
  private:
-  struct Job {
-    quint64 request = 0, revision = 0;
-    ink::Scene scene;
-    ink::PlannerKind planner = ink::PlannerKind::AnyAngle;
-    bool afterOracle = false;
-  };
-  void loop();
   void deliver(const PlanOutcome& outcome);
 
   QPointer<SceneDocument> doc_;
   QMetaObject::Connection docConnection_;
   ink::PlannerKind planner_ = ink::PlannerKind::AnyAngle;
   bool afterOracle_ = false;
-  mutable std::mutex mutex_;
-  std::condition_variable wake_;
-  std::unique_ptr<Job> pending_;
-  std::shared_ptr<ink::CancelToken> running_;
-  bool runningJob_ = false;
-  bool quit_ = false;
   quint64 lastRequest_ = 0;
-  quint64 cancelled_ = 0;
   PlanOutcome latest_;
-  std::thread worker_;
+  JobRunner jobs_{JobRunner::Mode::NewestWins};
 };
 
 }  // namespace ink::widgets

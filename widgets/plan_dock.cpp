@@ -14,7 +14,6 @@
 #include <QTabWidget>
 #include <QTreeWidget>
 #include <QVBoxLayout>
-#include <QtConcurrent/QtConcurrentRun>
 #include <cmath>
 
 #include "core/program/plan_io.h"
@@ -27,7 +26,6 @@ namespace ink::widgets {
 
 /// What the worker hands back.
 struct PlanDock::Built {
-  int generation = 0;
   ink::PlanBuildResult result;
   ink::PlanSummary summary;
   QString error;  ///< an action list that grasps nothing
@@ -132,15 +130,18 @@ PlanDock::PlanDock(QWidget* parent) : QDockWidget(tr("Plan"), parent) {
   v->addWidget(tabs_, 1);
   setWidget(scroll_body(body, this));
 
-  watcher_ = new QFutureWatcher<std::shared_ptr<Built>>(this);
-  connect(watcher_, &QFutureWatcherBase::finished, this, &PlanDock::showBuilt);
+  connect(&jobs_, &JobRunner::busyChanged, this, [this](bool busy) {
+    make_button_->setText(busy ? tr("Planning...") : make_action_->text());
+  });
+  connect(&jobs_, &JobRunner::failed, this, [this](const QString& error) {
+    const QString text = tr("Make plan: %1").arg(error);
+    emit message(text);
+    emit planningFinished(false, text);
+  });
   refresh();
 }
 
-PlanDock::~PlanDock() {
-  if (cancel_) cancel_->cancel();
-  watcher_->waitForFinished();  // the job holds only copies; this just avoids a stray thread
-}
+PlanDock::~PlanDock() = default;  // jobs_ cancels the running build and waits for it
 
 void PlanDock::setScene(const ink::Scene& scene) {
   scene_ = scene;
@@ -181,8 +182,7 @@ void PlanDock::setRig(ink::RigProfile rig) {
 }
 
 void PlanDock::setPlan(const ink::DrawingPlan& plan, const QString& path) {
-  if (cancel_) cancel_->cancel();
-  ++generation_;
+  jobs_.cancel();  // a running build's result would replace this plan
   plan_ = plan;
   has_plan_ = true;
   path_ = path;
@@ -197,7 +197,7 @@ void PlanDock::setPlan(const ink::DrawingPlan& plan, const QString& path) {
 }
 
 bool PlanDock::busy() const {
-  return watcher_->isRunning();
+  return jobs_.busy();
 }
 
 void PlanDock::makePlan() {
@@ -205,50 +205,38 @@ void PlanDock::makePlan() {
     emit message(tr("Make plan: no scene"));
     return;
   }
-  if (cancel_) cancel_->cancel();  // the newest request wins
-  cancel_ = std::make_shared<ink::CancelToken>();
-  const int gen = ++generation_;
   const ink::Scene scene = scene_;
   const std::vector<ink::Action> actions = actions_;
   const ink::PlanBuilderOptions options = options_;
   ink::ProgramOptions po;
   po.rig = rig_;
-  std::shared_ptr<ink::CancelToken> cancel = cancel_;
-  if (watcher_->isRunning()) {
-    // The old job sees its token and returns soon; its result is dropped (older generation).
-    disconnect(watcher_, nullptr, this, nullptr);
-    watcher_->deleteLater();
-    watcher_ = new QFutureWatcher<std::shared_ptr<Built>>(this);
-    connect(watcher_, &QFutureWatcherBase::finished, this, &PlanDock::showBuilt);
-  }
-  watcher_->setFuture(QtConcurrent::run([=]() {
-    auto b = std::make_shared<Built>();
-    b->generation = gen;
-    std::vector<ink::OracleAction> moves = scene.task.oracle;
-    if (!actions.empty()) {
-      try {
-        moves = ink::moves_from_actions(scene, actions);
-      } catch (const ink::Error& e) {
-        b->error = QString::fromStdString(e.field() + ": " + e.reason());
-        b->result.status = ink::PlanBuildStatus::BadAction;
+  // The newest request wins: a running build sees its token and returns soon, its result
+  // dropped.
+  jobs_.submit(
+      [scene, actions, options, po](const JobContext& job) {
+        Built b;
+        std::vector<ink::OracleAction> moves = scene.task.oracle;
+        if (!actions.empty()) {
+          try {
+            moves = ink::moves_from_actions(scene, actions);
+          } catch (const ink::Error& e) {
+            b.error = QString::fromStdString(e.field() + ": " + e.reason());
+            b.result.status = ink::PlanBuildStatus::BadAction;
+            return b;
+          }
+        }
+        b.result = ink::build_plan(scene, moves, options, &job.token());
+        if (b.result.status == ink::PlanBuildStatus::Ok ||
+            b.result.status == ink::PlanBuildStatus::NoCircuit)
+          b.summary = ink::summarize_plan(b.result.plan, po);
         return b;
-      }
-    }
-    b->result = ink::build_plan(scene, moves, options, cancel.get());
-    if (b->result.status == ink::PlanBuildStatus::Ok ||
-        b->result.status == ink::PlanBuildStatus::NoCircuit)
-      b->summary = ink::summarize_plan(b->result.plan, po);
-    return b;
-  }));
-  make_button_->setText(tr("Planning..."));
+      },
+      [this](const Built& b) { showBuilt(b); });
   emit message(tr("Planning the scene..."));
 }
 
-void PlanDock::showBuilt() {
-  if (sender() != watcher_) return;
-  const std::shared_ptr<Built> b = watcher_->result();
-  make_button_->setText(make_action_->text());
-  if (!b || b->generation != generation_) return;  // a stale result
+void PlanDock::showBuilt(const Built& built) {
+  const Built* b = &built;
   const ink::PlanBuildStatus st = b->result.status;
   if (st != ink::PlanBuildStatus::Ok && st != ink::PlanBuildStatus::NoCircuit) {
     QString why = b->error;

@@ -8,12 +8,12 @@
 // is the only road from a plan to a device: planForSendChanged() feeds the hardware dock.
 
 #include <QDockWidget>
-#include <QFutureWatcher>
 #include <memory>
 #include <vector>
 
 #include "core/program/drawing_plan.h"
 #include "core/program/plan_builder.h"
+#include "widgets/job_runner.h"
 
 class QAction;
 class QLabel;
@@ -95,7 +95,7 @@ class PlanDock : public QDockWidget {
 
  private:
   struct Built;
-  void showBuilt();
+  void showBuilt(const Built& b);
   void refresh();
   void updateApproval();
   void emitSendState();
@@ -113,9 +113,7 @@ class PlanDock : public QDockWidget {
   std::string plan_scene_text_;  ///< serialize_scene(plan_.scene), compared on every change
   QStringList notes_;            ///< the builder's messages
   ink::PlanSummary summary_;
-  std::shared_ptr<ink::CancelToken> cancel_;
-  QFutureWatcher<std::shared_ptr<Built>>* watcher_ = nullptr;
-  int generation_ = 0;
+  JobRunner jobs_{JobRunner::Mode::NewestWins};  ///< "Make plan"
 
   QAction* make_action_ = nullptr;
   QAction* approve_action_ = nullptr;

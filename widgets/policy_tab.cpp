@@ -29,7 +29,7 @@
 
 namespace ink::widgets {
 
-/// The worker's state: only touched on the pool's single thread.
+/// The worker's state: only touched on the runner's single thread.
 struct PolicyTab::Worker {
   std::unique_ptr<ink::Environment> env;  ///< renders and fuses the document's scene
 };
@@ -52,14 +52,7 @@ bool same(ink::Pixel a, ink::Pixel b) {
 }  // namespace
 
 PolicyTab::PolicyTab(SceneDocument* doc, SimulationPanel* sim, QWidget* parent)
-    : QWidget(parent),
-      doc_(doc),
-      sim_(sim),
-      worker_(std::make_shared<Worker>()),
-      alive_(std::make_shared<bool>(true)),
-      latest_(std::make_shared<std::array<std::atomic<quint64>, kKinds>>()) {
-  pool_.setMaxThreadCount(1);
-  for (auto& g : *latest_) g = 0;
+    : QWidget(parent), doc_(doc), sim_(sim), worker_(std::make_shared<Worker>()) {
   auto* l = new QVBoxLayout(this);
   l->setContentsMargins(4, 4, 4, 4);
 
@@ -194,50 +187,31 @@ PolicyTab::PolicyTab(SceneDocument* doc, SimulationPanel* sim, QWidget* parent)
   if (sim_)  // after the agent's own connection: it has counted the step by then
     connect(sim_, &SimulationPanel::observed, this,
             [this](const ink::FusedHeightmap&, int step) { simulationObserved(step); });
+  connect(&jobs_, &JobRunner::busyChanged, this, &PolicyTab::updateButtons);
+  connect(&jobs_, &JobRunner::failed, this, [this](const QString& m) { setStatus(m, true); });
   rebuildRecent();
   setStatus("Load a checkpoint (a .inkckpt file written by inkctl train or the Training dock).");
   setShown(nullptr);
 }
 
-PolicyTab::~PolicyTab() {
-  *alive_ = false;
-  pool_.clear();
-  pool_.waitForDone();
-}
+PolicyTab::~PolicyTab() = default;  // jobs_ drops what runs and waits for it
 
 // ---- jobs -------------------------------------------------------------------------------
 
 void PolicyTab::submit(Kind kind, std::function<Apply()> work) {
-  const quint64 gen = ++gen_[kind];
-  (*latest_)[kind] = gen;
-  ++pending_;
+  // A queued older request of this kind is skipped, a running one's result dropped; an
+  // exception's message goes to the status line (jobs_.failed).
+  jobs_.submit(
+      kind, [work = std::move(work)](const JobContext&) { return work(); },
+      [this](const Apply& apply) {
+        if (apply) apply();
+        updateButtons();
+      });
   updateButtons();
-  auto latest = latest_;
-  auto alive = alive_;
-  pool_.start([this, kind, gen, work, latest, alive] {
-    Apply apply;
-    if ((*latest)[kind] == gen) {  // skipped when a newer request of its kind came meanwhile
-      try {
-        apply = work();
-      } catch (const std::exception& e) {
-        const QString m = QString::fromStdString(e.what());
-        apply = [this, m] { setStatus(m, true); };
-      }
-    }
-    if (!*alive) return;
-    QMetaObject::invokeMethod(
-        this,
-        [this, kind, gen, apply] {
-          --pending_;
-          if (apply && gen == gen_[kind]) apply();
-          updateButtons();
-        },
-        Qt::QueuedConnection);
-  });
 }
 
 void PolicyTab::invalidate(Kind kind) {
-  (*latest_)[kind] = ++gen_[kind];
+  jobs_.cancel(kind);
 }
 
 void PolicyTab::loadCheckpoint(const QString& path) {
@@ -568,7 +542,7 @@ void PolicyTab::setStatus(const QString& text, bool error) {
 
 void PolicyTab::updateButtons() {
   const bool simBusy = sim_ && sim_->busy();
-  busyBar_->setVisible(pending_ > 0 || agent_->active());
+  busyBar_->setVisible(jobs_.busy() || agent_->active());
   const bool canStep = sim_ && policy_ && !simBusy && !agent_->active();
   step_->setEnabled(canStep);
   run_->setEnabled(canStep);

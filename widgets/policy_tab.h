@@ -8,20 +8,19 @@
 // pixel) as small multiples and one large view, the gripper footprint at pick and place, the
 // query crop, and the values under the cursor. Step / Run episode execute the policy's action in
 // the Simulation tab's environment; "Use as plan" hands the actions to the Plan dock. All work
-// runs on one worker thread; a newer request supersedes an older one.
+// runs on one worker thread (a newest-wins JobRunner): a newer request of a kind (load, observe,
+// infer, pick) supersedes an older one of that kind.
 
 #include <QPointer>
-#include <QThreadPool>
 #include <QTimer>
 #include <QWidget>
-#include <array>
-#include <atomic>
 #include <memory>
 #include <optional>
 #include <vector>
 
 #include "core/learning/heatmap_image.h"
 #include "core/learning/trainer.h"
+#include "widgets/job_runner.h"
 #include "widgets/scene_document.h"
 
 class QComboBox;
@@ -71,7 +70,7 @@ class PolicyTab : public QWidget {
   const ink::FusedHeightmap* observation() const { return obs_.get(); }
 
   /// True while a job (load, observation, inference) is pending.
-  bool busy() const { return pending_ > 0; }
+  bool busy() const { return jobs_.busy(); }
   /// Policy::act on the observation (null until inferred).
   const ink::PolicyOutput* decision() const { return decision_.get(); }
   /// What is shown: the decision, or the place heatmaps for a chosen pick.
@@ -127,7 +126,7 @@ class PolicyTab : public QWidget {
   void message(const QString& text);
 
  private:
-  enum Kind { Load, Observe, Infer, Pick, kKinds };
+  enum Kind { Load, Observe, Infer, Pick };
   struct Worker;
   using Apply = std::function<void()>;
   void submit(Kind kind, std::function<Apply()> work);
@@ -148,11 +147,7 @@ class PolicyTab : public QWidget {
   QPointer<SceneDocument> doc_;
   QPointer<SimulationPanel> sim_;
   std::shared_ptr<Worker> worker_;
-  std::shared_ptr<bool> alive_;
-  std::shared_ptr<std::array<std::atomic<quint64>, kKinds>> latest_;
-  std::array<quint64, kKinds> gen_{};
-  int pending_ = 0;
-  QThreadPool pool_;
+  JobRunner jobs_{JobRunner::Mode::NewestWins};  ///< newest wins per Kind
   QTimer debounce_;
   bool dirty_ = true;
 

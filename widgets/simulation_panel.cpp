@@ -20,9 +20,21 @@
 
 namespace ink::widgets {
 
-/// The worker's state: only touched on the pool's single thread.
+/// The worker's state: only touched on the runner's single thread.
 struct SimulationPanel::Session {
   std::unique_ptr<ink::Environment> env;
+};
+
+/// What a Reset, Step or Run all was started with (the same for each of its steps).
+struct SimulationPanel::Run {
+  ink::Scene scene;
+  ink::PlannerKind planner = ink::PlannerKind::AnyAngle;
+  bool noisy = false;
+  std::uint64_t seed = 0;
+  std::vector<ink::Action> actions;
+  bool fromFile = false;
+  bool all = false;
+  std::optional<ink::Action> external;
 };
 
 /// What a job reports back to the GUI thread.
@@ -62,11 +74,7 @@ QString pose(const ink::Pose2& p) {
 }  // namespace
 
 SimulationPanel::SimulationPanel(SceneDocument* doc, QWidget* parent)
-    : QWidget(parent),
-      doc_(doc),
-      session_(std::make_shared<Session>()),
-      stop_(std::make_shared<std::atomic<bool>>(false)) {
-  pool_.setMaxThreadCount(1);
+    : QWidget(parent), doc_(doc), session_(std::make_shared<Session>()) {
   auto* l = new QVBoxLayout(this);
   auto* bar = new QHBoxLayout;
   reset_ = new QPushButton("Reset", this);
@@ -147,11 +155,7 @@ SimulationPanel::SimulationPanel(SceneDocument* doc, QWidget* parent)
   updateButtons();
 }
 
-SimulationPanel::~SimulationPanel() {
-  stop_->store(true);
-  pool_.clear();
-  pool_.waitForDone();
-}
+SimulationPanel::~SimulationPanel() = default;  // jobs_ drops a running step and waits for it
 
 bool SimulationPanel::loadActions(const QString& path) {
   try {
@@ -195,7 +199,7 @@ void SimulationPanel::runAll() {
 }
 
 void SimulationPanel::stop() {
-  stop_->store(true);
+  stopping_ = true;
   status_->setText(status_->text() + " \u2014 stopping after this step");
 }
 
@@ -219,7 +223,7 @@ void SimulationPanel::submit(bool reset, bool all, const std::optional<ink::Acti
     return;
   }
   busy_ = true;
-  stop_->store(false);
+  stopping_ = false;
   updateButtons();
   if (reset) {
     table_->setRowCount(0);
@@ -228,83 +232,83 @@ void SimulationPanel::submit(bool reset, bool all, const std::optional<ink::Acti
   } else {
     status_->setText(QString("step %1 running\u2026").arg(steps_ + 1));
   }
-  const ink::Scene scene = doc_->scene();
-  const auto planner = static_cast<ink::PlannerKind>(planner_->currentData().toInt());
-  const bool noisy = noise_->isChecked();
-  const std::uint64_t seed = seed_->value();
-  const std::vector<ink::Action> actions = actions_;
-  const bool fromFile = fromFile_;
+  auto run = std::make_shared<Run>();
+  run->scene = doc_->scene();
+  run->planner = static_cast<ink::PlannerKind>(planner_->currentData().toInt());
+  run->noisy = noise_->isChecked();
+  run->seed = seed_->value();
+  run->actions = actions_;
+  run->fromFile = fromFile_;
+  run->all = all;
+  run->external = external;
+  runStep(run, reset);
+}
+
+void SimulationPanel::runStep(std::shared_ptr<const Run> run, bool first) {
   auto session = session_;
-  auto stop = stop_;
-  pool_.start([this, session, stop, scene, planner, noisy, seed, actions, fromFile, reset, all,
-               external] {
-    bool first = reset;
-    for (;;) {
-      Result r;
-      try {
-        if (first) {
-          ink::EnvironmentOptions opt;
-          opt.planner = planner;
-          if (noisy) opt.depth_noise = {0.0002, 0.0008};
-          session->env = std::make_unique<ink::Environment>(opt);
-          const ink::Observation o = session->env->reset(scene, seed);
-          r.reset = true;
-          r.info.drawn = session->env->drawn_at_reset();  // inverted, one step: circuit A
-          r.colormap = colormapImage(o.heightmap);
-          r.observation = std::make_shared<const ink::FusedHeightmap>(o.heightmap);
-        } else if (session->env) {
-          auto& env = *session->env;
-          const int k = env.steps_taken();
-          bool have = false;
-          if (external) {
-            have = true;
-            r.action = *external;
-          } else if (fromFile) {
-            have = k < static_cast<int>(actions.size());
-            if (have) r.action = actions[k];
-          } else {
-            have = env.oracle_action(&r.action);
-          }
-          if (!have) {
-            r.error =
-                fromFile ? "the action list has no action left" : "the oracle has no step left";
-          } else {
-            const ink::StepResult s = env.step(r.action);
-            r.stepped = true;
-            r.info = s.info;
-            r.done = s.done;
-            r.reward = s.done ? s.reward : 0;
-            r.colormap = colormapImage(s.observation.heightmap);
-            r.observation = std::make_shared<const ink::FusedHeightmap>(s.observation.heightmap);
-          }
-        } else {
-          r.error = "no episode: press Reset";
-        }
-        if (session->env) {
-          r.steps = session->env->steps_taken();
-          r.total = session->env->episode_steps();
-          r.done = r.done || r.steps >= r.total;
-          r.scene = session->env->scene();
-        }
-      } catch (const std::exception& e) {
-        r.error = QString::fromStdString(e.what());
-      }
-      const bool more = all && r.error.isEmpty() && !r.done && !stop->load();
-      QMetaObject::invokeMethod(
-          this,
-          [this, r, more] {
-            apply(r);
-            if (!more) {
-              busy_ = false;
-              updateButtons();
+  jobs_.submit(
+      [session, run, first](const JobContext&) {
+        Result r;
+        try {
+          if (first) {
+            ink::EnvironmentOptions opt;
+            opt.planner = run->planner;
+            if (run->noisy) opt.depth_noise = {0.0002, 0.0008};
+            session->env = std::make_unique<ink::Environment>(opt);
+            const ink::Observation o = session->env->reset(run->scene, run->seed);
+            r.reset = true;
+            r.info.drawn = session->env->drawn_at_reset();  // inverted, one step: circuit A
+            r.colormap = colormapImage(o.heightmap);
+            r.observation = std::make_shared<const ink::FusedHeightmap>(o.heightmap);
+          } else if (session->env) {
+            auto& env = *session->env;
+            const int k = env.steps_taken();
+            bool have = false;
+            if (run->external) {
+              have = true;
+              r.action = *run->external;
+            } else if (run->fromFile) {
+              have = k < static_cast<int>(run->actions.size());
+              if (have) r.action = run->actions[k];
+            } else {
+              have = env.oracle_action(&r.action);
             }
-            emit progressed();
-          },
-          Qt::QueuedConnection);
-      if (!more) return;
-      first = false;
-    }
-  });
+            if (!have) {
+              r.error = run->fromFile ? "the action list has no action left"
+                                      : "the oracle has no step left";
+            } else {
+              const ink::StepResult s = env.step(r.action);
+              r.stepped = true;
+              r.info = s.info;
+              r.done = s.done;
+              r.reward = s.done ? s.reward : 0;
+              r.colormap = colormapImage(s.observation.heightmap);
+              r.observation = std::make_shared<const ink::FusedHeightmap>(s.observation.heightmap);
+            }
+          } else {
+            r.error = "no episode: press Reset";
+          }
+          if (session->env) {
+            r.steps = session->env->steps_taken();
+            r.total = session->env->episode_steps();
+            r.done = r.done || r.steps >= r.total;
+            r.scene = session->env->scene();
+          }
+        } catch (const std::exception& e) {
+          r.error = QString::fromStdString(e.what());
+        }
+        return r;
+      },
+      [this, run](const Result& r) {
+        const bool more = run->all && r.error.isEmpty() && !r.done && !stopping_;
+        if (more) runStep(run, false);  // the next step runs while this one is shown
+        apply(r);
+        if (!more) {
+          busy_ = false;
+          updateButtons();
+        }
+        emit progressed();
+      });
 }
 
 void SimulationPanel::apply(const Result& r) {

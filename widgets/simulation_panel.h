@@ -9,13 +9,12 @@
 
 #include <QImage>
 #include <QPointer>
-#include <QThreadPool>
 #include <QWidget>
-#include <atomic>
 #include <memory>
 #include <optional>
 
 #include "core/sim/environment.h"
+#include "widgets/job_runner.h"
 #include "widgets/scene_document.h"
 
 class QLabel;
@@ -82,8 +81,11 @@ class SimulationPanel : public QWidget {
 
  private:
   struct Session;
+  struct Run;
   struct Result;
   void submit(bool reset, bool all, const std::optional<ink::Action>& external = {});
+  /// One reset or step of `run` on the worker; Run all submits the next step from its result.
+  void runStep(std::shared_ptr<const Run> run, bool first);
   void apply(const Result& r);
   void updateButtons();
   /// Shows colormap_ as large as the image area allows (whole pixels, aspect kept).
@@ -92,8 +94,8 @@ class SimulationPanel : public QWidget {
 
   QPointer<SceneDocument> doc_;
   std::shared_ptr<Session> session_;
-  QThreadPool pool_;
-  std::shared_ptr<std::atomic<bool>> stop_;
+  JobRunner jobs_;         ///< resets and steps, one at a time
+  bool stopping_ = false;  ///< Stop pressed: Run all ends after the running step
   QTableWidget* table_ = nullptr;
   QLabel* image_ = nullptr;
   QImage colormap_;  ///< fused colormap of the latest observation

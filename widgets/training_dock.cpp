@@ -2,7 +2,6 @@
 
 #include <QAbstractItemView>
 #include <QComboBox>
-#include <QCoreApplication>
 #include <QDateTime>
 #include <QDir>
 #include <QDoubleSpinBox>
@@ -87,8 +86,10 @@ QString cleanPath(const QString& p) {
 
 TrainingDock::TrainingDock(QWidget* parent) : QDockWidget("Training", parent) {
   setObjectName("TrainingDock");
-  pool_.setMaxThreadCount(1);
-  pool_.setExpiryTimeout(-1);  // one long-lived worker: torch's thread settings stay with it
+  // jobs_ keeps one worker thread for the dock's life: torch's thread settings stay with it.
+  connect(&jobs_, &JobRunner::progress, this, &TrainingDock::setProgress);
+  connect(&jobs_, &JobRunner::failed, this,
+          [this](const QString& error) { endJob(error, Outcome{}); });
   for (const char* name : {"quick", "paper"}) profiles_.push_back(ink::learning_profile(name));
 
   auto* body = new QWidget(this);
@@ -229,10 +230,9 @@ TrainingDock::TrainingDock(QWidget* parent) : QDockWidget("Training", parent) {
   tableNote_ =
       new QLabel("Table reads OUT/table.csv written by `inkctl table --out OUT`.", tablePage);
   tableNote_->setWordWrap(true);
-  table_ = makeTable(
-      {"task", "row", "demos", "reward", "\u00b1 s.e.", "episodes", "success", "gain", "paper",
-       "reward \u2212 paper"},
-      tablePage);
+  table_ = makeTable({"task", "row", "demos", "reward", "\u00b1 s.e.", "episodes", "success",
+                      "gain", "paper", "reward \u2212 paper"},
+                     tablePage);
   table_->horizontalHeaderItem(6)->setToolTip("success rate: episodes with both circuits drawn");
   table_->horizontalHeaderItem(7)->setToolTip(
       "normalised gain (learned \u2212 noop) / (oracle \u2212 noop): 0 = no better than doing "
@@ -278,10 +278,7 @@ TrainingDock::TrainingDock(QWidget* parent) : QDockWidget("Training", parent) {
   updateButtons();
 }
 
-TrainingDock::~TrainingDock() {
-  if (cancel_) cancel_->cancel();
-  pool_.waitForDone();
-}
+TrainingDock::~TrainingDock() = default;  // jobs_ cancels the running job and waits for it
 
 void TrainingDock::addProfile(const ink::LearningProfile& p) {
   profiles_.push_back(p);
@@ -358,37 +355,21 @@ void TrainingDock::showTab(const QString& name) {
     if (tabs_->tabText(i) == name) tabs_->setCurrentIndex(i);
 }
 
-void TrainingDock::post(std::function<void()> f) {
-  QMetaObject::invokeMethod(this, std::move(f), Qt::QueuedConnection);
-}
-
 bool TrainingDock::startJob(Job job, const QString& what, Work work) {
   if (isBusy()) return false;
-  cancel_ = std::make_shared<ink::CancelToken>();
   job_ = job;
   updateButtons();
   updateRunLabel();
   setProgress(0, what);
   showStatus(what);
-  auto cancel = cancel_;
-  pool_.start([this, cancel, work = std::move(work)] {
-    Outcome outcome;
-    QString error;
-    try {
-      work(*cancel, &outcome);
-    } catch (const std::exception& e) {
-      error = QString::fromStdString(e.what());
-    }
-    post([this, error, outcome] { endJob(error, outcome); });
-  });
+  jobs_.submit(
+      [work = std::move(work)](const JobContext& context) {
+        Outcome outcome;
+        work(context, &outcome);
+        return outcome;
+      },
+      [this](const Outcome& outcome) { endJob({}, outcome); });
   return true;
-}
-
-ink::ProgressFn TrainingDock::progressFn() {
-  return [this](double f, const std::string& s) {
-    const QString t = qs(s);
-    post([this, f, t] { setProgress(f, t); });
-  };
 }
 
 void TrainingDock::endJob(const QString& error, const Outcome& outcome) {
@@ -439,11 +420,11 @@ void TrainingDock::generateDemos() {
   o.seed = static_cast<std::uint64_t>(seed_->value());
   const std::string root = out.toStdString();
   startJob(Job::Demos, QString("generating %1 demonstrations of %2").arg(o.episodes).arg(task()),
-           [this, o, root](const ink::CancelToken& cancel, Outcome* res) {
+           [o, root](const JobContext& job, Outcome* res) {
              ink::Environment env;
              // generate_demos writes DIR/<task>/, which is table_demos_dir(root, task).
              const ink::DemoReport r =
-                 ink::generate_demos(env, o, root + "/demos", progressFn(), &cancel);
+                 ink::generate_demos(env, o, root + "/demos", job.progress(), &job.token());
              res->cancelled = r.cancelled;
              res->text = QString(
                              "%1: %2 demonstrations in %3 (%4 rejected below reward %5, %6 "
@@ -490,8 +471,7 @@ void TrainingDock::startTraining(bool resume) {
   const QString what = resume ? QString("resuming %1").arg(qs(run))
                               : QString("training %1 on %2 demonstrations").arg(qs(task)).arg(n);
   startJob(
-      Job::Train, what,
-      [this, resume, tc, n, demosDir, run](const ink::CancelToken& cancel, Outcome* res) {
+      Job::Train, what, [this, resume, tc, n, demosDir, run](const JobContext& job, Outcome* res) {
         const ink::DemoDataset ds = ink::DemoDataset::load(demosDir, n);
         if (ds.size() == 0)
           throw ink::Error(demosDir, "", "no demonstrations (Generate demos first)");
@@ -510,14 +490,14 @@ void TrainingDock::startTraining(bool resume) {
         const std::vector<ink::LossRow> rows = t.losses();
         const int total = t.config().iterations;
         const int start = t.iteration();
-        post([this, rows, total, start] {
+        job.post([this, rows, total, start] {
           chart_->setIterations(total);
           chart_->setRows(rows);
           setProgress(static_cast<double>(start) / total,
                       QString("iteration %1/%2: starting").arg(start).arg(total));
         });
-        t.set_iteration_callback([this](const ink::TrainIteration& it) {
-          post([this, it] {
+        t.set_iteration_callback([this, job](const ink::TrainIteration& it) {
+          job.post([this, it] {
             chart_->append(it.losses);
             setProgress(static_cast<double>(it.losses.iteration) / it.iterations,
                         QString("iteration %1/%2 \u00b7 %3 it/s \u00b7 ETA %4")
@@ -534,7 +514,7 @@ void TrainingDock::startTraining(bool resume) {
                           .arg(total);
           return;
         }
-        const ink::TrainStatus st = t.run({}, &cancel);
+        const ink::TrainStatus st = t.run({}, &job.token());
         const auto& l = t.losses();
         const QString losses = l.empty() ? QString()
                                          : QString(": attention %1, transport %2, %3 of training")
@@ -557,8 +537,8 @@ void TrainingDock::startTraining(bool resume) {
 }
 
 void TrainingDock::stop() {
-  if (!isBusy() || !cancel_) return;
-  cancel_->cancel();
+  if (!isBusy()) return;
+  jobs_.stop();  // the job returns early; its outcome is still shown
   showStatus(job_ == Job::Train ? "stopping at the next iteration (a checkpoint is written)\u2026"
                                 : "stopping after the running episode\u2026");
 }
@@ -566,9 +546,7 @@ void TrainingDock::stop() {
 void TrainingDock::requestStopAndWait() {
   if (!isBusy()) return;
   stop();
-  pool_.waitForDone();
-  // The job's last results are queued to this object: show them now.
-  QCoreApplication::sendPostedEvents(this);
+  jobs_.wait();  // the job's last results are shown before this returns
 }
 
 bool TrainingDock::confirmClose() {
@@ -616,12 +594,12 @@ void TrainingDock::evaluate() {
   showTab("Evaluation");
   const std::string ckpt = file.toStdString();
   startJob(Job::Evaluate, QString("evaluating %1").arg(file),
-           [this, ckpt, task, episodes, seed](const ink::CancelToken& cancel, Outcome* res) {
+           [this, ckpt, task, episodes, seed](const JobContext& job, Outcome* res) {
              const ink::Policy policy = ink::load_policy(ckpt, threadCount());
              ink::Environment env;
              const ink::EvalReport r =
                  ink::evaluate(env, task, episodes, seed, ink::policy_agent(policy), "policy",
-                               progressFn(), &cancel);
+                               job.progress(), &job.token());
              res->cancelled = r.cancelled;
              res->text =
                  QString("%1 with %2: mean reward %3 \u00b1 %4 (standard error) over %5 episodes%6")
@@ -631,7 +609,7 @@ void TrainingDock::evaluate() {
                      .arg(r.std_error, 0, 'f', 3)
                      .arg(r.episodes.size())
                      .arg(r.cancelled ? " (stopped)" : "");
-             post([this, r, ckpt] { showEvaluation(r, qs(ckpt)); });
+             job.post([this, r, ckpt] { showEvaluation(r, qs(ckpt)); });
            });
 }
 
@@ -697,10 +675,11 @@ void TrainingDock::showTable() {
       table_->setItem(row, c, it);
     }
   }
-  tableNote_->setText(QString("%1/table.csv: %2 rows; paper = the paper's Table (n = 1, 10, 100 "
-                              "demonstrations); grey rows are the oracle, no-op (no action) and random references")
-                          .arg(out)
-                          .arg(rows.size()));
+  tableNote_->setText(
+      QString("%1/table.csv: %2 rows; paper = the paper's Table (n = 1, 10, 100 "
+              "demonstrations); grey rows are the oracle, no-op (no action) and random references")
+          .arg(out)
+          .arg(rows.size()));
   showTab("Table");
   showStatus(QString("read %1/table.csv").arg(out));
 }

@@ -5,13 +5,12 @@
 // run on the first N of them in OUT/runs/<task>_n<N>/ (checkpoint.inkckpt, loss.csv), the
 // results table in OUT/table.csv. So a table folder opens here as it is.
 //
-// Every job (Generate demos, Train, Resume, Evaluate) runs on one worker thread with core's
-// ProgressFn and CancelToken; results come back as queued calls. Stop cancels: training writes
-// a checkpoint at the next iteration, which Resume continues. Errors are one line naming the
-// file, shown in the dock and sent as message().
+// Every job (Generate demos, Train, Resume, Evaluate) runs on the dock's JobRunner (one worker
+// thread) with core's ProgressFn and CancelToken; results come back as queued calls. Stop
+// cancels: training writes a checkpoint at the next iteration, which Resume continues. Errors are
+// one line naming the file, shown in the dock and sent as message().
 
 #include <QDockWidget>
-#include <QThreadPool>
 #include <memory>
 #include <vector>
 
@@ -19,6 +18,7 @@
 #include "core/learning/paper_table.h"
 #include "core/learning/trainer.h"
 #include "core/util/progress.h"
+#include "widgets/job_runner.h"
 
 class QComboBox;
 class QDoubleSpinBox;
@@ -123,18 +123,14 @@ class TrainingDock : public QDockWidget {
     QString text;
     bool cancelled = false;
   };
-  using Work = std::function<void(const ink::CancelToken&, Outcome*)>;
+  using Work = std::function<void(const JobContext&, Outcome*)>;
   void startTraining(bool resume);
-  /// Runs `work` on the worker with a fresh cancel token, then endJob on the GUI thread (an
-  /// exception's message is the error); false if a job runs.
+  /// Runs `work` on the worker, then endJob on the GUI thread (an exception's message is the
+  /// error); false if a job runs.
   bool startJob(Job job, const QString& what, Work work);
-  /// core's ProgressFn that shows its fraction and text here (from the worker).
-  ink::ProgressFn progressFn();
   void applyProfile();
   /// On the GUI thread: the job ended (error empty = ok).
   void endJob(const QString& error, const Outcome& outcome);
-  /// Posts `f` to the GUI thread.
-  void post(std::function<void()> f);
   void showEvaluation(const ink::EvalReport& report, const QString& checkpoint);
   void setProgress(double fraction, const QString& text);
   void showError(const QString& text);
@@ -148,8 +144,7 @@ class TrainingDock : public QDockWidget {
   const ink::RunInfo* findRun(const QString& dir) const;
   const ink::LearningProfile& profile() const;
 
-  QThreadPool pool_;
-  std::shared_ptr<ink::CancelToken> cancel_;
+  JobRunner jobs_;
   Job job_ = Job::None;
   std::vector<ink::LearningProfile> profiles_;
   std::vector<ink::RunInfo> runs_;
