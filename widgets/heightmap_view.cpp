@@ -582,4 +582,21 @@ void HeightmapView::showCameras() {
   strip_->addStretch(1);
 }
 
+bool HeightmapView::sourceByName(const QString& name, Source* out) {
+  static const std::pair<const char*, Source> names[] = {
+      {"exact", Source::Exact}, {"fused", Source::Fused}, {"noisy", Source::FusedNoisy}};
+  for (const auto& [n, v] : names)
+    if (name == QLatin1String(n)) return *out = v, true;
+  return false;
+}
+
+bool HeightmapView::layerByName(const QString& name, Layer* out) {
+  static const std::pair<const char*, Layer> names[] = {
+      {"height", Layer::Height}, {"colormap", Layer::Colormap}, {"labels", Layer::Labels},
+      {"costa", Layer::CostA},   {"costb", Layer::CostB},       {"difference", Layer::Difference}};
+  for (const auto& [n, v] : names)
+    if (name == QLatin1String(n)) return *out = v, true;
+  return false;
+}
+
 }  // namespace ink::widgets

@@ -71,6 +71,10 @@ class HeightmapView : public QWidget {
  public:
   enum class Source { Exact, Fused, FusedNoisy, Capture };
   enum class Layer { Height, Colormap, Labels, CostA, CostB, Difference };
+  /// The names of the sources and layers (`inkstudio --heightmap SOURCE:LAYER`): exact, fused,
+  /// noisy; height, colormap, labels, costa, costb, difference. False for any other name.
+  static bool sourceByName(const QString& name, Source* out);
+  static bool layerByName(const QString& name, Layer* out);
 
   HeightmapView(SceneDocument* doc, LivePlanner* planner, QWidget* parent = nullptr);
   ~HeightmapView() override;

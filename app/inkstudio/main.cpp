@@ -84,12 +84,16 @@ int main(int argc, char** argv) {
   if (cli.isSet(heightmap)) {
     using HV = ink::widgets::HeightmapView;
     const QStringList parts = cli.value(heightmap).toLower().split(':');
-    const QStringList sources = {"exact", "fused", "noisy"};
-    const QStringList layers = {"height", "colormap", "labels", "costa", "costb", "difference"};
-    if (parts.size() > 1 && layers.contains(parts[1]))
-      w.heightmapView()->setLayer(static_cast<HV::Layer>(layers.indexOf(parts[1])));
-    if (sources.contains(parts[0]))
-      w.heightmapView()->setSource(static_cast<HV::Source>(sources.indexOf(parts[0])));
+    HV::Layer layer;
+    if (parts.size() > 1) {
+      if (HV::layerByName(parts[1], &layer))
+        w.heightmapView()->setLayer(layer);
+      else
+        std::fprintf(stderr, "inkstudio: --heightmap: unknown layer %s\n", qPrintable(parts[1]));
+    }
+    HV::Source source;
+    if (HV::sourceByName(parts[0], &source))
+      w.heightmapView()->setSource(source);
     else
       std::fprintf(stderr, "inkstudio: --heightmap: unknown source %s\n", qPrintable(parts[0]));
   }

@@ -29,6 +29,32 @@ struct Rig {
   }
 };
 
+TEST(HeightmapView, SourcesAndLayersAreNamedNotNumbered) {
+  // inkstudio --heightmap SOURCE:LAYER maps by these names, whatever the enums' order.
+  using HV = HeightmapView;
+  const std::pair<const char*, HV::Layer> layers[] = {
+      {"height", HV::Layer::Height}, {"colormap", HV::Layer::Colormap},
+      {"labels", HV::Layer::Labels}, {"costa", HV::Layer::CostA},
+      {"costb", HV::Layer::CostB},   {"difference", HV::Layer::Difference}};
+  for (const auto& [name, want] : layers) {
+    HV::Layer got = HV::Layer::Height;
+    EXPECT_TRUE(HV::layerByName(name, &got)) << name;
+    EXPECT_EQ(got, want) << name;
+  }
+  const std::pair<const char*, HV::Source> sources[] = {{"exact", HV::Source::Exact},
+                                                        {"fused", HV::Source::Fused},
+                                                        {"noisy", HV::Source::FusedNoisy}};
+  for (const auto& [name, want] : sources) {
+    HV::Source got = HV::Source::Capture;
+    EXPECT_TRUE(HV::sourceByName(name, &got)) << name;
+    EXPECT_EQ(got, want) << name;
+  }
+  HV::Layer l;
+  HV::Source so;
+  EXPECT_FALSE(HV::layerByName("cost", &l));
+  EXPECT_FALSE(HV::sourceByName("capture", &so));
+}
+
 TEST(HeightmapView, HoverReadoutGivesTheExactTerrainHeight) {
   Rig rig;
   const ink::Scene& s = rig.doc.scene();
