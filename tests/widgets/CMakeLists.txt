@@ -56,10 +56,10 @@ ink_add_qtest(test_view3d XVFB SOURCES test_view3d.cpp LIBS ink_widgets)
 
 # A window with the 3D panel, the plan dock and the hardware dock on the real-world scene, for
 # looking at them and for screenshots (docs/screenshots): not a test, not part of the app.
-add_executable(app2_harness app2_harness.cpp)
-set_target_properties(app2_harness PROPERTIES AUTOMOC ON)
-target_link_libraries(app2_harness PRIVATE ink_widgets Qt6::Test)
-target_compile_definitions(app2_harness PRIVATE INK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(operator_screens operator_screens.cpp)
+set_target_properties(operator_screens PROPERTIES AUTOMOC ON)
+target_link_libraries(operator_screens PRIVATE ink_widgets Qt6::Test)
+target_compile_definitions(operator_screens PRIVATE INK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The Policy tab trains a tiny checkpoint in each test process (LibTorch: passive OpenMP wait).
 add_executable(test_policy_tab test_policy_tab.cpp qt_app_environment.cpp)

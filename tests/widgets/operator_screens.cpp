@@ -1,7 +1,8 @@
-// Dev harness: the 3D panel with the plan and hardware docks on the real-world scene.
-//   app2_harness [--approve] [--emulator] [--stream] [--time T] [--preset top|front|side|iso]
-//                [--time-scale S] [--fault-arm-line N] [--show-plan|--show-hardware]
-//                [--quit-after S]
+// Screenshot harness for the operator docs: the 3D panel with the plan and hardware docks on the
+// real-world scene.
+//   operator_screens [--approve] [--emulator] [--stream] [--time T] [--preset top|front|side|iso]
+//                    [--time-scale S] [--fault-arm-line N] [--show-plan|--show-hardware]
+//                    [--quit-after S]
 // --approve makes and approves the plan, --emulator starts the in-process emulator and
 // connects, --stream sends the plan. For screenshots under xvfb-run with `import -window root`.
 #include <QApplication>
@@ -23,7 +24,7 @@ int main(int argc, char** argv) {
     return i >= 0 && i + 1 < args.size() ? args[i + 1] : QString();
   };
   QMainWindow w;
-  w.setWindowTitle("InkStudio - app2 harness");
+  w.setWindowTitle("InkStudio - operator screens");
   auto* view = new ink::widgets::View3DPanel(&w);
   auto* plan = new ink::widgets::PlanDock(&w);
   auto* hw = new ink::widgets::HardwareDock(&w);
