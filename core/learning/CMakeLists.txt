@@ -17,7 +17,6 @@ add_library(ink_learning
   policy.cpp
   torch_impl/block_cache.cpp
   torch_impl/onednn_conv.cpp
-  torch_impl/fcn.cpp
 )
 add_library(ink::learning ALIAS ink_learning)
 target_include_directories(ink_learning PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,8 +1,8 @@
-// The Transporter policy in LibTorch: attention and transport (pick heatmap, rotated crops
-// correlated with the key features), their training steps and checkpoint state. With the
-// networks (torch_impl/fcn.h), the oneDNN convolutions (torch_impl/onednn_conv.h) and the
-// allocator (torch_impl/block_cache.h), the only translation units of core/learning that
-// include torch: the rest of the module uses Policy's plain interface.
+// The Transporter policy in LibTorch: its networks, attention and transport (pick heatmap,
+// rotated crops correlated with the key features), their training steps and checkpoint state.
+// With the oneDNN convolutions (torch_impl/onednn_conv.cpp) and the allocator
+// (torch_impl/block_cache.cpp), the only translation units of core/learning that include torch;
+// no header does: the rest of the module uses Policy's plain interface.
 #include "core/learning/policy.h"
 
 #include <torch/torch.h>
@@ -16,14 +16,163 @@
 
 #include "core/learning/grasp_yaw.h"
 #include "core/learning/torch_impl/block_cache.h"
-#include "core/learning/torch_impl/fcn.h"
+#include "core/learning/torch_impl/onednn_conv.h"
 #include "core/util/error.h"
 
 namespace ink {
-namespace {
 
+// The fully convolutional networks of the Transporter (Ravens' ResNet43_8s and its lighter
+// variants), their initialisation and how they run on inputs of any size.
 namespace nn = torch::nn;
 namespace F = torch::nn::functional;
+namespace torch_impl {
+
+/// The networks' output stride: inputs are padded to multiples of it.
+constexpr int kStride = 8;
+
+/// A conv layer (padding kernel / 2, no bias change), as the FCNs build them.
+nn::Conv2d conv(int in, int out, int kernel, int stride = 1);
+
+/// A conv layer on a blocked x (the first layer: on the N x C x H x W image): by oneDNN, or with
+/// `reference` by LibTorch's own conv2d (the tests compare the two, outputs and gradients).
+torch::Tensor run_conv(const nn::Conv2d& c, const torch::Tensor& x, bool reference);
+
+/// Ravens' bottleneck block: 1x1 (f1, stride s) -> ReLU -> 3x3 (f2) -> ReLU -> 1x1 (f3), plus
+/// the shortcut (a 1x1 conv with stride s in the conv block, the input in the identity block),
+/// then ReLU unless it is one of the two head blocks.
+struct BlockImpl : nn::Module {
+  BlockImpl(int in, int f1, int f2, int f3, int stride, bool conv_shortcut, bool relu_out)
+      : relu_out_(relu_out) {
+    c1_ = register_module("c1", conv(in, f1, 1, stride));
+    c2_ = register_module("c2", conv(f1, f2, 3));
+    c3_ = register_module("c3", conv(f2, f3, 1));
+    if (conv_shortcut) shortcut_ = register_module("shortcut", conv(in, f3, 1, stride));
+  }
+  /// In place where autograd allows (no conv keeps its output for the backward pass).
+  torch::Tensor forward(const torch::Tensor& x, bool reference) {
+    torch::Tensor y = run_conv(c1_, x, reference).relu_();
+    y = run_conv(c2_, y, reference).relu_();
+    y = run_conv(c3_, y, reference);
+    y.add_(shortcut_.is_empty() ? x : run_conv(shortcut_, x, reference));
+    return relu_out_ ? y.relu_() : y;
+  }
+  bool relu_out_;
+  nn::Conv2d c1_{nullptr}, c2_{nullptr}, c3_{nullptr}, shortcut_{nullptr};
+};
+TORCH_MODULE(Block);
+
+/// ResNet43_8s (Ravens): 3x3 conv 64 + ReLU; (conv block, identity block) stages 64 s1,
+/// 128 s2, 256 s2, 512 s2, then 256, 128, 64 each followed by bilinear x2, then [16, 16, out]
+/// without the last ReLU. No batchnorm. Light: half the filters in every layer.
+struct FcnImpl : nn::Module {
+  FcnImpl(NetSize size, int in, int out) : out_(out) {
+    const int d = size == NetSize::Tiny ? 4 : size == NetSize::Light ? 2 : 1;
+    stem_ = register_module("stem", conv(in, 64 / d, 3));
+    int ch = 64 / d;
+    int index = 0;
+    auto stage = [&](int f, int stride, bool up, bool relu) {
+      blocks_.push_back(
+          register_module("b" + std::to_string(index++), Block(ch, f, f, f, stride, true, relu)));
+      ch = f;
+      blocks_.push_back(
+          register_module("b" + std::to_string(index++), Block(f, f, f, f, 1, false, relu)));
+      upsample_.push_back(up);
+    };
+    for (auto [f, s] : {std::pair{64, 1}, {128, 2}, {256, 2}, {512, 2}})
+      stage(f / d, s, false, true);
+    for (int f : {256, 128, 64}) stage(f / d, 1, true, true);
+    // Head: [16, 16, out] conv block and identity block, no final ReLU.
+    const int fh = 16 / d;
+    blocks_.push_back(
+        register_module("b" + std::to_string(index++), Block(ch, fh, fh, out, 1, true, false)));
+    blocks_.push_back(
+        register_module("b" + std::to_string(index++), Block(out, fh, fh, out, 1, false, false)));
+    upsample_.push_back(false);
+  }
+  /// N x in x H x W -> N x out x H x W (H, W multiples of 8).
+  torch::Tensor forward(const torch::Tensor& image) {
+    torch::Tensor x = run_conv(stem_, image, reference_).relu_();
+    for (std::size_t s = 0; s < upsample_.size(); ++s) {
+      x = blocks_[2 * s]->forward(x, reference_);
+      x = blocks_[2 * s + 1]->forward(x, reference_);
+      if (upsample_[s]) x = onednn::upsample2(x);
+    }
+    return onednn::from_blocked(x, out_);
+  }
+  int out_;
+  bool reference_ = false;  ///< LibTorch's conv2d instead of the oneDNN path (tests)
+  nn::Conv2d stem_{nullptr};
+  std::vector<Block> blocks_;
+  std::vector<bool> upsample_;
+};
+TORCH_MODULE(Fcn);
+
+/// An FCN of `c`'s size on 4 input channels with `out` outputs, initialised as `c` says.
+Fcn make_fcn(const PolicyConfig& c, int out);
+
+/// The FCN on an input of any size: padded to the network stride, the output cropped back.
+torch::Tensor run_fcn(Fcn& net, const torch::Tensor& x);
+
+nn::Conv2d conv(int in, int out, int kernel, int stride) {
+  return nn::Conv2d(nn::Conv2dOptions(in, out, kernel).stride(stride).padding(kernel / 2));
+}
+
+torch::Tensor run_conv(const nn::Conv2d& c, const torch::Tensor& x, bool reference) {
+  const std::int64_t stride = (*c->options.stride())[0];
+  if (reference) {
+    const torch::Tensor in = x.dim() == 4 ? x : onednn::from_blocked(x, c->weight.size(1));
+    return onednn::to_blocked(torch::conv2d(in, c->weight, c->bias, stride, c->weight.size(2) / 2));
+  }
+  return onednn::conv(x, c->weight, c->bias, stride);
+}
+
+namespace {
+
+int round_up(int v, int m) {
+  return (v + m - 1) / m * m;
+}
+
+/// Pads bottom/right with zeros to multiples of the network stride.
+torch::Tensor pad_to_stride(const torch::Tensor& x) {
+  const int h = static_cast<int>(x.size(2)), w = static_cast<int>(x.size(3));
+  const int ph = round_up(h, kStride) - h, pw = round_up(w, kStride) - w;
+  if (!ph && !pw) return x;
+  return F::pad(x, F::PadFuncOptions({0, pw, 0, ph}));
+}
+
+}  // namespace
+
+torch::Tensor run_fcn(Fcn& net, const torch::Tensor& x) {
+  const auto h = x.size(2), w = x.size(3);
+  return net->forward(pad_to_stride(x)).slice(2, 0, h).slice(3, 0, w);
+}
+
+namespace {
+
+/// Glorot-uniform weights (limit sqrt(6 / (fan_in + fan_out)), fans counting the kernel
+/// area) and zero biases for every convolution of `net`.
+void glorot_init(nn::Module& net) {
+  torch::NoGradGuard no_grad;
+  for (auto& p : net.named_parameters()) {
+    if (p.value().dim() == 4)
+      nn::init::xavier_uniform_(p.value());
+    else
+      p.value().zero_();
+  }
+}
+
+}  // namespace
+
+Fcn make_fcn(const PolicyConfig& c, int out) {
+  Fcn f(c.net, 4, out);
+  if (c.init == WeightInit::Glorot) glorot_init(*f);
+  return f;
+}
+
+}  // namespace torch_impl
+
+namespace {
+
 using torch_impl::Fcn;
 using torch_impl::kStride;
 using torch_impl::make_fcn;
@@ -130,7 +279,6 @@ bool parse_correlation(const std::string& s, Correlation* out) {
   return false;
 }
 
-
 struct Policy::Impl {
   Impl(const PolicyConfig& c)
       : attention(make_fcn(c, 1)),
@@ -213,8 +361,8 @@ PolicyOutput Policy::act(const FusedHeightmap& observation) const {
   std::size_t best = 0;
   for (std::size_t i = 1; i < pick.p.size(); ++i)
     if (pick.p[i] > pick.p[best]) best = i;
-  PolicyOutput out =
-      place_for(observation, im, {static_cast<int>(best % im.cols), static_cast<int>(best / im.cols)});
+  PolicyOutput out = place_for(
+      observation, im, {static_cast<int>(best % im.cols), static_cast<int>(best / im.cols)});
   out.pick = std::move(pick);
   return out;
 }

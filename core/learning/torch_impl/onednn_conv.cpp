@@ -12,6 +12,8 @@
 // torch's allocator (BlockCache).
 #include "core/learning/torch_impl/onednn_conv.h"
 
+#include <torch/torch.h>
+
 #include <oneapi/dnnl/dnnl.hpp>
 
 #include <array>
