@@ -161,6 +161,7 @@ struct TrainOptions : Given {
   std::uint64_t demos = 0, iters = 0, seed = 0, every = 100, threads = 1, extend_to = 0;
   bool resume = false, no_augment = false;
   ink::AugmentKind augment = ink::AugmentKind::Ravens;
+  ink::AugmentFill fill = ink::AugmentFill::Median;
   ink::WeightInit init = ink::WeightInit::Glorot;
 };
 
@@ -197,6 +198,7 @@ int train(const TrainOptions& a) {
     tc.checkpoint_every = static_cast<int>(every);
     tc.seed = seed;
     tc.augmentation.kind = augment_kind;
+    tc.augmentation.fill = a.fill;
     tc.policy.init = init;
     tc.canonical_bins = labels == "canonical";
     tc.profile = profile;
@@ -216,6 +218,9 @@ int train(const TrainOptions& a) {
       else if ((a.has("--augment") || a.has("--no-augment")) && augment_kind != c.augmentation.kind)
         clash = std::string("--augment ") + ink::to_string(c.augmentation.kind) + ", not " +
                 ink::to_string(augment_kind);
+      else if (a.has("--augment-fill") && a.fill != c.augmentation.fill)
+        clash = std::string("--augment-fill ") + ink::to_string(c.augmentation.fill) + ", not " +
+                ink::to_string(a.fill);
       else if (a.has("--init") && init != c.policy.init)
         clash = std::string("--init ") + ink::to_string(c.policy.init) + ", not " +
                 ink::to_string(init);
@@ -263,7 +268,10 @@ Command add_train(CLI::App& app) {
                   "--augment: the random rigid transform of each sample: ravens (default:\n"
                   "rotation ~ N(0, 60 deg), shift ~ N(0, min(H, W) / 6) px), uniform (rotation\n"
                   "over the full circle, shift +-20 px: the earlier default), none\n"
-                  "(--no-augment is the same). --init: glorot (default: Glorot-uniform weights,\n"
+                  "(--no-augment is the same). --augment-fill: what fills the area a transform\n"
+                  "uncovers: median (default: each channel's median over the image, the table)\n"
+                  "or black (raw black at height 0: the earlier default). --init: glorot (default: "
+                  "Glorot-uniform weights,\n"
                   "zero biases, transport logits scaled by 1 / sqrt(crop^2 x 3)) or torch\n"
                   "(LibTorch's default, unscaled: the earlier default). --labels: canonical\n"
                   "(default: one rotation bin for turns that map a symmetric object onto\n"
@@ -293,6 +301,8 @@ Command add_train(CLI::App& app) {
            {ink::AugmentKind::Ravens, ink::AugmentKind::Uniform, ink::AugmentKind::None},
            "ravens (default), uniform or none");
   c->add_flag("--no-augment", o->no_augment, "the same as --augment none");
+  add_enum(c, "--augment-fill", &o->fill, {ink::AugmentFill::Median, ink::AugmentFill::Black},
+           "median (default) or black");
   add_enum(c, "--init", &o->init, {ink::WeightInit::Glorot, ink::WeightInit::Torch},
            "glorot (default) or torch");
   c->add_option("--labels", o->labels, "canonical (default) or raw")

@@ -1,6 +1,7 @@
 #include "core/learning/learning_image.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace ink {
@@ -66,6 +67,37 @@ bool parse_augment_kind(const std::string& s, AugmentKind* out) {
   return false;
 }
 
+const char* to_string(AugmentFill f) {
+  return f == AugmentFill::Black ? "black" : "median";
+}
+
+bool parse_augment_fill(const std::string& s, AugmentFill* out) {
+  if (s == "black") return *out = AugmentFill::Black, true;
+  if (s == "median") return *out = AugmentFill::Median, true;
+  return false;
+}
+
+namespace {
+
+/// The per-channel value of pixels the transform uncovers.
+std::array<float, 4> fill_values(const LearnImage& image, AugmentFill fill) {
+  if (fill == AugmentFill::Black)
+    return {-kColorMean / kColorStd, -kColorMean / kColorStd, -kColorMean / kColorStd,
+            -kHeightMean / kHeightStd};
+  std::array<float, 4> v{};
+  const std::size_t n = static_cast<std::size_t>(image.rows) * image.cols;
+  if (n == 0) return v;
+  std::vector<float> channel(n);
+  for (int k = 0; k < 4; ++k) {
+    std::copy_n(image.data.begin() + k * n, n, channel.begin());
+    std::nth_element(channel.begin(), channel.begin() + n / 2, channel.end());
+    v[k] = channel[n / 2];
+  }
+  return v;
+}
+
+}  // namespace
+
 RigidTransform draw_transform(const Augmentation& how, int rows, int cols,
                               std::uint64_t* rng_state) {
   RigidTransform t;
@@ -100,8 +132,7 @@ void augment(LearnImage* image, PlaceLabel* label, std::uint64_t* rng_state,
     const Pixel pick = fwd(label->pick), place = fwd(label->place);
     if (!image->contains(pick) || !image->contains(place)) continue;
     LearnImage out = *image;
-    const float empty[4] = {-kColorMean / kColorStd, -kColorMean / kColorStd,
-                            -kColorMean / kColorStd, -kHeightMean / kHeightStd};
+    const std::array<float, 4> empty = fill_values(*image, how.fill);
     for (int r = 0; r < image->rows; ++r)
       for (int c = 0; c < image->cols; ++c) {
         // Inverse map: p = R(-a) (p' - c - t) + c.

@@ -65,14 +65,24 @@ enum class AugmentKind {
   Ravens,   ///< Ravens': rotation ~ N(0, rotation_sigma), shift ~ N(0, shift_sigma x min(H, W))
             ///< per axis, in pixels of the image in use; the default
 };
+/// What the augmentation puts where the transform uncovers the image (no source pixel).
+enum class AugmentFill {
+  Black,   ///< an empty black table at height 0: raw (0, 0, 0, 0), a colour no test image shows
+           ///< (checkpoints made before the choice existed)
+  Median,  ///< each channel's median over the image: what covers most of it, the table; the
+           ///< default (docs/learning.md "The augmentation's fill")
+};
 struct Augmentation {
   AugmentKind kind = AugmentKind::Ravens;
+  AugmentFill fill = AugmentFill::Median;
   double rotation_sigma = M_PI / 3;  ///< Ravens: radians (60 deg)
   double shift_sigma = 1.0 / 6;      ///< Ravens: fraction of min(rows, cols)
   int max_shift_px = 20;             ///< Uniform: pixels
 };
 const char* to_string(AugmentKind k);
 bool parse_augment_kind(const std::string& s, AugmentKind* out);
+const char* to_string(AugmentFill f);
+bool parse_augment_fill(const std::string& s, AugmentFill* out);
 
 /// A rigid transform of the image plane: rotation by `angle` (radians) about the image
 /// centre, then a shift by (tx, ty) pixels.
@@ -86,9 +96,9 @@ RigidTransform draw_transform(const Augmentation& how, int rows, int cols,
 /// Seeded random rigid transform (rotation about the image centre, then translation) of an
 /// image and its labels, drawn from `how`; resampled (at most 100 times, then the identity)
 /// until both label pixels stay inside the image. Nearest-neighbour resampling (heights are
-/// not blurred); pixels from outside the image take the values of an empty black table at
-/// height 0. The rotation bin is kept: the transform turns the object at pick and at place
-/// alike. `rng_state` is a splitmix64 state advanced by the call. Kind None does nothing.
+/// not blurred); pixels from outside the image take `how.fill`. The rotation bin is kept: the
+/// transform turns the object at pick and at place alike. `rng_state` is a splitmix64 state
+/// advanced by the call. Kind None does nothing.
 void augment(LearnImage* image, PlaceLabel* label, std::uint64_t* rng_state,
              const Augmentation& how = {});
 

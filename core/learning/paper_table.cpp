@@ -206,6 +206,7 @@ bool run_paper_table(const TableOptions& o, const ProgressFn& progress, const Ca
       // The training settings the cell was made with (the checkpoint has them too).
       out["policy"] = to_json(t.config().policy);
       out["augmentation"] = to_string(t.config().augmentation.kind);
+      out["augmentation_fill"] = to_string(t.config().augmentation.fill);
       out["labels"] = t.config().canonical_bins ? "canonical" : "raw";
       write_file_atomic(f, out.dump(2) + "\n");
       ++done;

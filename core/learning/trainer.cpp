@@ -35,6 +35,7 @@ const std::set<std::string> kKnown = {
 
 nlohmann::json augmentation_json(const Augmentation& a) {
   return {{"kind", to_string(a.kind)},
+          {"fill", to_string(a.fill)},
           {"rotation_sigma", a.rotation_sigma},
           {"shift_sigma", a.shift_sigma},
           {"max_shift_px", a.max_shift_px}};
@@ -55,6 +56,11 @@ Augmentation augmentation_from_json(const nlohmann::json& j, const std::string& 
       j["max_shift_px"].get<int>() < 0)
     throw Error(path, "augmentation.max_shift_px", "expected an integer >= 0");
   a.max_shift_px = j["max_shift_px"].get<int>();
+  // Checkpoints made before the fill was a setting were filled with black.
+  a.fill = AugmentFill::Black;
+  if (j.contains("fill") &&
+      (!j["fill"].is_string() || !parse_augment_fill(j["fill"].get<std::string>(), &a.fill)))
+    throw Error(path, "augmentation.fill", "expected black or median");
   return a;
 }
 
@@ -93,6 +99,7 @@ Checkpoint checkpoint_from_header(const nlohmann::json& h, const std::string& pa
     c.config.augmentation = augmentation_from_json(h["augmentation"], path);
   } else {
     c.config.augmentation.kind = AugmentKind::Uniform;
+    c.config.augmentation.fill = AugmentFill::Black;
   }
   if (!h["augment"].get<bool>()) c.config.augmentation.kind = AugmentKind::None;
   const nlohmann::json labels = h.value("labels", nlohmann::json("raw"));

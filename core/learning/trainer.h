@@ -7,8 +7,8 @@
 // Checkpoint file OUT/checkpoint.inkckpt (binary, little-endian):
 //   8 bytes  magic "INKCKPT\n", u32 format version (kCheckpointFormatVersion),
 //   u32 header length L, L bytes JSON {"format": "inkstudio-checkpoint", "version",
-//   "iteration", "iterations", "rng_state", "seed", "augment", "augmentation": {kind,
-//   rotation_sigma, shift_sigma, max_shift_px}, "labels" (canonical | raw), "checkpoint_every",
+//   "iteration", "iterations", "rng_state", "seed", "augment", "augmentation": {kind, fill,
+//   rotation_sigma, shift_sigma, max_shift_px} (no fill: black), "labels" (canonical | raw), "checkpoint_every",
 //   "policy": {net, correlation, rotations, crop, downsample, learning_rate, seed, init,
 //   logit_scale},
 //   "demos": [file names], "profile", "task" (optional)}, u64 length W, W bytes torch archive (weights of the

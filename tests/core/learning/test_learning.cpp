@@ -344,6 +344,47 @@ TEST(Learning, AugmentationMovesLabelsWithTheImage) {
   EXPECT_EQ(la.pick.col, lb.pick.col);
 }
 
+TEST(Learning, AugmentationFillsUncoveredPixelsWithTheTableNotBlack) {
+  // A table image (one colour, height 0) with one block: whatever a rotation uncovers must look
+  // like the table (the median) under the default, and like raw black at height 0 under black.
+  const LearnImage base = make_learn_image(toy_map(0.12, 0.20));
+  const float table[4] = {base.at(0, 0, 0), base.at(1, 0, 0), base.at(2, 0, 0), base.at(3, 0, 0)};
+  const float black[4] = {-kColorMean / kColorStd, -kColorMean / kColorStd,
+                          -kColorMean / kColorStd, -kHeightMean / kHeightStd};
+  ASSERT_GT(std::fabs(table[0] - black[0]), 1.0f);
+  for (AugmentFill fill : {AugmentFill::Median, AugmentFill::Black}) {
+    Augmentation how;
+    how.fill = fill;
+    std::uint64_t rng = 21;
+    const float* want = fill == AugmentFill::Median ? table : black;
+    int uncovered = 0;
+    for (int trial = 0; trial < 10; ++trial) {
+      LearnImage im = base;
+      PlaceLabel l{base.pixel_of(0.12, 0.20), base.pixel_of(0.30, 0.10), 0};
+      augment(&im, &l, &rng, how);
+      // A corner pixel is uncovered by most transforms: count those showing the fill in every
+      // channel. Under the median fill no pixel anywhere is black.
+      for (Pixel p : {Pixel{0, 0}, Pixel{im.cols - 1, 0}, Pixel{0, im.rows - 1},
+                      Pixel{im.cols - 1, im.rows - 1}}) {
+        bool is_fill = true;
+        for (int k = 0; k < 4; ++k) is_fill = is_fill && im.at(k, p.col, p.row) == want[k];
+        uncovered += is_fill;
+      }
+      if (fill == AugmentFill::Median) {
+        for (int r = 0; r < im.rows; ++r)
+          for (int c = 0; c < im.cols; ++c) ASSERT_NE(im.at(0, c, r), black[0]) << c << "," << r;
+      }
+    }
+    EXPECT_GT(uncovered, 0) << to_string(fill);
+  }
+  // Parsed by name; the names round-trip.
+  AugmentFill f = AugmentFill::Black;
+  EXPECT_TRUE(parse_augment_fill("median", &f));
+  EXPECT_EQ(f, AugmentFill::Median);
+  EXPECT_STREQ(to_string(AugmentFill::Black), "black");
+  EXPECT_FALSE(parse_augment_fill("white", &f));
+}
+
 TEST(Learning, RavensAugmentationDrawsItsDistribution) {
   // Rotation ~ N(0, 60 deg), shift ~ N(0, min(H, W) / 6) px per axis, for the image in use.
   const Augmentation how;
@@ -418,6 +459,7 @@ TEST(Learning, CheckpointRecordsTheTrainingSettings) {
   TrainConfig tc = tiny_train_config(3, 1);
   tc.augmentation.kind = AugmentKind::Uniform;
   tc.augmentation.max_shift_px = 7;
+  tc.augmentation.fill = AugmentFill::Black;
   tc.canonical_bins = false;
   tc.policy.init = WeightInit::Torch;
   Trainer(tc, ds, dir + "/run").run();
@@ -425,6 +467,7 @@ TEST(Learning, CheckpointRecordsTheTrainingSettings) {
   const Checkpoint c = load_checkpoint(dir + "/run");
   EXPECT_EQ(c.config.augmentation.kind, AugmentKind::Uniform);
   EXPECT_EQ(c.config.augmentation.max_shift_px, 7);
+  EXPECT_EQ(c.config.augmentation.fill, AugmentFill::Black);
   EXPECT_FALSE(c.config.canonical_bins);
   EXPECT_EQ(c.config.policy.init, WeightInit::Torch);
   EXPECT_EQ(transport_logit_scale(c.config.policy), 1.0);
@@ -433,6 +476,7 @@ TEST(Learning, CheckpointRecordsTheTrainingSettings) {
   const Checkpoint d = load_checkpoint_header(dir + "/run2");
   EXPECT_EQ(d.config.augmentation.kind, AugmentKind::Ravens);
   EXPECT_NEAR(d.config.augmentation.rotation_sigma, M_PI / 3, 1e-12);
+  EXPECT_EQ(d.config.augmentation.fill, AugmentFill::Median);
   EXPECT_TRUE(d.config.canonical_bins);
   EXPECT_EQ(d.config.policy.init, WeightInit::Glorot);
   EXPECT_NEAR(transport_logit_scale(d.config.policy), 1 / std::sqrt(3.0 * 16 * 16), 1e-12);
