@@ -13,6 +13,7 @@ add_library(ink_widgets STATIC
   log_panel.cpp
   heightmap_view.cpp
   simulation_panel.cpp
+  simulation_session.cpp
   generate_task_dialog.cpp
   plan_dock.cpp
   hardware_dock.cpp

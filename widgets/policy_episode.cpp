@@ -1,16 +1,16 @@
 #include "widgets/policy_episode.h"
 
 #include "widgets/scene_document.h"
-#include "widgets/simulation_panel.h"
+#include "widgets/simulation_session.h"
 
 namespace ink::widgets {
 
-PolicyEpisode::PolicyEpisode(SimulationPanel* sim, SceneDocument* doc, QObject* parent)
+PolicyEpisode::PolicyEpisode(SimulationSession* sim, SceneDocument* doc, QObject* parent)
     : QObject(parent), sim_(sim), doc_(doc) {
   if (!sim_) return;
-  connect(sim_, &SimulationPanel::observed, this,
+  connect(sim_, &SimulationSession::observed, this,
           [this](const ink::FusedHeightmap&, int step) { observed(step); });
-  connect(sim_, &SimulationPanel::progressed, this, &PolicyEpisode::progressed);
+  connect(sim_, &SimulationSession::changed, this, &PolicyEpisode::progressed);
 }
 
 bool PolicyEpisode::start(int n, QString* why) {

@@ -1,8 +1,8 @@
 #pragma once
-// The Policy tab's agent loop in the Simulation tab's environment: asked for n steps, it starts
+// The Policy tab's agent loop in the shared SimulationSession: asked for n steps, it starts
 // an episode of the document's scene when none runs, then executes each decision the tab hands
 // it (the policy's action on the simulation's latest observation) with
-// SimulationPanel::stepWith, until the steps are taken or the episode is done. It records the
+// SimulationSession::stepWith, until the steps are taken or the episode is done. It records the
 // actions it executed (for "Use as plan"), notices steps it did not take (the Simulation tab's
 // own buttons) and the final reward.
 
@@ -16,12 +16,12 @@
 namespace ink::widgets {
 
 class SceneDocument;
-class SimulationPanel;
+class SimulationSession;
 
 class PolicyEpisode : public QObject {
   Q_OBJECT
  public:
-  PolicyEpisode(SimulationPanel* sim, SceneDocument* doc, QObject* parent = nullptr);
+  PolicyEpisode(SimulationSession* sim, SceneDocument* doc, QObject* parent = nullptr);
 
   /// Asks for up to `n` steps (resetting the simulation when no episode runs); false with the
   /// reason when it cannot start (no simulation, busy, an invalid scene).
@@ -51,7 +51,7 @@ class PolicyEpisode : public QObject {
  private:
   void observed(int step);
   void progressed();
-  QPointer<SimulationPanel> sim_;
+  QPointer<SimulationSession> sim_;
   QPointer<SceneDocument> doc_;
   int pending_ = 0;
   bool awaiting_ = false, foreign_ = false;

@@ -25,7 +25,7 @@
 #include "widgets/place_view.h"
 #include "widgets/policy_canvas.h"
 #include "widgets/policy_episode.h"
-#include "widgets/simulation_panel.h"
+#include "widgets/simulation_session.h"
 
 namespace ink::widgets {
 
@@ -51,7 +51,7 @@ bool same(ink::Pixel a, ink::Pixel b) {
 
 }  // namespace
 
-PolicyTab::PolicyTab(SceneDocument* doc, SimulationPanel* sim, QWidget* parent)
+PolicyTab::PolicyTab(SceneDocument* doc, SimulationSession* sim, QWidget* parent)
     : QWidget(parent), doc_(doc), sim_(sim), worker_(std::make_shared<Worker>()) {
   auto* l = new QVBoxLayout(this);
   l->setContentsMargins(4, 4, 4, 4);
@@ -185,7 +185,7 @@ PolicyTab::PolicyTab(SceneDocument* doc, SimulationPanel* sim, QWidget* parent)
     if (error) setStatus(text, true);
   });
   if (sim_)  // after the agent's own connection: it has counted the step by then
-    connect(sim_, &SimulationPanel::observed, this,
+    connect(sim_, &SimulationSession::observed, this,
             [this](const ink::FusedHeightmap&, int step) { simulationObserved(step); });
   connect(&jobs_, &JobRunner::busyChanged, this, &PolicyTab::updateButtons);
   connect(&jobs_, &JobRunner::failed, this, [this](const QString& m) { setStatus(m, true); });

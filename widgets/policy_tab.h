@@ -1,15 +1,15 @@
 #pragma once
 // The Policy tab (visual debugging of policy heatmaps, DESIGN.md): a Transporter checkpoint run
 // on an observation, through core's Policy. Observation sources: the document's scene (rendered
-// and fused as the simulation's first observation, like `inkctl infer --scene`), the Simulation
-// tab's latest observation, or a file (a demonstration's first step or a capture folder). Shows
+// and fused as the simulation's first observation, like `inkctl infer --scene`), the simulation
+// session's latest observation, or a file (a demonstration's first step or a capture folder). Shows
 // the pick heatmap over the colormap (opacity, colour bar, linear / sqrt / log scale, argmax and
 // top-5), the place heatmaps of every rotation for the chosen pick (the argmax or a clicked
 // pixel) as small multiples and one large view, the gripper footprint at pick and place, the
 // query crop, and the values under the cursor. Step / Run episode execute the policy's action in
-// the Simulation tab's environment; "Use as plan" hands the actions to the Plan dock. All work
-// runs on one worker thread (a newest-wins JobRunner): a newer request of a kind (load, observe,
-// infer, pick) supersedes an older one of that kind.
+// the shared simulation session (SimulationSession); "Use as plan" hands the actions to the Plan
+// dock. All work runs on one worker thread (a newest-wins JobRunner): a newer request of a kind
+// (load, observe, infer, pick) supersedes an older one of that kind.
 
 #include <QPointer>
 #include <QTimer>
@@ -35,7 +35,7 @@ namespace ink::widgets {
 class PickView;
 class PolicyEpisode;
 class PlaceView;
-class SimulationPanel;
+class SimulationSession;
 
 class PolicyTab : public QWidget {
   Q_OBJECT
@@ -43,8 +43,8 @@ class PolicyTab : public QWidget {
   /// Where the observation comes from.
   enum class Source { Document, Simulation, File };
 
-  /// `sim` (may be null) is the Simulation tab whose environment Step and Run episode drive.
-  PolicyTab(SceneDocument* doc, SimulationPanel* sim, QWidget* parent = nullptr);
+  /// `sim` (may be null) is the simulation session whose episode Step and Run episode drive.
+  PolicyTab(SceneDocument* doc, SimulationSession* sim, QWidget* parent = nullptr);
   ~PolicyTab() override;
 
   /// Loads a checkpoint on the worker thread (the current policy stays until it succeeds); the
@@ -145,7 +145,7 @@ class PolicyTab : public QWidget {
   void showEvent(QShowEvent* e) override;
 
   QPointer<SceneDocument> doc_;
-  QPointer<SimulationPanel> sim_;
+  QPointer<SimulationSession> sim_;
   std::shared_ptr<Worker> worker_;
   JobRunner jobs_{JobRunner::Mode::NewestWins};  ///< newest wins per Kind
   QTimer debounce_;

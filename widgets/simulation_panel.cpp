@@ -16,41 +16,9 @@
 #include <algorithm>
 #include <exception>
 
-#include "core/scene/action_list.h"
+#include "widgets/simulation_session.h"
 
 namespace ink::widgets {
-
-/// The worker's state: only touched on the runner's single thread.
-struct SimulationPanel::Session {
-  std::unique_ptr<ink::Environment> env;
-};
-
-/// What a Reset, Step or Run all was started with (the same for each of its steps).
-struct SimulationPanel::Run {
-  ink::Scene scene;
-  ink::PlannerKind planner = ink::PlannerKind::AnyAngle;
-  bool noisy = false;
-  std::uint64_t seed = 0;
-  std::vector<ink::Action> actions;
-  bool fromFile = false;
-  bool all = false;
-  std::optional<ink::Action> external;
-};
-
-/// What a job reports back to the GUI thread.
-struct SimulationPanel::Result {
-  bool reset = false;
-  QString error;
-  int steps = 0, total = 0;
-  bool done = false;
-  double reward = 0;
-  bool stepped = false;
-  ink::Action action;
-  ink::StepInfo info;
-  QImage colormap;
-  std::shared_ptr<const ink::FusedHeightmap> observation;
-  ink::Scene scene;
-};
 
 namespace {
 
@@ -71,10 +39,22 @@ QString pose(const ink::Pose2& p) {
       .arg(p.yaw * 180 / M_PI, 0, 'f', 1);
 }
 
+QString drawnText(const ink::StepInfo& info) {
+  QStringList drawn;
+  for (const auto& c : info.drawn)
+    drawn << (c.feasible ? QString("%1: %2 mm, r %3")
+                               .arg(ink::to_string(c.circuit))
+                               .arg(c.length * 1000, 0, 'f', 1)
+                               .arg(c.reward, 0, 'f', 3)
+                         : QString("%1: infeasible (%2)")
+                               .arg(ink::to_string(c.circuit), QString::fromStdString(c.reason)));
+  return drawn.join("; ");
+}
+
 }  // namespace
 
-SimulationPanel::SimulationPanel(SceneDocument* doc, QWidget* parent)
-    : QWidget(parent), doc_(doc), session_(std::make_shared<Session>()) {
+SimulationPanel::SimulationPanel(SimulationSession* session, QWidget* parent)
+    : QWidget(parent), session_(session) {
   auto* l = new QVBoxLayout(this);
   auto* bar = new QHBoxLayout;
   reset_ = new QPushButton("Reset", this);
@@ -140,249 +120,74 @@ SimulationPanel::SimulationPanel(SceneDocument* doc, QWidget* parent)
   bottom->addWidget(open_);
   l->addLayout(bottom);
 
-  connect(reset_, &QPushButton::clicked, this, &SimulationPanel::resetEpisode);
-  connect(step_, &QPushButton::clicked, this, &SimulationPanel::step);
-  connect(run_, &QPushButton::clicked, this, &SimulationPanel::runAll);
-  connect(stopButton_, &QPushButton::clicked, this, &SimulationPanel::stop);
-  connect(oracle, &QPushButton::clicked, this, &SimulationPanel::useOracle);
+  connect(reset_, &QPushButton::clicked, session_, &SimulationSession::resetEpisode);
+  connect(step_, &QPushButton::clicked, session_, &SimulationSession::step);
+  connect(run_, &QPushButton::clicked, session_, &SimulationSession::runAll);
+  connect(stopButton_, &QPushButton::clicked, session_, &SimulationSession::stop);
+  connect(oracle, &QPushButton::clicked, session_, &SimulationSession::useOracle);
   connect(load, &QPushButton::clicked, this, [this] {
     const QString p = QFileDialog::getOpenFileName(this, "Actions file", {}, "Actions (*.json)");
-    if (!p.isEmpty()) loadActions(p);
+    if (!p.isEmpty()) session_->loadActions(p);
   });
   connect(open_, &QPushButton::clicked, this, [this] {
-    if (hasFinal_) emit openScene(final_);
+    if (const ink::Scene* s = session_->finalScene()) emit openScene(*s);
   });
-  updateButtons();
-}
-
-SimulationPanel::~SimulationPanel() = default;  // jobs_ drops a running step and waits for it
-
-bool SimulationPanel::loadActions(const QString& path) {
-  try {
-    actions_ = ink::load_actions(path.toStdString());
-  } catch (const std::exception& e) {
-    status_->setText(QString("<span style='color:#c00'>%1</span>")
-                         .arg(QString::fromStdString(e.what()).toHtmlEscaped()));
-    emit message(QString::fromStdString(e.what()));
-    return false;
-  }
-  fromFile_ = true;
-  actionsLabel_->setText(
-      QString("actions: %1 (%2)").arg(QFileInfo(path).fileName()).arg(actions_.size()));
-  return true;
-}
-
-void SimulationPanel::useOracle() {
-  fromFile_ = false;
-  actions_.clear();
-  actionsLabel_->setText("actions: the scene's oracle");
-}
-
-QString SimulationPanel::stepStatus(int k) const {
-  // Rows are numbered by step (1, 2, ...); a "0 (reset)" row lists what reset() drew.
-  for (int row = 0; row < table_->rowCount(); ++row)
-    if (table_->item(row, 0)->text() == QString::number(k + 1))
-      return table_->item(row, 2)->text() + " / " + table_->item(row, 4)->text();
-  return {};
-}
-
-void SimulationPanel::resetEpisode() {
-  submit(true, false);
-}
-
-void SimulationPanel::step() {
-  submit(!started_ || done_, false);
-}
-
-void SimulationPanel::runAll() {
-  submit(!started_ || done_, true);
-}
-
-void SimulationPanel::stop() {
-  stopping_ = true;
-  status_->setText(status_->text() + " \u2014 stopping after this step");
-}
-
-void SimulationPanel::stepWith(const ink::Action& action) {
-  QString why;
-  if (busy_)
-    why = "the simulation is busy";
-  else if (!episodeRunning())
-    why = done_ ? "the episode is done: Reset first" : "no episode: Reset first";
-  if (!why.isEmpty()) {
-    emit message("simulation: " + why);
-    return;
-  }
-  submit(false, false, action);
-}
-
-void SimulationPanel::submit(bool reset, bool all, const std::optional<ink::Action>& external) {
-  if (busy_) return;
-  if (!doc_->isValid()) {
-    status_->setText("the scene is invalid (see Validation): not simulated");
-    return;
-  }
-  busy_ = true;
-  stopping_ = false;
-  updateButtons();
-  if (reset) {
-    table_->setRowCount(0);
-    hasFinal_ = false;
-    status_->setText("loading the robot and resetting\u2026");
-  } else {
-    status_->setText(QString("step %1 running\u2026").arg(steps_ + 1));
-  }
-  auto run = std::make_shared<Run>();
-  run->scene = doc_->scene();
-  run->planner = static_cast<ink::PlannerKind>(planner_->currentData().toInt());
-  run->noisy = noise_->isChecked();
-  run->seed = seed_->value();
-  run->actions = actions_;
-  run->fromFile = fromFile_;
-  run->all = all;
-  run->external = external;
-  runStep(run, reset);
-}
-
-void SimulationPanel::runStep(std::shared_ptr<const Run> run, bool first) {
-  auto session = session_;
-  jobs_.submit(
-      [session, run, first](const JobContext&) {
-        Result r;
-        try {
-          if (first) {
-            ink::EnvironmentOptions opt;
-            opt.planner = run->planner;
-            if (run->noisy) opt.depth_noise = {0.0002, 0.0008};
-            session->env = std::make_unique<ink::Environment>(opt);
-            const ink::Observation o = session->env->reset(run->scene, run->seed);
-            r.reset = true;
-            r.info.drawn = session->env->drawn_at_reset();  // inverted, one step: circuit A
-            r.colormap = colormapImage(o.heightmap);
-            r.observation = std::make_shared<const ink::FusedHeightmap>(o.heightmap);
-          } else if (session->env) {
-            auto& env = *session->env;
-            const int k = env.steps_taken();
-            bool have = false;
-            if (run->external) {
-              have = true;
-              r.action = *run->external;
-            } else if (run->fromFile) {
-              have = k < static_cast<int>(run->actions.size());
-              if (have) r.action = run->actions[k];
-            } else {
-              have = env.oracle_action(&r.action);
-            }
-            if (!have) {
-              r.error = run->fromFile ? "the action list has no action left"
-                                      : "the oracle has no step left";
-            } else {
-              const ink::StepResult s = env.step(r.action);
-              r.stepped = true;
-              r.info = s.info;
-              r.done = s.done;
-              r.reward = s.done ? s.reward : 0;
-              r.colormap = colormapImage(s.observation.heightmap);
-              r.observation = std::make_shared<const ink::FusedHeightmap>(s.observation.heightmap);
-            }
-          } else {
-            r.error = "no episode: press Reset";
-          }
-          if (session->env) {
-            r.steps = session->env->steps_taken();
-            r.total = session->env->episode_steps();
-            r.done = r.done || r.steps >= r.total;
-            r.scene = session->env->scene();
-          }
-        } catch (const std::exception& e) {
-          r.error = QString::fromStdString(e.what());
-        }
-        return r;
-      },
-      [this, run](const Result& r) {
-        const bool more = run->all && r.error.isEmpty() && !r.done && !stopping_;
-        if (more) runStep(run, false);  // the next step runs while this one is shown
-        apply(r);
-        if (!more) {
-          busy_ = false;
-          updateButtons();
-        }
-        emit progressed();
-      });
-}
-
-void SimulationPanel::apply(const Result& r) {
-  if (r.reset) {
-    started_ = true;
-    done_ = false;
-    reward_ = 0;
-  }
-  steps_ = r.steps;
-  total_ = r.total;
-  if (!r.scene.electrodes.bars.empty()) {
-    final_ = r.scene;
-    hasFinal_ = true;
-    if (r.reset || r.stepped) emit worldUpdated(final_, r.info);
-  }
-  if (!r.colormap.isNull()) {
-    colormap_ = r.colormap;
+  connect(planner_, qOverload<int>(&QComboBox::currentIndexChanged), this,
+          &SimulationPanel::settingsEdited);
+  connect(noise_, &QCheckBox::toggled, this, &SimulationPanel::settingsEdited);
+  connect(seed_, qOverload<int>(&QSpinBox::valueChanged), this, &SimulationPanel::settingsEdited);
+  connect(session_, &SimulationSession::changed, this, &SimulationPanel::refresh);
+  connect(session_, &SimulationSession::observed, this, [this](const ink::FusedHeightmap& m, int) {
+    colormap_ = colormapImage(m);
     showColormap();
-  }
-  if (r.observation) observation_ = r.observation;
-  QStringList drawn;
-  for (const auto& c : r.info.drawn)
-    drawn << (c.feasible ? QString("%1: %2 mm, r %3")
-                               .arg(ink::to_string(c.circuit))
-                               .arg(c.length * 1000, 0, 'f', 1)
-                               .arg(c.reward, 0, 'f', 3)
-                         : QString("%1: infeasible (%2)")
-                               .arg(ink::to_string(c.circuit), QString::fromStdString(c.reason)));
-  if (r.reset && !drawn.isEmpty()) {
-    // Inverted electrodes, one step: circuit A is drawn before the first observation.
-    const int row = table_->rowCount();
+  });
+  settingsEdited();
+  refresh();
+}
+
+SimulationPanel::~SimulationPanel() = default;
+
+void SimulationPanel::settingsEdited() {
+  SimulationSettings s;
+  s.planner = static_cast<ink::PlannerKind>(planner_->currentData().toInt());
+  s.depthNoise = noise_->isChecked();
+  s.seed = static_cast<std::uint64_t>(seed_->value());
+  session_->setSettings(s);
+}
+
+void SimulationPanel::refresh() {
+  const SimulationSession& s = *session_;
+  const bool busy = s.busy();
+  reset_->setEnabled(!busy);
+  step_->setEnabled(!busy);
+  run_->setEnabled(!busy);
+  stopButton_->setEnabled(busy);
+  open_->setEnabled(!busy && s.finalScene());
+  actionsLabel_->setText("actions: " + s.actionsSource());
+  const QString text = s.status().toHtmlEscaped(), done = "episode done";
+  status_->setText(s.statusIsError()       ? QString("<span style='color:#c00'>%1</span>").arg(text)
+                   : text.startsWith(done) ? "<b>" + done + "</b>" + text.mid(done.size())
+                                           : text);
+  // The log's rows: rebuilt after a reset, appended as steps come.
+  const auto& log = s.log();
+  if (table_->rowCount() > static_cast<int>(log.size())) table_->setRowCount(0);
+  for (int row = table_->rowCount(); row < static_cast<int>(log.size()); ++row) {
+    const SimulationRecord& r = log[row];
     table_->insertRow(row);
-    const QString cells[6] = {"0", "(reset)", "", "", "", drawn.join("; ")};
-    for (int c = 0; c < 6; ++c) table_->setItem(row, c, new QTableWidgetItem(cells[c]));
-  }
-  if (r.stepped) {
-    const int row = table_->rowCount();
-    table_->insertRow(row);
-    const QString cells[6] = {QString::number(r.info.step + 1), pose(r.action.pick),
-                              ink::to_string(r.info.pick),      pose(r.action.place),
-                              ink::to_string(r.info.place),     drawn.join("; ")};
+    const bool reset = r.step < 0;
+    const QString cells[6] = {
+        reset ? "0" : QString::number(r.step + 1), reset ? "(reset)" : pose(r.action.pick),
+        reset ? "" : ink::to_string(r.info.pick),  reset ? "" : pose(r.action.place),
+        reset ? "" : ink::to_string(r.info.place), drawnText(r.info)};
     for (int c = 0; c < 6; ++c) {
       auto* it = new QTableWidgetItem(cells[c]);
-      if ((c == 2 && r.info.pick != ink::PrimitiveStatus::Ok) ||
-          (c == 4 && r.info.place != ink::PrimitiveStatus::Ok))
+      if (!reset && ((c == 2 && r.info.pick != ink::PrimitiveStatus::Ok) ||
+                     (c == 4 && r.info.place != ink::PrimitiveStatus::Ok)))
         it->setForeground(QColor(200, 0, 0));
       it->setToolTip(cells[c]);
       table_->setItem(row, c, it);
     }
   }
-  if (r.done && r.stepped) {
-    done_ = true;
-    reward_ = r.reward;
-  }
-  if (!r.error.isEmpty()) {
-    status_->setText(QString("<span style='color:#c00'>%1</span>").arg(r.error.toHtmlEscaped()));
-    emit message(r.error);
-  } else if (done_) {
-    status_->setText(QString("<b>episode done</b>: %1 of %2 steps, total reward %3")
-                         .arg(steps_)
-                         .arg(total_)
-                         .arg(reward_, 0, 'f', 3));
-  } else {
-    status_->setText(QString("%1 of %2 steps taken").arg(steps_).arg(total_));
-  }
-  if (r.observation) emit observed(*observation_, steps_);
-}
-
-void SimulationPanel::updateButtons() {
-  reset_->setEnabled(!busy_);
-  step_->setEnabled(!busy_);
-  run_->setEnabled(!busy_);
-  stopButton_->setEnabled(busy_);
-  open_->setEnabled(!busy_ && hasFinal_);
 }
 
 void SimulationPanel::showColormap() {

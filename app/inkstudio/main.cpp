@@ -14,7 +14,7 @@
 #include "widgets/heightmap_view.h"
 #include "widgets/policy_tab.h"
 #include "widgets/scene_editor.h"
-#include "widgets/simulation_panel.h"
+#include "widgets/simulation_session.h"
 
 #include "app/inkstudio/main_window.h"
 #include "core/util/resources.h"
@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
   }
   if (cli.isSet(policy)) w.policyTab()->loadCheckpoint(cli.value(policy));
   if (cli.isSet(simulate))
-    QTimer::singleShot(0, w.simulationPanel(), &ink::widgets::SimulationPanel::runAll);
+    QTimer::singleShot(0, w.simulationSession(), &ink::widgets::SimulationSession::runAll);
   if (cli.isSet(quitAfter)) {
     QTimer::singleShot(cli.value(quitAfter).toInt(), &w, &QWidget::close);
   } else {

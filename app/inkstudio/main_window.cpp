@@ -34,6 +34,7 @@
 #include "widgets/properties_panel.h"
 #include "widgets/scene_editor.h"
 #include "widgets/simulation_panel.h"
+#include "widgets/simulation_session.h"
 #include "widgets/validation_panel.h"
 #include "widgets/view3d.h"
 
@@ -55,7 +56,9 @@ MainWindow::MainWindow() {
   addCentralTab("Scene", editor_);
   heightmap_ = new HeightmapView(doc_, planner_);
   addCentralTab("Heightmap", heightmap_);
-  simulation_ = new SimulationPanel(doc_);
+  // The episode is a session the Simulation tab, the Policy tab and the 3D view observe.
+  simSession_ = new SimulationSession(doc_, this);
+  simulation_ = new SimulationPanel(simSession_);
   addCentralTab("Simulation", simulation_);
 
   properties_ = new PropertiesPanel(doc_);
@@ -73,7 +76,7 @@ MainWindow::MainWindow() {
 
   connect(editor_, &SceneEditor::message, this,
           [this](const QString& m) { statusBar()->showMessage(m, 8000); });
-  connect(simulation_, &SimulationPanel::message, this,
+  connect(simSession_, &SimulationSession::message, this,
           [this](const QString& m) { statusBar()->showMessage(m, 8000); });
   connect(simulation_, &SimulationPanel::openScene, this, [this](const ink::Scene& s) {
     if (!maybeSave()) return;
@@ -160,7 +163,7 @@ void MainWindow::addOperatorPanels() {
     if (!o.planned) return;
     view3d_->setCircuitPaths(o.plan.circuits[0].path, o.plan.circuits[1].path);
   });
-  connect(simulation_, &SimulationPanel::worldUpdated, this,
+  connect(simSession_, &SimulationSession::worldUpdated, this,
           [this](const ink::Scene& world, const ink::StepInfo&) { view3d_->setScene(world); });
   connect(plan_, &PlanDock::planChanged, view3d_, &View3DPanel::setPlan);
   connect(plan_, &PlanDock::planForSendChanged, hardware_, &HardwareDock::setPlanForSend);
@@ -219,7 +222,7 @@ void MainWindow::addLearningPanels() {
   // The Policy tab runs a checkpoint on the scene, the simulation or a file, drives the
   // Simulation tab's environment (its worldUpdated reaches the 3D view) and hands its actions
   // to the Plan dock (docs/app.md "Policy tab").
-  policy_ = new PolicyTab(doc_, simulation_);
+  policy_ = new PolicyTab(doc_, simSession_);
   addCentralTab("Policy", policy_);
   connect(policy_, &PolicyTab::message, this,
           [this](const QString& m) { statusBar()->showMessage(m, 8000); });
@@ -375,15 +378,15 @@ void MainWindow::buildMenus() {
   connect(editor_, &SceneEditor::planAfterOracleChanged, after, &QAction::setChecked);
   run->addAction("Run &oracle in simulation", QKeySequence(Qt::Key_F6), this, [this] {
     tabs_->setCurrentWidget(simulation_);
-    simulation_->runAll();
+    simSession_->runAll();
   });
   run->addAction("&Step", QKeySequence(Qt::Key_F10), this, [this] {
     tabs_->setCurrentWidget(simulation_);
-    simulation_->step();
+    simSession_->step();
   });
   run->addAction("&Reset", QKeySequence(Qt::SHIFT | Qt::Key_F5), this, [this] {
     tabs_->setCurrentWidget(simulation_);
-    simulation_->resetEpisode();
+    simSession_->resetEpisode();
   });
 
   QMenu* device = menuBar()->addMenu("&Device");

@@ -22,6 +22,7 @@ class ValidationPanel;
 class LogPanel;
 class HeightmapView;
 class SimulationPanel;
+class SimulationSession;
 class View3DPanel;
 class PlanDock;
 class HardwareDock;
@@ -69,6 +70,7 @@ class MainWindow : public QMainWindow {
   ink::widgets::LogPanel* logPanel() const { return log_; }
   ink::widgets::HeightmapView* heightmapView() const { return heightmap_; }
   ink::widgets::SimulationPanel* simulationPanel() const { return simulation_; }
+  ink::widgets::SimulationSession* simulationSession() const { return simSession_; }
   ink::widgets::View3DPanel* view3dPanel() const { return view3d_; }
   ink::widgets::PlanDock* planDock() const { return plan_; }
   ink::widgets::HardwareDock* hardwareDock() const { return hardware_; }
@@ -116,6 +118,7 @@ class MainWindow : public QMainWindow {
   QTabWidget* tabs_ = nullptr;
   ink::widgets::SceneEditor* editor_ = nullptr;
   ink::widgets::HeightmapView* heightmap_ = nullptr;
+  ink::widgets::SimulationSession* simSession_ = nullptr;
   ink::widgets::SimulationPanel* simulation_ = nullptr;
   ink::widgets::PropertiesPanel* properties_ = nullptr;
   ink::widgets::ValidationPanel* validation_ = nullptr;

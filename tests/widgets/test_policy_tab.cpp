@@ -23,7 +23,7 @@
 #include "widgets/policy_canvas.h"
 #include "widgets/policy_episode.h"
 #include "widgets/policy_tab.h"
-#include "widgets/simulation_panel.h"
+#include "widgets/simulation_session.h"
 
 namespace ink::widgets {
 namespace {
@@ -219,10 +219,10 @@ TEST(PolicyTab, StepRunsThePolicyInTheSimulationAndUpdatesObservationAndWorld) {
   const Fixture& f = fixture();
   SceneDocument doc;
   doc.reset(f.scene, QString());
-  SimulationPanel sim(&doc);
+  SimulationSession sim(&doc);
   PolicyTab tab(&doc, &sim);
   std::vector<ink::Scene> worlds;
-  QObject::connect(&sim, &SimulationPanel::worldUpdated,
+  QObject::connect(&sim, &SimulationSession::worldUpdated,
                    [&](const ink::Scene& w, const ink::StepInfo&) { worlds.push_back(w); });
   tab.loadCheckpoint(q(f.checkpoint));
   ASSERT_TRUE(test::wait_until([&] { return tab.hasPolicy() && !tab.busy(); }, 60000));

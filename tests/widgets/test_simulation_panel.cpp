@@ -1,5 +1,7 @@
-// Simulation tab: the oracle of a shipped scene runs step by step in the Bullet environment on
-// the worker thread; each primitive's status is listed and the reward appears at the end.
+// The simulation session and the Simulation tab that shows it: the oracle of a shipped scene
+// runs step by step in the Bullet environment on the worker thread; each primitive's status is
+// listed and the reward appears at the end; an external agent (the Policy tab) steps the same
+// episode through the session, and the tab shows those steps too.
 #include <gtest/gtest.h>
 
 #include <QCoreApplication>
@@ -12,7 +14,9 @@
 
 #include "core/scene/scene_io.h"
 #include "tests/widgets/widget_test_util.h"
+#include "widgets/scene_document.h"
 #include "widgets/simulation_panel.h"
+#include "widgets/simulation_session.h"
 
 namespace ink::widgets {
 namespace {
@@ -20,15 +24,17 @@ namespace {
 TEST(SimulationPanel, OracleRunsStepByStepToTheReward) {
   SceneDocument doc;
   doc.reset(ink::load_scene(test::scene_file("remove-obstacle.json")), QString());
-  SimulationPanel panel(&doc);
+  SimulationSession session(&doc);
+  SimulationSession& panel = session;  // the session holds the episode
+  SimulationPanel view(&session);
   int worlds = 0;
   std::size_t lastObjects = 0;
-  QObject::connect(&panel, &SimulationPanel::worldUpdated,
+  QObject::connect(&session, &SimulationSession::worldUpdated,
                    [&](const ink::Scene& w, const ink::StepInfo&) {
                      ++worlds;
                      lastObjects = w.objects.size();
                    });
-  panel.show();
+  view.show();
   panel.resetEpisode();
   ASSERT_TRUE(test::wait_until([&] { return !panel.busy(); }, 120000));
   ASSERT_GT(panel.episodeSteps(), 0);
@@ -46,12 +52,21 @@ TEST(SimulationPanel, OracleRunsStepByStepToTheReward) {
   ASSERT_NE(panel.finalScene(), nullptr);
   EXPECT_EQ(panel.finalScene()->objects.size(), doc.scene().objects.size());
   EXPECT_EQ(lastObjects, doc.scene().objects.size());
+  // The tab shows the session: its row, the reward line.
+  auto* table = view.findChild<QTableWidget*>();
+  ASSERT_NE(table, nullptr);
+  ASSERT_EQ(table->rowCount(), panel.stepsTaken());
+  EXPECT_EQ(table->item(0, 2)->text(), "ok");
+  bool rewardShown = false;
+  for (QLabel* l : view.findChildren<QLabel*>())
+    rewardShown |= l->text().contains("total reward") && l->text().contains("<b>episode done</b>");
+  EXPECT_TRUE(rewardShown);
   // The observation is shown whole in its area, at any panel size (it was once clipped).
   for (const QSize size : {QSize(900, 500), QSize(1600, 900)}) {
-    panel.resize(size);
+    view.resize(size);
     QCoreApplication::processEvents();
     QLabel* image = nullptr;
-    for (QLabel* l : panel.findChildren<QLabel*>())
+    for (QLabel* l : view.findChildren<QLabel*>())
       if (!l->pixmap().isNull()) image = l;
     ASSERT_NE(image, nullptr);
     EXPECT_LE(image->pixmap().width(), image->width());
@@ -64,11 +79,14 @@ TEST(SimulationPanel, CircuitADrawnAtResetIsListedBeforeTheFirstStep) {
   // Inverted electrodes and one step: A is ink before the first observation.
   SceneDocument doc;
   doc.reset(ink::load_scene(test::scene_file("draw-above-circuit.json")), QString());
-  SimulationPanel panel(&doc);
-  panel.show();
+  SimulationSession panel(&doc);
+  SimulationPanel view(&panel);
+  view.show();
   panel.resetEpisode();
   ASSERT_TRUE(test::wait_until([&] { return !panel.busy(); }, 120000));
-  auto* table = panel.findChild<QTableWidget*>();
+  ASSERT_EQ(panel.log().size(), 1u);
+  EXPECT_EQ(panel.log()[0].step, -1);
+  auto* table = view.findChild<QTableWidget*>();
   ASSERT_NE(table, nullptr);
   ASSERT_EQ(table->rowCount(), 1);
   EXPECT_EQ(table->item(0, 1)->text(), "(reset)");
@@ -104,8 +122,9 @@ TEST(SimulationPanel, ActionsFromAFileRunInsteadOfTheOracle) {
           .arg(s.task.oracle[0].place.yaw + (yaw - o.pose.yaw), 0, 'g', 17)
           .toUtf8());
   f.close();
-  SimulationPanel panel(&doc);
+  SimulationSession panel(&doc);
   ASSERT_TRUE(panel.loadActions(p));
+  EXPECT_EQ(panel.actionsSource(), "actions.json (1)");
   panel.runAll();
   ASSERT_TRUE(test::wait_until([&] { return !panel.busy(); }, 120000));
   EXPECT_EQ(panel.stepsTaken(), 1);
@@ -116,14 +135,15 @@ TEST(SimulationPanel, ActionsFromAFileRunInsteadOfTheOracle) {
 TEST(SimulationPanel, AnExternalAgentStepsTheEpisodeAndSeesEachObservation) {
   SceneDocument doc;
   doc.reset(ink::load_scene(test::scene_file("remove-obstacle.json")), QString());
-  SimulationPanel panel(&doc);
+  SimulationSession panel(&doc);
+  SimulationPanel view(&panel);  // shows the agent's steps as its own
   std::vector<int> observed;
-  QObject::connect(&panel, &SimulationPanel::observed, [&](const ink::FusedHeightmap& m, int step) {
+  QObject::connect(&panel, &SimulationSession::observed, [&](const ink::FusedHeightmap& m, int step) {
     EXPECT_EQ(&m, panel.latestObservation().get());
     observed.push_back(step);
   });
   QStringList messages;
-  QObject::connect(&panel, &SimulationPanel::message, [&](const QString& m) { messages << m; });
+  QObject::connect(&panel, &SimulationSession::message, [&](const QString& m) { messages << m; });
   panel.stepWith({});  // no episode yet: refused, nothing runs
   EXPECT_FALSE(panel.busy());
   ASSERT_EQ(messages.size(), 1);
@@ -144,6 +164,10 @@ TEST(SimulationPanel, AnExternalAgentStepsTheEpisodeAndSeesEachObservation) {
   EXPECT_TRUE(panel.done());
   EXPECT_FALSE(panel.episodeRunning());
   EXPECT_EQ(observed, (std::vector<int>{0, 1}));
+  auto* table = view.findChild<QTableWidget*>();
+  ASSERT_NE(table, nullptr);
+  ASSERT_EQ(table->rowCount(), 1);
+  EXPECT_EQ(table->item(0, 2)->text(), "ok");
   EXPECT_NE(panel.latestObservation()->height, first->height);  // the obstacle moved
   panel.stepWith(a);                                            // the episode is done
   EXPECT_FALSE(panel.busy());
@@ -152,7 +176,7 @@ TEST(SimulationPanel, AnExternalAgentStepsTheEpisodeAndSeesEachObservation) {
 
 TEST(SimulationPanel, BadActionsFileIsReportedAndKeepsTheOracle) {
   SceneDocument doc;
-  SimulationPanel panel(&doc);
+  SimulationSession panel(&doc);
   QTemporaryDir dir;
   const QString p = dir.filePath("bad.json");
   QFile f(p);
@@ -160,7 +184,10 @@ TEST(SimulationPanel, BadActionsFileIsReportedAndKeepsTheOracle) {
   f.write("{\"actions\": [{\"pick\": {\"x\": 0.1, \"y\": \"no\"}, \"place\": {}}]}");
   f.close();
   EXPECT_FALSE(panel.loadActions(p));
+  EXPECT_TRUE(panel.statusIsError());
+  EXPECT_TRUE(panel.status().contains("bad.json")) << panel.status().toStdString();
   EXPECT_FALSE(panel.loadActions(dir.filePath("missing.json")));
+  EXPECT_EQ(panel.actionsSource(), "the scene's oracle");
 }
 
 }  // namespace
