@@ -30,16 +30,19 @@ contains "resume shows the run's own profile" "$tmp/o" "quick profile, from iter
 
 # --data takes the demos --out folder when it holds one task; settings land in the checkpoint.
 "$inkctl" train --data "$tmp/d" --out "$tmp/r3" --profile quick --iters 1 --augment uniform \
-  --init torch --labels raw >"$tmp/o" 2>"$tmp/e"; check "train --data on the demos folder" 0 $?
+  --augment-fill black --init torch --labels raw >"$tmp/o" 2>"$tmp/e"; check "train --data on the demos folder" 0 $?
 contains "the task folder is used" "$tmp/o" "training on 1 demonstrations of $tmp/d/remove-obstacle"
 [ "$(grep -c $'\r' "$tmp/e")" = 0 ]; check "progress to a file has no carriage returns" 0 $?
 contains "progress to a file ends in a line" "$tmp/e" "100% iteration 1/1"
-grep -aq '"augmentation":{"kind":"uniform"' "$tmp/r3/checkpoint.inkckpt"; check "augmentation recorded" 0 $?
+grep -aq '"augmentation":{"fill":"black","kind":"uniform"' "$tmp/r3/checkpoint.inkckpt"; check "augmentation recorded" 0 $?
 grep -aq '"init":"torch"' "$tmp/r3/checkpoint.inkckpt"; check "init recorded" 0 $?
 grep -aq '"labels":"raw"' "$tmp/r3/checkpoint.inkckpt"; check "labels recorded" 0 $?
 "$inkctl" train --data "$tmp/d" --out "$tmp/r3" --resume --init glorot >"$tmp/o" 2>&1
 check "resume refuses another --init" 3 $?
 contains "the --init clash is named" "$tmp/o" "the run was started with --init torch, not glorot"
+"$inkctl" train --data "$tmp/d" --out "$tmp/r3" --resume --augment-fill median >"$tmp/o" 2>&1
+check "resume refuses another --augment-fill" 3 $?
+contains "the fill clash is named" "$tmp/o" "the run was started with --augment-fill black, not median"
 "$inkctl" train --data "$tmp/d" --out "$tmp/r5" --profile quick --iters 2 --snapshots 1 >"$tmp/o" 2>&1
 check "train --snapshots" 0 $?
 [ -f "$tmp/r5/snapshot_1.inkckpt" ]; check "snapshot at iteration 1" 0 $?
