@@ -17,72 +17,33 @@
 #include <exception>
 
 #include "core/perception/rgbd_capture.h"
-#include "core/planning/cost_map.h"
+#include "core/planning/circuit_planner.h"
+#include "core/planning/palette.h"
 #include "core/sim/observer.h"
 
 namespace ink::widgets {
 namespace {
 
-/// Turbo-like colormap, t in [0, 1].
-QRgb turbo(double t) {
-  t = std::clamp(t, 0.0, 1.0);
-  const double r =
-      0.13572138 +
-      t * (4.61539260 +
-           t * (-42.66032258 + t * (132.13108234 + t * (-152.94239396 + t * 59.28637943))));
-  const double g =
-      0.09140261 +
-      t * (2.19418839 + t * (4.84296658 + t * (-14.18503333 + t * (4.27729857 + t * 2.82956604))));
-  const double b =
-      0.10667330 +
-      t * (12.64194608 +
-           t * (-60.58204836 + t * (110.36276771 + t * (-89.90310912 + t * 27.34824973))));
-  auto c = [](double v) { return std::clamp(int(std::lround(v * 255)), 0, 255); };
-  return qRgb(c(r), c(g), c(b));
+QRgb rgb(const ink::Rgb8& c) {
+  return qRgb(c[0], c[1], c[2]);
 }
 
-/// turbo() sampled at 1024 levels (rendering a grid is a table lookup per pixel).
-QRgb turboFast(double t) {
+/// The height ramp of core's palette sampled at 1024 levels over [0, 1] (rendering a grid is a
+/// table lookup per pixel).
+QRgb heightFast(double t) {
   static const std::vector<QRgb> lut = [] {
     std::vector<QRgb> v(1024);
-    for (int i = 0; i < 1024; ++i) v[i] = turbo(i / 1023.0);
+    for (int i = 0; i < 1024; ++i) v[i] = rgb(ink::height_ramp_color(i / 1023.0, 1.0));
     return v;
   }();
   return lut[static_cast<int>(std::clamp(t, 0.0, 1.0) * 1023 + 0.5)];
-}
-
-/// Blue - white - red for t in [-1, 1].
-QRgb diverging(double t) {
-  t = std::clamp(t, -1.0, 1.0);
-  const int a = int(std::lround(255 * (1 - std::abs(t))));
-  return t < 0 ? qRgb(a, a, 255) : qRgb(255, a, a);
-}
-
-QRgb labelColor(ink::Label l) {
-  switch (l) {
-    case ink::Label::Table:
-      return qRgb(235, 235, 225);
-    case ink::Label::Obstacle:
-      return qRgb(200, 60, 60);
-    case ink::Label::Ramp:
-      return qRgb(90, 170, 90);
-    case ink::Label::Forbidden:
-      return qRgb(140, 90, 50);
-    case ink::Label::Ink:
-      return qRgb(20, 20, 20);
-    case ink::Label::Electrode:
-      return qRgb(190, 190, 30);
-    case ink::Label::Waste:
-      return qRgb(70, 110, 220);
-  }
-  return qRgb(255, 0, 255);
 }
 
 QImage colourBar(bool diverge) {
   QImage bar(1, 256, QImage::Format_RGB32);
   for (int i = 0; i < 256; ++i) {
     const double t = (255 - i) / 255.0;
-    bar.setPixel(0, i, diverge ? diverging(2 * t - 1) : turbo(t));
+    bar.setPixel(0, i, diverge ? rgb(ink::diverging_color(2 * t - 1)) : heightFast(t));
   }
   return bar;
 }
@@ -284,10 +245,16 @@ HeightmapView::HeightmapView(SceneDocument* doc, LivePlanner* planner, QWidget* 
   connect(doc_, &SceneDocument::changed, this, &HeightmapView::sceneChanged);
   if (planner_)
     connect(planner_, &LivePlanner::planned, this, [this] {
-      if (isVisible())
+      // A plan after the oracle's moves lies on another layout than the document's: the
+      // terrain (and a fused observation) follow it.
+      const bool layout = shownAfterOracle_ || (&shownScene() != &doc_->scene());
+      if (layout) {
+        sceneChanged();
+      } else if (isVisible()) {
         render();
-      else
+      } else {
         dirty_ = true;
+      }
     });
   debounce_.setSingleShot(true);
   debounce_.setInterval(400);
@@ -356,8 +323,18 @@ void HeightmapView::sceneChanged() {
   if (isVisible() && !coalesce_.isActive()) coalesce_.start();
 }
 
+const ink::Scene& HeightmapView::shownScene() const {
+  // After the oracle's moves the paths lie on another layout: show the one B was planned on
+  // (the final layout, A's ink on it), never the initial one under them.
+  if (planner_ && planner_->latest().planned && planner_->latest().afterOracle &&
+      planner_->latest().revision == doc_->revision())
+    return planner_->latest().plannedOn[1];
+  return doc_->scene();
+}
+
 void HeightmapView::refreshNow() {
-  ink::build_terrain(doc_->scene(), &terrain_);
+  shownAfterOracle_ = &shownScene() != &doc_->scene();
+  ink::build_terrain(shownScene(), &terrain_);
   dirty_ = false;
   render();
 }
@@ -365,7 +342,7 @@ void HeightmapView::refreshNow() {
 void HeightmapView::observe() {
   const auto s = static_cast<Source>(source_->currentIndex());
   if (s != Source::Fused && s != Source::FusedNoisy) return;
-  const ink::Scene scene = doc_->scene();
+  const ink::Scene scene = shownScene();
   const bool noisy = s == Source::FusedNoisy;
   observing_ = true;
   setSourceStatus("rendering the three cameras\u2026");
@@ -447,7 +424,7 @@ void HeightmapView::render() {
     for (int i = 0; i < W * H; ++i) mx = std::max(mx, double(height[i]));
     for (int r = 0; r < H; ++r)
       for (int c = 0; c < W; ++c)
-        reinterpret_cast<QRgb*>(img.scanLine(H - 1 - r))[c] = turboFast(height[r * W + c] / mx);
+        reinterpret_cast<QRgb*>(img.scanLine(H - 1 - r))[c] = heightFast(height[r * W + c] / mx);
     title = "height mm";
     hi = mx * 1000;
     bar = colourBar(false);
@@ -455,45 +432,41 @@ void HeightmapView::render() {
     if (useFused) {
       img = fromRgb(fused_->rgb, W, H, true);
     } else {
-      // The exact terrain has no colours: show labels coloured like the scene items.
+      // The exact terrain has no colours: show its labels as `inkctl plan --png` does.
+      const ink::Scene& scene = shownScene();
       for (int r = 0; r < H; ++r)
         for (int c = 0; c < W; ++c)
           reinterpret_cast<QRgb*>(img.scanLine(H - 1 - r))[c] =
-              labelColor(terrain_.label[r * W + c]);
+              rgb(ink::terrain_color(scene, terrain_, r * W + c));
       title = "no colormap";
     }
   } else if (layer == Layer::Labels) {
+    const ink::Scene& scene = shownScene();
     for (int r = 0; r < H; ++r)
       for (int c = 0; c < W; ++c)
-        reinterpret_cast<QRgb*>(img.scanLine(H - 1 - r))[c] = labelColor(terrain_.label[r * W + c]);
+        reinterpret_cast<QRgb*>(img.scanLine(H - 1 - r))[c] =
+            rgb(ink::terrain_color(scene, terrain_, r * W + c));
     title = "labels";
   } else if (layer == Layer::CostA || layer == Layer::CostB) {
     const ink::CircuitId cid = layer == Layer::CostA ? ink::CircuitId::A : ink::CircuitId::B;
     try {
-      // As plan_scene does: B is planned with A's ink on the surface.
-      ink::Terrain t = terrain_;
-      ink::Scene scene = doc_->scene();
-      bool withA = false;
-      if (cid == ink::CircuitId::B && planner_ && planner_->latest().planned &&
-          !planner_->latest().afterOracle && planner_->latest().plan.circuits[0].feasible) {
-        scene = ink::circuit_scene(scene, planner_->latest().plan, cid);
-        if (scene.strokes.size() > doc_->scene().strokes.size())
-          ink::paint_ink(t, scene.strokes.back());
-        withA = true;
-      }
-      const ink::CostMap map(scene, t, cid);
+      // The cost map the latest plan was planned on (B's with A's planned ink; after the
+      // oracle's moves when the plan is), else the document's scene as it stands.
+      const PlanOutcome* o = planner_ && planner_->latest().planned ? &planner_->latest() : nullptr;
+      const ink::CostMap map =
+          o ? ink::CostMap(o->plannedOn[int(cid)], ink::build_terrain(o->plannedOn[int(cid)]), cid)
+            : ink::circuit_cost_map(doc_->scene(), {}, cid);
+      const bool withA = o && cid == ink::CircuitId::B &&
+                         o->plannedOn[1].strokes.size() > doc_->scene().strokes.size();
       for (int r = 0; r < H; ++r)
-        for (int c = 0; c < W; ++c) {
-          const int i = r * W + c;
-          QRgb px = !map.free(i)  ? qRgb(70, 20, 20)
-                    : map.flat(i) ? qRgb(235, 245, 235)
-                                  : qRgb(240, 200, 60);
-          reinterpret_cast<QRgb*>(img.scanLine(H - 1 - r))[c] = px;
-        }
+        for (int c = 0; c < W; ++c)
+          reinterpret_cast<QRgb*>(img.scanLine(H - 1 - r))[c] =
+              rgb(ink::cost_color(map, r * W + c));
       title = QString("cost %1").arg(cid == ink::CircuitId::A ? "A" : "B");
-      hint = (QString("cost map %1%2: white free, yellow slope, dark blocked%3")
+      hint = (QString("cost map %1%2%3: white free, yellow slope, dark blocked%4")
                   .arg(cid == ink::CircuitId::A ? "A" : "B")
-                  .arg(withA ? " (with A's planned ink)" : "")
+                  .arg(o && o->afterOracle ? " after the oracle's moves" : "")
+                  .arg(withA ? " (with A's ink)" : "")
                   .arg(map.problem().empty() ? ""
                                              : " \u2014 " + QString::fromStdString(map.problem())));
     } catch (const std::exception& e) {
@@ -509,8 +482,9 @@ void HeightmapView::render() {
       for (int r = 0; r < H; ++r)
         for (int c = 0; c < W; ++c) {
           const int i = r * W + c;
-          img.setPixel(c, H - 1 - r,
-                       diverging((fused_->height[i] - terrain_.height[i]) * 1000 / range));
+          img.setPixel(
+              c, H - 1 - r,
+              rgb(ink::diverging_color((fused_->height[i] - terrain_.height[i]) * 1000 / range)));
         }
       title = "\u0394z mm";
       lo = -range;
@@ -518,6 +492,9 @@ void HeightmapView::render() {
       bar = colourBar(true);
     }
   }
+  if (hint.isEmpty() && shownAfterOracle_)
+    hint = sourceStatus_ + (sourceStatus_.isEmpty() ? "" : " \u2014 ") +
+           "after the oracle's moves: the layout circuit B was planned on";
   canvas_->setImage(img, title, lo, hi, bar);
   // The line above the image follows the layer: a cost map's legend never stays under the
   // height layer.
@@ -568,10 +545,10 @@ void HeightmapView::showCameras() {
       for (int c = 0; c < im.width; ++c) {
         const float d = im.depth[static_cast<std::size_t>(r) * im.width + c];
         reinterpret_cast<QRgb*>(depth.scanLine(r))[c] =
-            d <= 0 ? qRgb(0, 0, 0) : turboFast(mx > mn ? (mx - d) / (mx - mn) : 0.5);
+            d <= 0 ? qRgb(0, 0, 0) : heightFast(mx > mn ? (mx - d) / (mx - mn) : 0.5);
       }
     thumb(depth, QString("%1 depth %2\u2013%3 m").arg(name).arg(mn, 0, 'f', 2).arg(mx, 0, 'f', 2),
-          name + ": depth, near = red, no return = black");
+          name + ": depth, near = yellow, far = violet, no return = black");
   }
   if (auto* strip = findChild<QWidget*>("cameraStrip"))
     strip->setFixedHeight(images_.empty() ? 34 : 150);

@@ -42,6 +42,8 @@ class HeightmapCanvas : public QWidget {
   /// Zoom factor (1 = one screen pixel per grid pixel).
   double zoom() const { return zoom_; }
   void setZoom(double z);
+  /// The grid image shown (row 0 at the bottom).
+  const QImage& image() const { return image_; }
 
  signals:
   /// The mouse is over grid pixel (col, row); col < 0 when it left the grid.
@@ -109,6 +111,9 @@ class HeightmapView : public QWidget {
   void showEvent(QShowEvent* e) override;
   void sceneChanged();
   void refreshNow();
+  /// The scene shown: the document's, or, when the latest plan is of the paper's episode after
+  /// the oracle's moves, the layout circuit B was planned on (the final one, A's ink on it).
+  const ink::Scene& shownScene() const;
   void observe();
   void render();
   void showCameras();
@@ -125,6 +130,7 @@ class HeightmapView : public QWidget {
   QTimer debounce_;
   QTimer coalesce_;  ///< terrain + image rebuilt at most every 30 ms, only while visible
   bool dirty_ = true;
+  bool shownAfterOracle_ = false;  ///< terrain_ is of the layout after the oracle's moves
   ink::Terrain terrain_;
   std::optional<ink::FusedHeightmap> fused_;
   std::vector<ink::RgbdImage> images_;

@@ -47,8 +47,10 @@ quint64 LivePlanner::request(const ink::Scene& scene, quint64 revision, ink::Pla
             o.plan.circuits[1] = e.circuits[1];
             o.plan.total_reward = e.total_reward;
             o.finalScene = std::move(e.final_scene);
+            o.plannedOn = {std::move(e.planned_on[0]), std::move(e.planned_on[1])};
           } else {
             o.plan = ink::plan_scene(scene, planner, &job.token());
+            o.plannedOn = {scene, ink::circuit_scene(scene, o.plan, ink::CircuitId::B)};
             o.diagnosis = ink::diagnose_scene(scene, o.plan, planner, {}, &job.token());
           }
           o.planned = true;

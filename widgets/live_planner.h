@@ -26,6 +26,9 @@ struct PlanOutcome {
   ink::PlannerKind planner = ink::PlannerKind::AnyAngle;
   ink::ScenePlan plan;    ///< circuits and total reward
   ink::Scene finalScene;  ///< afterOracle: the scene after the moves (with both circuits as ink)
+  /// The scene each circuit was planned on (B's with A's planned ink): what the Heightmap tab
+  /// shows under the paths and in its cost map layers.
+  std::array<ink::Scene, 2> plannedOn;
   /// Why a circuit is infeasible or detours, and the single moves that fix it (planned as it
   /// is, not after the oracle).
   std::array<ink::CircuitDiagnosis, 2> diagnosis;

@@ -48,13 +48,6 @@ std::vector<const Heatmap*> pointers(const std::vector<Heatmap>& maps) {
 
 }  // namespace
 
-void heat_color(double v, std::uint8_t* rgb) {
-  v = std::clamp(v, 0.0, 1.0);
-  rgb[0] = static_cast<std::uint8_t>(std::lround(255 * std::min(1.0, 3 * v)));
-  rgb[1] = static_cast<std::uint8_t>(std::lround(255 * std::clamp(3 * v - 1, 0.0, 1.0)));
-  rgb[2] = static_cast<std::uint8_t>(std::lround(255 * std::clamp(3 * v - 2, 0.0, 1.0)));
-}
-
 double heat_level(double p, double max, HeatScale scale) {
   // The ratio in float, as the maps are: pictures stay byte-identical to the ones written
   // before this function existed (float p / max, float sqrt).

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/learning/policy.h"
+#include "core/planning/palette.h"  // heat_color
 
 namespace ink {
 
@@ -24,9 +25,6 @@ struct RgbImage {
     return &rgb[(static_cast<std::size_t>(y) * width + x) * 3];
   }
 };
-
-/// Heat colour (black -> red -> yellow -> white) of a level in [0, 1] (clamped).
-void heat_color(double level, std::uint8_t* rgb);
 
 /// How a probability is read on the colour scale, relative to the largest one of the map.
 enum class HeatScale {

@@ -10,6 +10,7 @@ add_library(ink_planning
   episode.cpp
   diagnosis.cpp
   plan_image.cpp
+  palette.cpp
 )
 add_library(ink::planning ALIAS ink_planning)
 target_include_directories(ink_planning PUBLIC ${PROJECT_SOURCE_DIR})

@@ -56,6 +56,11 @@ Scene circuit_scene(const Scene& scene, const ScenePlan& plan, CircuitId circuit
   return out;
 }
 
+CostMap circuit_cost_map(const Scene& scene, const ScenePlan& plan, CircuitId circuit) {
+  const Scene on = circuit_scene(scene, plan, circuit);
+  return CostMap(on, build_terrain(on), circuit);
+}
+
 bool circuit_drawn(const Scene& scene, const Terrain& t, CircuitId circuit) {
   const CostMap map(scene, t, circuit);
   if (map.start() < 0 || map.goal() < 0) return false;

@@ -47,6 +47,9 @@ CircuitPlan plan_circuit(const Scene& scene, const Terrain& terrain, CircuitId c
 /// A's planned ink as one more stroke when `plan` plans A (feasible, not drawn before), so B's
 /// cost map keeps its clearance from that ink. Its terrain is build_terrain() of it.
 Scene circuit_scene(const Scene& scene, const ScenePlan& plan, CircuitId circuit);
+/// The cost map `circuit` of `plan` was planned on: that of circuit_scene() on its terrain
+/// (what the Heightmap tab's cost map layers show).
+CostMap circuit_cost_map(const Scene& scene, const ScenePlan& plan, CircuitId circuit);
 
 bool circuit_drawn(const Scene& scene, const Terrain& terrain, CircuitId circuit);
 

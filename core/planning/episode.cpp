@@ -104,6 +104,7 @@ EpisodeOutcome run_episode(const Scene& scene, const std::vector<OracleAction>& 
       const Terrain t = build_terrain(s);
       if (!circuit_drawn(s, t, CircuitId::A)) {  // (already drawn: plan_scene reports it below)
         a_planned = true;
+        out.planned_on[0] = s;
         out.circuits[0] = plan_circuit(s, t, CircuitId::A, planner, cancel);
         if (out.circuits[0].feasible) s.strokes.push_back(plan_stroke(out.circuits[0], s));
       }
@@ -111,6 +112,8 @@ EpisodeOutcome run_episode(const Scene& scene, const std::vector<OracleAction>& 
     s = apply_action(s, actions[k]);
   }
   const ScenePlan rest = plan_scene(s, planner, cancel);
+  if (!a_planned) out.planned_on[0] = s;
+  out.planned_on[1] = circuit_scene(s, rest, CircuitId::B);
   if (!a_planned) {
     out.circuits[0] = rest.circuits[0];
     if (out.circuits[0].feasible && !out.circuits[0].drawn)

@@ -25,6 +25,10 @@ struct EpisodeOutcome {
   CircuitPlan circuits[2];  ///< each circuit as planned when it was drawn
   double total_reward = 0;
   Scene final_scene;  ///< after all actions, with both circuits as ink strokes
+  /// The scene each circuit was planned on: A's (before the last action when the electrodes
+  /// are inverted, else after all actions) and B's (after all actions, with A's ink). The cost
+  /// map of circuit k is CostMap(planned_on[k], build_terrain(planned_on[k]), k).
+  Scene planned_on[2];
 };
 
 /// Runs `actions` from `scene` by the paper's drawing rule and scores the circuits.

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/planning/circuit_planner.h"
+#include "core/planning/palette.h"
 
 namespace ink {
 
@@ -16,12 +17,9 @@ struct Image {
   std::vector<std::uint8_t> rgb;
 };
 
-/// The colour ramp of these pictures' heights (violet, blue, teal, green, yellow over
-/// [0, max_height]; clamped outside), e.g. for a fused heightmap's picture.
-std::array<std::uint8_t, 3> height_ramp_color(double h, double max_height = 0.06);
-
-/// Heightmap colour-mapped, labels tinted (zones, waste, electrodes, ink), circuit A in red and
-/// B in blue with their contacts marked; `scale` output pixels per terrain pixel.
+/// Each terrain pixel in terrain_color() (core/planning/palette.h), circuit A's path in
+/// circuit_color(A) and B's in circuit_color(B) with their contacts marked; `scale` output
+/// pixels per terrain pixel.
 Image render_plan_image(const Scene& scene, const Terrain& terrain, const ScenePlan* plan,
                         int scale);
 

@@ -10,10 +10,12 @@
 #include <QTemporaryDir>
 
 #include "core/perception/rgbd_capture.h"
+#include "core/planning/plan_image.h"
 #include "core/scene/scene_io.h"
 #include "core/sim/observer.h"
 #include "tests/widgets/widget_test_util.h"
 #include "widgets/heightmap_view.h"
+#include "widgets/live_planner.h"
 
 namespace ink::widgets {
 namespace {
@@ -53,6 +55,96 @@ TEST(HeightmapView, SourcesAndLayersAreNamedNotNumbered) {
   HV::Source so;
   EXPECT_FALSE(HV::layerByName("cost", &l));
   EXPECT_FALSE(HV::sourceByName("capture", &so));
+}
+
+/// Every pixel of `img` (row 0 at the bottom of the grid) is `want(i)` for grid index i.
+template <class F>
+int mismatches(const QImage& img, int cols, int rows, F want) {
+  int bad = 0;
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      const ink::Rgb8 w = want(r * cols + c);
+      bad += img.pixel(c, rows - 1 - r) != qRgb(w[0], w[1], w[2]);
+    }
+  return bad;
+}
+
+TEST(HeightmapView, LabelsAndCostMapsAreColouredByCoresPalette) {
+  // One picture vocabulary: the labels layer is `inkctl plan --png`'s picture without paths,
+  // the cost map layers are core's circuit_cost_map() in cost_color().
+  SceneDocument doc;
+  doc.reset(ink::load_scene(test::scene_file("remove-obstacle.json")), QString());
+  LivePlanner planner;
+  planner.setDocument(&doc);
+  ASSERT_TRUE(test::wait_until(
+      [&] { return planner.latest().planned && planner.latest().revision == doc.revision(); }));
+  HeightmapView view(&doc, &planner);
+  view.resize(1100, 800);
+  view.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&view));
+  const ink::Terrain t = ink::build_terrain(doc.scene());
+  const int W = t.cols(), H = t.rows();
+  view.setLayer(HeightmapView::Layer::Labels);
+  const ink::Image plan = ink::render_plan_image(doc.scene(), t, nullptr, 1);
+  EXPECT_EQ(mismatches(view.canvas()->image(), W, H,
+                       [&](int i) {
+                         const int c = i % W, r = i / W;
+                         const std::uint8_t* p = &plan.rgb[((H - 1 - r) * W + c) * 3];
+                         return ink::Rgb8{p[0], p[1], p[2]};
+                       }),
+            0);
+  for (ink::CircuitId id : {ink::CircuitId::A, ink::CircuitId::B}) {
+    view.setLayer(id == ink::CircuitId::A ? HeightmapView::Layer::CostA
+                                          : HeightmapView::Layer::CostB);
+    const ink::CostMap map = ink::circuit_cost_map(doc.scene(), planner.latest().plan, id);
+    EXPECT_EQ(
+        mismatches(view.canvas()->image(), W, H, [&](int i) { return ink::cost_color(map, i); }), 0)
+        << ink::to_string(id);
+  }
+}
+
+TEST(HeightmapView, AfterTheOracleItShowsTheLayoutThePathsWerePlannedOn) {
+  // "Plan after oracle": the paths lie on the layout after the oracle's moves, with A's ink
+  // under B; the tab shows that layout and those cost maps, not the initial scene's.
+  SceneDocument doc;
+  doc.reset(ink::load_scene(test::scene_file("remove-obstacle.json")), QString());
+  LivePlanner planner;
+  HeightmapView view(&doc, &planner);
+  view.resize(1100, 800);
+  view.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&view));
+  planner.setAfterOracle(true);
+  planner.setDocument(&doc);
+  ASSERT_TRUE(test::wait_until([&] {
+    return planner.latest().planned && planner.latest().afterOracle &&
+           planner.latest().revision == doc.revision();
+  }));
+  const PlanOutcome o = planner.latest();
+  ASSERT_TRUE(o.plan.circuits[1].feasible) << o.plan.circuits[1].reason;
+  const ink::Terrain after = ink::build_terrain(o.plannedOn[1]);
+  const ink::Terrain before = ink::build_terrain(doc.scene());
+  ASSERT_NE(after.height, before.height);  // the oracle moved the obstacle
+  ASSERT_TRUE(test::wait_until([&] { return view.terrain().height == after.height; }));
+  view.setLayer(HeightmapView::Layer::Height);
+  EXPECT_TRUE(view.statusText().contains("after the oracle's moves"))
+      << view.statusText().toStdString();
+  // Cost map B is the one B was planned on: A's ink in it, B's path on free pixels only.
+  view.setLayer(HeightmapView::Layer::CostB);
+  const ink::CostMap b(o.plannedOn[1], after, ink::CircuitId::B);
+  const int W = after.cols(), H = after.rows();
+  EXPECT_EQ(mismatches(view.canvas()->image(), W, H, [&](int i) { return ink::cost_color(b, i); }),
+            0);
+  EXPECT_GT(o.plannedOn[1].strokes.size(), doc.scene().strokes.size());
+  EXPECT_TRUE(view.statusText().contains("with A's ink")) << view.statusText().toStdString();
+  const auto& path = o.plan.circuits[1].path;
+  int blocked = 0;
+  for (std::size_t k = 1; k + 1 < path.size(); ++k)
+    blocked += !b.free(static_cast<int>(path[k].x / after.resolution()),
+                       static_cast<int>(path[k].y / after.resolution()));
+  EXPECT_EQ(blocked, 0);
+  // Off again: the document's layout.
+  planner.setAfterOracle(false);
+  ASSERT_TRUE(test::wait_until([&] { return view.terrain().height == before.height; }));
 }
 
 TEST(HeightmapView, HoverReadoutGivesTheExactTerrainHeight) {

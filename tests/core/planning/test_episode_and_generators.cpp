@@ -36,6 +36,50 @@ TEST(Episode, InvertedElectrodesDrawAOneStepBeforeTheLastAction) {
   EXPECT_TRUE(s.strokes.empty());  // the input spec is never edited
   // Without the action B cannot cross A.
   EXPECT_FALSE(run_episode(s, {}, PlannerKind::AnyAngle).circuits[1].feasible);
+  // The layouts each circuit was planned on: A's before the ramp arrived, B's after it with
+  // A's ink (once, not twice); replanning each circuit on its layout gives its path back.
+  EXPECT_DOUBLE_EQ(e.planned_on[0].objects[0].pose.x, 0.60);
+  EXPECT_TRUE(e.planned_on[0].strokes.empty());
+  EXPECT_DOUBLE_EQ(e.planned_on[1].objects[0].pose.x, 0.40);
+  ASSERT_EQ(e.planned_on[1].strokes.size(), 1u);
+  EXPECT_EQ(e.planned_on[1].strokes[0].circuit, CircuitId::A);
+  for (int k = 0; k < 2; ++k) {
+    const Terrain t = build_terrain(e.planned_on[k]);
+    const CircuitPlan again =
+        plan_circuit(e.planned_on[k], t, static_cast<CircuitId>(k), PlannerKind::AnyAngle);
+    EXPECT_NEAR(again.length, e.circuits[k].length, 1e-9) << k;
+  }
+}
+
+TEST(Episode, CircuitCostMapIsTheMapEachCircuitIsPlannedOn) {
+  // B's cost map carries A's planned ink (its pixels blocked or near for B), A's does not;
+  // both circuits' paths run on free pixels of their own map.
+  const Scene shipped = load_scene(std::string(INK_SOURCE_DIR) + "/scenes/remove-obstacle.json");
+  const Scene s = apply_action(shipped, shipped.task.oracle.at(0));  // both circuits feasible
+  const ScenePlan plan = plan_scene(s, PlannerKind::AnyAngle);
+  ASSERT_TRUE(plan.circuits[0].feasible && plan.circuits[1].feasible);
+  const CostMap a = circuit_cost_map(s, plan, CircuitId::A);
+  const CostMap b = circuit_cost_map(s, plan, CircuitId::B);
+  const Terrain with_a = build_terrain(circuit_scene(s, plan, CircuitId::B));
+  int ink = 0, differ = 0;
+  for (int i = 0; i < with_a.size(); ++i)
+    if (!std::isnan(with_a.ink_z[0][i])) {
+      ++ink;
+      differ += a.free(i) != b.free(i);
+    }
+  EXPECT_GT(ink, 50);
+  EXPECT_GT(differ, ink / 2);
+  const CostMap plain(s, build_terrain(s), CircuitId::A);
+  EXPECT_EQ(a.free_mask(), plain.free_mask());
+  for (int k = 0; k < 2; ++k) {
+    const CostMap& m = k == 0 ? a : b;
+    int blocked = 0;
+    const auto& path = plan.circuits[k].path;
+    for (std::size_t j = 1; j + 1 < path.size(); ++j)
+      blocked += !m.free(static_cast<int>(path[j].x / with_a.resolution()),
+                         static_cast<int>(path[j].y / with_a.resolution()));
+    EXPECT_EQ(blocked, 0) << k;
+  }
 }
 
 TEST(Episode, PlacedObjectRestsOnWhatIsBelow) {
