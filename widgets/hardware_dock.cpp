@@ -87,10 +87,10 @@ HardwareDock::HardwareDock(QWidget* parent) : QDockWidget(tr("Hardware"), parent
   buildUi();
 
   connect(session_, &ink::hw::DeviceSession::logStarted, this, [this](const QString& path) {
-    log_offset_ = 0;
-    log_follow_ = true;
-    log_view_->clear();
-    log_path_label_->setText(tr("Session log: %1").arg(path));
+    logOffset_ = 0;
+    logFollow_ = true;
+    logView_->clear();
+    logPathLabel_->setText(tr("Session log: %1").arg(path));
   });
   connect(session_, &ink::hw::DeviceSession::opened, this, &HardwareDock::onOpened);
   connect(session_, &ink::hw::DeviceSession::closed, this,
@@ -109,15 +109,15 @@ HardwareDock::HardwareDock(QWidget* parent) : QDockWidget(tr("Hardware"), parent
   connect(session_, &ink::hw::DeviceSession::streamFinished, this, &HardwareDock::onFinished);
   connect(session_, &ink::hw::DeviceSession::estopped, this,
           [this] { emit message(tr("E-STOP sent to the connected devices")); });
-  log_timer_ = new QTimer(this);
-  log_timer_->setInterval(200);
-  connect(log_timer_, &QTimer::timeout, this, &HardwareDock::tailSessionLog);
-  log_timer_->start();
+  logTimer_ = new QTimer(this);
+  logTimer_->setInterval(200);
+  connect(logTimer_, &QTimer::timeout, this, &HardwareDock::tailSessionLog);
+  logTimer_->start();
   // Lines that arrived while the dock was hidden (e.g. tabbed behind another dock) are laid
   // out lazily: show the end when it comes back.
   connect(this, &QDockWidget::visibilityChanged, this, [this](bool visible) {
-    if (!visible || !log_follow_) return;
-    QTimer::singleShot(0, log_view_, [v = log_view_] {
+    if (!visible || !logFollow_) return;
+    QTimer::singleShot(0, logView_, [v = logView_] {
       v->verticalScrollBar()->setValue(v->verticalScrollBar()->maximum());
       v->horizontalScrollBar()->setValue(0);
     });
@@ -145,81 +145,81 @@ void HardwareDock::buildUi() {
   auto* body = new QWidget(scroll);
   auto* v = new QVBoxLayout(body);
 
-  estop_button_ = new QPushButton(tr("E-STOP  (Shift+Esc)"), outer);
-  estop_button_->setMinimumHeight(56);
-  estop_button_->setStyleSheet(
+  estopButton_ = new QPushButton(tr("E-STOP  (Shift+Esc)"), outer);
+  estopButton_->setMinimumHeight(56);
+  estopButton_->setStyleSheet(
       "QPushButton{background:#c62828;color:white;font-size:20px;font-weight:bold;"
       "border:3px solid #7f0000;border-radius:6px;} QPushButton:pressed{background:#7f0000;}");
-  estop_button_->setToolTip(
+  estopButton_->setToolTip(
       tr("Feed hold + reset to the arm, pump off + reset to the pump.\n"
          "Shift+Esc always; Esc while a stream runs or a device moves."));
-  top->addWidget(estop_button_);
-  estop_action_ = new QAction(tr("E-STOP"), this);
-  estop_action_->setShortcut(QKeySequence(Qt::SHIFT | Qt::Key_Escape));
-  estop_action_->setShortcutContext(Qt::ApplicationShortcut);
-  estop_action_->setToolTip(estop_button_->toolTip());
-  addAction(estop_action_);
+  top->addWidget(estopButton_);
+  estopAction_ = new QAction(tr("E-STOP"), this);
+  estopAction_->setShortcut(QKeySequence(Qt::SHIFT | Qt::Key_Escape));
+  estopAction_->setShortcutContext(Qt::ApplicationShortcut);
+  estopAction_->setToolTip(estopButton_->toolTip());
+  addAction(estopAction_);
   // Esc stops what moves; while nothing moves the action is disabled and Esc goes to the
   // focused widget (clearing a selection, closing a dialog).
-  esc_action_ = new QAction(tr("E-STOP (Esc while moving)"), this);
-  esc_action_->setShortcut(QKeySequence(Qt::Key_Escape));
-  esc_action_->setShortcutContext(Qt::ApplicationShortcut);
-  addAction(esc_action_);
-  connect(esc_action_, &QAction::triggered, this, &HardwareDock::estop);
+  escAction_ = new QAction(tr("E-STOP (Esc while moving)"), this);
+  escAction_->setShortcut(QKeySequence(Qt::Key_Escape));
+  escAction_->setShortcutContext(Qt::ApplicationShortcut);
+  addAction(escAction_);
+  connect(escAction_, &QAction::triggered, this, &HardwareDock::estop);
   qApp->installEventFilter(this);  // inside modal dialogs too (see eventFilter)
-  connect(estop_action_, &QAction::triggered, this, &HardwareDock::estop);
-  connect(estop_button_, &QPushButton::clicked, this, &HardwareDock::estop);
+  connect(estopAction_, &QAction::triggered, this, &HardwareDock::estop);
+  connect(estopButton_, &QPushButton::clicked, this, &HardwareDock::estop);
 
   auto* rig_row = new QHBoxLayout;
-  rig_combo_ = new QComboBox(body);
-  rig_combo_->addItem(tr("arm + pump (two ports)"), int(ink::RigProfile::ArmAndPump));
-  rig_combo_->addItem(tr("single GRBL (pump on spindle)"), int(ink::RigProfile::Grbl));
-  connect(rig_combo_, &QComboBox::currentIndexChanged, this,
-          [this](int) { setRig(static_cast<ink::RigProfile>(rig_combo_->currentData().toInt())); });
-  connect_all_ = new QPushButton(tr("Connect all"), body);
-  connect(connect_all_, &QPushButton::clicked, this, [this] {
+  rigCombo_ = new QComboBox(body);
+  rigCombo_->addItem(tr("arm + pump (two ports)"), int(ink::RigProfile::ArmAndPump));
+  rigCombo_->addItem(tr("single GRBL (pump on spindle)"), int(ink::RigProfile::Grbl));
+  connect(rigCombo_, &QComboBox::currentIndexChanged, this,
+          [this](int) { setRig(static_cast<ink::RigProfile>(rigCombo_->currentData().toInt())); });
+  connectAll_ = new QPushButton(tr("Connect all"), body);
+  connect(connectAll_, &QPushButton::clicked, this, [this] {
     if (session_->anyOpen())
       disconnectAll();
     else
       connectAll();
   });
-  connect_action_ = new QAction(tr("Connect devices"), this);
-  connect(connect_action_, &QAction::triggered, this, &HardwareDock::connectAll);
+  connectAction_ = new QAction(tr("Connect devices"), this);
+  connect(connectAction_, &QAction::triggered, this, &HardwareDock::connectAll);
   rig_row->addWidget(new QLabel(tr("Rig:"), body));
-  rig_row->addWidget(rig_combo_, 1);
-  rig_row->addWidget(connect_all_);
+  rig_row->addWidget(rigCombo_, 1);
+  rig_row->addWidget(connectAll_);
   v->addLayout(rig_row);
 
   auto* emu = new QGroupBox(tr("Emulator (dry run on pseudo-terminals)"), body);
   auto* ef = new QVBoxLayout(emu);
-  time_scale_ = new QDoubleSpinBox(emu);
-  time_scale_->setRange(0, 10);
-  time_scale_->setDecimals(2);
-  time_scale_->setSingleStep(0.1);
-  time_scale_->setValue(1.0);
-  time_scale_->setToolTip(tr("Real seconds per emulated second of motion (0 = instant)"));
-  fault_device_ = new QComboBox(emu);
-  fault_device_->addItems({tr("arm"), tr("pump")});
-  fault_kind_ = new QComboBox(emu);
-  fault_kind_->addItems({tr("no fault"), tr("error on line"), tr("alarm on line"), tr("drop reply"),
-                         tr("garble reply"), tr("disconnect after")});
-  fault_n_ = new QSpinBox(emu);
-  fault_n_->setRange(1, 1000000);
-  fault_n_->setValue(20);
-  fault_n_->setToolTip(tr("Line (or reply) number the fault hits, counted from 1 on that device"));
-  emulator_button_ = new QPushButton(tr("Start emulator"), emu);
-  emulator_action_ = new QAction(tr("Start emulator"), this);
-  connect(emulator_action_, &QAction::triggered, emulator_button_, &QPushButton::click);
-  connect(emulator_button_, &QPushButton::clicked, this, [this] {
+  timeScale_ = new QDoubleSpinBox(emu);
+  timeScale_->setRange(0, 10);
+  timeScale_->setDecimals(2);
+  timeScale_->setSingleStep(0.1);
+  timeScale_->setValue(1.0);
+  timeScale_->setToolTip(tr("Real seconds per emulated second of motion (0 = instant)"));
+  faultDevice_ = new QComboBox(emu);
+  faultDevice_->addItems({tr("arm"), tr("pump")});
+  faultKind_ = new QComboBox(emu);
+  faultKind_->addItems({tr("no fault"), tr("error on line"), tr("alarm on line"), tr("drop reply"),
+                        tr("garble reply"), tr("disconnect after")});
+  faultN_ = new QSpinBox(emu);
+  faultN_->setRange(1, 1000000);
+  faultN_->setValue(20);
+  faultN_->setToolTip(tr("Line (or reply) number the fault hits, counted from 1 on that device"));
+  emulatorButton_ = new QPushButton(tr("Start emulator"), emu);
+  emulatorAction_ = new QAction(tr("Start emulator"), this);
+  connect(emulatorAction_, &QAction::triggered, emulatorButton_, &QPushButton::click);
+  connect(emulatorButton_, &QPushButton::clicked, this, [this] {
     if (emulators_[0]) {
       stopEmulator();
       return;
     }
     EmulatorSettings s;
-    s.time_scale = time_scale_->value();
-    ink::hw::FaultOptions& f = fault_device_->currentIndex() == 0 ? s.arm : s.pump;
-    const long n = fault_n_->value();
-    switch (fault_kind_->currentIndex()) {
+    s.time_scale = timeScale_->value();
+    ink::hw::FaultOptions& f = faultDevice_->currentIndex() == 0 ? s.arm : s.pump;
+    const long n = faultN_->value();
+    switch (faultKind_->currentIndex()) {
       case 1:
         f.error_on_line = n;
         break;
@@ -242,16 +242,16 @@ void HardwareDock::buildUi() {
   });
   auto* r1 = new QHBoxLayout;
   r1->addWidget(new QLabel(tr("Time scale:"), emu));
-  r1->addWidget(time_scale_);
+  r1->addWidget(timeScale_);
   r1->addStretch();
-  r1->addWidget(emulator_button_);
+  r1->addWidget(emulatorButton_);
   auto* r2 = new QHBoxLayout;
   r2->addWidget(new QLabel(tr("Inject:"), emu));
-  r2->addWidget(fault_kind_, 1);
+  r2->addWidget(faultKind_, 1);
   r2->addWidget(new QLabel(tr("on"), emu));
-  r2->addWidget(fault_device_);
+  r2->addWidget(faultDevice_);
   r2->addWidget(new QLabel(tr("N ="), emu));
-  r2->addWidget(fault_n_);
+  r2->addWidget(faultN_);
   ef->addLayout(r1);
   ef->addLayout(r2);
   v->addWidget(emu);
@@ -262,59 +262,58 @@ void HardwareDock::buildUi() {
   auto* sg = new QGroupBox(tr("Stream the approved plan"), outer);
   auto* sv = new QVBoxLayout(sg);
   auto* br = new QHBoxLayout;
-  send_button_ = new QPushButton(tr("Send"), sg);
-  send_button_->setStyleSheet("QPushButton:enabled{font-weight:bold;}");
-  pause_button_ = new QPushButton(tr("Pause"), sg);
-  pause_button_->setToolTip(tr("Feed hold (!) to the arm and the pump"));
-  resume_button_ = new QPushButton(tr("Resume"), sg);
-  resume_button_->setToolTip(tr("Cycle resume (~)"));
-  abort_button_ = new QPushButton(tr("Abort"), sg);
-  abort_button_->setToolTip(tr("Stop the stream: pump off, both devices reset"));
-  send_action_ = new QAction(tr("Send plan"), this);
-  connect(send_action_, &QAction::triggered, this, [this] { send(false); });
-  connect(send_button_, &QPushButton::clicked, this, [this] { send(false); });
-  connect(pause_button_, &QPushButton::clicked, this, &HardwareDock::pause);
-  connect(resume_button_, &QPushButton::clicked, this, &HardwareDock::resume);
-  connect(abort_button_, &QPushButton::clicked, this, &HardwareDock::abort);
-  for (QPushButton* b : {send_button_, pause_button_, resume_button_, abort_button_})
-    br->addWidget(b);
+  sendButton_ = new QPushButton(tr("Send"), sg);
+  sendButton_->setStyleSheet("QPushButton:enabled{font-weight:bold;}");
+  pauseButton_ = new QPushButton(tr("Pause"), sg);
+  pauseButton_->setToolTip(tr("Feed hold (!) to the arm and the pump"));
+  resumeButton_ = new QPushButton(tr("Resume"), sg);
+  resumeButton_->setToolTip(tr("Cycle resume (~)"));
+  abortButton_ = new QPushButton(tr("Abort"), sg);
+  abortButton_->setToolTip(tr("Stop the stream: pump off, both devices reset"));
+  sendAction_ = new QAction(tr("Send plan"), this);
+  connect(sendAction_, &QAction::triggered, this, [this] { send(false); });
+  connect(sendButton_, &QPushButton::clicked, this, [this] { send(false); });
+  connect(pauseButton_, &QPushButton::clicked, this, &HardwareDock::pause);
+  connect(resumeButton_, &QPushButton::clicked, this, &HardwareDock::resume);
+  connect(abortButton_, &QPushButton::clicked, this, &HardwareDock::abort);
+  for (QPushButton* b : {sendButton_, pauseButton_, resumeButton_, abortButton_}) br->addWidget(b);
   sv->addLayout(br);
-  send_reason_ = new QLabel(sg);
-  send_reason_->setWordWrap(true);
-  send_reason_->setStyleSheet("color:#664d03;");
-  sv->addWidget(send_reason_);
+  sendReason_ = new QLabel(sg);
+  sendReason_->setWordWrap(true);
+  sendReason_->setStyleSheet("color:#664d03;");
+  sv->addWidget(sendReason_);
   progress_ = new QProgressBar(sg);
   progress_->setRange(0, 1);
   progress_->setValue(0);
   sv->addWidget(progress_);
-  progress_label_ = new QLabel(sg);
-  progress_label_->setWordWrap(true);
-  sv->addWidget(progress_label_);
+  progressLabel_ = new QLabel(sg);
+  progressLabel_->setWordWrap(true);
+  sv->addWidget(progressLabel_);
   top->addWidget(sg);
   auto* fault_box = new QWidget(body);
   auto* fv = new QVBoxLayout(fault_box);
   fv->setContentsMargins(0, 0, 0, 0);
-  fault_label_ = new QLabel(fault_box);
-  fault_label_->setWordWrap(true);
-  fault_label_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  fault_label_->setStyleSheet("background:#f8d7da;color:#842029;padding:4px;");
-  fault_label_->hide();
-  fv->addWidget(fault_label_);
-  resume_fault_button_ = new QPushButton(fault_box);
-  resume_fault_button_->hide();
-  connect(resume_fault_button_, &QPushButton::clicked, this, [this] { resumeFromFault(false); });
-  start_over_button_ = new QPushButton(tr("Start over"), fault_box);
-  start_over_button_->setToolTip(
+  faultLabel_ = new QLabel(fault_box);
+  faultLabel_->setWordWrap(true);
+  faultLabel_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  faultLabel_->setStyleSheet("background:#f8d7da;color:#842029;padding:4px;");
+  faultLabel_->hide();
+  fv->addWidget(faultLabel_);
+  resumeFaultButton_ = new QPushButton(fault_box);
+  resumeFaultButton_->hide();
+  connect(resumeFaultButton_, &QPushButton::clicked, this, [this] { resumeFromFault(false); });
+  startOverButton_ = new QPushButton(tr("Start over"), fault_box);
+  startOverButton_->setToolTip(
       tr("Forget the stopped stream: Send then starts from line 0 (check the rig first)"));
-  start_over_button_->hide();
-  connect(start_over_button_, &QPushButton::clicked, this, [this] {
-    resume_from_ = -1;
+  startOverButton_->hide();
+  connect(startOverButton_, &QPushButton::clicked, this, [this] {
+    resumeFrom_ = -1;
     updateFaultUi();
     updateEnabled();
   });
   auto* fr = new QHBoxLayout;
-  fr->addWidget(resume_fault_button_, 1);
-  fr->addWidget(start_over_button_);
+  fr->addWidget(resumeFaultButton_, 1);
+  fr->addWidget(startOverButton_);
   fv->addLayout(fr);
   v->insertWidget(0, fault_box);
 
@@ -322,24 +321,24 @@ void HardwareDock::buildUi() {
   auto* logw = new QWidget(tabs);
   auto* lv = new QVBoxLayout(logw);
   lv->setContentsMargins(0, 0, 0, 0);
-  log_path_label_ = new QLabel(tr("Session log: (starts with the first connection)"), logw);
-  log_path_label_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  log_path_label_->setWordWrap(true);
-  log_view_ = new QPlainTextEdit(logw);
-  log_view_->setReadOnly(true);
-  log_view_->setMaximumBlockCount(5000);
-  log_view_->setLineWrapMode(QPlainTextEdit::NoWrap);
-  log_view_->setFont(QFontDatabase::systemFont(QFontDatabase::FixedFont));
+  logPathLabel_ = new QLabel(tr("Session log: (starts with the first connection)"), logw);
+  logPathLabel_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  logPathLabel_->setWordWrap(true);
+  logView_ = new QPlainTextEdit(logw);
+  logView_->setReadOnly(true);
+  logView_->setMaximumBlockCount(5000);
+  logView_->setLineWrapMode(QPlainTextEdit::NoWrap);
+  logView_->setFont(QFontDatabase::systemFont(QFontDatabase::FixedFont));
   // Following the end stops when the operator scrolls up and resumes at the bottom; a layout
   // change (the view shrinking when a banner appears) does neither.
-  connect(log_view_->verticalScrollBar(), &QAbstractSlider::actionTriggered, this, [this](int) {
+  connect(logView_->verticalScrollBar(), &QAbstractSlider::actionTriggered, this, [this](int) {
     QTimer::singleShot(0, this, [this] {
-      const QScrollBar* bar = log_view_->verticalScrollBar();
-      log_follow_ = bar->value() >= bar->maximum() - 2;
+      const QScrollBar* bar = logView_->verticalScrollBar();
+      logFollow_ = bar->value() >= bar->maximum() - 2;
     });
   });
-  lv->addWidget(log_path_label_);
-  lv->addWidget(log_view_);
+  lv->addWidget(logPathLabel_);
+  lv->addWidget(logView_);
   tabs->addTab(logw, tr("Session log"));
   for (int d = 0; d < 2; ++d) {
     auto* w = new QWidget(tabs);
@@ -434,16 +433,16 @@ void HardwareDock::setStreamerOptions(const ink::hw::StreamerOptions& options) {
 
 void HardwareDock::setRig(ink::RigProfile rig) {
   if (!session_->setRig(rig)) {
-    rig_combo_->setCurrentIndex(rig_combo_->findData(int(rig_)));
+    rigCombo_->setCurrentIndex(rigCombo_->findData(int(rig_)));
     return;
   }
   const bool changed = rig != rig_;
   rig_ = rig;
-  rig_combo_->setCurrentIndex(rig_combo_->findData(int(rig)));
+  rigCombo_->setCurrentIndex(rigCombo_->findData(int(rig)));
   ui_[0]->group->setTitle(rig == ink::RigProfile::Grbl ? tr("GRBL controller") : tr("Arm"));
   ui_[1]->group->setVisible(rig == ink::RigProfile::ArmAndPump);
   if (changed) {
-    setPlanForSend(plan_, plan_sendable_, plan_reason_);
+    setPlanForSend(plan_, planSendable_, planReason_);
     emit rigChanged(rig);
   }
 }
@@ -473,20 +472,20 @@ bool HardwareDock::startEmulator(const EmulatorSettings& s) {
     if (emulators_[d])
       ui_[d]->port->setEditText(QString::fromStdString(emulators_[d]->slave_path()));
   // Show the settings in force (they may come from code, not from these fields).
-  time_scale_->setValue(s.time_scale);
-  fault_kind_->setCurrentIndex(0);
+  timeScale_->setValue(s.time_scale);
+  faultKind_->setCurrentIndex(0);
   for (int d = 0; d < 2; ++d) {
     const ink::hw::FaultOptions& f = d == 0 ? s.arm : s.pump;
     const long v[] = {f.error_on_line, f.alarm_on_line, f.drop_reply, f.garble_reply,
                       f.disconnect_after};
     for (int k = 0; k < 5; ++k)
-      if (v[k] > 0 && fault_kind_->currentIndex() == 0) {
-        fault_kind_->setCurrentIndex(k + 1);
-        fault_device_->setCurrentIndex(d);
-        fault_n_->setValue(int(v[k]));
+      if (v[k] > 0 && faultKind_->currentIndex() == 0) {
+        faultKind_->setCurrentIndex(k + 1);
+        faultDevice_->setCurrentIndex(d);
+        faultN_->setValue(int(v[k]));
       }
   }
-  emulator_button_->setText(tr("Stop emulator"));
+  emulatorButton_->setText(tr("Stop emulator"));
   emit message(tr("Emulator running: %1%2")
                    .arg(QString::fromStdString(emulators_[0]->slave_path()),
                         emulators_[1] ? " + " + QString::fromStdString(emulators_[1]->slave_path())
@@ -505,7 +504,7 @@ void HardwareDock::stopEmulator() {
   }
   emulators_[0].reset();
   emulators_[1].reset();
-  emulator_button_->setText(tr("Start emulator"));
+  emulatorButton_->setText(tr("Start emulator"));
   updateEnabled();
 }
 
@@ -573,13 +572,13 @@ void HardwareDock::onOpened(ink::Device d, bool ok, const QString& msg) {
 void HardwareDock::setPlanForSend(const ink::DrawingPlan& plan, bool sendable,
                                   const QString& reason) {
   // The same approved plan again (the gate below checks its hash): the progress stays.
-  const bool same_program = plan_sendable_ && sendable && plan.approval.hash == plan_.approval.hash;
+  const bool same_program = planSendable_ && sendable && plan.approval.hash == plan_.approval.hash;
   plan_ = plan;
-  plan_sendable_ = sendable;
-  plan_reason_ = reason;
+  planSendable_ = sendable;
+  planReason_ = reason;
   program_ = {};
   motion_.clear();
-  program_problem_.clear();
+  programProblem_.clear();
   if (sendable) {
     // The one send gate (core/program) decides here as well: only an approved, unchanged plan
     // valid for this rig becomes a program.
@@ -587,21 +586,21 @@ void HardwareDock::setPlanForSend(const ink::DrawingPlan& plan, bool sendable,
     po.rig = rig_;
     const ink::SendGate gate = ink::sendable(plan, po);
     if (gate.status == ink::SendGate::Status::Invalid)
-      program_problem_ = tr("invalid for this rig: %1")
-                             .arg(QString::fromStdString(ink::format_issues(gate.issues)));
+      programProblem_ = tr("invalid for this rig: %1")
+                            .arg(QString::fromStdString(ink::format_issues(gate.issues)));
     else if (!gate.ok())
-      program_problem_ = tr("the approval does not match the plan's hash");
+      programProblem_ = tr("the approval does not match the plan's hash");
     else
       try {
         program_ = ink::make_program(plan, po);
         motion_ = ink::plan_motion(program_);
       } catch (const ink::Error& e) {
-        program_problem_ = QString::fromStdString(e.what());
+        programProblem_ = QString::fromStdString(e.what());
       }
   }
-  if (!streaming_ && !(sendable && program_problem_.isEmpty())) {
+  if (!streaming_ && !(sendable && programProblem_.isEmpty())) {
     // The plan this fault happened on is no longer the one to resume.
-    resume_from_ = -1;
+    resumeFrom_ = -1;
     updateFaultUi();
   }
   if (!streaming_ && !same_program) acked_ = done_ = 0;
@@ -611,9 +610,8 @@ void HardwareDock::setPlanForSend(const ink::DrawingPlan& plan, bool sendable,
 
 bool HardwareDock::canSend(QString* why) const {
   QString r = blocker();
-  if (r.isEmpty() && resume_from_ >= 0)
-    r = tr("the stopped stream can be resumed from line %1 (or press Start over)")
-            .arg(resume_from_);
+  if (r.isEmpty() && resumeFrom_ >= 0)
+    r = tr("the stopped stream can be resumed from line %1 (or press Start over)").arg(resumeFrom_);
   if (why) *why = r;
   return r.isEmpty();
 }
@@ -622,10 +620,10 @@ QString HardwareDock::blocker() const {
   QString r;
   if (streaming_)
     r = tr("streaming");
-  else if (!plan_sendable_)
-    r = plan_reason_.isEmpty() ? tr("no approved plan") : plan_reason_;
-  else if (!program_problem_.isEmpty())
-    r = program_problem_;
+  else if (!planSendable_)
+    r = planReason_.isEmpty() ? tr("no approved plan") : planReason_;
+  else if (!programProblem_.isEmpty())
+    r = programProblem_;
   else if (!rigConnected())
     r = rig_ == ink::RigProfile::Grbl ? tr("connect the GRBL controller")
                                       : tr("connect the arm and the pump");
@@ -667,9 +665,9 @@ void HardwareDock::send(bool confirmed) {
 void HardwareDock::startStream(long from) {
   streaming_ = true;
   paused_ = false;
-  stream_from_ = from;
-  stream_clock_.start();
-  resume_from_ = -1;
+  streamFrom_ = from;
+  streamClock_.start();
+  resumeFrom_ = -1;
   updateFaultUi();
   updateProgressText();
   updateEnabled();
@@ -708,15 +706,15 @@ void HardwareDock::estop() {
 }
 
 void HardwareDock::resumeFromFault(bool confirmed) {
-  if (resume_from_ < 0 || streaming_) return;
+  if (resumeFrom_ < 0 || streaming_) return;
   const QString why = blocker();
   if (!why.isEmpty()) {
     emit message(tr("Cannot resume: %1").arg(why));
     return;
   }
   if (!confirmed) {
-    const QString line = resume_from_ < long(program_.lines.size())
-                             ? QString::fromStdString(program_.lines[resume_from_].text)
+    const QString line = resumeFrom_ < long(program_.lines.size())
+                             ? QString::fromStdString(program_.lines[resumeFrom_].text)
                              : QString();
     const auto answer = QMessageBox::question(
         this, tr("Resume the stream"),
@@ -724,12 +722,12 @@ void HardwareDock::resumeFromFault(bool confirmed) {
            "($X), the modal state and the pump are restored, then the stream continues. Lines "
            "acknowledged but still queued at the reset were not executed; after an alarm the "
            "position may be lost (re-home if the rig needs it). Check the rig first.")
-            .arg(resume_from_)
+            .arg(resumeFrom_)
             .arg(line),
         QMessageBox::Yes | QMessageBox::No, QMessageBox::No);
     if (answer != QMessageBox::Yes) return;
   }
-  startStream(resume_from_);
+  startStream(resumeFrom_);
 }
 
 void HardwareDock::sendConsole(ink::Device d, const QString& line) {
@@ -763,7 +761,7 @@ int HardwareDock::progressValue() const {
 }
 
 QString HardwareDock::progressText() const {
-  return progress_label_->text();
+  return progressLabel_->text();
 }
 
 void HardwareDock::updateProgressText() {
@@ -772,20 +770,20 @@ void HardwareDock::updateProgressText() {
     progress_->setRange(0, 1);
     progress_->setValue(0);
     progress_->setFormat(tr("no plan to send"));
-    progress_label_->clear();
+    progressLabel_->clear();
     return;
   }
   progress_->setRange(0, int(total));
   progress_->setValue(int(std::clamp(done_, 0L, total)));
   progress_->setFormat(tr("%v / %m lines done"));
   if (!streaming_) {
-    if (!last_report_ && done_ == 0) progress_label_->setText(tr("not sent yet"));
+    if (!lastReport_ && done_ == 0) progressLabel_->setText(tr("not sent yet"));
     return;
   }
   QString text;
-  if (acked_ <= stream_from_) {
-    text = stream_from_ > 0 ? tr("resuming at line %1 of %2").arg(stream_from_).arg(total)
-                            : tr("starting: %1 lines").arg(total);
+  if (acked_ <= streamFrom_) {
+    text = streamFrom_ > 0 ? tr("resuming at line %1 of %2").arg(streamFrom_).arg(total)
+                           : tr("starting: %1 lines").arg(total);
   } else {
     QString step;
     const int s = program_.lines[std::size_t(std::min(acked_, total) - 1)].step;
@@ -803,37 +801,37 @@ void HardwareDock::updateProgressText() {
                .arg(total)
                .arg(done_)
                .arg(step)
-               .arg(stream_clock_.elapsed() / 1000.0, 0, 'f', 1)
+               .arg(streamClock_.elapsed() / 1000.0, 0, 'f', 1)
                .arg(ink::estimate_duration(rest), 0, 'f', 0);
   }
   if (paused_) text += tr(" - PAUSED (feed hold): Resume continues");
-  progress_label_->setText(text);
+  progressLabel_->setText(text);
 }
 
 void HardwareDock::onFinished(const ink::hw::StreamReport& r) {
   streaming_ = false;
   paused_ = false;
-  last_report_ = r;
+  lastReport_ = r;
   using S = ink::hw::StreamStatus;
   if (r.status == S::Done) {
-    resume_from_ = -1;
+    resumeFrom_ = -1;
     done_ = long(program_.lines.size());
     updateProgressText();
     emitProgramDone();
-    progress_label_->setText(tr("done: %1 lines in %2 s, every line acknowledged")
-                                 .arg(r.last_acked + 1)
-                                 .arg(r.seconds, 0, 'f', 1));
+    progressLabel_->setText(tr("done: %1 lines in %2 s, every line acknowledged")
+                                .arg(r.last_acked + 1)
+                                .arg(r.seconds, 0, 'f', 1));
   } else if (r.status == S::Refused) {
-    resume_from_ = -1;
+    resumeFrom_ = -1;
     updateProgressText();
-    progress_label_->setText(tr("refused: %1").arg(QString::fromStdString(r.message)));
+    progressLabel_->setText(tr("refused: %1").arg(QString::fromStdString(r.message)));
   } else {
-    resume_from_ = r.resume_from();
+    resumeFrom_ = r.resume_from();
     updateProgressText();
-    progress_label_->setText(tr("stopped (%1): %2 of %3 lines done")
-                                 .arg(ink::hw::to_string(r.status))
-                                 .arg(done_)
-                                 .arg(program_.lines.size()));
+    progressLabel_->setText(tr("stopped (%1): %2 of %3 lines done")
+                                .arg(ink::hw::to_string(r.status))
+                                .arg(done_)
+                                .arg(program_.lines.size()));
   }
   updateFaultUi();
   updateEnabled();
@@ -843,13 +841,13 @@ void HardwareDock::onFinished(const ink::hw::StreamReport& r) {
 }
 
 void HardwareDock::updateFaultUi() {
-  if (!last_report_ || resume_from_ < 0) {
-    fault_label_->hide();
-    resume_fault_button_->hide();
-    start_over_button_->hide();
+  if (!lastReport_ || resumeFrom_ < 0) {
+    faultLabel_->hide();
+    resumeFaultButton_->hide();
+    startOverButton_->hide();
     return;
   }
-  const ink::hw::StreamReport& r = *last_report_;
+  const ink::hw::StreamReport& r = *lastReport_;
   const QString what =
       r.status == ink::hw::StreamStatus::Fault
           ? tr("FAULT (%1) on the %2: %3")
@@ -872,11 +870,11 @@ void HardwareDock::updateFaultUi() {
                "resume traces that stroke again from its start.")
                 .arg(r.last_done)
           : tr(" Executed up to line %1 (an ok only means queued).").arg(r.last_done);
-  fault_label_->setText(what + "\n" + tr("Pump forced off, both devices reset. ") + last + done);
-  fault_label_->show();
-  resume_fault_button_->setText(tr("Resume from line %1...").arg(resume_from_));
-  resume_fault_button_->show();
-  start_over_button_->show();
+  faultLabel_->setText(what + "\n" + tr("Pump forced off, both devices reset. ") + last + done);
+  faultLabel_->show();
+  resumeFaultButton_->setText(tr("Resume from line %1...").arg(resumeFrom_));
+  resumeFaultButton_->show();
+  startOverButton_->show();
 }
 
 void HardwareDock::updateEnabled() {
@@ -893,25 +891,25 @@ void HardwareDock::updateEnabled() {
     u.baud->setEnabled(!open && !busy);
     u.input->setEnabled(open && !streaming_);
   }
-  rig_combo_->setEnabled(!any && !streaming_ && !opening);
-  connect_all_->setText(any ? tr("Disconnect all") : tr("Connect all"));
-  connect_all_->setEnabled(!streaming_);
-  emulator_button_->setEnabled(!streaming_);
-  estop_button_->setEnabled(any || streaming_);
-  estop_action_->setEnabled(any || streaming_);
+  rigCombo_->setEnabled(!any && !streaming_ && !opening);
+  connectAll_->setText(any ? tr("Disconnect all") : tr("Connect all"));
+  connectAll_->setEnabled(!streaming_);
+  emulatorButton_->setEnabled(!streaming_);
+  estopButton_->setEnabled(any || streaming_);
+  estopAction_->setEnabled(any || streaming_);
   // Esc stops only what moves; otherwise it is the focused widget's Esc.
-  esc_action_->setEnabled(streaming_ || session_->inMotion());
+  escAction_->setEnabled(streaming_ || session_->inMotion());
   QString why;
   const bool ok = canSend(&why);
-  send_button_->setEnabled(ok);
-  send_action_->setEnabled(ok);
-  send_reason_->setText(ok || streaming_ ? QString() : tr("Send disabled: %1").arg(why));
-  send_reason_->setVisible(!ok && !streaming_);
-  pause_button_->setEnabled(streaming_ && !paused_);
-  resume_button_->setEnabled(streaming_ && paused_);
-  abort_button_->setEnabled(streaming_);
-  resume_fault_button_->setEnabled(!streaming_ && resume_from_ >= 0 && blocker().isEmpty());
-  start_over_button_->setEnabled(!streaming_ && resume_from_ >= 0);
+  sendButton_->setEnabled(ok);
+  sendAction_->setEnabled(ok);
+  sendReason_->setText(ok || streaming_ ? QString() : tr("Send disabled: %1").arg(why));
+  sendReason_->setVisible(!ok && !streaming_);
+  pauseButton_->setEnabled(streaming_ && !paused_);
+  resumeButton_->setEnabled(streaming_ && paused_);
+  abortButton_->setEnabled(streaming_);
+  resumeFaultButton_->setEnabled(!streaming_ && resumeFrom_ >= 0 && blocker().isEmpty());
+  startOverButton_->setEnabled(!streaming_ && resumeFrom_ >= 0);
 }
 
 void HardwareDock::onStatus(ink::Device d, const ink::hw::DeviceStatus& status) {
@@ -923,12 +921,12 @@ void HardwareDock::onStatus(ink::Device d, const ink::hw::DeviceStatus& status) 
                          : hold ? "color:#b26a00;font-weight:bold;"
                                 : "");
   if (status.has_position) u.pos->setText(position_text(status));
-  esc_action_->setEnabled(streaming_ || session_->inMotion());
+  escAction_->setEnabled(streaming_ || session_->inMotion());
   emit deviceStatus(d, status);
 }
 
 QString HardwareDock::logViewText() const {
-  return log_view_->toPlainText();
+  return logView_->toPlainText();
 }
 
 void HardwareDock::tailSessionLog() {
@@ -936,19 +934,19 @@ void HardwareDock::tailSessionLog() {
   if (path.isEmpty()) return;
   QFile f(path);
   if (!f.open(QIODevice::ReadOnly)) return;
-  if (f.size() < log_offset_) log_offset_ = 0;
-  if (f.size() == log_offset_) return;
-  f.seek(log_offset_);
-  QByteArray data = f.read(std::min<qint64>(f.size() - log_offset_, 1 << 20));
+  if (f.size() < logOffset_) logOffset_ = 0;
+  if (f.size() == logOffset_) return;
+  f.seek(logOffset_);
+  QByteArray data = f.read(std::min<qint64>(f.size() - logOffset_, 1 << 20));
   const int nl = data.lastIndexOf('\n');
   if (nl < 0) return;
   data.truncate(nl);
-  log_offset_ += nl + 1;
-  log_view_->appendPlainText(QString::fromUtf8(data));
-  // Follow the end unless the operator scrolled up (log_follow_ changes only on their
+  logOffset_ += nl + 1;
+  logView_->appendPlainText(QString::fromUtf8(data));
+  // Follow the end unless the operator scrolled up (logFollow_ changes only on their
   // scrolling, not when the layout around the view changes, e.g. a fault banner appears).
-  if (log_follow_)
-    QTimer::singleShot(0, log_view_, [v = log_view_] {
+  if (logFollow_)
+    QTimer::singleShot(0, logView_, [v = logView_] {
       v->verticalScrollBar()->setValue(v->verticalScrollBar()->maximum());
       v->horizontalScrollBar()->setValue(0);
     });
@@ -963,11 +961,11 @@ bool HardwareDock::eventFilter(QObject* obj, QEvent* ev) {
       static_cast<QWidget*>(obj)->window() == QApplication::activeModalWidget()) {
     const auto* k = static_cast<QKeyEvent*>(ev);
     const bool shift = k->modifiers() & Qt::ShiftModifier;
-    if ((shift && estop_action_->isEnabled()) || (!shift && esc_action_->isEnabled())) {
+    if ((shift && estopAction_->isEnabled()) || (!shift && escAction_->isEnabled())) {
       // The same key event passes here once per widget it propagates to: act once.
-      if (k != last_esc_ || k->timestamp() != last_esc_time_) estop();
-      last_esc_ = k;
-      last_esc_time_ = k->timestamp();
+      if (k != lastEsc_ || k->timestamp() != lastEscTime_) estop();
+      lastEsc_ = k;
+      lastEscTime_ = k->timestamp();
     }
     return false;
   }

@@ -100,20 +100,20 @@ class HardwareDock : public QDockWidget {
   /// stopped stream can be resumed, only the resume (or "Start over") is offered.
   bool canSend(QString* why = nullptr) const;
   /// The last stream's report (status Done after a full stream).
-  const std::optional<ink::hw::StreamReport>& lastReport() const { return last_report_; }
+  const std::optional<ink::hw::StreamReport>& lastReport() const { return lastReport_; }
   /// The program line a resume would start from, or -1 when none is offered.
-  long resumeLine() const { return resume_from_; }
+  long resumeLine() const { return resumeFrom_; }
   /// Path of the current session log (empty before the first connect).
   QString sessionLogPath() const;
 
   /// Actions for the main window's Device menu. The E-STOP action (Shift+Esc) stops whenever a
   /// device is connected; escAction() is Esc, enabled only while a stream runs or a device
   /// reports motion (is_motion_state()), so that Esc elsewhere keeps its usual meaning.
-  QAction* estopAction() const { return estop_action_; }
-  QAction* escAction() const { return esc_action_; }
-  QAction* sendAction() const { return send_action_; }
-  QAction* startEmulatorAction() const { return emulator_action_; }
-  QAction* connectAction() const { return connect_action_; }
+  QAction* estopAction() const { return estopAction_; }
+  QAction* escAction() const { return escAction_; }
+  QAction* sendAction() const { return sendAction_; }
+  QAction* startEmulatorAction() const { return emulatorAction_; }
+  QAction* connectAction() const { return connectAction_; }
 
  public slots:
   /// The plan dock's verdict (connect PlanDock::planForSendChanged). The dock checks the
@@ -182,56 +182,56 @@ class HardwareDock : public QDockWidget {
   QString blocker() const;
 
   ink::RigProfile rig_ = ink::RigProfile::ArmAndPump;
-  ink::hw::StreamerOptions streamer_options_;
-  QString log_dir_;
+  ink::hw::StreamerOptions streamerOptions_;
+  QString logDir_;
   ink::DrawingPlan plan_;
-  bool plan_sendable_ = false;
-  QString plan_reason_;
+  bool planSendable_ = false;
+  QString planReason_;
   ink::MachineProgram program_;
   std::vector<ink::MotionKey> motion_;  ///< plan_motion(program_), for programDone()
-  QString program_problem_;
+  QString programProblem_;
   bool streaming_ = false;
   bool paused_ = false;
-  std::optional<ink::hw::StreamReport> last_report_;
-  long resume_from_ = -1;
-  long stream_from_ = 0;
+  std::optional<ink::hw::StreamReport> lastReport_;
+  long resumeFrom_ = -1;
+  long streamFrom_ = 0;
   long acked_ = 0;  ///< lines acknowledged in this program's streams
   long done_ = 0;   ///< lines known executed (the bar; kept over a resume)
-  QElapsedTimer stream_clock_;
+  QElapsedTimer streamClock_;
   std::unique_ptr<ink::hw::PtyEmulator> emulators_[2];
   ink::hw::DeviceSession* session_ = nullptr;
 
   std::unique_ptr<DeviceUi> ui_[2];
-  QComboBox* rig_combo_ = nullptr;
-  QDoubleSpinBox* time_scale_ = nullptr;
-  QComboBox* fault_device_ = nullptr;
-  QComboBox* fault_kind_ = nullptr;
-  QSpinBox* fault_n_ = nullptr;
-  QPushButton* emulator_button_ = nullptr;
-  QPushButton* connect_all_ = nullptr;
-  QPushButton* send_button_ = nullptr;
-  QPushButton* pause_button_ = nullptr;
-  QPushButton* resume_button_ = nullptr;
-  QPushButton* abort_button_ = nullptr;
-  QPushButton* estop_button_ = nullptr;
-  QLabel* send_reason_ = nullptr;
+  QComboBox* rigCombo_ = nullptr;
+  QDoubleSpinBox* timeScale_ = nullptr;
+  QComboBox* faultDevice_ = nullptr;
+  QComboBox* faultKind_ = nullptr;
+  QSpinBox* faultN_ = nullptr;
+  QPushButton* emulatorButton_ = nullptr;
+  QPushButton* connectAll_ = nullptr;
+  QPushButton* sendButton_ = nullptr;
+  QPushButton* pauseButton_ = nullptr;
+  QPushButton* resumeButton_ = nullptr;
+  QPushButton* abortButton_ = nullptr;
+  QPushButton* estopButton_ = nullptr;
+  QLabel* sendReason_ = nullptr;
   QProgressBar* progress_ = nullptr;
-  QLabel* progress_label_ = nullptr;
-  QLabel* fault_label_ = nullptr;
-  QPushButton* resume_fault_button_ = nullptr;
-  QPushButton* start_over_button_ = nullptr;
-  QLabel* log_path_label_ = nullptr;
-  QPlainTextEdit* log_view_ = nullptr;
-  QTimer* log_timer_ = nullptr;
-  qint64 log_offset_ = 0;
-  bool log_follow_ = true;  ///< the log view shows its end (until the operator scrolls up)
-  QAction* estop_action_ = nullptr;
-  QAction* esc_action_ = nullptr;
-  const QEvent* last_esc_ = nullptr;  ///< Esc in a modal dialog: the event last acted on
-  quint64 last_esc_time_ = 0;
-  QAction* send_action_ = nullptr;
-  QAction* emulator_action_ = nullptr;
-  QAction* connect_action_ = nullptr;
+  QLabel* progressLabel_ = nullptr;
+  QLabel* faultLabel_ = nullptr;
+  QPushButton* resumeFaultButton_ = nullptr;
+  QPushButton* startOverButton_ = nullptr;
+  QLabel* logPathLabel_ = nullptr;
+  QPlainTextEdit* logView_ = nullptr;
+  QTimer* logTimer_ = nullptr;
+  qint64 logOffset_ = 0;
+  bool logFollow_ = true;  ///< the log view shows its end (until the operator scrolls up)
+  QAction* estopAction_ = nullptr;
+  QAction* escAction_ = nullptr;
+  const QEvent* lastEsc_ = nullptr;  ///< Esc in a modal dialog: the event last acted on
+  quint64 lastEscTime_ = 0;
+  QAction* sendAction_ = nullptr;
+  QAction* emulatorAction_ = nullptr;
+  QAction* connectAction_ = nullptr;
 };
 
 }  // namespace ink::widgets

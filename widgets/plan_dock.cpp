@@ -50,60 +50,60 @@ PlanDock::PlanDock(QWidget* parent) : QDockWidget(tr("Plan"), parent) {
   auto* body = new QWidget(this);
   auto* v = new QVBoxLayout(body);
 
-  make_action_ = new QAction(tr("Make plan"), this);
-  make_action_->setToolTip(tr("Plan the pick-and-place steps and both circuits (paper's rule)"));
-  approve_action_ = new QAction(tr("Approve plan..."), this);
-  approve_action_->setToolTip(tr("Record your name, the time and the plan hash"));
-  connect(make_action_, &QAction::triggered, this, &PlanDock::makePlan);
-  connect(approve_action_, &QAction::triggered, this, &PlanDock::approveInteractive);
+  makeAction_ = new QAction(tr("Make plan"), this);
+  makeAction_->setToolTip(tr("Plan the pick-and-place steps and both circuits (paper's rule)"));
+  approveAction_ = new QAction(tr("Approve plan..."), this);
+  approveAction_->setToolTip(tr("Record your name, the time and the plan hash"));
+  connect(makeAction_, &QAction::triggered, this, &PlanDock::makePlan);
+  connect(approveAction_, &QAction::triggered, this, &PlanDock::approveInteractive);
 
   auto* row = new QHBoxLayout;
-  make_button_ = new QPushButton(make_action_->text(), body);
-  connect(make_button_, &QPushButton::clicked, make_action_, &QAction::trigger);
-  planner_combo_ = new QComboBox(body);
-  planner_combo_->addItem(tr("any-angle"), int(ink::PlannerKind::AnyAngle));
-  planner_combo_->addItem(tr("paper (double-layer A*)"), int(ink::PlannerKind::Paper));
-  planner_combo_->addItem(tr("reference (slow)"), int(ink::PlannerKind::Reference));
-  planner_combo_->setToolTip(tr("Ink path planner"));
-  connect(planner_combo_, &QComboBox::currentIndexChanged, this, [this](int) {
-    options_.planner = static_cast<ink::PlannerKind>(planner_combo_->currentData().toInt());
+  makeButton_ = new QPushButton(makeAction_->text(), body);
+  connect(makeButton_, &QPushButton::clicked, makeAction_, &QAction::trigger);
+  plannerCombo_ = new QComboBox(body);
+  plannerCombo_->addItem(tr("any-angle"), int(ink::PlannerKind::AnyAngle));
+  plannerCombo_->addItem(tr("paper (double-layer A*)"), int(ink::PlannerKind::Paper));
+  plannerCombo_->addItem(tr("reference (slow)"), int(ink::PlannerKind::Reference));
+  plannerCombo_->setToolTip(tr("Ink path planner"));
+  connect(plannerCombo_, &QComboBox::currentIndexChanged, this, [this](int) {
+    options_.planner = static_cast<ink::PlannerKind>(plannerCombo_->currentData().toInt());
   });
-  approve_button_ = new QPushButton(tr("Approve..."), body);
-  connect(approve_button_, &QPushButton::clicked, approve_action_, &QAction::trigger);
-  save_button_ = new QPushButton(tr("Save plan..."), body);
-  connect(save_button_, &QPushButton::clicked, this, &PlanDock::savePlanInteractive);
-  row->addWidget(make_button_);
-  row->addWidget(planner_combo_);
+  approveButton_ = new QPushButton(tr("Approve..."), body);
+  connect(approveButton_, &QPushButton::clicked, approveAction_, &QAction::trigger);
+  saveButton_ = new QPushButton(tr("Save plan..."), body);
+  connect(saveButton_, &QPushButton::clicked, this, &PlanDock::savePlanInteractive);
+  row->addWidget(makeButton_);
+  row->addWidget(plannerCombo_);
   row->addStretch();
-  export_button_ = new QPushButton(tr("Export G-code..."), body);
-  export_button_->setObjectName("exportGcode");
-  export_button_->setToolTip(
+  exportButton_ = new QPushButton(tr("Export G-code..."), body);
+  exportButton_->setObjectName("exportGcode");
+  exportButton_->setToolTip(
       tr("The approved plan's program as .nc files for a stock sender (docs/hardware.md)"));
-  connect(export_button_, &QPushButton::clicked, this, &PlanDock::exportGcodeInteractive);
+  connect(exportButton_, &QPushButton::clicked, this, &PlanDock::exportGcodeInteractive);
   v->addLayout(row);
   // The plan's own actions on a second row: one row of six controls made the dock (and so
   // the window) wider than a 1600 px screen.
   auto* actions = new QHBoxLayout;
   actions->addStretch();
-  actions->addWidget(approve_button_);
-  actions->addWidget(save_button_);
-  actions->addWidget(export_button_);
+  actions->addWidget(approveButton_);
+  actions->addWidget(saveButton_);
+  actions->addWidget(exportButton_);
   v->addLayout(actions);
 
-  source_label_ = new QLabel(body);
-  source_label_->setWordWrap(true);
-  totals_label_ = new QLabel(tr("No plan yet: press \"Make plan\"."), body);
-  totals_label_->setWordWrap(true);
-  hash_label_ = new QLabel(body);
-  hash_label_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  hash_label_->setFont(QFontDatabase::systemFont(QFontDatabase::FixedFont));
-  approval_label_ = new QLabel(body);
-  approval_label_->setWordWrap(true);
-  approval_label_->setMargin(4);
-  v->addWidget(source_label_);
-  v->addWidget(totals_label_);
-  v->addWidget(hash_label_);
-  v->addWidget(approval_label_);
+  sourceLabel_ = new QLabel(body);
+  sourceLabel_->setWordWrap(true);
+  totalsLabel_ = new QLabel(tr("No plan yet: press \"Make plan\"."), body);
+  totalsLabel_->setWordWrap(true);
+  hashLabel_ = new QLabel(body);
+  hashLabel_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  hashLabel_->setFont(QFontDatabase::systemFont(QFontDatabase::FixedFont));
+  approvalLabel_ = new QLabel(body);
+  approvalLabel_->setWordWrap(true);
+  approvalLabel_->setMargin(4);
+  v->addWidget(sourceLabel_);
+  v->addWidget(totalsLabel_);
+  v->addWidget(hashLabel_);
+  v->addWidget(approvalLabel_);
 
   tabs_ = new QTabWidget(body);
   steps_ = new QTreeWidget(tabs_);
@@ -116,22 +116,22 @@ PlanDock::PlanDock(QWidget* parent) : QDockWidget(tr("Plan"), parent) {
   problems_ = new QListWidget(tabs_);
   problems_->setWordWrap(true);
   const QFont mono = QFontDatabase::systemFont(QFontDatabase::FixedFont);
-  gcode_arm_ = new QPlainTextEdit(tabs_);
-  gcode_pump_ = new QPlainTextEdit(tabs_);
-  for (QPlainTextEdit* e : {gcode_arm_, gcode_pump_}) {
+  gcodeArm_ = new QPlainTextEdit(tabs_);
+  gcodePump_ = new QPlainTextEdit(tabs_);
+  for (QPlainTextEdit* e : {gcodeArm_, gcodePump_}) {
     e->setReadOnly(true);
     e->setFont(mono);
     e->setLineWrapMode(QPlainTextEdit::NoWrap);
   }
   tabs_->addTab(steps_, tr("Steps"));
   tabs_->addTab(problems_, tr("Problems"));
-  tabs_->addTab(gcode_arm_, tr("G-code arm"));
-  tabs_->addTab(gcode_pump_, tr("G-code pump"));
+  tabs_->addTab(gcodeArm_, tr("G-code arm"));
+  tabs_->addTab(gcodePump_, tr("G-code pump"));
   v->addWidget(tabs_, 1);
   setWidget(scroll_body(body, this));
 
   connect(&jobs_, &JobRunner::busyChanged, this, [this](bool busy) {
-    make_button_->setText(busy ? tr("Planning...") : make_action_->text());
+    makeButton_->setText(busy ? tr("Planning...") : makeAction_->text());
   });
   connect(&jobs_, &JobRunner::failed, this, [this](const QString& error) {
     const QString text = tr("Make plan: %1").arg(error);
@@ -145,11 +145,11 @@ PlanDock::~PlanDock() = default;  // jobs_ cancels the running build and waits f
 
 void PlanDock::setScene(const ink::Scene& scene) {
   scene_ = scene;
-  has_scene_ = true;
-  if (has_plan_) {
-    const bool differs = ink::serialize_scene(scene) != plan_scene_text_;
-    if (differs != scene_changed_) {
-      scene_changed_ = differs;
+  hasScene_ = true;
+  if (hasPlan_) {
+    const bool differs = ink::serialize_scene(scene) != planSceneText_;
+    if (differs != sceneChanged_) {
+      sceneChanged_ = differs;
       refresh();
     }
   } else {
@@ -159,20 +159,20 @@ void PlanDock::setScene(const ink::Scene& scene) {
 
 void PlanDock::setActions(const std::vector<ink::Action>& actions, const QString& source) {
   actions_ = actions;
-  actions_source_ = source;
+  actionsSource_ = source;
   refresh();
 }
 
 void PlanDock::setBuilderOptions(const ink::PlanBuilderOptions& options) {
   options_ = options;
-  const int i = planner_combo_->findData(int(options.planner));
-  if (i >= 0) planner_combo_->setCurrentIndex(i);
+  const int i = plannerCombo_->findData(int(options.planner));
+  if (i >= 0) plannerCombo_->setCurrentIndex(i);
 }
 
 void PlanDock::setRig(ink::RigProfile rig) {
   if (rig == rig_) return;
   rig_ = rig;
-  if (has_plan_)
+  if (hasPlan_)
     summary_ = ink::summarize_plan(plan_, [&] {
       ink::ProgramOptions po;
       po.rig = rig_;
@@ -184,14 +184,14 @@ void PlanDock::setRig(ink::RigProfile rig) {
 void PlanDock::setPlan(const ink::DrawingPlan& plan, const QString& path) {
   jobs_.cancel();  // a running build's result would replace this plan
   plan_ = plan;
-  has_plan_ = true;
+  hasPlan_ = true;
   path_ = path;
   notes_.clear();
   ink::ProgramOptions po;
   po.rig = rig_;
   summary_ = ink::summarize_plan(plan_, po);
-  plan_scene_text_ = ink::serialize_scene(plan_.scene);
-  scene_changed_ = has_scene_ && ink::serialize_scene(scene_) != plan_scene_text_;
+  planSceneText_ = ink::serialize_scene(plan_.scene);
+  sceneChanged_ = hasScene_ && ink::serialize_scene(scene_) != planSceneText_;
   refresh();
   emit planChanged(plan_);
 }
@@ -201,7 +201,7 @@ bool PlanDock::busy() const {
 }
 
 void PlanDock::makePlan() {
-  if (!has_scene_) {
+  if (!hasScene_) {
     emit message(tr("Make plan: no scene"));
     return;
   }
@@ -249,11 +249,11 @@ void PlanDock::showBuilt(const Built& built) {
     return;
   }
   plan_ = b->result.plan;
-  has_plan_ = true;
+  hasPlan_ = true;
   path_.clear();
   // The document may have changed while the job ran.
-  plan_scene_text_ = ink::serialize_scene(plan_.scene);
-  scene_changed_ = ink::serialize_scene(scene_) != plan_scene_text_;
+  planSceneText_ = ink::serialize_scene(plan_.scene);
+  sceneChanged_ = ink::serialize_scene(scene_) != planSceneText_;
   summary_ = b->summary;
   notes_.clear();
   for (const auto& m : b->result.messages) notes_ << QString::fromStdString(m);
@@ -270,9 +270,9 @@ void PlanDock::showBuilt(const Built& built) {
 
 bool PlanDock::sendable(QString* why) const {
   QString reason;
-  if (!has_plan_)
+  if (!hasPlan_)
     reason = tr("no plan");
-  else if (scene_changed_)
+  else if (sceneChanged_)
     reason = tr("the scene changed after the plan was made: make the plan again");
   else {
     // The one send gate (core/program, also `inkctl send` / `export` and the hardware dock).
@@ -300,12 +300,12 @@ bool PlanDock::sendable(QString* why) const {
 }
 
 QString PlanDock::approvalText() const {
-  return approval_label_->text();
+  return approvalLabel_->text();
 }
 
 bool PlanDock::approve(const QString& name) {
   QString why;
-  if (!has_plan_ || scene_changed_ || !summary_.problems.empty()) {
+  if (!hasPlan_ || sceneChanged_ || !summary_.problems.empty()) {
     sendable(&why);
     emit message(tr("Cannot approve: %1").arg(why));
     return false;
@@ -335,7 +335,7 @@ void PlanDock::approveInteractive() {
 }
 
 void PlanDock::savePlanInteractive() {
-  if (!has_plan_) return;
+  if (!hasPlan_) return;
   const QString file = QFileDialog::getSaveFileName(this, tr("Save plan"), path_,
                                                     tr("Plan files (*.plan.json *.json)"));
   if (file.isEmpty()) return;
@@ -378,31 +378,31 @@ void PlanDock::refresh() {
   const QString src =
       actions_.empty() ? tr("Actions: the scene's oracle (%1 moves)").arg(scene_.task.oracle.size())
                        : tr("Actions: %1 (%2 picks)")
-                             .arg(actions_source_.isEmpty() ? tr("loaded list") : actions_source_)
+                             .arg(actionsSource_.isEmpty() ? tr("loaded list") : actionsSource_)
                              .arg(actions_.size());
-  source_label_->setText(has_scene_ ? src : tr("No scene."));
-  make_button_->setEnabled(has_scene_);
-  make_action_->setEnabled(has_scene_);
-  save_button_->setEnabled(has_plan_);
+  sourceLabel_->setText(hasScene_ ? src : tr("No scene."));
+  makeButton_->setEnabled(hasScene_);
+  makeAction_->setEnabled(hasScene_);
+  saveButton_->setEnabled(hasPlan_);
   steps_->clear();
   problems_->clear();
-  gcode_arm_->clear();
-  gcode_pump_->clear();
-  if (!has_plan_) {
-    totals_label_->setText(tr("No plan yet: press \"Make plan\"."));
-    hash_label_->clear();
+  gcodeArm_->clear();
+  gcodePump_->clear();
+  if (!hasPlan_) {
+    totalsLabel_->setText(tr("No plan yet: press \"Make plan\"."));
+    hashLabel_->clear();
     updateApproval();
     emitSendState();
     return;
   }
   const ink::PlanSummary& s = summary_;
-  totals_label_->setText(tr("%1 steps, %2 program lines; ink %3 mm (%4 \u00b5l); about %5")
-                             .arg(plan_.steps.size())
-                             .arg(s.program.lines.size())
-                             .arg(s.ink_length * 1000, 0, 'f', 1)
-                             .arg(mm3_to_ul(s.ink_volume))
-                             .arg(duration_text(s.seconds)));
-  hash_label_->setText(tr("hash %1").arg(QString::fromStdString(s.hash)));
+  totalsLabel_->setText(tr("%1 steps, %2 program lines; ink %3 mm (%4 \u00b5l); about %5")
+                            .arg(plan_.steps.size())
+                            .arg(s.program.lines.size())
+                            .arg(s.ink_length * 1000, 0, 'f', 1)
+                            .arg(mm3_to_ul(s.ink_volume))
+                            .arg(duration_text(s.seconds)));
+  hashLabel_->setText(tr("hash %1").arg(QString::fromStdString(s.hash)));
   for (std::size_t i = 0; i < s.steps.size(); ++i) {
     const ink::StepSummary& st = s.steps[i];
     const bool stroke = st.kind == ink::PlanStep::Kind::Stroke;
@@ -469,8 +469,8 @@ void PlanDock::refresh() {
     else
       pump += line, ++n_pump;
   }
-  gcode_arm_->setPlainText(arm);
-  gcode_pump_->setPlainText(pump);
+  gcodeArm_->setPlainText(arm);
+  gcodePump_->setPlainText(pump);
   const bool grbl = s.program.rig == ink::RigProfile::Grbl;
   tabs_->setTabText(2, grbl ? tr("G-code GRBL (%1)").arg(n_arm) : tr("G-code arm (%1)").arg(n_arm));
   tabs_->setTabText(3, tr("G-code pump (%1)").arg(n_pump));
@@ -481,13 +481,13 @@ void PlanDock::refresh() {
 
 void PlanDock::updateApproval() {
   QString text, style;
-  const bool can_approve = has_plan_ && !scene_changed_ && summary_.problems.empty();
-  approve_button_->setEnabled(can_approve);
-  approve_action_->setEnabled(can_approve);
-  export_button_->setEnabled(sendable());
-  if (!has_plan_) {
-    approval_label_->clear();
-    approval_label_->setStyleSheet({});
+  const bool can_approve = hasPlan_ && !sceneChanged_ && summary_.problems.empty();
+  approveButton_->setEnabled(can_approve);
+  approveAction_->setEnabled(can_approve);
+  exportButton_->setEnabled(sendable());
+  if (!hasPlan_) {
+    approvalLabel_->clear();
+    approvalLabel_->setStyleSheet({});
     return;
   }
   const ink::Approval& a = plan_.approval;
@@ -501,7 +501,7 @@ void PlanDock::updateApproval() {
     text = tr("Approval VOID: the plan changed after %1 approved it (approved hash %2).")
                .arg(QString::fromStdString(a.by), QString::fromStdString(a.hash.substr(0, 12)));
     style = "background:#f8d7da; color:#842029; font-weight:bold;";
-  } else if (scene_changed_) {
+  } else if (sceneChanged_) {
     text = tr("Approval VOID: the scene changed after %1 approved this plan. Make the plan again.")
                .arg(QString::fromStdString(a.by));
     style = "background:#f8d7da; color:#842029; font-weight:bold;";
@@ -510,8 +510,8 @@ void PlanDock::updateApproval() {
                .arg(QString::fromStdString(a.by), QString::fromStdString(a.at));
     style = "background:#d1e7dd; color:#0f5132; font-weight:bold;";
   }
-  approval_label_->setText(text);
-  approval_label_->setStyleSheet(style);
+  approvalLabel_->setText(text);
+  approvalLabel_->setStyleSheet(style);
 }
 
 void PlanDock::emitSendState() {

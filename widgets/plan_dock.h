@@ -50,7 +50,7 @@ class PlanDock : public QDockWidget {
   void setPlan(const ink::DrawingPlan& plan, const QString& path = {});
 
   /// True when a plan is shown.
-  bool hasPlan() const { return has_plan_; }
+  bool hasPlan() const { return hasPlan_; }
   /// The plan shown (meaningful when hasPlan()).
   const ink::DrawingPlan& plan() const { return plan_; }
   /// Summary of the plan shown.
@@ -63,8 +63,8 @@ class PlanDock : public QDockWidget {
   QString approvalText() const;
 
   /// Actions for the main window's menus (Run > Make plan, Device > Approve plan).
-  QAction* makePlanAction() const { return make_action_; }
-  QAction* approveAction() const { return approve_action_; }
+  QAction* makePlanAction() const { return makeAction_; }
+  QAction* approveAction() const { return approveAction_; }
 
  public slots:
   /// Plans the current scene with the current actions on a worker thread (the newest request
@@ -101,36 +101,36 @@ class PlanDock : public QDockWidget {
   void emitSendState();
 
   ink::Scene scene_;
-  bool has_scene_ = false;
+  bool hasScene_ = false;
   std::vector<ink::Action> actions_;
-  QString actions_source_;
+  QString actionsSource_;
   ink::PlanBuilderOptions options_;
   ink::RigProfile rig_ = ink::RigProfile::ArmAndPump;
   ink::DrawingPlan plan_;
-  bool has_plan_ = false;
-  bool scene_changed_ = false;  ///< the document changed since the plan was made
+  bool hasPlan_ = false;
+  bool sceneChanged_ = false;  ///< the document changed since the plan was made
   QString path_;
-  std::string plan_scene_text_;  ///< serialize_scene(plan_.scene), compared on every change
-  QStringList notes_;            ///< the builder's messages
+  std::string planSceneText_;  ///< serialize_scene(plan_.scene), compared on every change
+  QStringList notes_;          ///< the builder's messages
   ink::PlanSummary summary_;
   JobRunner jobs_{JobRunner::Mode::NewestWins};  ///< "Make plan"
 
-  QAction* make_action_ = nullptr;
-  QAction* approve_action_ = nullptr;
-  QPushButton* make_button_ = nullptr;
-  QPushButton* approve_button_ = nullptr;
-  QPushButton* save_button_ = nullptr;
-  QPushButton* export_button_ = nullptr;
-  QComboBox* planner_combo_ = nullptr;
-  QLabel* source_label_ = nullptr;
-  QLabel* totals_label_ = nullptr;
-  QLabel* hash_label_ = nullptr;
-  QLabel* approval_label_ = nullptr;
+  QAction* makeAction_ = nullptr;
+  QAction* approveAction_ = nullptr;
+  QPushButton* makeButton_ = nullptr;
+  QPushButton* approveButton_ = nullptr;
+  QPushButton* saveButton_ = nullptr;
+  QPushButton* exportButton_ = nullptr;
+  QComboBox* plannerCombo_ = nullptr;
+  QLabel* sourceLabel_ = nullptr;
+  QLabel* totalsLabel_ = nullptr;
+  QLabel* hashLabel_ = nullptr;
+  QLabel* approvalLabel_ = nullptr;
   QTabWidget* tabs_ = nullptr;
   QTreeWidget* steps_ = nullptr;
   QListWidget* problems_ = nullptr;
-  QPlainTextEdit* gcode_arm_ = nullptr;
-  QPlainTextEdit* gcode_pump_ = nullptr;
+  QPlainTextEdit* gcodeArm_ = nullptr;
+  QPlainTextEdit* gcodePump_ = nullptr;
 };
 
 }  // namespace ink::widgets

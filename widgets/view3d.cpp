@@ -106,12 +106,12 @@ View3D::View3D(QWidget* parent) : QOpenGLWidget(parent) {
       if (j >= 0) fingers_.push_back(j);
     }
   } catch (const std::exception& e) {
-    robot_error_ = QString::fromStdString(e.what());
+    robotError_ = QString::fromStdString(e.what());
     robot_.reset();
     kin_.reset();
   }
   scene_ = make_empty_scene(false);
-  objects_scene_ = scene_;
+  objectsScene_ = scene_;
   setPreset(Preset::Iso);
   updateState();
 }
@@ -122,7 +122,7 @@ View3D::~View3D() {
   for (auto& o : objects_) o->destroy();
   for (auto& t : tubes_) t.mesh->destroy();
   tip_.destroy();
-  live_tool_mesh_.destroy();
+  liveToolMesh_.destroy();
   for (auto& l : links_)
     if (l) l->destroy();
   doneCurrent();
@@ -130,18 +130,18 @@ View3D::~View3D() {
 
 void View3D::setScene(const Scene& scene) {
   scene_ = scene;
-  if (has_plan_) {
+  if (hasPlan_) {
     // The plan's episode is shown while the document is the plan's scene; an edit makes the
     // plan out of date, and the view shows the document again.
-    if (serialize_scene(scene) == plan_scene_text_) return;
-    has_plan_ = false;
+    if (serialize_scene(scene) == planSceneText_) return;
+    hasPlan_ = false;
     keys_.clear();
-    arm_keys_.clear();
+    armKeys_.clear();
     time_ = 0;
     emit timeChanged(time_);
   }
-  objects_scene_ = scene;
-  static_dirty_ = objects_dirty_ = strokes_dirty_ = true;
+  objectsScene_ = scene;
+  staticDirty_ = objectsDirty_ = strokesDirty_ = true;
   updateState();
   update();
 }
@@ -149,21 +149,21 @@ void View3D::setScene(const Scene& scene) {
 void View3D::setCircuitPaths(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   circuits_[0] = a;
   circuits_[1] = b;
-  strokes_dirty_ = true;
+  strokesDirty_ = true;
   update();
 }
 
 void View3D::setPlan(const DrawingPlan& plan) {
   plan_ = plan;
-  plan_scene_text_ = serialize_scene(plan.scene);
-  has_plan_ = true;
+  planSceneText_ = serialize_scene(plan.scene);
+  hasPlan_ = true;
   keys_.clear();
   try {
     keys_ = plan_motion(make_program(plan));
   } catch (const Error&) {  // a plan the arm rig cannot run: shown without motion
   }
   solveKeys();
-  static_dirty_ = objects_dirty_ = strokes_dirty_ = true;
+  staticDirty_ = objectsDirty_ = strokesDirty_ = true;
   time_ = duration();
   updateState();
   update();
@@ -171,12 +171,12 @@ void View3D::setPlan(const DrawingPlan& plan) {
 }
 
 void View3D::clearPlan() {
-  has_plan_ = false;
+  hasPlan_ = false;
   keys_.clear();
-  arm_keys_.clear();
+  armKeys_.clear();
   time_ = 0;
-  objects_scene_ = scene_;
-  static_dirty_ = objects_dirty_ = strokes_dirty_ = true;
+  objectsScene_ = scene_;
+  staticDirty_ = objectsDirty_ = strokesDirty_ = true;
   updateState();
   update();
   emit timeChanged(time_);
@@ -188,7 +188,7 @@ double View3D::duration() const {
 
 int View3D::unreachableKeys() const {
   int n = 0;
-  for (const auto& k : arm_keys_) n += !k.ok;
+  for (const auto& k : armKeys_) n += !k.ok;
   return n;
 }
 
@@ -200,16 +200,16 @@ void View3D::setTime(double t) {
 }
 
 void View3D::solveKeys() {
-  arm_keys_.assign(keys_.size(), ArmKey());
+  armKeys_.assign(keys_.size(), ArmKey());
   if (!kin_) return;
   const Eigen::Isometry3d B = world_from_base(plan_.scene).inverse();
   std::vector<double> seed = home_;
   for (std::size_t i = 0; i < keys_.size(); ++i) {
     const MotionKey& k = keys_[i];
-    ArmKey& a = arm_keys_[i];
+    ArmKey& a = armKeys_[i];
     if (i > 0 && k.tool.x == keys_[i - 1].tool.x && k.tool.y == keys_[i - 1].tool.y &&
         k.tool.z == keys_[i - 1].tool.z && k.yaw == keys_[i - 1].yaw) {
-      a = arm_keys_[i - 1];  // a gripper or pump change: same pose
+      a = armKeys_[i - 1];  // a gripper or pump change: same pose
       continue;
     }
     // The tool may turn by pi about z (the fingers are symmetric): take the nearer solution.
@@ -245,20 +245,20 @@ void View3D::solveKeys() {
 }
 
 void View3D::updateState() {
-  const QString old_problem = pose_problem_;
+  const QString old_problem = poseProblem_;
   carried_ = -1;
-  stroke_step_ = -1;
-  stroke_points_ = 0;
-  has_tip_ = false;
-  pose_problem_.clear();
-  pose_bad_ = false;
+  strokeStep_ = -1;
+  strokePoints_ = 0;
+  hasTip_ = false;
+  poseProblem_.clear();
+  poseBad_ = false;
   std::vector<double> chain = home_;
   double fingers = 0;
-  if (!has_plan_ || keys_.empty()) {
-    activity_ = has_plan_ ? tr("plan without motion") : QString();
-    if (has_plan_ && objects_scene_.objects.size() != plan_.scene.objects.size()) {
-      objects_scene_ = plan_.scene;
-      objects_dirty_ = true;
+  if (!hasPlan_ || keys_.empty()) {
+    activity_ = hasPlan_ ? tr("plan without motion") : QString();
+    if (hasPlan_ && objectsScene_.objects.size() != plan_.scene.objects.size()) {
+      objectsScene_ = plan_.scene;
+      objectsDirty_ = true;
     }
   } else {
     // Segment i -> i+1 holds time_; the state is key i's, the tool moves towards key i+1.
@@ -268,15 +268,15 @@ void View3D::updateState() {
     const MotionKey& b = i + 1 < keys_.size() ? keys_[i + 1] : a;
     const double span = b.t - a.t;
     const double f = span > 0 ? std::clamp((time_ - a.t) / span, 0.0, 1.0) : 0.0;
-    const ArmKey& ka = arm_keys_[i];
-    const ArmKey& kb = arm_keys_[i + 1 < keys_.size() ? i + 1 : i];
+    const ArmKey& ka = armKeys_[i];
+    const ArmKey& kb = armKeys_[i + 1 < keys_.size() ? i + 1 : i];
     if (!ka.q.empty() && ka.q.size() == kb.q.size()) {
       chain = ka.q;
       for (std::size_t j = 0; j < chain.size(); ++j) chain[j] += f * (kb.q[j] - ka.q[j]);
     }
     if (!ka.ok || (f > 0 && !kb.ok)) {
-      pose_bad_ = true;
-      pose_problem_ = !ka.ok ? ka.reason : kb.reason;
+      poseBad_ = true;
+      poseProblem_ = !ka.ok ? ka.reason : kb.reason;
     }
     fingers = a.closed ? kFingersClosed : 0;
     const int step = a.step < 0 ? (i == 0 ? 0 : int(plan_.steps.size())) : a.step;
@@ -302,7 +302,7 @@ void View3D::updateState() {
         MotionKey cur = a;
         cur.tool = {a.tool.x + f * (b.tool.x - a.tool.x), a.tool.y + f * (b.tool.y - a.tool.y),
                     a.tool.z + f * (b.tool.z - a.tool.z)};
-        carried_pose_ = qmat(tool_pose(cur) * offset);
+        carriedPose_ = qmat(tool_pose(cur) * offset);
         activity_ = tr("step %1: carrying %2").arg(step).arg(QString::fromStdString(pp.object));
       } else if (obj >= 0 && grasped_before) {
         now = scene_before_step(plan_, std::size_t(step) + 1);
@@ -312,26 +312,26 @@ void View3D::updateState() {
             tr("step %1: going to pick %2").arg(step).arg(QString::fromStdString(pp.object));
       }
     } else if (step < int(plan_.steps.size())) {
-      stroke_step_ = step;
-      stroke_points_ = a.ink_points;
+      strokeStep_ = step;
+      strokePoints_ = a.ink_points;
       const auto& st = plan_.steps[std::size_t(step)].stroke;
       if (a.pumping && a.ink_points >= 1 && std::size_t(a.ink_points) <= st.points.size()) {
-        has_tip_ = true;
-        tip_from_ = st.points[std::size_t(a.ink_points - 1)];
-        tip_to_ = {a.tool.x + f * (b.tool.x - a.tool.x), a.tool.y + f * (b.tool.y - a.tool.y),
-                   a.tool.z + f * (b.tool.z - a.tool.z)};
+        hasTip_ = true;
+        tipFrom_ = st.points[std::size_t(a.ink_points - 1)];
+        tipTo_ = {a.tool.x + f * (b.tool.x - a.tool.x), a.tool.y + f * (b.tool.y - a.tool.y),
+                  a.tool.z + f * (b.tool.z - a.tool.z)};
       }
       activity_ = tr("step %1: stroke %2, %3 of %4 points drawn")
                       .arg(step)
                       .arg(QString::fromStdString(st.circuit))
-                      .arg(stroke_points_)
+                      .arg(strokePoints_)
                       .arg(st.points.size());
     } else {
       activity_ = tr("episode done");
     }
     if (serialize_positions_differ(now)) {
-      objects_scene_ = now;
-      objects_dirty_ = true;
+      objectsScene_ = now;
+      objectsDirty_ = true;
     }
   }
   if (robot_) {
@@ -340,14 +340,14 @@ void View3D::updateState() {
       q_[std::size_t(kin_->joints()[j])] = chain[j];
     for (int j : fingers_) q_[std::size_t(j)] = fingers;
   }
-  if (pose_problem_ != old_problem) emit poseProblemChanged(pose_problem_);
+  if (poseProblem_ != old_problem) emit poseProblemChanged(poseProblem_);
 }
 
 bool View3D::serialize_positions_differ(const Scene& now) const {
-  if (now.objects.size() != objects_scene_.objects.size()) return true;
+  if (now.objects.size() != objectsScene_.objects.size()) return true;
   for (std::size_t i = 0; i < now.objects.size(); ++i) {
     const Object& a = now.objects[i];
-    const Object& b = objects_scene_.objects[i];
+    const Object& b = objectsScene_.objects[i];
     if (a.pose.x != b.pose.x || a.pose.y != b.pose.y || a.pose.yaw != b.pose.yaw || a.z != b.z ||
         a.id != b.id)
       return true;
@@ -373,7 +373,7 @@ void View3D::initializeGL() {
       links_.push_back(std::move(m));
     }
   }
-  gl_ready_ = true;
+  glReady_ = true;
 }
 
 void View3D::resizeGL(int, int) {}
@@ -381,11 +381,11 @@ void View3D::resizeGL(int, int) {}
 void View3D::rebuildStatic() {
   // The terrain of the scene without objects (drawn as solids, so they can be carried) and
   // without ink (drawn as tubes).
-  Scene bare = has_plan_ ? plan_.scene : scene_;
+  Scene bare = hasPlan_ ? plan_.scene : scene_;
   bare.objects.clear();
   bare.strokes.clear();
   terrain_.create(terrain_geometry(build_terrain(bare), bare));
-  static_dirty_ = false;
+  staticDirty_ = false;
 }
 
 void View3D::rebuildObjects(const Scene& s) {
@@ -396,13 +396,13 @@ void View3D::rebuildObjects(const Scene& s) {
     m->create(mesh_geometry(build_object_mesh(o)));
     objects_.push_back(std::move(m));
   }
-  objects_dirty_ = false;
+  objectsDirty_ = false;
 }
 
 void View3D::rebuildStrokes() {
   for (auto& t : tubes_) t.mesh->destroy();
   tubes_.clear();
-  const Scene& s = has_plan_ ? plan_.scene : scene_;
+  const Scene& s = hasPlan_ ? plan_.scene : scene_;
   const double r = s.ink.width / 2;
   auto add = [&](const std::vector<Vec3>& pts, Color c, int step) {
     if (pts.size() < 2) return;
@@ -414,7 +414,7 @@ void View3D::rebuildStrokes() {
   };
   for (const InkStroke& st : s.strokes)
     add(st.points, st.circuit == CircuitId::A ? kInkA : kInkB, -1);
-  if (has_plan_) {
+  if (hasPlan_) {
     for (std::size_t i = 0; i < plan_.steps.size(); ++i)
       if (plan_.steps[i].kind == PlanStep::Kind::Stroke)
         add(plan_.steps[i].stroke.points, plan_.steps[i].stroke.circuit == "B" ? kInkB : kInkA,
@@ -423,7 +423,7 @@ void View3D::rebuildStrokes() {
     add(circuits_[0], kInkA, -1);
     add(circuits_[1], kInkB, -1);
   }
-  strokes_dirty_ = false;
+  strokesDirty_ = false;
 }
 
 QMatrix4x4 View3D::viewMatrix() const {
@@ -459,26 +459,26 @@ void View3D::paintGL() {
   ++frames_;
   glClearColor(0.82f, 0.86f, 0.90f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  if (static_dirty_) rebuildStatic();
-  if (objects_dirty_) rebuildObjects(objects_scene_);
-  if (strokes_dirty_) rebuildStrokes();
+  if (staticDirty_) rebuildStatic();
+  if (objectsDirty_) rebuildObjects(objectsScene_);
+  if (strokesDirty_) rebuildStrokes();
   program_.bind();
   program_.setUniformValue("light", QVector3D(0.35f, -0.45f, 0.82f).normalized());
   const QVector4D none(0, 0, 0, 0);
   QMatrix4x4 id;
   drawMesh(terrain_, id, none);
-  for (std::size_t i = 0; i < objects_.size() && i < objects_scene_.objects.size(); ++i) {
+  for (std::size_t i = 0; i < objects_.size() && i < objectsScene_.objects.size(); ++i) {
     const QMatrix4x4 pose =
-        int(i) == carried_ ? carried_pose_ : qmat(object_pose(objects_scene_.objects[i]));
+        int(i) == carried_ ? carriedPose_ : qmat(object_pose(objectsScene_.objects[i]));
     drawMesh(*objects_[i], pose, none);
   }
   for (Tube& t : tubes_) {
-    if (t.step < 0 || !has_plan_ || keys_.empty()) {
+    if (t.step < 0 || !hasPlan_ || keys_.empty()) {
       drawMesh(*t.mesh, id, none);
       continue;
     }
     // Plan strokes: done ones whole, the current one up to the point reached, later ones not.
-    const int current = stroke_step_;
+    const int current = strokeStep_;
     bool done = false;
     if (time_ >= duration()) {
       done = true;
@@ -489,25 +489,25 @@ void View3D::paintGL() {
     }
     if (done)
       drawMesh(*t.mesh, id, none);
-    else if (current == t.step && stroke_points_ >= 2)
-      drawMesh(*t.mesh, id, none, tube_index_count(stroke_points_));
+    else if (current == t.step && strokePoints_ >= 2)
+      drawMesh(*t.mesh, id, none, tube_index_count(strokePoints_));
   }
-  if (has_tip_) {  // the ink between the last point reached and the pen, growing
-    const Scene& sc = has_plan_ ? plan_.scene : scene_;
-    const auto& st = plan_.steps[std::size_t(stroke_step_)].stroke;
+  if (hasTip_) {  // the ink between the last point reached and the pen, growing
+    const Scene& sc = hasPlan_ ? plan_.scene : scene_;
+    const auto& st = plan_.steps[std::size_t(strokeStep_)].stroke;
     tip_.create(
-        tube_geometry({tip_from_, tip_to_}, sc.ink.width / 2, st.circuit == "B" ? kInkB : kInkA));
+        tube_geometry({tipFrom_, tipTo_}, sc.ink.width / 2, st.circuit == "B" ? kInkB : kInkA));
     drawMesh(tip_, id, none);
   }
-  if (live_tool_shown_) {  // a pin standing on the reported tool point
-    const Vec3& p = live_tool_;
-    live_tool_mesh_.create(tube_geometry({p, {p.x, p.y, p.z + 0.05}}, 0.004, {40, 200, 60}));
-    drawMesh(live_tool_mesh_, id, none);
+  if (liveToolShown_) {  // a pin standing on the reported tool point
+    const Vec3& p = liveTool_;
+    liveToolMesh_.create(tube_geometry({p, {p.x, p.y, p.z + 0.05}}, 0.004, {40, 200, 60}));
+    drawMesh(liveToolMesh_, id, none);
   }
   if (robot_ && links_.size() == robot_->links().size()) {
     const std::vector<Eigen::Isometry3d> poses = robot_->link_poses(q_);
-    const Eigen::Isometry3d B = world_from_base(has_plan_ ? plan_.scene : scene_);
-    const QVector4D tint = pose_bad_ ? QVector4D(0.9f, 0.05f, 0.05f, 0.75f) : none;
+    const Eigen::Isometry3d B = world_from_base(hasPlan_ ? plan_.scene : scene_);
+    const QVector4D tint = poseBad_ ? QVector4D(0.9f, 0.05f, 0.05f, 0.75f) : none;
     for (std::size_t l = 0; l < links_.size(); ++l)
       if (links_[l]) drawMesh(*links_[l], qmat(B * poses[l]), tint);
   }
@@ -515,11 +515,11 @@ void View3D::paintGL() {
 }
 
 void View3D::setLiveTool(bool shown, const Vec3& p) {
-  if (shown == live_tool_shown_ &&
-      (!shown || (p.x == live_tool_.x && p.y == live_tool_.y && p.z == live_tool_.z)))
+  if (shown == liveToolShown_ &&
+      (!shown || (p.x == liveTool_.x && p.y == liveTool_.y && p.z == liveTool_.z)))
     return;
-  live_tool_shown_ = shown;
-  live_tool_ = p;
+  liveToolShown_ = shown;
+  liveTool_ = p;
   update();
 }
 
@@ -543,7 +543,7 @@ void View3D::setPreset(Preset p) {
 
 void View3D::fit() {
   // The workspace and the arm standing beside it (base off the table edge, about 0.5 m tall).
-  const Scene& s = has_plan_ ? plan_.scene : scene_;
+  const Scene& s = hasPlan_ ? plan_.scene : scene_;
   const float y0 = float(std::min(0.0, s.robot.base.y)), y1 = float(s.workspace.size_y);
   target_ = QVector3D(float(s.workspace.size_x / 2), (y0 + y1) / 2, 0.08f);
   const float radius = 0.5f * std::hypot(float(s.workspace.size_x), y1 - y0) * 1.1f;
@@ -552,12 +552,12 @@ void View3D::fit() {
 }
 
 void View3D::mousePressEvent(QMouseEvent* e) {
-  last_mouse_ = e->position().toPoint();
+  lastMouse_ = e->position().toPoint();
 }
 
 void View3D::mouseMoveEvent(QMouseEvent* e) {
-  const QPoint d = e->position().toPoint() - last_mouse_;
-  last_mouse_ = e->position().toPoint();
+  const QPoint d = e->position().toPoint() - lastMouse_;
+  lastMouse_ = e->position().toPoint();
   if (e->buttons() & Qt::LeftButton) {
     yaw_ -= 0.4f * d.x();
     pitch_ = std::clamp(pitch_ + 0.4f * d.y(), -5.0f, 89.5f);
@@ -613,9 +613,9 @@ View3DPanel::View3DPanel(QWidget* parent) : QWidget(parent) {
   speed_->setCurrentIndex(2);
   speed_->setToolTip(tr("Playback speed"));
   bar->addWidget(speed_);
-  time_label_ = new QLabel(this);
-  time_label_->setMinimumWidth(110);
-  bar->addWidget(time_label_);
+  timeLabel_ = new QLabel(this);
+  timeLabel_->setMinimumWidth(110);
+  bar->addWidget(timeLabel_);
   v->addLayout(bar);
   v->addWidget(view_, 1);
   status_ = new QLabel(this);
@@ -625,8 +625,8 @@ View3DPanel::View3DPanel(QWidget* parent) : QWidget(parent) {
   timer_->setInterval(16);
   connect(timer_, &QTimer::timeout, this, [this] {
     const qint64 now = QDateTime::currentMSecsSinceEpoch();
-    const double dt = (now - last_tick_) / 1000.0 * speed_->currentData().toInt();
-    last_tick_ = now;
+    const double dt = (now - lastTick_) / 1000.0 * speed_->currentData().toInt();
+    lastTick_ = now;
     view_->setTime(view_->time() + dt);
     if (view_->time() >= view_->duration()) pause();
   });
@@ -654,7 +654,7 @@ bool View3DPanel::playing() const {
 void View3DPanel::play() {
   if (view_->duration() <= 0) return;
   if (view_->time() >= view_->duration()) view_->setTime(0);
-  last_tick_ = QDateTime::currentMSecsSinceEpoch();
+  lastTick_ = QDateTime::currentMSecsSinceEpoch();
   timer_->start();
   play_->setText(tr("Pause"));
 }
@@ -670,8 +670,8 @@ void View3DPanel::sync() {
   slider_->setEnabled(d > 0);
   if (!slider_->isSliderDown())
     slider_->setValue(d > 0 ? int(std::lround(1000 * view_->time() / d)) : 0);
-  time_label_->setText(d > 0 ? tr("%1 / %2 s").arg(view_->time(), 0, 'f', 1).arg(d, 0, 'f', 0)
-                             : tr("no plan"));
+  timeLabel_->setText(d > 0 ? tr("%1 / %2 s").arg(view_->time(), 0, 'f', 1).arg(d, 0, 'f', 0)
+                            : tr("no plan"));
   QString text = view_->activity();
   if (d <= 0 && text.isEmpty())
     text = tr("No plan to play: make one with Run > Make plan (or Make plan in the Plan dock).");

@@ -66,7 +66,7 @@ class View3D : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   /// Widget coordinates of a world point under the current camera (for tests and picking).
   QPointF project(const ink::Vec3& p) const;
   /// Why the current pose is unreachable, or empty.
-  const QString& poseProblem() const { return pose_problem_; }
+  const QString& poseProblem() const { return poseProblem_; }
   /// What is happening at the current time ("step 2: stroke A, 40 % drawn").
   const QString& activity() const { return activity_; }
   /// Number of keys of the plan whose pose has no IK solution.
@@ -75,10 +75,10 @@ class View3D : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   /// is the world frame in mm), drawn as a green pin while a device is connected; `shown`
   /// false hides it.
   void setLiveTool(bool shown, const ink::Vec3& p = {});
-  bool liveToolShown() const { return live_tool_shown_; }
-  const ink::Vec3& liveTool() const { return live_tool_; }
+  bool liveToolShown() const { return liveToolShown_; }
+  const ink::Vec3& liveTool() const { return liveTool_; }
   /// Non-empty when the robot could not be loaded.
-  const QString& robotError() const { return robot_error_; }
+  const QString& robotError() const { return robotError_; }
   /// Frames drawn so far (for the frame-rate benchmark).
   long frames() const { return frames_; }
 
@@ -110,10 +110,10 @@ class View3D : public QOpenGLWidget, protected QOpenGLExtraFunctions {
 
   ink::Scene scene_;
   ink::DrawingPlan plan_;
-  bool has_plan_ = false;
-  std::string plan_scene_text_;  ///< serialize_scene(plan_.scene)
+  bool hasPlan_ = false;
+  std::string planSceneText_;  ///< serialize_scene(plan_.scene)
   std::vector<ink::MotionKey> keys_;
-  std::vector<ArmKey> arm_keys_;
+  std::vector<ArmKey> armKeys_;
   std::vector<ink::Vec3> circuits_[2];
   double time_ = 0;
 
@@ -122,27 +122,27 @@ class View3D : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   std::unique_ptr<ink::ArmKinematics> kin_;
   std::vector<double> home_;
   std::vector<int> fingers_;
-  QString robot_error_;
+  QString robotError_;
 
   // State at time_.
   std::vector<double> q_;  ///< all model joints
-  bool pose_bad_ = false;
-  QString pose_problem_, activity_;
-  ink::Scene objects_scene_;  ///< objects at rest now
-  int carried_ = -1;          ///< object index carried, or -1
-  QMatrix4x4 carried_pose_;
-  int stroke_step_ = -1;   ///< plan step being drawn now
-  int stroke_points_ = 0;  ///< its points drawn so far
-  bool has_tip_ = false;   ///< the pen is down: ink from the last point reached to the pen
-  ink::Vec3 tip_from_, tip_to_;
+  bool poseBad_ = false;
+  QString poseProblem_, activity_;
+  ink::Scene objectsScene_;  ///< objects at rest now
+  int carried_ = -1;         ///< object index carried, or -1
+  QMatrix4x4 carriedPose_;
+  int strokeStep_ = -1;   ///< plan step being drawn now
+  int strokePoints_ = 0;  ///< its points drawn so far
+  bool hasTip_ = false;   ///< the pen is down: ink from the last point reached to the pen
+  ink::Vec3 tipFrom_, tipTo_;
   GlMesh tip_;
-  bool live_tool_shown_ = false;
-  ink::Vec3 live_tool_;
-  GlMesh live_tool_mesh_;
+  bool liveToolShown_ = false;
+  ink::Vec3 liveTool_;
+  GlMesh liveToolMesh_;
 
   // GPU.
-  bool gl_ready_ = false;
-  bool static_dirty_ = true, objects_dirty_ = true, strokes_dirty_ = true;
+  bool glReady_ = false;
+  bool staticDirty_ = true, objectsDirty_ = true, strokesDirty_ = true;
   QOpenGLShaderProgram program_;
   GlMesh terrain_;
   std::vector<std::unique_ptr<GlMesh>> objects_;
@@ -152,12 +152,12 @@ class View3D : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   };
   std::vector<Tube> tubes_;
   std::vector<std::unique_ptr<GlMesh>> links_;  ///< per robot link, null without a visual
-  ink::Scene gl_objects_for_;
+  ink::Scene glObjectsFor_;
 
   // Camera.
   QVector3D target_{0.4f, 0.3f, 0.0f};
   float yaw_ = -60, pitch_ = 35, dist_ = 1.6f;
-  QPoint last_mouse_;
+  QPoint lastMouse_;
   long frames_ = 0;
 };
 
@@ -192,10 +192,10 @@ class View3DPanel : public QWidget {
   QPushButton* play_ = nullptr;
   QSlider* slider_ = nullptr;
   QComboBox* speed_ = nullptr;
-  QLabel* time_label_ = nullptr;
+  QLabel* timeLabel_ = nullptr;
   QLabel* status_ = nullptr;
   QTimer* timer_ = nullptr;
-  qint64 last_tick_ = 0;
+  qint64 lastTick_ = 0;
 };
 
 }  // namespace ink::widgets
