@@ -8,7 +8,7 @@
 #include <QWidget>
 #include <memory>
 
-#include "core/learning/heatmap_image.h"
+#include "core/learning/heatmap_picture.h"
 
 class QListWidget;
 class QPushButton;

@@ -10,7 +10,7 @@
 #include <memory>
 #include <vector>
 
-#include "core/learning/heatmap_image.h"
+#include "core/learning/heatmap_picture.h"
 
 class QLabel;
 class QSlider;

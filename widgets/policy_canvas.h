@@ -11,7 +11,7 @@
 #include <QWidget>
 #include <vector>
 
-#include "core/learning/heatmap_image.h"
+#include "core/learning/heatmap_picture.h"
 
 namespace ink::widgets {
 

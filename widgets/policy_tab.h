@@ -18,7 +18,7 @@
 #include <optional>
 #include <vector>
 
-#include "core/learning/heatmap_image.h"
+#include "core/learning/heatmap_picture.h"
 #include "core/learning/trainer.h"
 #include "widgets/job_runner.h"
 #include "widgets/scene_document.h"

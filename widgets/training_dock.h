@@ -1,7 +1,7 @@
 #pragma once
 // Training dock: demonstrations, training, checkpoints and evaluation of the Transporter
 // policy (core/learning) from the app. The output folder has the layout of an `inkctl table`
-// folder (core's table_demos_dir / table_run_dir): demonstrations in OUT/demos/<task>/, the
+// folder (core/learning/table_layout.h): demonstrations in OUT/demos/<task>/, the
 // run on the first N of them in OUT/runs/<task>_n<N>/ (checkpoint.inkckpt, loss.csv), the
 // results table in OUT/table.csv. So a table folder opens here as it is.
 //

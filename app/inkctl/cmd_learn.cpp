@@ -12,7 +12,7 @@
 
 #include "app/inkctl/commands.h"
 #include "core/learning/evaluator.h"
-#include "core/learning/heatmap_image.h"
+#include "core/learning/heatmap_picture.h"
 #include "core/learning/paper_table.h"
 #include "core/learning/trainer.h"
 #include "core/perception/heightmap_fusion.h"

@@ -14,7 +14,7 @@
 #include "core/planning/path_search.h"
 #include "core/scene/scene_io.h"
 #include "core/sim/environment.h"
-#include "core/sim/heightmap_image.h"
+#include "core/sim/heightmap_picture.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "core/util/png.h"

@@ -7,13 +7,14 @@ find_path(DNNL_INCLUDE_DIR dnnl.hpp REQUIRED)
 find_library(DNNL_LIBRARY dnnl REQUIRED)
 add_library(ink_learning
   binary_file.cpp
-  heatmap_image.cpp
+  heatmap_picture.cpp
   learning_image.cpp
   grasp_yaw.cpp
   demo_dataset.cpp
   trainer.cpp
   evaluator.cpp
   paper_table.cpp
+  table_layout.cpp
   policy.cpp
   torch_impl/block_cache.cpp
   torch_impl/onednn_conv.cpp

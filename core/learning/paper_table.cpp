@@ -21,7 +21,7 @@ constexpr char kOldTableHeader[] = "task,row,demos,mean_reward,std_error,episode
 const char* const kReferenceRows[] = {"oracle", "noop", "random"};
 
 std::string cell_file(const TableOptions& o, const std::string& task, const std::string& row) {
-  return o.out_dir + "/cells/" + task + "_" + row + ".json";
+  return table_cell_file(o.out_dir, task, row);
 }
 
 std::vector<std::string> tasks_of(const TableOptions& o) {
@@ -103,14 +103,6 @@ double paper_reward(const std::string& task, int demos) {
          : demos == 10  ? it->second[1]
          : demos == 100 ? it->second[2]
                         : -1;
-}
-
-std::string table_demos_dir(const std::string& out_dir, const std::string& task) {
-  return out_dir + "/demos/" + task;
-}
-
-std::string table_run_dir(const std::string& out_dir, const std::string& task, int demos) {
-  return out_dir + "/runs/" + task + "_n" + std::to_string(demos);
 }
 
 bool run_paper_table(const TableOptions& o, const ProgressFn& progress, const CancelToken* cancel) {

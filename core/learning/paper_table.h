@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/learning/table_layout.h"  // where a run keeps what
 #include "core/learning/trainer.h"
 #include "core/util/progress.h"
 
@@ -45,11 +46,6 @@ struct TableOptions {
   int threads = default_threads();
   bool references = true;  ///< oracle, no-op and random rows
 };
-
-/// Folder layout of a table run (the Training dock uses the same): demonstrations of a task
-/// in OUT/demos/<task>/, the training run on its first n in OUT/runs/<task>_n<n>/.
-std::string table_demos_dir(const std::string& out_dir, const std::string& task);
-std::string table_run_dir(const std::string& out_dir, const std::string& task, int demos);
 
 /// Runs (or resumes) every missing cell, then writes out_dir/table.md and table.csv.
 /// Returns false when cancelled (finished cells stay).

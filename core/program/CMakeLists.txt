@@ -2,7 +2,7 @@
 add_library(ink_program
   sha256.cpp
   drawing_plan.cpp
-  plan_scene.cpp
+  scene_replay.cpp
   plan_io.cpp
   machine_program.cpp
   gcode_writer.cpp

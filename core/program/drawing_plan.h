@@ -62,7 +62,7 @@ struct DrawingPlan {
 
 /// The scene after applying the pick/place steps before step index `step` (objects moved to
 /// their place pose, resting on the surface under them). Costs `step` moves: to walk a whole
-/// plan, advance one ink::PlanScene (plan_scene.h) instead of calling this for every step.
+/// plan, advance one ink::SceneReplay (plan_scene.h) instead of calling this for every step.
 Scene scene_before_step(const DrawingPlan& plan, std::size_t step);
 
 }  // namespace ink

@@ -6,7 +6,7 @@
 #include <string_view>
 
 #include "core/program/plan_io.h"
-#include "core/program/plan_scene.h"
+#include "core/program/scene_replay.h"
 #include "core/util/error.h"
 
 namespace ink {
@@ -122,7 +122,7 @@ class Writer {
 
   const DrawingPlan& plan_;
   ProgramOptions o_;
-  PlanScene scene_;  ///< the scene before the step being written
+  SceneReplay scene_;  ///< the scene before the step being written
   MachineProgram prog_;
   double safe_z_ = 0.05;
 };

@@ -5,7 +5,7 @@
 #include <functional>
 #include <memory>
 
-#include "core/program/plan_scene.h"
+#include "core/program/scene_replay.h"
 #include "core/util/error.h"
 
 namespace ink {
@@ -187,7 +187,7 @@ std::vector<PlanIssue> validate_plan(const DrawingPlan& plan, const MotionLimits
   Checker c(plan, limits);
   // One scene advanced move by move, heights computed only under the strokes: the cost grows
   // with the plan's content, not with steps x the workspace's pixels.
-  PlanScene scene(plan.scene);
+  SceneReplay scene(plan.scene);
   std::size_t applied = 0;
   c.run(
       [&](std::size_t step, Vec2 p) {

@@ -13,7 +13,7 @@ add_library(ink_sim
   pick_place.cpp
   observer.cpp
   environment.cpp
-  heightmap_image.cpp
+  heightmap_picture.cpp
 )
 add_library(ink::sim ALIAS ink_sim)
 target_include_directories(ink_sim PUBLIC ${PROJECT_SOURCE_DIR})

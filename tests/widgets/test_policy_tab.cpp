@@ -13,7 +13,7 @@
 #include <filesystem>
 
 #include "core/learning/demo_dataset.h"
-#include "core/learning/heatmap_image.h"
+#include "core/learning/heatmap_picture.h"
 #include "core/learning/trainer.h"
 #include "core/scene/scene_io.h"
 #include "core/util/atomic_file.h"

@@ -9,7 +9,7 @@
 #include "core/program/gcode_writer.h"
 #include "core/program/plan_builder.h"
 #include "core/program/plan_io.h"
-#include "core/program/plan_scene.h"
+#include "core/program/scene_replay.h"
 #include "core/program/plan_validation.h"
 #include "core/terrain/terrain.h"
 #include "tests/core/program/worst_plans.h"
@@ -53,7 +53,7 @@ void build(inktest::Worst w) {
   const ink::DrawingPlan worst = ink::parse_plan(inktest::worst_plan_text(w), "worst.json");
   std::vector<ink::Action> actions;
   {
-    ink::PlanScene ps(worst.scene);
+    ink::SceneReplay ps(worst.scene);
     for (const ink::PlanStep& st : worst.steps) {
       if (st.kind != ink::PlanStep::Kind::PickPlace) continue;
       const ink::Object& o = ps.scene().objects[ps.find(st.pick_place.object)];
@@ -100,7 +100,7 @@ TEST(PlanLimits, StrokesBeyondTheLengthLimitAreRefused) {
 }
 
 // The incremental scene answers what rebuilding the scene and its terrain would.
-TEST(PlanScene, MatchesRebuildingTheSceneAndItsTerrainAfterEveryMove) {
+TEST(SceneReplay, MatchesRebuildingTheSceneAndItsTerrainAfterEveryMove) {
   ink::DrawingPlan plan;
   plan.scene = ink::make_empty_scene(false);
   std::mt19937 rng(7);
@@ -125,7 +125,7 @@ TEST(PlanScene, MatchesRebuildingTheSceneAndItsTerrainAfterEveryMove) {
     s.pick_place.place = {ux(rng), uy(rng), ua(rng)};
     plan.steps.push_back(s);
   }
-  ink::PlanScene scene(plan.scene);
+  ink::SceneReplay scene(plan.scene);
   for (std::size_t step = 0; step <= plan.steps.size(); ++step) {
     const ink::Scene want = ink::scene_before_step(plan, step);
     const ink::Terrain ter = ink::build_terrain(want);

@@ -10,7 +10,7 @@
 #include "core/scene/scene_io.h"
 #include "core/sim/arm_controller.h"
 #include "core/sim/environment.h"
-#include "core/sim/heightmap_image.h"
+#include "core/sim/heightmap_picture.h"
 #include "core/terrain/terrain.h"
 
 namespace ink {
@@ -320,7 +320,7 @@ TEST(Observation, HeightmapPictureUsesThePlanRampAndHasAScale) {
   m.resolution = 0.0025;
   m.height.assign(40 * 30, 0.0f);
   m.height[5 * 40 + 7] = 0.012f;  // a ramp deck at (col 7, row 5)
-  const Image im = render_heightmap_image(m, 0.06, 2);
+  const Image im = render_heightmap_picture(m, 0.06, 2);
   ASSERT_GT(im.width, 80);  // picture plus the scale bar
   ASSERT_EQ(im.height, 60);
   auto px = [&](int x, int y) {

@@ -1,11 +1,11 @@
-// Heatmap pictures and readings (core/learning/heatmap_image.h): the three scales and their
+// Heatmap pictures and readings (core/learning/heatmap_picture.h): the three scales and their
 // inverse, heat over the colormap (+y up), the inkctl overview, the query crop's rotation,
 // the most probable pixels and ranks. Plain C++, no network.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/learning/heatmap_image.h"
+#include "core/learning/heatmap_picture.h"
 
 namespace ink {
 namespace {

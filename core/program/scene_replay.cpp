@@ -1,4 +1,4 @@
-#include "core/program/plan_scene.h"
+#include "core/program/scene_replay.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include "core/terrain/terrain.h"
 
 namespace ink {
-PlanScene::PlanScene(const Scene& start) : s_(start) {
+SceneReplay::SceneReplay(const Scene& start) : s_(start) {
   res_ = s_.workspace.resolution > 0 ? s_.workspace.resolution : 0.0025;
   cols_ = static_cast<int>(std::lround(s_.workspace.size_x / res_));
   rows_ = static_cast<int>(std::lround(s_.workspace.size_y / res_));
@@ -33,23 +33,23 @@ PlanScene::PlanScene(const Scene& start) : s_(start) {
   }
 }
 
-int PlanScene::cell_x(double x) const {
+int SceneReplay::cell_x(double x) const {
   const double c = std::floor(x / cell_w_);
   return c < 0 ? 0 : c >= kGrid - 1 ? kGrid - 1 : static_cast<int>(c);  // NaN ends up last
 }
 
-int PlanScene::cell_y(double y) const {
+int SceneReplay::cell_y(double y) const {
   const double c = std::floor(y / cell_h_);
   return c < 0 ? 0 : c >= kGrid - 1 ? kGrid - 1 : static_cast<int>(c);
 }
 
-void PlanScene::grid_insert(int i) {
+void SceneReplay::grid_insert(int i) {
   const Box& b = boxes_[i];
   for (int cy = cell_y(b.y0); cy <= cell_y(b.y1); ++cy)
     for (int cx = cell_x(b.x0); cx <= cell_x(b.x1); ++cx) cells_[cy * kGrid + cx].push_back(i);
 }
 
-void PlanScene::grid_remove(int i) {
+void SceneReplay::grid_remove(int i) {
   const Box& b = boxes_[i];
   for (int cy = cell_y(b.y0); cy <= cell_y(b.y1); ++cy)
     for (int cx = cell_x(b.x0); cx <= cell_x(b.x1); ++cx) {
@@ -59,12 +59,12 @@ void PlanScene::grid_remove(int i) {
     }
 }
 
-int PlanScene::find(const std::string& id) const {
+int SceneReplay::find(const std::string& id) const {
   const auto it = index_.find(id);
   return it == index_.end() ? -1 : it->second;
 }
 
-void PlanScene::update(int i) {
+void SceneReplay::update(int i) {
   Box b{1e300, 1e300, -1e300, -1e300};
   for (const Vec2& q : object_corners(s_.objects[i])) {
     b.x0 = std::min(b.x0, q.x);
@@ -75,7 +75,7 @@ void PlanScene::update(int i) {
   boxes_[i] = b;
 }
 
-double PlanScene::surface_without(int skip, Vec2 p) const {
+double SceneReplay::surface_without(int skip, Vec2 p) const {
   double h = 0;
   for (int i : cells_[cell_y(p.y) * kGrid + cell_x(p.x)]) {
     if (i == skip) continue;
@@ -89,7 +89,7 @@ double PlanScene::surface_without(int skip, Vec2 p) const {
   return h;
 }
 
-bool PlanScene::apply(const PickPlace& a) {
+bool SceneReplay::apply(const PickPlace& a) {
   const int idx = find(a.object);
   if (idx < 0) return false;
   Object& o = s_.objects[idx];
@@ -105,11 +105,11 @@ bool PlanScene::apply(const PickPlace& a) {
   return true;
 }
 
-void PlanScene::apply(const PlanStep& step) {
+void SceneReplay::apply(const PlanStep& step) {
   if (step.kind == PlanStep::Kind::PickPlace) apply(step.pick_place);
 }
 
-float PlanScene::pixel_height(int c, int r) const {
+float SceneReplay::pixel_height(int c, int r) const {
   // As build_terrain(): the highest of the table (0), the electrode bars and the objects whose
   // footprint holds the pixel centre.
   const Vec2 p{(c + 0.5) * res_, (r + 0.5) * res_};
@@ -123,7 +123,7 @@ float PlanScene::pixel_height(int c, int r) const {
   return static_cast<float>(std::max(h, surface_without(-1, p)));
 }
 
-double PlanScene::terrain_height_at(Vec2 p) {
+double SceneReplay::terrain_height_at(Vec2 p) {
   if (cols_ <= 0 || rows_ <= 0) return 0;
   auto px = [&](int c, int r) -> double {
     const long long key = static_cast<long long>(r) * cols_ + c;

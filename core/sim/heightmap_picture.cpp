@@ -1,4 +1,4 @@
-#include "core/sim/heightmap_image.h"
+#include "core/sim/heightmap_picture.h"
 
 #include <algorithm>
 #include <cmath>
@@ -39,7 +39,7 @@ void text(Image& im, int x, int y, const std::string& s, int px, std::array<std:
 
 }  // namespace
 
-Image render_heightmap_image(const FusedHeightmap& m, double max_height, int scale) {
+Image render_heightmap_picture(const FusedHeightmap& m, double max_height, int scale) {
   scale = std::max(1, scale);
   const int bar_w = 10 * scale, label_w = 18 * scale, margin = 4 * scale;
   Image im;
@@ -68,7 +68,7 @@ Image render_heightmap_image(const FusedHeightmap& m, double max_height, int sca
 
 void write_heightmap_png(const std::string& path, const FusedHeightmap& m, double max_height,
                          int scale) {
-  const Image im = render_heightmap_image(m, max_height, scale);
+  const Image im = render_heightmap_picture(m, max_height, scale);
   write_png_rgb8(path, im.width, im.height, im.rgb);
 }
 

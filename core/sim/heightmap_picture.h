@@ -11,7 +11,7 @@ namespace ink {
 
 /// Renders `m` with `scale` output pixels per heightmap pixel, heights 0..max_height over the
 /// ramp (higher ones clamped, shown at its top), and a scale bar on the right.
-Image render_heightmap_image(const FusedHeightmap& m, double max_height = 0.06, int scale = 2);
+Image render_heightmap_picture(const FusedHeightmap& m, double max_height = 0.06, int scale = 2);
 
 /// Renders and writes a PNG atomically; throws ink::Error on failure.
 void write_heightmap_png(const std::string& path, const FusedHeightmap& m, double max_height = 0.06,

@@ -17,10 +17,10 @@
 namespace ink {
 
 /// A plan's scene, advanced step by step.
-class PlanScene {
+class SceneReplay {
  public:
   /// Starts from `start` (the plan's scene before its first step).
-  explicit PlanScene(const Scene& start);
+  explicit SceneReplay(const Scene& start);
 
   /// The scene now.
   const Scene& scene() const { return s_; }

@@ -1,4 +1,4 @@
-#include "core/learning/heatmap_image.h"
+#include "core/learning/heatmap_picture.h"
 
 #include <algorithm>
 #include <cmath>
