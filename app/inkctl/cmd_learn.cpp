@@ -159,7 +159,7 @@ namespace {
 struct TrainOptions : Given {
   std::string data, out, profile = "paper", labels = "canonical", snapshots;
   std::uint64_t demos = 0, iters = 0, seed = 0, every = 100, threads = 1, extend_to = 0;
-  bool resume = false, no_augment = false;
+  bool resume = false, no_augment = false, no_frame = false;
   ink::AugmentKind augment = ink::AugmentKind::Ravens;
   ink::AugmentFill fill = ink::AugmentFill::Median;
   ink::WeightInit init = ink::WeightInit::Glorot;
@@ -200,6 +200,7 @@ int train(const TrainOptions& a) {
     tc.augmentation.kind = augment_kind;
     tc.augmentation.fill = a.fill;
     tc.policy.init = init;
+    tc.policy.attention_frame = !a.no_frame;
     tc.canonical_bins = labels == "canonical";
     tc.profile = profile;
     tc.snapshots = snapshots;
@@ -221,6 +222,8 @@ int train(const TrainOptions& a) {
       else if (a.has("--augment-fill") && a.fill != c.augmentation.fill)
         clash = std::string("--augment-fill ") + ink::to_string(c.augmentation.fill) + ", not " +
                 ink::to_string(a.fill);
+      else if (a.has("--no-attention-frame") && c.policy.attention_frame)
+        clash = "the attention's frame, not --no-attention-frame";
       else if (a.has("--init") && init != c.policy.init)
         clash = std::string("--init ") + ink::to_string(c.policy.init) + ", not " +
                 ink::to_string(init);
@@ -256,31 +259,34 @@ int train(const TrainOptions& a) {
 
 Command add_train(CLI::App& app) {
   auto o = std::make_shared<TrainOptions>();
-  CLI::App* c =
-      add_command(app, "train", "train the Transporter policy on demonstrations",
-                  "Trains the Transporter policy on the first N (default all) demonstrations of\n"
-                  "DIR (a task folder written by inkctl demos, or the --out folder of inkctl\n"
-                  "demos when it holds one task): cross-entropy, Adam 1e-4, batch 1, I\n"
-                  "iterations (default: the profile's, paper 1000). Writes\n"
-                  "CKPT_DIR/checkpoint.inkckpt every K iterations (default 100) and at the end,\n"
-                  "and CKPT_DIR/loss.csv. --resume continues the run in CKPT_DIR as it was\n"
-                  "started (--profile, --iters or --seed given again must agree).\n"
-                  "--augment: the random rigid transform of each sample: ravens (default:\n"
-                  "rotation ~ N(0, 60 deg), shift ~ N(0, min(H, W) / 6) px), uniform (rotation\n"
-                  "over the full circle, shift +-20 px: the earlier default), none\n"
-                  "(--no-augment is the same). --augment-fill: what fills the area a transform\n"
-                  "uncovers: median (default: each channel's median over the image, the table)\n"
-                  "or black (raw black at height 0: the earlier default). --init: glorot (default: "
-                  "Glorot-uniform weights,\n"
-                  "zero biases, transport logits scaled by 1 / sqrt(crop^2 x 3)) or torch\n"
-                  "(LibTorch's default, unscaled: the earlier default). --labels: canonical\n"
-                  "(default: one rotation bin for turns that map a symmetric object onto\n"
-                  "itself) or raw (the oracle's bin). All recorded in the checkpoint.\n"
-                  "--snapshots: keep a copy of the checkpoint at these iterations as\n"
-                  "CKPT_DIR/snapshot_<I>.inkckpt (evaluate one run at several budgets).\n"
-                  "--extend-to I (with --resume): continue a finished or interrupted run to I\n"
-                  "iterations; it reaches what a run started with --iters I reaches.\n"
-                  "exit: 0 trained, 2 usage, 3 bad demonstration or checkpoint file");
+  CLI::App* c = add_command(
+      app, "train", "train the Transporter policy on demonstrations",
+      "Trains the Transporter policy on the first N (default all) demonstrations of\n"
+      "DIR (a task folder written by inkctl demos, or the --out folder of inkctl\n"
+      "demos when it holds one task): cross-entropy, Adam 1e-4, batch 1, I\n"
+      "iterations (default: the profile's, paper 1000). Writes\n"
+      "CKPT_DIR/checkpoint.inkckpt every K iterations (default 100) and at the end,\n"
+      "and CKPT_DIR/loss.csv. --resume continues the run in CKPT_DIR as it was\n"
+      "started (--profile, --iters or --seed given again must agree).\n"
+      "--augment: the random rigid transform of each sample: ravens (default:\n"
+      "rotation ~ N(0, 60 deg), shift ~ N(0, min(H, W) / 6) px), uniform (rotation\n"
+      "over the full circle, shift +-20 px: the earlier default), none\n"
+      "(--no-augment is the same). --augment-fill: what fills the area a transform\n"
+      "uncovers: median (default: each channel's median over the image, the table)\n"
+      "or black (raw black at height 0: the earlier default).\n"
+      "--no-attention-frame: the attention sees the bare image (the earlier default)\n"
+      "instead of the image in a frame of crop / 2 px of table (each channel's median).\n"
+      "--init: glorot (default: "
+      "Glorot-uniform weights,\n"
+      "zero biases, transport logits scaled by 1 / sqrt(crop^2 x 3)) or torch\n"
+      "(LibTorch's default, unscaled: the earlier default). --labels: canonical\n"
+      "(default: one rotation bin for turns that map a symmetric object onto\n"
+      "itself) or raw (the oracle's bin). All recorded in the checkpoint.\n"
+      "--snapshots: keep a copy of the checkpoint at these iterations as\n"
+      "CKPT_DIR/snapshot_<I>.inkckpt (evaluate one run at several budgets).\n"
+      "--extend-to I (with --resume): continue a finished or interrupted run to I\n"
+      "iterations; it reaches what a run started with --iters I reaches.\n"
+      "exit: 0 trained, 2 usage, 3 bad demonstration or checkpoint file");
   o->cmd = c;
   c->add_option("--data", o->data, "the demonstrations")->type_name("DIR")->required();
   c->add_option("--out", o->out, "the run folder")->type_name("CKPT_DIR")->required();
@@ -303,6 +309,8 @@ Command add_train(CLI::App& app) {
   c->add_flag("--no-augment", o->no_augment, "the same as --augment none");
   add_enum(c, "--augment-fill", &o->fill, {ink::AugmentFill::Median, ink::AugmentFill::Black},
            "median (default) or black");
+  c->add_flag("--no-attention-frame", o->no_frame,
+              "the attention sees the bare image, no table-coloured frame");
   add_enum(c, "--init", &o->init, {ink::WeightInit::Glorot, ink::WeightInit::Torch},
            "glorot (default) or torch");
   c->add_option("--labels", o->labels, "canonical (default) or raw")

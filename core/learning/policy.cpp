@@ -281,7 +281,8 @@ bool parse_correlation(const std::string& s, Correlation* out) {
 
 struct Policy::Impl {
   Impl(const PolicyConfig& c)
-      : attention(make_fcn(c, 1)),
+      : frame(c.attention_frame ? c.crop / 2 : 0),
+        attention(make_fcn(c, 1)),
         key(make_fcn(c, 3)),
         query(make_fcn(c, 3)),
         logit_scale(transport_logit_scale(c)),
@@ -293,12 +294,22 @@ struct Policy::Impl {
               return p;
             }(),
             torch::optim::AdamOptions(c.learning_rate)) {}
+  int frame;  ///< pixels of table-coloured frame around the attention's input
   Fcn attention, key, query;
   double logit_scale;
   torch::optim::Adam opt_attention, opt_transport;
 
   torch::Tensor attention_logits(const torch::Tensor& x) {
-    return run_fcn(attention, x).reshape({-1});
+    if (frame == 0) return run_fcn(attention, x).reshape({-1});
+    const int64_t c = x.size(1), h = x.size(2), w = x.size(3);
+    const torch::Tensor median = std::get<0>(x.flatten(2).median(2));  // 1 x C
+    torch::Tensor framed =
+        median.view({1, c, 1, 1}).expand({1, c, h + 2 * frame, w + 2 * frame}).clone();
+    framed.slice(2, frame, frame + h).slice(3, frame, frame + w).copy_(x);
+    return run_fcn(attention, framed)
+        .slice(2, frame, frame + h)
+        .slice(3, frame, frame + w)
+        .reshape({-1});
   }
   torch::Tensor transport_logits(const torch::Tensor& x, Pixel pick, int crop, int k,
                                  Correlation method) {

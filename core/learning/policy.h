@@ -55,6 +55,13 @@ struct PolicyConfig {
   /// correlated over crop x crop x 3 values otherwise start with logits in the hundreds (first
   /// loss ~60 nats, later blow-ups), 1 with LibTorch's.
   double logit_scale = 0;
+  /// The attention sees the image inside a frame of crop / 2 pixels on every side filled with
+  /// each channel's median over the image (the table, which goes on beyond the workspace), and
+  /// its logits are cropped back to the image: the convolutions' zero padding meets the frame,
+  /// not the image's border (Ravens pads its attention's input as well). Without it one
+  /// demonstration trains an attention whose argmax sits in an image corner (docs/learning.md
+  /// "The attention's frame"). False: the bare image (checkpoints made before).
+  bool attention_frame = true;
 };
 
 /// The logit factor a configuration uses (its logit_scale, or the default for its init).

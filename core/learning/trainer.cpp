@@ -143,7 +143,8 @@ nlohmann::json to_json(const PolicyConfig& c) {
           {"learning_rate", c.learning_rate},
           {"seed", c.seed},
           {"init", to_string(c.init)},
-          {"logit_scale", transport_logit_scale(c)}};
+          {"logit_scale", transport_logit_scale(c)},
+          {"attention_frame", c.attention_frame}};
 }
 
 PolicyConfig policy_config_from_json(const nlohmann::json& j, const std::string& file) {
@@ -176,6 +177,12 @@ PolicyConfig policy_config_from_json(const nlohmann::json& j, const std::string&
   if (j.contains("init") &&
       (!j["init"].is_string() || !parse_weight_init(j["init"].get<std::string>(), &c.init)))
     throw Error(file, "policy.init", "expected glorot or torch");
+  c.attention_frame = false;
+  if (j.contains("attention_frame")) {
+    if (!j["attention_frame"].is_boolean())
+      throw Error(file, "policy.attention_frame", "expected true or false");
+    c.attention_frame = j["attention_frame"].get<bool>();
+  }
   c.logit_scale = 1.0;
   if (j.contains("logit_scale")) {
     if (!j["logit_scale"].is_number() || !(j["logit_scale"].get<double>() > 0))

@@ -10,7 +10,7 @@
 //   "iteration", "iterations", "rng_state", "seed", "augment", "augmentation": {kind, fill,
 //   rotation_sigma, shift_sigma, max_shift_px} (no fill: black), "labels" (canonical | raw), "checkpoint_every",
 //   "policy": {net, correlation, rotations, crop, downsample, learning_rate, seed, init,
-//   logit_scale},
+//   logit_scale, attention_frame (absent: false)},
 //   "demos": [file names], "profile", "task" (optional)}, u64 length W, W bytes torch archive (weights of the
 //   attention, key and query nets, both Adam states).
 // Loss log OUT/loss.csv: iteration,attention_loss,transport_loss,seconds (rewritten

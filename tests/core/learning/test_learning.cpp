@@ -120,6 +120,49 @@ TEST(Learning, AttentionOverfitsOneDemonstration) {
   EXPECT_EQ(static_cast<int>(a / h.cols), label.row);
 }
 
+TEST(Learning, AttentionFrameIsTableAroundTheImage) {
+  // The framed attention on an image is the bare attention on that image inside a real table
+  // border of crop / 2 pixels, cropped back to the image: the frame is the table (each
+  // channel's median), the picks stay inside the image. Same seed, same weights.
+  PolicyConfig framed = tiny_config(4);  // crop 16: a frame of 8 px
+  PolicyConfig bare = framed;
+  bare.attention_frame = false;
+  Policy pf(framed), pb(bare);
+  const LearnImage im = make_learn_image(toy_map(0.12, 0.20));
+  constexpr int kFrame = 8;
+  LearnImage big = im;
+  big.cols = im.cols + 2 * kFrame;
+  big.rows = im.rows + 2 * kFrame;
+  big.data.assign(4u * big.cols * big.rows, 0.f);
+  for (int k = 0; k < 4; ++k)
+    for (int r = 0; r < big.rows; ++r)
+      for (int c = 0; c < big.cols; ++c) {
+        const bool in = r >= kFrame && c >= kFrame && r < kFrame + im.rows && c < kFrame + im.cols;
+        big.at(k, c, r) = in ? im.at(k, c - kFrame, r - kFrame) : im.at(k, 0, 0);  // the table
+      }
+  const Heatmap hf = pf.pick_heatmap(im), hb = pb.pick_heatmap(big);
+  ASSERT_EQ(hf.cols, im.cols);
+  ASSERT_EQ(hf.rows, im.rows);
+  // Log-probability differences to pixel (0, 0) agree: the same logits up to a constant.
+  double worst = 0;
+  for (int r = 0; r < im.rows; ++r)
+    for (int c = 0; c < im.cols; ++c) {
+      const double f = std::log(hf.at(c, r)) - std::log(hf.at(0, 0));
+      const double b =
+          std::log(hb.at(c + kFrame, r + kFrame)) - std::log(hb.at(kFrame, kFrame));
+      worst = std::max(worst, std::fabs(f - b));
+    }
+  EXPECT_LT(worst, 1e-3);
+  // And the bare attention on the bare image is another function near the border.
+  const Heatmap hbare = pb.pick_heatmap(im);
+  double differ = 0;
+  for (int r = 0; r < im.rows; ++r)
+    differ = std::max(differ, std::fabs(double(std::log(hbare.at(0, r))) -
+                                        std::log(hbare.at(0, 0)) - std::log(hf.at(0, r)) +
+                                        std::log(hf.at(0, 0))));
+  EXPECT_GT(differ, 1e-3);
+}
+
 TEST(Learning, TransportOverfitsOneDemonstration) {
   constexpr int kSteps = 80;
   PolicyConfig c = tiny_config(2);
@@ -477,6 +520,7 @@ TEST(Learning, CheckpointRecordsTheTrainingSettings) {
   EXPECT_EQ(d.config.augmentation.kind, AugmentKind::Ravens);
   EXPECT_NEAR(d.config.augmentation.rotation_sigma, M_PI / 3, 1e-12);
   EXPECT_EQ(d.config.augmentation.fill, AugmentFill::Median);
+  EXPECT_TRUE(d.config.policy.attention_frame);
   EXPECT_TRUE(d.config.canonical_bins);
   EXPECT_EQ(d.config.policy.init, WeightInit::Glorot);
   EXPECT_NEAR(transport_logit_scale(d.config.policy), 1 / std::sqrt(3.0 * 16 * 16), 1e-12);
@@ -486,6 +530,7 @@ TEST(Learning, CheckpointRecordsTheTrainingSettings) {
                         {"seed", 0u}};
   const PolicyConfig pc = policy_config_from_json(old, "old.inkckpt");
   EXPECT_EQ(pc.init, WeightInit::Torch);
+  EXPECT_FALSE(pc.attention_frame);
   EXPECT_EQ(transport_logit_scale(pc), 1.0);
   old["init"] = "he";
   try {
