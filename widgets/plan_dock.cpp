@@ -61,9 +61,8 @@ PlanDock::PlanDock(QWidget* parent) : QDockWidget(tr("Plan"), parent) {
   makeButton_ = new QPushButton(makeAction_->text(), body);
   connect(makeButton_, &QPushButton::clicked, makeAction_, &QAction::trigger);
   plannerCombo_ = new QComboBox(body);
-  plannerCombo_->addItem(tr("any-angle"), int(ink::PlannerKind::AnyAngle));
-  plannerCombo_->addItem(tr("paper (double-layer A*)"), int(ink::PlannerKind::Paper));
-  plannerCombo_->addItem(tr("reference (slow)"), int(ink::PlannerKind::Reference));
+  for (const ink::PlannerInfo& p : ink::all_planners())
+    plannerCombo_->addItem(p.label, int(p.kind));
   plannerCombo_->setToolTip(tr("Ink path planner"));
   connect(plannerCombo_, &QComboBox::currentIndexChanged, this, [this](int) {
     options_.planner = static_cast<ink::PlannerKind>(plannerCombo_->currentData().toInt());

@@ -28,12 +28,9 @@ SceneEditor::SceneEditor(SceneDocument* doc, LivePlanner* planner, QWidget* pare
   auto* bar = new QToolBar(this);
   bar->setToolButtonStyle(Qt::ToolButtonTextOnly);
   bar->addWidget(new QLabel(" Add: "));
-  bar->addAction("Cuboid", this, [this] { addObject(ink::ObjectKind::Cuboid); })
-      ->setToolTip("Add a cuboid obstacle");
-  bar->addAction("Prism", this, [this] { addObject(ink::ObjectKind::Prism); })
-      ->setToolTip("Add a triangular prism (ridge along its x)");
-  bar->addAction("Ramp", this, [this] { addObject(ink::ObjectKind::Ramp); })
-      ->setToolTip("Add a ramp (arrow: travel direction)");
+  for (const ink::ObjectKindInfo& k : ink::all_object_kinds())
+    bar->addAction(k.label, this, [this, kind = k.kind] { addObject(kind); })
+        ->setToolTip(QString("Add %1").arg(k.description));
   bar->addAction("Zone", this, &SceneEditor::addZone)->setToolTip("Add a forbidden zone");
   bar->addAction("Waste", this, &SceneEditor::addWaste)->setToolTip("Add the waste zone");
   bar->addSeparator();
@@ -47,11 +44,12 @@ SceneEditor::SceneEditor(SceneDocument* doc, LivePlanner* planner, QWidget* pare
   bar2->setToolButtonStyle(Qt::ToolButtonTextOnly);
   bar2->addWidget(new QLabel(" Planner: "));
   plannerBox_ = new QComboBox(this);
-  plannerBox_->addItem("anyangle", int(ink::PlannerKind::AnyAngle));
-  plannerBox_->addItem("paper", int(ink::PlannerKind::Paper));
-  plannerBox_->addItem("reference", int(ink::PlannerKind::Reference));
-  plannerBox_->setToolTip(
-      "anyangle: fast, taut paths; paper: double-layer A*; reference: slow, near-optimal");
+  QStringList tips;
+  for (const ink::PlannerInfo& p : ink::all_planners()) {
+    plannerBox_->addItem(p.name, int(p.kind));
+    tips << QString("%1: %2").arg(p.name, p.description);
+  }
+  plannerBox_->setToolTip(tips.join("\n"));
   bar2->addWidget(plannerBox_);
   afterOracle_ = new QCheckBox("Plan after oracle", this);
   afterOracle_->setToolTip(

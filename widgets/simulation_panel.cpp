@@ -76,9 +76,7 @@ SimulationPanel::SimulationPanel(SimulationSession* session, QWidget* parent)
   bar->addSpacing(12);
   bar->addWidget(new QLabel("planner", this));
   planner_ = new QComboBox(this);
-  planner_->addItem("anyangle", int(ink::PlannerKind::AnyAngle));
-  planner_->addItem("paper", int(ink::PlannerKind::Paper));
-  planner_->addItem("reference", int(ink::PlannerKind::Reference));
+  for (const ink::PlannerInfo& p : ink::all_planners()) planner_->addItem(p.name, int(p.kind));
   bar->addWidget(planner_);
   noise_ = new QCheckBox("depth noise", this);
   bar->addWidget(noise_);

@@ -268,11 +268,15 @@ std::vector<std::string> split_list(const std::string& s) {
 }
 
 CLI::Option* add_planner(CLI::App* cmd, ink::PlannerKind* planner) {
-  return add_enum(
-      cmd, "--planner", planner,
-      {ink::PlannerKind::Paper, ink::PlannerKind::AnyAngle, ink::PlannerKind::Reference},
-      "anyangle (default: grid route pulled taut, 3D surface costs), paper (the "
-      "paper's double-layer A*) or reference (dense-lattice A*, slow, for checking)");
+  const auto& all = ink::all_planners();
+  std::vector<ink::PlannerKind> kinds;
+  std::string help;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    kinds.push_back(all[i].kind);
+    if (i > 0) help += i + 1 == all.size() ? " or " : ", ";
+    help += std::string(all[i].name) + (i == 0 ? " (default: " : " (") + all[i].description + ")";
+  }
+  return add_enum(cmd, "--planner", planner, kinds, help);
 }
 
 CLI::Option* add_seed(CLI::App* cmd, std::uint64_t* seed, const std::string& help) {

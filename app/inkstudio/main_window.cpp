@@ -355,9 +355,9 @@ void MainWindow::buildMenus() {
   for (QAction* a : edit->actions()) a->setShortcutContext(Qt::WindowShortcut);
 
   QMenu* scene = menuBar()->addMenu("&Scene");
-  scene->addAction("Add &cuboid", this, [this] { editor_->addObject(ink::ObjectKind::Cuboid); });
-  scene->addAction("Add &prism", this, [this] { editor_->addObject(ink::ObjectKind::Prism); });
-  scene->addAction("Add &ramp", this, [this] { editor_->addObject(ink::ObjectKind::Ramp); });
+  for (const ink::ObjectKindInfo& k : ink::all_object_kinds())
+    scene->addAction(QString("Add &%1").arg(QString(k.label).toLower()), this,
+                     [this, kind = k.kind] { editor_->addObject(kind); });
   scene->addAction("Add &forbidden zone", editor_, &SceneEditor::addZone);
   scene->addAction("Add &waste zone", editor_, &SceneEditor::addWaste);
   scene->addSeparator();

@@ -26,6 +26,17 @@ const char* to_string(PlannerKind kind) {
   return "?";
 }
 
+const std::vector<PlannerInfo>& all_planners() {
+  static const std::vector<PlannerInfo> list = {
+      {PlannerKind::AnyAngle, "anyangle", "any-angle",
+       "grid route pulled taut: straight free segments, 3D surface costs (fast)"},
+      {PlannerKind::Paper, "paper", "paper (double-layer A*)",
+       "the paper's double-layer A*: grooves, then grid A* between them"},
+      {PlannerKind::Reference, "reference", "reference (slow)",
+       "A* over all lattice moves up to 8 pixels long: near-optimal, slow, for checking"}};
+  return list;
+}
+
 PathSearch find_path(const CostMap& map, PlannerKind kind, const CancelToken* cancel) {
   if (!map.problem().empty()) {
     PathSearch r;

@@ -21,6 +21,17 @@ enum class PlannerKind {
 bool parse_planner(const std::string& name, PlannerKind* kind);
 const char* to_string(PlannerKind kind);
 
+/// One planner as menus and help texts show it.
+struct PlannerInfo {
+  PlannerKind kind;
+  const char* name;         ///< to_string(kind): what files and options take
+  const char* label;        ///< for a person: "any-angle", "paper (double-layer A*)", ...
+  const char* description;  ///< one line
+};
+/// Every planner, the default (anyangle) first: the one list the app's planner boxes and
+/// inkctl's --planner help are built from.
+const std::vector<PlannerInfo>& all_planners();
+
 /// Outcome of one search.
 struct PathSearch {
   enum class Status { Found, NoPath, Cancelled, Blocked };

@@ -47,6 +47,14 @@ const char* to_string(ObjectKind k) {
   return "?";
 }
 
+const std::vector<ObjectKindInfo>& all_object_kinds() {
+  static const std::vector<ObjectKindInfo> list = {
+      {ObjectKind::Cuboid, "Cuboid", "a cuboid obstacle"},
+      {ObjectKind::Prism, "Prism", "a triangular prism (ridge along its x)"},
+      {ObjectKind::Ramp, "Ramp", "a ramp (arrow: travel direction)"}};
+  return list;
+}
+
 const char* to_string(CircuitId c) {
   return c == CircuitId::A ? "A" : "B";
 }

@@ -203,6 +203,14 @@ inline Polarity circuit_polarity(CircuitId c) {
   return c == CircuitId::A ? Polarity::Positive : Polarity::Negative;
 }
 const char* to_string(ObjectKind k);
+/// One object kind as the Add palette and the Scene menu show it.
+struct ObjectKindInfo {
+  ObjectKind kind;
+  const char* label;        ///< "Cuboid", "Prism", "Ramp"
+  const char* description;  ///< one line
+};
+/// Every object kind, in the order the app offers them.
+const std::vector<ObjectKindInfo>& all_object_kinds();
 const char* to_string(CircuitId c);
 
 /// Inner tip of a bar: the end of its long axis nearer the workspace centre.

@@ -68,7 +68,7 @@ ro="$SRC/scenes/remove-obstacle.json"
 "$INKCTL" plan "$ro" --planner=anyangle >"$tmp/out" 2>"$tmp/err"; check "plan --planner=anyangle" 0 $?
 contains "planner=anyangle named" "$tmp/out" "planner anyangle"
 "$INKCTL" plan "$ro" --planner=bogus >"$tmp/out" 2>"$tmp/err"; check "plan --planner=bogus" 2 $?
-contains "bad planner message" "$tmp/err" "inkctl plan: --planner: expected one of paper, anyangle, reference: bogus"
+contains "bad planner message" "$tmp/err" "inkctl plan: --planner: expected one of anyangle, paper, reference: bogus"
 [ "$(wc -l <"$tmp/err")" = 1 ] && [ ! -s "$tmp/out" ]; check "a usage error is one line on stderr" 0 $?
 "$INKCTL" plan "$ro" --frobnicate >"$tmp/out" 2>"$tmp/err"; check "unknown option" 2 $?
 contains "unknown option named" "$tmp/err" "inkctl plan: --frobnicate: unknown option"

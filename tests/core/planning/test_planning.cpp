@@ -1,6 +1,7 @@
 // Planners on scenes with known answers, the reward formula and the electrical estimate.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -40,6 +41,32 @@ ForbiddenZone band(double x, double y0, double y1, double thickness) {
   z.center = {x, (y0 + y1) / 2, 0};
   z.size = {thickness, y1 - y0};
   return z;
+}
+
+TEST(Planning, OneListOfPlannersAndOfObjectKinds) {
+  // The app's planner boxes, inkctl's --planner help, the Add palette and the Scene menu are
+  // built from these lists: every kind once, names that parse back, anyangle (the default)
+  // first.
+  const auto& planners = all_planners();
+  ASSERT_EQ(planners.size(), 3u);
+  EXPECT_EQ(planners[0].kind, PlannerKind::AnyAngle);
+  for (const PlannerInfo& p : planners) {
+    PlannerKind k{};
+    ASSERT_TRUE(parse_planner(p.name, &k)) << p.name;
+    EXPECT_EQ(k, p.kind);
+    EXPECT_STREQ(to_string(p.kind), p.name);
+    EXPECT_GT(std::string(p.description).size(), 10u);
+  }
+  EXPECT_NE(planners[0].kind, planners[1].kind);
+  EXPECT_NE(planners[1].kind, planners[2].kind);
+  EXPECT_NE(planners[0].kind, planners[2].kind);
+  const auto& kinds = all_object_kinds();
+  ASSERT_EQ(kinds.size(), 3u);
+  for (ObjectKind k : {ObjectKind::Cuboid, ObjectKind::Prism, ObjectKind::Ramp})
+    EXPECT_EQ(std::count_if(kinds.begin(), kinds.end(),
+                            [&](const ObjectKindInfo& i) { return i.kind == k; }),
+              1)
+        << to_string(k);
 }
 
 TEST(Reward, PaperFormula) {
