@@ -11,6 +11,7 @@
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QMetaMethod>
 #include <QScreen>
 #include <QSettings>
 #include <QStandardPaths>
@@ -74,10 +75,7 @@ MainWindow::MainWindow() {
   // Panels of other issues are added here, one line each, e.g. addDock("Training", ...). They
   // read document() (changed) and planner() (planned); see docs/app.md.
 
-  connect(editor_, &SceneEditor::message, this,
-          [this](const QString& m) { statusBar()->showMessage(m, 8000); });
-  connect(simSession_, &SimulationSession::message, this,
-          [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+  routeMessages(simSession_);
   connect(simulation_, &SimulationPanel::openScene, this, [this](const ink::Scene& s) {
     if (!maybeSave()) return;
     doc_->reset(s, QString());
@@ -112,8 +110,20 @@ MainWindow::~MainWindow() = default;
 
 int MainWindow::addCentralTab(const QString& name, QWidget* widget) {
   widget->setObjectName(name + "Tab");
+  routeMessages(widget);
   return tabs_->addTab(widget, name);
 }
+
+void MainWindow::routeMessages(QObject* source) {
+  // A panel or session with a message(QString) signal reaches the status bar without wiring
+  // of its own.
+  const int signal = source->metaObject()->indexOfSignal("message(QString)");
+  if (signal < 0) return;
+  const int slot = metaObject()->indexOfSlot("showStatusMessage(QString)");
+  connect(source, source->metaObject()->method(signal), this, metaObject()->method(slot));
+}
+
+void MainWindow::showStatusMessage(const QString& text) { statusBar()->showMessage(text, 8000); }
 
 bool MainWindow::showTab(const QString& name) {
   for (int i = 0; i < tabs_->count(); ++i)
@@ -134,6 +144,7 @@ QDockWidget* MainWindow::addDock(const QString& name, QWidget* widget, Qt::DockW
     dock->setWindowTitle(name);
   }
   dock->setObjectName(name + "Dock");
+  routeMessages(widget);
   addDockWidget(area, dock);
   if (viewMenu_) viewMenu_->addAction(dock->toggleViewAction());
   return dock;
@@ -182,12 +193,6 @@ void MainWindow::addOperatorPanels() {
           });
   connect(hardware_, &HardwareDock::programDone, this,
           [this](long, double seconds) { view3d_->view()->setTime(seconds); });
-  for (auto* sender : {static_cast<QObject*>(plan_), static_cast<QObject*>(hardware_)}) {
-    auto show = [this](const QString& m) { statusBar()->showMessage(m, 8000); };
-    if (auto* p = qobject_cast<PlanDock*>(sender)) connect(p, &PlanDock::message, this, show);
-    if (auto* h = qobject_cast<HardwareDock*>(sender))
-      connect(h, &HardwareDock::message, this, show);
-  }
 
   // The Device menu triggers the docks' own actions and mirrors their enabled state. The
   // hardware dock's E-STOP actions carry the application-wide shortcuts (one owner each, so a
@@ -224,8 +229,6 @@ void MainWindow::addLearningPanels() {
   // to the Plan dock (docs/app.md "Policy tab").
   policy_ = new PolicyTab(doc_, simSession_);
   addCentralTab("Policy", policy_);
-  connect(policy_, &PolicyTab::message, this,
-          [this](const QString& m) { statusBar()->showMessage(m, 8000); });
   connect(policy_, &PolicyTab::planRequested, this,
           [this](const std::vector<ink::Action>& actions, const QString& source) {
             plan_->setActions(actions, source);
@@ -260,8 +263,6 @@ void MainWindow::addLearningPanels() {
     tabs_->setCurrentWidget(policy_);
     policy_->loadCheckpoint(path);
   });
-  connect(training_, &TrainingDock::message, this,
-          [this](const QString& m) { statusBar()->showMessage(m, 8000); });
   learn->addSeparator();
   learn->addAction("&Training dock", QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_T), this,
                    [this] {

@@ -43,7 +43,8 @@ class MainWindow : public QMainWindow {
   ~MainWindow() override;
 
   /// Adds a central tab after the existing ones (Scene, Heightmap, Simulation, then e.g. "3D",
-  /// "Policy"); returns its index. The window takes ownership.
+  /// "Policy"); returns its index. The window takes ownership. A panel's message(QString)
+  /// signal, if it has one, shows in the status bar (tabs and docks alike).
   int addCentralTab(const QString& name, QWidget* widget);
   /// Adds a dock named `name` (its object name, title and View-menu entry; the layout is saved
   /// under that name); `widget` may itself be a QDockWidget. The window takes ownership. Adding
@@ -93,7 +94,12 @@ class MainWindow : public QMainWindow {
  protected:
   void closeEvent(QCloseEvent* e) override;
 
+ private slots:
+  void showStatusMessage(const QString& text);
+
  private:
+  /// Connects `source`'s message(QString) signal, if any, to the status bar.
+  void routeMessages(QObject* source);
   void buildMenus();
   void addOperatorPanels();
   void addLearningPanels();

@@ -16,6 +16,7 @@
 #include <QPushButton>
 #include <QSettings>
 #include <QSignalSpy>
+#include <QStatusBar>
 #include <QTabWidget>
 #include <QTemporaryDir>
 #include <QTimer>
@@ -36,6 +37,7 @@
 #include "widgets/training_dock.h"
 #include "widgets/properties_panel.h"
 #include "widgets/scene_editor.h"
+#include "widgets/simulation_session.h"
 #include "widgets/validation_panel.h"
 #include "widgets/view3d.h"
 
@@ -146,6 +148,29 @@ TEST(MainWindow, TabsDocksMenusAndExtensionPoints) {
   const QStringList view = menu_texts(menu(w, "View"));
   for (const char* d : {"Properties", "Validation", "Log", "Plan", "Hardware", "Training", "Extra"})
     EXPECT_TRUE(view.contains(d)) << d;
+}
+
+TEST(MainWindow, EveryPanelsMessagesReachTheStatusBarWithoutWiringOfItsOwn) {
+  // addCentralTab / addDock route a panel's message(QString) to the status bar; the
+  // simulation session's refusals arrive the same way.
+  clearRecovery();
+  MainWindow w;
+  int panels = 0;
+  QList<QWidget*> all;
+  auto* tabs = w.findChild<QTabWidget*>();
+  for (int i = 0; i < tabs->count(); ++i) all << tabs->widget(i);
+  for (QDockWidget* d : w.findChildren<QDockWidget*>()) all << d << d->widget();
+  for (QWidget* panel : all) {
+    if (!panel || panel->metaObject()->indexOfSignal("message(QString)") < 0) continue;
+    ++panels;
+    const QString text = QString("hello from %1").arg(panel->metaObject()->className());
+    ASSERT_TRUE(QMetaObject::invokeMethod(panel, "message", Q_ARG(QString, text)));
+    EXPECT_EQ(w.statusBar()->currentMessage(), text);
+  }
+  EXPECT_GE(panels, 5);  // Scene, Policy, Plan, Hardware, Training at least
+  w.simulationSession()->stepWith({});
+  EXPECT_TRUE(w.statusBar()->currentMessage().contains("Reset first"))
+      << w.statusBar()->currentMessage().toStdString();
 }
 
 TEST(MainWindow, PolicyActionsBecomeThePlanDocksPlan) {
