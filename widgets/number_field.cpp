@@ -13,9 +13,10 @@ NumberField::NumberField(QWidget* parent) : QLineEdit(parent) {
   });
 }
 
-void NumberField::setRange(double min, double max) {
+void NumberField::setRange(double min, double max, bool minExclusive) {
   min_ = min;
   max_ = max;
+  minExclusive_ = minExclusive;
 }
 
 QString NumberField::format(double v) const {
@@ -43,6 +44,10 @@ bool NumberField::parse(const QString& text, double* v, QString* why) const {
   }
   if (x < min_) {
     *why = tr("%1%2 is below the minimum %3%2").arg(t, u, format(min_));
+    return false;
+  }
+  if (minExclusive_ && x == min_) {
+    *why = tr("%1%2 must be above %3%2").arg(t, u, format(min_));
     return false;
   }
   if (x > max_) {

@@ -15,8 +15,8 @@ class NumberField : public QLineEdit {
  public:
   explicit NumberField(QWidget* parent = nullptr);
 
-  /// The accepted range, in the units shown.
-  void setRange(double min, double max);
+  /// The accepted range, in the units shown; `minExclusive`: values above min only.
+  void setRange(double min, double max, bool minExclusive = false);
   /// Digits after the point when a value is shown.
   void setDecimals(int d) { decimals_ = d; }
   /// Up/Down step.
@@ -43,6 +43,7 @@ class NumberField : public QLineEdit {
   void keyPressEvent(QKeyEvent* e) override;
 
  private:
+  bool minExclusive_ = false;
   void commit();
   void setProblem(const QString& why);
   QString format(double v) const;

@@ -8,6 +8,7 @@
 #include <QVBoxLayout>
 #include <cmath>
 
+#include "core/scene/scene_parameters.h"
 #include "widgets/number_field.h"
 
 namespace ink::widgets {
@@ -44,11 +45,6 @@ PropertyField field(QString key, QString label, U unit, double lo, double hi, Ge
 std::vector<PropertyField> fields_of(const ink::Scene& scene, const ItemRef* item) {
   std::vector<PropertyField> f;
   if (!item) {
-#define FIELD_SCENE(key, label, unit, lo, hi, expr)                       \
-  f.push_back(field(                                                      \
-      key, label, unit, lo, hi,                                           \
-      [](const ink::Scene& s, const ItemRef&) { return double(s.expr); }, \
-      [](ink::Scene& s, const ItemRef&, double v) { s.expr = v; }))
     f.push_back(field(
         "inverted", "inverted electrodes", U::Bool, 0, 1,
         [](const ink::Scene& s, const ItemRef&) { return s.electrodes.inverted ? 1.0 : 0.0; },
@@ -65,20 +61,18 @@ std::vector<PropertyField> fields_of(const ink::Scene& scene, const ItemRef* ite
           }
           s.electrodes.inverted = v != 0;
         }));
-    FIELD_SCENE("ink.width", "ink width", U::Millimetre, 0.5, 20, ink.width);
-    FIELD_SCENE("ink.sheet_resistance", "sheet resistance (ohm/sq)", U::Plain, 0, 1000,
-                ink.sheet_resistance);
-    FIELD_SCENE("ink.wet_thickness", "wet film thickness", U::Millimetre, 0, 5, ink.wet_thickness);
-    FIELD_SCENE("reward.mu", "reward mu", U::Plain, 0, 100, reward.mu);
-    FIELD_SCENE("reward.weight_a", "weight A", U::Plain, 0, 1, reward.weight_a);
-    FIELD_SCENE("reward.weight_b", "weight B", U::Plain, 0, 1, reward.weight_b);
-    FIELD_SCENE("planner.min_slope", "min slope (rise/run)", U::Plain, 0, 10, planner.min_slope);
-    FIELD_SCENE("planner.max_slope", "max slope (rise/run)", U::Plain, 0, 10, planner.max_slope);
-    FIELD_SCENE("planner.clearance_margin", "clearance margin", U::Millimetre, 0, 50,
-                planner.clearance_margin);
-    FIELD_SCENE("planner.insulation_height", "insulation height", U::Millimetre, 0, 100,
-                planner.insulation_height);
-#undef FIELD_SCENE
+    // The scene-wide numbers as core declares them (scene_parameters.h): one range for the
+    // dock and for validation.
+    for (const ink::SceneParameter& p : ink::scene_parameters()) {
+      const U unit = p.unit == ink::ParameterUnit::Length ? U::Millimetre : U::Plain;
+      const double k = scaleOf(unit);
+      PropertyField pf = field(
+          p.key, p.label, unit, p.min * k, p.max * k,
+          [get = p.get](const ink::Scene& s, const ItemRef&) { return get(s); },
+          [set = p.set](ink::Scene& s, const ItemRef&, double v) { set(s, v); });
+      pf.minExclusive = !p.min_inclusive;
+      f.push_back(std::move(pf));
+    }
     return f;
   }
   const ItemRef r = *item;
@@ -323,7 +317,7 @@ void PropertiesPanel::rebuild() {
     if (f.unit == U::Degree)
       nf->setRange(-360, 360);
     else
-      nf->setRange(f.min, f.max);
+      nf->setRange(f.min, f.max, f.minExclusive);
     nf->setDecimals(f.unit == U::Plain ? 3 : 2);
     nf->setSingleStep(f.unit == U::Degree ? 15 : f.unit == U::Millimetre ? 1 : 0.05);
     const QString unit = f.unit == U::Millimetre ? "mm" : f.unit == U::Degree ? "\u00b0" : "";

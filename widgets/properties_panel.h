@@ -22,7 +22,8 @@ struct PropertyField {
   QString key;    ///< stable name, shared by the kinds that have the field ("x", "size.z")
   QString label;  ///< shown name
   Unit unit = Unit::Millimetre;
-  double min = -1e9, max = 1e9;
+  double min = -1e9, max = 1e9;  ///< in the units shown (mm, degrees)
+  bool minExclusive = false;     ///< only values above min
   std::function<double(const ink::Scene&, const ItemRef&)> get;
   std::function<void(ink::Scene&, const ItemRef&, double)> set;
 };

@@ -2,6 +2,7 @@ add_library(ink_scene
   scene.cpp
   scene_io.cpp
   scene_validation.cpp
+  scene_parameters.cpp
   geometry2d.cpp
   task_generator.cpp
   action_list.cpp

@@ -10,6 +10,7 @@
 
 #include "core/scene/geometry2d.h"
 #include "core/scene/scene_io.h"  // paper_task_names()
+#include "core/scene/scene_parameters.h"
 
 namespace ink {
 
@@ -222,21 +223,16 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
     if (!inside(ws, {a.place.x, a.place.y}))
       c.error(p + ".place", "place pose outside the workspace");
   }
-  c.range(s.reward.mu, 0, 100, "reward.mu");
-  c.range(s.reward.weight_a, 0, 100, "reward.weight_a", true);
-  c.range(s.reward.weight_b, 0, 100, "reward.weight_b", true);
+  // The scene-wide numbers' ranges are declared once (scene_parameters.h); the relations
+  // between them are checked here.
+  for (const SceneParameter& p : scene_parameters()) {
+    const std::string why = p.range_problem(p.get(s));
+    if (!why.empty()) c.error(p.key, why);
+  }
   if (s.reward.weight_a + s.reward.weight_b <= 0) c.error("reward", "weights must not both be 0");
-  c.range(s.ink.width, 0, 0.05, "ink.width");
-  c.range(s.ink.sheet_resistance, 0, 1e6, "ink.sheet_resistance");
-  c.range(s.ink.wet_thickness, 0, 0.01, "ink.wet_thickness");
   const PlannerParams& pp = s.planner;
-  c.non_negative(pp.min_slope, "planner.min_slope");
   if (!(pp.max_slope > pp.min_slope))
     c.error("planner.max_slope", "must be greater than planner.min_slope");
-  c.range(pp.max_slope, 0, 100, "planner.max_slope");
-  c.range(pp.clearance_margin, 0, 0.05, "planner.clearance_margin", true);
-  c.range(pp.insulation_height, 0, 0.1, "planner.insulation_height", true);
-  c.range(pp.groove_spacing, 0, 1, "planner.groove_spacing");
   c.range(s.robot.reach, 0, 10, "robot.reach");
   c.non_negative(s.robot.grasp_reach_min, "robot.grasp_reach[0]");
   if (!(s.robot.grasp_reach_max > s.robot.grasp_reach_min))

@@ -14,6 +14,7 @@
 #include <cmath>
 
 #include "core/scene/scene_io.h"
+#include "core/scene/scene_parameters.h"
 #include "tests/widgets/widget_test_util.h"
 #include "widgets/live_planner.h"
 #include "widgets/number_field.h"
@@ -260,6 +261,34 @@ TEST(SceneEditor, CopyPasteBetweenScenesDuplicateDelete) {
   b.editor.deleteSelection();
   EXPECT_TRUE(b.doc.scene().objects.empty());
   EXPECT_EQ(b.doc.scene().electrodes.bars.size(), 4u);  // bars are never deleted
+}
+
+TEST(SceneEditor, SceneWideFieldsHaveCoresLabelsUnitsAndRanges) {
+  // The Properties dock's scene fields come from core's declaration (scene_parameters.h):
+  // the range the dock accepts is the one validation checks (in mm for lengths).
+  const ink::Scene s = ink::make_empty_scene(false);
+  const std::vector<PropertyField> f = fields_of(s, nullptr);
+  for (const ink::SceneParameter& p : ink::scene_parameters()) {
+    auto it =
+        std::find_if(f.begin(), f.end(), [&](const PropertyField& x) { return x.key == p.key; });
+    ASSERT_NE(it, f.end()) << p.key;
+    const double k = p.unit == ink::ParameterUnit::Length ? 1000 : 1;
+    EXPECT_EQ(it->label, QString(p.label));
+    EXPECT_DOUBLE_EQ(it->min, p.min * k) << p.key;
+    EXPECT_DOUBLE_EQ(it->max, p.max * k) << p.key;
+    EXPECT_EQ(it->minExclusive, !p.min_inclusive) << p.key;
+    EXPECT_DOUBLE_EQ(it->get(s, {}), p.get(s)) << p.key;
+  }
+  // The field refuses what validation would refuse: 0 mm ink width, 2,000,000 ohm/sq.
+  NumberField nf;
+  auto width =
+      std::find_if(f.begin(), f.end(), [](const PropertyField& x) { return x.key == "ink.width"; });
+  nf.setRange(width->min, width->max, width->minExclusive);
+  double v = 0;
+  QString why;
+  EXPECT_FALSE(nf.parse("0", &v, &why));
+  EXPECT_TRUE(why.contains("must be above")) << why.toStdString();
+  EXPECT_TRUE(nf.parse("4", &v, &why));
 }
 
 TEST(SceneEditor, PropertiesOfSeveralItemsEditTheirCommonFieldsAsOneCommand) {

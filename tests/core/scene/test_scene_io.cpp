@@ -8,6 +8,8 @@
 #include <set>
 
 #include "core/scene/scene_io.h"
+#include "core/scene/scene_parameters.h"
+#include "core/scene/scene_validation.h"
 #include "core/util/atomic_file.h"
 
 namespace ink {
@@ -50,6 +52,38 @@ std::string with(std::string s, const std::string& from, const std::string& to) 
   EXPECT_NE(p, std::string::npos) << from;
   if (p != std::string::npos) s.replace(p, from.size(), to);
   return s;
+}
+
+TEST(SceneParameters, ValidationChecksEachDeclaredRange) {
+  // One declaration per scene-wide number: the default passes, a value beyond either end is
+  // an error naming the parameter's key, the bound itself passes where it is inclusive.
+  const Scene base = make_empty_scene(false);
+  // Errors on `key` with the declared range's reason (a relation between two parameters,
+  // e.g. max_slope > min_slope, is another finding).
+  auto errors_of = [](const Scene& s, const std::string& key) {
+    int n = 0;
+    for (const SceneIssue& i : validate_scene(s))
+      for (const SceneParameter& p : scene_parameters())
+        n += i.severity == SceneIssue::Severity::Error && i.field == key && p.key == key &&
+             !p.range_problem(p.get(s)).empty() && i.reason == p.range_problem(p.get(s));
+    return n;
+  };
+  ASSERT_EQ(scene_parameters().size(), 11u);
+  for (const SceneParameter& p : scene_parameters()) {
+    EXPECT_GE(p.default_value(), p.min) << p.key;
+    EXPECT_LE(p.default_value(), p.max) << p.key;
+    EXPECT_EQ(errors_of(base, p.key), 0) << p.key;
+    Scene s = base;
+    p.set(s, p.max * 1.5);
+    EXPECT_EQ(errors_of(s, p.key), 1) << p.key;
+    EXPECT_EQ(p.get(s), p.max * 1.5) << p.key;
+    s = base;
+    p.set(s, p.min - 1);
+    EXPECT_EQ(errors_of(s, p.key), 1) << p.key;
+    s = base;
+    p.set(s, p.min);
+    EXPECT_EQ(p.range_problem(p.min).empty(), p.min_inclusive) << p.key;
+  }
 }
 
 TEST(SceneIo, MinimalSceneGetsDefaults) {
