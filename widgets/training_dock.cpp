@@ -25,6 +25,7 @@
 #include <exception>
 #include <filesystem>
 
+#include "core/learning/training_parameters.h"
 #include "core/scene/scene_io.h"
 #include "core/util/error.h"
 #include "widgets/loss_chart.h"
@@ -105,25 +106,24 @@ TrainingDock::TrainingDock(QWidget* parent) : QDockWidget("Training", parent) {
   profileBox_->setToolTip(
       "network size and image resolution (docs/learning.md): paper = ResNet43-8s on 320 x 240, "
       "quick = light nets on the 2x downsampled image");
-  demos_ = new QSpinBox(fields);
-  demos_->setRange(1, 100000);
-  demos_->setToolTip("demonstrations to generate, and to train on (the first N of the task)");
-  iterations_ = new QSpinBox(fields);
-  iterations_->setRange(1, 10000000);
-  iterations_->setToolTip("training iterations of a new run (batch 1; the paper: 1000)");
+  // Ranges and help from core's declaration (training_parameters.h), as inkctl checks them.
+  auto whole = [fields](const char* key) {
+    const ink::TrainingParameter& p = ink::training_parameter(key);
+    auto* box = new QSpinBox(fields);
+    box->setRange(static_cast<int>(p.min), static_cast<int>(p.max));
+    box->setToolTip(p.help);
+    return box;
+  };
+  demos_ = whole("demos");
+  iterations_ = whole("iters");
   lr_ = new QDoubleSpinBox(fields);
   lr_->setDecimals(6);
-  lr_->setRange(1e-6, 1.0);
+  lr_->setRange(ink::training_parameter("learning-rate").min,
+                ink::training_parameter("learning-rate").max);
   lr_->setSingleStep(1e-5);
-  lr_->setToolTip("Adam learning rate of both modules (the paper: 0.0001)");
-  seed_ = new QSpinBox(fields);
-  seed_->setRange(0, 1 << 30);
-  seed_->setToolTip(
-      "base seed: demonstration seeds 2 (S + i), test seeds 2 (S + i) + 1, weight "
-      "initialisation and sampling");
-  evalEpisodes_ = new QSpinBox(fields);
-  evalEpisodes_->setRange(1, 10000);
-  evalEpisodes_->setToolTip("test episodes of Evaluate (unseen seeds)");
+  lr_->setToolTip(ink::training_parameter("learning-rate").help);
+  seed_ = whole("seed");
+  evalEpisodes_ = whole("episodes");
   folder_ = new QLineEdit(fields);
   folder_->setObjectName("outputFolder");
   folder_->setPlaceholderText("output folder (demos/, runs/, table.csv)");

@@ -15,6 +15,7 @@
 #include "core/learning/heatmap_picture.h"
 #include "core/learning/paper_table.h"
 #include "core/learning/trainer.h"
+#include "core/learning/training_parameters.h"
 #include "core/perception/heightmap_fusion.h"
 #include "core/perception/rgbd_capture.h"
 #include "core/scene/scene_io.h"
@@ -30,6 +31,12 @@ struct Given {
   const CLI::App* cmd = nullptr;
   bool has(const char* name) const { return cmd->count(name) > 0; }
 };
+
+/// A whole number from `lo` (0 where it means "the default") to the maximum core declares
+/// for `key` (core/learning/training_parameters.h, the Training dock's range too).
+CLI::Validator upto(const char* key, std::uint64_t lo) {
+  return whole(lo, static_cast<std::uint64_t>(ink::training_parameter(key).max));
+}
 
 /// The learning profiles (core/learning/paper_table.h, is_learning_profile()).
 const std::vector<std::string>& profile_names() {
@@ -142,7 +149,7 @@ Command add_demos(CLI::App& app) {
       "exit: 0 N episodes kept, 1 fewer (too many rejected), 2 usage, 3 bad file");
   o->cmd = c;
   add_task(c, &o->task, "the paper task");
-  c->add_option("--n", o->n, "episodes to keep")->type_name("N")->check(whole(1));
+  c->add_option("--n", o->n, "episodes to keep")->type_name("N")->check(upto("demos", 1));
   c->add_option("--out", o->out, "output folder (DIR/T/)")->type_name("DIR");
   add_seed(c, &o->seed, "base seed (default 0)");
   c->add_option("--threshold", o->threshold, "final reward an episode must reach (default 0.9)")
@@ -292,17 +299,17 @@ Command add_train(CLI::App& app) {
   c->add_option("--out", o->out, "the run folder")->type_name("CKPT_DIR")->required();
   c->add_option("--demos", o->demos, "use the first N demonstrations (default all)")
       ->type_name("N")
-      ->check(whole());
+      ->check(upto("demos", 0));
   c->add_option("--iters", o->iters, "iterations (default: the profile's)")
       ->type_name("I")
-      ->check(whole());
+      ->check(upto("iters", 0));
   c->add_option("--profile", o->profile, "paper (default) or quick")
       ->check(one_of(profile_names()));
   add_seed(c, &o->seed, "default 0");
   add_threads(c, &o->threads);
   c->add_option("--checkpoint-every", o->every, "iterations between checkpoints (default 100)")
       ->type_name("K")
-      ->check(whole());
+      ->check(upto("checkpoint-every", 0));
   add_enum(c, "--augment", &o->augment,
            {ink::AugmentKind::Ravens, ink::AugmentKind::Uniform, ink::AugmentKind::None},
            "ravens (default), uniform or none");
@@ -543,7 +550,7 @@ Command add_eval(CLI::App& app) {
       ->excludes(checkpoint);
   c->add_option("--episodes", o->episodes, "episodes (default 50, with --scene 1)")
       ->type_name("M")
-      ->check(whole(1));
+      ->check(upto("episodes", 1));
   add_seed(c, &o->seed, "S: base seed (default 0)");
   add_threads(c, &o->threads);
   c->add_option("--out", o->out, "the report with every step")->type_name("FILE.json");

@@ -15,6 +15,7 @@ add_library(ink_learning
   evaluator.cpp
   paper_table.cpp
   table_layout.cpp
+  training_parameters.cpp
   policy.cpp
   torch_impl/block_cache.cpp
   torch_impl/onednn_conv.cpp

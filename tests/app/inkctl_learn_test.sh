@@ -52,6 +52,9 @@ contains "extended run goes on" "$tmp/o" "iteration 3: attention loss"
 "$inkctl" train --data "$tmp/d" --out "$tmp/r5" --resume --extend-to 2 >"$tmp/o" 2>&1
 check "extend below the run's iteration" 3 $?
 contains "extend clash named" "$tmp/o" "the run is at iteration 3, beyond --extend-to 2"
+"$inkctl" train --data "$tmp/d" --out "$tmp/r4" --iters 20000000 >"$tmp/o" 2>&1
+check "train --iters beyond the declared maximum" 2 $?
+contains "the range is core's" "$tmp/o" "--iters: expected a whole number in 0..10000000: 20000000"
 "$inkctl" train --data "$tmp/d" --out "$tmp/r4" --augment sideways >"$tmp/o" 2>&1
 check "train --augment bad value" 2 $?
 contains "bad --augment message" "$tmp/o" "inkctl train: --augment: expected one of ravens, uniform, none: sideways"

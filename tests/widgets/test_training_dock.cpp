@@ -7,7 +7,9 @@
 #include <QDir>
 #include <QFile>
 #include <QMessageBox>
+#include <QDoubleSpinBox>
 #include <QPushButton>
+#include <QSpinBox>
 #include <QSignalSpy>
 #include <QTableWidget>
 #include <QTemporaryDir>
@@ -18,6 +20,7 @@
 
 #include "core/learning/paper_table.h"
 #include "core/learning/trainer.h"
+#include "core/learning/training_parameters.h"
 #include "core/util/atomic_file.h"
 #include "tests/widgets/widget_test_util.h"
 #include "widgets/loss_chart.h"
@@ -97,6 +100,28 @@ class TestTrainingDock : public QObject {
   void initTestCase() {
     QVERIFY(tmp_.isValid());
     work_ = tmp_.filePath("work");
+  }
+
+  void fieldRangesAreCoresDeclaration() {
+    // The dock's numbers take the ranges and help core declares (training_parameters.h),
+    // the ones inkctl checks.
+    TrainingDock d;
+    const auto boxes = d.findChildren<QSpinBox*>();
+    for (const char* key : {"demos", "iters", "seed", "episodes"}) {
+      const ink::TrainingParameter& p = ink::training_parameter(key);
+      int found = 0;
+      for (QSpinBox* b : boxes)
+        if (b->toolTip() == p.help) {
+          ++found;
+          QCOMPARE(b->minimum(), int(p.min));
+          QCOMPARE(b->maximum(), int(p.max));
+        }
+      QVERIFY2(found == 1, key);
+    }
+    auto* lr = d.findChild<QDoubleSpinBox*>();
+    QVERIFY(lr);
+    QCOMPARE(lr->minimum(), ink::training_parameter("learning-rate").min);
+    QCOMPARE(lr->maximum(), ink::training_parameter("learning-rate").max);
   }
 
   void lossAxesSpanTheDataAndTheRunWithALogOption() {
