@@ -204,11 +204,14 @@ HeightmapView::HeightmapView(SceneDocument* doc, LivePlanner* planner, QWidget* 
   fit->setText("2x");
   bar->addWidget(one);
   bar->addWidget(fit);
-  status_ = new QLabel(this);
-  status_->setSizePolicy(QSizePolicy::Ignored,
-                         QSizePolicy::Preferred);  // long messages never widen the tab
-  bar->addWidget(status_, 1);
+  bar->addStretch(1);
   l->addLayout(bar);
+  // The layer's legend and the source's state on a line of their own, wrapped: read whole
+  // at 1024 px (beside the controls it was cut off), never widening the tab.
+  status_ = new QLabel(this);
+  status_->setWordWrap(true);
+  status_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  l->addWidget(status_);
   canvas_ = new HeightmapCanvas(this);
   l->addWidget(canvas_, 1);
   readout_ = new QLabel("hover the image for pixel, position, height and label", this);
