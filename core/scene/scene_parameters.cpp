@@ -4,22 +4,22 @@
 
 namespace ink {
 
-namespace {
-
-std::string fmt(double v) {
+std::string format_number(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%g", v);
   return b;
 }
 
-}  // namespace
+std::string range_problem(double v, double lo, double hi, bool lo_inclusive) {
+  if (lo_inclusive ? !(v >= lo) : !(v > lo))
+    return std::string("must be ") + (lo_inclusive ? ">= " : "> ") + format_number(lo) + " (got " +
+           format_number(v) + ")";
+  if (!(v <= hi)) return "must be at most " + format_number(hi) + " (got " + format_number(v) + ")";
+  return {};
+}
 
 std::string SceneParameter::range_problem(double v) const {
-  if (min_inclusive ? !(v >= min) : !(v > min))
-    return std::string("must be ") + (min_inclusive ? ">= " : "> ") + fmt(min) + " (got " + fmt(v) +
-           ")";
-  if (!(v <= max)) return "must be at most " + fmt(max) + " (got " + fmt(v) + ")";
-  return {};
+  return ink::range_problem(v, min, max, min_inclusive);
 }
 
 const std::vector<SceneParameter>& scene_parameters() {

@@ -30,6 +30,12 @@ struct SceneParameter {
   std::string range_problem(double v) const;
 };
 
+/// "" when lo < v <= hi (lo <= v when `lo_inclusive`), else the reason: "must be > 0 (got
+/// -0.004)" or "must be at most 0.05 (got 0.2)": the wording of every range finding.
+std::string range_problem(double v, double lo, double hi, bool lo_inclusive);
+/// A number as findings show it (printf %g).
+std::string format_number(double v);
+
 /// reward.mu, reward.weight_a, reward.weight_b, ink.width, ink.sheet_resistance,
 /// ink.wet_thickness, planner.min_slope, planner.max_slope, planner.clearance_margin,
 /// planner.insulation_height, planner.groove_spacing: in that order.

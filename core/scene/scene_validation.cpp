@@ -32,17 +32,10 @@ struct Checker {
   }
   /// lo < v <= hi (or lo <= v <= hi when zero_ok).
   void range(double v, double lo, double hi, const std::string& f, bool zero_ok = false) {
-    if (zero_ok ? !(v >= lo) : !(v > lo))
-      error(f,
-            std::string("must be ") + (zero_ok ? ">= " : "> ") + fmt(lo) + " (got " + fmt(v) + ")");
-    else if (!(v <= hi))
-      error(f, "must be at most " + fmt(hi) + " (got " + fmt(v) + ")");
+    const std::string why = range_problem(v, lo, hi, zero_ok);
+    if (!why.empty()) error(f, why);
   }
-  static std::string fmt(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%g", v);
-    return b;
-  }
+  static std::string fmt(double v) { return format_number(v); }
 };
 
 bool inside(const Workspace& ws, Vec2 p, double tol = 1e-9) {
