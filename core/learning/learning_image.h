@@ -70,7 +70,7 @@ enum class AugmentFill {
   Black,   ///< an empty black table at height 0: raw (0, 0, 0, 0), a colour no test image shows
            ///< (checkpoints made before the choice existed)
   Median,  ///< each channel's median over the image: what covers most of it, the table; the
-           ///< default (docs/learning.md "The augmentation's fill")
+           ///< default (docs/learning.md "The corner picks of one demonstration")
 };
 struct Augmentation {
   AugmentKind kind = AugmentKind::Ravens;

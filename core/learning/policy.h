@@ -60,7 +60,7 @@ struct PolicyConfig {
   /// its logits are cropped back to the image: the convolutions' zero padding meets the frame,
   /// not the image's border (Ravens pads its attention's input as well). Without it one
   /// demonstration trains an attention whose argmax sits in an image corner (docs/learning.md
-  /// "The attention's frame"). False: the bare image (checkpoints made before).
+  /// "The corner picks of one demonstration"). False: the bare image (checkpoints made before).
   bool attention_frame = true;
 };
 
