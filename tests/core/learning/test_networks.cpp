@@ -102,7 +102,10 @@ TEST(Networks, GlorotOutputsRespondToTheInputAtInitialisation) {
   // measured) and a large part of it for the transport (0.3-0.6), for the paper's ResNet43_8s
   // and the light net.
   // LibTorch's default initialisation, measured the same way, gives the attention an input
-  // share of about 0.005 (its output is the biases' pattern whatever the image).
+  // share of about 0.005 (its output is the biases' pattern whatever the image). Measured on the
+  // bare attention: the pattern is mostly the zero padding's at the border, which the framed
+  // attention crops away, leaving a nearly flat map whose "share" means nothing; the framed
+  // Glorot attention is checked to respond as well.
   const LearnImage a = noise_image(64, 48, 21), b = noise_image(64, 48, 22);
   for (NetSize size : {NetSize::ResNet43, NetSize::Light}) {
     double glorot_attention = 0;
@@ -113,6 +116,7 @@ TEST(Networks, GlorotOutputsRespondToTheInputAtInitialisation) {
       c.seed = 5;
       c.threads = 2;
       c.init = init;
+      c.attention_frame = false;
       const Policy p(c);
       const double att = input_share(log_of(p.pick_heatmap(a)), log_of(p.pick_heatmap(b)));
       const double tra = input_share(p.place_logits(a, {30, 20}), p.place_logits(b, {30, 20}));
@@ -122,6 +126,12 @@ TEST(Networks, GlorotOutputsRespondToTheInputAtInitialisation) {
         glorot_attention = att;
         EXPECT_GT(att, 0.5) << to_string(size);
         EXPECT_GT(tra, 0.2) << to_string(size);
+        c.attention_frame = true;
+        const Policy framed(c);
+        const double fa =
+            input_share(log_of(framed.pick_heatmap(a)), log_of(framed.pick_heatmap(b)));
+        std::printf("%s, glorot init, framed attention: input share %.3f\n", to_string(size), fa);
+        EXPECT_GT(fa, 0.5) << to_string(size);
       } else {
         EXPECT_GT(glorot_attention, 10 * att) << to_string(size);
       }
