@@ -1,5 +1,7 @@
 #include "widgets/plan_dock.h"
 
+#include "widgets/scene_document.h"
+
 #include <QAction>
 #include <QComboBox>
 #include <QFileDialog>
@@ -141,6 +143,16 @@ PlanDock::PlanDock(QWidget* parent) : QDockWidget(tr("Plan"), parent) {
 }
 
 PlanDock::~PlanDock() = default;  // jobs_ cancels the running build and waits for it
+
+void PlanDock::setDocument(SceneDocument* doc) {
+  if (docConnection_) disconnect(docConnection_);
+  if (!doc) return;
+  // The dock compares with the scene its plan was made on: an undo back to that very scene
+  // shows the approval valid again (it follows the plan's hash).
+  docConnection_ =
+      connect(doc, &SceneDocument::changed, this, [this, doc] { setScene(doc->scene()); });
+  setScene(doc->scene());
+}
 
 void PlanDock::setScene(const ink::Scene& scene) {
   scene_ = scene;

@@ -26,6 +26,8 @@ class QComboBox;
 
 namespace ink::widgets {
 
+class SceneDocument;
+
 /// The plan dock (a QDockWidget, object name "PlanDock").
 class PlanDock : public QDockWidget {
   Q_OBJECT
@@ -38,6 +40,8 @@ class PlanDock : public QDockWidget {
   /// The document's current scene. When a plan exists and this scene differs from the plan's
   /// scene, the plan (and its approval) is shown as out of date and cannot be sent.
   void setScene(const ink::Scene& scene);
+  /// Follows `doc`'s scene (setScene() after every change; null detaches).
+  void setDocument(SceneDocument* doc);
   /// A loaded action list (`inkctl sim --actions` format, parsed by core); empty = the scene's
   /// oracle. Takes effect at the next "Make plan".
   void setActions(const std::vector<ink::Action>& actions, const QString& source = {});
@@ -94,6 +98,7 @@ class PlanDock : public QDockWidget {
   void message(const QString& text);
 
  private:
+  QMetaObject::Connection docConnection_;
   struct Built;
   void showBuilt(const Built& b);
   void refresh();

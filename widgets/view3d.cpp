@@ -1,5 +1,9 @@
 #include "widgets/view3d.h"
 
+#include "widgets/live_planner.h"
+#include "widgets/scene_document.h"
+#include "widgets/simulation_session.h"
+
 #include <QComboBox>
 #include <QDateTime>
 #include <QHBoxLayout>
@@ -645,6 +649,21 @@ void View3DPanel::clearPlan() {
   pause();
   view_->clearPlan();
   sync();
+}
+
+void View3DPanel::observe(SceneDocument* doc, LivePlanner* planner, SimulationSession* simulation) {
+  if (doc) {
+    auto follow = [this, doc] { setScene(doc->scene()); };
+    connect(doc, &SceneDocument::changed, this, follow);
+    follow();
+  }
+  if (planner)
+    connect(planner, &LivePlanner::planned, this, [this](const PlanOutcome& o) {
+      if (o.planned) setCircuitPaths(o.plan.circuits[0].path, o.plan.circuits[1].path);
+    });
+  if (simulation)
+    connect(simulation, &SimulationSession::worldUpdated, this,
+            [this](const ink::Scene& world, const ink::StepInfo&) { setScene(world); });
 }
 
 bool View3DPanel::playing() const {

@@ -58,6 +58,8 @@ class View3D : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   /// Playback time, seconds from the plan's start (clamped to [0, duration()]).
   void setTime(double t);
   double time() const { return time_; }
+  /// The scene last set (the document's or the simulated world).
+  const ink::Scene& scene() const { return scene_; }
   /// Length of the episode, seconds (0 without a plan).
   double duration() const;
   /// Camera presets and "fit the workspace".
@@ -162,6 +164,10 @@ class View3D : public QOpenGLWidget, protected QOpenGLExtraFunctions {
 };
 
 /// The 3D view with its camera presets and the episode playback controls.
+class SceneDocument;
+class LivePlanner;
+class SimulationSession;
+
 class View3DPanel : public QWidget {
   Q_OBJECT
 
@@ -179,6 +185,9 @@ class View3DPanel : public QWidget {
   }
   /// True while playing.
   bool playing() const;
+  /// Follows the document's scene, the live planner's circuit paths and the simulated world
+  /// (any may be null): the panel observes them, nobody feeds it.
+  void observe(SceneDocument* doc, LivePlanner* planner, SimulationSession* simulation);
 
  public slots:
   /// Plays the episode from the current time (from the start when at the end).

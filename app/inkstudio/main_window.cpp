@@ -162,20 +162,8 @@ void MainWindow::addOperatorPanels() {
   tabifyDockWidget(plan_, hardware_);
   plan_->raise();
 
-  auto sceneToViews = [this] {
-    view3d_->setScene(doc_->scene());
-    // The plan dock compares with the scene its plan was made on: an undo back to that very
-    // scene shows the approval valid again (it follows the plan's hash).
-    plan_->setScene(doc_->scene());
-  };
-  connect(doc_, &SceneDocument::changed, this, sceneToViews);
-  sceneToViews();
-  connect(planner_, &LivePlanner::planned, this, [this](const PlanOutcome& o) {
-    if (!o.planned) return;
-    view3d_->setCircuitPaths(o.plan.circuits[0].path, o.plan.circuits[1].path);
-  });
-  connect(simSession_, &SimulationSession::worldUpdated, this,
-          [this](const ink::Scene& world, const ink::StepInfo&) { view3d_->setScene(world); });
+  view3d_->observe(doc_, planner_, simSession_);
+  plan_->setDocument(doc_);
   connect(plan_, &PlanDock::planChanged, view3d_, &View3DPanel::setPlan);
   connect(plan_, &PlanDock::planForSendChanged, hardware_, &HardwareDock::setPlanForSend);
   connect(hardware_, &HardwareDock::rigChanged, plan_, &PlanDock::setRig);

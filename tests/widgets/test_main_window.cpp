@@ -259,6 +259,21 @@ TEST(MainWindow, AnUndoBackToThePlannedSceneShowsTheApprovalAgain) {
   EXPECT_EQ(ink::plan_hash(plan->plan()), approved);
 }
 
+TEST(MainWindow, The3DViewObservesTheDocumentThePlannerAndTheSimulation) {
+  // Nobody feeds the 3D view: it follows the document, the live plan's paths and the simulated
+  // world by itself (View3DPanel::observe).
+  clearRecovery();
+  MainWindow w;
+  ASSERT_TRUE(w.openFile(QString::fromStdString(test::scene_file("remove-obstacle.json")), false));
+  const ink::widgets::View3D* v = w.view3dPanel()->view();
+  EXPECT_EQ(ink::serialize_scene(v->scene()), ink::serialize_scene(w.document()->scene()));
+  w.simulationSession()->resetEpisode();
+  ASSERT_TRUE(test::wait_until([&] { return !w.simulationSession()->busy(); }, 120000));
+  ASSERT_NE(w.simulationSession()->finalScene(), nullptr);
+  EXPECT_EQ(ink::serialize_scene(v->scene()),
+            ink::serialize_scene(*w.simulationSession()->finalScene()));
+}
+
 TEST(MainWindow, The3DViewFollowsTheRigWhileStreaming) {
   clearRecovery();
   MainWindow w;
