@@ -462,7 +462,15 @@ std::array<CircuitDiagnosis, 2> diagnose_scene(const Scene& scene, const ScenePl
           for (const auto& [p, tangent] : spots)
             for (double yaw : {tangent + M_PI / 2, line_yaw}) poses.push_back({p.x, p.y, yaw});
         }
-        for (const Pose2& p : poses) {
+        // The spots can coincide (a zone centred on the line): each pose is tried once.
+        std::vector<Pose2> distinct;
+        for (const Pose2& p : poses)
+          if (std::none_of(distinct.begin(), distinct.end(), [&](const Pose2& q) {
+                return std::hypot(p.x - q.x, p.y - q.y) < 1e-3 &&
+                       std::fabs(std::remainder(p.yaw - q.yaw, M_PI)) < 1e-3;
+              }))
+            distinct.push_back(p);
+        for (const Pose2& p : distinct) {
           Suggestion s;
           s.kind = it.kind == BlockingItem::Kind::Zone ? Suggestion::Kind::RampOverZone
                                                        : Suggestion::Kind::RampOverInk;

@@ -107,46 +107,55 @@ inline bool keeps(Vec2 a, Vec2 b, const Segment2& e, double c2) {
          !segments_intersect(a, b, e.a, e.b);
 }
 
-/// The exact test of segment_clear() over the edges of `tiles`.
-bool clear_of_tiles(const CostMap& m, int a, int b, const std::vector<int>& tiles) {
-  // An edge closer than the clearance to a point of the segment is within band() of the centre
-  // of the pixel that point lies in, which is near(), so its tile lists the edge.
-  const int cols = m.cols();
-  const Vec2 pa = m.terrain().center(a % cols, a / cols),
-             pb = m.terrain().center(b % cols, b / cols);
-  const double c = m.clearance() - 1e-9;  // 1 nm: rounding
-  const double c2 = c * c;
-  const std::vector<Segment2>& edges = m.edges();
-  for (int t : tiles) {
-    const auto [e0, e1] = m.tile_edges(t);
-    for (const int* e = e0; e != e1; ++e)
-      if (!keeps(pa, pb, edges[*e], c2)) return false;
+/// The exact test of segment_clear(): segment a-b against the edges listed by the tiles of the
+/// near() pixels it passes. An edge closer than the clearance to a point of the segment is
+/// within band() of the centre of the pixel that point lies in, which is near(), so its tile
+/// lists the edge. Tiles are tested as the walk enters them, so a segment that grazes an edge
+/// stops there.
+class TileTest {
+ public:
+  TileTest(const CostMap& m, int a, int b)
+      : m_(m),
+        pa_(m.terrain().center(a % m.cols(), a / m.cols())),
+        pb_(m.terrain().center(b % m.cols(), b / m.cols())) {
+    const double c = m.clearance() - 1e-9;  // 1 nm: rounding
+    c2_ = c * c;
+    seen_.clear();
   }
-  return true;
-}
+  /// False when the tile of near() pixel p, not tested yet, has an edge the segment comes
+  /// within the clearance of.
+  bool pass(int p) {
+    const int t = m_.tile_of(p);
+    // The walk visits tiles in runs, so mostly the last one.
+    if (!seen_.empty() &&
+        (seen_.back() == t || std::find(seen_.begin(), seen_.end(), t) != seen_.end()))
+      return true;
+    seen_.push_back(t);
+    const std::vector<Segment2>& edges = m_.edges();
+    const auto [e0, e1] = m_.tile_edges(t);
+    for (const int* e = e0; e != e1; ++e)
+      if (!keeps(pa_, pb_, edges[*e], c2_)) return false;
+    return true;
+  }
 
-/// Adds the tile of pixel p to `tiles` unless it is there already (the walk visits tiles in
-/// runs, so mostly the last one).
-inline void add_tile(const CostMap& m, int p, std::vector<int>* tiles) {
-  const int t = m.tile_of(p);
-  if (tiles->empty() ||
-      (tiles->back() != t && std::find(tiles->begin(), tiles->end(), t) == tiles->end()))
-    tiles->push_back(t);
-}
+ private:
+  const CostMap& m_;
+  Vec2 pa_, pb_;
+  double c2_ = 0;
+  static thread_local std::vector<int> seen_;
+};
+thread_local std::vector<int> TileTest::seen_;
 
 }  // namespace
 
 bool segment_clear(const CostMap& m, int a, int b) {
   const int cols = m.cols();
-  thread_local std::vector<int> tiles;
-  tiles.clear();
+  TileTest tiles(m, a, b);
   const std::uint8_t* zn = m.zone_mask().data();
-  walk(a % cols, a / cols, b % cols, b / cols, [&](int c, int r) {
+  return walk(a % cols, a / cols, b % cols, b / cols, [&](int c, int r) {
     const int p = r * cols + c;
-    if (zn[p] & CostMap::kNear) add_tile(m, p, &tiles);
-    return true;
+    return !(zn[p] & CostMap::kNear) || tiles.pass(p);
   });
-  return clear_of_tiles(m, a, b, tiles);
 }
 
 bool step_clear(const CostMap& m, int p, int q) {
@@ -168,20 +177,13 @@ bool segment_free(const CostMap& m, int a, int b, double* length) {
   // A pixel on the way is passed when it is free and clear of every edge all over its square;
   // one near() an edge (free or not: the segment may pass its centre's side away from the edge)
   // leaves it to the exact test; any other pixel stops the segment.
-  thread_local std::vector<int> tiles;  // of the near() pixels on the way
-  tiles.clear();
+  TileTest tiles(m, a, b);
   const std::uint8_t* zn = m.zone_mask().data();
-  auto pass = [&](int q) {
-    if (zn[q] & CostMap::kNear) {
-      add_tile(m, q, &tiles);
-      return true;
-    }
-    return fr[q] != 0;
-  };
+  auto pass = [&](int q) { return (zn[q] & CostMap::kNear) ? tiles.pass(q) : fr[q] != 0; };
   int p = a;
   if (!fr[p]) return false;
   if (!fl[p]) bumpy.push_back(p);
-  if (zn[p] & CostMap::kNear) add_tile(m, p, &tiles);
+  if ((zn[p] & CostMap::kNear) && !tiles.pass(p)) return false;
   long ix = 0, iy = 0, lhs = adr, rhs = adc;  // lhs = (1 + 2 ix) adr, rhs = (1 + 2 iy) adc
   while (ix < adc || iy < adr) {
     if (lhs == rhs) {
@@ -205,7 +207,6 @@ bool segment_free(const CostMap& m, int a, int b, double* length) {
     if (!pass(p)) return false;
     if (!fl[p]) bumpy.push_back(p);
   }
-  if (!tiles.empty() && !clear_of_tiles(m, a, b, tiles)) return false;
   // Parameter intervals around non-flat pixels on the way (0.75 px either side of the
   // projection of the pixel centre covers the pixel and the bilinear support).
   thread_local std::vector<std::pair<double, double>> spans;
