@@ -6,6 +6,7 @@
 #include <QSerialPort>
 #include <QThread>
 #include <QTimer>
+#include <algorithm>
 #include <atomic>
 #include <functional>
 #include <mutex>
@@ -473,10 +474,13 @@ DeviceSession::DeviceSession(QObject* parent) : QObject(parent) {
   connect(worker_, &DeviceWorker::consoleText, this,
           [this](int dev, const QString& text) { emit consoleText(Device(dev), text); });
   connect(worker_, &DeviceWorker::progress, this, [this](long acked, long done, long total) {
-    if (streaming_) emit progress(acked, done, total);
+    if (!streaming_) return;
+    emit progress(acked, done, total);
+    setExecuted(done);
   });
   connect(worker_, &DeviceWorker::finished, this, [this](const StreamReport& r) {
     streaming_ = false;
+    if (r.status == StreamStatus::Done) setExecuted(lines_);
     emit streamFinished(r);
   });
   connect(worker_, &DeviceWorker::estopped, this, &DeviceSession::estopped);
@@ -563,9 +567,30 @@ void DeviceSession::stream(const MachineProgram& program, const std::string& app
                            long from) {
   if (streaming_) return;
   streaming_ = true;
+  // A resume of the same program keeps what is known executed; anything else starts again.
+  if (from == 0 || approved_hash != motionHash_ || lines_ != long(program.lines.size())) {
+    motion_ = plan_motion(program);
+    motionHash_ = approved_hash;
+    lines_ = static_cast<long>(program.lines.size());
+    executed_ = -1;
+    setExecuted(0);
+  }
   QMetaObject::invokeMethod(
       worker_, "stream", Qt::QueuedConnection, Q_ARG(ink::MachineProgram, program),
       Q_ARG(QString, QString::fromStdString(approved_hash)), Q_ARG(long, from));
+}
+
+void DeviceSession::setExecuted(long lines) {
+  if (lines <= executed_) return;  // a resume starts again below what was acknowledged
+  executed_ = std::min(lines, lines_);
+  // The moment line executed_ - 1 has run: the last key it leads to.
+  double t = 0;
+  for (const MotionKey& k : motion_) {
+    if (k.line >= executed_) break;
+    t = k.t;
+  }
+  if (executed_ >= lines_ && !motion_.empty()) t = motion_.back().t;
+  emit executed(executed_, t);
 }
 
 void DeviceSession::estop() {

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "core/program/machine_program.h"
+#include "core/program/plan_builder.h"
 #include "hw/program_streamer.h"
 
 class QThread;
@@ -105,6 +106,11 @@ class DeviceSession : public QObject {
   void consoleText(ink::Device device, const QString& text);
   /// Stream progress: lines [0, acked) acknowledged, [0, done) known executed, of `total`.
   void progress(long acked, long done, long total);
+  /// The streamed program known executed: lines [0, lines) (never fewer than before within a
+  /// program and its resumes; all of them when it ends Done), and the moment of the program's
+  /// motion (plan_motion()'s clock, seconds) when the last of them has run. For views that
+  /// follow the rig, such as the 3D preview.
+  void executed(long lines, double seconds);
   /// A stream ended.
   void streamFinished(const ink::hw::StreamReport& report);
   /// An E-STOP went out while no stream ran.
@@ -113,6 +119,8 @@ class DeviceSession : public QObject {
   void logStarted(const QString& path);
 
  private:
+  void setExecuted(long lines);
+
   RigProfile rig_ = RigProfile::ArmAndPump;
   StreamerOptions options_;
   QString log_dir_;
@@ -120,6 +128,9 @@ class DeviceSession : public QObject {
   bool open_[2] = {false, false};
   bool opening_[2] = {false, false};
   bool streaming_ = false;
+  std::vector<MotionKey> motion_;  ///< plan_motion() of the program streamed last
+  std::string motionHash_;         ///< its plan hash
+  long lines_ = 0, executed_ = 0;  ///< its length, and the lines known executed
   DeviceStatus status_[2];
   QString banner_[2];
   QThread* thread_ = nullptr;

@@ -577,7 +577,6 @@ void HardwareDock::setPlanForSend(const ink::DrawingPlan& plan, bool sendable,
   planSendable_ = sendable;
   planReason_ = reason;
   program_ = {};
-  motion_.clear();
   programProblem_.clear();
   if (sendable) {
     // The one send gate (core/program) decides here as well: only an approved, unchanged plan
@@ -593,7 +592,6 @@ void HardwareDock::setPlanForSend(const ink::DrawingPlan& plan, bool sendable,
     else
       try {
         program_ = ink::make_program(plan, po);
-        motion_ = ink::plan_motion(program_);
       } catch (const ink::Error& e) {
         programProblem_ = QString::fromStdString(e.what());
       }
@@ -739,21 +737,8 @@ void HardwareDock::sendConsole(ink::Device d, const QString& line) {
 void HardwareDock::onProgress(long acked, long done, long) {
   if (!streaming_) return;
   acked_ = acked;
-  const long before = done_;
   done_ = std::max(done_, done);  // a resume starts again below what was acknowledged
   updateProgressText();
-  if (done_ != before) emitProgramDone();
-}
-
-void HardwareDock::emitProgramDone() {
-  // The moment of the plan's motion when line done_ - 1 has run: the last key it leads to.
-  double t = 0;
-  for (const ink::MotionKey& k : motion_) {
-    if (k.line >= done_) break;
-    t = k.t;
-  }
-  if (done_ >= long(program_.lines.size()) && !motion_.empty()) t = motion_.back().t;
-  emit programDone(done_, t);
 }
 
 int HardwareDock::progressValue() const {
@@ -817,7 +802,6 @@ void HardwareDock::onFinished(const ink::hw::StreamReport& r) {
     resumeFrom_ = -1;
     done_ = long(program_.lines.size());
     updateProgressText();
-    emitProgramDone();
     progressLabel_->setText(tr("done: %1 lines in %2 s, every line acknowledged")
                                 .arg(r.last_acked + 1)
                                 .arg(r.seconds, 0, 'f', 1));
@@ -922,7 +906,6 @@ void HardwareDock::onStatus(ink::Device d, const ink::hw::DeviceStatus& status) 
                                 : "");
   if (status.has_position) u.pos->setText(position_text(status));
   escAction_->setEnabled(streaming_ || session_->inMotion());
-  emit deviceStatus(d, status);
 }
 
 QString HardwareDock::logViewText() const {

@@ -149,11 +149,6 @@ class HardwareDock : public QDockWidget {
   void streamFinished(const ink::hw::StreamReport& report);
   /// A line for the log dock / status bar.
   void message(const QString& text);
-  /// A device's status report (state, position), e.g. for the 3D view's live tool.
-  void deviceStatus(ink::Device device, const ink::hw::DeviceStatus& status);
-  /// Stream progress in the plan's time: lines [0, done) are known executed, which the plan's
-  /// motion (plan_motion() of the program) reaches at `seconds` (for the 3D view to follow).
-  void programDone(long done, double seconds);
 
  protected:
   /// Up/Down in a console input walk its history.
@@ -170,7 +165,6 @@ class HardwareDock : public QDockWidget {
   void startStream(long from);
   void onProgress(long acked, long done, long total);
   void updateProgressText();
-  void emitProgramDone();
   void onFinished(const ink::hw::StreamReport& report);
   void onOpened(ink::Device device, bool ok, const QString& message);
   void onStatus(ink::Device device, const ink::hw::DeviceStatus& status);
@@ -188,7 +182,6 @@ class HardwareDock : public QDockWidget {
   bool planSendable_ = false;
   QString planReason_;
   ink::MachineProgram program_;
-  std::vector<ink::MotionKey> motion_;  ///< plan_motion(program_), for programDone()
   QString programProblem_;
   bool streaming_ = false;
   bool paused_ = false;

@@ -174,6 +174,13 @@ void PlanDock::setActions(const std::vector<ink::Action>& actions, const QString
   refresh();
 }
 
+void PlanDock::planActions(const std::vector<ink::Action>& actions, const QString& source) {
+  setActions(actions, source);
+  show();
+  raise();
+  makePlan();
+}
+
 void PlanDock::setBuilderOptions(const ink::PlanBuilderOptions& options) {
   options_ = options;
   const int i = plannerCombo_->findData(int(options.planner));

@@ -74,6 +74,9 @@ class PlanDock : public QDockWidget {
   /// Plans the current scene with the current actions on a worker thread (the newest request
   /// wins: a running build is cancelled and its result dropped).
   void makePlan();
+  /// A hand-off (e.g. the Policy tab's "Use policy as plan"): setActions(), then the dock shown
+  /// and raised, then makePlan().
+  void planActions(const std::vector<ink::Action>& actions, const QString& source);
   /// Approves the plan as `name` without asking; false (with a message) when it cannot be.
   bool approve(const QString& name);
   /// Asks for the operator's name, then approve().

@@ -1,5 +1,6 @@
 #include "widgets/view3d.h"
 
+#include "hw/device_session.h"
 #include "widgets/live_planner.h"
 #include "widgets/scene_document.h"
 #include "widgets/simulation_session.h"
@@ -664,6 +665,21 @@ void View3DPanel::observe(SceneDocument* doc, LivePlanner* planner, SimulationSe
   if (simulation)
     connect(simulation, &SimulationSession::worldUpdated, this,
             [this](const ink::Scene& world, const ink::StepInfo&) { setScene(world); });
+}
+
+void View3DPanel::observeRig(const ink::hw::DeviceSession* rig) {
+  using ink::hw::DeviceSession;
+  connect(rig, &DeviceSession::statusChanged, this,
+          [this](ink::Device d, const ink::hw::DeviceStatus& s) {
+            if (d != ink::Device::Arm || !s.has_position) return;
+            view_->setLiveTool(true,
+                               {s.position[0] / 1000, s.position[1] / 1000, s.position[2] / 1000});
+          });
+  connect(rig, &DeviceSession::closed, this, [this](ink::Device d, const QString&) {
+    if (d == ink::Device::Arm) view_->setLiveTool(false);
+  });
+  connect(rig, &DeviceSession::executed, this,
+          [this](long, double seconds) { view_->setTime(seconds); });
 }
 
 bool View3DPanel::playing() const {

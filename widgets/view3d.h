@@ -29,6 +29,9 @@ class QTimer;
 namespace ink {
 class RobotModel;
 class ArmKinematics;
+namespace hw {
+class DeviceSession;
+}
 }  // namespace ink
 
 namespace ink::widgets {
@@ -188,6 +191,9 @@ class View3DPanel : public QWidget {
   /// Follows the document's scene, the live planner's circuit paths and the simulated world
   /// (any may be null): the panel observes them, nobody feeds it.
   void observe(SceneDocument* doc, LivePlanner* planner, SimulationSession* simulation);
+  /// Follows the rig: the tool pin where the arm reports it (hidden when the arm closes), and
+  /// the time where the streamed program is known executed (DeviceSession::executed()).
+  void observeRig(const ink::hw::DeviceSession* rig);
 
  public slots:
   /// Plays the episode from the current time (from the start when at the end).

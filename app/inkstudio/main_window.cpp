@@ -169,18 +169,7 @@ void MainWindow::addOperatorPanels() {
   connect(hardware_, &HardwareDock::rigChanged, plan_, &PlanDock::setRig);
   // The 3D view follows the rig: the tool where the arm reports it, the plan up to the part of
   // the program known executed.
-  connect(hardware_, &HardwareDock::deviceStatus, this,
-          [this](ink::Device d, const ink::hw::DeviceStatus& s) {
-            if (d != ink::Device::Arm || !s.has_position) return;
-            view3d_->view()->setLiveTool(
-                true, {s.position[0] / 1000, s.position[1] / 1000, s.position[2] / 1000});
-          });
-  connect(hardware_, &HardwareDock::connectedChanged, this,
-          [this](ink::Device d, bool connected, const QString&) {
-            if (d == ink::Device::Arm && !connected) view3d_->view()->setLiveTool(false);
-          });
-  connect(hardware_, &HardwareDock::programDone, this,
-          [this](long, double seconds) { view3d_->view()->setTime(seconds); });
+  view3d_->observeRig(hardware_->session());
 
   // The Device menu triggers the docks' own actions and mirrors their enabled state. The
   // hardware dock's E-STOP actions carry the application-wide shortcuts (one owner each, so a
@@ -217,13 +206,7 @@ void MainWindow::addLearningPanels() {
   // to the Plan dock (docs/app.md "Policy tab").
   policy_ = new PolicyTab(doc_, simSession_);
   addCentralTab("Policy", policy_);
-  connect(policy_, &PolicyTab::planRequested, this,
-          [this](const std::vector<ink::Action>& actions, const QString& source) {
-            plan_->setActions(actions, source);
-            plan_->show();
-            plan_->raise();
-            plan_->makePlan();
-          });
+  connect(policy_, &PolicyTab::planRequested, plan_, &PlanDock::planActions);
   auto* learn = new QMenu("&Learn", this);
   menuBar()->insertMenu(viewMenu_->menuAction(), learn);  // before View
   auto toPolicy = [this](void (PolicyTab::*slot)()) {

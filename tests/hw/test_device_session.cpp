@@ -8,6 +8,7 @@
 #include <QThread>
 
 #include "core/program/gcode_writer.h"
+#include "core/program/plan_builder.h"
 #include "hw/device_session.h"
 #include "tests/hw/hw_test_util.h"
 
@@ -98,6 +99,42 @@ TEST(DeviceSession, StreamsEveryLineWithProgressThatNeverGoesBack) {
   }
   EXPECT_EQ(rig.progress.back(), std::make_pair(long(p.lines.size()), long(p.lines.size())));
   EXPECT_EQ(rig.arm.stats().lines.size() + rig.pump.stats().lines.size(), p.lines.size());
+}
+
+TEST(DeviceSession, ReportsThePlansTimeWhereTheProgramIsKnownExecuted) {
+  SessionRig rig(0);
+  ASSERT_TRUE(rig.open());
+  std::vector<std::pair<long, double>> executed;
+  QObject::connect(&rig.session, &DeviceSession::executed,
+                   [&](long lines, double t) { executed.emplace_back(lines, t); });
+  const ink::MachineProgram p = program();
+  const std::vector<ink::MotionKey> motion = ink::plan_motion(p);
+  ASSERT_GT(motion.size(), 2u);
+  ASSERT_EQ(rig.stream(p).status, StreamStatus::Done);
+  // From the start (0 lines, 0 s) forward only, to every line at the motion's last moment.
+  ASSERT_GE(executed.size(), 2u);
+  EXPECT_EQ(executed.front(), std::make_pair(0L, 0.0));
+  for (std::size_t i = 1; i < executed.size(); ++i) {
+    EXPECT_GT(executed[i].first, executed[i - 1].first) << i;
+    EXPECT_GE(executed[i].second, executed[i - 1].second) << i;
+  }
+  EXPECT_EQ(executed.back().first, long(p.lines.size()));
+  EXPECT_DOUBLE_EQ(executed.back().second, motion.back().t);
+  // Each moment is the last key of the lines executed (a mid-program value is checked exactly).
+  for (const auto& [lines, t] : executed) {
+    if (lines == 0 || lines == long(p.lines.size())) continue;
+    double want = 0;
+    for (const ink::MotionKey& k : motion)
+      if (k.line < lines) want = k.t;
+    EXPECT_DOUBLE_EQ(t, want) << lines;
+  }
+  // A resume of the same program does not go back; the program from line 0 starts again.
+  executed.clear();
+  ASSERT_EQ(rig.stream(p, 5).status, StreamStatus::Done);
+  EXPECT_TRUE(executed.empty());  // already all executed: nothing new to say
+  ASSERT_EQ(rig.stream(p).status, StreamStatus::Done);
+  ASSERT_FALSE(executed.empty());
+  EXPECT_EQ(executed.front(), std::make_pair(0L, 0.0));
 }
 
 TEST(DeviceSession, AfterAnEStopAndAnAbortTheStateIsTheDevicesOwnReport) {
