@@ -42,12 +42,12 @@ bool NumberField::parse(const QString& text, double* v, QString* why) const {
     *why = tr("\"%1\" is not a number").arg(text.trimmed());
     return false;
   }
-  if (x < min_) {
-    *why = tr("%1%2 is below the minimum %3%2").arg(t, u, format(min_));
+  if (minExclusive_ && x <= min_) {
+    *why = tr("%1%2 must be above %3%2").arg(t, u, format(min_));
     return false;
   }
-  if (minExclusive_ && x == min_) {
-    *why = tr("%1%2 must be above %3%2").arg(t, u, format(min_));
+  if (x < min_) {
+    *why = tr("%1%2 is below the minimum %3%2").arg(t, u, format(min_));
     return false;
   }
   if (x > max_) {

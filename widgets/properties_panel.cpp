@@ -34,11 +34,28 @@ PropertyField field(QString key, QString label, U unit, double lo, double hi, Ge
   return f;
 }
 
-#define FIELD_OBJ(key, label, unit, lo, hi, expr)                                            \
-  field(                                                                                     \
-      key, label, unit, lo, hi,                                                              \
-      [](const ink::Scene& s, const ItemRef& r) { return double(s.objects[r.index].expr); }, \
-      [](ink::Scene& s, const ItemRef& r, double v) { s.objects[r.index].expr = v; })
+U unitOf(ink::ParameterUnit u) {
+  return u == ink::ParameterUnit::Length  ? U::Millimetre
+         : u == ink::ParameterUnit::Angle ? U::Degree
+                                          : U::Plain;
+}
+
+/// The fields of core's declaration `params` (scene_parameters.h) of the item `at(scene, ref)`
+/// returns: key, label, unit and range as validation has them.
+template <class Item, class At>
+void add_declared(std::vector<PropertyField>& f,
+                  const std::vector<ink::ItemParameter<Item>>& params, At at) {
+  for (const ink::ItemParameter<Item>& p : params) {
+    const U unit = unitOf(p.unit);
+    const double k = scaleOf(unit);
+    PropertyField pf = field(
+        p.key, p.label, unit, p.min * k, p.max * k,
+        [get = p.get, at](const ink::Scene& s, const ItemRef& r) { return get(at(s, r)); },
+        [set = p.set, at](ink::Scene& s, const ItemRef& r, double v) { set(at(s, r), v); });
+    pf.minExclusive = !p.min_inclusive;
+    f.push_back(std::move(pf));
+  }
+}
 
 }  // namespace
 
@@ -64,7 +81,7 @@ std::vector<PropertyField> fields_of(const ink::Scene& scene, const ItemRef* ite
     // The scene-wide numbers as core declares them (scene_parameters.h): one range for the
     // dock and for validation.
     for (const ink::SceneParameter& p : ink::scene_parameters()) {
-      const U unit = p.unit == ink::ParameterUnit::Length ? U::Millimetre : U::Plain;
+      const U unit = unitOf(p.unit);
       const double k = scaleOf(unit);
       PropertyField pf = field(
           p.key, p.label, unit, p.min * k, p.max * k,
@@ -78,44 +95,10 @@ std::vector<PropertyField> fields_of(const ink::Scene& scene, const ItemRef* ite
   const ItemRef r = *item;
   if (!item_exists(scene, r)) return f;
   switch (r.kind) {
-    case ItemKind::Object: {
-      f.push_back(FIELD_OBJ("x", "x", U::Millimetre, -100, 2000, pose.x));
-      f.push_back(FIELD_OBJ("y", "y", U::Millimetre, -100, 2000, pose.y));
-      f.push_back(field(
-          "yaw", "yaw", U::Degree, -180, 180,
-          [](const ink::Scene& s, const ItemRef& r) { return s.objects[r.index].pose.yaw; },
-          [](ink::Scene& s, const ItemRef& r, double v) { s.objects[r.index].pose.yaw = v; }));
-      f.push_back(FIELD_OBJ("z", "base height z", U::Millimetre, 0, 500, z));
-      const bool ramp = scene.objects[r.index].kind == ObjectKind::Ramp;
-      if (!ramp)
-        f.push_back(FIELD_OBJ(
-            "size.x", scene.objects[r.index].kind == ObjectKind::Prism ? "ridge length" : "size x",
-            U::Millimetre, 1, 1000, size.x));
-      f.push_back(FIELD_OBJ("size.y",
-                            ramp                                               ? "width"
-                            : scene.objects[r.index].kind == ObjectKind::Prism ? "base width"
-                                                                               : "size y",
-                            U::Millimetre, 1, 1000, size.y));
-      f.push_back(
-          FIELD_OBJ("size.z", ramp ? "deck height" : "height", U::Millimetre, 1, 500, size.z));
-      if (ramp) {
-        f.push_back(field(
-            "deck_length", "deck length", U::Millimetre, 1, 1000,
-            [](const ink::Scene& s, const ItemRef& r) { return s.objects[r.index].deck_length; },
-            [](ink::Scene& s, const ItemRef& r, double v) {
-              auto& o = s.objects[r.index];
-              o.deck_length = v;
-              o.size.x = o.deck_length + 2 * o.slope_length;
-            }));
-        f.push_back(field(
-            "slope_length", "slope length", U::Millimetre, 1, 1000,
-            [](const ink::Scene& s, const ItemRef& r) { return s.objects[r.index].slope_length; },
-            [](ink::Scene& s, const ItemRef& r, double v) {
-              auto& o = s.objects[r.index];
-              o.slope_length = v;
-              o.size.x = o.deck_length + 2 * o.slope_length;
-            }));
-      }
+    case ItemKind::Object:
+      add_declared(
+          f, ink::object_parameters(scene.objects[r.index].kind),
+          [](auto& s, const ItemRef& r) -> auto& { return s.objects[r.index]; });
       f.push_back(field(
           "movable", "movable", U::Bool, 0, 1,
           [](const ink::Scene& s, const ItemRef& r) {
@@ -123,26 +106,19 @@ std::vector<PropertyField> fields_of(const ink::Scene& scene, const ItemRef* ite
           },
           [](ink::Scene& s, const ItemRef& r, double v) { s.objects[r.index].movable = v != 0; }));
       break;
-    }
-    case ItemKind::Zone: {
-      const bool rect = scene.zones[r.index].shape == ZoneShape::Rect;
-      if (rect) {
-#define FIELD_ZONE(key, label, unit, lo, hi, expr)                                 \
-  f.push_back(field(                                                               \
-      key, label, unit, lo, hi,                                                    \
-      [](const ink::Scene& s, const ItemRef& r) { return s.zones[r.index].expr; }, \
-      [](ink::Scene& s, const ItemRef& r, double v) { s.zones[r.index].expr = v; }))
-        FIELD_ZONE("x", "x", U::Millimetre, -100, 2000, center.x);
-        FIELD_ZONE("y", "y", U::Millimetre, -100, 2000, center.y);
-        FIELD_ZONE("yaw", "yaw", U::Degree, -180, 180, center.yaw);
-        FIELD_ZONE("size.x", "size x", U::Millimetre, 1, 2000, size.x);
-        FIELD_ZONE("size.y", "size y", U::Millimetre, 1, 2000, size.y);
-#undef FIELD_ZONE
+    case ItemKind::Zone:
+      if (scene.zones[r.index].shape == ZoneShape::Rect) {
+        add_declared(
+            f, ink::rect_zone_parameters(),
+            [](auto& s, const ItemRef& r) -> auto& { return s.zones[r.index]; });
       } else {
-        for (const char* axis : {"x", "y"}) {
-          const bool isX = axis[0] == 'x';
+        // A polygon moves as a whole: its centroid, in the range of a zone's centre.
+        for (const ink::ItemParameter<ink::ForbiddenZone>& p : ink::rect_zone_parameters()) {
+          const std::string key = p.key;
+          if (key != "x" && key != "y") continue;
+          const bool isX = key == "x";
           f.push_back(field(
-              axis, QString("centroid ") + axis, U::Millimetre, -100, 2000,
+              p.key, QString("centroid ") + p.key, U::Millimetre, p.min * 1000, p.max * 1000,
               [isX](const ink::Scene& s, const ItemRef& r) {
                 const Vec2 c = item_position(s, r);
                 return isX ? c.x : c.y;
@@ -154,40 +130,19 @@ std::vector<PropertyField> fields_of(const ink::Scene& scene, const ItemRef* ite
         }
       }
       break;
-    }
-    case ItemKind::Electrode: {
-#define FIELD_EL(key, label, unit, lo, hi, expr)                                             \
-  f.push_back(field(                                                                         \
-      key, label, unit, lo, hi,                                                              \
-      [](const ink::Scene& s, const ItemRef& r) { return s.electrodes.bars[r.index].expr; }, \
-      [](ink::Scene& s, const ItemRef& r, double v) { s.electrodes.bars[r.index].expr = v; }))
-      FIELD_EL("x", "x", U::Millimetre, -100, 2000, center.x);
-      FIELD_EL("y", "y", U::Millimetre, -100, 2000, center.y);
-      FIELD_EL("yaw", "yaw", U::Degree, -180, 180, yaw);
-      FIELD_EL("length", "length", U::Millimetre, 1, 500, length);
-      FIELD_EL("width", "width", U::Millimetre, 1, 100, width);
-      FIELD_EL("thickness", "thickness", U::Millimetre, 0.01, 20, thickness);
-#undef FIELD_EL
+    case ItemKind::Electrode:
+      add_declared(
+          f, ink::electrode_parameters(),
+          [](auto& s, const ItemRef& r) -> auto& { return s.electrodes.bars[r.index]; });
       break;
-    }
-    case ItemKind::Waste: {
-#define FIELD_W(key, label, expr)                                        \
-  f.push_back(field(                                                     \
-      key, label, U::Millimetre, -100, 2000,                             \
-      [](const ink::Scene& s, const ItemRef&) { return s.waste->expr; }, \
-      [](ink::Scene& s, const ItemRef&, double v) { s.waste->expr = v; }))
-      FIELD_W("min.x", "min x", min.x);
-      FIELD_W("min.y", "min y", min.y);
-      FIELD_W("max.x", "max x", max.x);
-      FIELD_W("max.y", "max y", max.y);
-#undef FIELD_W
+    case ItemKind::Waste:
+      add_declared(
+          f, ink::waste_parameters(), [](auto& s, const ItemRef&) -> auto& { return *s.waste; });
       break;
-    }
     case ItemKind::Stroke:
-      f.push_back(field(
-          "width", "ink width", U::Millimetre, 0.5, 20,
-          [](const ink::Scene& s, const ItemRef& r) { return s.strokes[r.index].width; },
-          [](ink::Scene& s, const ItemRef& r, double v) { s.strokes[r.index].width = v; }));
+      add_declared(
+          f, ink::stroke_parameters(),
+          [](auto& s, const ItemRef& r) -> auto& { return s.strokes[r.index]; });
       break;
   }
   return f;

@@ -1,5 +1,6 @@
 #include "core/scene/scene_parameters.h"
 
+#include <cmath>
 #include <cstdio>
 
 namespace ink {
@@ -52,5 +53,118 @@ const std::vector<SceneParameter>& scene_parameters() {
 #undef INK_PARAM
   return list;
 }
+
+namespace {
+
+using U = ParameterUnit;
+constexpr double kMaxSize = 10;     // m: the largest workspace
+constexpr double kTurn = 2 * M_PI;  // yaws within one turn either way
+constexpr double kMaxHeight = 1;    // m: objects and ramp decks
+constexpr double kMaxBarWidth = 1;  // m
+constexpr double kMaxThin = 0.05;   // m: bar thickness, stroke width
+
+#define INK_ITEM(Item, key, path, label, unit, lo, hi, inclusive, member)                      \
+  ItemParameter<Item> {                                                                        \
+    key, path, label, unit, lo, hi, inclusive, [](const Item& i) { return double(i.member); }, \
+        [](Item& i, double v) { i.member = v; }                                                \
+  }
+
+std::vector<ItemParameter<Object>> object_list(ObjectKind kind) {
+  std::vector<ItemParameter<Object>> l = {
+      INK_ITEM(Object, "x", "pose.x", "x", U::Length, 0, kMaxSize, true, pose.x),
+      INK_ITEM(Object, "y", "pose.y", "y", U::Length, 0, kMaxSize, true, pose.y),
+      INK_ITEM(Object, "yaw", "pose.yaw", "yaw", U::Angle, -kTurn, kTurn, true, pose.yaw),
+      INK_ITEM(Object, "z", "z", "base height z", U::Length, 0, kMaxHeight, true, z),
+  };
+  switch (kind) {
+    case ObjectKind::Ramp:
+      l.push_back(
+          INK_ITEM(Object, "size.y", "width", "width", U::Length, 0, kMaxSize, false, size.y));
+      l.push_back(INK_ITEM(Object, "size.z", "height", "deck height", U::Length, 0, kMaxHeight,
+                           false, size.z));
+      // The total length (size.x) follows the deck and the slopes.
+      l.push_back({"deck_length", "deck_length", "deck length", U::Length, 0, kMaxSize, false,
+                   [](const Object& o) { return o.deck_length; },
+                   [](Object& o, double v) {
+                     o.deck_length = v;
+                     o.size.x = v + 2 * o.slope_length;
+                   }});
+      l.push_back({"slope_length", "slope_length", "slope length", U::Length, 0, kMaxSize, false,
+                   [](const Object& o) { return o.slope_length; },
+                   [](Object& o, double v) {
+                     o.slope_length = v;
+                     o.size.x = o.deck_length + 2 * v;
+                   }});
+      break;
+    case ObjectKind::Prism:
+      l.push_back(INK_ITEM(Object, "size.x", "size[0]", "ridge length", U::Length, 0, kMaxSize,
+                           false, size.x));
+      l.push_back(INK_ITEM(Object, "size.y", "size[1]", "base width", U::Length, 0, kMaxSize, false,
+                           size.y));
+      l.push_back(
+          INK_ITEM(Object, "size.z", "size[2]", "height", U::Length, 0, kMaxHeight, false, size.z));
+      break;
+    default:
+      l.push_back(
+          INK_ITEM(Object, "size.x", "size[0]", "size x", U::Length, 0, kMaxSize, false, size.x));
+      l.push_back(
+          INK_ITEM(Object, "size.y", "size[1]", "size y", U::Length, 0, kMaxSize, false, size.y));
+      l.push_back(
+          INK_ITEM(Object, "size.z", "size[2]", "height", U::Length, 0, kMaxHeight, false, size.z));
+  }
+  return l;
+}
+
+}  // namespace
+
+const std::vector<ItemParameter<Object>>& object_parameters(ObjectKind kind) {
+  static const std::vector<ItemParameter<Object>> cuboid = object_list(ObjectKind::Cuboid),
+                                                  prism = object_list(ObjectKind::Prism),
+                                                  ramp = object_list(ObjectKind::Ramp);
+  return kind == ObjectKind::Ramp ? ramp : kind == ObjectKind::Prism ? prism : cuboid;
+}
+
+const std::vector<ItemParameter<ForbiddenZone>>& rect_zone_parameters() {
+  static const std::vector<ItemParameter<ForbiddenZone>> l = {
+      INK_ITEM(ForbiddenZone, "x", "center[0]", "x", U::Length, 0, kMaxSize, true, center.x),
+      INK_ITEM(ForbiddenZone, "y", "center[1]", "y", U::Length, 0, kMaxSize, true, center.y),
+      INK_ITEM(ForbiddenZone, "yaw", "yaw", "yaw", U::Angle, -kTurn, kTurn, true, center.yaw),
+      INK_ITEM(ForbiddenZone, "size.x", "size[0]", "size x", U::Length, 0, kMaxSize, false, size.x),
+      INK_ITEM(ForbiddenZone, "size.y", "size[1]", "size y", U::Length, 0, kMaxSize, false, size.y),
+  };
+  return l;
+}
+
+const std::vector<ItemParameter<Electrode>>& electrode_parameters() {
+  static const std::vector<ItemParameter<Electrode>> l = {
+      INK_ITEM(Electrode, "x", "center[0]", "x", U::Length, 0, kMaxSize, true, center.x),
+      INK_ITEM(Electrode, "y", "center[1]", "y", U::Length, 0, kMaxSize, true, center.y),
+      INK_ITEM(Electrode, "yaw", "yaw", "yaw", U::Angle, -kTurn, kTurn, true, yaw),
+      INK_ITEM(Electrode, "length", "length", "length", U::Length, 0, kMaxSize, false, length),
+      INK_ITEM(Electrode, "width", "width", "width", U::Length, 0, kMaxBarWidth, false, width),
+      INK_ITEM(Electrode, "thickness", "thickness", "thickness", U::Length, 0, kMaxThin, true,
+               thickness),
+  };
+  return l;
+}
+
+const std::vector<ItemParameter<WasteZone>>& waste_parameters() {
+  static const std::vector<ItemParameter<WasteZone>> l = {
+      INK_ITEM(WasteZone, "min.x", "min[0]", "min x", U::Length, 0, kMaxSize, true, min.x),
+      INK_ITEM(WasteZone, "min.y", "min[1]", "min y", U::Length, 0, kMaxSize, true, min.y),
+      INK_ITEM(WasteZone, "max.x", "max[0]", "max x", U::Length, 0, kMaxSize, true, max.x),
+      INK_ITEM(WasteZone, "max.y", "max[1]", "max y", U::Length, 0, kMaxSize, true, max.y),
+  };
+  return l;
+}
+
+const std::vector<ItemParameter<InkStroke>>& stroke_parameters() {
+  static const std::vector<ItemParameter<InkStroke>> l = {
+      INK_ITEM(InkStroke, "width", "width", "ink width", U::Length, 0, kMaxThin, false, width),
+  };
+  return l;
+}
+
+#undef INK_ITEM
 
 }  // namespace ink

@@ -36,6 +36,15 @@ struct Checker {
     if (!why.empty()) error(f, why);
   }
   static std::string fmt(double v) { return format_number(v); }
+  /// Every declared number of `item` within its range (scene_parameters.h).
+  template <class Item>
+  void ranges(const Item& item, const std::vector<ItemParameter<Item>>& params,
+              const std::string& prefix) {
+    for (const ItemParameter<Item>& q : params) {
+      const std::string why = q.range_problem(q.get(item));
+      if (!why.empty()) error(prefix + "." + q.path, why);
+    }
+  }
 };
 
 bool inside(const Workspace& ws, Vec2 p, double tol = 1e-9) {
@@ -91,12 +100,10 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
   for (std::size_t i = 0; i < bars.size(); ++i) {
     const std::string p = "electrodes.bars[" + std::to_string(i) + "]";
     const Electrode& e = bars[i];
-    c.positive(e.length, p + ".length");
-    c.positive(e.width, p + ".width");
+    c.ranges(e, electrode_parameters(), p);
     if (e.length > 0 && e.width > 0 &&
         (e.length < 2 * ws.resolution || e.width < 2 * ws.resolution))
       c.error(p, "bar smaller than 2 pixels of workspace.resolution");
-    c.range(e.thickness, 0, 0.05, p + ".thickness", true);
     int& slot = seen[e.side == Side::Robot ? 0 : 1][e.polarity == Polarity::Positive ? 0 : 1];
     if (slot >= 0)
       c.error(p, std::string("second ") + (e.side == Side::Robot ? "robot" : "power") +
@@ -134,11 +141,8 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
       c.error(p + ".id", "must not be empty");
     else if (!ids.insert(o.id).second)
       c.error(p + ".id", "duplicate id \"" + o.id + "\"");
+    c.ranges(o, object_parameters(o.kind), p);
     if (o.kind == ObjectKind::Ramp) {
-      c.positive(o.size.y, p + ".width");
-      c.range(o.size.z, 0, 1, p + ".height");
-      c.positive(o.deck_length, p + ".deck_length");
-      c.positive(o.slope_length, p + ".slope_length");
       if (o.size.z > 0 && o.slope_length > 0) {
         double g = o.size.z / o.slope_length;
         if (g > s.planner.max_slope)
@@ -150,12 +154,7 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
                                     Checker::fmt(s.planner.insulation_height) +
                                     ": it cannot bridge ink or a forbidden zone");
       }
-    } else {
-      for (int k = 0; k < 3; ++k)
-        c.range((&o.size.x)[k], 0, 10, p + ".size[" + std::to_string(k) + "]");
-      c.range(o.size.z, 0, 1, p + ".size[2]");
     }
-    c.range(o.z, 0, 1, p + ".z", true);
     bool ok_size = o.size.x > 0 && o.size.y > 0;
     if (ok_size)
       for (Vec2 q : object_corners(o))
@@ -169,8 +168,7 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
     const ForbiddenZone& z = s.zones[i];
     const std::string p = "forbidden_zones[" + std::to_string(i) + "]";
     if (z.shape == ZoneShape::Rect) {
-      c.positive(z.size.x, p + ".size[0]");
-      c.positive(z.size.y, p + ".size[1]");
+      c.ranges(z, rect_zone_parameters(), p);
     } else if (z.points.size() < 3) {
       c.error(p + ".points", "a polygon needs at least 3 points");
       continue;
@@ -182,6 +180,7 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
       }
   }
   if (s.waste) {
+    c.ranges(*s.waste, waste_parameters(), "waste_zone");
     if (!(s.waste->min.x < s.waste->max.x && s.waste->min.y < s.waste->max.y))
       c.error("waste_zone", "min must be below max in x and y");
     if (!inside(ws, s.waste->min) || !inside(ws, s.waste->max))
@@ -190,7 +189,7 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
   for (std::size_t i = 0; i < s.strokes.size(); ++i) {
     const InkStroke& k = s.strokes[i];
     const std::string p = "ink_strokes[" + std::to_string(i) + "]";
-    c.range(k.width, 0, 0.05, p + ".width");
+    c.ranges(k, stroke_parameters(), p);
     if (k.points.size() < 2) c.error(p + ".points", "a stroke needs at least 2 points");
     for (std::size_t j = 0; j < k.points.size(); ++j)
       if (!inside(ws, {k.points[j].x, k.points[j].y}) || k.points[j].z < -1e-6) {

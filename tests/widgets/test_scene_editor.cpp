@@ -291,6 +291,41 @@ TEST(SceneEditor, SceneWideFieldsHaveCoresLabelsUnitsAndRanges) {
   EXPECT_TRUE(nf.parse("4", &v, &why));
 }
 
+TEST(SceneEditor, ItemFieldsHaveCoresLabelsUnitsAndRanges) {
+  // Each item's fields come from core's declaration of its kind (scene_parameters.h): label,
+  // unit and range as validation checks them (mm and degrees here), read through core's getter.
+  ink::Scene s = ink::load_scene(test::scene_file("real-world-all-in-one.json"));
+  ink::InkStroke stroke;
+  stroke.points = {{0.3, 0.5, 0}, {0.4, 0.5, 0}};
+  s.strokes = {stroke};
+  ASSERT_TRUE(s.waste.has_value());
+  int compared = 0;
+  auto same = [&](const ItemRef& ref, const auto& params, const auto& item) {
+    const std::vector<PropertyField> f = fields_of(s, &ref);
+    for (const auto& p : params) {
+      auto it = std::find_if(f.begin(), f.end(),
+                             [&](const PropertyField& x) { return x.key == QString(p.key); });
+      ASSERT_NE(it, f.end()) << p.key;
+      const double k = p.unit == ink::ParameterUnit::Length  ? 1000
+                       : p.unit == ink::ParameterUnit::Angle ? 180 / M_PI
+                                                             : 1;
+      EXPECT_EQ(it->label, QString(p.label)) << p.key;
+      EXPECT_DOUBLE_EQ(it->min, p.min * k) << p.key;
+      EXPECT_DOUBLE_EQ(it->max, p.max * k) << p.key;
+      EXPECT_EQ(it->minExclusive, !p.min_inclusive) << p.key;
+      EXPECT_DOUBLE_EQ(it->get(s, ref), p.get(item)) << p.key;
+      ++compared;
+    }
+  };
+  for (int i = 0; i < int(s.objects.size()); ++i)
+    same({ItemKind::Object, i}, ink::object_parameters(s.objects[i].kind), s.objects[i]);
+  same({ItemKind::Zone, 0}, ink::rect_zone_parameters(), s.zones[0]);
+  same({ItemKind::Electrode, 1}, ink::electrode_parameters(), s.electrodes.bars[1]);
+  same({ItemKind::Waste, 0}, ink::waste_parameters(), *s.waste);
+  same({ItemKind::Stroke, 0}, ink::stroke_parameters(), s.strokes[0]);
+  EXPECT_EQ(compared, 7 + 7 + 8 + 5 + 6 + 4 + 1);
+}
+
 TEST(SceneEditor, PropertiesOfSeveralItemsEditTheirCommonFieldsAsOneCommand) {
   SceneDocument doc;
   doc.reset(ink::load_scene(test::scene_file("real-world-all-in-one.json")), QString());
@@ -436,16 +471,17 @@ TEST(SceneEditor, ATypedValueIsStoredAsTypedOrNotAtAll) {
   // "-5" in size x: the minus is kept, the entry refused with its reason, nothing stored.
   type(size_x, "-5");
   EXPECT_EQ(size_x->text(), "-5");
-  EXPECT_TRUE(size_x->problem().contains("below the minimum 1.00 mm"))
+  EXPECT_TRUE(size_x->problem().contains("-5 mm must be above 0.00 mm"))
       << size_x->problem().toStdString();
-  EXPECT_TRUE(props.problemText().contains("size x: -5 mm is below the minimum"))
+  EXPECT_TRUE(props.problemText().contains("size x: -5 mm must be above 0.00 mm"))
       << props.problemText().toStdString();
   EXPECT_DOUBLE_EQ(doc.scene().objects[cuboid].size.x, before.objects[cuboid].size.x);
   EXPECT_EQ(doc.undoStack()->count(), commands);
   // "-5000" in x is not turned into -50 or -100: refused as typed.
   type(x, "-5000");
   EXPECT_EQ(x->text(), "-5000");
-  EXPECT_TRUE(x->problem().contains("-5000 mm is below the minimum -100.00 mm"));
+  EXPECT_TRUE(x->problem().contains("-5000 mm is below the minimum 0.00 mm"))
+      << x->problem().toStdString();
   EXPECT_DOUBLE_EQ(doc.scene().objects[cuboid].pose.x, before.objects[cuboid].pose.x);
   // Not a number.
   type(x, "12,5");

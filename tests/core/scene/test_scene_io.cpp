@@ -86,6 +86,73 @@ TEST(SceneParameters, ValidationChecksEachDeclaredRange) {
   }
 }
 
+TEST(SceneParameters, ValidationChecksEachItemsDeclaredRange) {
+  // Every declared number of every item kind: the valid scene has no finding on it, a value
+  // beyond either end is an error at the item's path + the parameter's path with the declared
+  // reason (the footprint check may add its own finding: it is another one).
+  Scene base = make_empty_scene(false);
+  Object cuboid;
+  cuboid.id = "cuboid";
+  cuboid.pose = {0.30, 0.30, 0.2};
+  Object prism = cuboid;
+  prism.id = "prism";
+  prism.kind = ObjectKind::Prism;
+  prism.pose = {0.45, 0.30, 0};
+  base.objects = {cuboid, prism, make_ramp("ramp", {0.55, 0.45, 0}, 0.06, 0.012, 0.05, 0.045)};
+  ForbiddenZone zone;
+  zone.id = "zone";
+  zone.center = {0.40, 0.15, 0.1};
+  zone.size = {0.05, 0.04};
+  base.zones = {zone};
+  base.waste = WasteZone{{0.05, 0.45}, {0.15, 0.55}};
+  InkStroke stroke;
+  stroke.points = {{0.3, 0.5, 0}, {0.4, 0.5, 0}};
+  base.strokes = {stroke};
+  auto findings = [](const Scene& s, const std::string& field, const std::string& reason) {
+    int n = 0;
+    for (const SceneIssue& i : validate_scene(s))
+      n += i.severity == SceneIssue::Severity::Error && i.field == field && i.reason == reason;
+    return n;
+  };
+  auto any_on = [](const Scene& s, const std::string& field) {
+    for (const SceneIssue& i : validate_scene(s))
+      if (i.field == field) return true;
+    return false;
+  };
+  int checked = 0;
+  // For parameter q of the item `at(scene)` found at `prefix`.
+  auto check = [&](const auto& params, auto at, const std::string& prefix) {
+    for (const auto& q : params) {
+      const std::string field = prefix + "." + q.path;
+      EXPECT_FALSE(any_on(base, field)) << field;
+      for (double v : {q.max * 1.5 + 1, q.min - 1}) {
+        Scene s = base;
+        q.set(at(s), v);
+        EXPECT_EQ(q.get(at(s)), v) << field;
+        EXPECT_EQ(findings(s, field, q.range_problem(v)), 1) << field << " = " << v;
+      }
+      EXPECT_EQ(q.range_problem(q.min).empty(), q.min_inclusive) << field;
+      ++checked;
+    }
+  };
+  for (int k = 0; k < 3; ++k)
+    check(object_parameters(base.objects[k].kind),
+          [k](Scene& s) -> Object& { return s.objects[k]; }, "objects[" + std::to_string(k) + "]");
+  check(rect_zone_parameters(), [](Scene& s) -> ForbiddenZone& { return s.zones[0]; },
+        "forbidden_zones[0]");
+  check(electrode_parameters(), [](Scene& s) -> Electrode& { return s.electrodes.bars[2]; },
+        "electrodes.bars[2]");
+  check(waste_parameters(), [](Scene& s) -> WasteZone& { return *s.waste; }, "waste_zone");
+  check(stroke_parameters(), [](Scene& s) -> InkStroke& { return s.strokes[0]; },
+        "ink_strokes[0]");
+  EXPECT_EQ(checked, 7 + 7 + 8 + 5 + 6 + 4 + 1);
+  // A ramp's total length follows its deck and slopes.
+  Scene s = base;
+  for (const auto& q : object_parameters(ObjectKind::Ramp))
+    if (std::string(q.key) == "slope_length") q.set(s.objects[2], 0.03);
+  EXPECT_DOUBLE_EQ(s.objects[2].size.x, 0.05 + 2 * 0.03);
+}
+
 TEST(SceneIo, MinimalSceneGetsDefaults) {
   const Scene s = parse_scene(minimal(), "t.json");
   EXPECT_DOUBLE_EQ(s.workspace.size_x, 0.80);
