@@ -269,7 +269,16 @@ void MainWindow::restoreLayout() {
     auto* props = findChild<QDockWidget*>("PropertiesDock");
     auto* val = findChild<QDockWidget*>("ValidationDock");
     if (props && val) {
-      resizeDocks({props, val}, {420, 220}, Qt::Vertical);
+      // On a short screen three stacked docks leave the Properties a few lines: there it
+      // shares a tab group with the Plan and Hardware docks (raised), Validation below it.
+      auto* planDock = findChild<QDockWidget*>("PlanDock");
+      if (height() < 900 && planDock) {
+        tabifyDockWidget(planDock, props);
+        props->raise();
+        resizeDocks({props, val}, {height() - 260, 140}, Qt::Vertical);
+      } else {
+        resizeDocks({props, val}, {420, 220}, Qt::Vertical);
+      }
       resizeDocks({props}, {340}, Qt::Horizontal);
     }
   }

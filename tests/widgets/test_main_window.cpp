@@ -360,6 +360,27 @@ TEST(MainWindow, NeverFreezesInAResizeLoopAtSmallWindowSizes) {
   watchdog.join();
 }
 
+TEST(MainWindow, OnAShortScreenThePropertiesShareATabWithThePlanAndShowEveryField) {
+  // First start (no saved layout) in a window under 900 px high: three docks stacked on the
+  // right left the Properties two lines; there it is a tab beside Plan and Hardware, raised.
+  clearRecovery();
+  QSettings().remove("window");
+  QSettings().setValue("window/frame", QRect(0, 0, 1000, 680));  // a frame, no dock layout
+  MainWindow w;
+  w.show();
+  w.restoreLayout();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  ASSERT_LT(w.height(), 900);
+  auto* props = w.findChild<QDockWidget*>("PropertiesDock");
+  auto* plan = w.findChild<QDockWidget*>("PlanDock");
+  ASSERT_TRUE(props && plan);
+  EXPECT_TRUE(w.tabifiedDockWidgets(props).contains(plan));
+  QTest::qWait(50);
+  EXPECT_FALSE(props->visibleRegion().isEmpty());
+  EXPECT_GT(props->height(), 300);
+  QSettings().remove("window");
+}
+
 TEST(MainWindow, ReopensWhereItWasAndNeverLargerThanTheScreen) {
   clearRecovery();
   QSettings().remove("window");
