@@ -140,11 +140,12 @@ void ValidationPanel::refresh() {
             .arg(loadFile_.toHtmlEscaped())
             .arg(loadIssues_.size());
   h += errors == 0
-           ? QString("Scene valid%1").arg(warnings ? QString(" (%1 warnings)").arg(warnings) : "")
+           ? QString("Scene valid%1").arg(warnings ? QString(" (%1 %2)").arg(warnings).arg(warnings == 1 ? "warning" : "warnings") : "")
            : QString(
-                 "<b style='color:#c00'>%1 errors</b>: the scene is not planned until they are "
-                 "fixed")
-                 .arg(errors);
+                 "<b style='color:#c00'>%1 %2</b>: the scene is not planned until %3 fixed")
+                 .arg(errors)
+                 .arg(errors == 1 ? "error" : "errors")
+                 .arg(errors == 1 ? "it is" : "they are");
   header_->setText(h);
   emit errorCountChanged(errors);
 }

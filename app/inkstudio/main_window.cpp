@@ -585,6 +585,12 @@ void MainWindow::autosave() {
   }
 }
 
+void MainWindow::closeKeepingRecovery() {
+  autosave();
+  keepRecovery_ = true;
+  if (!close()) keepRecovery_ = false;  // (a running training's question said no)
+}
+
 void MainWindow::offerRecovery() {
   const QString rp = recoveryPath();
   if (!QFile::exists(rp)) return;
@@ -617,7 +623,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     e->ignore();
     return;
   }
-  if (!maybeSave()) {
+  if (!keepRecovery_ && !maybeSave()) {
     e->ignore();
     return;
   }
@@ -625,7 +631,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
   s.setValue("window/maximized", isMaximized());
   if (!isMaximized()) s.setValue("window/frame", QRect(frameGeometry().topLeft(), size()));
   s.setValue("window/state", saveState());
-  QFile::remove(recoveryPath());
+  if (!keepRecovery_ || !doc_->isModified()) QFile::remove(recoveryPath());
   e->accept();
 }
 

@@ -90,6 +90,9 @@ class MainWindow : public QMainWindow {
   static QString recoveryPath();
   /// Writes the recovery file now when the document is modified (what the 30 s timer does).
   void autosave();
+  /// Closes without asking (`--quit-after`, scripted runs): unsaved edits stay in the recovery
+  /// file, offered at the next start, instead of a Save question nobody answers.
+  void closeKeepingRecovery();
 
  protected:
   void closeEvent(QCloseEvent* e) override;
@@ -140,6 +143,7 @@ class MainWindow : public QMainWindow {
   QMenu* recentMenu_ = nullptr;
   QAction* device_[5] = {};
   QTimer autosave_;
+  bool keepRecovery_ = false;  ///< closeKeepingRecovery(): no Save question, recovery kept
 };
 
 }  // namespace inkstudio

@@ -556,6 +556,38 @@ TEST(MainWindow, UnsavedChangesPromptCancelKeepsTheWindowDiscardCloses) {
   EXPECT_TRUE(w.close());
 }
 
+TEST(MainWindow, AScriptedCloseAsksNothingAndKeepsTheEditsForRecovery) {
+  // --quit-after closes with closeKeepingRecovery(): no Save question (nobody answers it in a
+  // scripted run), the unsaved edit in the recovery file, offered back at the next start.
+  clearRecovery();
+  const QString original = QString::fromStdString(test::scene_file("remove-obstacle.json"));
+  std::string edited;
+  {
+    MainWindow w;
+    ASSERT_TRUE(w.openFile(original, false));
+    w.show();
+    w.sceneEditor()->addObject(ink::ObjectKind::Cuboid);
+    edited = w.document()->text();
+    w.closeKeepingRecovery();  // a Save question here would block the test: none comes
+    EXPECT_FALSE(w.isVisible());
+  }
+  ASSERT_TRUE(QFile::exists(MainWindow::recoveryPath()));
+  MainWindow next;
+  answer_next_box(QMessageBox::Yes);
+  next.offerRecovery();
+  EXPECT_EQ(next.document()->text(), edited);
+  // Unmodified, it leaves nothing behind.
+  clearRecovery();
+  {
+    MainWindow w;
+    ASSERT_TRUE(w.openFile(original, false));
+    w.show();
+    w.closeKeepingRecovery();
+    EXPECT_FALSE(w.isVisible());
+  }
+  EXPECT_FALSE(QFile::exists(MainWindow::recoveryPath()));
+}
+
 TEST(MainWindow, AutosaveIsOfferedBackAfterACrash) {
   clearRecovery();
   const QString original = QString::fromStdString(test::scene_file("remove-obstacle.json"));
