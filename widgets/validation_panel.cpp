@@ -140,9 +140,12 @@ void ValidationPanel::refresh() {
             .arg(loadFile_.toHtmlEscaped())
             .arg(loadIssues_.size());
   h += errors == 0
-           ? QString("Scene valid%1").arg(warnings ? QString(" (%1 %2)").arg(warnings).arg(warnings == 1 ? "warning" : "warnings") : "")
-           : QString(
-                 "<b style='color:#c00'>%1 %2</b>: the scene is not planned until %3 fixed")
+           ? QString("Scene valid%1")
+                 .arg(warnings ? QString(" (%1 %2)")
+                                     .arg(warnings)
+                                     .arg(warnings == 1 ? "warning" : "warnings")
+                               : "")
+           : QString("<b style='color:#c00'>%1 %2</b>: the scene is not planned until %3 fixed")
                  .arg(errors)
                  .arg(errors == 1 ? "error" : "errors")
                  .arg(errors == 1 ? "it is" : "they are");

@@ -63,10 +63,11 @@ int main(int argc, char** argv) {
   QCommandLineOption simulate("simulate", "run the oracle in the simulation tab at start");
   QCommandLineOption policy("policy", "load this checkpoint into the Policy tab", "checkpoint");
   QCommandLineOption select("select", "select the object with this id", "id");
-  QCommandLineOption quitAfter("quit-after",
-                               "close the window after this many milliseconds (smoke tests; unsaved "
-                               "edits go to the recovery file, offered at the next start)",
-                               "ms");
+  QCommandLineOption quitAfter(
+      "quit-after",
+      "close the window after this many milliseconds (smoke tests; unsaved "
+      "edits go to the recovery file, offered at the next start)",
+      "ms");
   cli.addOptions({tab, afterOracle, heightmap, simulate, policy, select, quitAfter});
   cli.process(app);
 
@@ -103,7 +104,8 @@ int main(int argc, char** argv) {
   if (cli.isSet(simulate))
     QTimer::singleShot(0, w.simulationSession(), &ink::widgets::SimulationSession::runAll);
   if (cli.isSet(quitAfter)) {
-    QTimer::singleShot(cli.value(quitAfter).toInt(), &w, &inkstudio::MainWindow::closeKeepingRecovery);
+    QTimer::singleShot(cli.value(quitAfter).toInt(), &w,
+                       &inkstudio::MainWindow::closeKeepingRecovery);
   } else {
     QTimer::singleShot(0, &w, &inkstudio::MainWindow::offerRecovery);
   }
