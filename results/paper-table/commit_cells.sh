@@ -5,8 +5,12 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 cd "$here"
 # Each existing path on its own: one missing pattern (no finished run yet) must not stop the rest.
-for f in cells/*.json runs/*/loss.csv table.md table.csv run.log; do
+for f in cells/*.json table.md table.csv run.log; do
   [ -e "$f" ] && git add "$f"
+done
+# A run's loss log once its cell is finished (a run still training is not committed half-way).
+for f in runs/*/loss.csv; do
+  [ -e "$f" ] && [ -e "cells/$(basename "$(dirname "$f")").json" ] && git add "$f"
 done
 new="$(git diff --cached --name-only -- cells | xargs -r -n1 basename | sed 's/\.json$//' | tr '\n' ' ')"
 [ -n "$new" ] || { echo "no new cells"; exit 0; }
