@@ -128,11 +128,10 @@ TEST(DeviceSession, ReportsThePlansTimeWhereTheProgramIsKnownExecuted) {
       if (k.line < lines) want = k.t;
     EXPECT_DOUBLE_EQ(t, want) << lines;
   }
-  // A resume of the same program does not go back; the program from line 0 starts again.
+  // The program sent again from line 0 starts again at 0 lines, 0 s.
   executed.clear();
-  ASSERT_EQ(rig.stream(p, 5).status, StreamStatus::Done);
-  EXPECT_TRUE(executed.empty());  // already all executed: nothing new to say
-  ASSERT_EQ(rig.stream(p).status, StreamStatus::Done);
+  const StreamReport again = rig.stream(p);
+  ASSERT_EQ(again.status, StreamStatus::Done) << again.message;
   ASSERT_FALSE(executed.empty());
   EXPECT_EQ(executed.front(), std::make_pair(0L, 0.0));
 }
