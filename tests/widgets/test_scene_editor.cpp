@@ -406,6 +406,18 @@ TEST(SceneEditor, ValidationNamesItemsByIdAndShowsTheUnitsTheAppShows) {
   EXPECT_EQ(
       ValidationPanel::describe(s, f + ".pose", "object footprint extends outside the workspace"),
       "prism \"prism\" (" + f + ").pose: object footprint extends outside the workspace");
+  // The units come from core's declaration of each item's numbers (a ramp's deck length, a
+  // zone's yaw), by name for the undeclared ones (the workspace's resolution).
+  const int ramp = s.find_object("ramp");
+  ASSERT_GE(ramp, 0);
+  const QString g = QString("objects[%1]").arg(ramp);
+  EXPECT_EQ(ValidationPanel::describe(s, g + ".deck_length", "must be > 0 (got -0.01)"),
+            "ramp \"ramp\" (" + g + ").deck_length: must be > 0 mm (got -10 mm)");
+  EXPECT_TRUE(
+      ValidationPanel::describe(s, "forbidden_zones[0].yaw", "must be at most 6.28319 (got 90)")
+          .endsWith("yaw: must be at most 360 deg (got 5156.62 deg)"));
+  EXPECT_EQ(ValidationPanel::describe(s, "workspace.resolution", "must be > 0 (got -0.001)"),
+            "workspace.resolution: must be > 0 mm (got -1 mm)");
 }
 
 TEST(SceneEditor, AnInfeasibleCircuitIsMarkedWhereItIsCut) {
