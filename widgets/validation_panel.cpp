@@ -5,7 +5,6 @@
 #include <QRegularExpression>
 #include <QVBoxLayout>
 #include <cmath>
-#include <optional>
 
 #include "core/scene/scene_parameters.h"
 #include "widgets/scene_edit.h"
@@ -14,50 +13,13 @@ namespace ink::widgets {
 
 namespace {
 
-QString unit_name(ink::ParameterUnit u) {
-  return u == ink::ParameterUnit::Length ? "mm" : u == ink::ParameterUnit::Angle ? "deg" : "";
-}
-
-/// The unit core declares for `rest`, the path inside an item (scene_parameters.h).
-template <class Item>
-std::optional<QString> declared(const std::vector<ink::ItemParameter<Item>>& params,
-                                const std::string& rest) {
-  for (const ink::ItemParameter<Item>& p : params)
-    if (rest == p.path) return unit_name(p.unit);
-  return std::nullopt;
-}
-
 /// How a field's numbers are shown in the app: "mm" for lengths (stored in m), "deg" for angles
 /// (stored in rad), "" for the rest. Core's declaration first (the scene's and its items'
 /// numbers), then by name for the others (workspace, robot, oracle, points).
 QString unit_of(const ink::Scene& scene, const QString& field) {
-  const std::string f = field.toStdString();
-  for (const ink::SceneParameter& p : ink::scene_parameters())
-    if (f == p.key) return unit_name(p.unit);
-  ItemRef r;
-  if (item_for_field(f, &r) && item_exists(scene, r)) {
-    const std::string prefix = field_of_item(r);
-    const std::string rest = f.size() > prefix.size() + 1 ? f.substr(prefix.size() + 1) : "";
-    std::optional<QString> u;
-    switch (r.kind) {
-      case ItemKind::Object:
-        u = declared(ink::object_parameters(scene.objects[r.index].kind), rest);
-        break;
-      case ItemKind::Zone:
-        u = declared(ink::rect_zone_parameters(), rest);
-        break;
-      case ItemKind::Electrode:
-        u = declared(ink::electrode_parameters(), rest);
-        break;
-      case ItemKind::Waste:
-        u = declared(ink::waste_parameters(), rest);
-        break;
-      case ItemKind::Stroke:
-        u = declared(ink::stroke_parameters(), rest);
-        break;
-    }
-    if (u) return *u;
-  }
+  ink::ParameterUnit u;
+  if (ink::declared_unit(scene, field.toStdString(), &u))
+    return u == ink::ParameterUnit::Length ? "mm" : u == ink::ParameterUnit::Angle ? "deg" : "";
   QString key = field.section('.', -1);
   key = key.left(key.indexOf('['));  // "points[2]" -> "points"
   static const QStringList lengths = {"x",    "y",     "z",           "size",      "points",

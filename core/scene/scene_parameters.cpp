@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 namespace ink {
 
@@ -166,5 +167,51 @@ const std::vector<ItemParameter<InkStroke>>& stroke_parameters() {
 }
 
 #undef INK_ITEM
+
+namespace {
+
+template <class Item>
+bool unit_in(const std::vector<ItemParameter<Item>>& params, const std::string& rest,
+             ParameterUnit* unit) {
+  for (const ItemParameter<Item>& p : params)
+    if (rest == p.path) return *unit = p.unit, true;
+  return false;
+}
+
+/// When `field` is "<list>[i].<rest>" with i < n: i and rest.
+bool indexed(const std::string& field, const std::string& list, std::size_t n, std::size_t* i,
+             std::string* rest) {
+  if (field.compare(0, list.size() + 1, list + "[") != 0) return false;
+  const std::size_t close = field.find("].", list.size() + 1);
+  if (close == std::string::npos) return false;
+  try {
+    *i = std::stoul(field.substr(list.size() + 1, close - list.size() - 1));
+  } catch (const std::exception&) {
+    return false;
+  }
+  *rest = field.substr(close + 2);
+  return *i < n;
+}
+
+}  // namespace
+
+bool declared_unit(const Scene& scene, const std::string& field, ParameterUnit* unit) {
+  for (const SceneParameter& p : scene_parameters())
+    if (field == p.key) return *unit = p.unit, true;
+  std::size_t i = 0;
+  std::string rest;
+  if (indexed(field, "objects", scene.objects.size(), &i, &rest))
+    return unit_in(object_parameters(scene.objects[i].kind), rest, unit);
+  if (indexed(field, "forbidden_zones", scene.zones.size(), &i, &rest))
+    return scene.zones[i].shape == ZoneShape::Rect && unit_in(rect_zone_parameters(), rest, unit);
+  if (indexed(field, "electrodes.bars", scene.electrodes.bars.size(), &i, &rest))
+    return unit_in(electrode_parameters(), rest, unit);
+  if (indexed(field, "ink_strokes", scene.strokes.size(), &i, &rest))
+    return unit_in(stroke_parameters(), rest, unit);
+  const std::string waste = "waste_zone.";
+  if (scene.waste && field.compare(0, waste.size(), waste) == 0)
+    return unit_in(waste_parameters(), field.substr(waste.size()), unit);
+  return false;
+}
 
 }  // namespace ink

@@ -74,4 +74,9 @@ const std::vector<ItemParameter<WasteZone>>& waste_parameters();
 /// A drawn stroke's width.
 const std::vector<ItemParameter<InkStroke>>& stroke_parameters();
 
+/// The declared unit of a number at `field`, a path as validation names it ("reward.mu",
+/// "objects[3].size[2]", "electrodes.bars[1].yaw", "waste_zone.min[0]"); false when no
+/// declaration covers it (the workspace, the robot, the oracle, points).
+bool declared_unit(const Scene& scene, const std::string& field, ParameterUnit* unit);
+
 }  // namespace ink

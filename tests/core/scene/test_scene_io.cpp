@@ -125,6 +125,9 @@ TEST(SceneParameters, ValidationChecksEachItemsDeclaredRange) {
     for (const auto& q : params) {
       const std::string field = prefix + "." + q.path;
       EXPECT_FALSE(any_on(base, field)) << field;
+      ParameterUnit unit = ParameterUnit::Plain;  // the unit the app shows findings in
+      EXPECT_TRUE(declared_unit(base, field, &unit)) << field;
+      EXPECT_EQ(unit, q.unit) << field;
       for (double v : {q.max * 1.5 + 1, q.min - 1}) {
         Scene s = base;
         q.set(at(s), v);
@@ -146,6 +149,12 @@ TEST(SceneParameters, ValidationChecksEachItemsDeclaredRange) {
   check(stroke_parameters(), [](Scene& s) -> InkStroke& { return s.strokes[0]; },
         "ink_strokes[0]");
   EXPECT_EQ(checked, 7 + 7 + 8 + 5 + 6 + 4 + 1);
+  ParameterUnit unit;
+  EXPECT_TRUE(declared_unit(base, "ink.width", &unit));
+  EXPECT_EQ(unit, ParameterUnit::Length);
+  for (const char* undeclared : {"workspace.resolution", "objects[9].z", "objects[0].pose",
+                                 "ink_strokes[0].points[1]", "objects[x].z", "robot.yaw"})
+    EXPECT_FALSE(declared_unit(base, undeclared, &unit)) << undeclared;
   // A ramp's total length follows its deck and slopes.
   Scene s = base;
   for (const auto& q : object_parameters(ObjectKind::Ramp))
