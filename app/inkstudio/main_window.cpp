@@ -236,10 +236,22 @@ void MainWindow::addLearningPanels() {
   });
   learn->addSeparator();
   learn->addAction("&Training dock", QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_T), this,
-                   [this] {
-                     training_->show();
-                     training_->raise();
-                   });
+                   &MainWindow::showTrainingDock);
+}
+
+void MainWindow::showTrainingDock() {
+  // Docked beside the log it opened a few lines high on a short screen (1024 x 700): there it
+  // opens as its own window over this one, most of the screen, to dock back when wanted.
+  if (height() < 900 && !training_->isFloating() && screen()) {
+    training_->setFloating(true);
+    const QRect avail = screen()->availableGeometry();
+    const QSize size(std::min(1000, avail.width() * 9 / 10),
+                     std::min(700, avail.height() * 9 / 10));
+    training_->setGeometry(
+        QRect(avail.center() - QPoint(size.width() / 2, size.height() / 2), size));
+  }
+  training_->show();
+  training_->raise();
 }
 
 QAction* MainWindow::deviceAction(DeviceAction a) const {

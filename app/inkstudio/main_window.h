@@ -90,6 +90,9 @@ class MainWindow : public QMainWindow {
   static QString recoveryPath();
   /// Writes the recovery file now when the document is modified (what the 30 s timer does).
   void autosave();
+  /// Learn > Training dock: shows and raises it (in a window under 900 px high: docked there it
+  /// had no room for its form and chart).
+  void showTrainingDock();
   /// Closes without asking (`--quit-after`, scripted runs): unsaved edits stay in the recovery
   /// file, offered at the next start, instead of a Save question nobody answers.
   void closeKeepingRecovery();

@@ -381,6 +381,24 @@ TEST(MainWindow, OnAShortScreenThePropertiesShareATabWithThePlanAndShowEveryFiel
   QSettings().remove("window");
 }
 
+TEST(MainWindow, TheTrainingDockOpensWithRoomForItsFormAndChart) {
+  clearRecovery();
+  QSettings().remove("window");
+  QSettings().setValue("window/frame", QRect(0, 0, 1000, 680));
+  MainWindow w;
+  w.show();
+  w.restoreLayout();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  w.showTrainingDock();
+  QTest::qWait(100);
+  EXPECT_TRUE(w.trainingDock()->isVisible());
+  EXPECT_GE(w.trainingDock()->height(), 300)
+      << "opened " << w.trainingDock()->height() << " px high";
+  const QRect avail = w.screen()->availableGeometry();
+  EXPECT_TRUE(avail.contains(w.trainingDock()->geometry())) << "within the screen";
+  QSettings().remove("window");
+}
+
 TEST(MainWindow, ReopensWhereItWasAndNeverLargerThanTheScreen) {
   clearRecovery();
   QSettings().remove("window");
