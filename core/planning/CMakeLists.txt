@@ -6,6 +6,7 @@ add_library(ink_planning
   anyangle_search.cpp
   paper_search.cpp
   reference_search.cpp
+  gap_search.cpp
   circuit_planner.cpp
   episode.cpp
   diagnosis.cpp

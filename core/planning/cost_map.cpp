@@ -195,9 +195,9 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   const float max_axial = static_cast<float>(params_.max_slope * res_);
   const float max_diag = static_cast<float>(params_.max_slope * res_ * std::sqrt(2.0));
   const int cols = cols_, rows = rows_;  // (locals: byte stores may alias members)
-  thread_local std::vector<std::uint8_t> code, blocked, edges;
+  thread_local std::vector<std::uint8_t> code, edges;
   code.assign(n, 0);
-  blocked.resize(n);
+  blocked_.resize(n);
   edges.assign(4 * static_cast<std::size_t>(cols), 0);
   std::uint8_t* e_e = edges.data();
   std::uint8_t* e_n = e_e + cols;
@@ -236,7 +236,7 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   const float* iz = t.ink_z[other].data();
   const bool measured = t.measured;  // a measured surface covers a zone wherever it is high
   flat_.resize(n);
-  std::uint8_t* bl = blocked.data();
+  std::uint8_t* bl = blocked_.data();
   std::uint8_t* fl = flat_.data();
   const std::uint8_t* cd = code.data();
   for (int i = 0; i < n; ++i) {
@@ -268,6 +268,7 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
   band_ = std::max(near_, tight_) * (1 + 1e-9);
   zone_.assign(n, 0);
   const double cl2 = cl * cl, tight2 = tight_ * tight_, near2 = near_ * near_;
+  const double deep = cl - std::sqrt(0.5) * res_, deep2 = deep > 0 ? deep * deep : -1;
   const double band = band_;
   // Work of a few passes over the map's pixels (what the raster rule costs): beyond it, scenes
   // of many overlapping items whose outlines cross everywhere get the raster rule.
@@ -311,7 +312,7 @@ CostMap::CostMap(const Scene& scene, const Terrain& t, CircuitId circuit)
         const double t = l2 > 0 ? std::clamp((px * dx + py * dy) / l2, 0.0, 1.0) : 0.0;
         const double ex = px - t * dx, ey = py - t * dy, v2 = ex * ex + ey * ey;
         z[c] |= static_cast<std::uint8_t>((v2 < cl2 ? kClear : 0) | (v2 < tight2 ? kTight : 0) |
-                                          (v2 < near2 ? kNear : 0));
+                                          (v2 < near2 ? kNear : 0) | (v2 < deep2 ? kDeep : 0));
       }
     }
   }

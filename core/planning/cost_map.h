@@ -36,6 +36,9 @@ class CostMap {
   bool free(int i) const { return free_[i] != 0; }
   /// The free flags (1 free, 0 blocked), row-major.
   const std::vector<std::uint8_t>& free_mask() const { return free_; }
+  /// True when pixel i is blocked by rule (1)-(4) above, whatever its clearance.
+  bool blocked(int i) const { return blocked_[i] != 0; }
+  const std::vector<std::uint8_t>& blocked_mask() const { return blocked_; }
   /// The flat flags (see flat()), row-major.
   const std::vector<std::uint8_t>& flat_mask() const { return flat_; }
   bool free(int col, int row) const {
@@ -60,7 +63,8 @@ class CostMap {
   const std::string& problem() const { return problem_; }
 
   /// True when start and goal lie in one 8-connected region of free pixels (diagonal steps
-  /// only where both side pixels are free, as the searches move): otherwise no path exists.
+  /// only where both side pixels are free, as the searches move): otherwise no path over pixel
+  /// centres exists (find_path_through_gaps() may still find one off them).
   bool connected() const { return connected_; }
 
   /// Clearance radius in meters (ink half-width + margin).
@@ -86,9 +90,10 @@ class CostMap {
   /// sqrt(c^2 + (step/2)^2) from every edge, no point of the step comes closer than c.
   bool tight(int i) const { return (zone_[i] & kTight) != 0; }
   /// Per pixel: which radii round the edges its centre lies within (bits kClear: the
-  /// clearance, kTight: tight_radius(), kNear: near_radius()), row-major.
+  /// clearance, kTight: tight_radius(), kNear: near_radius(), kDeep: the clearance less half a
+  /// pixel diagonal, so that no point of its square keeps the clearance), row-major.
   const std::vector<std::uint8_t>& zone_mask() const { return zone_; }
-  enum : std::uint8_t { kClear = 1, kTight = 2, kNear = 4 };
+  enum : std::uint8_t { kClear = 1, kTight = 2, kNear = 4, kDeep = 8 };
   double near_radius() const { return near_; }
   double tight_radius() const { return tight_; }
   /// Indices into edges() of the edges within band() of some centre of tile t (tile_of()).
@@ -108,6 +113,7 @@ class CostMap {
   double res_;
   double clearance_;
   std::vector<std::uint8_t> free_;
+  std::vector<std::uint8_t> blocked_;
   std::vector<std::uint8_t> flat_;
   std::vector<Segment2> edges_;
   std::vector<std::uint8_t> zone_;

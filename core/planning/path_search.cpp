@@ -44,22 +44,33 @@ PathSearch find_path(const CostMap& map, PlannerKind kind, const CancelToken* ca
     r.reason = map.problem();
     return r;
   }
-  if (!map.connected()) {
-    PathSearch r;
-    r.reason = std::string("circuit ") + to_string(map.circuit()) +
-               ": no path between the electrodes (walls, forbidden zones or the other circuit's "
-               "ink cut them off)";
-    return r;
+  PathSearch r;
+  if (map.connected()) {
+    switch (kind) {
+      case PlannerKind::Paper:
+        r = find_path_paper(map, cancel);
+        break;
+      case PlannerKind::AnyAngle:
+        r = find_path_anyangle(map, cancel);
+        break;
+      case PlannerKind::Reference:
+        r = find_path_reference(map, cancel);
+        break;
+    }
   }
-  switch (kind) {
-    case PlannerKind::Paper:
-      return find_path_paper(map, cancel);
-    case PlannerKind::AnyAngle:
-      return find_path_anyangle(map, cancel);
-    case PlannerKind::Reference:
-      return find_path_reference(map, cancel);
-  }
-  return {};
+  if (r.status != PathSearch::Status::NoPath) return r;
+  // The pixel centres do not join the electrodes: a gap between them may still let the ink
+  // through (any planner: the searches' vertices are pixel centres).
+  const std::size_t expanded = r.expanded;
+  const std::string reason = r.reason;
+  r = find_path_through_gaps(map, cancel);
+  r.expanded += expanded;
+  if (r.status != PathSearch::Status::NoPath) return r;
+  r.reason = !reason.empty() ? reason
+                             : std::string("circuit ") + to_string(map.circuit()) +
+                                   ": no path between the electrodes (walls, forbidden zones or "
+                                   "the other circuit's ink cut them off)";
+  return r;
 }
 
 }  // namespace ink

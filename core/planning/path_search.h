@@ -37,9 +37,12 @@ struct PathSearch {
   enum class Status { Found, NoPath, Cancelled, Blocked };
   Status status = Status::NoPath;
   std::vector<int> vertices;  ///< pixel indices from start to goal (segment endpoints)
-  double cost = 0;            ///< 3D surface length the search computed, meters
-  std::size_t expanded = 0;   ///< nodes expanded (for benchmarks)
-  std::string reason;         ///< why there is no path
+  /// When the path passes a gap narrower than the pixel centres open (find_path_through_gaps()):
+  /// its vertices as points of the map (meters), start to goal; `vertices` is empty then.
+  std::vector<Vec2> points;
+  double cost = 0;           ///< 3D surface length the search computed, meters
+  std::size_t expanded = 0;  ///< nodes expanded (for benchmarks)
+  std::string reason;        ///< why there is no path
 };
 
 /// Searches from map.start() to map.goal(). `cancel` may be null.
@@ -48,6 +51,17 @@ PathSearch find_path(const CostMap& map, PlannerKind kind, const CancelToken* ca
 PathSearch find_path_anyangle(const CostMap& map, const CancelToken* cancel);
 PathSearch find_path_paper(const CostMap& map, const CancelToken* cancel);
 PathSearch find_path_reference(const CostMap& map, const CancelToken* cancel);
+
+/// For a map whose free pixels do not join the electrodes (exact() maps only): a path through
+/// gaps that only points off the pixel centres pass. Tried when the pixels that may hold a point
+/// keeping the clearance (unblocked, not kDeep) join the electrodes: the route over them that
+/// crosses the fewest non-free pixels marks the gaps; a graph of the free pixel centres (grid
+/// steps) and of points round the corners of the edges near those gaps (a polygon
+/// circumscribing each corner's clearance circle, so that its sides keep the clearance) is
+/// searched by A* with 3D straight costs, and the result pulled taut over segment_free()
+/// between points. A gap that fails is closed and the next one tried (at most a few). Found
+/// with `points` set; otherwise NoPath (or Cancelled).
+PathSearch find_path_through_gaps(const CostMap& map, const CancelToken* cancel);
 
 /// Largest relative excess of the reference lattice over a straight line, over all directions
 /// (the reference length is at most (1 + this) times the true optimum in free space).

@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <utility>
 
 #include "core/scene/geometry2d.h"
@@ -40,6 +41,43 @@ bool walk(int c0, int r0, int c1, int r1, F&& visit) {
   return true;
 }
 
+/// Supercover walk of the straight segment from (u0, v0) to (u1, v1) in pixel units (pixel
+/// (c, r) covers [c, c + 1) x [r, r + 1)): every pixel the segment passes through, both pixels
+/// beside a corner it passes within 1e-9 px of; visit(c, r) returns false to stop.
+template <class F>
+bool walk_real(double u0, double v0, double u1, double v1, F&& visit) {
+  int c = static_cast<int>(std::floor(u0)), r = static_cast<int>(std::floor(v0));
+  const int c1 = static_cast<int>(std::floor(u1)), r1 = static_cast<int>(std::floor(v1));
+  const double du = u1 - u0, dv = v1 - v0, inf = std::numeric_limits<double>::infinity();
+  const int sc = du > 0 ? 1 : -1, sr = dv > 0 ? 1 : -1;
+  // Parameter of the next column and row boundary, and the step between boundaries.
+  double tc = du != 0 ? ((sc > 0 ? c + 1 : c) - u0) / du : inf;
+  double tr = dv != 0 ? ((sr > 0 ? r + 1 : r) - v0) / dv : inf;
+  const double dtc = du != 0 ? 1 / std::abs(du) : inf, dtr = dv != 0 ? 1 / std::abs(dv) : inf;
+  const double tie = 1e-9 * std::max(dtc == inf ? 0.0 : dtc, dtr == inf ? 0.0 : dtr);
+  if (!visit(c, r)) return false;
+  for (int steps = std::abs(c1 - c) + std::abs(r1 - r); steps > 0 && std::min(tc, tr) <= 1;) {
+    if (std::abs(tc - tr) <= tie) {
+      if (!visit(c + sc, r) || !visit(c, r + sr)) return false;
+      c += sc;
+      r += sr;
+      tc += dtc;
+      tr += dtr;
+      steps -= 2;
+    } else if (tc < tr) {
+      c += sc;
+      tc += dtc;
+      --steps;
+    } else {
+      r += sr;
+      tr += dtr;
+      --steps;
+    }
+    if (!visit(c, r)) return false;
+  }
+  return true;
+}
+
 /// Surface length along a -> b over bilinear heights, sampled every quarter pixel, but only
 /// over the parameter intervals `spans` (elsewhere the surface is flat: 2D length).
 double integrate(const Terrain& t, Vec3 a, Vec3 b, std::vector<std::pair<double, double>>& spans) {
@@ -54,7 +92,9 @@ double integrate(const Terrain& t, Vec3 a, Vec3 b, std::vector<std::pair<double,
       t1 = std::max(t1, std::min(1.0, spans[k].second));
     if (t1 <= t0) continue;
     const double seg = (t1 - t0) * len2d;
-    const int n = std::max(1, static_cast<int>(std::ceil(seg / (t.resolution() * 0.25))));
+    // (1e-9: a whole number of quarter pixels takes that many samples whatever the rounding)
+    const int n =
+        std::max(1, static_cast<int>(std::ceil(seg / (t.resolution() * 0.25) - 1e-9)));
     auto z_at = [&](double u) {
       if (u <= 0) return a.z;
       if (u >= 1) return b.z;
@@ -115,9 +155,9 @@ inline bool keeps(Vec2 a, Vec2 b, const Segment2& e, double c2) {
 class TileTest {
  public:
   TileTest(const CostMap& m, int a, int b)
-      : m_(m),
-        pa_(m.terrain().center(a % m.cols(), a / m.cols())),
-        pb_(m.terrain().center(b % m.cols(), b / m.cols())) {
+      : TileTest(m, m.terrain().center(a % m.cols(), a / m.cols()),
+                 m.terrain().center(b % m.cols(), b / m.cols())) {}
+  TileTest(const CostMap& m, Vec2 a, Vec2 b) : m_(m), pa_(a), pb_(b) {
     const double c = m.clearance() - 1e-9;  // 1 nm: rounding
     c2_ = c * c;
     seen_.clear();
@@ -227,6 +267,40 @@ bool segment_free(const CostMap& m, int a, int b, double* length) {
   return true;
 }
 
+bool segment_free(const CostMap& m, Vec2 a, Vec2 b, double* length) {
+  const int cols = m.cols(), rows = m.rows();
+  const double res = m.resolution();
+  const std::uint8_t* fr = m.free_mask().data();
+  const std::uint8_t* fl = m.flat_mask().data();
+  const std::uint8_t* zn = m.zone_mask().data();
+  thread_local std::vector<int> bumpy;
+  bumpy.clear();
+  TileTest tiles(m, a, b);
+  // The rule of the pixel-centre version, the first pixel included: an end need not be a free
+  // centre, only a point whose pixel passes.
+  const bool ok = walk_real(a.x / res, a.y / res, b.x / res, b.y / res, [&](int c, int r) {
+    if (c < 0 || r < 0 || c >= cols || r >= rows) return false;
+    const int q = r * cols + c;
+    if (!((zn[q] & CostMap::kNear) ? tiles.pass(q) : fr[q] != 0)) return false;
+    if (!fl[q]) bumpy.push_back(q);
+    return true;
+  });
+  if (!ok || !length) return ok;
+  const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+  const Terrain& t = m.terrain();
+  const Vec3 a3{a.x, a.y, t.height_at(a)}, b3{b.x, b.y, t.height_at(b)};
+  thread_local std::vector<std::pair<double, double>> spans;
+  spans.clear();
+  const double half = l2 > 0 ? 0.75 * res / std::sqrt(l2) : 1;
+  for (int q : bumpy) {
+    const Vec2 p = t.center(q % cols, q / cols);
+    const double u = l2 > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / l2 : 0;
+    spans.emplace_back(u - half, u + half);
+  }
+  *length = spans.empty() ? std::sqrt(l2) : integrate(t, a3, b3, spans);
+  return true;
+}
+
 double polyline_length(const std::vector<Vec3>& p) {
   double s = 0;
   for (std::size_t i = 1; i < p.size(); ++i)
@@ -268,14 +342,18 @@ void simplify(const std::vector<Vec3>& in, std::size_t i0, std::size_t i1, doubl
 
 }  // namespace
 
-std::vector<Vec3> surface_polyline(const CostMap& m, const std::vector<int>& v) {
+namespace {
+
+/// The surface polyline through `count` vertices, vertex(k) giving each as a 3D point.
+template <class Vertex>
+std::vector<Vec3> polyline_through(const CostMap& m, std::size_t count, Vertex&& vertex) {
   std::vector<Vec3> dense;
-  if (v.empty()) return dense;
+  if (count == 0) return dense;
   const Terrain& t = m.terrain();
-  dense.push_back(m.point(v[0]));
+  dense.push_back(vertex(0));
   std::vector<char> corner{1};
-  for (std::size_t k = 1; k < v.size(); ++k) {
-    const Vec3 a = m.point(v[k - 1]), b = m.point(v[k]);
+  for (std::size_t k = 1; k < count; ++k) {
+    const Vec3 a = vertex(k - 1), b = vertex(k);
     const double len = std::hypot(b.x - a.x, b.y - a.y);
     const int n = std::max(1, static_cast<int>(std::ceil(len / (m.resolution() * 0.5))));
     for (int s = 1; s <= n; ++s) {
@@ -298,6 +376,19 @@ std::vector<Vec3> surface_polyline(const CostMap& m, const std::vector<int>& v) 
   for (std::size_t k = 0; k < dense.size(); ++k)
     if (keep[k]) out.push_back(dense[k]);
   return out;
+}
+
+}  // namespace
+
+std::vector<Vec3> surface_polyline(const CostMap& m, const std::vector<int>& v) {
+  return polyline_through(m, v.size(), [&](std::size_t k) { return m.point(v[k]); });
+}
+
+std::vector<Vec3> surface_polyline(const CostMap& m, const std::vector<Vec2>& points) {
+  const Terrain& t = m.terrain();
+  return polyline_through(m, points.size(), [&](std::size_t k) {
+    return Vec3{points[k].x, points[k].y, t.height_at(points[k])};
+  });
 }
 
 }  // namespace ink

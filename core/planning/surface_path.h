@@ -22,6 +22,12 @@ void segment_pixels(const CostMap& map, int a, int b, std::vector<int>* out);
 /// a and b must be pixels of the map (0 <= a, b < cols * rows).
 bool segment_free(const CostMap& map, int a, int b, double* length = nullptr);
 
+/// segment_free() between any two points of the map (meters), for vertices off the pixel
+/// centres (find_path_through_gaps()): the same test of every pixel the segment passes,
+/// the ends' pixels included (an end's pixel passes when it is free and not near(), or near()
+/// and the segment keeps the clearance); the length over the same bilinear heights.
+bool segment_free(const CostMap& map, Vec2 a, Vec2 b, double* length = nullptr);
+
 /// True when the straight segment between the centres of pixels a and b keeps clearance() from
 /// every edge of the map (CostMap::edges(), exact; the edges near the pixels it crosses).
 bool segment_clear(const CostMap& map, int a, int b);
@@ -37,6 +43,8 @@ double euclid3(const CostMap& map, int a, int b);
 /// Turns pixel vertices into a 3D polyline that follows the surface (segments sampled every
 /// half pixel, then simplified with a 0.2 mm tolerance).
 std::vector<Vec3> surface_polyline(const CostMap& map, const std::vector<int>& vertices);
+/// The same through points of the map (meters; heights bilinear, Terrain::height_at()).
+std::vector<Vec3> surface_polyline(const CostMap& map, const std::vector<Vec2>& points);
 
 /// Sum of 3D segment lengths of a polyline.
 double polyline_length(const std::vector<Vec3>& pts);

@@ -10,14 +10,21 @@
 // diagnose/<scene>: why a circuit is infeasible or makes a detour, and the single moves that
 // fix it, each checked by re-planning (core/planning/diagnosis.h; target <= 50 ms).
 //   build/tests/bench/bench_planning --benchmark_filter=diagnose --benchmark_repetitions=5
+// gap/<yaw>-<open|closed>: circuit A's search through a gap 2c + 0.5 mm (open) or 2c - 0.5 mm
+// (closed) wide at that yaw (tests/core/planning/gap_scene.h): at yaw 0 a pixel row runs
+// through the open gap, at 17 and 45 deg only the gap search's points off the centres pass it.
+//   build/tests/bench/bench_planning --benchmark_filter=gap --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
 #include <map>
 
 #include "core/planning/circuit_planner.h"
+#include "core/planning/cost_map.h"
+#include "core/planning/path_search.h"
 #include "core/planning/diagnosis.h"
 #include "core/scene/scene_io.h"
+#include "tests/core/planning/gap_scene.h"
 #include "tests/core/planning/large_scenes.h"
 
 namespace {
@@ -62,6 +69,19 @@ void large(benchmark::State& state, const std::string& text) {
   state.counters["file_MB"] = static_cast<double>(text.size()) / 1e6;
 }
 
+void gap(benchmark::State& state, const ink::Scene& scene) {
+  const ink::Terrain t = ink::build_terrain(scene);
+  const ink::CostMap map(scene, t, ink::CircuitId::A);
+  ink::PathSearch r;
+  for (auto _ : state) {
+    r = ink::find_path(map, ink::PlannerKind::AnyAngle);
+    benchmark::DoNotOptimize(&r);
+    benchmark::ClobberMemory();
+  }
+  state.counters["found"] = r.status == ink::PathSearch::Status::Found;
+  state.counters["points"] = static_cast<double>(r.points.size());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -95,6 +115,16 @@ int main(int argc, char** argv) {
         ->Unit(benchmark::kMillisecond)
         ->Iterations(1);
   }
+  const ink::Scene empty = ink::make_empty_scene(false);
+  const double c = empty.ink.width / 2 + empty.planner.clearance_margin;
+  for (int yaw : {0, 17, 45})
+    for (bool open : {true, false}) {
+      const ink::Scene s = t::gap_scene(2 * c + (open ? 0.0005 : -0.0005), yaw);
+      benchmark::RegisterBenchmark(
+          ("gap/" + std::to_string(yaw) + (open ? "-open" : "-closed")).c_str(),
+          [s](benchmark::State& st) { gap(st, s); })
+          ->Unit(benchmark::kMillisecond);
+    }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -23,6 +23,7 @@
 #include "core/scene/scene_io.h"
 #include "core/scene/task_generator.h"
 #include "core/terrain/terrain.h"
+#include "tests/core/planning/gap_scene.h"
 #include "tests/core/planning/large_scenes.h"
 #include "tests/core/planning/random_scenes.h"
 
@@ -131,53 +132,100 @@ double path_clearance(const std::vector<Vec3>& path, const std::vector<Rect>& re
   return d;
 }
 
-/// Circuit A's line blocked by a barrier across the table (two long boxes at `yaw`, 20 mm deep)
-/// with one gap `gap` wide, centred on the row of pixel centres next to circuit A's electrode
-/// line.
-Scene gap_scene(double gap, double yaw_deg) {
-  Scene s = make_empty_scene(false);
-  Vec2 tip = electrode_tip(s.electrode(Side::Robot, Polarity::Positive), s.workspace);
-  const double res = s.workspace.resolution;
-  tip.y = (std::floor(tip.y / res) + 0.5) * res;
-  const double yaw = yaw_deg * kPi / 180, len = 1.0;
-  const Vec2 n{-std::sin(yaw), std::cos(yaw)};  // along the barrier
-  for (int side : {-1, 1}) {
-    Object o;
-    o.id = side < 0 ? "lower" : "upper";
-    o.size = {0.02, len, 0.03};
-    const double off = side * (gap / 2 + len / 2);
-    o.pose = {0.40 + off * n.x, tip.y + off * n.y, yaw};
-    s.objects.push_back(o);
-  }
-  return s;
-}
-
-TEST(ExactClearance, AGapIsPassableFromTwiceTheClearanceWhereAPixelRowRunsThroughIt) {
+TEST(ExactClearance, AGapIsPassableFromTwiceTheClearanceAtAnyYaw) {
   // 2c - 0.5 mm is closed at every yaw: no path keeps the clearance through it. 2c + 0.5 mm
-  // (0.25 mm to spare each side) is open where a row of pixel centres runs down the gap's middle
-  // (yaw 0, the gap centred on a row); at other yaws the pixel lattice decides: the path's
-  // vertices are pixel centres, and both planners open the gap from 2c + 2.6 mm at 17 deg and
-  // 2c + 1.8 mm at 45 deg (0.1 mm steps). The raster rule (centres clearance + half a pixel
-  // diagonal from blocked centres) opened it from 2c + 5.1 mm at yaw 0, above 2c + 6 mm at 17
-  // and 45 deg.
+  // (0.25 mm to spare each side) is open at yaw 0, 17 and 45 deg for every planner. At yaw 0 a
+  // row of pixel centres runs down the gap's middle; at 17 and 45 deg no row does, and the
+  // path's vertices there are points round the gap's corners (find_path_through_gaps()). The
+  // raster rule (centres clearance + half a pixel diagonal from blocked centres) opened it from
+  // 2c + 5.1 mm at yaw 0, above 2c + 6 mm at 17 and 45 deg.
   const Scene base = make_empty_scene(false);
   const double c = base.ink.width / 2 + base.planner.clearance_margin;
   for (double yaw : {0.0, 17.0, 45.0}) {
-    for (PlannerKind k : {PlannerKind::AnyAngle, PlannerKind::Paper}) {
-      const Scene closed = gap_scene(2 * c - 0.0005, yaw);
+    for (PlannerKind k : {PlannerKind::AnyAngle, PlannerKind::Paper, PlannerKind::Reference}) {
+      const Scene closed = ink::testing::gap_scene(2 * c - 0.0005, yaw);
       EXPECT_FALSE(plan_circuit(closed, build_terrain(closed), CircuitId::A, k).feasible)
           << yaw << " deg " << to_string(k);
-      const Scene open = gap_scene(2 * c + (yaw == 0 ? 0.0005 : 0.003), yaw);
-      const CircuitPlan p = plan_circuit(open, build_terrain(open), CircuitId::A, k);
-      EXPECT_TRUE(p.feasible) << yaw << " deg " << to_string(k) << ": " << p.reason;
-      if (p.feasible) {
-        EXPECT_GE(path_clearance(p.path, obstacles(open, CircuitId::A), open.workspace.size_x,
-                                 open.workspace.size_y),
-                  c - 1e-9)
-            << yaw << " deg " << to_string(k);
-      }
+      const Scene open = ink::testing::gap_scene(2 * c + 0.0005, yaw);
+      const Terrain t = build_terrain(open);
+      const CircuitPlan p = plan_circuit(open, t, CircuitId::A, k);
+      ASSERT_TRUE(p.feasible) << yaw << " deg " << to_string(k) << ": " << p.reason;
+      EXPECT_GE(path_clearance(p.path, obstacles(open, CircuitId::A), open.workspace.size_x,
+                               open.workspace.size_y),
+                c - 1e-9)
+          << yaw << " deg " << to_string(k);
+      // Through the gap (the barrier spans the table), within 0.5 % of the exact optimum.
+      const CostMap m(open, t, CircuitId::A);
+      const Vec3 a = m.start_point(), b = m.goal_point();
+      const double opt = exact_shortest({a.x, a.y}, {b.x, b.y}, obstacles(open, CircuitId::A), c,
+                                        open.workspace.size_x, open.workspace.size_y);
+      EXPECT_LE(p.length, 1.005 * opt) << yaw << " deg " << to_string(k);
+      std::cout << yaw << " deg " << to_string(k) << ": " << p.length / opt << " of the optimum, "
+                << p.path.size() << " points\n";
+      // Where a pixel row runs through the gap the pixel searches find it themselves.
+      const PathSearch r = find_path(CostMap(open, t, CircuitId::A), k);
+      EXPECT_EQ(r.points.empty(), yaw == 0) << yaw << " deg " << to_string(k);
     }
   }
+}
+
+TEST(ExactClearance, AGapATenthOfAMillimetreWiderThanTwiceTheClearanceOpensAtEveryYaw) {
+  // The corner points sit 1 um + (1 / cos(pi / 32) - 1) c = 0.025 mm beyond the clearance, so
+  // 0.05 mm to spare each side is enough at any yaw (measured: 2c + 0.05 mm opens at every yaw
+  // from 0 to 62 deg in 1 deg steps; from 63 deg on the barrier reaches the electrodes).
+  const Scene base = make_empty_scene(false);
+  const double c = base.ink.width / 2 + base.planner.clearance_margin;
+  for (int yaw = 0; yaw <= 60; yaw += 4) {
+    const Scene closed = ink::testing::gap_scene(2 * c - 0.0001, yaw);
+    EXPECT_FALSE(
+        plan_circuit(closed, build_terrain(closed), CircuitId::A, PlannerKind::AnyAngle).feasible)
+        << yaw;
+    const Scene open = ink::testing::gap_scene(2 * c + 0.0001, yaw);
+    const CircuitPlan p =
+        plan_circuit(open, build_terrain(open), CircuitId::A, PlannerKind::AnyAngle);
+    ASSERT_TRUE(p.feasible) << yaw << " deg: " << p.reason;
+    EXPECT_LT(p.length, 1.02 * p.mincost) << yaw;
+    EXPECT_GE(path_clearance(p.path, obstacles(open, CircuitId::A), open.workspace.size_x,
+                             open.workspace.size_y),
+              c - 1e-9)
+        << yaw;
+  }
+}
+
+TEST(ExactClearance, TheSegmentTestBetweenPointsIsTheOneBetweenPixelCentres) {
+  // segment_free() between points (the gap search's vertices) decides as the pixel-centre
+  // version and gives the same surface length, on seeded random scenes of every family (ramps
+  // and prisms included) and pairs of free centres up to 40 px apart.
+  std::uint64_t state = 12345;
+  auto next = [&](int n) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<int>((state >> 33) % static_cast<std::uint64_t>(n));
+  };
+  int compared = 0, free_count = 0;
+  for (int index = 0; index < 24; ++index) {
+    const Scene s = ink::testing::random_scene(11, index);
+    const Terrain t = build_terrain(s);
+    const CostMap m(s, t, CircuitId::A);
+    for (int k = 0; k < 400; ++k) {
+      const int a = next(m.cols() * m.rows());
+      if (!m.free(a)) continue;
+      const int c = a % m.cols() + next(81) - 40, r = a / m.cols() + next(81) - 40;
+      if (!m.free(c, r)) continue;
+      const int b = r * m.cols() + c;
+      double li = 0, lp = 0;
+      const bool fi = segment_free(m, a, b, &li);
+      const bool fp = segment_free(m, t.center(a % m.cols(), a / m.cols()), t.center(c, r), &lp);
+      ASSERT_EQ(fi, fp) << s.name << " pixels " << a << " -> " << b;
+      if (fi) {
+        EXPECT_NEAR(li, lp, 1e-9) << s.name << " pixels " << a << " -> " << b;
+        ++free_count;
+      }
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 2000);
+  EXPECT_GT(free_count, compared / 4);
+  EXPECT_LT(free_count, compared);  // blocked segments were compared too
 }
 
 TEST(ExactClearance, AnyAngleIsWithinHalfAPercentOfTheExactOptimumOnRandomBoxScenes) {
