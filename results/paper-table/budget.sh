@@ -64,4 +64,14 @@ if a["episodes"] == b["episodes"]:
           + ("the same" if same else "DIFFERENT: not the table's episodes or policy"))
 EOF
 done
+# The paper's own real-world layout (issue 16's goal: both circuits drawn, reward >= 0.9), by the
+# table's all-in-one n = 100 policy (1,000 iterations), 10 episodes of that one scene.
+real="$out/real-world-all-in-one_n100.json"
+if [ -f "$table/cells/all-in-one_n100.json" ] && [ ! -f "$real" ]; then
+  echo "$(date -u +%FT%TZ) real-world-all-in-one: the all-in-one n = 100 policy" >>"$log"
+  nice -n 10 "$bin" eval --scene "$root/scenes/real-world-all-in-one.json" \
+    --checkpoint "$table/runs/all-in-one_n100" --episodes 10 --seed 0 --out "$real.part" \
+    >>"$log" 2>&1
+  mv "$real.part" "$real"
+fi
 echo "$(date -u +%FT%TZ) end" >>"$log"

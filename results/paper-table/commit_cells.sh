@@ -5,7 +5,7 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 cd "$here"
 # Each existing path on its own: one missing pattern (no finished run yet) must not stop the rest.
-for f in cells/*.json table.md table.csv run.log budget/cells/*.json budget/run.log; do
+for f in cells/*.json table.md table.csv run.log budget/cells/*.json budget/*.json budget/run.log; do
   [ -e "$f" ] && git add "$f"
 done
 # A run's loss log once its cell is finished (a run still training is not committed half-way).
@@ -17,7 +17,7 @@ for f in budget/runs/*/loss.csv; do
   r="$(basename "$(dirname "$f")")"
   [ -e "$f" ] && [ -e "budget/cells/${r}_it5000.json" ] && git add "$f"
 done
-new="$(git diff --cached --name-only -- cells budget/cells | xargs -r -n1 basename | sed 's/\.json$//' | tr '\n' ' ')"
+new="$(git diff --cached --name-only -- cells budget/cells budget/*.json | xargs -r -n1 basename | sed 's/\.json$//' | tr '\n' ' ')"
 [ -n "$new" ] || { echo "no new cells"; exit 0; }
 git commit -qm "Paper table: cells $new(results/paper-table/run.sh on commit $(sed -n 's/.*start: commit \([0-9a-f]*\).*/\1/p' run.log | tail -1))"
 echo "committed: $new"
