@@ -10,8 +10,8 @@ namespace ink::testing {
 
 /// Circuit A's line blocked by a barrier across the table (two 1 m long boxes at `yaw_deg`,
 /// 20 mm deep) with one gap `gap` (m) wide, centred on the row of pixel centres next to circuit
-/// A's electrode line.
-inline Scene gap_scene(double gap, double yaw_deg) {
+/// A's electrode line, moved `shift` (m) along the barrier.
+inline Scene gap_scene(double gap, double yaw_deg, double shift = 0) {
   Scene s = make_empty_scene(false);
   Vec2 tip = electrode_tip(s.electrode(Side::Robot, Polarity::Positive), s.workspace);
   const double res = s.workspace.resolution;
@@ -22,7 +22,7 @@ inline Scene gap_scene(double gap, double yaw_deg) {
     Object o;
     o.id = side < 0 ? "lower" : "upper";
     o.size = {0.02, len, 0.03};
-    const double off = side * (gap / 2 + len / 2);
+    const double off = side * (gap / 2 + len / 2) + shift;
     o.pose = {0.40 + off * n.x, tip.y + off * n.y, yaw};
     s.objects.push_back(o);
   }

@@ -192,6 +192,51 @@ TEST(ExactClearance, AGapATenthOfAMillimetreWiderThanTwiceTheClearanceOpensAtEve
   }
 }
 
+TEST(ExactClearance, GapsOpenWhereTheExactModelOpensThemAndNowhereElse) {
+  // Seeded random gaps of 2c - 0.3 mm to 2c + 0.3 mm at random yaws (0-60 deg) and positions
+  // along the barrier (off the pixel rows): a path only where the exact model has one (and then
+  // within 0.5 % of its optimum); the exact model's gaps open from 2c + 0.05 mm on (the corner
+  // points sit 0.025 mm beyond the clearance).
+  std::uint64_t state = 2026;
+  auto uniform = [&](double lo, double hi) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return lo + (hi - lo) * static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  const Scene base = make_empty_scene(false);
+  const double c = base.ink.width / 2 + base.planner.clearance_margin;
+  int open_count = 0, closed_count = 0, missed = 0;
+  for (int k = 0; k < 120; ++k) {
+    const double extra = uniform(-0.0003, 0.0003), yaw = uniform(0, 60);
+    const Scene s = ink::testing::gap_scene(2 * c + extra, yaw, uniform(-0.004, 0.004));
+    const Terrain t = build_terrain(s);
+    const CostMap m(s, t, CircuitId::A);
+    const Vec3 a = m.start_point(), b = m.goal_point();
+    const double opt = exact_shortest({a.x, a.y}, {b.x, b.y}, obstacles(s, CircuitId::A), c,
+                                      s.workspace.size_x, s.workspace.size_y);
+    const CircuitPlan p = plan_circuit(s, t, CircuitId::A, PlannerKind::AnyAngle);
+    const std::string what =
+        "gap 2c " + std::to_string(extra * 1e3) + " mm, yaw " + std::to_string(yaw) + " deg";
+    EXPECT_FALSE(p.feasible && !std::isfinite(opt)) << what;  // a path through a closed gap
+    if (p.feasible) {
+      ++open_count;
+      EXPECT_LE(p.length, 1.005 * opt) << what;
+      EXPECT_GE(path_clearance(p.path, obstacles(s, CircuitId::A), s.workspace.size_x,
+                               s.workspace.size_y),
+                c - 1e-9)
+          << what;
+    } else if (std::isfinite(opt) && opt < 1.02 * p.mincost) {
+      EXPECT_LT(extra, 0.00005) << what << ": open in the exact model";
+      ++missed;
+    } else {
+      ++closed_count;
+    }
+  }
+  std::cout << "random gaps: " << open_count << " open, " << closed_count << " closed, " << missed
+            << " open only in the exact model (all within 0.05 mm of 2c)\n";
+  EXPECT_GT(open_count, 40);
+  EXPECT_GT(closed_count, 40);
+}
+
 TEST(ExactClearance, TheSegmentTestBetweenPointsIsTheOneBetweenPixelCentres) {
   // segment_free() between points (the gap search's vertices) decides as the pixel-centre
   // version and gives the same surface length, on seeded random scenes of every family (ramps
