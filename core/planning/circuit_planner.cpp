@@ -32,7 +32,7 @@ CircuitPlan plan_circuit(const Scene& scene, const Terrain& terrain, CircuitId c
   p.expanded = r.expanded;
   if (r.status == PathSearch::Status::Found) {
     p.feasible = true;
-    p.path = r.points.empty() ? surface_polyline(map, r.vertices) : surface_polyline(map, r.points);
+    p.path = path_polyline(map, r);
     p.length = polyline_length(p.path);
   } else {
     p.reason = r.status == PathSearch::Status::Cancelled ? "cancelled" : r.reason;

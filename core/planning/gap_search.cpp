@@ -16,6 +16,7 @@
 
 #include "core/planning/path_search.h"
 #include "core/planning/surface_path.h"
+#include "core/scene/geometry2d.h"
 
 namespace ink {
 
@@ -91,58 +92,122 @@ bool gap_route(const CostMap& m, const std::vector<std::uint8_t>& open, std::vec
   return true;
 }
 
-/// Points round the corners beside the gap: every end of an edge within clearance() + 2 pixels
-/// of a gap pixel's centre gets the vertices of a kCornerPoints-gon circumscribing its
-/// clearance circle (its sides touch the circle, so they keep the clearance from that corner);
-/// those that keep the clearance from every edge and the table's edge are kept.
-std::vector<Vec2> corner_points(const CostMap& m, const std::vector<int>& gap) {
-  const Terrain& t = m.terrain();
-  const double c = m.clearance(), reach = c + 2 * m.resolution();
-  std::vector<Vec2> ends;
-  std::vector<int> tiles;
-  for (int p : gap) tiles.push_back(m.tile_of(p));
-  std::sort(tiles.begin(), tiles.end());
-  tiles.erase(std::unique(tiles.begin(), tiles.end()), tiles.end());
-  for (int tile : tiles) {
-    const auto [e0, e1] = m.tile_edges(tile);
-    for (const int* e = e0; e != e1; ++e)
-      for (Vec2 q : {m.edges()[*e].a, m.edges()[*e].b}) ends.push_back(q);
-  }
+/// The vertices of a kCornerPoints-gon circumscribing the clearance circle of each of `ends`
+/// (its sides touch the circle, so they keep the clearance from that corner) that keep the
+/// clearance from every edge and the table's edge.
+std::vector<Vec2> points_round(const CostMap& m, std::vector<Vec2> ends) {
   std::sort(ends.begin(), ends.end(),
             [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
   ends.erase(std::unique(ends.begin(), ends.end(),
                          [](Vec2 a, Vec2 b) { return a.x == b.x && a.y == b.y; }),
              ends.end());
+  const double c = m.clearance();
   // A polygon's side is rr cos(pi / K) from the corner: 1 um more than the clearance.
   const double rr = (c + 1e-6) / std::cos(kPi / kCornerPoints);
   const double w = m.cols() * m.resolution(), h = m.rows() * m.resolution();
   std::vector<Vec2> out;
-  for (Vec2 q : ends) {
-    bool beside = false;
-    for (int p : gap) {
-      const Vec2 o = t.center(p % m.cols(), p / m.cols());
-      if (std::hypot(o.x - q.x, o.y - q.y) <= reach) {
-        beside = true;
-        break;
-      }
-    }
-    if (!beside) continue;
+  for (Vec2 q : ends)
     for (int k = 0; k < kCornerPoints; ++k) {
       const double a = 2 * kPi * k / kCornerPoints;
       const Vec2 p{q.x + rr * std::cos(a), q.y + rr * std::sin(a)};
       if (p.x >= c && p.y >= c && p.x <= w - c && p.y <= h - c && segment_free(m, p, p))
         out.push_back(p);
     }
-  }
   return out;
+}
+
+/// Points round the corners beside the gap: every end of an edge within clearance() + 2 pixels
+/// of a gap pixel's centre (points_round()).
+std::vector<Vec2> corner_points(const CostMap& m, const std::vector<int>& gap) {
+  const Terrain& t = m.terrain();
+  const double reach = m.clearance() + 2 * m.resolution();
+  std::vector<int> tiles;
+  for (int p : gap) tiles.push_back(m.tile_of(p));
+  std::sort(tiles.begin(), tiles.end());
+  tiles.erase(std::unique(tiles.begin(), tiles.end()), tiles.end());
+  std::vector<Vec2> ends;
+  for (int tile : tiles) {
+    const auto [e0, e1] = m.tile_edges(tile);
+    for (const int* e = e0; e != e1; ++e)
+      for (Vec2 q : {m.edges()[*e].a, m.edges()[*e].b})
+        for (int p : gap) {
+          const Vec2 o = t.center(p % m.cols(), p / m.cols());
+          if (std::hypot(o.x - q.x, o.y - q.y) <= reach) {
+            ends.push_back(q);
+            break;
+          }
+        }
+  }
+  return points_round(m, ends);
+}
+
+/// The ends of pairs of edges that pass each other closer than the pixel centres open a gap
+/// but at least 2 clearance() apart (2c to 2c + a pixel diagonal), where the point midway
+/// between them keeps the clearance, lies on a pixel that is not free, and within the ellipse
+/// |start - p| + |p - goal| < `bound` (only there can a path through it be shorter than one of
+/// length `bound`)).
+std::vector<Vec2> narrow_gap_ends(const CostMap& m, double bound) {
+  const double c = m.clearance(), lo = 2 * c, hi = 2 * c + std::sqrt(2.0) * m.resolution();
+  const Vec3 s3 = m.start_point(), g3 = m.goal_point();
+  const Vec2 s{s3.x, s3.y}, g{g3.x, g3.y};
+  const std::vector<Segment2>& edges = m.edges();
+  auto closest_on = [](Vec2 p, const Segment2& e) {
+    const double dx = e.b.x - e.a.x, dy = e.b.y - e.a.y, l2 = dx * dx + dy * dy;
+    const double u =
+        l2 > 0 ? std::clamp(((p.x - e.a.x) * dx + (p.y - e.a.y) * dy) / l2, 0.0, 1.0) : 0.0;
+    return Vec2{e.a.x + u * dx, e.a.y + u * dy};
+  };
+  std::vector<Vec2> ends;
+  std::vector<std::uint64_t> seen;
+  const int tiles = ((m.rows() + CostMap::kTile - 1) / CostMap::kTile) *
+                    ((m.cols() + CostMap::kTile - 1) / CostMap::kTile);
+  for (int t = 0; t < tiles; ++t) {
+    const auto [e0, e1] = m.tile_edges(t);
+    for (const int* i = e0; i != e1; ++i)
+      for (const int* j = i + 1; j != e1; ++j) {
+        const Segment2 &a = edges[*i], &b = edges[*j];
+        // Pieces of one outline meet at an end; far pairs are apart by their boxes already.
+        auto same = [](Vec2 p, Vec2 q) { return p.x == q.x && p.y == q.y; };
+        if (same(a.a, b.a) || same(a.a, b.b) || same(a.b, b.a) || same(a.b, b.b)) continue;
+        const double gx = std::max({0.0, std::min(a.a.x, a.b.x) - std::max(b.a.x, b.b.x),
+                                    std::min(b.a.x, b.b.x) - std::max(a.a.x, a.b.x)});
+        const double gy = std::max({0.0, std::min(a.a.y, a.b.y) - std::max(b.a.y, b.b.y),
+                                    std::min(b.a.y, b.b.y) - std::max(a.a.y, a.b.y)});
+        if (gx * gx + gy * gy > hi * hi) continue;
+        const double d = segment_distance(a.a, a.b, b.a, b.b);
+        if (d < lo || d > hi) continue;
+        // The closest pair of points: an end of one and its closest point on the other.
+        Vec2 p = a.a, q = closest_on(a.a, b);
+        for (auto [x, e] : {std::pair{a.b, &b}, std::pair{b.a, &a}, std::pair{b.b, &a}}) {
+          const Vec2 y = closest_on(x, *e);
+          if (std::hypot(x.x - y.x, x.y - y.y) < std::hypot(p.x - q.x, p.y - q.y)) {
+            p = x;
+            q = y;
+          }
+        }
+        const Vec2 mid{(p.x + q.x) / 2, (p.y + q.y) / 2};
+        int col, row;
+        if (!m.terrain().to_pixel(mid, &col, &row) || m.free(col, row)) continue;
+        if (std::hypot(mid.x - s.x, mid.y - s.y) + std::hypot(mid.x - g.x, mid.y - g.y) >= bound)
+          continue;
+        const std::uint64_t key = (std::uint64_t(std::min(*i, *j)) << 32) | std::max(*i, *j);
+        if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
+        seen.push_back(key);
+        if (!segment_free(m, mid, mid)) continue;
+        ends.insert(ends.end(), {a.a, a.b, b.a, b.b});
+      }
+  }
+  return ends;
 }
 
 /// A* from the start to the goal over the free pixel centres (8 grid steps, diagonals only
 /// between free side pixels, as the searches step) and the corner points (joined to each other
 /// and to free centres within kLinkRadius pixels by segments that pass segment_free()), with
-/// 3D straight costs. The points of the path, start to goal; empty when there is none.
+/// 3D straight costs. The points of the path, start to goal; empty when there is none (or none
+/// whose grid route costs less than `bound`).
 std::vector<Vec2> search(const CostMap& m, const std::vector<Vec2>& corners,
-                         const CancelToken* cancel, std::size_t* expanded, bool* cancelled) {
+                         const CancelToken* cancel, std::size_t* expanded, bool* cancelled,
+                         double bound = kInf) {
   const Terrain& t = m.terrain();
   const int cols = m.cols(), rows = m.rows(), n = cols * rows;
   const int k = static_cast<int>(corners.size());
@@ -195,6 +260,7 @@ std::vector<Vec2> search(const CostMap& m, const std::vector<Vec2>& corners,
   };
   while (!open.empty()) {
     const int u = open.top().second;
+    if (open.top().first >= bound) break;  // every path from here is longer than the bound
     open.pop();
     if (closed[u]) continue;
     closed[u] = 1;
@@ -289,6 +355,81 @@ PathSearch find_path_through_gaps(const CostMap& m, const CancelToken* cancel) {
         }
   }
   return r;
+}
+
+namespace {
+
+/// A* over `nodes` (node 0 the start, node 1 the goal) joined by every straight segment that
+/// passes segment_free(), tested when it would improve its end, with 3D straight costs. The
+/// path's points, start to goal; empty when there is none.
+std::vector<Vec2> graph_search(const CostMap& m, const std::vector<Vec2>& nodes) {
+  const Terrain& t = m.terrain();
+  const int n = static_cast<int>(nodes.size());
+  std::vector<Vec3> p3(n);
+  for (int i = 0; i < n; ++i) p3[i] = {nodes[i].x, nodes[i].y, t.height_at(nodes[i])};
+  auto dist = [&](int a, int b) {
+    const double dx = p3[a].x - p3[b].x, dy = p3[a].y - p3[b].y, dz = p3[a].z - p3[b].z;
+    return std::sqrt(dx * dx + dy * dy + dz * dz);
+  };
+  std::vector<double> g(n, kInf);
+  std::vector<int> parent(n, -1);
+  std::vector<std::uint8_t> closed(n, 0);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  g[0] = 0;
+  open.push({dist(0, 1), 0});
+  while (!open.empty()) {
+    const int u = open.top().second;
+    open.pop();
+    if (closed[u]) continue;
+    closed[u] = 1;
+    if (u == 1) break;
+    for (int v = 1; v < n; ++v) {
+      if (closed[v]) continue;
+      const double d = g[u] + dist(u, v);
+      if (d >= g[v] || !segment_free(m, nodes[u], nodes[v])) continue;
+      g[v] = d;
+      parent[v] = u;
+      open.push({d + dist(v, 1), v});
+    }
+  }
+  if (!closed[1]) return {};
+  std::vector<Vec2> path;
+  for (int v = 1; v >= 0; v = parent[v]) path.push_back(nodes[v]);
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+}  // namespace
+
+PathSearch shortcut_through_gaps(const CostMap& m, PathSearch found) {
+  if (!m.exact() || found.status != PathSearch::Status::Found || !found.points.empty() ||
+      found.vertices.size() < 3)
+    return found;
+  const std::vector<Vec2> ends = narrow_gap_ends(m, found.cost);
+  if (ends.empty()) return found;
+  // A visibility graph: the contacts, the found path's bends and the points round the gaps'
+  // corners.
+  const Terrain& t = m.terrain();
+  auto centre = [&](int i) { return t.center(i % m.cols(), i / m.cols()); };
+  std::vector<Vec2> nodes{centre(found.vertices.front()), centre(found.vertices.back())};
+  for (std::size_t k = 1; k + 1 < found.vertices.size(); ++k)
+    nodes.push_back(centre(found.vertices[k]));
+  for (Vec2 p : points_round(m, ends)) nodes.push_back(p);
+  const std::vector<Vec2> path = graph_search(m, nodes);
+  if (path.empty()) return found;
+  const std::vector<Vec2> taut = pull_taut(m, path);
+  double cost = 0;
+  for (std::size_t i = 1; i < taut.size(); ++i) {
+    double len = 0;
+    segment_free(m, taut[i - 1], taut[i], &len);
+    cost += len;
+  }
+  if (!(cost < found.cost)) return found;
+  found.vertices.clear();
+  found.points = taut;
+  found.cost = cost;
+  return found;
 }
 
 }  // namespace ink

@@ -1,5 +1,7 @@
 #include "core/planning/path_search.h"
 
+#include "core/planning/surface_path.h"
+
 namespace ink {
 
 bool parse_planner(const std::string& name, PlannerKind* kind) {
@@ -37,6 +39,11 @@ const std::vector<PlannerInfo>& all_planners() {
   return list;
 }
 
+std::vector<Vec3> path_polyline(const CostMap& map, const PathSearch& path) {
+  return path.points.empty() ? surface_polyline(map, path.vertices)
+                             : surface_polyline(map, path.points);
+}
+
 PathSearch find_path(const CostMap& map, PlannerKind kind, const CancelToken* cancel) {
   if (!map.problem().empty()) {
     PathSearch r;
@@ -51,7 +58,7 @@ PathSearch find_path(const CostMap& map, PlannerKind kind, const CancelToken* ca
         r = find_path_paper(map, cancel);
         break;
       case PlannerKind::AnyAngle:
-        r = find_path_anyangle(map, cancel);
+        r = shortcut_through_gaps(map, find_path_anyangle(map, cancel));
         break;
       case PlannerKind::Reference:
         r = find_path_reference(map, cancel);

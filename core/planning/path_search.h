@@ -45,6 +45,10 @@ struct PathSearch {
   std::string reason;        ///< why there is no path
 };
 
+/// The 3D polyline on the surface through a found path's vertices (`points` when set, the pixel
+/// `vertices` otherwise; surface_polyline()).
+std::vector<Vec3> path_polyline(const CostMap& map, const PathSearch& path);
+
 /// Searches from map.start() to map.goal(). `cancel` may be null.
 PathSearch find_path(const CostMap& map, PlannerKind kind, const CancelToken* cancel = nullptr);
 
@@ -62,6 +66,13 @@ PathSearch find_path_reference(const CostMap& map, const CancelToken* cancel);
 /// between points. A gap that fails is closed and the next one tried (at most a few). Found
 /// with `points` set; otherwise NoPath (or Cancelled).
 PathSearch find_path_through_gaps(const CostMap& map, const CancelToken* cancel);
+
+/// For a path `found` over pixel centres that bends: where edges of the map pass each other
+/// closer than the pixel centres open a gap but at least twice the clearance apart (within the
+/// ellipse a shorter path could use), a visibility graph of the contacts, the path's bends and
+/// points round those edges' ends (as find_path_through_gaps() places them) may pass the gap;
+/// its path, pulled taut, when shorter (`points` set), `found` otherwise.
+PathSearch shortcut_through_gaps(const CostMap& map, PathSearch found);
 
 /// Largest relative excess of the reference lattice over a straight line, over all directions
 /// (the reference length is at most (1 + this) times the true optimum in free space).

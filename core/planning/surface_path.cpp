@@ -93,8 +93,7 @@ double integrate(const Terrain& t, Vec3 a, Vec3 b, std::vector<std::pair<double,
     if (t1 <= t0) continue;
     const double seg = (t1 - t0) * len2d;
     // (1e-9: a whole number of quarter pixels takes that many samples whatever the rounding)
-    const int n =
-        std::max(1, static_cast<int>(std::ceil(seg / (t.resolution() * 0.25) - 1e-9)));
+    const int n = std::max(1, static_cast<int>(std::ceil(seg / (t.resolution() * 0.25) - 1e-9)));
     auto z_at = [&](double u) {
       if (u <= 0) return a.z;
       if (u >= 1) return b.z;

@@ -304,7 +304,7 @@ TEST(ExactClearance, AnyAngleIsWithinHalfAPercentOfTheExactOptimumOnRandomBoxSce
         }
         continue;
       }
-      const std::vector<Vec3> path = surface_polyline(m, r.vertices);
+      const std::vector<Vec3> path = path_polyline(m, r);
       const double len = polyline_length(path), ratio = len / opt;
       closest = std::min(closest, path_clearance(path, rects, w, h) - m.clearance());
       EXPECT_GE(ratio, 1 - 1e-6) << what;  // shorter than the optimum: the clearance is broken
@@ -312,7 +312,7 @@ TEST(ExactClearance, AnyAngleIsWithinHalfAPercentOfTheExactOptimumOnRandomBoxSce
         // Where the dense lattice over the same pixels is no better, the optimum uses a gap that
         // the pixel centres do not open (a pixel decides): listed, not counted.
         const PathSearch ref = find_path(m, PlannerKind::Reference);
-        const double lr = polyline_length(surface_polyline(m, ref.vertices));
+        const double lr = polyline_length(path_polyline(m, ref));
         if (lr / (1 + reference_lattice_error()) > 1.005 * opt) {
           ++pixel_decides;
           std::cout << "a pixel decides: " << what << ": any-angle " << len << " m, reference "
@@ -337,7 +337,7 @@ TEST(ExactClearance, AnyAngleIsWithinHalfAPercentOfTheExactOptimumOnRandomBoxSce
             << pixel_decides << "\n";
   EXPECT_GE(closest, -1e-4);
   EXPECT_GT(compared, scenes);  // most circuits are feasible
-  EXPECT_LE(pixel_decides, scenes / 100);
+  EXPECT_EQ(pixel_decides, 0);  // the gap search and shortcut open every gap the model has
 }
 
 TEST(ExactClearance, ShippedScenesUseTheGeometryAndTheWorstLargeScenesTheRasterRule) {

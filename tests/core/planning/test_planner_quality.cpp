@@ -52,14 +52,14 @@ int compare_with_reference(const Scene& s, const std::string& what, Worst* worst
       const PathSearch paper = find_path(m, PlannerKind::Paper);
       EXPECT_EQ(paper.status == PathSearch::Status::Found, found) << what;
       if (found && any.status == PathSearch::Status::Found) {
-        EXPECT_GE(polyline_length(surface_polyline(m, paper.vertices)),
-                  polyline_length(surface_polyline(m, any.vertices)) * 0.999)
+        EXPECT_GE(polyline_length(path_polyline(m, paper)),
+                  polyline_length(path_polyline(m, any)) * 0.999)
             << what;
       }
     }
     if (!found || any.status != PathSearch::Status::Found) continue;
-    const double la = polyline_length(surface_polyline(m, any.vertices));
-    const double lr = polyline_length(surface_polyline(m, ref.vertices));
+    const double la = polyline_length(path_polyline(m, any));
+    const double lr = polyline_length(path_polyline(m, ref));
     EXPECT_LE(la, kTolerance * lr / (1 + err)) << what << " circuit " << to_string(c);
     if (worst && la / (lr / (1 + err)) > worst->ratio) {
       worst->ratio = la / (lr / (1 + err));
@@ -67,7 +67,7 @@ int compare_with_reference(const Scene& s, const std::string& what, Worst* worst
                      " m, reference " + std::to_string(lr) + " m";
     }
     ++compared;
-    on.strokes.push_back(InkStroke{c, s.ink.width, surface_polyline(m, any.vertices), ""});
+    on.strokes.push_back(InkStroke{c, s.ink.width, path_polyline(m, any), ""});
     paint_ink(t, on.strokes.back());
   }
   return compared;
