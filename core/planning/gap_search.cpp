@@ -3,7 +3,9 @@
 // wider than twice the clearance, slanted to the pixel rows, has no row of free centres through
 // it although the ink's centreline fits. Here the free centres keep their grid steps and the
 // corners of the geometry beside the gap get points at the clearance round them, joined by
-// straight segments tested exactly (segment_free() between points).
+// straight segments tested exactly (segment_free() between points): find_path_through_gaps()
+// when the pixel searches find no path, shortcut_through_gaps() when the any-angle path goes
+// round such a gap.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
