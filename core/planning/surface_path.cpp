@@ -110,6 +110,23 @@ double integrate(const Terrain& t, Vec3 a, Vec3 b, std::vector<std::pair<double,
   return sum + (len2d - covered);
 }
 
+/// Surface length of the straight segment a -> b whose non-flat pixels on the way are `bumpy`:
+/// integrate() over parameter intervals round them (0.75 px either side of the projection of
+/// each pixel centre covers the pixel and the bilinear support), the 2D length elsewhere.
+double surface_length(const CostMap& m, Vec3 a, Vec3 b, const std::vector<int>& bumpy) {
+  const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+  if (bumpy.empty()) return std::sqrt(l2);
+  thread_local std::vector<std::pair<double, double>> spans;
+  spans.clear();
+  const double half = l2 > 0 ? 0.75 * m.resolution() / std::sqrt(l2) : 1;
+  for (int q : bumpy) {
+    const Vec2 p = m.terrain().center(q % m.cols(), q / m.cols());
+    const double u = l2 > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / l2 : 0;
+    spans.emplace_back(u - half, u + half);
+  }
+  return integrate(m.terrain(), a, b, spans);
+}
+
 }  // namespace
 
 void segment_pixels(const CostMap& m, int a, int b, std::vector<int>* out) {
@@ -246,23 +263,9 @@ bool segment_free(const CostMap& m, int a, int b, double* length) {
     if (!pass(p)) return false;
     if (!fl[p]) bumpy.push_back(p);
   }
-  // Parameter intervals around non-flat pixels on the way (0.75 px either side of the
-  // projection of the pixel centre covers the pixel and the bilinear support).
-  thread_local std::vector<std::pair<double, double>> spans;
-  spans.clear();
-  const double ddc = cb - ca, ddr = rb - ra, l2 = ddc * ddc + ddr * ddr;
-  const double half = l2 > 0 ? 0.75 / std::sqrt(l2) : 1;
-  if (length)
-    for (int q : bumpy) {
-      const double u = l2 > 0 ? ((q % cols - ca) * ddc + (q / cols - ra) * ddr) / l2 : 0;
-      spans.emplace_back(u - half, u + half);
-    }
-  if (length) {
-    if (spans.empty())
-      *length = std::hypot(ddc * m.resolution(), ddr * m.resolution());
-    else
-      *length = integrate(m.terrain(), m.point(a), m.point(b), spans);
-  }
+  if (length)  // flat all the way: the exact 2D length from the pixel steps
+    *length = bumpy.empty() ? std::hypot((cb - ca) * m.resolution(), (rb - ra) * m.resolution())
+                            : surface_length(m, m.point(a), m.point(b), bumpy);
   return true;
 }
 
@@ -285,18 +288,8 @@ bool segment_free(const CostMap& m, Vec2 a, Vec2 b, double* length) {
     return true;
   });
   if (!ok || !length) return ok;
-  const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
   const Terrain& t = m.terrain();
-  const Vec3 a3{a.x, a.y, t.height_at(a)}, b3{b.x, b.y, t.height_at(b)};
-  thread_local std::vector<std::pair<double, double>> spans;
-  spans.clear();
-  const double half = l2 > 0 ? 0.75 * res / std::sqrt(l2) : 1;
-  for (int q : bumpy) {
-    const Vec2 p = t.center(q % cols, q / cols);
-    const double u = l2 > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / l2 : 0;
-    spans.emplace_back(u - half, u + half);
-  }
-  *length = spans.empty() ? std::sqrt(l2) : integrate(t, a3, b3, spans);
+  *length = surface_length(m, {a.x, a.y, t.height_at(a)}, {b.x, b.y, t.height_at(b)}, bumpy);
   return true;
 }
 
