@@ -4,6 +4,12 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 cd "$here"
+# table.md/csv from the cells finished so far, by the table's own binary (the last run.log start
+# line names it): while the table runs they show its progress here and in the Training dock.
+bin="$(sed -n 's/.*start: commit [0-9a-f]*, binary \(.*\)$/\1/p' run.log | tail -1)"
+if [ -x "$bin" ]; then
+  "$bin" table --profile paper --seed 0 --out "$here" --write-only >/dev/null
+fi
 # Each existing path on its own: one missing pattern (no finished run yet) must not stop the rest.
 for f in cells/*.json table.md table.csv run.log budget/cells/*.json budget/*.json budget/run.log; do
   [ -e "$f" ] && git add "$f"
