@@ -350,6 +350,10 @@ QString TrainingDock::statusText() const {
   return statusPlain_;
 }
 
+QString TrainingDock::runText() const {
+  return runLabel_->text();
+}
+
 void TrainingDock::showTab(const QString& name) {
   for (int i = 0; i < tabs_->count(); ++i)
     if (tabs_->tabText(i) == name) tabs_->setCurrentIndex(i);
@@ -456,6 +460,15 @@ void TrainingDock::startTraining(bool resume) {
   const int n = demos_->value();
   const std::string demosDir = ink::table_demos_dir(out.toStdString(), task);
   const std::string run = ink::table_run_dir(out.toStdString(), task, n);
+  // A finished table cell's loss log is that cell's record (committed, its checkpoint maybe not):
+  // a new run there would overwrite it.
+  const std::string cell = ink::table_cell_file(out.toStdString(), task, "n" + std::to_string(n));
+  if (!resume && std::filesystem::exists(cell) && !ink::Trainer::has_checkpoint(run))
+    return showError(qs(ink::Error(cell, "",
+                                   "a finished table cell; its run's loss log is the "
+                                   "cell's record: choose another output folder or "
+                                   "number of demos")
+                            .what()));
   ink::TrainConfig tc;
   const ink::LearningProfile& p = profile();
   tc.policy = p.policy;
@@ -784,11 +797,14 @@ void TrainingDock::updateRunLabel() {
     return;
   }
   const ink::RunInfo* r = findRun(run);
+  const bool cell = QFileInfo::exists(qs(ink::table_cell_file(
+      outputFolder().toStdString(), task().toStdString(), "n" + std::to_string(demos_->value()))));
   const QString state =
-      isTraining()        ? QString("training\u2026")
-      : !r                ? (QFileInfo::exists(run + "/loss.csv")
-                                 ? QString("a loss log but no checkpoint: Train starts a new run")
-                                 : QString("no checkpoint yet: Train starts it"))
+      isTraining() ? QString("training\u2026")
+      : !r && cell ? QString("the run of a finished table cell (its loss log, no checkpoint)")
+      : !r         ? (QFileInfo::exists(run + "/loss.csv")
+                          ? QString("a loss log but no checkpoint: Train starts a new run")
+                          : QString("no checkpoint yet: Train starts it"))
       : !r->error.empty() ? QString("its checkpoint does not load (see Checkpoints)")
       : r->header.iteration >= r->header.config.iterations
           ? QString("finished, %1 iterations").arg(r->header.iteration)

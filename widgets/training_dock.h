@@ -89,6 +89,8 @@ class TrainingDock : public QDockWidget {
   QTableWidget* resultsTable() const { return table_; }
   /// The status line (the last result or error).
   QString statusText() const;
+  /// The line about the run folder the task and demos select (what Train and Resume would do).
+  QString runText() const;
   /// Shows a tab of the lower area: "Loss", "Checkpoints", "Evaluation" or "Table".
   void showTab(const QString& name);
 

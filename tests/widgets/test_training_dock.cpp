@@ -5,12 +5,12 @@
 // evaluated on one test episode, the results table reads an `inkctl table` folder, and bad
 // folders and files give one-line messages naming the file.
 #include <QDir>
+#include <QDoubleSpinBox>
 #include <QFile>
 #include <QMessageBox>
-#include <QDoubleSpinBox>
 #include <QPushButton>
-#include <QSpinBox>
 #include <QSignalSpy>
+#include <QSpinBox>
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
@@ -313,11 +313,10 @@ class TestTrainingDock : public QObject {
     }
     QVERIFY(learned > 0);
     // A table with the no-op row, success rates and normalised gains shows them.
-    ink::write_file_atomic(
-        (f + "/table.csv").toStdString(),
-        "task,row,demos,mean_reward,std_error,episodes,paper,success_rate,gain\n"
-        "all-in-one,learned,100,0.8,0.04,100,0.77,0.72,0.6\n"
-        "all-in-one,oracle,,1,0,100,,1,\nall-in-one,noop,,0.5,0,100,,0,\n");
+    ink::write_file_atomic((f + "/table.csv").toStdString(),
+                           "task,row,demos,mean_reward,std_error,episodes,paper,success_rate,gain\n"
+                           "all-in-one,learned,100,0.8,0.04,100,0.77,0.72,0.6\n"
+                           "all-in-one,oracle,,1,0,100,,1,\nall-in-one,noop,,0.5,0,100,,0,\n");
     QTest::mouseClick(button(d.get(), "tableButton"), Qt::LeftButton);
     QCOMPARE(t->rowCount(), 3);
     QCOMPARE(t->item(0, 6)->text(), QString("72 %"));
@@ -325,6 +324,28 @@ class TestTrainingDock : public QObject {
     QCOMPARE(t->item(2, 1)->text(), QString("noop"));
     QCOMPARE(t->item(2, 6)->text(), QString("0 %"));
     QCOMPARE(t->item(2, 7)->text(), QString());
+  }
+
+  void trainKeepsTheLossLogOfAFinishedTableCell() {
+    // A cloned table folder: the cell and its run's loss log are committed, the checkpoint not.
+    const QString f = folderWithDemos("finished-cell");
+    const std::string log = (f + "/runs/remove-obstacle_n1/loss.csv").toStdString();
+    const std::string text = "iteration,attention,transport,seconds\n1,5,9,1.5\n";
+    QVERIFY(QDir().mkpath(f + "/cells") && QDir().mkpath(f + "/runs/remove-obstacle_n1"));
+    ink::write_file_atomic((f + "/cells/remove-obstacle_n1.json").toStdString(),
+                           R"({"mean_reward": 0.9, "std_error": 0.01, "episodes": 100})");
+    ink::write_file_atomic(log, text);
+    auto d = makeDock(f);
+    QVERIFY2(d->runText().contains("the run of a finished table cell"), qPrintable(d->runText()));
+    QSignalSpy msg(d.get(), &TrainingDock::message);
+    QTest::mouseClick(button(d.get(), "trainButton"), Qt::LeftButton);
+    QVERIFY(!d->isBusy());
+    QVERIFY(!msg.isEmpty());
+    QVERIFY2(msg.last().at(0).toString().contains(
+                 "cells/remove-obstacle_n1.json: a finished table cell; its run's loss log is the "
+                 "cell's record"),
+             qPrintable(msg.last().at(0).toString()));
+    QCOMPARE(ink::read_file(log, 1 << 20), text);
   }
 
   void badFoldersAndFilesGiveOneLineMessages() {
