@@ -196,6 +196,7 @@ std::vector<RankedPixel> top_peaks(const Heatmap& m, int n, double min_distance)
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return m.p[a] > m.p[b]; });
   const double d2 = min_distance * min_distance;
   for (int i : order) {
+    if (!(m.p[static_cast<std::size_t>(i)] > 0)) break;  // probability 0 (underflow): no pick
     const Pixel q{i % m.cols, i / m.cols};
     const bool apart = std::all_of(kept.begin(), kept.end(), [&](const RankedPixel& k) {
       const double dc = k.pixel.col - q.col, dr = k.pixel.row - q.row;

@@ -79,7 +79,8 @@ std::vector<RankedPixel> top_pixels(const std::vector<Heatmap>& maps, int n);
 std::vector<RankedPixel> top_pixels(const Heatmap& m, int n);
 /// The n most probable *distinct* picks of a map, best first: greedy non-maximum suppression,
 /// each pixel kept only when it is at least `min_distance` pixels (Euclidean) from every pixel
-/// kept before it, so the list names n separate blobs instead of n neighbours of one.
+/// kept before it, so the list names n separate blobs instead of n neighbours of one. Pixels of
+/// probability 0 are never listed (fewer than n then).
 std::vector<RankedPixel> top_peaks(const Heatmap& m, int n, double min_distance);
 /// Rank of pixel `p` of map `map` among all pixels of all maps: 1 + the number of larger values.
 long heat_rank(const std::vector<Heatmap>& maps, int map, Pixel p);

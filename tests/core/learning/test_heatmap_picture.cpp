@@ -176,6 +176,15 @@ TEST(HeatmapImage, TopPeaksNameSeparateBlobsNotNeighboursOfOne) {
           std::hypot(five[i].pixel.col - five[j].pixel.col, five[i].pixel.row - five[j].pixel.row),
           8.0);
   EXPECT_TRUE(top_peaks(m, 0, 8).empty());
+  // A pixel of probability 0 is no pick (a trained softmax underflows to 0 far from its peaks):
+  // with two non-zero pixels, five peaks asked for are those two.
+  m.p.assign(m.p.size(), 0.0f);
+  m.p[std::size_t(20 * m.cols + 30)] = 0.9f;
+  m.p[std::size_t(50 * m.cols + 80)] = 0.1f;
+  const auto two = top_peaks(m, 5, 8);
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two[1].pixel.col, 80);
+  EXPECT_EQ(two[1].pixel.row, 50);
 }
 
 }  // namespace
