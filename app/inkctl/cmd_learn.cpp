@@ -509,11 +509,19 @@ int eval(const EvalOptions& a) {
               st.action.pick.yaw, ink::to_string(st.pick), st.action.place.x, st.action.place.y,
               st.action.place.yaw, ink::to_string(st.place));
         }
-    std::printf(
-        "%s %s: mean reward %.4f +- %.4f (standard error) over %zu episodes, success rate "
-        "%.0f%%, %d pick and %d place failures\n",
-        r.task.c_str(), agent.c_str(), r.mean, r.std_error, r.episodes.size(), 100 * r.success_rate,
-        r.pick_failures, r.place_failures);
+    // One episode has no standard error: its reward alone, not "+- 0".
+    if (r.episodes.size() == 1)
+      std::printf(
+          "%s %s: reward %.4f over 1 episode, success rate %.0f%%, %d pick and %d place "
+          "failures\n",
+          r.task.c_str(), agent.c_str(), r.mean, 100 * r.success_rate, r.pick_failures,
+          r.place_failures);
+    else
+      std::printf(
+          "%s %s: mean reward %.4f +- %.4f (standard error) over %zu episodes, success rate "
+          "%.0f%%, %d pick and %d place failures\n",
+          r.task.c_str(), agent.c_str(), r.mean, r.std_error, r.episodes.size(),
+          100 * r.success_rate, r.pick_failures, r.place_failures);
     return static_cast<int>(kOk);
   });
 }

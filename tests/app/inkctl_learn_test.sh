@@ -77,7 +77,7 @@ check "infer --capture of a missing folder" 3 $?
 [ -s "$tmp/h.png" ]; check "heatmap png" 0 $?
 contains "action in the sim format" "$tmp/a.json" "\"place\""
 
-"$inkctl" eval --task remove-obstacle --agent oracle --episodes 1 --out "$tmp/e.json" >"$tmp/o" 2>&1
+"$inkctl" eval --task remove-obstacle --agent oracle --episodes 2 --out "$tmp/e.json" >"$tmp/o" 2>&1
 check "eval oracle" 0 $?
 contains "eval summary" "$tmp/o" "mean reward"
 contains "eval success rate" "$tmp/o" "success rate 100%"
@@ -107,7 +107,8 @@ check "eval --checkpoint RUN_DIR" 0 $?
 "$inkctl" eval --scene "$SRC/scenes/remove-obstacle.json" --agent oracle >"$tmp/o" 2>&1
 check "eval --scene" 0 $?
 contains "eval --scene prints the steps" "$tmp/o" "step 1: pick"
-contains "eval --scene names the layout" "$tmp/o" "remove-obstacle oracle: mean reward 0.99"
+contains "eval --scene names the layout" "$tmp/o" "remove-obstacle oracle: reward 0.99"
+contains "eval of one episode: no standard error" "$tmp/o" "over 1 episode, success rate 100%"
 "$inkctl" eval --scene "$SRC/scenes/remove-obstacle.json" --task remove-obstacle --agent oracle >"$tmp/o" 2>&1
 check "eval --scene and --task" 2 $?
 
