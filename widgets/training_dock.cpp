@@ -47,6 +47,15 @@ QString duration(double s) {
   return QString("%1 h %2 min").arg(t / 3600).arg((t % 3600) / 60, 2, 10, QChar('0'));
 }
 
+/// "mean reward m ± s (standard error) over N episodes"; one episode has no standard error.
+QString rewardSummary(const ink::EvalReport& r) {
+  if (r.episodes.size() == 1) return QString("reward %1 over 1 episode").arg(r.mean, 0, 'f', 3);
+  return QString("mean reward %1 \u00b1 %2 (standard error) over %3 episodes")
+      .arg(r.mean, 0, 'f', 3)
+      .arg(r.std_error, 0, 'f', 3)
+      .arg(r.episodes.size());
+}
+
 QTableWidgetItem* cell(const QString& text, Qt::Alignment align = Qt::AlignLeft) {
   auto* it = new QTableWidgetItem(text);
   it->setTextAlignment(align | Qt::AlignVCenter);
@@ -614,14 +623,11 @@ void TrainingDock::evaluate() {
                  ink::evaluate(env, task, episodes, seed, ink::policy_agent(policy), "policy",
                                job.progress(), &job.token());
              res->cancelled = r.cancelled;
-             res->text =
-                 QString("%1 with %2: mean reward %3 \u00b1 %4 (standard error) over %5 episodes%6")
-                     .arg(qs(task))
-                     .arg(qs(ckpt))
-                     .arg(r.mean, 0, 'f', 3)
-                     .arg(r.std_error, 0, 'f', 3)
-                     .arg(r.episodes.size())
-                     .arg(r.cancelled ? " (stopped)" : "");
+             res->text = QString("%1 with %2: %3%4")
+                             .arg(qs(task))
+                             .arg(qs(ckpt))
+                             .arg(rewardSummary(r))
+                             .arg(r.cancelled ? " (stopped)" : "");
              job.post([this, r, ckpt] { showEvaluation(r, qs(ckpt)); });
            });
 }
@@ -643,11 +649,8 @@ void TrainingDock::showEvaluation(const ink::EvalReport& r, const QString& check
     for (int c = 0; c < 6; ++c) episodes_->setItem(row, c, cell(cells[c], Qt::AlignRight));
   }
   evalSummary_->setText(
-      QString("<b>mean reward %1 \u00b1 %2</b> (standard error) over %3 episodes of %4%5; %6 "
-              "pick and %7 place failures%8<br>checkpoint %9")
-          .arg(r.mean, 0, 'f', 3)
-          .arg(r.std_error, 0, 'f', 3)
-          .arg(r.episodes.size())
+      QString("<b>%1</b> of %2%3; %4 pick and %5 place failures%6<br>checkpoint %7")
+          .arg(rewardSummary(r))
           .arg(qs(r.task))
           .arg(r.skipped_seeds ? QString(" (%1 seeds without a scene skipped)").arg(r.skipped_seeds)
                                : QString())

@@ -287,7 +287,7 @@ class TestTrainingDock : public QObject {
     QCOMPARE(d->evaluation().episodes[0].seed % 2, std::uint64_t(1));  // a test seed
     QCOMPARE(d->evaluationTable()->rowCount(), 1);
     QCOMPARE(d->evaluationTable()->item(0, 2)->text(), QString::number(r, 'f', 4));
-    QVERIFY2(d->statusText().contains(QString("mean reward %1 \u00b1 0.000").arg(r, 0, 'f', 3)),
+    QVERIFY2(d->statusText().contains(QString("reward %1 over 1 episode").arg(r, 0, 'f', 3)),
              qPrintable(d->statusText()));
   }
 
