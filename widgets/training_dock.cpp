@@ -355,6 +355,13 @@ QString TrainingDock::runFolder() const {
   return qs(ink::table_run_dir(out.toStdString(), task().toStdString(), demos_->value()));
 }
 
+QString TrainingDock::cellFile() const {
+  const QString out = outputFolder();
+  if (out.isEmpty()) return {};
+  return qs(ink::table_cell_file(out.toStdString(), task().toStdString(),
+                                 "n" + std::to_string(demos_->value())));
+}
+
 QString TrainingDock::statusText() const {
   return statusPlain_;
 }
@@ -471,7 +478,7 @@ void TrainingDock::startTraining(bool resume) {
   const std::string run = ink::table_run_dir(out.toStdString(), task, n);
   // A finished table cell's loss log is that cell's record (committed, its checkpoint maybe not):
   // a new run there would overwrite it.
-  const std::string cell = ink::table_cell_file(out.toStdString(), task, "n" + std::to_string(n));
+  const std::string cell = cellFile().toStdString();
   if (!resume && std::filesystem::exists(cell) && !ink::Trainer::has_checkpoint(run))
     return showError(qs(ink::Error(cell, "",
                                    "a finished table cell; its run's loss log is the "
@@ -800,8 +807,7 @@ void TrainingDock::updateRunLabel() {
     return;
   }
   const ink::RunInfo* r = findRun(run);
-  const bool cell = QFileInfo::exists(qs(ink::table_cell_file(
-      outputFolder().toStdString(), task().toStdString(), "n" + std::to_string(demos_->value()))));
+  const bool cell = QFileInfo::exists(cellFile());
   const QString state =
       isTraining() ? QString("training\u2026")
       : !r && cell ? QString("the run of a finished table cell (its loss log, no checkpoint)")

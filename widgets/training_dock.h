@@ -64,6 +64,8 @@ class TrainingDock : public QDockWidget {
   void setEvalEpisodes(int n);
   /// The run folder of the current task and number of demos (OUT/runs/<task>_n<N>).
   QString runFolder() const;
+  /// The table cell of the current task and number of demos (OUT/cells/<task>_n<N>.json).
+  QString cellFile() const;
 
   /// True while a job runs / while training runs.
   bool isBusy() const { return job_ != Job::None; }

@@ -510,18 +510,15 @@ int eval(const EvalOptions& a) {
               st.action.place.yaw, ink::to_string(st.place));
         }
     // One episode has no standard error: its reward alone, not "+- 0".
+    char reward[96];
     if (r.episodes.size() == 1)
-      std::printf(
-          "%s %s: reward %.4f over 1 episode, success rate %.0f%%, %d pick and %d place "
-          "failures\n",
-          r.task.c_str(), agent.c_str(), r.mean, 100 * r.success_rate, r.pick_failures,
-          r.place_failures);
+      std::snprintf(reward, sizeof reward, "reward %.4f over 1 episode", r.mean);
     else
-      std::printf(
-          "%s %s: mean reward %.4f +- %.4f (standard error) over %zu episodes, success rate "
-          "%.0f%%, %d pick and %d place failures\n",
-          r.task.c_str(), agent.c_str(), r.mean, r.std_error, r.episodes.size(),
-          100 * r.success_rate, r.pick_failures, r.place_failures);
+      std::snprintf(reward, sizeof reward,
+                    "mean reward %.4f +- %.4f (standard error) over %zu episodes", r.mean,
+                    r.std_error, r.episodes.size());
+    std::printf("%s %s: %s, success rate %.0f%%, %d pick and %d place failures\n", r.task.c_str(),
+                agent.c_str(), reward, 100 * r.success_rate, r.pick_failures, r.place_failures);
     return static_cast<int>(kOk);
   });
 }
