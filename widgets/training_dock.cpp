@@ -77,10 +77,16 @@ QTableWidget* makeTable(const QStringList& headers, QWidget* parent) {
   return t;
 }
 
-/// "+0.12", "-0.05", "0.00" (no "-0.00" for a difference that rounds to zero).
+/// "+0.120", "-0.014", "0.000" (no "-0.000" for a difference that rounds to zero).
 QString difference(double a, double b) {
-  const double d = std::round((a - b) * 100) / 100;
-  return d == 0 ? QString("0.00") : QString::asprintf("%+.2f", d);
+  const double d = std::round((a - b) * 1000) / 1000;
+  return d == 0 ? QString("0.000") : QString::asprintf("%+.3f", d);
+}
+
+/// A learned cell reaches the paper's number (given to two decimals) within one standard error:
+/// the README's rule for its bold cells.
+bool reachesPaper(const ink::TableRow& r) {
+  return r.paper >= 0 && r.mean_reward + r.std_error >= r.paper - 0.005;
 }
 
 int threadCount() {
@@ -121,6 +127,7 @@ TrainingDock::TrainingDock(QWidget* parent) : QDockWidget("Training", parent) {
     auto* box = new QSpinBox(fields);
     box->setRange(static_cast<int>(p.min), static_cast<int>(p.max));
     box->setToolTip(p.help);
+    box->setObjectName(key);
     return box;
   };
   demos_ = whole("demos");
@@ -257,7 +264,7 @@ TrainingDock::TrainingDock(QWidget* parent) : QDockWidget("Training", parent) {
     const QString d = QFileDialog::getExistingDirectory(this, "Output folder", outputFolder());
     if (!d.isEmpty()) setOutputFolder(d);
   });
-  connect(folder_, &QLineEdit::editingFinished, this, &TrainingDock::refreshCheckpoints);
+  connect(folder_, &QLineEdit::editingFinished, this, &TrainingDock::folderChanged);
   connect(profileBox_, &QComboBox::currentIndexChanged, this, &TrainingDock::applyProfile);
   auto runChanged = [this] {  // task or N name another run folder
     updateRunLabel();
@@ -300,6 +307,21 @@ const ink::LearningProfile& TrainingDock::profile() const {
 
 void TrainingDock::setOutputFolder(const QString& dir) {
   folder_->setText(dir);
+  folderChanged();
+}
+
+void TrainingDock::folderChanged() {
+  const QString out = outputFolder();
+  if (out != profileFolder_) {
+    profileFolder_ = out;
+    // A table's cells are made with one profile: training or evaluating there with another
+    // would give runs and numbers the table cannot use (other iterations, test episodes).
+    const QString p = out.isEmpty() ? QString() : qs(ink::table_profile(out.toStdString()));
+    if (!p.isEmpty() && p != profileName() && profileBox_->findText(p) >= 0) {
+      setProfile(p);
+      showStatus(QString("%1: a table of the %2 profile; profile set to %2").arg(out, p));
+    }
+  }
   refreshCheckpoints();
 }
 
@@ -337,6 +359,10 @@ void TrainingDock::setProfile(const QString& name) {
   QSignalBlocker block(profileBox_);
   profileBox_->setCurrentIndex(i);
   applyProfile();
+}
+
+QString TrainingDock::profileName() const {
+  return qs(profile().name);
 }
 
 void TrainingDock::applyProfile() {
@@ -685,22 +711,30 @@ void TrainingDock::showTable() {
         qs(r.task),
         qs(r.row),
         r.demos ? QString::number(r.demos) : QString(),
-        QString::number(r.mean_reward, 'f', 2),
-        QString::number(r.std_error, 'f', 2),
+        QString::number(r.mean_reward, 'f', 3),
+        QString::number(r.std_error, 'f', 3),
         QString::number(r.episodes),
         r.success_rate >= 0 ? QString("%1 %").arg(100 * r.success_rate, 0, 'f', 0) : QString(),
         std::isfinite(r.gain) ? QString::number(r.gain, 'f', 2) : QString(),
         paper ? QString::number(r.paper, 'f', 2) : QString(),
         paper ? difference(r.mean_reward, r.paper) : QString()};
+    const bool reached = r.row == "learned" && reachesPaper(r);
     for (int c = 0; c < 10; ++c) {
       auto* it = cell(cells[c], c >= 2 ? Qt::AlignRight : Qt::AlignLeft);
       if (r.row != "learned") it->setForeground(QColor(110, 110, 110));
+      if (reached && c == 3) {
+        QFont f = it->font();
+        f.setBold(true);
+        it->setFont(f);
+      }
       table_->setItem(row, c, it);
     }
   }
   tableNote_->setText(
-      QString("%1/table.csv: %2 rows; paper = the paper's Table (n = 1, 10, 100 "
-              "demonstrations); grey rows are the oracle, no-op (no action) and random references")
+      QString(
+          "%1/table.csv: %2 rows; paper = the paper's Table (n = 1, 10, 100 "
+          "demonstrations); a bold reward reaches it within one standard error; grey rows are the "
+          "oracle, no-op (no action) and random references")
           .arg(out)
           .arg(rows.size()));
   showTab("Table");

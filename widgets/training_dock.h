@@ -59,8 +59,10 @@ class TrainingDock : public QDockWidget {
   void setIterations(int n);
   void setLearningRate(double lr);
   void setSeed(int seed);
-  /// Selects a profile by name and takes its iterations and evaluation episodes.
+  /// Selects a profile by name and takes its iterations and evaluation episodes. Setting the
+  /// output folder to a table folder selects the profile its cells were made with.
   void setProfile(const QString& name);
+  QString profileName() const;
   void setEvalEpisodes(int n);
   /// The run folder of the current task and number of demos (OUT/runs/<task>_n<N>).
   QString runFolder() const;
@@ -133,6 +135,9 @@ class TrainingDock : public QDockWidget {
   /// error); false if a job runs.
   bool startJob(Job job, const QString& what, Work work);
   void applyProfile();
+  /// The output folder was set or edited: a table folder's profile (its cells') is taken on
+  /// the first time it is seen, then the checkpoints are re-listed.
+  void folderChanged();
   /// On the GUI thread: the job ended (error empty = ok).
   void endJob(const QString& error, const Outcome& outcome);
   void showEvaluation(const ink::EvalReport& report, const QString& checkpoint);
@@ -154,7 +159,8 @@ class TrainingDock : public QDockWidget {
   std::vector<ink::RunInfo> runs_;
   ink::EvalReport eval_;
   bool hasEval_ = false;
-  QString statusPlain_;  ///< the status line as plain text
+  QString statusPlain_;    ///< the status line as plain text
+  QString profileFolder_;  ///< the output folder whose table profile was last taken
 
   QWidget* fields_ = nullptr;
   QComboBox *taskBox_ = nullptr, *profileBox_ = nullptr;

@@ -1,5 +1,6 @@
 #include "core/learning/paper_table.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -66,6 +67,20 @@ bool read_cell(const std::string& file, const TableOptions& o, nlohmann::json* j
 }
 
 }  // namespace
+
+std::string table_profile(const std::string& out_dir) {
+  const std::filesystem::path cells = std::filesystem::path(out_dir) / "cells";
+  std::error_code ec;
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(cells, ec))
+    if (e.path().extension() == ".json") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());  // the same answer whatever the directory order
+  for (const std::string& f : files) {
+    nlohmann::json j;
+    if (read_cell(f, &j) && j.value("profile", std::string()) != "") return j["profile"];
+  }
+  return {};
+}
 
 LearningProfile learning_profile(const std::string& name) {
   LearningProfile p;

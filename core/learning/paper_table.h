@@ -52,6 +52,10 @@ struct TableOptions {
 bool run_paper_table(const TableOptions& options, const ProgressFn& progress = {},
                      const CancelToken* cancel = nullptr);
 
+/// The profile the finished cells in OUT/cells were made with (their "profile" field, the
+/// first cell by name that has one), or "" where there is none: a table folder's profile.
+std::string table_profile(const std::string& out_dir);
+
 /// Writes table.md / table.csv from the cell files present (missing cells shown as "-").
 void write_paper_table(const TableOptions& options);
 

@@ -305,7 +305,7 @@ class TestTrainingDock : public QObject {
     int learned = 0;
     for (int i = 0; i < t->rowCount(); ++i) {
       QCOMPARE(t->item(i, 0)->text(), QString::fromStdString(rows[i].task));
-      QCOMPARE(t->item(i, 3)->text(), QString::number(rows[i].mean_reward, 'f', 2));
+      QCOMPARE(t->item(i, 3)->text(), QString::number(rows[i].mean_reward, 'f', 3));
       if (rows[i].row != "learned") continue;
       ++learned;
       QCOMPARE(t->item(i, 8)->text(),
@@ -316,14 +316,50 @@ class TestTrainingDock : public QObject {
     ink::write_file_atomic((f + "/table.csv").toStdString(),
                            "task,row,demos,mean_reward,std_error,episodes,paper,success_rate,gain\n"
                            "all-in-one,learned,100,0.8,0.04,100,0.77,0.72,0.6\n"
-                           "all-in-one,oracle,,1,0,100,,1,\nall-in-one,noop,,0.5,0,100,,0,\n");
+                           "all-in-one,oracle,,1,0,100,,1,\nall-in-one,noop,,0.5,0,100,,0,\n"
+                           "bridge-forbidden-zone,learned,1,0.966,0.003,100,0.98,1,0.88\n"
+                           "draw-above-circuit,learned,10,0.86,0.01,100,0.87,1,0.72\n");
     QTest::mouseClick(button(d.get(), "tableButton"), Qt::LeftButton);
-    QCOMPARE(t->rowCount(), 3);
+    QCOMPARE(t->rowCount(), 5);
+    // Three decimals: a standard error of 0.003 is not shown as "0.00".
+    QCOMPARE(t->item(3, 3)->text(), QString("0.966"));
+    QCOMPARE(t->item(3, 4)->text(), QString("0.003"));
+    QCOMPARE(t->item(3, 9)->text(), QString("-0.014"));
+    // Bold where the paper's number is reached within one standard error (the README's rule).
+    QVERIFY(t->item(0, 3)->font().bold());   // 0.80 >= 0.77
+    QVERIFY(!t->item(3, 3)->font().bold());  // 0.966 + 0.003 < 0.98
+    QVERIFY(t->item(4, 3)->font().bold());   // 0.86 + 0.01 >= 0.87
+    QVERIFY(!t->item(1, 3)->font().bold());  // a reference row
+    QVERIFY(!t->item(0, 0)->font().bold());  // the reward only, as in the README
     QCOMPARE(t->item(0, 6)->text(), QString("72 %"));
     QCOMPARE(t->item(0, 7)->text(), QString("0.60"));
     QCOMPARE(t->item(2, 1)->text(), QString("noop"));
     QCOMPARE(t->item(2, 6)->text(), QString("0 %"));
     QCOMPARE(t->item(2, 7)->text(), QString());
+  }
+
+  void aTableFolderSelectsItsProfile() {
+    // The paper table's folder: its cells were made with the paper profile, and training or
+    // evaluating there with the quick one would give what the table cannot use.
+    const QString f = tmp_.filePath("paper-folder");
+    QVERIFY(QDir().mkpath(f + "/cells"));
+    ink::write_file_atomic((f + "/cells/remove-obstacle_n1.json").toStdString(),
+                           R"({"mean_reward": 0.9, "std_error": 0.01, "profile": "paper"})");
+    auto d = makeDock(work_);  // profile tiny
+    QCOMPARE(d->profileName(), QString("tiny"));
+    d->setOutputFolder(f);
+    QCOMPARE(d->profileName(), QString("paper"));
+    const auto paper = ink::learning_profile("paper");
+    QCOMPARE(d->findChild<QSpinBox*>("iters")->value(), paper.iterations);
+    QCOMPARE(d->findChild<QSpinBox*>("episodes")->value(), paper.eval_episodes);
+    QVERIFY2(d->statusText().contains("a table of the paper profile"), qPrintable(d->statusText()));
+    // The user's choice afterwards stands while the folder stays the same.
+    d->setProfile("tiny");
+    d->setOutputFolder(f);
+    QCOMPARE(d->profileName(), QString("tiny"));
+    // A folder without cells leaves the profile as it is.
+    d->setOutputFolder(work_);
+    QCOMPARE(d->profileName(), QString("tiny"));
   }
 
   void trainKeepsTheLossLogOfAFinishedTableCell() {

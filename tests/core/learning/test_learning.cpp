@@ -761,6 +761,18 @@ TEST(Learning, FindRunsListsCheckpointsWithTheirLossesAndErrors) {
   }
 }
 
+TEST(Learning, TableProfileIsTheProfileOfTheFoldersCells) {
+  const std::string dir = temp_dir("table-profile");
+  EXPECT_EQ(table_profile(dir), "");  // no cells folder
+  std::filesystem::create_directories(dir + "/cells");
+  write_file_atomic(dir + "/cells/a_damaged.json", "{not json");
+  write_file_atomic(dir + "/cells/b_n1.json", R"({"mean_reward": 0.9, "episodes": 100})");
+  EXPECT_EQ(table_profile(dir), "");  // a damaged cell, a cell without a profile
+  write_file_atomic(dir + "/cells/c_n10.json", R"({"mean_reward": 0.9, "profile": "paper"})");
+  write_file_atomic(dir + "/cells/d_n100.json", R"({"mean_reward": 0.9, "profile": "quick"})");
+  EXPECT_EQ(table_profile(dir), "paper");  // the first cell by name that names one
+}
+
 TEST(Learning, PaperTableReadsBackWithThePaperNumbers) {
   const std::string dir = temp_dir("table");
   TableOptions o;
