@@ -280,6 +280,7 @@ TrainingDock::TrainingDock(QWidget* parent) : QDockWidget("Training", parent) {
   connect(evaluate_, &QPushButton::clicked, this, &TrainingDock::evaluate);
   connect(tableButton_, &QPushButton::clicked, this, &TrainingDock::showTable);
   connect(checkpoints_, &QTableWidget::itemSelectionChanged, this, [this] {
+    showSelectedRun();
     reloadCurves();
     updateButtons();
   });
@@ -794,6 +795,16 @@ void TrainingDock::refreshCheckpoints() {
   updateRunLabel();
   updateButtons();
   reloadCurves();
+}
+
+void TrainingDock::showSelectedRun() {
+  const auto sel = checkpoints_->selectionModel()->selectedRows();
+  if (isBusy() || sel.isEmpty() || sel.first().row() >= checkpointCount()) return;
+  const ink::RunInfo& r = runs_[sel.first().row()];
+  if (!r.error.empty() || r.header.task.empty() || taskBox_->findText(qs(r.header.task)) < 0)
+    return;  // a checkpoint that predates the task field keeps the fields as they are
+  setTask(qs(r.header.task));
+  setDemos(static_cast<int>(r.header.demos.size()));
 }
 
 void TrainingDock::reloadCurves() {

@@ -146,6 +146,9 @@ class TrainingDock : public QDockWidget {
   void showStatus(const QString& text);
   void updateRunLabel();
   void updateButtons();
+  /// When idle: Task and Demos become those of the run selected in the checkpoint list (its
+  /// header's task and demonstrations), so Evaluate, Train and Resume mean that run.
+  void showSelectedRun();
   /// Shows the loss log of the selected run (or of the current run) when idle.
   void reloadCurves();
   QString selectedCheckpoint() const;

@@ -456,6 +456,11 @@ int eval(const EvalOptions& a) {
       policy = std::make_unique<ink::Policy>(
           ink::load_policy(a.checkpoint, static_cast<int>(std::max<std::uint64_t>(1, threads))));
       ag = ink::policy_agent(*policy);
+      // Another task's test episodes are a fair experiment, but never by accident.
+      const std::string trained = ink::load_checkpoint_header(a.checkpoint).task;
+      if (a.has("--task") && !trained.empty() && trained != a.task)
+        std::fprintf(stderr, "inkctl eval: note: %s was trained on %s demonstrations, not %s\n",
+                     a.checkpoint.c_str(), trained.c_str(), a.task.c_str());
     } else {
       ag = agent == "oracle" ? ink::oracle_agent() : ink::random_agent(seed);
     }
@@ -540,7 +545,8 @@ Command add_eval(CLI::App& app) {
       "the paper's real-world scene; default 1 episode, episode i with seed S + i)\n"
       "instead of the task's test scenes. --agent noop: no action, the circuits drawn\n"
       "on the initial scene (the reference a policy must beat); random mostly grasps\n"
-      "nothing, so it scores about the same.\n"
+      "nothing, so it scores about the same. A checkpoint trained on another task's\n"
+      "demonstrations is evaluated as asked, with a note on stderr.\n"
       "exit: 0 ok, 2 usage, 3 bad checkpoint file");
   o->cmd = c;
   CLI::Option* task = add_task(c, &o->task, "T: the task's unseen test episodes");

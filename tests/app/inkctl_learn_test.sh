@@ -104,6 +104,10 @@ check "demos --json report" 0 $?
 contains "noop: the obstacle stays" "$tmp/o" "success rate 0%"
 "$inkctl" eval --task remove-obstacle --checkpoint "$tmp/r" --episodes 1 >"$tmp/o" 2>&1
 check "eval --checkpoint RUN_DIR" 0 $?
+! grep -q "note:" "$tmp/o"; check "eval on the checkpoint's own task: no note" 0 $?
+"$inkctl" eval --task remove-obstacles --checkpoint "$tmp/r" --episodes 1 >"$tmp/o" 2>&1
+check "eval on another task" 0 $?
+contains "eval names the task a checkpoint was trained on" "$tmp/o" "was trained on remove-obstacle demonstrations, not remove-obstacles"
 "$inkctl" eval --scene "$SRC/scenes/remove-obstacle.json" --agent oracle >"$tmp/o" 2>&1
 check "eval --scene" 0 $?
 contains "eval --scene prints the steps" "$tmp/o" "step 1: pick"

@@ -277,7 +277,12 @@ class TestTrainingDock : public QObject {
   void evaluatesACheckpoint() {
     auto d = makeDock(work_);
     d->setEvalEpisodes(1);
+    // Selecting a run in the list makes the fields its own: the episodes are of its task.
+    d->setTask("all-in-one");
+    d->setDemos(10);
     d->selectCheckpoint(0);
+    QCOMPARE(d->task(), QString("remove-obstacle"));
+    QCOMPARE(d->runFolder(), work_ + "/runs/remove-obstacle_n1");
     QVERIFY(runJob(d.get(), "evaluateButton", 300000));
     QVERIFY(d->hasEvaluation());
     QCOMPARE(d->evaluation().episodes.size(), std::size_t(1));
