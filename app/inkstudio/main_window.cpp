@@ -252,6 +252,15 @@ void MainWindow::showTrainingDock() {
   }
   training_->show();
   training_->raise();
+  // Docked on a taller screen it shared the bottom area with the log at the log's 150 px and
+  // a third of the width: four fields and no chart. Give it room the first time it opens.
+  if (!training_->isFloating() && training_->height() < 400) {
+    resizeDocks({training_}, {std::min(600, height() * 55 / 100)}, Qt::Vertical);
+    auto* log = findChild<QDockWidget*>("LogDock");
+    if (log && log->isVisible() && !log->isFloating() &&
+        dockWidgetArea(log) == dockWidgetArea(training_))
+      resizeDocks({log, training_}, {width() * 35 / 100, width() * 65 / 100}, Qt::Horizontal);
+  }
 }
 
 QAction* MainWindow::deviceAction(DeviceAction a) const {

@@ -399,6 +399,25 @@ TEST(MainWindow, TheTrainingDockOpensWithRoomForItsFormAndChart) {
   QSettings().remove("window");
 }
 
+TEST(MainWindow, TheTrainingDockOpensWithRoomBesideTheLogOnATallScreen) {
+  // 1600 x 1000: docked beside the log it opened 150 px high and a third of the width.
+  clearRecovery();
+  QSettings().remove("window");
+  QSettings().setValue("window/frame", QRect(0, 0, 1600, 1000));
+  MainWindow w;
+  w.show();
+  w.restoreLayout();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  if (w.height() < 900) GTEST_SKIP() << "the screen is " << w.height() << " px high";
+  w.showTrainingDock();
+  QTest::qWait(100);
+  EXPECT_FALSE(w.trainingDock()->isFloating());
+  // As high as the central view's and the side docks' minimum sizes let it (393 px here).
+  EXPECT_GE(w.trainingDock()->height(), 350) << "opened " << w.trainingDock()->height() << " px";
+  EXPECT_GE(w.trainingDock()->width(), w.width() / 2) << "opened " << w.trainingDock()->width();
+  QSettings().remove("window");
+}
+
 TEST(MainWindow, ReopensWhereItWasAndNeverLargerThanTheScreen) {
   clearRecovery();
   QSettings().remove("window");
