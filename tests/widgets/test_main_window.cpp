@@ -6,6 +6,7 @@
 #include <thread>
 
 #include <atomic>
+#include <memory>
 
 #include <QDir>
 #include <QDockWidget>
@@ -381,41 +382,42 @@ TEST(MainWindow, OnAShortScreenThePropertiesShareATabWithThePlanAndShowEveryFiel
   QSettings().remove("window");
 }
 
-TEST(MainWindow, TheTrainingDockOpensWithRoomForItsFormAndChart) {
+/// A fresh window as its last session left it at `frame`, its Training dock just opened (null
+/// when the window is never exposed).
+std::unique_ptr<MainWindow> windowWithTrainingDock(const QRect& frame) {
   clearRecovery();
   QSettings().remove("window");
-  QSettings().setValue("window/frame", QRect(0, 0, 1000, 680));
-  MainWindow w;
-  w.show();
-  w.restoreLayout();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
-  w.showTrainingDock();
+  QSettings().setValue("window/frame", frame);
+  auto w = std::make_unique<MainWindow>();
+  w->show();
+  w->restoreLayout();
+  if (!QTest::qWaitForWindowExposed(w.get())) return nullptr;
+  w->showTrainingDock();
   QTest::qWait(100);
-  EXPECT_TRUE(w.trainingDock()->isVisible());
-  EXPECT_GE(w.trainingDock()->height(), 300)
-      << "opened " << w.trainingDock()->height() << " px high";
-  const QRect avail = w.screen()->availableGeometry();
-  EXPECT_TRUE(avail.contains(w.trainingDock()->geometry())) << "within the screen";
+  return w;
+}
+
+TEST(MainWindow, TheTrainingDockOpensWithRoomForItsFormAndChart) {
+  const auto w = windowWithTrainingDock(QRect(0, 0, 1000, 680));
+  ASSERT_TRUE(w);
+  EXPECT_TRUE(w->trainingDock()->isVisible());
+  EXPECT_GE(w->trainingDock()->height(), 300)
+      << "opened " << w->trainingDock()->height() << " px high";
+  const QRect avail = w->screen()->availableGeometry();
+  EXPECT_TRUE(avail.contains(w->trainingDock()->geometry())) << "within the screen";
   QSettings().remove("window");
 }
 
 TEST(MainWindow, TheTrainingDockOpensWithRoomBesideTheLogOnATallScreen) {
   // 1600 x 1000: docked beside the log it opened 150 px high and a third of the width.
-  clearRecovery();
+  const auto w = windowWithTrainingDock(QRect(0, 0, 1600, 1000));
+  ASSERT_TRUE(w);
   QSettings().remove("window");
-  QSettings().setValue("window/frame", QRect(0, 0, 1600, 1000));
-  MainWindow w;
-  w.show();
-  w.restoreLayout();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
-  if (w.height() < 900) GTEST_SKIP() << "the screen is " << w.height() << " px high";
-  w.showTrainingDock();
-  QTest::qWait(100);
-  EXPECT_FALSE(w.trainingDock()->isFloating());
+  if (w->height() < 900) GTEST_SKIP() << "the screen is " << w->height() << " px high";
+  EXPECT_FALSE(w->trainingDock()->isFloating());
   // As high as the central view's and the side docks' minimum sizes let it (393 px here).
-  EXPECT_GE(w.trainingDock()->height(), 350) << "opened " << w.trainingDock()->height() << " px";
-  EXPECT_GE(w.trainingDock()->width(), w.width() / 2) << "opened " << w.trainingDock()->width();
-  QSettings().remove("window");
+  EXPECT_GE(w->trainingDock()->height(), 350) << "opened " << w->trainingDock()->height() << " px";
+  EXPECT_GE(w->trainingDock()->width(), w->width() / 2) << "opened " << w->trainingDock()->width();
 }
 
 TEST(MainWindow, ReopensWhereItWasAndNeverLargerThanTheScreen) {
