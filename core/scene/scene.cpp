@@ -106,6 +106,26 @@ double grasp_tip_height(double height, const GraspRule& r) {
   return std::max({height - r.grasp_depth, 0.5 * (lo + hi), lo});
 }
 
+Pose2 oracle_pick(const Object& o) {
+  const double turn = object_length(o) < o.size.y ? 1.5707963267948966 : 0.0;  // pi / 2
+  return {o.pose.x, o.pose.y, o.pose.yaw + turn};
+}
+
+bool pick_fingers_clear(const Scene& s, int i, Pose2 pick, const GraspRule& rule) {
+  const Object& o = s.objects.at(static_cast<std::size_t>(i));
+  const double limit =
+      o.z + object_height_at(o, {pick.x, pick.y}) - rule.min_engagement - rule.finger_clearance;
+  for (double side : {-1.0, 1.0}) {
+    const Vec2 tip{pick.x - side * rule.finger_reach * std::sin(pick.yaw),
+                   pick.y + side * rule.finger_reach * std::cos(pick.yaw)};
+    for (std::size_t k = 0; k < s.objects.size(); ++k) {
+      const double h = object_height_at(s.objects[k], tip);
+      if (static_cast<int>(k) != i && h >= 0 && s.objects[k].z + h > limit) return false;
+    }
+  }
+  return true;
+}
+
 double object_height_at(const Object& o, Vec2 p) {
   const double dx = p.x - o.pose.x, dy = p.y - o.pose.y;
   const double c = std::cos(o.pose.yaw), s = std::sin(o.pose.yaw);

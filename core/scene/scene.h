@@ -236,6 +236,7 @@ struct GraspRule {
   double grasp_depth = 0.02;        ///< fingertips this far below the top of a tall object
   double finger_clearance = 0.003;  ///< fingertips at least this far above the surface beside it
   double min_engagement = 0.005;    ///< at least this much finger pad on the object
+  double finger_reach = 0.05;       ///< open fingertips +/- this far from the centre across yaw
 };
 
 /// Fingertip height above the surface an object of `height` stands on: height - grasp_depth for
@@ -243,6 +244,17 @@ struct GraspRule {
 /// min_engagement], which tolerates the same z error up and down; never below
 /// finger_clearance.
 double grasp_tip_height(double height, const GraspRule& rule);
+
+/// The oracle's pick of `o`: at its centre, the fingers closing across its narrower horizontal
+/// extent (yaw along the wider one).
+Pose2 oracle_pick(const Object& o);
+
+/// True when both open fingertips of a pick of object `i` of `s` at `pick` (+/- finger_reach
+/// across pick.yaw) land where no other object stands taller than object i's top less
+/// min_engagement + finger_clearance. Otherwise the gripper descends onto that neighbour and
+/// closes above object i: the simulation's pick finds nothing to grasp (all-in-one seed 23: a
+/// prism 22 mm beside a taller cuboid).
+bool pick_fingers_clear(const Scene& s, int i, Pose2 pick, const GraspRule& rule = {});
 
 /// A ramp object (its footprint length is deck_length + 2 slope_length).
 Object make_ramp(const std::string& id, Pose2 pose, double width, double height, double deck_length,

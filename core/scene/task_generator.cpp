@@ -166,6 +166,40 @@ bool park_ramp(SeededRng& rng, Scene& s, Object ramp) {
   return false;
 }
 
+/// Whether the oracle's pick of a.object leaves room for the open fingers in `s`; if so, moves
+/// the object to a's place (kinematically, as the scorer does).
+bool pick_clear_then_place(Scene& s, const OracleAction& a) {
+  const int i = s.find_object(a.object);
+  if (i < 0) return false;
+  Object& o = s.objects[static_cast<std::size_t>(i)];
+  if (!pick_fingers_clear(s, i, oracle_pick(o))) return false;
+  o.pose = a.place;
+  return true;
+}
+
+/// True when every pick of `oracle`, in order, leaves room for the open fingers.
+bool oracle_picks_clear(Scene s, const std::vector<OracleAction>& oracle) {
+  return std::all_of(oracle.begin(), oracle.end(),
+                     [&](const OracleAction& a) { return pick_clear_then_place(s, a); });
+}
+
+/// Orders the obstacle removals so that each pick finds room for the open fingers: first the
+/// earliest whose fingertips are clear of what still stands (an obstacle beside a taller one
+/// goes after it). False when no order does (the layout is resampled).
+bool order_removals(const Scene& s, std::vector<OracleAction>* fixed) {
+  Scene now = s;
+  std::vector<OracleAction> left = *fixed, done;
+  while (!left.empty()) {
+    auto it = std::find_if(left.begin(), left.end(),
+                           [&](const OracleAction& a) { return pick_clear_then_place(now, a); });
+    if (it == left.end()) return false;
+    done.push_back(*it);
+    left.erase(it);
+  }
+  *fixed = std::move(done);
+  return true;
+}
+
 struct Layout {
   Scene scene;
   std::vector<OracleAction> fixed;                      ///< obstacle removals, in order
@@ -262,7 +296,7 @@ GeneratedTask generate_task(const std::string& task, std::uint64_t seed,
   for (int attempt = 1; attempt <= opt.max_attempts; ++attempt) {
     if (cancel && cancel->cancelled()) throw Error("", "generate", "cancelled");
     Layout L;
-    if (!sample_layout(task, rng, &L)) continue;
+    if (!sample_layout(task, rng, &L) || !order_removals(L.scene, &L.fixed)) continue;
     // Candidate oracles: obstacle removals first, then one placement per ramp. Ramps are
     // chosen greedily one after the other, keeping the best total so far.
     std::vector<OracleAction> best = L.fixed;
@@ -283,6 +317,7 @@ GeneratedTask generate_task(const std::string& task, std::uint64_t seed,
       best_score = score_here;
     }
     if (L.ramp_options.empty()) best_score = scorer(L.scene, best);
+    if (!oracle_picks_clear(L.scene, best)) continue;  // a ramp beside what stands there then
     const double before = scorer(L.scene, {});
     if (best_score >= opt.solved && before <= best_score - opt.min_gain) {
       GeneratedTask g;

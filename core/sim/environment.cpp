@@ -73,8 +73,8 @@ bool Environment::oracle_action(Action* action) const {
   // Fingers close across the object's narrower horizontal extent; the place yaw turns with
   // the pick yaw so the object still lands at the oracle's yaw.
   const Object& o = now.objects[i];
-  const double turn = object_length(o) < o.size.y ? M_PI / 2 : 0.0;
-  action->pick = {o.pose.x, o.pose.y, o.pose.yaw + turn};
+  action->pick = oracle_pick(o);
+  const double turn = action->pick.yaw - o.pose.yaw;
   action->place = {oa.place.x, oa.place.y, oa.place.yaw + turn};
   return true;
 }

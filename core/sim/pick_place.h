@@ -44,9 +44,9 @@ struct PickPlaceParams {
   double grasp_depth = 0.02;  ///< fingertips go this far below the object's top (tall objects)
   double finger_clearance =
       0.003;  ///< fingertips must stay this far above the surface beside the object
-  double min_engagement = 0.005;    ///< at least this much finger pad must overlap the object
-  double grasp_threshold = 0.01;    ///< grasp point within this distance of the object's solid
-  double finger_reach = 0.05;       ///< open fingertips lie +/- this far from the centre across yaw
+  double min_engagement = 0.005;  ///< at least this much finger pad must overlap the object
+  double grasp_threshold = 0.01;  ///< grasp point within this distance of the object's solid
+  double finger_reach = GraspRule{}.finger_reach;  ///< open fingertips +/- this far across yaw
   double footprint_radius = 0.012;  ///< heightmap disc under the gripper read for the object top
   double surface_radius = 0.004;    ///< heightmap disc read where each open fingertip lands
   /// Quantile (0..1) of the object's pixels under the gripper read as its top: a high

@@ -198,6 +198,15 @@ TEST(Generators, CountsSolvabilityAndNeedOverManySeeds) {
             << t.task << " seed " << seed << " " << o.id << " placed at " << a.place.x << ", "
             << a.place.y;
       }
+      // Each pick, in the oracle's order, leaves the open fingers room beside what still
+      // stands (all-in-one seeds 5 and 7 put the prism's first pick beside the taller cuboid).
+      Scene now = s;
+      for (const auto& a : s.task.oracle) {
+        const int i = now.find_object(a.object);
+        EXPECT_TRUE(pick_fingers_clear(now, i, oracle_pick(now.objects[i])))
+            << t.task << " seed " << seed << " " << a.object;
+        now.objects[i].pose = a.place;
+      }
       // Re-score independently of the generator: solvable by the oracle, and needing it.
       const double after = run_episode(s, s.task.oracle, PlannerKind::AnyAngle).total_reward;
       const double before = run_episode(s, {}, PlannerKind::AnyAngle).total_reward;
@@ -213,6 +222,50 @@ TEST(Generators, CountsSolvabilityAndNeedOverManySeeds) {
           EXPECT_LE(o.pose.y, s.waste->max.y);
         }
     }
+  }
+}
+
+TEST(Generators, OraclePicksLeaveRoomForTheOpenFingers) {
+  // A 31 mm box, 50 mm across x: the oracle closes the fingers across x, tips 50 mm either side.
+  Scene s = make_empty_scene(false);
+  Object box;
+  box.id = "box";
+  box.kind = ObjectKind::Cuboid;
+  box.pose = {0.40, 0.30, 0.0};
+  box.size = {0.05, 0.13, 0.031};
+  const Pose2 pick = oracle_pick(box);
+  EXPECT_DOUBLE_EQ(pick.x, 0.40);
+  EXPECT_NEAR(std::cos(pick.yaw), 0.0, 1e-12);
+  s.objects = {box};
+  EXPECT_TRUE(pick_fingers_clear(s, 0, pick));
+  // A taller neighbour 22 mm away along x: one fingertip (x = 0.45) lands on it.
+  Object other = box;
+  other.id = "other";
+  other.pose.x = 0.40 + 0.025 + 0.022 + 0.025;
+  other.size.z = 0.046;
+  s.objects = {box, other};
+  EXPECT_FALSE(pick_fingers_clear(s, 0, pick));
+  // The other's own fingers land on the box, 15 mm lower: its pad still engages.
+  EXPECT_TRUE(pick_fingers_clear(s, 1, oracle_pick(other)));
+  // Lower than the box's top by more than min_engagement + finger_clearance (8 mm): clear.
+  s.objects[1].size.z = 0.031 - 0.0085;
+  EXPECT_TRUE(pick_fingers_clear(s, 0, pick));
+  s.objects[1].size.z = 0.031 - 0.0075;
+  EXPECT_FALSE(pick_fingers_clear(s, 0, pick));
+  // Beyond the fingertip (near face at x = 0.451), or beside the box's long side: clear.
+  s.objects[1].size.z = 0.046;
+  s.objects[1].pose.x = 0.40 + 0.05 + 0.001 + 0.025;
+  EXPECT_TRUE(pick_fingers_clear(s, 0, pick));
+  s.objects[1].pose = {0.40, 0.30 + 0.13 + 0.005, 0.0};
+  EXPECT_TRUE(pick_fingers_clear(s, 0, pick));
+  // The generator orders removals so that such a pair is taken tallest first, or resamples:
+  // all-in-one seed 23 had the 31 mm prism 22 mm beside the 46 mm cuboid, picked first.
+  const Scene g = generate_task("all-in-one", 23, scorer()).scene;
+  Scene now = g;
+  for (const auto& a : g.task.oracle) {
+    const int i = now.find_object(a.object);
+    EXPECT_TRUE(pick_fingers_clear(now, i, oracle_pick(now.objects[i]))) << a.object;
+    now.objects[i].pose = a.place;
   }
 }
 

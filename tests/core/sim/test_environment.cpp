@@ -246,13 +246,18 @@ TEST(Environment, ResetFromAGeneratedTask) {
 namespace ink {
 namespace {
 
-TEST(Environment, OracleRampPicksOfFormerlyRejectedSeeds) {
-  // These seeds parked their ramp 0.17 m from the robot base, where the gripper reaches the
-  // table only tilted: one open fingertip hit the table, the pick failed as a collision and the
-  // episode scored 0.5 (one circuit). The generator now parks ramps within the grasp reach.
+TEST(Environment, OraclePicksOfFormerlyFailingSeeds) {
+  // draw-above-circuit 10 and bridge-forbidden-zones 30 parked their ramp 0.17 m from the
+  // robot base, where the gripper reaches the table only tilted: one open fingertip hit the
+  // table, the pick failed as a collision and the episode scored 0.5 (one circuit); the
+  // generator now parks ramps within the grasp reach. all-in-one 23 and remove-obstacles 125
+  // put an obstacle's open fingertips on a taller neighbour: the pick closed above it on
+  // nothing (0.48); the generator now orders the removals or resamples such layouts.
   Environment env;
   for (const auto& [task, seed] : {std::pair<const char*, int>{"draw-above-circuit", 10},
-                                   {"bridge-forbidden-zones", 30}}) {
+                                   {"bridge-forbidden-zones", 30},
+                                   {"all-in-one", 23},
+                                   {"remove-obstacles", 125}}) {
     env.reset(task, seed);
     StepResult r;
     Action a;
