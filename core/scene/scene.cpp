@@ -111,7 +111,7 @@ Pose2 oracle_pick(const Object& o) {
   return {o.pose.x, o.pose.y, o.pose.yaw + turn};
 }
 
-bool pick_fingers_clear(const Scene& s, int i, Pose2 pick, const GraspRule& rule) {
+int pick_finger_blocker(const Scene& s, int i, Pose2 pick, const GraspRule& rule) {
   const Object& o = s.objects.at(static_cast<std::size_t>(i));
   const double limit =
       o.z + object_height_at(o, {pick.x, pick.y}) - rule.min_engagement - rule.finger_clearance;
@@ -120,10 +120,11 @@ bool pick_fingers_clear(const Scene& s, int i, Pose2 pick, const GraspRule& rule
                    pick.y + side * rule.finger_reach * std::cos(pick.yaw)};
     for (std::size_t k = 0; k < s.objects.size(); ++k) {
       const double h = object_height_at(s.objects[k], tip);
-      if (static_cast<int>(k) != i && h >= 0 && s.objects[k].z + h > limit) return false;
+      if (static_cast<int>(k) != i && h >= 0 && s.objects[k].z + h > limit)
+        return static_cast<int>(k);
     }
   }
-  return true;
+  return -1;
 }
 
 double object_height_at(const Object& o, Vec2 p) {

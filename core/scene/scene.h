@@ -249,12 +249,12 @@ double grasp_tip_height(double height, const GraspRule& rule);
 /// extent (yaw along the wider one).
 Pose2 oracle_pick(const Object& o);
 
-/// True when both open fingertips of a pick of object `i` of `s` at `pick` (+/- finger_reach
-/// across pick.yaw) land where no other object stands taller than object i's top less
-/// min_engagement + finger_clearance. Otherwise the gripper descends onto that neighbour and
-/// closes above object i: the simulation's pick finds nothing to grasp (all-in-one seed 23: a
-/// prism 22 mm beside a taller cuboid).
-bool pick_fingers_clear(const Scene& s, int i, Pose2 pick, const GraspRule& rule = {});
+/// The object an open fingertip of a pick of object `i` of `s` at `pick` (+/- finger_reach
+/// across pick.yaw) lands on when that object stands taller than object i's top less
+/// min_engagement + finger_clearance, or -1 when both tips have room. On such a neighbour the
+/// gripper closes above object i and the simulation's pick grasps nothing (all-in-one seed 23:
+/// a 31 mm prism 22 mm beside a 46 mm cuboid).
+int pick_finger_blocker(const Scene& s, int i, Pose2 pick, const GraspRule& rule = {});
 
 /// A ramp object (its footprint length is deck_length + 2 slope_length).
 Object make_ramp(const std::string& id, Pose2 pose, double width, double height, double deck_length,

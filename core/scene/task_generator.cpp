@@ -172,7 +172,7 @@ bool pick_clear_then_place(Scene& s, const OracleAction& a) {
   const int i = s.find_object(a.object);
   if (i < 0) return false;
   Object& o = s.objects[static_cast<std::size_t>(i)];
-  if (!pick_fingers_clear(s, i, oracle_pick(o))) return false;
+  if (pick_finger_blocker(s, i, oracle_pick(o)) >= 0) return false;
   o.pose = a.place;
   return true;
 }

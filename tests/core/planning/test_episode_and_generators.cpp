@@ -203,7 +203,7 @@ TEST(Generators, CountsSolvabilityAndNeedOverManySeeds) {
       Scene now = s;
       for (const auto& a : s.task.oracle) {
         const int i = now.find_object(a.object);
-        EXPECT_TRUE(pick_fingers_clear(now, i, oracle_pick(now.objects[i])))
+        EXPECT_EQ(pick_finger_blocker(now, i, oracle_pick(now.objects[i])), -1)
             << t.task << " seed " << seed << " " << a.object;
         now.objects[i].pose = a.place;
       }
@@ -237,34 +237,34 @@ TEST(Generators, OraclePicksLeaveRoomForTheOpenFingers) {
   EXPECT_DOUBLE_EQ(pick.x, 0.40);
   EXPECT_NEAR(std::cos(pick.yaw), 0.0, 1e-12);
   s.objects = {box};
-  EXPECT_TRUE(pick_fingers_clear(s, 0, pick));
+  EXPECT_EQ(pick_finger_blocker(s, 0, pick), -1);
   // A taller neighbour 22 mm away along x: one fingertip (x = 0.45) lands on it.
   Object other = box;
   other.id = "other";
   other.pose.x = 0.40 + 0.025 + 0.022 + 0.025;
   other.size.z = 0.046;
   s.objects = {box, other};
-  EXPECT_FALSE(pick_fingers_clear(s, 0, pick));
+  EXPECT_EQ(pick_finger_blocker(s, 0, pick), 1);
   // The other's own fingers land on the box, 15 mm lower: its pad still engages.
-  EXPECT_TRUE(pick_fingers_clear(s, 1, oracle_pick(other)));
+  EXPECT_EQ(pick_finger_blocker(s, 1, oracle_pick(other)), -1);
   // Lower than the box's top by more than min_engagement + finger_clearance (8 mm): clear.
   s.objects[1].size.z = 0.031 - 0.0085;
-  EXPECT_TRUE(pick_fingers_clear(s, 0, pick));
+  EXPECT_EQ(pick_finger_blocker(s, 0, pick), -1);
   s.objects[1].size.z = 0.031 - 0.0075;
-  EXPECT_FALSE(pick_fingers_clear(s, 0, pick));
+  EXPECT_EQ(pick_finger_blocker(s, 0, pick), 1);
   // Beyond the fingertip (near face at x = 0.451), or beside the box's long side: clear.
   s.objects[1].size.z = 0.046;
   s.objects[1].pose.x = 0.40 + 0.05 + 0.001 + 0.025;
-  EXPECT_TRUE(pick_fingers_clear(s, 0, pick));
+  EXPECT_EQ(pick_finger_blocker(s, 0, pick), -1);
   s.objects[1].pose = {0.40, 0.30 + 0.13 + 0.005, 0.0};
-  EXPECT_TRUE(pick_fingers_clear(s, 0, pick));
+  EXPECT_EQ(pick_finger_blocker(s, 0, pick), -1);
   // The generator orders removals so that such a pair is taken tallest first, or resamples:
   // all-in-one seed 23 had the 31 mm prism 22 mm beside the 46 mm cuboid, picked first.
   const Scene g = generate_task("all-in-one", 23, scorer()).scene;
   Scene now = g;
   for (const auto& a : g.task.oracle) {
     const int i = now.find_object(a.object);
-    EXPECT_TRUE(pick_fingers_clear(now, i, oracle_pick(now.objects[i]))) << a.object;
+    EXPECT_EQ(pick_finger_blocker(now, i, oracle_pick(now.objects[i])), -1) << a.object;
     now.objects[i].pose = a.place;
   }
 }

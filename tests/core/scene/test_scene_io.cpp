@@ -334,6 +334,36 @@ TEST(SceneIo, WarningsDoNotFailTheLoad) {
   EXPECT_EQ(s.objects.size(), 2u);
 }
 
+TEST(SceneIo, AnOraclePickWithoutRoomForTheFingersIsAWarning) {
+  // A 31 mm box 22 mm beside a 46 mm one, across the fingers' direction: taking the low one
+  // first puts a fingertip on the tall one.
+  Scene s = make_empty_scene(false);
+  Object low;
+  low.kind = ObjectKind::Cuboid;
+  low.size = {0.05, 0.13, 0.031};
+  low.pose = {0.40, 0.30, 0.0};
+  Object tall = low;
+  low.id = "low";
+  tall.id = "tall";
+  tall.pose.x = 0.40 + 0.072;
+  tall.size.z = 0.046;
+  s.objects = {low, tall};
+  s.task.oracle = {{"low", {0.16, 0.535, 0}}, {"tall", {0.32, 0.535, 0}}};
+  std::vector<SceneIssue> found;
+  for (const SceneIssue& i : validate_scene(s))
+    if (i.field.rfind("task.oracle", 0) == 0) found.push_back(i);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].severity, SceneIssue::Severity::Warning);
+  EXPECT_EQ(found[0].field, "task.oracle[0].object");
+  EXPECT_NE(found[0].reason.find("lands on \"tall\""), std::string::npos) << found[0].reason;
+  EXPECT_NE(found[0].reason.find("8 mm"), std::string::npos) << found[0].reason;
+  // The tall one first: its fingertip lands on the low one's top, 15 mm lower; then the low
+  // one stands alone.
+  std::swap(s.task.oracle[0], s.task.oracle[1]);
+  for (const SceneIssue& i : validate_scene(s))
+    EXPECT_NE(i.field.rfind("task.oracle", 0), 0u) << i.field << ": " << i.reason;
+}
+
 TEST(SceneIo, HostileFilesGiveErrorsNotCrashes) {
   const std::string full = minimal();
   for (std::size_t cut : {std::size_t(0), std::size_t(1), full.size() / 3, full.size() - 1}) {
