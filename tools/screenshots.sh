@@ -18,17 +18,24 @@ tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 
 # shot NAME SECONDS ARGS...: start the app with ARGS, wait, capture, quit. shot_bin (another
-# program) and shot_crop (WxH+X+Y of the screen) may be set for one call.
+# program), shot_crop (WxH+X+Y of the screen) and shot_scroll (X,Y: scroll the widget there to
+# its end with the mouse wheel, xdotool) may be set for one call.
 shot() {
   local name="$1" wait="$2"
   shift 2
   local home="$tmp/$name"
   mkdir -p "$home"
-  HOME="$home" XDG_CONFIG_HOME="$home/config" XDG_DATA_HOME="$home/data" XDG_RUNTIME_DIR="$home" \
+  SHOT_SCROLL="${shot_scroll:-}" HOME="$home" XDG_CONFIG_HOME="$home/config" \
+    XDG_DATA_HOME="$home/data" XDG_RUNTIME_DIR="$home" \
     xvfb-run -a -s "-screen 0 1600x1000x24" bash -c '
       "$0" "$@" >"'"$home"'/log" 2>&1 &
       pid=$!
       sleep '"$wait"'
+      if [ -n "$SHOT_SCROLL" ]; then
+        xdotool mousemove ${SHOT_SCROLL%,*} ${SHOT_SCROLL#*,}
+        for i in $(seq 40); do xdotool click 5; done
+        sleep 1
+      fi
       import -window root '"${shot_crop:+-crop $shot_crop}"' "'"$out/$name.png"'"
       kill $pid
       wait $pid 2>/dev/null || true' "${shot_bin:-$app}" "$@"
@@ -60,14 +67,19 @@ fi
 shot policy 30 "$root/scenes/remove-obstacle.json" --tab Policy \
   --policy "$pol/run/checkpoint.inkckpt"
 
-# The Training dock alone (tests/widgets/training_harness, 1000 x 900) on a copy of
-# results/quick-table: the remove-obstacle quick run's loss curves, the results table beside
-# the paper, and a live quick-profile training after a minute.
+# The Training dock alone (tests/widgets/training_harness, 1000 x 900) on copies of
+# results/quick-table (the remove-obstacle quick run's loss curves, and a live quick-profile
+# training after a minute) and of the paper table's results (its Table tab scrolled to the end,
+# all-in-one last, beside the paper).
 harness="$build/tests/widgets/training_harness"
 if [ -x "$harness" ]; then
   cp -r "$root/results/quick-table" "$tmp/quick-table"
+  mkdir -p "$tmp/paper-table"
+  cp -r "$root/results/paper-table/cells" "$root/results/paper-table/table.csv" \
+    "$root/results/paper-table/table.md" "$tmp/paper-table/"
   shot_bin="$harness" shot_crop=1000x900+0+0 shot training 6 --folder "$tmp/quick-table"
-  shot_bin="$harness" shot_crop=1000x900+0+0 shot training-table 6 --folder "$tmp/quick-table" --table
+  shot_bin="$harness" shot_crop=1000x900+0+0 shot_scroll=300,700 shot training-table 6 \
+    --folder "$tmp/paper-table" --table
   rm -rf "$tmp/quick-table/runs/remove-obstacle_n1"
   shot_bin="$harness" shot_crop=1000x900+0+0 shot training-live 60 \
     --folder "$tmp/quick-table" --train
