@@ -68,6 +68,15 @@ bool item_for_field(const std::string& field, ItemRef* item) {
   return true;
 }
 
+bool oracle_item_for_field(const Scene& scene, const std::string& field, ItemRef* item) {
+  const int step = index_after(field, "task.oracle");
+  if (step < 0 || step >= static_cast<int>(scene.task.oracle.size())) return false;
+  const int i = scene.find_object(scene.task.oracle[static_cast<std::size_t>(step)].object);
+  if (i < 0) return false;
+  *item = {ItemKind::Object, i};
+  return true;
+}
+
 std::string field_of_item(const ItemRef& item) {
   const std::string i = "[" + std::to_string(item.index) + "]";
   switch (item.kind) {

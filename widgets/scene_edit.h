@@ -26,6 +26,9 @@ struct ItemRef {
 
 /// The item a validation field path names ("objects[2].size.x" -> object 2); false if none.
 bool item_for_field(const std::string& field, ItemRef* item);
+/// The object an oracle step's field names ("task.oracle[1].object" -> the object step 1 moves);
+/// false if none.
+bool oracle_item_for_field(const Scene& scene, const std::string& field, ItemRef* item);
 /// The field path prefix of an item ("objects[2]", "electrodes.bars[1]", "waste_zone").
 std::string field_of_item(const ItemRef& item);
 /// True when the item exists in the scene.

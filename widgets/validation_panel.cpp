@@ -102,7 +102,9 @@ void ValidationPanel::activate(int row) {
   if (row < 0 || row >= list_->count()) return;
   const QString field = list_->item(row)->data(Qt::UserRole).toString();
   ItemRef r;
-  if (list_->item(row)->data(Qt::UserRole + 1).toBool() && item_for_field(field.toStdString(), &r))
+  if (list_->item(row)->data(Qt::UserRole + 1).toBool() &&
+      (item_for_field(field.toStdString(), &r) ||
+       oracle_item_for_field(doc_->scene(), field.toStdString(), &r)))
     doc_->setSelection({r});
 }
 

@@ -191,6 +191,36 @@ TEST(SceneEditor, RotateHandleTurnsTheItemSnappedTo15Degrees) {
             step / 2 + 0.02);  // a quarter turn
 }
 
+TEST(SceneEditor, AnOracleStepsWarningSelectsTheObjectItMoves) {
+  // The oracle takes a 31 mm box first, a fingertip's width from a 46 mm one: a warning at
+  // task.oracle[0].object; activating it selects the box the step moves.
+  ink::Scene s = ink::make_empty_scene(false);
+  ink::Object low;
+  low.kind = ink::ObjectKind::Cuboid;
+  low.size = {0.05, 0.13, 0.031};
+  low.pose = {0.40, 0.30, 0.0};
+  ink::Object tall = low;
+  low.id = "low";
+  tall.id = "tall";
+  tall.pose.x = 0.472;
+  tall.size.z = 0.046;
+  s.objects = {tall, low};
+  s.task.oracle = {{"low", {0.16, 0.535, 0}}, {"tall", {0.32, 0.535, 0}}};
+  SceneDocument doc;
+  doc.reset(s, QString());
+  ValidationPanel validation(&doc);
+  int row = -1;
+  const QStringList lines = validation.lines();
+  for (int i = 0; i < lines.size(); ++i)
+    if (lines[i].contains("task.oracle[0].object")) row = i;
+  ASSERT_GE(row, 0) << lines.join("\n").toStdString();
+  EXPECT_TRUE(lines[row].startsWith("warning")) << lines[row].toStdString();
+  EXPECT_TRUE(lines[row].contains("lands on \"tall\"")) << lines[row].toStdString();
+  validation.activate(row);
+  ASSERT_EQ(doc.selection().size(), 1);
+  EXPECT_EQ(doc.selection().front(), (ItemRef{ItemKind::Object, 1}));
+}
+
 TEST(SceneEditor, InvalidEditIsListedWithItsPathAndNeverPlanned) {
   SceneDocument doc;
   doc.reset(ink::load_scene(test::scene_file("real-world-all-in-one.json")), QString());
