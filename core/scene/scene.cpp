@@ -127,6 +127,22 @@ int pick_finger_blocker(const Scene& s, int i, Pose2 pick, const GraspRule& rule
   return -1;
 }
 
+std::vector<BlockedPick> blocked_oracle_picks(const Scene& s,
+                                              const std::vector<OracleAction>& oracle,
+                                              const GraspRule& rule) {
+  std::vector<BlockedPick> out;
+  Scene now = s;
+  for (std::size_t step = 0; step < oracle.size(); ++step) {
+    const int i = now.find_object(oracle[step].object);
+    if (i < 0) break;
+    Object& o = now.objects[static_cast<std::size_t>(i)];
+    const int k = pick_finger_blocker(now, i, oracle_pick(o), rule);
+    if (k >= 0) out.push_back({static_cast<int>(step), i, k});
+    o.pose = oracle[step].place;
+  }
+  return out;
+}
+
 double object_height_at(const Object& o, Vec2 p) {
   const double dx = p.x - o.pose.x, dy = p.y - o.pose.y;
   const double c = std::cos(o.pose.yaw), s = std::sin(o.pose.yaw);

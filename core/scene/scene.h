@@ -256,6 +256,19 @@ Pose2 oracle_pick(const Object& o);
 /// a 31 mm prism 22 mm beside a 46 mm cuboid).
 int pick_finger_blocker(const Scene& s, int i, Pose2 pick, const GraspRule& rule = {});
 
+/// An oracle step whose pick has no room for the open fingers (indices into Scene::objects).
+struct BlockedPick {
+  int step = -1;     ///< index into the oracle
+  int object = -1;   ///< the object the step picks
+  int blocker = -1;  ///< the neighbour an open fingertip lands on
+};
+/// The steps of `oracle` whose oracle_pick has a fingertip on a taller neighbour
+/// (pick_finger_blocker), each judged after the steps before it moved their objects to their
+/// places; the walk stops at a step naming no object of `s`.
+std::vector<BlockedPick> blocked_oracle_picks(const Scene& s,
+                                              const std::vector<OracleAction>& oracle,
+                                              const GraspRule& rule = {});
+
 /// A ramp object (its footprint length is deck_length + 2 slope_length).
 Object make_ramp(const std::string& id, Pose2 pose, double width, double height, double deck_length,
                  double slope_length);

@@ -217,26 +217,17 @@ std::vector<SceneIssue> validate_scene(const Scene& s) {
   }
   // The oracle's picks in order (each object then moved to its place): the open fingers need
   // room beside what still stands, or the simulated pick closes above the object on nothing.
-  Scene now = s;
-  for (std::size_t i = 0; i < s.task.oracle.size(); ++i) {
-    const auto& a = s.task.oracle[i];
-    const int idx = now.find_object(a.object);
-    if (idx < 0) break;
-    Object& o = now.objects[static_cast<std::size_t>(idx)];
-    const int k = pick_finger_blocker(now, idx, oracle_pick(o));
-    if (k >= 0) {
-      const GraspRule rule;
-      const std::string& by = now.objects[static_cast<std::size_t>(k)].id;
-      c.warn(
-          "task.oracle[" + std::to_string(i) + "].object",
-          "an open fingertip of the pick of \"" + a.object + "\" (top " +
-              Checker::fmt(std::round(1000 * (o.z + object_height_at(o, {o.pose.x, o.pose.y})))) +
-              " mm) lands on \"" + by + "\", which is not at least " +
-              Checker::fmt(1000 * (rule.min_engagement + rule.finger_clearance)) +
-              " mm lower: the gripper closes above it on nothing (move \"" + by +
-              "\" first, or the two apart)");
-    }
-    o.pose = a.place;
+  const GraspRule rule;
+  for (const BlockedPick& b : blocked_oracle_picks(s, s.task.oracle, rule)) {
+    const Object& o = s.objects[static_cast<std::size_t>(b.object)];
+    const std::string& by = s.objects[static_cast<std::size_t>(b.blocker)].id;
+    c.warn("task.oracle[" + std::to_string(b.step) + "].object",
+           "an open fingertip of the pick of \"" + o.id + "\" (top " +
+               Checker::fmt(std::round(1000 * (o.z + object_height_at(o, {o.pose.x, o.pose.y})))) +
+               " mm) lands on \"" + by + "\", which is not at least " +
+               Checker::fmt(1000 * (rule.min_engagement + rule.finger_clearance)) +
+               " mm lower: the gripper closes above it on nothing (move \"" + by +
+               "\" first, or the two apart)");
   }
   // The scene-wide numbers' ranges are declared once (scene_parameters.h); the relations
   // between them are checked here.

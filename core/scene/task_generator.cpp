@@ -177,12 +177,6 @@ bool pick_clear_then_place(Scene& s, const OracleAction& a) {
   return true;
 }
 
-/// True when every pick of `oracle`, in order, leaves room for the open fingers.
-bool oracle_picks_clear(Scene s, const std::vector<OracleAction>& oracle) {
-  return std::all_of(oracle.begin(), oracle.end(),
-                     [&](const OracleAction& a) { return pick_clear_then_place(s, a); });
-}
-
 /// Orders the obstacle removals so that each pick finds room for the open fingers: first the
 /// earliest whose fingertips are clear of what still stands (an obstacle beside a taller one
 /// goes after it). False when no order does (the layout is resampled).
@@ -317,7 +311,7 @@ GeneratedTask generate_task(const std::string& task, std::uint64_t seed,
       best_score = score_here;
     }
     if (L.ramp_options.empty()) best_score = scorer(L.scene, best);
-    if (!oracle_picks_clear(L.scene, best)) continue;  // a ramp beside what stands there then
+    if (!blocked_oracle_picks(L.scene, best).empty()) continue;  // a ramp beside what stands
     const double before = scorer(L.scene, {});
     if (best_score >= opt.solved && before <= best_score - opt.min_gain) {
       GeneratedTask g;
