@@ -33,6 +33,26 @@ for task in ${INK_BUDGET_TASKS:-all-in-one draw-above-circuit bridge-forbidden-z
     continue
   fi
   run="$out/runs/${task}_n100"
+  src="$table/runs/${task}_n100"
+  if [ ! -f "$run/snapshot_1000.inkckpt" ] && [ ! -f "$src/checkpoint.inkckpt" ]; then
+    # A new machine: checkpoints and the n = 100 demonstrations are not committed. The table's
+    # own commands (same binary, seeds and demonstrations) retrain its run from iteration 0; its
+    # losses, compared with the committed loss log, say whether it is the table's run again.
+    echo "$(date -u +%FT%TZ) $task: the table's checkpoint is not here: retraining its run" >>"$log"
+    rm -rf "$run"
+    nice -n 10 "$bin" demos --task "$task" --n 100 --seed 0 --out "$table/demos" >>"$log" 2>&1
+    nice -n 10 "$bin" train --data "$table/demos/$task" --demos 100 --profile paper --seed 0 \
+      --out "$run" >>"$log" 2>&1
+    if cmp -s <(cut -d, -f1-3 "$run/loss.csv") <(cut -d, -f1-3 "$src/loss.csv"); then
+      echo "$(date -u +%FT%TZ) $task: the retrained run's 1,000 losses are the table's: the same run" >>"$log"
+    else
+      # Another run: the points of the lost one (evaluated earlier) are not its points.
+      echo "$(date -u +%FT%TZ) $task: the retrained run's losses DIFFER from the table's:" \
+        "its earlier budget cells are removed and evaluated again" >>"$log"
+      rm -f "$out/cells/${task}_n100_it"*.json
+    fi
+    cp "$run/checkpoint.inkckpt" "$run/snapshot_1000.inkckpt"
+  fi
   if [ ! -f "$run/snapshot_1000.inkckpt" ]; then
     # The table's finished run, before anything extends it: its checkpoint is iteration 1,000.
     mkdir -p "$run"
