@@ -39,10 +39,11 @@ for task in ${INK_BUDGET_TASKS:-all-in-one draw-above-circuit bridge-forbidden-z
     # own commands (same binary, seeds and demonstrations) retrain its run from iteration 0; its
     # losses, compared with the committed loss log, say whether it is the table's run again.
     echo "$(date -u +%FT%TZ) $task: the table's checkpoint is not here: retraining its run" >>"$log"
-    rm -rf "$run"
+    resume=()
+    if [ -f "$run/checkpoint.inkckpt" ]; then resume=(--resume); else rm -rf "$run"; fi
     nice -n 10 "$bin" demos --task "$task" --n 100 --seed 0 --out "$table/demos" >>"$log" 2>&1
     nice -n 10 "$bin" train --data "$table/demos/$task" --demos 100 --profile paper --seed 0 \
-      --out "$run" >>"$log" 2>&1
+      --out "$run" "${resume[@]}" >>"$log" 2>&1
     if cmp -s <(cut -d, -f1-3 "$run/loss.csv") <(cut -d, -f1-3 "$src/loss.csv"); then
       echo "$(date -u +%FT%TZ) $task: the retrained run's 1,000 losses are the table's: the same run" >>"$log"
     else
