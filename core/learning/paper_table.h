@@ -27,8 +27,8 @@ struct LearningProfile {
 };
 
 /// paper: 320 x 240, ResNet43_8s, k = 8, crop 64, 1,000 iterations, 100 test episodes.
-/// quick: see docs/learning.md (light nets on the 2x-downsampled image, fewer iterations
-/// and episodes) so the 21 cells finish in about 4 hours on 2 cores.
+/// quick: see docs/learning.md (light nets on the 2x-downsampled image, the same 1,000
+/// iterations, 50 test episodes) so the 21 cells finish in about 2 hours on 2 cores.
 LearningProfile learning_profile(const std::string& name);
 /// True for "paper" and "quick".
 bool is_learning_profile(const std::string& name);
