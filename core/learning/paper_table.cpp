@@ -90,8 +90,9 @@ LearningProfile learning_profile(const std::string& name) {
     p.policy.net = NetSize::Light;
     p.policy.downsample = 2;
     p.policy.crop = 32;  // the same 16 cm as the paper's 64 px at 2.5 mm
-    // The paper's 1,000 iterations: at 400 the n = 100 cells are undertrained (all-in-one n100
-    // 0.555 at 400, 0.877 at 700, 0.866 at 1,000; docs/learning.md "The quick profile's iterations").
+    // The paper's 1,000 iterations: at 400 the n = 100 cells are undertrained (all-in-one
+    // n100 0.555 at 400, 0.877 at 700, 0.866 at 1,000; docs/learning.md, "The quick
+    // profile's iterations").
     p.iterations = 1000;
     p.eval_episodes = 50;
     p.checkpoint_every = 100;
