@@ -2,6 +2,7 @@
 # The quick-profile table redone after issue 16's parity fixes (50 test episodes a cell), made by
 # ONE commit's binary, built in its own worktree and build folder so main can move on meanwhile.
 # Resumable: rerun it and finished cells are skipped, interrupted trainings resume.
+# INK_TABLE_WORKTREE=DIR: build in an existing worktree instead (it must be at COMMIT).
 #   (setsid nohup nice -n 10 results/quick-table-v2/run.sh COMMIT [OUT] >/dev/null 2>&1 &)
 # OUT: the table folder (default this one; a table made with another profile setting, e.g.
 # the quick profile's iterations, goes into a new folder: its cells would be refused here).
@@ -16,6 +17,9 @@ mkdir -p "$out"
 # Checkpoints, demonstrations and logs of the build stay out of git in the new folder too.
 [ -f "$out/.gitignore" ] || cp "$root/results/quick-table-v2/.gitignore" "$out/.gitignore"
 [ -d "$wt" ] || git -C "$root" worktree add --detach "$wt" "$commit"
+# A reused worktree (INK_TABLE_WORKTREE) must hold the commit the log will name.
+head="$(git -C "$wt" rev-parse --short HEAD)"
+[ "$head" = "$commit" ] || { echo "run.sh: $wt is at $head, not $commit" >&2; exit 2; }
 {
   [ -f "$wt/build/CMakeCache.txt" ] || cmake -S "$wt" -B "$wt/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
     -DINK_BUILD_TESTS=OFF -DINK_BUILD_BENCHMARKS=OFF
