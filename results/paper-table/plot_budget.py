@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Reward and success rate against training iterations for the runs budget.sh continued.
 
-Reads results/paper-table/budget/cells/<task>_n100_it<I>.json (inkctl eval reports) and the
-table's no-op and oracle rows of each task, and draws two panels (mean reward +- standard error,
+Reads results/paper-table/budget/cells/<task>_n100_it<I>.json (inkctl eval reports; the table's
+n = 100 cell is the 1,000-iteration point where that one is absent) and the table's no-op and
+oracle rows of each task, and draws two panels (mean reward +- standard error,
 success rate) with ImageMagick's convert (no other dependency: Python's standard library only).
   python3 results/paper-table/plot_budget.py [--cells DIR] [--table DIR] [--out docs/budget.png]
 Prints the numbers it drew as a Markdown table.
@@ -27,9 +28,20 @@ def load(cells):
             j = json.load(f)
         runs.setdefault(m.group(1), []).append(
             (int(m.group(2)), j["mean_reward"], j["std_error"], j.get("success_rate", 0.0)))
-    for v in runs.values():
-        v.sort()
     return runs
+
+
+def add_table_points(runs, table):
+    """The 1,000-iteration point of a run is the table's n = 100 cell (the same checkpoint on the
+    same 100 test episodes; budget.sh checks the two agree), so it stands in where budget.sh has
+    not evaluated it again."""
+    for task, v in runs.items():
+        path = os.path.join(table, "cells", f"{task}_n100.json")
+        if all(i != 1000 for i, *_ in v) and os.path.exists(path):
+            with open(path) as f:
+                j = json.load(f)
+            v.append((1000, j["mean_reward"], j["std_error"], j.get("success_rate", 0.0)))
+        v.sort()
 
 
 def reference(table, task, row):
@@ -47,6 +59,7 @@ def main():
     ap.add_argument("--out", default=os.path.join(HERE, "..", "..", "docs", "budget.png"))
     a = ap.parse_args()
     runs = load(a.cells)
+    add_table_points(runs, a.table)
     if not runs:
         sys.exit(f"plot_budget: no evaluations in {a.cells} (run budget.sh first)")
     iters = sorted({i for v in runs.values() for i, *_ in v})
