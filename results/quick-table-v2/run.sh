@@ -6,8 +6,9 @@
 #   (setsid nohup nice -n 10 results/quick-table-v2/run.sh COMMIT [OUT] >/dev/null 2>&1 &)
 # OUT: the table folder (default this one; a table made with another profile setting, e.g.
 # the quick profile's iterations, goes into a new folder: its cells would be refused here).
-# Then commit cells/, table.md, table.csv, run.log and the finished runs' loss.csv (never
-# checkpoints or the demonstrations: the same command regenerates them from their seeds).
+# Then results/quick-table-v2/commit_cells.sh OUT commits cells/, table.md, table.csv, run.log and
+# the finished runs' loss.csv (never checkpoints or the demonstrations: the same command
+# regenerates them from their seeds).
 set -euo pipefail
 commit="$(git rev-parse --short "${1:?usage: run.sh COMMIT}")"
 root="$(git rev-parse --show-toplevel)"
