@@ -6,7 +6,7 @@
 #   (setsid nohup nice -n 10 results/quick-table-v2/run.sh COMMIT [OUT] >/dev/null 2>&1 &)
 # OUT: the table folder (default this one; a table made with another profile setting, e.g.
 # the quick profile's iterations, goes into a new folder: its cells would be refused here).
-# Then results/quick-table-v2/commit_cells.sh OUT commits cells/, table.md, table.csv, run.log and
+# Then results/paper-table/commit_cells.sh OUT quick commits cells/, table.md, table.csv, run.log and
 # the finished runs' loss.csv (never checkpoints or the demonstrations: the same command
 # regenerates them from their seeds).
 set -euo pipefail
