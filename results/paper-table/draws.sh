@@ -7,7 +7,8 @@
 # table's cell. One long job at a time; resumable (finished draws are skipped, an interrupted
 # training resumes from its checkpoint).
 #   results/paper-table/draws.sh COMMIT TASK D1 [D2 ...]     (COMMIT: the table's)
-# Writes draws/cells/TASK_n1_dD.json (the eval report with every step), draws/runs/*/loss.csv,
+# Writes draws/cells/TASK_n1_dD.json (the eval report with every step, the demonstration's
+# demos.json, the table's commit and this command), draws/runs/*/loss.csv,
 # draws/run.log; commit them with results/paper-table/commit_cells.sh.
 set -euo pipefail
 commit="$(git rev-parse --short "${1:?usage: draws.sh COMMIT TASK D1 [D2 ...]}")"
@@ -39,6 +40,17 @@ for d in "$@"; do
   echo "$(date -u +%FT%TZ) $name: evaluating" >>"$log"
   nice -n 10 "$bin" eval --task "$task" --checkpoint "$run" --episodes 100 --seed 0 \
     --out "$cell.tmp" >>"$log" 2>&1
+  # The cell names what made it: the demonstration (demos.json: accepted seed), binary, command.
+  python3 - "$cell.tmp" "$demos/$task/demos.json" "$commit" "$task" "$d" <<'PY'
+import json, sys
+cell, demos, commit, task, d = sys.argv[1:]
+j = json.load(open(cell))
+j["demonstrations"] = json.load(open(demos))
+j["table_commit"] = commit
+j["command"] = f"results/paper-table/draws.sh {commit} {task} {d}"
+json.dump(j, open(cell, "w"), indent=2)
+open(cell, "a").write("\n")
+PY
   mv "$cell.tmp" "$cell"
   echo "$(date -u +%FT%TZ) $name: done" >>"$log"
 done

@@ -1,0 +1,80 @@
+#!/usr/bin/env python3
+"""Summarises draws.sh's single-demonstration cells beside the table's own n = 1 cell.
+
+    python3 results/paper-table/draws.py TASK     (prints a Markdown table)
+
+Per draw: the demonstration's train seed, mean total reward +- standard error over the table's
+100 test episodes, success rate, failed picks and how many of them were at an electrode bar.
+Then the mean over the draws (the table's cell included) +- the standard error across draws:
+what "n = 1" scores when the one demonstration is itself drawn at random.
+"""
+import json
+import math
+import pathlib
+import sys
+
+here = pathlib.Path(__file__).resolve().parent
+root = here.parent.parent
+PAPER_N1 = {"remove-obstacle": 1.00, "remove-obstacles": 0.94, "bridge-forbidden-zone": 0.98,
+            "bridge-forbidden-zones": 0.86, "draw-above-circuit": 0.71,
+            "remove-obstacle+bridge-forbidden-zone": 0.74, "all-in-one": 0.30}
+
+
+def bars(task):
+    """Electrode bar rectangles (cx, cy, half x, half y) of the task's shipped scene."""
+    scene = json.loads((root / "scenes" / f"{task}.json").read_text())
+    out = []
+    for b in scene["electrodes"]["bars"]:
+        c, s, co = b["center"], math.sin(b["yaw"]), abs(math.cos(b["yaw"]))
+        hx = co * b["length"] / 2 + abs(s) * b["width"] / 2
+        hy = abs(s) * b["length"] / 2 + co * b["width"] / 2
+        out.append((c[0], c[1], hx, hy))
+    return out
+
+
+def at_bar(p, rects, margin=0.01):
+    return any(abs(p["x"] - cx) <= hx + margin and abs(p["y"] - cy) <= hy + margin
+               for cx, cy, hx, hy in rects)
+
+
+def row(name, seed, cell, rects):
+    eps = cell["per_episode"]
+    picks = [s for e in eps for s in e["step_log"]]
+    failed = [s for s in picks if s.get("pick_status", "ok") != "ok"]
+    nbar = sum(at_bar(s["pick"], rects) for s in failed)
+    r = cell["mean_reward"]
+    return r, (f"| {name} | {seed} | {r:.3f} +- {cell['std_error']:.3f} | "
+               f"{100 * cell['success_rate']:.0f} % | {len(failed)} / {len(picks)} | {nbar} |")
+
+
+def main():
+    task = sys.argv[1] if len(sys.argv) > 1 else "remove-obstacles"
+    rects = bars(task)
+    lines = ["| cell | demonstration (train seed) | reward | success | failed picks | at a bar |",
+             "|---|---|---|---|---|---|"]
+    rewards = []
+    table_cell = here / "cells" / f"{task}_n1.json"
+    if table_cell.exists():
+        r, line = row("table n1", 0, json.loads(table_cell.read_text()), rects)
+        rewards.append(r)
+        lines.append(line)
+    for f in sorted((here / "draws" / "cells").glob(f"{task}_n1_d*.json"),
+                    key=lambda p: int(p.stem.rsplit("_d", 1)[1])):
+        cell = json.loads(f.read_text())
+        # The one demonstration draws.sh trained on (its demos.json, kept in the cell).
+        d = f.stem.rsplit("_d", 1)[1]
+        seed = cell.get("demonstrations", {}).get("accepted_seeds", ["?"])[0]
+        r, line = row(f"draw d{d}", seed, cell, rects)
+        rewards.append(r)
+        lines.append(line)
+    k = len(rewards)
+    if k:
+        m = sum(rewards) / k
+        se = math.sqrt(sum((x - m) ** 2 for x in rewards) / (k - 1) / k) if k > 1 else 0.0
+        lines.append(f"| mean of {k} draws | - | {m:.3f} +- {se:.3f} (across draws) | - | - | - |")
+    lines.append(f"\npaper n = 1: {PAPER_N1.get(task, float('nan')):.2f}")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
