@@ -13,11 +13,7 @@
 # INK_BUDGET_ITERS="1010 1020" INK_BUDGET_EPISODES=2 results/paper-table/budget.sh COMMIT
 set -euo pipefail
 commit="$(git rev-parse --short "${1:?usage: budget.sh COMMIT}")"
-root="$(git rev-parse --show-toplevel)"
-table="$root/results/paper-table"
-wt="${INK_TABLE_WORKTREE:-$root/../table-$commit}"
-bin="$wt/build/app/inkctl/inkctl"
-[ -x "$bin" ] || { echo "budget: $bin missing: run results/paper-table/run.sh $commit first" >&2; exit 2; }
+source "$(dirname "${BASH_SOURCE[0]}")/table_binary.sh"
 out="${INK_BUDGET_OUT:-$table/budget}"
 iters=(${INK_BUDGET_ITERS:-2000 5000})   # the continuation's snapshots; the last is where it stops
 last="${iters[${#iters[@]}-1]}"

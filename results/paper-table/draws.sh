@@ -15,11 +15,7 @@ commit="$(git rev-parse --short "${1:?usage: draws.sh COMMIT TASK D1 [D2 ...]}")
 task="${2:?usage: draws.sh COMMIT TASK D1 [D2 ...]}"
 shift 2
 [ $# -gt 0 ] || { echo "draws: name at least one demonstration seed D" >&2; exit 2; }
-root="$(git rev-parse --show-toplevel)"
-table="$root/results/paper-table"
-wt="${INK_TABLE_WORKTREE:-$root/../table-$commit}"
-bin="$wt/build/app/inkctl/inkctl"
-[ -x "$bin" ] || { echo "draws: $bin missing: run results/paper-table/run.sh $commit first" >&2; exit 2; }
+source "$(dirname "${BASH_SOURCE[0]}")/table_binary.sh"
 out="$table/draws"
 mkdir -p "$out/cells" "$out/runs" "$out/demos"
 log="$out/run.log"
