@@ -13,11 +13,11 @@ import math
 import pathlib
 import sys
 
+from readme_table import PAPER  # the paper's numbers, typed once
+
 here = pathlib.Path(__file__).resolve().parent
 root = here.parent.parent
-PAPER_N1 = {"remove-obstacle": 1.00, "remove-obstacles": 0.94, "bridge-forbidden-zone": 0.98,
-            "bridge-forbidden-zones": 0.86, "draw-above-circuit": 0.71,
-            "remove-obstacle+bridge-forbidden-zone": 0.74, "all-in-one": 0.30}
+
 
 
 def bars(task):
@@ -72,7 +72,7 @@ def main():
         m = sum(rewards) / k
         se = math.sqrt(sum((x - m) ** 2 for x in rewards) / (k - 1) / k) if k > 1 else 0.0
         lines.append(f"| mean of {k} draws | - | {m:.3f} +- {se:.3f} (across draws) | - | - | - |")
-    lines.append(f"\npaper n = 1: {PAPER_N1.get(task, float('nan')):.2f}")
+    lines.append(f"\npaper n = 1: {PAPER[task][0]:.2f}")
     print("\n".join(lines))
 
 
