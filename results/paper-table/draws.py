@@ -5,7 +5,8 @@
 
 Per draw: the demonstration's train seed, mean total reward +- standard error over the table's
 100 test episodes, success rate, failed picks and how many of them were at an electrode bar.
-Then the mean over the draws (the table's cell included) +- the standard error across draws:
+For bridge-forbidden-zone also how many ramps went on the line of the zone (the line the oracle
+bridges, i.e. the electrode line nearest the oracle's place). Then the mean over the draws (the table's cell included) +- the standard error across draws:
 what "n = 1" scores when the one demonstration is itself drawn at random.
 """
 import json
@@ -17,7 +18,6 @@ from readme_table import PAPER  # the paper's numbers, typed once
 
 here = pathlib.Path(__file__).resolve().parent
 root = here.parent.parent
-
 
 
 def bars(task):
@@ -37,25 +37,42 @@ def at_bar(p, rects, margin=0.01):
                for cx, cy, hx, hy in rects)
 
 
-def row(name, seed, cell, rects):
+def nearest(y, lines):
+    return min(lines, key=lambda l: abs(l - y))
+
+
+def on_zone_line(eps, lines):
+    """Episodes whose ramp went on the zone's line: nearest line to the place = the oracle's."""
+    n = 0
+    for e in eps:
+        s = e["step_log"][0]
+        n += nearest(s["place"]["y"], lines) == nearest(s["oracle"]["place"]["y"], lines)
+    return f" {n} / {len(eps)} |"
+
+
+def row(name, seed, cell, rects, lines):
     eps = cell["per_episode"]
     picks = [s for e in eps for s in e["step_log"]]
     failed = [s for s in picks if s.get("pick_status", "ok") != "ok"]
     nbar = sum(at_bar(s["pick"], rects) for s in failed)
     r = cell["mean_reward"]
     return r, (f"| {name} | {seed} | {r:.3f} +- {cell['std_error']:.3f} | "
-               f"{100 * cell['success_rate']:.0f} % | {len(failed)} / {len(picks)} | {nbar} |")
+               f"{100 * cell['success_rate']:.0f} % | {len(failed)} / {len(picks)} | {nbar} |"
+               + (on_zone_line(eps, lines) if lines else ""))
 
 
 def main():
     task = sys.argv[1] if len(sys.argv) > 1 else "remove-obstacles"
     rects = bars(task)
-    lines = ["| cell | demonstration (train seed) | reward | success | failed picks | at a bar |",
-             "|---|---|---|---|---|---|"]
+    # Electrode lines (bar centres' y) where the ramp's line is the question.
+    zl = sorted({cy for _, cy, _, _ in rects}) if task == "bridge-forbidden-zone" else []
+    extra = " ramp on the zone's line |" if zl else ""
+    lines = ["| cell | demonstration (train seed) | reward | success | failed picks | at a bar |" + extra,
+             "|---|---|---|---|---|---|" + ("---|" if zl else "")]
     rewards = []
     table_cell = here / "cells" / f"{task}_n1.json"
     if table_cell.exists():
-        r, line = row("table n1", 0, json.loads(table_cell.read_text()), rects)
+        r, line = row("table n1", 0, json.loads(table_cell.read_text()), rects, zl)
         rewards.append(r)
         lines.append(line)
     for f in sorted((here / "draws" / "cells").glob(f"{task}_n1_d*.json"),
@@ -64,14 +81,15 @@ def main():
         # The one demonstration draws.sh trained on (its demos.json, kept in the cell).
         d = f.stem.rsplit("_d", 1)[1]
         seed = cell.get("demonstrations", {}).get("accepted_seeds", ["?"])[0]
-        r, line = row(f"draw d{d}", seed, cell, rects)
+        r, line = row(f"draw d{d}", seed, cell, rects, zl)
         rewards.append(r)
         lines.append(line)
     k = len(rewards)
     if k:
         m = sum(rewards) / k
         se = math.sqrt(sum((x - m) ** 2 for x in rewards) / (k - 1) / k) if k > 1 else 0.0
-        lines.append(f"| mean of {k} draws | - | {m:.3f} +- {se:.3f} (across draws) | - | - | - |")
+        lines.append(f"| mean of {k} draws | - | {m:.3f} +- {se:.3f} (across draws) | - | - | - |"
+                     + (" - |" if zl else ""))
     lines.append(f"\npaper n = 1: {PAPER[task][0]:.2f}")
     print("\n".join(lines))
 
