@@ -4,9 +4,11 @@
     python3 results/paper-table/draws.py TASK     (prints a Markdown table)
 
 Per draw: the demonstration's train seed, mean total reward +- standard error over the table's
-100 test episodes, success rate, failed picks and how many of them were at an electrode bar.
-For bridge-forbidden-zone also how many ramps went on the line of the zone (the line the oracle
-bridges, i.e. the electrode line nearest the oracle's place). Then the mean over the draws (the table's cell included) +- the standard error across draws:
+100 test episodes, success rate, failed picks and how many of them were at an electrode bar, failed places (after a
+good pick). For bridge-forbidden-zone also how many ramps went on the line of the zone (the line
+the oracle bridges: the electrode line nearest the oracle's place) and their median (largest)
+distance from it.
+Then the mean over the draws (the table's cell included) +- the standard error across draws:
 what "n = 1" scores when the one demonstration is itself drawn at random.
 """
 import json
@@ -42,22 +44,29 @@ def nearest(y, lines):
 
 
 def on_zone_line(eps, lines):
-    """Episodes whose ramp went on the zone's line: nearest line to the place = the oracle's."""
-    n = 0
+    """Episodes whose ramp went on the zone's line (nearest line to the place = the oracle's),
+    and the median (largest) distance of those ramps from the line (the oracle puts it on the line)."""
+    off = []
     for e in eps:
         s = e["step_log"][0]
-        n += nearest(s["place"]["y"], lines) == nearest(s["oracle"]["place"]["y"], lines)
-    return f" {n} / {len(eps)} |"
+        y, line = s["place"]["y"], nearest(s["oracle"]["place"]["y"], lines)
+        if nearest(y, lines) == line:
+            off.append(abs(y - line))
+    off.sort()
+    med, top = (off[len(off) // 2], off[-1]) if off else (float("nan"), float("nan"))
+    return f" {len(off)} / {len(eps)}, {1000 * med:.0f} ({1000 * top:.0f}) mm off it |"
 
 
 def row(name, seed, cell, rects, lines):
     eps = cell["per_episode"]
     picks = [s for e in eps for s in e["step_log"]]
     failed = [s for s in picks if s.get("pick_status", "ok") != "ok"]
+    # Places that failed after a good pick (a failed pick has no place of its own).
+    places = sum(s.get("place_status", "ok") != "ok" for s in picks if s not in failed)
     nbar = sum(at_bar(s["pick"], rects) for s in failed)
     r = cell["mean_reward"]
     return r, (f"| {name} | {seed} | {r:.3f} +- {cell['std_error']:.3f} | "
-               f"{100 * cell['success_rate']:.0f} % | {len(failed)} / {len(picks)} | {nbar} |"
+               f"{100 * cell['success_rate']:.0f} % | {len(failed)} / {len(picks)} | {nbar} | {places} |"
                + (on_zone_line(eps, lines) if lines else ""))
 
 
@@ -67,8 +76,8 @@ def main():
     # Electrode lines (bar centres' y) where the ramp's line is the question.
     zl = sorted({cy for _, cy, _, _ in rects}) if task == "bridge-forbidden-zone" else []
     extra = " ramp on the zone's line |" if zl else ""
-    lines = ["| cell | demonstration (train seed) | reward | success | failed picks | at a bar |" + extra,
-             "|---|---|---|---|---|---|" + ("---|" if zl else "")]
+    lines = ["| cell | demonstration (train seed) | reward | success | failed picks | at a bar | failed places |" + extra,
+             "|---|---|---|---|---|---|---|" + ("---|" if zl else "")]
     rewards = []
     table_cell = here / "cells" / f"{task}_n1.json"
     if table_cell.exists():
@@ -88,7 +97,7 @@ def main():
     if k:
         m = sum(rewards) / k
         se = math.sqrt(sum((x - m) ** 2 for x in rewards) / (k - 1) / k) if k > 1 else 0.0
-        lines.append(f"| mean of {k} draws | - | {m:.3f} +- {se:.3f} (across draws) | - | - | - |"
+        lines.append(f"| mean of {k} draws | - | {m:.3f} +- {se:.3f} (across draws) | - | - | - | - |"
                      + (" - |" if zl else ""))
     lines.append(f"\npaper n = 1: {PAPER[task][0]:.2f}")
     print("\n".join(lines))
