@@ -4,10 +4,11 @@
     python3 results/paper-table/draws.py TASK     (prints a Markdown table)
 
 Per draw: the demonstration's train seed, mean total reward +- standard error over the table's
-100 test episodes, success rate, failed picks and how many of them were at an electrode bar, failed places (after a
-good pick). For bridge-forbidden-zone also how many ramps went on the line of the zone (the line
-the oracle bridges: the electrode line nearest the oracle's place) and their median (largest)
-distance from it.
+100 test episodes, success rate, failed picks and how many of them were at an electrode bar,
+failed places (after a good pick). For bridge-forbidden-zone also how many ramps went on the line
+of the zone (the line the oracle bridges: the electrode line nearest the oracle's place) and their
+median (largest) distance from it; for the other tasks how many good picks took an object back
+out of the waste zone (a pick spent there leaves an obstacle on a line).
 Then the mean over the draws (the table's cell included) +- the standard error across draws:
 what "n = 1" scores when the one demonstration is itself drawn at random.
 """
@@ -34,6 +35,20 @@ def bars(task):
     return out
 
 
+def waste_zone(task):
+    """The waste zone (min x, min y, max x, max y) of the task's shipped scene (the generator's)."""
+    z = json.loads((root / "scenes" / f"{task}.json").read_text())["waste_zone"]
+    return (*z["min"], *z["max"])
+
+
+def from_waste(eps, zone):
+    """Good picks inside the waste zone: an object taken back out of it."""
+    x0, y0, x1, y1 = zone
+    n = sum(s.get("pick_status", "ok") == "ok" and x0 <= s["pick"]["x"] <= x1
+            and y0 <= s["pick"]["y"] <= y1 for e in eps for s in e["step_log"])
+    return f" {n} |"
+
+
 def at_bar(p, rects, margin=0.01):
     return any(abs(p["x"] - cx) <= hx + margin and abs(p["y"] - cy) <= hy + margin
                for cx, cy, hx, hy in rects)
@@ -57,7 +72,7 @@ def on_zone_line(eps, lines):
     return f" {len(off)} / {len(eps)}, {1000 * med:.0f} ({1000 * top:.0f}) mm off it |"
 
 
-def row(name, seed, cell, rects, lines):
+def row(name, seed, cell, rects, lines, zone):
     eps = cell["per_episode"]
     picks = [s for e in eps for s in e["step_log"]]
     failed = [s for s in picks if s.get("pick_status", "ok") != "ok"]
@@ -67,7 +82,7 @@ def row(name, seed, cell, rects, lines):
     r = cell["mean_reward"]
     return r, (f"| {name} | {seed} | {r:.3f} +- {cell['std_error']:.3f} | "
                f"{100 * cell['success_rate']:.0f} % | {len(failed)} / {len(picks)} | {nbar} | {places} |"
-               + (on_zone_line(eps, lines) if lines else ""))
+               + (on_zone_line(eps, lines) if lines else from_waste(eps, zone)))
 
 
 def main():
@@ -75,13 +90,14 @@ def main():
     rects = bars(task)
     # Electrode lines (bar centres' y) where the ramp's line is the question.
     zl = sorted({cy for _, cy, _, _ in rects}) if task == "bridge-forbidden-zone" else []
-    extra = " ramp on the zone's line |" if zl else ""
+    zone = waste_zone(task)
+    extra = " ramp on the zone's line |" if zl else " picks from the waste zone |"
     lines = ["| cell | demonstration (train seed) | reward | success | failed picks | at a bar | failed places |" + extra,
-             "|---|---|---|---|---|---|---|" + ("---|" if zl else "")]
+             "|---|---|---|---|---|---|---|---|"]
     rewards = []
     table_cell = here / "cells" / f"{task}_n1.json"
     if table_cell.exists():
-        r, line = row("table n1", 0, json.loads(table_cell.read_text()), rects, zl)
+        r, line = row("table n1", 0, json.loads(table_cell.read_text()), rects, zl, zone)
         rewards.append(r)
         lines.append(line)
     for f in sorted((here / "draws" / "cells").glob(f"{task}_n1_d*.json"),
@@ -90,15 +106,14 @@ def main():
         # The one demonstration draws.sh trained on (its demos.json, kept in the cell).
         d = f.stem.rsplit("_d", 1)[1]
         seed = cell.get("demonstrations", {}).get("accepted_seeds", ["?"])[0]
-        r, line = row(f"draw d{d}", seed, cell, rects, zl)
+        r, line = row(f"draw d{d}", seed, cell, rects, zl, zone)
         rewards.append(r)
         lines.append(line)
     k = len(rewards)
     if k:
         m = sum(rewards) / k
         se = math.sqrt(sum((x - m) ** 2 for x in rewards) / (k - 1) / k) if k > 1 else 0.0
-        lines.append(f"| mean of {k} draws | - | {m:.3f} +- {se:.3f} (across draws) | - | - | - | - |"
-                     + (" - |" if zl else ""))
+        lines.append(f"| mean of {k} draws | - | {m:.3f} +- {se:.3f} (across draws) | - | - | - | - | - |")
     lines.append(f"\npaper n = 1: {PAPER[task][0]:.2f}")
     print("\n".join(lines))
 
