@@ -90,7 +90,7 @@ def main():
     rects = bars(task)
     # Electrode lines (bar centres' y) where the ramp's line is the question.
     zl = sorted({cy for _, cy, _, _ in rects}) if task == "bridge-forbidden-zone" else []
-    zone = waste_zone(task)
+    zone = None if zl else waste_zone(task)
     extra = " ramp on the zone's line |" if zl else " picks from the waste zone |"
     lines = ["| cell | demonstration (train seed) | reward | success | failed picks | at a bar | failed places |" + extra,
              "|---|---|---|---|---|---|---|---|"]
